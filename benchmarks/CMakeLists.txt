@@ -1,0 +1,14 @@
+add_library(hst_benchmarks
+  instance_file.cpp
+  result_json.cpp
+)
+target_link_libraries(hst_benchmarks PUBLIC hst_solvers nlohmann_json::nlohmann_json)
+
+add_executable(hstbench main.cpp)
+target_link_libraries(hstbench PRIVATE hst_benchmarks CLI11::CLI11)
+
+if(HST_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(hst_micro_benchmarks micro_benchmarks.cpp)
+  target_link_libraries(hst_micro_benchmarks PRIVATE hst_benchmarks benchmark::benchmark)
+endif()

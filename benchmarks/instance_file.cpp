@@ -1,0 +1,144 @@
+#include "benchmarks/instance_file.hpp"
+
+#include <filesystem>
+#include <numbers>
+
+#include "solvers/yaml_map.hpp"
+
+namespace hst {
+namespace {
+
+constexpr double kRpmToRadPerSecond = 2.0 * std::numbers::pi / 60.0;
+
+HstParameters named_parameter_set(YamlMap& map, const std::string& key, const std::string& name) {
+  if (name == "rostock_like") return rostock_like();
+  map.fail(key, "unknown parameter set '" + name + "'; available: rostock_like");
+}
+
+CostOptions parse_cost(YAML::Node node, const std::string& path, Objective objective) {
+  CostOptions cost;
+  cost.objective = objective;
+  cost.weights = paper_simulation_weights(objective);
+  YamlMap map(node, path);
+  YamlMap weights(map.child("weights"), map.child_path("weights"));
+  cost.weights.w1 = weights.get_double("w1", cost.weights.w1);
+  cost.weights.w2 = weights.get_double("w2", cost.weights.w2);
+  cost.weights.w3 = weights.get_double("w3", cost.weights.w3);
+  cost.weights.w4 = weights.get_double("w4", cost.weights.w4);
+  cost.weights.p = weights.get_double("p", cost.weights.p);
+  for (const char* w : {"w1", "w2", "w3", "w4"}) {
+    if (weights.has(w) && weights.get_double(w, 0.0) < 0.0) weights.fail(w, "must not be negative");
+  }
+  if (cost.weights.p < 0.0 || cost.weights.p > 1.0) weights.fail("p", "must lie in [0, 1]");
+  weights.finish();
+  cost.pressure_term = map.get_enum("pressure_term", kPressureTermNames, cost.pressure_term);
+  cost.pressure_unit = map.get_enum("pressure_unit", kPressureUnitNames, cost.pressure_unit);
+  map.finish();
+  return cost;
+}
+
+}  // namespace
+
+HstParameters parse_parameters(const YAML::Node& node, const std::string& path) {
+  if (node.IsDefined() && node.IsScalar()) {
+    YAML::Node wrapped;
+    wrapped["set"] = node;
+    return parse_parameters(wrapped, path);
+  }
+  YamlMap map(node, path);
+  const std::string set = map.get_string("set", "rostock_like");
+  HstParameters parameters = named_parameter_set(map, "set", set);
+  bool overridden = false;
+  for_each_parameter(parameters, [&](const char* key, double& value) {
+    if (map.has(key)) overridden = true;
+    value = map.get_double(key, value);
+  });
+  map.finish();
+  if (overridden) parameters.name += "+overrides";
+  validate(parameters, path);
+  return parameters;
+}
+
+OcpInstance parse_instance(const YAML::Node& root) {
+  OcpInstance instance;
+  OcpDefinition& d = instance.definition;
+  YamlMap map(root, "");
+
+  d.parameters = parse_parameters(map.child("parameters"), "parameters");
+  const Objective objective = map.get_enum("objective", kObjectiveNames, Objective::kVelocity);
+  d.cost = parse_cost(map.child("cost"), "cost", objective);
+
+  d.horizon = map.get_int("horizon", d.horizon);
+  if (d.horizon < 1) map.fail("horizon", "must be at least 1");
+  d.sampling_time_s = map.get_double("sampling_time_s", d.sampling_time_s);
+  if (d.sampling_time_s <= 0.0) map.fail("sampling_time_s", "must be positive");
+  d.discretisation = map.get_enum("discretisation", kDiscretisationNames, d.discretisation);
+
+  if (!map.has("x0")) map.fail("x0", "is required (alpha_M, alpha_P, dp_Pa, omega_M_rad_s)");
+  YamlMap x0(map.child("x0"), "x0");
+  d.x0 << x0.require_double("alpha_M"), x0.require_double("alpha_P"), x0.require_double("dp_Pa"),
+      x0.require_double("omega_M_rad_s");
+  x0.finish();
+
+  YamlMap disturbances(map.child("disturbances"), "disturbances");
+  d.exogenous.q_U = disturbances.get_double("q_U_m3_s", 0.0);
+  d.exogenous.tau_U = disturbances.get_double("tau_U_Nm", 0.0);
+  disturbances.finish();
+
+  if (map.has("pump_speed_rpm") && map.has("pump_speed_rad_s")) {
+    map.fail("pump_speed_rad_s", "give the pump speed once: pump_speed_rpm or pump_speed_rad_s");
+  }
+  d.exogenous.omega_P = map.has("pump_speed_rad_s")
+                            ? map.get_double("pump_speed_rad_s", 0.0)
+                            : map.get_double("pump_speed_rpm", 700.0) * kRpmToRadPerSecond;
+
+  const std::vector<double> reference = map.require_doubles("reference");
+  if (static_cast<int>(reference.size()) != d.horizon) {
+    map.fail("reference", "has " + std::to_string(reference.size()) +
+                              " values, expected one per horizon step (N = " +
+                              std::to_string(d.horizon) + ")");
+  }
+  d.reference = Eigen::Map<const Eigen::VectorXd>(reference.data(), d.horizon);
+
+  if (map.has("initial_guess")) {
+    const std::vector<double> guess = map.require_doubles("initial_guess");
+    if (static_cast<int>(guess.size()) != 2 * d.horizon) {
+      map.fail("initial_guess", "has " + std::to_string(guess.size()) + " values, expected 2N = " +
+                                    std::to_string(2 * d.horizon) +
+                                    " ([u_M,1..N, u_P,1..N])");
+    }
+    instance.initial_guess = Eigen::Map<const Eigen::VectorXd>(guess.data(), 2 * d.horizon);
+  }
+
+  YamlMap solver(map.child("solver"), "solver");
+  instance.solver_name = solver.get_string("name", instance.solver_name);
+  instance.solver_options = solver.child("options");
+  solver.finish();
+
+  YamlMap budget(map.child("budget"), "budget");
+  instance.budget.max_wall_time_s =
+      budget.get_double("max_wall_time_s", instance.budget.max_wall_time_s);
+  if (instance.budget.max_wall_time_s <= 0.0) budget.fail("max_wall_time_s", "must be positive");
+  instance.budget.max_iterations = budget.get_int("max_iterations", instance.budget.max_iterations);
+  if (instance.budget.max_iterations < 1) budget.fail("max_iterations", "must be at least 1");
+  budget.finish();
+
+  map.finish();
+  return instance;
+}
+
+OcpInstance load_instance_file(const std::string& filename) {
+  if (!std::filesystem::is_regular_file(filename)) {
+    throw ConfigError(filename, "no such file");
+  }
+  try {
+    return parse_instance(YAML::LoadFile(filename));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(filename, "YAML syntax error at line " + std::to_string(e.mark.line + 1) +
+                                    ": " + e.msg);
+  } catch (const ConfigError& e) {
+    throw ConfigError(filename, e.what());
+  }
+}
+
+}  // namespace hst

@@ -1,0 +1,33 @@
+// Reading OCP instances (one NMPC step of the paper's problem) and parameter
+// sets from YAML. The format is documented in docs/instance-format.md; every
+// error is a ConfigError naming the file, the YAML path and the line.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <optional>
+#include <string>
+
+#include "core/ocp.hpp"
+#include "solvers/solver.hpp"
+
+namespace hst {
+
+struct OcpInstance {
+  OcpDefinition definition;
+  std::optional<Eigen::VectorXd> initial_guess;
+  std::string solver_name = "coordinate_newton";
+  YAML::Node solver_options;
+  SolveBudget budget;
+};
+
+// `parameters:` either names a set (`rostock_like`) or is a mapping with an
+// optional `set` and any parameter overrides.
+HstParameters parse_parameters(const YAML::Node& node, const std::string& path);
+
+OcpInstance parse_instance(const YAML::Node& root);
+
+// Adds the file name to every error, including YAML syntax errors.
+OcpInstance load_instance_file(const std::string& filename);
+
+}  // namespace hst

@@ -1,0 +1,64 @@
+// Stage cost of the NMPC objective: eq. 10 / eq. 17 for velocity tracking,
+// eq. 29 with the hydraulic torque of eq. 30 for torque tracking. Term 2 is
+// the pressure rate (eq. 17, 29; default) or the pressure level (eq. 10 as
+// printed), in bar (default) or Pa; see hst-parameters.md for why.
+#pragma once
+
+#include "core/enum_names.hpp"
+#include "core/model.hpp"
+
+namespace hst {
+
+enum class Objective { kVelocity, kTorque };
+enum class PressureTerm { kRate, kLevel };
+enum class PressureUnit { kBar, kPa };
+
+inline constexpr EnumNames<Objective, 2> kObjectiveNames{
+    {{Objective::kVelocity, "velocity"}, {Objective::kTorque, "torque"}}};
+inline constexpr EnumNames<PressureTerm, 2> kPressureTermNames{
+    {{PressureTerm::kRate, "rate"}, {PressureTerm::kLevel, "level"}}};
+inline constexpr EnumNames<PressureUnit, 2> kPressureUnitNames{
+    {{PressureUnit::kBar, "bar"}, {PressureUnit::kPa, "Pa"}}};
+
+inline std::string_view to_string(Objective o) { return enum_name(kObjectiveNames, o); }
+inline std::string_view to_string(PressureTerm t) { return enum_name(kPressureTermNames, t); }
+inline std::string_view to_string(PressureUnit u) { return enum_name(kPressureUnitNames, u); }
+
+struct CostWeights {
+  double w1;  // tracking error
+  double w2;  // pressure rate or level
+  double w3;  // motor angle away from full displacement
+  double w4;  // pump angle away from p
+  double p;   // pump angle set point in [0, 1]
+};
+
+// The paper's simulation weights: V.A.1 (velocity), V.A.2 (torque).
+CostWeights paper_simulation_weights(Objective objective);
+
+struct CostOptions {
+  Objective objective = Objective::kVelocity;
+  CostWeights weights = paper_simulation_weights(Objective::kVelocity);
+  PressureTerm pressure_term = PressureTerm::kRate;
+  PressureUnit pressure_unit = PressureUnit::kBar;
+};
+
+// V(x, r): one stage of J, a function of the state alone (the pressure rate
+// of eq. 9 row 3 needs no input).
+template <typename Scalar>
+Scalar stage_cost(const CostOptions& c, const HstParameters& p, const Exogenous& e,
+                  const State<Scalar>& x, double reference) {
+  const double pressure_scale = c.pressure_unit == PressureUnit::kBar ? 1e-5 : 1.0;
+  const Scalar tracked =
+      c.objective == Objective::kVelocity ? Scalar(x[kOmegaM]) : hydraulic_torque(p, x);
+  const Scalar pressure = c.pressure_term == PressureTerm::kRate
+                              ? pressure_rate(p, x, e.omega_P, e.q_U)
+                              : Scalar(x[kPressure]);
+  const Scalar e1 = reference - tracked;
+  const Scalar e2 = pressure_scale * pressure;
+  const Scalar e3 = 1.0 - x[kAlphaM];
+  const Scalar e4 = c.weights.p - x[kAlphaP];
+  const CostWeights& w = c.weights;
+  return w.w1 * e1 * e1 + w.w2 * e2 * e2 + w.w3 * e3 * e3 + w.w4 * e4 * e4;
+}
+
+}  // namespace hst

@@ -1,0 +1,43 @@
+// One-step discretisations of x' = f(x) over a sampling interval Ts with the
+// input held: explicit Euler, Euler-Heun (predictor-corrector, eq. 12-13, and
+// eq. 22-23 for the estimator) and classical fourth-order Runge-Kutta. Generic
+// in the state vector type, so the same code serves the four-state model, the
+// six-state estimator model and automatic differentiation scalars.
+#pragma once
+
+#include "core/enum_names.hpp"
+
+namespace hst {
+
+enum class Discretisation { kEuler, kHeun, kRk4 };
+
+inline constexpr EnumNames<Discretisation, 3> kDiscretisationNames{
+    {{Discretisation::kEuler, "euler"}, {Discretisation::kHeun, "heun"}, {Discretisation::kRk4, "rk4"}}};
+
+inline std::string_view to_string(Discretisation d) { return enum_name(kDiscretisationNames, d); }
+
+template <typename Vector, typename Rhs>
+Vector integrate_step(Discretisation method, const Rhs& f, const Vector& x, double Ts) {
+  // Step sizes as the vector's scalar: nested AD scalars do not mix with double.
+  using Scalar = typename Vector::Scalar;
+  const Scalar h(Ts), half(0.5 * Ts), sixth(Ts / 6.0), two(2.0);
+  switch (method) {
+    case Discretisation::kEuler:
+      return x + h * f(x);
+    case Discretisation::kHeun: {
+      const Vector k1 = f(x);
+      const Vector x_bar = x + h * k1;      // eq. 13
+      return x + half * (k1 + f(x_bar));  // eq. 12
+    }
+    case Discretisation::kRk4: {
+      const Vector k1 = f(x);
+      const Vector k2 = f(Vector(x + half * k1));
+      const Vector k3 = f(Vector(x + half * k2));
+      const Vector k4 = f(Vector(x + h * k3));
+      return x + sixth * (k1 + two * k2 + two * k3 + k4);
+    }
+  }
+  return x;  // unreachable: every enumerator is handled above
+}
+
+}  // namespace hst

@@ -1,0 +1,87 @@
+// The NMPC optimal control problem on the 2N stacked inputs
+// U = [u_M,1 .. u_M,N, u_P,1 .. u_P,N] (eq. 14): prediction x_k = F(x_k-1, u_k)
+// from the current estimate x_0 with the chosen discretisation (eq. 12-13 for
+// Euler-Heun), J(U) = sum_k V(x_k, r_k) (eq. 10, 29), box bounds
+// u_M in [eps_M, 1], u_P in [-1, 1]. Exogenous signals are held constant over
+// the horizon (eq. 20).
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/cost.hpp"
+#include "core/discretisation.hpp"
+#include "core/model.hpp"
+
+namespace hst {
+
+struct OcpDefinition {
+  HstParameters parameters = rostock_like();
+  CostOptions cost;
+  int horizon = 5;
+  double sampling_time_s = 0.05;
+  Discretisation discretisation = Discretisation::kHeun;
+  State<double> x0 = State<double>::Zero();
+  Exogenous exogenous;
+  Eigen::VectorXd reference;  // r_1 .. r_N
+};
+
+class Ocp {
+ public:
+  // Throws std::invalid_argument on an inconsistent definition (N < 1,
+  // reference length != N, a non-finite value).
+  explicit Ocp(OcpDefinition definition);
+
+  const OcpDefinition& definition() const { return definition_; }
+  int horizon() const { return definition_.horizon; }
+  int num_variables() const { return 2 * definition_.horizon; }
+  const Eigen::VectorXd& lower_bounds() const { return lower_; }
+  const Eigen::VectorXd& upper_bounds() const { return upper_; }
+
+  // Building blocks, exposed for solvers that exploit the horizon structure.
+  template <typename Scalar, typename InputScalar>
+  State<Scalar> step(const State<Scalar>& x, const Input<InputScalar>& u) const {
+    const auto f = [&](const State<Scalar>& s) {
+      return dynamics(definition_.parameters, s, u, definition_.exogenous);
+    };
+    return integrate_step(definition_.discretisation, f, x, definition_.sampling_time_s);
+  }
+  State<double> step(const State<double>& x, double u_M, double u_P) const {
+    return step(x, Input<double>(u_M, u_P));
+  }
+  // Stage k = 1..N of J.
+  template <typename Scalar>
+  Scalar stage_cost(const State<Scalar>& x, int k) const {
+    return hst::stage_cost(definition_.cost, definition_.parameters, definition_.exogenous, x,
+                           definition_.reference[k - 1]);
+  }
+
+  // x_1 .. x_N for the inputs U.
+  std::vector<State<double>> predict(const Eigen::VectorXd& u) const;
+
+  double cost(const Eigen::VectorXd& u) const;
+  // Exact derivatives: automatic differentiation of one step and one stage,
+  // chained over the horizon by forward sensitivities and an adjoint sweep.
+  double cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const;
+  double cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
+                               Eigen::MatrixXd& hessian) const;
+
+  // Euclidean norm of the projected gradient P(U - g) - U: zero exactly at a
+  // first-order stationary point of the box-constrained problem.
+  double projected_gradient_norm(const Eigen::VectorXd& u, const Eigen::VectorXd& gradient) const;
+  // Largest distance of U outside its bounds (0 when feasible).
+  double max_bound_violation(const Eigen::VectorXd& u) const;
+  Eigen::VectorXd project(const Eigen::VectorXd& u) const;
+
+ private:
+  OcpDefinition definition_;
+  Eigen::VectorXd lower_;
+  Eigen::VectorXd upper_;
+};
+
+// Central-difference gradient and Hessian of J (a check on the exact ones,
+// and an option where exact derivatives are not wanted).
+double finite_difference_gradient_hessian(const Ocp& ocp, const Eigen::VectorXd& u, double h,
+                                          Eigen::VectorXd& gradient, Eigen::MatrixXd& hessian);
+
+}  // namespace hst

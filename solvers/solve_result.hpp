@@ -1,0 +1,66 @@
+// What every solver returns (modelled on Ceres' Solver::Summary): the point,
+// the framework-measured cost, bound violation, first-order optimality and
+// time, the back end's own counts, a shared status and the native outcome.
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+
+#include "core/enum_names.hpp"
+
+namespace hst {
+
+enum class SolveStatus {
+  kConverged,       // the back end's convergence test was met
+  kCompleted,       // a fixed-iteration method ran its configured iterations
+  kIterationLimit,  // stopped by an iteration or evaluation budget
+  kTimeLimit,       // stopped by a wall-time budget
+  kNumericalError,  // non-finite values, or a point the framework cannot use
+  kInvalidInput,    // the problem or the initial guess was rejected
+  kSolverError,     // the back end failed or threw
+};
+
+inline constexpr EnumNames<SolveStatus, 7> kSolveStatusNames{{
+    {SolveStatus::kConverged, "converged"},
+    {SolveStatus::kCompleted, "completed"},
+    {SolveStatus::kIterationLimit, "iteration_limit"},
+    {SolveStatus::kTimeLimit, "time_limit"},
+    {SolveStatus::kNumericalError, "numerical_error"},
+    {SolveStatus::kInvalidInput, "invalid_input"},
+    {SolveStatus::kSolverError, "solver_error"},
+}};
+
+inline std::string_view to_string(SolveStatus s) { return enum_name(kSolveStatusNames, s); }
+
+// A usable answer: converged, or finished as configured.
+inline bool is_success(SolveStatus s) {
+  return s == SolveStatus::kConverged || s == SolveStatus::kCompleted;
+}
+
+struct SolveResult {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+  std::string solver;
+  Eigen::VectorXd u;  // [u_M,1..N, u_P,1..N]
+  SolveStatus status = SolveStatus::kSolverError;
+  int native_status = 0;     // the back end's own return code
+  std::string message;       // the back end's own words, or the framework's
+  std::string initial_guess;  // "zeros" (the paper's) or "warm_start"
+
+  // Measured by the framework at the returned point.
+  double cost = kNaN;
+  double max_bound_violation = kNaN;
+  double projected_gradient_norm = kNaN;
+  double solve_time_s = 0.0;  // around the whole solve, set-up included
+  double setup_time_s = 0.0;  // the part of it a back end spends setting up
+
+  // Counted by the back end.
+  int iterations = 0;
+  int cost_evaluations = 0;
+  int gradient_evaluations = 0;
+  int hessian_evaluations = 0;
+  int safeguarded_steps = 0;  // updates where a safeguard replaced the plain step
+};
+
+}  // namespace hst

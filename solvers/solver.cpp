@@ -1,0 +1,52 @@
+#include "solvers/solver.hpp"
+
+#include <chrono>
+#include <exception>
+
+namespace hst {
+
+SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& warm_start,
+                          const SolveBudget& budget) {
+  SolveResult result;
+  result.solver = name_;
+  const int n = ocp.num_variables();
+  if (warm_start && (warm_start->size() != n || !warm_start->allFinite())) {
+    result.status = SolveStatus::kInvalidInput;
+    result.message = "initial guess must have " + std::to_string(n) + " finite values";
+    return result;
+  }
+  if (!(budget.max_wall_time_s > 0.0) || budget.max_iterations < 1) {
+    result.status = SolveStatus::kInvalidInput;
+    result.message = "budget must allow positive time and at least one iteration";
+    return result;
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    do_solve(ocp, warm_start ? &*warm_start : nullptr, budget, result);
+  } catch (const std::exception& e) {
+    result.status = SolveStatus::kSolverError;
+    result.message = e.what();
+  }
+  result.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (result.u.size() != n || !result.u.allFinite()) {
+    if (result.status != SolveStatus::kSolverError) {
+      result.status = SolveStatus::kNumericalError;
+      result.message = "back end returned no finite point of size " + std::to_string(n);
+    }
+    return result;
+  }
+  Eigen::VectorXd gradient;
+  result.cost = ocp.cost_gradient(result.u, gradient);
+  result.max_bound_violation = ocp.max_bound_violation(result.u);
+  result.projected_gradient_norm = ocp.projected_gradient_norm(result.u, gradient);
+  if (!std::isfinite(result.cost) && is_success(result.status)) {
+    result.status = SolveStatus::kNumericalError;
+    result.message = "cost is not finite at the returned point";
+  }
+  return result;
+}
+
+}  // namespace hst

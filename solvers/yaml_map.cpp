@@ -1,0 +1,156 @@
+#include "solvers/yaml_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hst {
+namespace {
+
+std::string where(const YAML::Node& node, const std::string& path) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.line < 0) return path;
+  return path + " (line " + std::to_string(mark.line + 1) + ")";
+}
+
+std::string shown(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t substitute = diagonal + (a[i - 1] == b[j - 1] ? 0 : 1);
+      diagonal = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, substitute});
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string closest_match(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(2, word.size() / 3) + 1;
+  for (const std::string& candidate : candidates) {
+    const std::size_t d = edit_distance(word, candidate);
+    if (d < best_distance) {
+      best = candidate;
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+double yaml_to_double(const YAML::Node& node, const std::string& path) {
+  double value = 0.0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value)) {
+    throw ConfigError(where(node, path), "expected a number, got " + shown(node));
+  }
+  if (!std::isfinite(value)) throw ConfigError(where(node, path), "must be finite, got " + shown(node));
+  return value;
+}
+
+YamlMap::YamlMap(YAML::Node node, std::string path) : node_(node), path_(std::move(path)) {
+  if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
+    throw ConfigError(where(node_, path_.empty() ? "top level" : path_),
+                      "expected a mapping of key: value, got " + shown(node_));
+  }
+}
+
+std::string YamlMap::child_path(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+bool YamlMap::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+
+std::optional<YAML::Node> YamlMap::lookup(const std::string& key) {
+  asked_.insert(key);
+  if (!has(key)) return std::nullopt;
+  return node_[key];
+}
+
+void YamlMap::fail(const std::string& key, const std::string& what) const {
+  const YAML::Node value = has(key) ? node_[key] : node_;
+  throw ConfigError(where(value, child_path(key)), what);
+}
+
+double YamlMap::get_double(const std::string& key, double fallback) {
+  const auto value = lookup(key);
+  return value ? yaml_to_double(*value, child_path(key)) : fallback;
+}
+
+double YamlMap::require_double(const std::string& key) {
+  if (!has(key)) fail(key, "is required (a number)");
+  return get_double(key, 0.0);
+}
+
+int YamlMap::get_int(const std::string& key, int fallback) {
+  const auto value = lookup(key);
+  if (!value) return fallback;
+  int result = 0;
+  if (!value->IsScalar() || !YAML::convert<int>::decode(*value, result)) {
+    fail(key, "expected an integer, got " + shown(*value));
+  }
+  return result;
+}
+
+bool YamlMap::get_bool(const std::string& key, bool fallback) {
+  const auto value = lookup(key);
+  if (!value) return fallback;
+  bool result = false;
+  if (!value->IsScalar() || !YAML::convert<bool>::decode(*value, result)) {
+    fail(key, "expected true or false, got " + shown(*value));
+  }
+  return result;
+}
+
+std::string YamlMap::get_string(const std::string& key, const std::string& fallback) {
+  const auto value = lookup(key);
+  if (!value) return fallback;
+  if (!value->IsScalar()) fail(key, "expected a name, got " + shown(*value));
+  return value->Scalar();
+}
+
+std::string YamlMap::require_string(const std::string& key) {
+  if (!has(key)) fail(key, "is required (a name)");
+  return get_string(key, "");
+}
+
+std::vector<double> YamlMap::require_doubles(const std::string& key) {
+  const auto value = lookup(key);
+  if (!value) fail(key, "is required (a list of numbers)");
+  if (!value->IsSequence()) fail(key, "expected a list of numbers, got " + shown(*value));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < value->size(); ++i) {
+    out.push_back(yaml_to_double((*value)[i], child_path(key) + "[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
+YAML::Node YamlMap::child(const std::string& key) {
+  const auto value = lookup(key);
+  return value ? *value : YAML::Node();
+}
+
+void YamlMap::finish() const {
+  if (!node_.IsMap()) return;
+  const std::vector<std::string> known(asked_.begin(), asked_.end());
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.Scalar();
+    if (asked_.count(key)) continue;
+    std::string message = "unknown key '" + key + "'";
+    const std::string suggestion = closest_match(key, known);
+    if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
+    throw ConfigError(where(entry.first, child_path(key)), message);
+  }
+}
+
+}  // namespace hst
