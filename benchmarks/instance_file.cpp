@@ -94,9 +94,9 @@ OcpInstance parse_instance(const YAML::Node& root) {
 
   const std::vector<double> reference = map.require_doubles("reference");
   if (static_cast<int>(reference.size()) != d.horizon) {
-    map.fail("reference", "has " + std::to_string(reference.size()) +
-                              " values, expected one per horizon step (N = " +
-                              std::to_string(d.horizon) + ")");
+    map.fail("reference",
+             "has " + std::to_string(reference.size()) +
+                 " values, expected one per horizon step (N = " + std::to_string(d.horizon) + ")");
   }
   d.reference = Eigen::Map<const Eigen::VectorXd>(reference.data(), d.horizon);
 
@@ -104,8 +104,7 @@ OcpInstance parse_instance(const YAML::Node& root) {
     const std::vector<double> guess = map.require_doubles("initial_guess");
     if (static_cast<int>(guess.size()) != 2 * d.horizon) {
       map.fail("initial_guess", "has " + std::to_string(guess.size()) + " values, expected 2N = " +
-                                    std::to_string(2 * d.horizon) +
-                                    " ([u_M,1..N, u_P,1..N])");
+                                    std::to_string(2 * d.horizon) + " ([u_M,1..N, u_P,1..N])");
     }
     instance.initial_guess = Eigen::Map<const Eigen::VectorXd>(guess.data(), 2 * d.horizon);
   }
@@ -134,8 +133,8 @@ OcpInstance load_instance_file(const std::string& filename) {
   try {
     return parse_instance(YAML::LoadFile(filename));
   } catch (const YAML::Exception& e) {
-    throw ConfigError(filename, "YAML syntax error at line " + std::to_string(e.mark.line + 1) +
-                                    ": " + e.msg);
+    throw ConfigError(
+        filename, "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
   } catch (const ConfigError& e) {
     throw ConfigError(filename, e.what());
   }

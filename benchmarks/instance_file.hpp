@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "core/config_error.hpp"
 #include "core/ocp.hpp"
 #include "solvers/solver.hpp"
 

@@ -21,7 +21,8 @@ YAML::Node with_overrides(YAML::Node options, const std::vector<std::string>& ov
     if (equals == std::string::npos || equals == 0) {
       throw hst::ConfigError("--option", "expected key=value, got '" + entry + "'");
     }
-    merged[entry.substr(0, equals)] = YAML::Load(entry.substr(equals + 1));
+    // A plain scalar node (no source line): the value came from the command line.
+    merged[entry.substr(0, equals)] = YAML::Node(entry.substr(equals + 1));
   }
   return merged;
 }
@@ -35,8 +36,6 @@ int run_solve(const std::string& file, const std::string& solver_name,
     solver = hst::make_solver(name, with_overrides(instance.solver_options, overrides));
   } catch (const hst::ConfigError& e) {
     throw hst::ConfigError(file, e.what());
-  } catch (const YAML::Exception& e) {
-    throw hst::ConfigError("--option", "value is not valid YAML: " + e.msg);
   }
   const hst::Ocp ocp(instance.definition);
   const hst::SolveResult result = solver->solve(ocp, instance.initial_guess, instance.budget);
@@ -66,8 +65,9 @@ int main(int argc, char** argv) {
       ->required();
   solve->add_option("--solver", solver_name,
                     "solver name, overrides the file's solver.name (see 'hstbench solvers')");
-  solve->add_option("--option", overrides,
-                    "solver option key=value (value read as YAML), overrides the file's")
+  solve
+      ->add_option("--option", overrides,
+                   "solver option key=value, overrides the file's solver.options (repeatable)")
       ->type_name("KEY=VALUE");
 
   CLI::App* solvers = app.add_subcommand("solvers", "List the registered solvers.");
@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
+    std::cerr << "hstbench: error: " << e.what() << " (see --help)\n";
     return kExitBadInput;
   }
 

@@ -11,8 +11,7 @@ namespace hst {
 class ConfigError : public std::runtime_error {
  public:
   ConfigError(std::string path, const std::string& what)
-      : std::runtime_error(path.empty() ? what : path + ": " + what),
-        path_(std::move(path)) {}
+      : std::runtime_error(path.empty() ? what : path + ": " + what), path_(std::move(path)) {}
 
   const std::string& path() const { return path_; }
 

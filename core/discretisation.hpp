@@ -12,7 +12,9 @@ namespace hst {
 enum class Discretisation { kEuler, kHeun, kRk4 };
 
 inline constexpr EnumNames<Discretisation, 3> kDiscretisationNames{
-    {{Discretisation::kEuler, "euler"}, {Discretisation::kHeun, "heun"}, {Discretisation::kRk4, "rk4"}}};
+    {{Discretisation::kEuler, "euler"},
+     {Discretisation::kHeun, "heun"},
+     {Discretisation::kRk4, "rk4"}}};
 
 inline std::string_view to_string(Discretisation d) { return enum_name(kDiscretisationNames, d); }
 
@@ -26,7 +28,7 @@ Vector integrate_step(Discretisation method, const Rhs& f, const Vector& x, doub
       return x + h * f(x);
     case Discretisation::kHeun: {
       const Vector k1 = f(x);
-      const Vector x_bar = x + h * k1;      // eq. 13
+      const Vector x_bar = x + h * k1;    // eq. 13
       return x + half * (k1 + f(x_bar));  // eq. 12
     }
     case Discretisation::kRk4: {

@@ -41,8 +41,7 @@ Scalar pressure_rate(const HstParameters& p, const State<Scalar>& x, double omeg
   using std::sin;
   using std::tan;
   return (2.0 * p.V_P * omega_P) / p.C_H * tan(p.alpha_P_max * x[kAlphaP]) -
-         (2.0 * p.V_M) / p.C_H * sin(p.alpha_M_max * x[kAlphaM]) * x[kOmegaM] -
-         q_U / p.C_H;
+         (2.0 * p.V_M) / p.C_H * sin(p.alpha_M_max * x[kAlphaM]) * x[kOmegaM] - q_U / p.C_H;
 }
 
 // Eq. 30: hydraulic motor torque.
@@ -55,9 +54,8 @@ Scalar hydraulic_torque(const HstParameters& p, const State<Scalar>& x) {
 // Eq. 9 with the disturbances q_U, tau_U of scalar type D (double, or the
 // estimator's state scalar).
 template <typename Scalar, typename InputScalar, typename D>
-State<Scalar> dynamics(const HstParameters& p, const State<Scalar>& x,
-                       const Input<InputScalar>& u, double omega_P, const D& q_U,
-                       const D& tau_U) {
+State<Scalar> dynamics(const HstParameters& p, const State<Scalar>& x, const Input<InputScalar>& u,
+                       double omega_P, const D& q_U, const D& tau_U) {
   State<Scalar> dx;
   dx[kAlphaM] = (p.k_M * u[kUM] - x[kAlphaM]) / p.T_uM;
   dx[kAlphaP] = (p.k_P * u[kUP] - x[kAlphaP]) / p.T_uP;
@@ -67,21 +65,19 @@ State<Scalar> dynamics(const HstParameters& p, const State<Scalar>& x,
 }
 
 template <typename Scalar, typename InputScalar>
-State<Scalar> dynamics(const HstParameters& p, const State<Scalar>& x,
-                       const Input<InputScalar>& u, const Exogenous& e) {
+State<Scalar> dynamics(const HstParameters& p, const State<Scalar>& x, const Input<InputScalar>& u,
+                       const Exogenous& e) {
   return dynamics(p, x, u, e.omega_P, e.q_U, e.tau_U);
 }
 
 // Eq. 24: the state extended by q_U and tau_U, both modelled as integrators
 // driven by noise (eq. 20), so their derivatives are zero.
 template <typename Scalar>
-ExtendedState<Scalar> extended_dynamics(const HstParameters& p,
-                                        const ExtendedState<Scalar>& xe,
+ExtendedState<Scalar> extended_dynamics(const HstParameters& p, const ExtendedState<Scalar>& xe,
                                         const Input<double>& u, double omega_P) {
   const State<Scalar> x = xe.template head<4>();
   ExtendedState<Scalar> dxe;
-  dxe.template head<4>() =
-      dynamics(p, x, u, omega_P, xe[kLeakage], xe[kTorqueDisturbance]);
+  dxe.template head<4>() = dynamics(p, x, u, omega_P, xe[kLeakage], xe[kTorqueDisturbance]);
   dxe[kLeakage] = Scalar(0);
   dxe[kTorqueDisturbance] = Scalar(0);
   return dxe;

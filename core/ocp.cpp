@@ -29,9 +29,9 @@ StepPoint step_point(const State<double>& x, const Eigen::VectorXd& u, int k, in
 Ocp::Ocp(OcpDefinition definition) : definition_(std::move(definition)) {
   const OcpDefinition& d = definition_;
   require(d.horizon >= 1, "horizon N must be at least 1");
-  require(d.reference.size() == d.horizon,
-          "reference has " + std::to_string(d.reference.size()) + " values, horizon N is " +
-              std::to_string(d.horizon));
+  require(d.reference.size() == d.horizon, "reference has " + std::to_string(d.reference.size()) +
+                                               " values, horizon N is " +
+                                               std::to_string(d.horizon));
   require(std::isfinite(d.sampling_time_s) && d.sampling_time_s > 0.0,
           "sampling time must be positive and finite");
   require(d.x0.allFinite(), "x0 must be finite");

@@ -90,7 +90,7 @@ void CoordinateNewton::do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_star
         const double J_plus = rollout.cost_with(j, u[j] + du);
         const double J_minus = rollout.cost_with(j, u[j] - du);
         result.cost_evaluations += 2;
-        g = (J_plus - J_minus) / (2.0 * du);          // eq. 15
+        g = (J_plus - J_minus) / (2.0 * du);            // eq. 15
         h = (J_plus - 2.0 * J0 + J_minus) / (du * du);  // eq. 15
       } else {
         ocp.cost_gradient_hessian(u, gradient, hessian);

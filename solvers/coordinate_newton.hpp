@@ -28,8 +28,8 @@ inline constexpr EnumNames<InitialGuess, 2> kInitialGuessNames{
     {{InitialGuess::kZeros, "zeros"}, {InitialGuess::kWarmStart, "warm_start"}}};
 
 struct CoordinateNewtonOptions {
-  int sweeps = 10;              // i_max
-  double perturbation = 1e-4;   // Delta u of eq. 15
+  int sweeps = 10;             // i_max
+  double perturbation = 1e-4;  // Delta u of eq. 15
   DerivativeSource derivatives = DerivativeSource::kCentralDifference;
   // kZeros is the paper's u_opt = 0 (u_M infeasible until its first update);
   // kWarmStart uses the caller's guess, and falls back to zeros without one.

@@ -44,8 +44,8 @@ struct SolveResult {
   std::string solver;
   Eigen::VectorXd u;  // [u_M,1..N, u_P,1..N]
   SolveStatus status = SolveStatus::kSolverError;
-  int native_status = 0;     // the back end's own return code
-  std::string message;       // the back end's own words, or the framework's
+  int native_status = 0;      // the back end's own return code
+  std::string message;        // the back end's own words, or the framework's
   std::string initial_guess;  // "zeros" (the paper's) or "warm_start"
 
   // Measured by the framework at the returned point.

@@ -54,7 +54,8 @@ double yaml_to_double(const YAML::Node& node, const std::string& path) {
   if (!node.IsScalar() || !YAML::convert<double>::decode(node, value)) {
     throw ConfigError(where(node, path), "expected a number, got " + shown(node));
   }
-  if (!std::isfinite(value)) throw ConfigError(where(node, path), "must be finite, got " + shown(node));
+  if (!std::isfinite(value))
+    throw ConfigError(where(node, path), "must be finite, got " + shown(node));
   return value;
 }
 
@@ -62,6 +63,14 @@ YamlMap::YamlMap(YAML::Node node, std::string path) : node_(node), path_(std::mo
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
     throw ConfigError(where(node_, path_.empty() ? "top level" : path_),
                       "expected a mapping of key: value, got " + shown(node_));
+  }
+  // yaml-cpp keeps the first of two equal keys silently; a user means one.
+  std::set<std::string> seen;
+  if (!node_.IsMap()) return;
+  for (const auto& entry : node_) {
+    if (!seen.insert(entry.first.Scalar()).second) {
+      throw ConfigError(where(entry.first, child_path(entry.first.Scalar())), "duplicate key");
+    }
   }
 }
 

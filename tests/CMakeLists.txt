@@ -1,1 +1,24 @@
+include(GoogleTest)
 
+function(hst_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE hst_benchmarks GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+hst_test(test_core
+  core/model_test.cpp
+  core/ocp_derivatives_test.cpp
+)
+hst_test(test_solvers
+  solvers/coordinate_newton_test.cpp
+  solvers/registry_test.cpp
+)
+hst_test(test_benchmarks
+  benchmarks/instance_file_test.cpp
+  benchmarks/command_line_test.cpp
+)
+target_compile_definitions(test_benchmarks PRIVATE
+  HSTBENCH_EXECUTABLE="$<TARGET_FILE:hstbench>"
+  HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_benchmarks hstbench)

@@ -1,0 +1,70 @@
+// Solvers by name from YAML options: unknown names and unknown or ill-typed
+// options are errors that name the YAML path.
+#include "solvers/registry.hpp"
+
+#include <gtest/gtest.h>
+
+#include "solvers/coordinate_newton.hpp"
+
+namespace hst {
+namespace {
+
+std::string error_of(const std::string& name, const std::string& options_yaml) {
+  try {
+    make_solver(name, YAML::Load(options_yaml));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Registry, BuildsCoordinateNewtonWithItsOptions) {
+  const auto solver = make_solver(
+      "coordinate_newton",
+      YAML::Load("{sweeps: 7, perturbation: 1e-5, derivatives: exact, initial_guess: warm_start, "
+                 "step_tolerance: 1e-8}"));
+  const auto& cn = dynamic_cast<const CoordinateNewton&>(*solver);
+  EXPECT_EQ(cn.options().sweeps, 7);
+  EXPECT_EQ(cn.options().perturbation, 1e-5);
+  EXPECT_EQ(cn.options().derivatives, DerivativeSource::kExact);
+  EXPECT_EQ(cn.options().initial_guess, InitialGuess::kWarmStart);
+  EXPECT_EQ(cn.options().step_tolerance, 1e-8);
+}
+
+TEST(Registry, EmptyOptionsGiveThePaperDefaults) {
+  const auto solver = make_solver("coordinate_newton", YAML::Node());
+  const auto& cn = dynamic_cast<const CoordinateNewton&>(*solver);
+  EXPECT_EQ(cn.options().derivatives, DerivativeSource::kCentralDifference);
+  EXPECT_EQ(cn.options().initial_guess, InitialGuess::kZeros);
+}
+
+TEST(Registry, UnknownSolverSuggestsTheClosestName) {
+  const std::string message = error_of("coordinate_newtn", "{}");
+  EXPECT_NE(message.find("solver.name"), std::string::npos) << message;
+  EXPECT_NE(message.find("did you mean 'coordinate_newton'"), std::string::npos) << message;
+}
+
+TEST(Registry, UnknownOptionIsNamedWithASuggestion) {
+  const std::string message = error_of("coordinate_newton", "{sweps: 3}");
+  EXPECT_NE(message.find("solver.options.sweps"), std::string::npos) << message;
+  EXPECT_NE(message.find("did you mean 'sweeps'"), std::string::npos) << message;
+}
+
+TEST(Registry, IllTypedOrOutOfRangeOptionsAreRejected) {
+  EXPECT_NE(error_of("coordinate_newton", "{sweeps: ten}").find("expected an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of("coordinate_newton", "{sweeps: 2.5}").find("expected an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of("coordinate_newton", "{sweeps: 0}").find("at least 1"), std::string::npos);
+  EXPECT_NE(error_of("coordinate_newton", "{perturbation: -1}").find("positive"),
+            std::string::npos);
+  EXPECT_NE(error_of("coordinate_newton", "{perturbation: .nan}").find("finite"),
+            std::string::npos);
+  EXPECT_NE(error_of("coordinate_newton", "{derivatives: adjoint}")
+                .find("expected central_difference or exact"),
+            std::string::npos);
+  EXPECT_NE(error_of("coordinate_newton", "[1, 2]").find("expected a mapping"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hst
