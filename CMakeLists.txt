@@ -14,6 +14,8 @@ option(HST_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(HST_WERROR "Treat compiler warnings as errors" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# errno is never read; without it the compiler may treat sin and tan as pure.
+add_compile_options(-fno-math-errno)
 if(HST_WERROR)
   add_compile_options(-Werror)
 endif()

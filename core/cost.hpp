@@ -45,13 +45,13 @@ struct CostOptions {
 // V(x, r): one stage of J, a function of the state alone (the pressure rate
 // of eq. 9 row 3 needs no input).
 template <typename Scalar>
-Scalar stage_cost(const CostOptions& c, const HstParameters& p, const Exogenous& e,
-                  const State<Scalar>& x, double reference) {
+Scalar stage_cost(const CostOptions& c, const ModelCoefficients& m, const Exogenous& e,
+                  const State<Scalar>& x, const Displacements<Scalar>& d, double reference) {
   const double pressure_scale = c.pressure_unit == PressureUnit::kBar ? 1e-5 : 1.0;
   const Scalar tracked =
-      c.objective == Objective::kVelocity ? Scalar(x[kOmegaM]) : hydraulic_torque(p, x);
+      c.objective == Objective::kVelocity ? Scalar(x[kOmegaM]) : hydraulic_torque(m, x, d);
   const Scalar pressure = c.pressure_term == PressureTerm::kRate
-                              ? pressure_rate(p, x, e.omega_P, e.q_U)
+                              ? pressure_rate(m, x, d, e.omega_P, e.q_U)
                               : Scalar(x[kPressure]);
   const Scalar e1 = reference - tracked;
   const Scalar e2 = pressure_scale * pressure;

@@ -18,21 +18,21 @@ inline constexpr EnumNames<Discretisation, 3> kDiscretisationNames{
 
 inline std::string_view to_string(Discretisation d) { return enum_name(kDiscretisationNames, d); }
 
+// `k1` is f(x), which callers often have already.
 template <typename Vector, typename Rhs>
-Vector integrate_step(Discretisation method, const Rhs& f, const Vector& x, double Ts) {
+Vector integrate_step(Discretisation method, const Rhs& f, const Vector& x, const Vector& k1,
+                      double Ts) {
   // Step sizes as the vector's scalar: nested AD scalars do not mix with double.
   using Scalar = typename Vector::Scalar;
   const Scalar h(Ts), half(0.5 * Ts), sixth(Ts / 6.0), two(2.0);
   switch (method) {
     case Discretisation::kEuler:
-      return x + h * f(x);
+      return x + h * k1;
     case Discretisation::kHeun: {
-      const Vector k1 = f(x);
       const Vector x_bar = x + h * k1;    // eq. 13
       return x + half * (k1 + f(x_bar));  // eq. 12
     }
     case Discretisation::kRk4: {
-      const Vector k1 = f(x);
       const Vector k2 = f(Vector(x + half * k1));
       const Vector k3 = f(Vector(x + half * k2));
       const Vector k4 = f(Vector(x + h * k3));
@@ -40,6 +40,11 @@ Vector integrate_step(Discretisation method, const Rhs& f, const Vector& x, doub
     }
   }
   return x;  // unreachable: every enumerator is handled above
+}
+
+template <typename Vector, typename Rhs>
+Vector integrate_step(Discretisation method, const Rhs& f, const Vector& x, double Ts) {
+  return integrate_step(method, f, x, Vector(f(x)), Ts);
 }
 
 }  // namespace hst

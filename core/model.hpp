@@ -4,7 +4,11 @@
 // hydraulic torque of eq. 30.
 //
 // State x = [alpha_M, alpha_P, dp, omega_M] (normalised angles, Pa, rad/s),
-// input u = [u_M, u_P].
+// input u = [u_M, u_P]. The inputs enter eq. 9 linearly; the state enters
+// through two displacement factors, sin(alpha_M,max alpha_M) (eq. 5) and
+// tan(alpha_P,max alpha_P) (eq. 3). Those are computed once per state
+// (`Displacements`), and the parameter groups once per parameter set
+// (`ModelCoefficients`), because solvers evaluate eq. 9 millions of times.
 #pragma once
 
 #include <Eigen/Core>
@@ -33,51 +37,96 @@ struct Exogenous {
   double tau_U = 0.0;    // N m
 };
 
+// The parameter groups of eq. 9.
+struct ModelCoefficients {
+  explicit ModelCoefficients(const HstParameters& p)
+      : alpha_M_max(p.alpha_M_max),
+        alpha_P_max(p.alpha_P_max),
+        inv_T_uM(1.0 / p.T_uM),
+        gain_uM(p.k_M / p.T_uM),
+        inv_T_uP(1.0 / p.T_uP),
+        gain_uP(p.k_P / p.T_uP),
+        pump_flow(2.0 * p.V_P / p.C_H),
+        motor_flow(2.0 * p.V_M / p.C_H),
+        inv_C_H(1.0 / p.C_H),
+        V_M(p.V_M),
+        damping(p.d_V / p.J_V),
+        inv_J_V(1.0 / p.J_V) {}
+
+  double alpha_M_max, alpha_P_max;
+  double inv_T_uM, gain_uM;  // 1 / T_uM, k_M / T_uM
+  double inv_T_uP, gain_uP;  // 1 / T_uP, k_P / T_uP
+  double pump_flow;          // 2 V_P / C_H
+  double motor_flow;         // 2 V_M / C_H
+  double inv_C_H;            // 1 / C_H
+  double V_M;                // motor displacement constant
+  double damping;            // d_V / J_V
+  double inv_J_V;            // 1 / J_V
+};
+
+template <typename Scalar>
+struct Displacements {
+  Scalar sin_M;  // sin(alpha_M,max alpha_M), eq. 5
+  Scalar tan_P;  // tan(alpha_P,max alpha_P), eq. 3
+};
+
+template <typename Scalar>
+Displacements<Scalar> displacements(const ModelCoefficients& c, const State<Scalar>& x) {
+  using std::sin;
+  using std::tan;
+  return {sin(c.alpha_M_max * x[kAlphaM]), tan(c.alpha_P_max * x[kAlphaP])};
+}
+
 // Row 3 of eq. 9: d(dp)/dt. It depends on the state only, which is why the
 // cost's pressure-rate term (eq. 17, 29) is a function of x_k alone.
 template <typename Scalar, typename Disturbance>
-Scalar pressure_rate(const HstParameters& p, const State<Scalar>& x, double omega_P,
-                     const Disturbance& q_U) {
-  using std::sin;
-  using std::tan;
-  return (2.0 * p.V_P * omega_P) / p.C_H * tan(p.alpha_P_max * x[kAlphaP]) -
-         (2.0 * p.V_M) / p.C_H * sin(p.alpha_M_max * x[kAlphaM]) * x[kOmegaM] - q_U / p.C_H;
+Scalar pressure_rate(const ModelCoefficients& c, const State<Scalar>& x,
+                     const Displacements<Scalar>& d, double omega_P, const Disturbance& q_U) {
+  return c.pump_flow * omega_P * d.tan_P - c.motor_flow * d.sin_M * x[kOmegaM] - c.inv_C_H * q_U;
 }
 
 // Eq. 30: hydraulic motor torque.
 template <typename Scalar>
-Scalar hydraulic_torque(const HstParameters& p, const State<Scalar>& x) {
-  using std::sin;
-  return p.V_M * sin(p.alpha_M_max * x[kAlphaM]) * x[kPressure];
+Scalar hydraulic_torque(const ModelCoefficients& c, const State<Scalar>& x,
+                        const Displacements<Scalar>& d) {
+  return c.V_M * d.sin_M * x[kPressure];
 }
 
 // Eq. 9 with the disturbances q_U, tau_U of scalar type D (double, or the
 // estimator's state scalar).
 template <typename Scalar, typename InputScalar, typename D>
-State<Scalar> dynamics(const HstParameters& p, const State<Scalar>& x, const Input<InputScalar>& u,
+State<Scalar> dynamics(const ModelCoefficients& c, const State<Scalar>& x,
+                       const Displacements<Scalar>& d, const Input<InputScalar>& u,
                        double omega_P, const D& q_U, const D& tau_U) {
   State<Scalar> dx;
-  dx[kAlphaM] = (p.k_M * u[kUM] - x[kAlphaM]) / p.T_uM;
-  dx[kAlphaP] = (p.k_P * u[kUP] - x[kAlphaP]) / p.T_uP;
-  dx[kPressure] = pressure_rate(p, x, omega_P, q_U);
-  dx[kOmegaM] = (hydraulic_torque(p, x) - p.d_V * x[kOmegaM] - tau_U) / p.J_V;
+  dx[kAlphaM] = c.gain_uM * u[kUM] - c.inv_T_uM * x[kAlphaM];
+  dx[kAlphaP] = c.gain_uP * u[kUP] - c.inv_T_uP * x[kAlphaP];
+  dx[kPressure] = pressure_rate(c, x, d, omega_P, q_U);
+  dx[kOmegaM] = c.inv_J_V * (hydraulic_torque(c, x, d) - tau_U) - c.damping * x[kOmegaM];
   return dx;
 }
 
+template <typename Scalar, typename InputScalar, typename D>
+State<Scalar> dynamics(const ModelCoefficients& c, const State<Scalar>& x,
+                       const Input<InputScalar>& u, double omega_P, const D& q_U, const D& tau_U) {
+  return dynamics(c, x, displacements(c, x), u, omega_P, q_U, tau_U);
+}
+
 template <typename Scalar, typename InputScalar>
-State<Scalar> dynamics(const HstParameters& p, const State<Scalar>& x, const Input<InputScalar>& u,
-                       const Exogenous& e) {
-  return dynamics(p, x, u, e.omega_P, e.q_U, e.tau_U);
+State<Scalar> dynamics(const ModelCoefficients& c, const State<Scalar>& x,
+                       const Input<InputScalar>& u, const Exogenous& e) {
+  return dynamics(c, x, displacements(c, x), u, e.omega_P, e.q_U, e.tau_U);
 }
 
 // Eq. 24: the state extended by q_U and tau_U, both modelled as integrators
 // driven by noise (eq. 20), so their derivatives are zero.
 template <typename Scalar>
-ExtendedState<Scalar> extended_dynamics(const HstParameters& p, const ExtendedState<Scalar>& xe,
-                                        const Input<double>& u, double omega_P) {
+ExtendedState<Scalar> extended_dynamics(const ModelCoefficients& c,
+                                        const ExtendedState<Scalar>& xe, const Input<double>& u,
+                                        double omega_P) {
   const State<Scalar> x = xe.template head<4>();
   ExtendedState<Scalar> dxe;
-  dxe.template head<4>() = dynamics(p, x, u, omega_P, xe[kLeakage], xe[kTorqueDisturbance]);
+  dxe.template head<4>() = dynamics(c, x, u, omega_P, xe[kLeakage], xe[kTorqueDisturbance]);
   dxe[kLeakage] = Scalar(0);
   dxe[kTorqueDisturbance] = Scalar(0);
   return dxe;

@@ -26,7 +26,8 @@ StepPoint step_point(const State<double>& x, const Eigen::VectorXd& u, int k, in
 
 }  // namespace
 
-Ocp::Ocp(OcpDefinition definition) : definition_(std::move(definition)) {
+Ocp::Ocp(OcpDefinition definition)
+    : definition_(std::move(definition)), coefficients_(definition_.parameters) {
   const OcpDefinition& d = definition_;
   require(d.horizon >= 1, "horizon N must be at least 1");
   require(d.reference.size() == d.horizon, "reference has " + std::to_string(d.reference.size()) +
@@ -51,18 +52,18 @@ Ocp::Ocp(OcpDefinition definition) : definition_(std::move(definition)) {
 std::vector<State<double>> Ocp::predict(const Eigen::VectorXd& u) const {
   const int N = horizon();
   std::vector<State<double>> x(N);
-  State<double> current = definition_.x0;
+  Point<double> current = point(definition_.x0);
   for (int k = 1; k <= N; ++k) {
     current = step(current, u[k - 1], u[N + k - 1]);
-    x[k - 1] = current;
+    x[k - 1] = current.x;
   }
   return x;
 }
 
-double Ocp::cost(const Eigen::VectorXd& u) const {
+[[gnu::flatten]] double Ocp::cost(const Eigen::VectorXd& u) const {
   const int N = horizon();
   double J = 0.0;
-  State<double> x = definition_.x0;
+  Point<double> x = point(definition_.x0);
   for (int k = 1; k <= N; ++k) {
     x = step(x, u[k - 1], u[N + k - 1]);
     J += stage_cost(x, k);
@@ -82,12 +83,12 @@ double Ocp::cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) c
     const auto z = seed_first_order<kStepVariables>(step_point(x, u, k, N));
     const State<Dual1<kStepVariables>> x_dual = z.head<4>();
     const Input<Dual1<kStepVariables>> u_dual = z.tail<2>();
-    const State<Dual1<kStepVariables>> next = step(x_dual, u_dual);
+    const State<Dual1<kStepVariables>> next = step(point(x_dual), u_dual).x;
     for (int i = 0; i < 4; ++i) {
       x[i] = next[i].value();
       jacobians[k - 1].row(i) = next[i].derivatives().transpose();
     }
-    const auto stage = stage_cost(State<Dual1<4>>(seed_first_order<4>(x)), k);
+    const auto stage = stage_cost(point(State<Dual1<4>>(seed_first_order<4>(x))), k);
     J += stage.value();
     stage_gradients[k - 1] = stage.derivatives();
   }
@@ -121,13 +122,13 @@ double Ocp::cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gra
     const auto z = seed_second_order<kStepVariables>(step_point(x, u, k, N));
     const State<Dual2<kStepVariables>> x_dual = z.head<4>();
     const Input<Dual2<kStepVariables>> u_dual = z.tail<2>();
-    const State<Dual2<kStepVariables>> next = step(x_dual, u_dual);
+    const State<Dual2<kStepVariables>> next = step(point(x_dual), u_dual).x;
     for (int i = 0; i < 4; ++i) {
       x[i] = next[i].value().value();
       jacobians[k - 1].row(i) = gradient_of(next[i]).transpose();
       step_hessians[k - 1][i] = hessian_of(next[i]);
     }
-    const auto stage = stage_cost(State<Dual2<4>>(seed_second_order<4>(x)), k);
+    const auto stage = stage_cost(point(State<Dual2<4>>(seed_second_order<4>(x))), k);
     J += stage.value().value();
     stage_gradients[k - 1] = gradient_of(stage);
     stage_hessians[k - 1] = hessian_of(stage);

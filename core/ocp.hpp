@@ -38,21 +38,36 @@ class Ocp {
   const Eigen::VectorXd& lower_bounds() const { return lower_; }
   const Eigen::VectorXd& upper_bounds() const { return upper_; }
 
-  // Building blocks, exposed for solvers that exploit the horizon structure.
-  template <typename Scalar, typename InputScalar>
-  State<Scalar> step(const State<Scalar>& x, const Input<InputScalar>& u) const {
-    const auto f = [&](const State<Scalar>& s) {
-      return dynamics(definition_.parameters, s, u, definition_.exogenous);
-    };
-    return integrate_step(definition_.discretisation, f, x, definition_.sampling_time_s);
-  }
-  State<double> step(const State<double>& x, double u_M, double u_P) const {
-    return step(x, Input<double>(u_M, u_P));
-  }
-  // Stage k = 1..N of J.
+  // Building blocks, exposed for solvers that exploit the horizon structure:
+  // a state with its displacement factors, one step of the prediction, and
+  // stage k = 1..N of J. Each predicted state is evaluated exactly once.
   template <typename Scalar>
-  Scalar stage_cost(const State<Scalar>& x, int k) const {
-    return hst::stage_cost(definition_.cost, definition_.parameters, definition_.exogenous, x,
+  struct Point {
+    State<Scalar> x;
+    Displacements<Scalar> d;
+  };
+
+  template <typename Scalar>
+  Point<Scalar> point(const State<Scalar>& x) const {
+    return {x, displacements(coefficients_, x)};
+  }
+  template <typename Scalar, typename InputScalar>
+  Point<Scalar> step(const Point<Scalar>& from, const Input<InputScalar>& u) const {
+    const Exogenous& e = definition_.exogenous;
+    const auto f = [&](const State<Scalar>& s) {
+      return dynamics(coefficients_, s, u, e);
+    };
+    const State<Scalar> k1 =
+        dynamics(coefficients_, from.x, from.d, u, e.omega_P, e.q_U, e.tau_U);
+    return point(integrate_step(definition_.discretisation, f, from.x, k1,
+                                definition_.sampling_time_s));
+  }
+  Point<double> step(const Point<double>& from, double u_M, double u_P) const {
+    return step(from, Input<double>(u_M, u_P));
+  }
+  template <typename Scalar>
+  Scalar stage_cost(const Point<Scalar>& at, int k) const {
+    return hst::stage_cost(definition_.cost, coefficients_, definition_.exogenous, at.x, at.d,
                            definition_.reference[k - 1]);
   }
 
@@ -75,6 +90,7 @@ class Ocp {
 
  private:
   OcpDefinition definition_;
+  ModelCoefficients coefficients_;
   Eigen::VectorXd lower_;
   Eigen::VectorXd upper_;
 };

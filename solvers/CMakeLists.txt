@@ -1,5 +1,6 @@
 add_library(hst_solvers
   coordinate_newton.cpp
+  coordinate_sweep.cpp
   registry.cpp
   solver.cpp
   yaml_map.cpp

@@ -1,29 +1,19 @@
-// The paper's optimiser (III.B-C): sweeps of coordinate-wise Newton-Raphson
-// steps over the 2N stacked inputs in the order of eq. 14, first and second
-// derivative by central differences (eq. 15) or exactly, each update
-// projected onto the bounds (eq. 16).
-//
-// Safeguard (where the plain step of eq. 16 is undefined): if the second
-// derivative is not positive, the 1-D model is not convex and its minimum on
-// the interval lies on a bound, so the bound in the descent direction is tried
-// and kept only if it lowers J; if a derivative is not finite, the coordinate
-// is left unchanged. Either way the iterate stays finite and feasible, and
-// SolveResult::safeguarded_steps counts it.
+// The paper's optimiser (III.B-C): i_max sweeps of coordinate-wise
+// Newton-Raphson updates (coordinate_sweep.hpp: eq. 15-16 and the safeguard),
+// from the paper's zero start or a warm start, with an optional early stop on
+// step size, within the solve budget.
 #pragma once
 
 #include <memory>
 
+#include "solvers/coordinate_sweep.hpp"
 #include "solvers/solver.hpp"
 #include "solvers/yaml_map.hpp"
 
 namespace hst {
 
-enum class DerivativeSource { kCentralDifference, kExact };
 enum class InitialGuess { kZeros, kWarmStart };
 
-inline constexpr EnumNames<DerivativeSource, 2> kDerivativeSourceNames{
-    {{DerivativeSource::kCentralDifference, "central_difference"},
-     {DerivativeSource::kExact, "exact"}}};
 inline constexpr EnumNames<InitialGuess, 2> kInitialGuessNames{
     {{InitialGuess::kZeros, "zeros"}, {InitialGuess::kWarmStart, "warm_start"}}};
 

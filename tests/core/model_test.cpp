@@ -23,7 +23,7 @@ struct HandComputed {
 };
 
 TEST(Model, MatchesHandComputedValues) {
-  const HstParameters p = rostock_like();
+  const ModelCoefficients p(rostock_like());
   const HandComputed cases[] = {
       {State<double>(0.5, 0.5, 1e6, 50.0),
        Input<double>(0.8, 0.2),
@@ -39,12 +39,12 @@ TEST(Model, MatchesHandComputedValues) {
   for (const HandComputed& c : cases) {
     const State<double> dx = dynamics(p, c.x, c.u, c.exogenous);
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(dx[i], c.dx[i], 1e-9 * std::abs(c.dx[i])) << i;
-    EXPECT_NEAR(hydraulic_torque(p, c.x), c.torque, 1e-12);
+    EXPECT_NEAR(hydraulic_torque(p, c.x, displacements(p, c.x)), c.torque, 1e-12);
   }
 }
 
 TEST(Model, ExtendedDynamicsAddsConstantDisturbances) {
-  const HstParameters p = rostock_like();
+  const ModelCoefficients p(rostock_like());
   ExtendedState<double> xe;
   xe << 0.5, 0.5, 1e6, 50.0, 1e-6, 2.0;
   const ExtendedState<double> dxe = extended_dynamics(p, xe, Input<double>(0.8, 0.2), 73.3);
@@ -58,7 +58,7 @@ TEST(Model, ExtendedDynamicsAddsConstantDisturbances) {
 // The plant's disturbances of eq. 28 at steady state (d omega/dt = 0, so the
 // inertial part of tau_U vanishes), integrated by RK4 at 1 ms until settled.
 State<double> settle(double u_M, double u_P) {
-  const HstParameters p = rostock_like();
+  const ModelCoefficients p(rostock_like());
   const Input<double> u(u_M, u_P);
   const auto f = [&](const State<double>& x) {
     const double q_U = 1e-12 * x[kPressure];

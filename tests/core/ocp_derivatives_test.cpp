@@ -79,7 +79,7 @@ TEST(Ocp, CostIsTheSumOfStageCostsAlongThePrediction) {
   const Eigen::VectorXd u = testing_support::random_interior_point(rng, ocp);
   const std::vector<State<double>> x = ocp.predict(u);
   double J = 0.0;
-  for (int k = 1; k <= 4; ++k) J += ocp.stage_cost(x[k - 1], k);
+  for (int k = 1; k <= 4; ++k) J += ocp.stage_cost(ocp.point(x[k - 1]), k);
   EXPECT_DOUBLE_EQ(J, ocp.cost(u));
 }
 

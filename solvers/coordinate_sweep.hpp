@@ -1,0 +1,69 @@
+// One sweep of the paper's coordinate-wise Newton-Raphson method (III.B-C):
+// for j = 1..2N in the order of eq. 14, the first and second derivative of J
+// in u_j (central differences, eq. 15, or exact), then the projected Newton
+// update of eq. 16.
+//
+// Central differences re-simulate only the part of the horizon the perturbed
+// input affects: a change of the input at step k leaves x_0 .. x_k-1 and the
+// first k-1 stage costs as they were.
+//
+// Safeguard, where eq. 16 is undefined: if the second derivative is not
+// positive, the 1-D model is not convex and its minimum on the interval lies
+// on a bound, so the bound in the descent direction is tried and kept only if
+// it lowers J; if a derivative is not finite, u_j is left unchanged. Either
+// way the iterate stays finite and feasible, and the step is counted.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+#include "core/enum_names.hpp"
+#include "core/ocp.hpp"
+
+namespace hst {
+
+enum class DerivativeSource { kCentralDifference, kExact };
+
+inline constexpr EnumNames<DerivativeSource, 2> kDerivativeSourceNames{
+    {{DerivativeSource::kCentralDifference, "central_difference"},
+     {DerivativeSource::kExact, "exact"}}};
+
+struct SweepCounts {
+  int cost_evaluations = 0;  // a partial re-simulation of the horizon counts as one
+  int gradient_evaluations = 0;
+  int hessian_evaluations = 0;
+  int safeguarded_steps = 0;
+};
+
+class CoordinateSweep {
+ public:
+  // `u` is the iterate, updated in place; it must outlive this object.
+  CoordinateSweep(const Ocp& ocp, DerivativeSource derivatives, double perturbation,
+                  Eigen::VectorXd& u);
+
+  // One pass over all 2N elements; returns the largest change of any u_j.
+  double run();
+
+  double cost() const { return prefix_cost_[N_]; }
+  const SweepCounts& counts() const { return counts_; }
+
+ private:
+  void recompute_from(int k);
+  // J with element j of U set to `first`, and to `second`; the rest as is.
+  std::array<double, 2> costs_with(int j, double first, double second) const;
+  int step_of(int j) const { return j < N_ ? j + 1 : j - N_ + 1; }
+
+  const Ocp& ocp_;
+  DerivativeSource derivatives_;
+  double perturbation_;
+  Eigen::VectorXd& u_;
+  int N_;
+  std::vector<Ocp::Point<double>> x_;  // x_0 .. x_N for the current u
+  std::vector<double> prefix_cost_;  // sum of the first k stage costs
+  Eigen::VectorXd gradient_;         // exact-derivative workspace
+  Eigen::MatrixXd hessian_;
+  SweepCounts counts_;
+};
+
+}  // namespace hst
