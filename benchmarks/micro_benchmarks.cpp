@@ -45,11 +45,12 @@ BENCHMARK(BM_Cost);
 void BM_CostGradientHessian(benchmark::State& state) {
   const Ocp ocp = benchmark_ocp();
   const Eigen::VectorXd u = interior_point();
-  Eigen::VectorXd g;
-  Eigen::MatrixXd H;
+  Eigen::VectorXd g(10);
+  Eigen::MatrixXd H(10, 10);
+  OcpWorkspace workspace(ocp.horizon());
   double J = 0.0;
   for (auto _ : state) {
-    J = ocp.cost_gradient_hessian(u, g, H);
+    J = ocp.cost_gradient_hessian(u, g, H, workspace);
     benchmark::DoNotOptimize(H.data());
   }
   check(std::isfinite(J) && H.allFinite(), state, "derivatives not finite");
@@ -59,10 +60,11 @@ BENCHMARK(BM_CostGradientHessian);
 void BM_CostGradient(benchmark::State& state) {
   const Ocp ocp = benchmark_ocp();
   const Eigen::VectorXd u = interior_point();
-  Eigen::VectorXd g;
+  Eigen::VectorXd g(10);
+  OcpWorkspace workspace(ocp.horizon());
   double J = 0.0;
   for (auto _ : state) {
-    J = ocp.cost_gradient(u, g);
+    J = ocp.cost_gradient(u, g, workspace);
     benchmark::DoNotOptimize(g.data());
   }
   check(std::isfinite(J) && g.allFinite(), state, "gradient not finite");

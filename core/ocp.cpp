@@ -4,27 +4,23 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/second_order_dual.hpp"
+#include "core/cost_derivatives.hpp"
 
 namespace hst {
 namespace {
-
-constexpr int kStepVariables = 6;  // z = [x_k-1 (4), u_k (2)]
-using StepPoint = Eigen::Matrix<double, kStepVariables, 1>;
-using StepJacobian = Eigen::Matrix<double, 4, kStepVariables>;
-using StepHessian = Eigen::Matrix<double, kStepVariables, kStepVariables>;
 
 void require(bool condition, const std::string& message) {
   if (!condition) throw std::invalid_argument(message);
 }
 
-StepPoint step_point(const State<double>& x, const Eigen::VectorXd& u, int k, int N) {
-  StepPoint z;
-  z << x, u[k - 1], u[N + k - 1];
-  return z;
-}
-
 }  // namespace
+
+OcpWorkspace::OcpWorkspace(int horizon)
+    : steps_(horizon),
+      sensitivity_(4, 2 * horizon),
+      z_sensitivity_(6, 2 * horizon),
+      weighted_(6, 2 * horizon),
+      hessian_(2 * horizon, 2 * horizon) {}
 
 Ocp::Ocp(OcpDefinition definition)
     : definition_(std::move(definition)), coefficients_(definition_.parameters) {
@@ -71,94 +67,111 @@ std::vector<State<double>> Ocp::predict(const Eigen::VectorXd& u) const {
   return J;
 }
 
-double Ocp::cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const {
-  // Forward: step Jacobians dF/dz and stage gradients dV/dx; backward: the
-  // adjoint mu_k = dJ/dx_k = g_k + A_k+1^T mu_k+1, and dJ/du_k = B_k^T mu_k.
+template <bool kSecondOrder>
+[[gnu::flatten]] double Ocp::differentiate_steps(const Eigen::VectorXd& u, OcpWorkspace& workspace) const {
   const int N = horizon();
-  std::vector<StepJacobian> jacobians(N);
-  std::vector<State<double>> stage_gradients(N);
-  State<double> x = definition_.x0;
+  if (workspace.horizon() != N) {
+    throw std::invalid_argument("workspace is for horizon " + std::to_string(workspace.horizon()) +
+                                ", the OCP has " + std::to_string(N));
+  }
+  const OcpDefinition& d = definition_;
+  State<double> x = d.x0;
   double J = 0.0;
   for (int k = 1; k <= N; ++k) {
-    const auto z = seed_first_order<kStepVariables>(step_point(x, u, k, N));
-    const State<Dual1<kStepVariables>> x_dual = z.head<4>();
-    const Input<Dual1<kStepVariables>> u_dual = z.tail<2>();
-    const State<Dual1<kStepVariables>> next = step(point(x_dual), u_dual).x;
-    for (int i = 0; i < 4; ++i) {
-      x[i] = next[i].value();
-      jacobians[k - 1].row(i) = next[i].derivatives().transpose();
+    const Input<double> u_k(u[k - 1], u[N + k - 1]);
+    const auto f = [&](const StepJet<kSecondOrder>& s) {
+      return dynamics_jet(coefficients_, s, u_k, d.exogenous);
+    };
+    const auto next = integrate_step(d.discretisation, f, StepJet<kSecondOrder>::seed(x),
+                                     d.sampling_time_s);
+    OcpWorkspace::Step& step = workspace.steps_[k - 1];
+    step.jacobian = next.jacobian;
+    if constexpr (kSecondOrder) {
+      step.hessian_dp = next.hessian_dp;
+      step.hessian_omega = next.hessian_omega;
     }
-    const auto stage = stage_cost(point(State<Dual1<4>>(seed_first_order<4>(x))), k);
-    J += stage.value();
-    stage_gradients[k - 1] = stage.derivatives();
+    x = next.value;
+    const StageDerivatives stage =
+        stage_derivatives(d.cost, coefficients_, d.exogenous, x, d.reference[k - 1]);
+    J += stage.value;
+    step.stage_gradient = stage.gradient;
+    step.stage_hessian = stage.hessian;
   }
-  gradient.resize(2 * N);
+  // Adjoint mu_k = dJ/dx_k = g_k + A_k+1^T mu_k+1, with A = dF/dx.
   State<double> mu = State<double>::Zero();
   for (int k = N; k >= 1; --k) {
-    mu = stage_gradients[k - 1] + mu;
-    const StepJacobian& jac = jacobians[k - 1];
-    gradient[k - 1] = jac.col(4).dot(mu);
-    gradient[N + k - 1] = jac.col(5).dot(mu);
-    mu = jac.leftCols<4>().transpose() * mu;
+    OcpWorkspace::Step& step = workspace.steps_[k - 1];
+    mu += step.stage_gradient;
+    step.adjoint = mu;
+    mu = step.jacobian.leftCols<4>().transpose() * mu;
+  }
+  return J;
+}
+
+double Ocp::cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
+                          OcpWorkspace& workspace) const {
+  const double J = differentiate_steps<false>(u, workspace);
+  const int N = horizon();
+  gradient.resize(2 * N);
+  for (int k = 1; k <= N; ++k) {  // dJ/du_k = B_k^T mu_k
+    const OcpWorkspace::Step& step = workspace.steps_[k - 1];
+    gradient[k - 1] = step.jacobian.col(4).dot(step.adjoint);
+    gradient[N + k - 1] = step.jacobian.col(5).dot(step.adjoint);
   }
   return J;
 }
 
 double Ocp::cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
-                                  Eigen::MatrixXd& hessian) const {
-  // With S_k = dx_k/dU, Z_k = dz_k/dU = [S_k-1; E_k] and mu_k the adjoint of
-  // x_k, the exact Hessian is
-  //   sum_k S_k^T G_k S_k + sum_k Z_k^T (sum_i mu_k,i H_k,i) Z_k,
-  // where G_k is the stage Hessian and H_k,i the Hessian of step output i.
+                                  Eigen::MatrixXd& hessian, OcpWorkspace& workspace) const {
+  // With S_k = dx_k/dU, Z_k = dz_k/dU = [S_k-1; E_k], G_k the stage Hessian
+  // and H_k,i the Hessian of step output i, the exact Hessian is
+  //   sum_k Z_k^T (A_k^T G_k A_k + sum_i mu_k,i H_k,i) Z_k,  A_k = dF/dz.
+  // Only the dp and omega outputs have a Hessian (rows alpha are linear).
+  const double J = differentiate_steps<true>(u, workspace);
   const int N = horizon();
-  const int n = 2 * N;
-  std::vector<StepJacobian> jacobians(N);
-  std::vector<std::array<StepHessian, 4>> step_hessians(N);
-  std::vector<State<double>> stage_gradients(N);
-  std::vector<Eigen::Matrix4d> stage_hessians(N);
-  State<double> x = definition_.x0;
-  double J = 0.0;
+  auto& S = workspace.sensitivity_;
+  auto& Z = workspace.z_sensitivity_;
+  auto& MZ = workspace.weighted_;
+  auto& H = workspace.hessian_;
+  S.setZero();
+  Z.setZero();
+  H.setZero();
+  gradient.resize(2 * N);
   for (int k = 1; k <= N; ++k) {
-    const auto z = seed_second_order<kStepVariables>(step_point(x, u, k, N));
-    const State<Dual2<kStepVariables>> x_dual = z.head<4>();
-    const Input<Dual2<kStepVariables>> u_dual = z.tail<2>();
-    const State<Dual2<kStepVariables>> next = step(point(x_dual), u_dual).x;
-    for (int i = 0; i < 4; ++i) {
-      x[i] = next[i].value().value();
-      jacobians[k - 1].row(i) = gradient_of(next[i]).transpose();
-      step_hessians[k - 1][i] = hessian_of(next[i]);
-    }
-    const auto stage = stage_cost(point(State<Dual2<4>>(seed_second_order<4>(x))), k);
-    J += stage.value().value();
-    stage_gradients[k - 1] = gradient_of(stage);
-    stage_hessians[k - 1] = hessian_of(stage);
+    const OcpWorkspace::Step& step = workspace.steps_[k - 1];
+    const int active = 2 * k;  // inputs 1..k, time-major
+    Z.topLeftCorner(4, active) = S.leftCols(active);
+    if (k > 1) Z.block<2, 2>(4, active - 4).setZero();  // E_k: only the inputs of step k
+    Z(4, active - 2) = 1.0;
+    Z(5, active - 1) = 1.0;
+    const Matrix6 M = step.jacobian.transpose() * step.stage_hessian * step.jacobian +
+                      step.adjoint[kPressure] * step.hessian_dp +
+                      step.adjoint[kOmegaM] * step.hessian_omega;
+    MZ.leftCols(active).noalias() = M * Z.leftCols(active);
+    H.topLeftCorner(active, active).noalias() +=
+        Z.leftCols(active).transpose() * MZ.leftCols(active);
+    S.leftCols(active).noalias() = step.jacobian * Z.leftCols(active);
+    gradient[k - 1] = step.jacobian.col(4).dot(step.adjoint);
+    gradient[N + k - 1] = step.jacobian.col(5).dot(step.adjoint);
   }
-
-  std::vector<State<double>> adjoints(N);
-  State<double> mu = State<double>::Zero();
-  for (int k = N; k >= 1; --k) {
-    mu = stage_gradients[k - 1] + mu;
-    adjoints[k - 1] = mu;
-    mu = jacobians[k - 1].leftCols<4>().transpose() * mu;
-  }
-
-  gradient.setZero(n);
-  hessian.setZero(n, n);
-  Eigen::Matrix<double, 4, Eigen::Dynamic> S = Eigen::Matrix<double, 4, Eigen::Dynamic>::Zero(4, n);
-  Eigen::Matrix<double, kStepVariables, Eigen::Dynamic> Z(kStepVariables, n);
-  for (int k = 1; k <= N; ++k) {
-    Z.topRows<4>() = S;
-    Z.bottomRows<2>().setZero();
-    Z(4, k - 1) = 1.0;
-    Z(5, N + k - 1) = 1.0;
-    StepHessian weighted = StepHessian::Zero();
-    for (int i = 0; i < 4; ++i) weighted += adjoints[k - 1][i] * step_hessians[k - 1][i];
-    S = jacobians[k - 1] * Z;
-    hessian.noalias() += Z.transpose() * weighted * Z;
-    hessian.noalias() += S.transpose() * stage_hessians[k - 1] * S;
-    gradient.noalias() += S.transpose() * stage_gradients[k - 1];
+  // Back from time-major to the order of eq. 14.
+  const auto index = [N](int time_major) { return time_major % 2 == 0 ? time_major / 2 : N + time_major / 2; };
+  hessian.resize(2 * N, 2 * N);
+  for (int j = 0; j < 2 * N; ++j) {
+    for (int i = 0; i < 2 * N; ++i) hessian(index(i), index(j)) = H(i, j);
   }
   return J;
+}
+
+double Ocp::cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const {
+  OcpWorkspace workspace(horizon());
+  return cost_gradient(u, gradient, workspace);
+}
+
+double Ocp::cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
+                                  Eigen::MatrixXd& hessian) const {
+  OcpWorkspace workspace(horizon());
+  return cost_gradient_hessian(u, gradient, hessian, workspace);
 }
 
 Eigen::VectorXd Ocp::project(const Eigen::VectorXd& u) const {

@@ -12,6 +12,7 @@
 #include "core/cost.hpp"
 #include "core/discretisation.hpp"
 #include "core/model.hpp"
+#include "core/step_jet.hpp"
 
 namespace hst {
 
@@ -24,6 +25,31 @@ struct OcpDefinition {
   State<double> x0 = State<double>::Zero();
   Exogenous exogenous;
   Eigen::VectorXd reference;  // r_1 .. r_N
+};
+
+// Scratch space for derivative evaluations, sized once for a horizon so that
+// solvers evaluate derivatives in their iteration loops without allocating.
+class OcpWorkspace {
+ public:
+  explicit OcpWorkspace(int horizon);
+  int horizon() const { return static_cast<int>(steps_.size()); }
+
+ private:
+  friend class Ocp;
+  struct Step {
+    Matrix46 jacobian;  // dF/dz at step k, z = [x_k-1; u_k]
+    Matrix6 hessian_dp, hessian_omega;
+    State<double> stage_gradient;
+    Eigen::Matrix4d stage_hessian;
+    State<double> adjoint;  // dJ/dx_k
+  };
+  std::vector<Step> steps_;
+  // In time-major order [u_M,1, u_P,1, u_M,2, ...], where the inputs that
+  // influence x_k are the first 2k: a contiguous block.
+  Eigen::Matrix<double, 4, Eigen::Dynamic> sensitivity_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> z_sensitivity_;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> weighted_;
+  Eigen::MatrixXd hessian_;
 };
 
 class Ocp {
@@ -75,8 +101,14 @@ class Ocp {
   std::vector<State<double>> predict(const Eigen::VectorXd& u) const;
 
   double cost(const Eigen::VectorXd& u) const;
-  // Exact derivatives: automatic differentiation of one step and one stage,
-  // chained over the horizon by forward sensitivities and an adjoint sweep.
+  // Exact derivatives: each step and stage differentiated exactly
+  // (step_jet.hpp, cost_derivatives.hpp), chained over the horizon by forward
+  // sensitivities and an adjoint sweep. With a workspace of this horizon and
+  // outputs already of size 2N, nothing is allocated.
+  double cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
+                       OcpWorkspace& workspace) const;
+  double cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
+                               Eigen::MatrixXd& hessian, OcpWorkspace& workspace) const;
   double cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const;
   double cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
                                Eigen::MatrixXd& hessian) const;
@@ -89,6 +121,10 @@ class Ocp {
   Eigen::VectorXd project(const Eigen::VectorXd& u) const;
 
  private:
+  // Forward pass: fills the workspace's steps, returns J.
+  template <bool kSecondOrder>
+  double differentiate_steps(const Eigen::VectorXd& u, OcpWorkspace& workspace) const;
+
   OcpDefinition definition_;
   ModelCoefficients coefficients_;
   Eigen::VectorXd lower_;

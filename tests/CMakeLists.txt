@@ -2,7 +2,7 @@ include(GoogleTest)
 
 function(hst_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hst_benchmarks GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE hst_benchmarks GTest::gmock GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -2,9 +2,8 @@
 // a ConfigError that names the file and the key.
 #include "benchmarks/instance_file.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <regex>
 
 #include "temp_file.hpp"
 
@@ -87,7 +86,7 @@ class InstanceFileRejects : public testing::TestWithParam<BadInput> {};
 
 TEST_P(InstanceFileRejects, WithAMessageNamingTheKey) {
   const std::string message = load_error(GetParam().text);
-  EXPECT_TRUE(std::regex_search(message, std::regex(GetParam().expected))) << message;
+  EXPECT_THAT(message, testing::ContainsRegex(GetParam().expected));
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -7,6 +7,7 @@
 
 #include "core/ocp.hpp"
 #include "random_instances.hpp"
+#include "second_order_dual.hpp"
 
 namespace hst {
 namespace {
@@ -71,6 +72,60 @@ std::vector<DerivativeCase> all_cases() {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllVariants, ExactDerivatives, testing::ValuesIn(all_cases()), case_name);
+
+// The whole horizon differentiated by nested forward-mode AD through the
+// templated model (one source for values and derivatives): an independent
+// check of the hand-derived step and stage derivatives, to rounding error.
+template <int n>
+double autodiff_cost_gradient_hessian(const Ocp& ocp, const Eigen::VectorXd& u,
+                                      Eigen::VectorXd& gradient, Eigen::MatrixXd& hessian) {
+  using Scalar = Dual2<n>;
+  const int N = ocp.horizon();
+  const Eigen::Matrix<Scalar, n, 1> U = seed_second_order<n>(Eigen::Matrix<double, n, 1>(u));
+  auto x = ocp.point(State<Scalar>(ocp.definition().x0.cast<Scalar>()));
+  Scalar J(0.0);
+  for (int k = 1; k <= N; ++k) {
+    x = ocp.step(x, Input<Scalar>(U[k - 1], U[N + k - 1]));
+    J += ocp.stage_cost(x, k);
+  }
+  gradient = gradient_of<n>(J);
+  hessian = hessian_of<n>(J);
+  return J.value().value();
+}
+
+class HandDerivedDerivatives : public testing::TestWithParam<DerivativeCase> {};
+
+TEST_P(HandDerivedDerivatives, MatchAutomaticDifferentiation) {
+  const DerivativeCase c = GetParam();
+  std::mt19937 rng(777);
+  for (int trial = 0; trial < 5; ++trial) {
+    OcpDefinition d = testing_support::random_definition(rng, c.objective, c.discretisation, 3);
+    d.cost.pressure_term = c.pressure_term;
+    d.cost.pressure_unit = c.pressure_unit;
+    const Ocp ocp(d);
+    const Eigen::VectorXd u = testing_support::random_interior_point(rng, ocp);
+    Eigen::VectorXd g, g_ad;
+    Eigen::MatrixXd H, H_ad;
+    const double J = ocp.cost_gradient_hessian(u, g, H);
+    const double J_ad = autodiff_cost_gradient_hessian<6>(ocp, u, g_ad, H_ad);
+    EXPECT_NEAR(J, J_ad, 1e-12 * std::abs(J_ad));
+    EXPECT_LT((g - g_ad).norm(), 1e-10 * g_ad.norm()) << "trial " << trial;
+    EXPECT_LT((H - H_ad).norm(), 1e-10 * H_ad.norm()) << "trial " << trial;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllVariants, HandDerivedDerivatives, testing::ValuesIn(all_cases()),
+                         case_name);
+
+TEST(Ocp, WorkspaceOfAnotherHorizonIsRejected) {
+  OcpDefinition d;
+  d.reference = Eigen::VectorXd::Constant(5, 50.0);
+  const Ocp ocp(d);
+  OcpWorkspace workspace(4);
+  Eigen::VectorXd g;
+  EXPECT_THROW(ocp.cost_gradient(Eigen::VectorXd::Constant(10, 0.5), g, workspace),
+               std::invalid_argument);
+}
 
 TEST(Ocp, CostIsTheSumOfStageCostsAlongThePrediction) {
   std::mt19937 rng(7);
