@@ -31,9 +31,12 @@ int run_solve(const std::string& file, const std::string& solver_name,
               const std::vector<std::string>& overrides) {
   hst::OcpInstance instance = hst::load_instance_file(file);
   const std::string name = solver_name.empty() ? instance.solver_name : solver_name;
+  // The file's options belong to the file's solver.
+  const YAML::Node file_options =
+      name == instance.solver_name ? instance.solver_options : YAML::Node();
   std::unique_ptr<hst::Solver> solver;
   try {
-    solver = hst::make_solver(name, with_overrides(instance.solver_options, overrides));
+    solver = hst::make_solver(name, with_overrides(file_options, overrides));
   } catch (const hst::ConfigError& e) {
     throw hst::ConfigError(file, e.what());
   }
@@ -64,7 +67,8 @@ int main(int argc, char** argv) {
   solve->add_option("INSTANCE", file, "OCP instance file (YAML, see docs/instance-format.md)")
       ->required();
   solve->add_option("--solver", solver_name,
-                    "solver name, overrides the file's solver.name (see 'hstbench solvers')");
+                    "solver name, overrides the file's solver.name; the file's solver.options then "
+                    "apply only if it names the same solver (see 'hstbench solvers')");
   solve
       ->add_option("--option", overrides,
                    "solver option key=value, overrides the file's solver.options (repeatable)")

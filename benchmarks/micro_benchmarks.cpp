@@ -111,7 +111,8 @@ void BM_CoordinateSweep(benchmark::State& state) {
   }
   check(ocp.cost(u) < ocp.cost(start), state, "sweeps did not lower J");
   state.counters["cost_evaluations_per_sweep"] =
-      static_cast<double>(sweep.counts().cost_evaluations) / static_cast<double>(state.iterations());
+      static_cast<double>(sweep.counts().cost_evaluations) /
+      static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_CoordinateSweep);
 

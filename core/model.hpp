@@ -96,8 +96,8 @@ Scalar hydraulic_torque(const ModelCoefficients& c, const State<Scalar>& x,
 // estimator's state scalar).
 template <typename Scalar, typename InputScalar, typename D>
 State<Scalar> dynamics(const ModelCoefficients& c, const State<Scalar>& x,
-                       const Displacements<Scalar>& d, const Input<InputScalar>& u,
-                       double omega_P, const D& q_U, const D& tau_U) {
+                       const Displacements<Scalar>& d, const Input<InputScalar>& u, double omega_P,
+                       const D& q_U, const D& tau_U) {
   State<Scalar> dx;
   dx[kAlphaM] = c.gain_uM * u[kUM] - c.inv_T_uM * x[kAlphaM];
   dx[kAlphaP] = c.gain_uP * u[kUP] - c.inv_T_uP * x[kAlphaP];
@@ -121,9 +121,8 @@ State<Scalar> dynamics(const ModelCoefficients& c, const State<Scalar>& x,
 // Eq. 24: the state extended by q_U and tau_U, both modelled as integrators
 // driven by noise (eq. 20), so their derivatives are zero.
 template <typename Scalar>
-ExtendedState<Scalar> extended_dynamics(const ModelCoefficients& c,
-                                        const ExtendedState<Scalar>& xe, const Input<double>& u,
-                                        double omega_P) {
+ExtendedState<Scalar> extended_dynamics(const ModelCoefficients& c, const ExtendedState<Scalar>& xe,
+                                        const Input<double>& u, double omega_P) {
   const State<Scalar> x = xe.template head<4>();
   ExtendedState<Scalar> dxe;
   dxe.template head<4>() = dynamics(c, x, u, omega_P, xe[kLeakage], xe[kTorqueDisturbance]);

@@ -1,16 +1,23 @@
 #include "core/ocp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "core/cost_derivatives.hpp"
+#include "core/inline.hpp"
 
 namespace hst {
 namespace {
 
 void require(bool condition, const std::string& message) {
   if (!condition) throw std::invalid_argument(message);
+}
+
+void require_size(Eigen::Index size, int expected, const char* what) {
+  require(size == expected, std::string(what) + " has size " + std::to_string(size) +
+                                ", expected 2N = " + std::to_string(expected));
 }
 
 }  // namespace
@@ -45,7 +52,7 @@ Ocp::Ocp(OcpDefinition definition)
   upper_.tail(N).setConstant(1.0);
 }
 
-std::vector<State<double>> Ocp::predict(const Eigen::VectorXd& u) const {
+std::vector<State<double>> Ocp::predict(ConstVectorRef u) const {
   const int N = horizon();
   std::vector<State<double>> x(N);
   Point<double> current = point(definition_.x0);
@@ -56,7 +63,7 @@ std::vector<State<double>> Ocp::predict(const Eigen::VectorXd& u) const {
   return x;
 }
 
-[[gnu::flatten]] double Ocp::cost(const Eigen::VectorXd& u) const {
+HST_FLATTEN double Ocp::cost(ConstVectorRef u) const {
   const int N = horizon();
   double J = 0.0;
   Point<double> x = point(definition_.x0);
@@ -68,7 +75,7 @@ std::vector<State<double>> Ocp::predict(const Eigen::VectorXd& u) const {
 }
 
 template <bool kSecondOrder>
-[[gnu::flatten]] double Ocp::differentiate_steps(const Eigen::VectorXd& u, OcpWorkspace& workspace) const {
+HST_FLATTEN double Ocp::differentiate_steps(ConstVectorRef u, OcpWorkspace& workspace) const {
   const int N = horizon();
   if (workspace.horizon() != N) {
     throw std::invalid_argument("workspace is for horizon " + std::to_string(workspace.horizon()) +
@@ -82,8 +89,8 @@ template <bool kSecondOrder>
     const auto f = [&](const StepJet<kSecondOrder>& s) {
       return dynamics_jet(coefficients_, s, u_k, d.exogenous);
     };
-    const auto next = integrate_step(d.discretisation, f, StepJet<kSecondOrder>::seed(x),
-                                     d.sampling_time_s);
+    const auto next =
+        integrate_step(d.discretisation, f, StepJet<kSecondOrder>::seed(x), d.sampling_time_s);
     OcpWorkspace::Step& step = workspace.steps_[k - 1];
     step.jacobian = next.jacobian;
     if constexpr (kSecondOrder) {
@@ -108,11 +115,10 @@ template <bool kSecondOrder>
   return J;
 }
 
-double Ocp::cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
-                          OcpWorkspace& workspace) const {
+double Ocp::cost_gradient(ConstVectorRef u, VectorRef gradient, OcpWorkspace& workspace) const {
+  require_size(gradient.size(), 2 * horizon(), "gradient");
   const double J = differentiate_steps<false>(u, workspace);
   const int N = horizon();
-  gradient.resize(2 * N);
   for (int k = 1; k <= N; ++k) {  // dJ/du_k = B_k^T mu_k
     const OcpWorkspace::Step& step = workspace.steps_[k - 1];
     gradient[k - 1] = step.jacobian.col(4).dot(step.adjoint);
@@ -121,8 +127,11 @@ double Ocp::cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
   return J;
 }
 
-double Ocp::cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
-                                  Eigen::MatrixXd& hessian, OcpWorkspace& workspace) const {
+double Ocp::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
+                                  OcpWorkspace& workspace) const {
+  require_size(gradient.size(), 2 * horizon(), "gradient");
+  require_size(hessian.rows(), 2 * horizon(), "hessian rows");
+  require_size(hessian.cols(), 2 * horizon(), "hessian columns");
   // With S_k = dx_k/dU, Z_k = dz_k/dU = [S_k-1; E_k], G_k the stage Hessian
   // and H_k,i the Hessian of step output i, the exact Hessian is
   //   sum_k Z_k^T (A_k^T G_k A_k + sum_i mu_k,i H_k,i) Z_k,  A_k = dF/dz.
@@ -136,7 +145,6 @@ double Ocp::cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gra
   S.setZero();
   Z.setZero();
   H.setZero();
-  gradient.resize(2 * N);
   for (int k = 1; k <= N; ++k) {
     const OcpWorkspace::Step& step = workspace.steps_[k - 1];
     const int active = 2 * k;  // inputs 1..k, time-major
@@ -155,8 +163,9 @@ double Ocp::cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gra
     gradient[N + k - 1] = step.jacobian.col(5).dot(step.adjoint);
   }
   // Back from time-major to the order of eq. 14.
-  const auto index = [N](int time_major) { return time_major % 2 == 0 ? time_major / 2 : N + time_major / 2; };
-  hessian.resize(2 * N, 2 * N);
+  const auto index = [N](int time_major) {
+    return time_major % 2 == 0 ? time_major / 2 : N + time_major / 2;
+  };
   for (int j = 0; j < 2 * N; ++j) {
     for (int i = 0; i < 2 * N; ++i) hessian(index(i), index(j)) = H(i, j);
   }
@@ -165,31 +174,36 @@ double Ocp::cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gra
 
 double Ocp::cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const {
   OcpWorkspace workspace(horizon());
+  gradient.resize(2 * horizon());
   return cost_gradient(u, gradient, workspace);
 }
 
 double Ocp::cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
                                   Eigen::MatrixXd& hessian) const {
   OcpWorkspace workspace(horizon());
+  gradient.resize(2 * horizon());
+  hessian.resize(2 * horizon(), 2 * horizon());
   return cost_gradient_hessian(u, gradient, hessian, workspace);
 }
 
-Eigen::VectorXd Ocp::project(const Eigen::VectorXd& u) const {
-  return u.cwiseMax(lower_).cwiseMin(upper_);
+Eigen::VectorXd Ocp::project(ConstVectorRef u) const { return u.cwiseMax(lower_).cwiseMin(upper_); }
+
+double Ocp::projected_gradient_norm(ConstVectorRef u, ConstVectorRef gradient) const {
+  double sum = 0.0;  // written out: solvers call this in their loops, without allocating
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    const double step = std::clamp(u[i] - gradient[i], lower_[i], upper_[i]) - u[i];
+    sum += step * step;
+  }
+  return std::sqrt(sum);
 }
 
-double Ocp::projected_gradient_norm(const Eigen::VectorXd& u,
-                                    const Eigen::VectorXd& gradient) const {
-  return (project(u - gradient) - u).norm();
-}
-
-double Ocp::max_bound_violation(const Eigen::VectorXd& u) const {
+double Ocp::max_bound_violation(ConstVectorRef u) const {
   const double below = (lower_ - u).cwiseMax(0.0).maxCoeff();
   const double above = (u - upper_).cwiseMax(0.0).maxCoeff();
   return std::max(below, above);
 }
 
-double finite_difference_gradient_hessian(const Ocp& ocp, const Eigen::VectorXd& u, double h,
+double finite_difference_gradient_hessian(const Ocp& ocp, ConstVectorRef u, double h,
                                           Eigen::VectorXd& gradient, Eigen::MatrixXd& hessian) {
   const int n = ocp.num_variables();
   const double J0 = ocp.cost(u);

@@ -16,6 +16,10 @@
 
 namespace hst {
 
+using ConstVectorRef = Eigen::Ref<const Eigen::VectorXd>;
+using VectorRef = Eigen::Ref<Eigen::VectorXd>;
+using MatrixRef = Eigen::Ref<Eigen::MatrixXd>;
+
 struct OcpDefinition {
   HstParameters parameters = rostock_like();
   CostOptions cost;
@@ -80,13 +84,10 @@ class Ocp {
   template <typename Scalar, typename InputScalar>
   Point<Scalar> step(const Point<Scalar>& from, const Input<InputScalar>& u) const {
     const Exogenous& e = definition_.exogenous;
-    const auto f = [&](const State<Scalar>& s) {
-      return dynamics(coefficients_, s, u, e);
-    };
-    const State<Scalar> k1 =
-        dynamics(coefficients_, from.x, from.d, u, e.omega_P, e.q_U, e.tau_U);
-    return point(integrate_step(definition_.discretisation, f, from.x, k1,
-                                definition_.sampling_time_s));
+    const auto f = [&](const State<Scalar>& s) { return dynamics(coefficients_, s, u, e); };
+    const State<Scalar> k1 = dynamics(coefficients_, from.x, from.d, u, e.omega_P, e.q_U, e.tau_U);
+    return point(
+        integrate_step(definition_.discretisation, f, from.x, k1, definition_.sampling_time_s));
   }
   Point<double> step(const Point<double>& from, double u_M, double u_P) const {
     return step(from, Input<double>(u_M, u_P));
@@ -98,32 +99,31 @@ class Ocp {
   }
 
   // x_1 .. x_N for the inputs U.
-  std::vector<State<double>> predict(const Eigen::VectorXd& u) const;
+  std::vector<State<double>> predict(ConstVectorRef u) const;
 
-  double cost(const Eigen::VectorXd& u) const;
+  double cost(ConstVectorRef u) const;
   // Exact derivatives: each step and stage differentiated exactly
   // (step_jet.hpp, cost_derivatives.hpp), chained over the horizon by forward
-  // sensitivities and an adjoint sweep. With a workspace of this horizon and
-  // outputs already of size 2N, nothing is allocated.
-  double cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
-                       OcpWorkspace& workspace) const;
-  double cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
-                               Eigen::MatrixXd& hessian, OcpWorkspace& workspace) const;
+  // sensitivities and an adjoint sweep. With a workspace, the outputs must
+  // have size 2N and nothing is allocated; without, they are resized.
+  double cost_gradient(ConstVectorRef u, VectorRef gradient, OcpWorkspace& workspace) const;
+  double cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
+                               OcpWorkspace& workspace) const;
   double cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const;
   double cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
                                Eigen::MatrixXd& hessian) const;
 
   // Euclidean norm of the projected gradient P(U - g) - U: zero exactly at a
   // first-order stationary point of the box-constrained problem.
-  double projected_gradient_norm(const Eigen::VectorXd& u, const Eigen::VectorXd& gradient) const;
+  double projected_gradient_norm(ConstVectorRef u, ConstVectorRef gradient) const;
   // Largest distance of U outside its bounds (0 when feasible).
-  double max_bound_violation(const Eigen::VectorXd& u) const;
-  Eigen::VectorXd project(const Eigen::VectorXd& u) const;
+  double max_bound_violation(ConstVectorRef u) const;
+  Eigen::VectorXd project(ConstVectorRef u) const;
 
  private:
   // Forward pass: fills the workspace's steps, returns J.
   template <bool kSecondOrder>
-  double differentiate_steps(const Eigen::VectorXd& u, OcpWorkspace& workspace) const;
+  double differentiate_steps(ConstVectorRef u, OcpWorkspace& workspace) const;
 
   OcpDefinition definition_;
   ModelCoefficients coefficients_;
@@ -133,7 +133,7 @@ class Ocp {
 
 // Central-difference gradient and Hessian of J (a check on the exact ones,
 // and an option where exact derivatives are not wanted).
-double finite_difference_gradient_hessian(const Ocp& ocp, const Eigen::VectorXd& u, double h,
+double finite_difference_gradient_hessian(const Ocp& ocp, ConstVectorRef u, double h,
                                           Eigen::VectorXd& gradient, Eigen::MatrixXd& hessian);
 
 }  // namespace hst

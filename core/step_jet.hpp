@@ -87,7 +87,8 @@ StepJet<kSecondOrder> dynamics_jet(const ModelCoefficients& c, const StepJet<kSe
   k.jacobian(kAlphaM, 4) += c.gain_uM;
   k.jacobian.row(kAlphaP) = -c.inv_T_uP * r_P;
   k.jacobian(kAlphaP, 5) += c.gain_uP;
-  k.jacobian.row(kPressure) = m.rate_d_alpha_M * r_M + m.rate_d_alpha_P * r_P + m.rate_d_omega * r_w;
+  k.jacobian.row(kPressure) =
+      m.rate_d_alpha_M * r_M + m.rate_d_alpha_P * r_P + m.rate_d_omega * r_w;
   const double w_d_alpha_M = c.inv_J_V * m.torque.d_alpha_M;
   const double w_d_dp = c.inv_J_V * m.torque.d_dp;
   k.jacobian.row(kOmegaM) = w_d_alpha_M * r_M + w_d_dp * r_dp - c.damping * r_w;
@@ -98,9 +99,9 @@ StepJet<kSecondOrder> dynamics_jet(const ModelCoefficients& c, const StepJet<kSe
     const Matrix6 MM = r_M.transpose() * r_M;
     const Matrix6 Mw = r_M.transpose() * r_w;
     const Matrix6 Mdp = r_M.transpose() * r_dp;
-    k.hessian_dp = m.rate_d_alpha_M_alpha_M * MM +
-                   m.rate_d_alpha_P_alpha_P * (r_P.transpose() * r_P) +
-                   m.rate_d_alpha_M_omega * (Mw + Mw.transpose()) + m.rate_d_omega * s.hessian_omega;
+    k.hessian_dp =
+        m.rate_d_alpha_M_alpha_M * MM + m.rate_d_alpha_P_alpha_P * (r_P.transpose() * r_P) +
+        m.rate_d_alpha_M_omega * (Mw + Mw.transpose()) + m.rate_d_omega * s.hessian_omega;
     k.hessian_omega = c.inv_J_V * (m.torque.d_alpha_M_alpha_M * MM +
                                    m.torque.d_alpha_M_dp * (Mdp + Mdp.transpose())) +
                       w_d_dp * s.hessian_dp - c.damping * s.hessian_omega;

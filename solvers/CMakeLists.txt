@@ -1,8 +1,11 @@
 add_library(hst_solvers
   coordinate_newton.cpp
   coordinate_sweep.cpp
+  ipopt_solver.cpp
+  nlopt_solver.cpp
+  projected_newton.cpp
   registry.cpp
   solver.cpp
   yaml_map.cpp
 )
-target_link_libraries(hst_solvers PUBLIC hst_core yaml-cpp)
+target_link_libraries(hst_solvers PUBLIC hst_core yaml-cpp PRIVATE PkgConfig::Ipopt NLopt::nlopt)

@@ -4,10 +4,12 @@
 #include <array>
 #include <cmath>
 
+#include "core/inline.hpp"
+
 namespace hst {
 
-CoordinateSweep::CoordinateSweep(const Ocp& ocp, DerivativeSource derivatives,
-                                 double perturbation, Eigen::VectorXd& u)
+CoordinateSweep::CoordinateSweep(const Ocp& ocp, DerivativeSource derivatives, double perturbation,
+                                 Eigen::VectorXd& u)
     : ocp_(ocp),
       derivatives_(derivatives),
       perturbation_(perturbation),
@@ -20,7 +22,7 @@ CoordinateSweep::CoordinateSweep(const Ocp& ocp, DerivativeSource derivatives,
   recompute_from(1);
 }
 
-[[gnu::flatten]] void CoordinateSweep::recompute_from(int k) {
+HST_FLATTEN void CoordinateSweep::recompute_from(int k) {
   for (int i = k; i <= N_; ++i) {
     x_[i] = ocp_.step(x_[i - 1], u_[i - 1], u_[N_ + i - 1]);
     prefix_cost_[i] = prefix_cost_[i - 1] + ocp_.stage_cost(x_[i], i);
@@ -28,7 +30,8 @@ CoordinateSweep::CoordinateSweep(const Ocp& ocp, DerivativeSource derivatives,
   ++counts_.cost_evaluations;
 }
 
-[[gnu::flatten]] std::array<double, 2> CoordinateSweep::costs_with(int j, double first, double second) const {
+HST_FLATTEN std::array<double, 2> CoordinateSweep::costs_with(int j, double first,
+                                                              double second) const {
   // The two trajectories are advanced side by side: they are independent, so
   // the processor overlaps their sin/tan evaluations, which dominate a step.
   const int k = step_of(j);

@@ -60,8 +60,8 @@ class CoordinateSweep {
   Eigen::VectorXd& u_;
   int N_;
   std::vector<Ocp::Point<double>> x_;  // x_0 .. x_N for the current u
-  std::vector<double> prefix_cost_;  // sum of the first k stage costs
-  Eigen::VectorXd gradient_;         // exact-derivative workspace
+  std::vector<double> prefix_cost_;    // sum of the first k stage costs
+  Eigen::VectorXd gradient_;           // exact-derivative workspace
   Eigen::MatrixXd hessian_;
   SweepCounts counts_;
 };

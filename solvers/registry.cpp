@@ -4,6 +4,9 @@
 #include <vector>
 
 #include "solvers/coordinate_newton.hpp"
+#include "solvers/ipopt_solver.hpp"
+#include "solvers/nlopt_solver.hpp"
+#include "solvers/projected_newton.hpp"
 
 namespace hst {
 namespace {
@@ -12,6 +15,12 @@ constexpr std::array kSolvers{
     SolverEntry{"coordinate_newton",
                 "the paper's coordinate-wise Newton-Raphson method (III.B-C, eq. 15-16)",
                 &make_coordinate_newton},
+    SolverEntry{"projected_newton",
+                "projected Newton with the exact Hessian and Armijo search (Bertsekas 1982)",
+                &make_projected_newton},
+    SolverEntry{"ipopt", "Ipopt interior point, exact or limited-memory Hessian", &make_ipopt},
+    SolverEntry{"nlopt", "NLopt, any bound-constrained algorithm by name (option algorithm)",
+                &make_nlopt},
 };
 
 }  // namespace

@@ -1,0 +1,345 @@
+#include "solvers/ipopt_solver.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+namespace hst {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Ipopt::Index;
+using Ipopt::Number;
+
+SolveStatus map_status(Ipopt::ApplicationReturnStatus status, bool deadline_hit) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level:
+      return SolveStatus::kConverged;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return SolveStatus::kIterationLimit;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return SolveStatus::kTimeLimit;
+    case Ipopt::User_Requested_Stop:
+      return deadline_hit ? SolveStatus::kTimeLimit : SolveStatus::kSolverError;
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+    case Ipopt::Diverging_Iterates:
+    case Ipopt::Restoration_Failed:
+    case Ipopt::Error_In_Step_Computation:
+    case Ipopt::Invalid_Number_Detected:
+      return SolveStatus::kNumericalError;
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+    case Ipopt::Invalid_Problem_Definition:
+    case Ipopt::Invalid_Option:
+      return SolveStatus::kInvalidInput;
+    default:  // infeasibility (impossible with bounds only), exceptions, memory, internal errors
+      return SolveStatus::kSolverError;
+  }
+}
+
+const char* status_name(Ipopt::ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
+  }
+  return "unknown";
+}
+
+// The OCP as Ipopt sees it: 2N variables, box bounds, no constraints, a
+// dense lower-triangular Hessian.
+class OcpTnlp final : public Ipopt::TNLP {
+ public:
+  struct Multipliers {
+    Eigen::VectorXd lower, upper;
+  };
+
+  OcpTnlp(const Ocp& ocp, const Eigen::VectorXd& start, const Multipliers* warm_multipliers,
+          Clock::time_point deadline, SolveResult& result)
+      : ocp_(ocp),
+        start_(start),
+        warm_(warm_multipliers),
+        deadline_(deadline),
+        result_(result),
+        workspace_(ocp.horizon()),
+        gradient_(ocp.num_variables()),
+        hessian_(ocp.num_variables(), ocp.num_variables()) {}
+
+  bool deadline_hit = false;
+  bool started = false;
+  Clock::time_point set_up_at;
+  Multipliers final_multipliers;
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = ocp_.num_variables();
+    m = 0;
+    nnz_jac_g = 0;
+    nnz_h_lag = n * (n + 1) / 2;
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index, Number*, Number*) override {
+    Eigen::Map<Eigen::VectorXd>(x_l, n) = ocp_.lower_bounds();
+    Eigen::Map<Eigen::VectorXd>(x_u, n) = ocp_.upper_bounds();
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U,
+                          Index, bool init_lambda, Number*) override {
+    if (!started) {
+      started = true;
+      set_up_at = Clock::now();
+    }
+    if (init_x) Eigen::Map<Eigen::VectorXd>(x, n) = start_;
+    if (init_z) {
+      if (warm_ == nullptr) return false;  // asked for multipliers we do not have
+      Eigen::Map<Eigen::VectorXd>(z_L, n) = warm_->lower;
+      Eigen::Map<Eigen::VectorXd>(z_U, n) = warm_->upper;
+    }
+    return !init_lambda;  // m = 0: there are no constraint multipliers
+  }
+
+  bool eval_f(Index n, const Number* x, bool, Number& f) override {
+    ++result_.cost_evaluations;
+    f = ocp_.cost(Eigen::Map<const Eigen::VectorXd>(x, n));
+    return std::isfinite(f);
+  }
+
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
+    ++result_.gradient_evaluations;
+    Eigen::Map<Eigen::VectorXd> g(grad, n);
+    ocp_.cost_gradient(Eigen::Map<const Eigen::VectorXd>(x, n), g, workspace_);
+    return g.allFinite();
+  }
+
+  bool eval_g(Index, const Number*, bool, Index, Number*) override { return true; }
+  bool eval_jac_g(Index, const Number*, bool, Index, Index, Index*, Index*, Number*) override {
+    return true;
+  }
+
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index, const Number*, bool, Index,
+              Index* rows, Index* cols, Number* values) override {
+    if (values == nullptr) {  // structure: the dense lower triangle, row by row
+      Index k = 0;
+      for (Index i = 0; i < n; ++i) {
+        for (Index j = 0; j <= i; ++j, ++k) {
+          rows[k] = i;
+          cols[k] = j;
+        }
+      }
+      return true;
+    }
+    ++result_.hessian_evaluations;
+    ocp_.cost_gradient_hessian(Eigen::Map<const Eigen::VectorXd>(x, n), gradient_, hessian_,
+                               workspace_);
+    Index k = 0;
+    for (Index i = 0; i < n; ++i) {
+      for (Index j = 0; j <= i; ++j, ++k) values[k] = obj_factor * hessian_(i, j);
+    }
+    return hessian_.allFinite();
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iteration, Number, Number, Number, Number,
+                             Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    result_.iterations = iteration;
+    if (Clock::now() > deadline_) {
+      deadline_hit = true;
+      return false;
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L,
+                         const Number* z_U, Index, const Number*, const Number*, Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    result_.u = Eigen::Map<const Eigen::VectorXd>(x, n);
+    final_multipliers.lower = Eigen::Map<const Eigen::VectorXd>(z_L, n);
+    final_multipliers.upper = Eigen::Map<const Eigen::VectorXd>(z_U, n);
+  }
+
+ private:
+  const Ocp& ocp_;
+  const Eigen::VectorXd& start_;
+  const Multipliers* warm_;
+  Clock::time_point deadline_;
+  SolveResult& result_;
+  OcpWorkspace workspace_;
+  Eigen::VectorXd gradient_;
+  Eigen::MatrixXd hessian_;
+};
+
+}  // namespace
+
+struct IpoptSolver::Application {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> ipopt;
+  std::optional<OcpTnlp::Multipliers> previous;  // bound multipliers of the last solve
+};
+
+IpoptSolver::IpoptSolver(IpoptOptions options, const std::string& path)
+    : Solver("ipopt"), options_(std::move(options)), app_(std::make_unique<Application>()) {
+  // No console journal unless output is asked for: Ipopt prints nothing else.
+  app_->ipopt = new Ipopt::IpoptApplication(options_.print_level > 0);
+  app_->ipopt->RethrowNonIpoptException(false);
+  Ipopt::OptionsList& list = *app_->ipopt->Options();
+  // `key` is where the value stands in the YAML options.
+  const auto set = [&](const std::string& name, const std::variant<double, int, std::string>& value,
+                       const std::string& key) {
+    const Ipopt::SmartPtr<const Ipopt::RegisteredOption> option =
+        app_->ipopt->RegOptions()->GetOption(name);
+    if (!Ipopt::IsValid(option)) {
+      throw ConfigError(path + "." + key, "Ipopt has no option '" + name + "'");
+    }
+    bool accepted = false;
+    switch (option->Type()) {
+      case Ipopt::OT_Number:
+        if (const double* v = std::get_if<double>(&value))
+          accepted = list.SetNumericValue(name, *v);
+        else if (const int* i = std::get_if<int>(&value))
+          accepted = list.SetNumericValue(name, *i);
+        break;
+      case Ipopt::OT_Integer:
+        if (const int* v = std::get_if<int>(&value)) accepted = list.SetIntegerValue(name, *v);
+        break;
+      case Ipopt::OT_String:
+        if (const std::string* v = std::get_if<std::string>(&value)) {
+          accepted = list.SetStringValue(name, *v);
+        }
+        break;
+      default:
+        break;
+    }
+    if (!accepted) {
+      throw ConfigError(path + "." + key, "Ipopt rejected the value for its option '" + name +
+                                              "' (see Ipopt's documentation for type and range)");
+    }
+  };
+  set("tol", options_.tolerance, "tolerance");
+  set("acceptable_tol", options_.acceptable_tolerance, "acceptable_tolerance");
+  set("max_iter", options_.max_iterations, "max_iterations");
+  set("max_cpu_time", options_.max_cpu_time_s, "max_cpu_time_s");
+  set("mu_strategy", options_.mu_strategy, "mu_strategy");
+  set("hessian_approximation", options_.hessian, "hessian");
+  set("linear_solver", options_.linear_solver, "linear_solver");
+  set("print_level", options_.print_level, "print_level");
+  set("sb", std::string("yes"), "ipopt.sb");  // no banner
+  for (const auto& [name, value] : options_.passthrough) set(name, value, "ipopt." + name);
+  const Ipopt::ApplicationReturnStatus status = app_->ipopt->Initialize();
+  if (status != Ipopt::Solve_Succeeded) {
+    throw ConfigError(path,
+                      std::string("Ipopt did not accept the options: ") + status_name(status));
+  }
+}
+
+IpoptSolver::~IpoptSolver() = default;
+
+void IpoptSolver::do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start,
+                           const SolveBudget& budget, SolveResult& result) {
+  const auto start = Clock::now();
+  const int n = ocp.num_variables();
+  const Eigen::VectorXd initial = ocp.project(warm_start ? *warm_start : Eigen::VectorXd::Zero(n));
+  result.initial_guess = warm_start ? "warm_start" : "zeros";
+  const OcpTnlp::Multipliers* multipliers = nullptr;
+  if (options_.warm_start && warm_start && app_->previous && app_->previous->lower.size() == n) {
+    multipliers = &*app_->previous;
+  }
+  Ipopt::OptionsList& list = *app_->ipopt->Options();
+  list.SetStringValue("warm_start_init_point", multipliers ? "yes" : "no");
+  list.SetIntegerValue("max_iter", std::min(options_.max_iterations, budget.max_iterations));
+
+  const auto deadline = std::isfinite(budget.max_wall_time_s)
+                            ? start + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(budget.max_wall_time_s))
+                            : Clock::time_point::max();
+  Ipopt::SmartPtr<OcpTnlp> nlp = new OcpTnlp(ocp, initial, multipliers, deadline, result);
+  const Ipopt::ApplicationReturnStatus status = app_->ipopt->OptimizeTNLP(nlp);
+
+  result.status = map_status(status, nlp->deadline_hit);
+  result.native_status = static_cast<int>(status);
+  result.message = status_name(status);
+  if (nlp->started) {
+    result.setup_time_s = std::chrono::duration<double>(nlp->set_up_at - start).count();
+  }
+  if (result.u.size() == n) app_->previous = nlp->final_multipliers;
+}
+
+std::unique_ptr<Solver> make_ipopt(YamlMap& options) {
+  IpoptOptions o;
+  o.tolerance = options.get_double("tolerance", o.tolerance);
+  o.acceptable_tolerance = options.get_double("acceptable_tolerance", o.acceptable_tolerance);
+  o.max_iterations = options.get_int("max_iterations", o.max_iterations);
+  if (o.max_iterations < 1) options.fail("max_iterations", "must be at least 1");
+  o.max_cpu_time_s = options.get_double("max_cpu_time_s", o.max_cpu_time_s);
+  o.mu_strategy = options.get_string("mu_strategy", o.mu_strategy);
+  o.hessian = options.get_string("hessian", o.hessian);
+  if (o.hessian != "exact" && o.hessian != "limited-memory") {
+    options.fail("hessian", "expected exact or limited-memory, got '" + o.hessian + "'");
+  }
+  o.warm_start = options.get_bool("warm_start", o.warm_start);
+  o.linear_solver = options.get_string("linear_solver", o.linear_solver);
+  o.print_level = options.get_int("print_level", o.print_level);
+  const YAML::Node extra = options.child("ipopt");
+  if (!extra.IsNull() && !extra.IsMap()) {
+    options.fail("ipopt", "expected a mapping of Ipopt option: value");
+  }
+  if (extra.IsMap()) {
+    for (const auto& entry : extra) {
+      const std::string name = entry.first.Scalar();
+      const YAML::Node& value = entry.second;
+      int integer = 0;
+      double number = 0.0;
+      if (!value.IsScalar()) {
+        options.fail("ipopt", "option '" + name + "' must be a single value");
+      } else if (YAML::convert<int>::decode(value, integer)) {
+        o.passthrough.emplace_back(name, integer);
+      } else if (YAML::convert<double>::decode(value, number)) {  // finite, or an error:
+        o.passthrough.emplace_back(name,
+                                   yaml_to_double(value, options.child_path("ipopt." + name)));
+      } else {
+        o.passthrough.emplace_back(name, value.Scalar());
+      }
+    }
+  }
+  return std::make_unique<IpoptSolver>(o, options.path());
+}
+
+}  // namespace hst

@@ -1,0 +1,209 @@
+#include "solvers/projected_newton.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace hst {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The iteration, on vectors and matrices of at most kMax entries per side:
+// fixed-capacity storage for small horizons (no heap at all), dynamic storage
+// allocated once before the loop otherwise.
+template <int kMax>
+class Iteration {
+ public:
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1>;
+  using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
+  using Indices = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMax, 1>;
+
+  Iteration(const Ocp& ocp, const ProjectedNewtonOptions& options)
+      : ocp_(ocp),
+        options_(options),
+        n_(ocp.num_variables()),
+        workspace_(ocp.horizon()),
+        u_(n_),
+        g_(n_),
+        d_(n_),
+        trial_(n_),
+        free_(n_),
+        reduced_(n_, n_),
+        factor_(n_, n_),
+        rhs_(n_),
+        H_(n_, n_) {}
+
+  void run(Eigen::VectorXd& u, const SolveBudget& budget, Clock::time_point start,
+           SolveResult& result) {
+    const Eigen::VectorXd& lower = ocp_.lower_bounds();
+    const Eigen::VectorXd& upper = ocp_.upper_bounds();
+    u_ = u;
+    double J = evaluate(result);
+    const int max_iterations = std::min(options_.max_iterations, budget.max_iterations);
+    for (;;) {
+      const double pg = ocp_.projected_gradient_norm(u_, g_);
+      if (pg <= options_.tolerance) {
+        result.status = SolveStatus::kConverged;
+        break;
+      }
+      if (!std::isfinite(J) || !g_.allFinite() || !H_.allFinite()) {
+        result.status = SolveStatus::kNumericalError;
+        result.message = "non-finite cost or derivatives";
+        break;
+      }
+      if (result.iterations >= max_iterations) {
+        result.status = SolveStatus::kIterationLimit;
+        break;
+      }
+      if (std::chrono::duration<double>(Clock::now() - start).count() > budget.max_wall_time_s) {
+        result.status = SolveStatus::kTimeLimit;
+        break;
+      }
+
+      // Epsilon-active set: near a bound with the gradient pushing outward.
+      const double epsilon = std::min(options_.active_set_epsilon, pg);
+      int free_count = 0;
+      for (int i = 0; i < n_; ++i) {
+        const bool at_lower = u_[i] <= lower[i] + epsilon && g_[i] > 0.0;
+        const bool at_upper = u_[i] >= upper[i] - epsilon && g_[i] < 0.0;
+        if (!at_lower && !at_upper) free_[free_count++] = i;
+      }
+      newton_direction(free_count, result);
+
+      // Armijo search along the projection arc P(u + alpha d); the decrease
+      // expected is alpha (-g_F . d_F) on the free variables plus g . (u - u(alpha))
+      // on the active ones. Rounding in J is allowed for near the optimum.
+      const double noise = 16.0 * std::numeric_limits<double>::epsilon() * std::abs(J);
+      double free_slope = 0.0;
+      for (int a = 0; a < free_count; ++a) free_slope -= g_[free_[a]] * d_[free_[a]];
+      double alpha = 1.0;
+      bool accepted = false;
+      for (int trial = 0; trial < 60; ++trial, alpha *= options_.backtracking) {
+        trial_ = (u_ + alpha * d_).cwiseMax(lower).cwiseMin(upper);
+        double expected = alpha * free_slope;
+        for (int i = 0; i < n_; ++i) {
+          if (!is_free(i, free_count)) expected += g_[i] * (u_[i] - trial_[i]);
+        }
+        const double J_trial = ocp_.cost(trial_);
+        ++result.cost_evaluations;
+        if (J - J_trial >= options_.armijo * expected - noise) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) {
+        result.status = SolveStatus::kNumericalError;
+        result.message =
+            "line search found no decrease (projected gradient " + std::to_string(pg) + ")";
+        break;
+      }
+      u_ = trial_;
+      ++result.iterations;
+      J = evaluate(result);
+    }
+    u = u_;
+  }
+
+ private:
+  double evaluate(SolveResult& result) {
+    ++result.cost_evaluations;
+    ++result.gradient_evaluations;
+    ++result.hessian_evaluations;
+    return ocp_.cost_gradient_hessian(u_, g_, H_, workspace_);
+  }
+
+  bool is_free(int i, int free_count) const {
+    return std::find(free_.data(), free_.data() + free_count, i) != free_.data() + free_count;
+  }
+
+  // d_F = -(H_FF + tau I)^-1 g_F with the smallest tau of the sequence 0,
+  // beta, 2 beta, ... that makes the Cholesky factorisation succeed (Nocedal
+  // and Wright, Alg. 3.3); d_A = -g_A / H_ii, a scaled gradient step.
+  void newton_direction(int free_count, SolveResult& result) {
+    for (int i = 0; i < n_; ++i) {
+      const double curvature = H_(i, i) > 0.0 ? H_(i, i) : 1.0;
+      d_[i] = -g_[i] / curvature;
+    }
+    if (free_count == 0) return;
+    for (int a = 0; a < free_count; ++a) {
+      for (int b = 0; b < free_count; ++b) reduced_(a, b) = H_(free_[a], free_[b]);
+    }
+    auto reduced = reduced_.topLeftCorner(free_count, free_count);
+    const double min_diagonal = reduced.diagonal().minCoeff();
+    const double beta = std::max(1e-3 * reduced.diagonal().cwiseAbs().maxCoeff(), 1e-12);
+    double tau = min_diagonal > 0.0 ? 0.0 : beta - min_diagonal;
+    for (;;) {
+      auto factor = factor_.topLeftCorner(free_count, free_count);
+      factor = reduced;
+      factor.diagonal().array() += tau;
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(factor);
+      if (llt.info() == Eigen::Success) {
+        auto rhs = rhs_.head(free_count);
+        for (int a = 0; a < free_count; ++a) rhs[a] = -g_[free_[a]];
+        llt.solveInPlace(rhs);
+        for (int a = 0; a < free_count; ++a) d_[free_[a]] = rhs[a];
+        break;
+      }
+      tau = std::max(2.0 * tau, beta);
+    }
+    if (tau > 0.0) ++result.safeguarded_steps;
+  }
+
+  const Ocp& ocp_;
+  const ProjectedNewtonOptions& options_;
+  int n_;
+  OcpWorkspace workspace_;
+  Vector u_, g_, d_, trial_;
+  Indices free_;
+  Matrix reduced_, factor_;
+  Vector rhs_;
+  Matrix H_;
+};
+
+// Fixed capacity up to N = 10 (20 variables), the horizons of interest.
+constexpr int kFixedCapacity = 20;
+
+}  // namespace
+
+ProjectedNewton::ProjectedNewton(ProjectedNewtonOptions options)
+    : Solver("projected_newton"), options_(options) {}
+
+void ProjectedNewton::do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start,
+                               const SolveBudget& budget, SolveResult& result) {
+  const auto start = Clock::now();
+  const bool warm = options_.initial_guess == InitialGuess::kWarmStart && warm_start != nullptr;
+  result.u = ocp.project(warm ? *warm_start : Eigen::VectorXd::Zero(ocp.num_variables()));
+  result.initial_guess = warm ? "warm_start" : "zeros";
+  if (ocp.num_variables() <= kFixedCapacity) {
+    Iteration<kFixedCapacity>(ocp, options_).run(result.u, budget, start, result);
+  } else {
+    Iteration<Eigen::Dynamic>(ocp, options_).run(result.u, budget, start, result);
+  }
+  if (result.message.empty()) {
+    result.message = std::string(to_string(result.status)) + " after " +
+                     std::to_string(result.iterations) + " iterations";
+  }
+}
+
+std::unique_ptr<Solver> make_projected_newton(YamlMap& options) {
+  ProjectedNewtonOptions o;
+  o.tolerance = options.get_double("tolerance", o.tolerance);
+  if (o.tolerance <= 0.0) options.fail("tolerance", "must be positive");
+  o.max_iterations = options.get_int("max_iterations", o.max_iterations);
+  if (o.max_iterations < 1) options.fail("max_iterations", "must be at least 1");
+  o.armijo = options.get_double("armijo", o.armijo);
+  if (o.armijo <= 0.0 || o.armijo >= 0.5) options.fail("armijo", "must lie in (0, 0.5)");
+  o.backtracking = options.get_double("backtracking", o.backtracking);
+  if (o.backtracking <= 0.0 || o.backtracking >= 1.0) {
+    options.fail("backtracking", "must lie in (0, 1)");
+  }
+  o.active_set_epsilon = options.get_double("active_set_epsilon", o.active_set_epsilon);
+  if (o.active_set_epsilon < 0.0) options.fail("active_set_epsilon", "must not be negative");
+  o.initial_guess = options.get_enum("initial_guess", kInitialGuessNames, o.initial_guess);
+  return std::make_unique<ProjectedNewton>(o);
+}
+
+}  // namespace hst

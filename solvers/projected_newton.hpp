@@ -1,0 +1,47 @@
+// Beyond the paper: a projected Newton method for the box-constrained OCP
+// (Bertsekas, "Projected Newton methods for optimization problems with simple
+// constraints", SIAM J. Control Optim. 20(2), 1982). At N = 5 the full 2N x 2N
+// Hessian that the paper avoided is a 10 x 10 matrix, cheap to factorise.
+//
+// Each iteration: the epsilon-active set (variables within eps of a bound with
+// the gradient pushing outward), a Newton step on the free variables with the
+// exact reduced Hessian (a multiple of the identity added until Cholesky
+// succeeds when it is not positive definite: counted in safeguarded_steps), a
+// scaled gradient step on the active ones, and an Armijo backtracking search
+// along the projection arc. Converged when the projected-gradient norm is
+// at most `tolerance`.
+#pragma once
+
+#include <memory>
+
+#include "solvers/coordinate_newton.hpp"
+#include "solvers/solver.hpp"
+#include "solvers/yaml_map.hpp"
+
+namespace hst {
+
+struct ProjectedNewtonOptions {
+  double tolerance = 1e-8;  // on the projected-gradient norm
+  int max_iterations = 50;
+  double armijo = 1e-4;              // sufficient-decrease fraction
+  double backtracking = 0.5;         // step shrink factor in (0, 1)
+  double active_set_epsilon = 1e-4;  // Bertsekas' epsilon (upper limit)
+  InitialGuess initial_guess = InitialGuess::kWarmStart;
+};
+
+class ProjectedNewton final : public Solver {
+ public:
+  explicit ProjectedNewton(ProjectedNewtonOptions options);
+  const ProjectedNewtonOptions& options() const { return options_; }
+
+ protected:
+  void do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start, const SolveBudget& budget,
+                SolveResult& result) override;
+
+ private:
+  ProjectedNewtonOptions options_;
+};
+
+std::unique_ptr<Solver> make_projected_newton(YamlMap& options);
+
+}  // namespace hst
