@@ -124,7 +124,7 @@ class OcpTnlp final : public Ipopt::TNLP {
   }
 
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U,
-                          Index, bool init_lambda, Number*) override {
+                          Index, bool, Number*) override {
     if (!started) {
       started = true;
       set_up_at = Clock::now();
@@ -135,7 +135,7 @@ class OcpTnlp final : public Ipopt::TNLP {
       Eigen::Map<Eigen::VectorXd>(z_L, n) = warm_->lower;
       Eigen::Map<Eigen::VectorXd>(z_U, n) = warm_->upper;
     }
-    return !init_lambda;  // m = 0: there are no constraint multipliers
+    return true;  // m = 0: there are no constraint multipliers to set
   }
 
   bool eval_f(Index n, const Number* x, bool, Number& f) override {

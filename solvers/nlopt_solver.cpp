@@ -1,6 +1,7 @@
 #include "solvers/nlopt_solver.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <nlopt.hpp>
 #include <vector>
 
@@ -60,6 +61,7 @@ struct ObjectiveData {
   const Ocp& ocp;
   OcpWorkspace workspace;
   SolveResult& result;
+  double scale;  // J is handed to NLopt divided by this
 };
 
 double objective(unsigned n, const double* x, double* grad, void* data) {
@@ -67,10 +69,12 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   const Eigen::Map<const Eigen::VectorXd> u(x, n);
   ++o.result.cost_evaluations;
   ++o.result.iterations;
-  if (grad == nullptr) return o.ocp.cost(u);
+  if (grad == nullptr) return o.ocp.cost(u) / o.scale;
   ++o.result.gradient_evaluations;
   Eigen::Map<Eigen::VectorXd> g(grad, n);
-  return o.ocp.cost_gradient(u, g, o.workspace);
+  const double J = o.ocp.cost_gradient(u, g, o.workspace);
+  g /= o.scale;
+  return J / o.scale;
 }
 
 // Algorithms that need a subsidiary optimiser or constraints the OCP lacks.
@@ -111,7 +115,11 @@ void NloptSolver::do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start,
   const auto& upper = ocp.upper_bounds();
   opt.set_lower_bounds(std::vector<double>(lower.data(), lower.data() + n));
   opt.set_upper_bounds(std::vector<double>(upper.data(), upper.data() + n));
-  ObjectiveData data{ocp, OcpWorkspace(ocp.horizon()), result};
+  // J spans 1e3 to 1e12 across instances; NLopt's algorithms are not scale
+  // invariant, so by default J enters as J / J(u_0).
+  const double J0 = ocp.cost(initial);
+  const double scale = options_.scale_objective && std::isfinite(J0) && J0 > 0.0 ? J0 : 1.0;
+  ObjectiveData data{ocp, OcpWorkspace(ocp.horizon()), result, scale};
   opt.set_min_objective(objective, &data);
   opt.set_xtol_rel(options_.xtol_rel);
   opt.set_xtol_abs(options_.xtol_abs);
@@ -155,6 +163,7 @@ std::unique_ptr<Solver> make_nlopt(YamlMap& options) {
   o.ftol_abs = non_negative("ftol_abs", o.ftol_abs);
   o.maxtime_s = non_negative("maxtime_s", o.maxtime_s);
   o.maxeval = options.get_int("maxeval", o.maxeval);
+  o.scale_objective = options.get_bool("scale_objective", o.scale_objective);
   if (o.maxeval < 1) options.fail("maxeval", "must be at least 1");
   return std::make_unique<NloptSolver>(o, options.path());
 }

@@ -21,7 +21,8 @@ struct NloptOptions {
   double ftol_rel = 1e-12;
   double ftol_abs = 0.0;
   int maxeval = 2000;
-  double maxtime_s = 0.0;  // 0: none
+  double maxtime_s = 0.0;       // 0: none
+  bool scale_objective = true;  // minimise J / J(u_0) (ftol_abs applies to that)
 };
 
 class NloptSolver final : public Solver {

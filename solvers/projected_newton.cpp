@@ -11,6 +11,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Inputs are of order one: a step below this changes them by a few ulps only.
+constexpr double kRoundingStep = 8.0 * std::numeric_limits<double>::epsilon();
+// The rounding floor of the projected gradient, in units of eps ||H||_F.
+constexpr double kFloorFactor = 16.0;
+
 // The iteration, on vectors and matrices of at most kMax entries per side:
 // fixed-capacity storage for small horizons (no heap at all), dynamic storage
 // allocated once before the loop otherwise.
@@ -49,6 +54,15 @@ class Iteration {
         result.status = SolveStatus::kConverged;
         break;
       }
+      // The gradient cannot be computed more exactly than about eps ||H||
+      // (inputs are of order one): 1e-4 with the paper's torque weights.
+      const double floor = kFloorFactor * std::numeric_limits<double>::epsilon() * H_.norm();
+      if (pg <= floor) {
+        result.status = SolveStatus::kConverged;
+        result.message = "converged to the rounding floor: projected gradient " +
+                         std::to_string(pg) + " <= 16 eps ||H|| = " + std::to_string(floor);
+        break;
+      }
       if (!std::isfinite(J) || !g_.allFinite() || !H_.allFinite()) {
         result.status = SolveStatus::kNumericalError;
         result.message = "non-finite cost or derivatives";
@@ -72,6 +86,17 @@ class Iteration {
         if (!at_lower && !at_upper) free_[free_count++] = i;
       }
       newton_direction(free_count, result);
+
+      // A full step that no longer moves u beyond rounding cannot improve it.
+      trial_ = (u_ + d_).cwiseMax(lower).cwiseMin(upper);
+      if ((trial_ - u_).cwiseAbs().maxCoeff() <= kRoundingStep) {
+        result.status = SolveStatus::kConverged;
+        result.message =
+            "converged to rounding: the Newton step is below 8 eps (projected "
+            "gradient " +
+            std::to_string(pg) + ")";
+        break;
+      }
 
       // Armijo search along the projection arc P(u + alpha d); the decrease
       // expected is alpha (-g_F . d_F) on the free variables plus g . (u - u(alpha))
@@ -119,9 +144,10 @@ class Iteration {
     return std::find(free_.data(), free_.data() + free_count, i) != free_.data() + free_count;
   }
 
-  // d_F = -(H_FF + tau I)^-1 g_F with the smallest tau of the sequence 0,
-  // beta, 2 beta, ... that makes the Cholesky factorisation succeed (Nocedal
-  // and Wright, Alg. 3.3); d_A = -g_A / H_ii, a scaled gradient step.
+  // d_F = -(H_FF + tau I)^-1 g_F with the first tau of the sequence 0 (or
+  // beta - min diagonal), then times 4, that makes the Cholesky factorisation
+  // succeed (Nocedal and Wright, Alg. 3.3); d_A = -g_A / H_ii, a scaled
+  // gradient step.
   void newton_direction(int free_count, SolveResult& result) {
     for (int i = 0; i < n_; ++i) {
       const double curvature = H_(i, i) > 0.0 ? H_(i, i) : 1.0;
@@ -133,7 +159,9 @@ class Iteration {
     }
     auto reduced = reduced_.topLeftCorner(free_count, free_count);
     const double min_diagonal = reduced.diagonal().minCoeff();
-    const double beta = std::max(1e-3 * reduced.diagonal().cwiseAbs().maxCoeff(), 1e-12);
+    // A small start for tau: the diagonal spans decades here, and a tau of
+    // 1e-3 of its largest entry would flatten the weakly curved directions.
+    const double beta = std::max(1e-8 * reduced.diagonal().cwiseAbs().maxCoeff(), 1e-12);
     double tau = min_diagonal > 0.0 ? 0.0 : beta - min_diagonal;
     for (;;) {
       auto factor = factor_.topLeftCorner(free_count, free_count);
@@ -147,7 +175,7 @@ class Iteration {
         for (int a = 0; a < free_count; ++a) d_[free_[a]] = rhs[a];
         break;
       }
-      tau = std::max(2.0 * tau, beta);
+      tau = std::max(4.0 * tau, beta);
     }
     if (tau > 0.0) ++result.safeguarded_steps;
   }

@@ -9,10 +9,13 @@ endfunction()
 hst_test(test_core
   core/model_test.cpp
   core/ocp_derivatives_test.cpp
+  core/shift_test.cpp
 )
 hst_test(test_solvers
   solvers/coordinate_newton_test.cpp
   solvers/registry_test.cpp
+  solvers/solver_comparison_test.cpp
+  solvers/back_end_options_test.cpp
 )
 hst_test(test_benchmarks
   benchmarks/instance_file_test.cpp

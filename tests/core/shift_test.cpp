@@ -1,0 +1,22 @@
+#include "core/shift.hpp"
+
+#include <gtest/gtest.h>
+
+namespace hst {
+namespace {
+
+TEST(Shifted, MovesEachHalfForwardAndRepeatsItsLastInput) {
+  Eigen::VectorXd u(6);
+  u << 0.4, 0.5, 0.6, -0.1, 0.2, 0.3;
+  Eigen::VectorXd expected(6);
+  expected << 0.5, 0.6, 0.6, 0.2, 0.3, 0.3;
+  EXPECT_EQ(shifted(u), expected);
+}
+
+TEST(Shifted, HorizonOneIsUnchanged) {
+  const Eigen::Vector2d u(0.7, -0.2);
+  EXPECT_EQ(shifted(u), Eigen::VectorXd(u));
+}
+
+}  // namespace
+}  // namespace hst

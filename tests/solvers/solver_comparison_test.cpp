@@ -1,0 +1,131 @@
+// One test body for every registered solver: on the fixed instance set, the
+// cost is within the configuration's documented tolerance of a tight Ipopt
+// reference (README, "Accuracy"), and the bounds hold to 1e-12.
+#include <gtest/gtest.h>
+
+#include <cfloat>
+#include <set>
+
+#include "instance_set.hpp"
+
+namespace hst {
+namespace {
+
+using testing_support::instance_set;
+
+struct SolverCase {
+  const char* name;
+  const char* solver;
+  const char* options;  // YAML
+  bool warm;            // start near the reference solution (see near_start)
+  double tolerance;     // worst relative cost gap allowed (documented)
+  bool always_succeeds;
+};
+
+void PrintTo(const SolverCase& c, std::ostream* out) { *out << c.name; }
+
+// A warm start as a closed loop would give it: within 0.05 of the optimum
+// in every input (a fixed draw), projected onto the bounds.
+Eigen::VectorXd near_start(const Ocp& ocp, const Eigen::VectorXd& optimum) {
+  std::mt19937 rng(static_cast<unsigned>(optimum.size()));
+  std::uniform_real_distribution<double> offset(-0.05, 0.05);
+  Eigen::VectorXd u = optimum;
+  for (Eigen::Index i = 0; i < u.size(); ++i) u[i] += offset(rng);
+  return ocp.project(u);
+}
+
+class EverySolver : public testing::TestWithParam<SolverCase> {};
+
+TEST_P(EverySolver, MatchesTheIpoptReferenceWithinItsTolerance) {
+  const SolverCase& c = GetParam();
+  const auto solver = make_solver(c.solver, YAML::Load(c.options));
+  double worst = 0.0;
+  int failures = 0;
+  for (const auto& instance : instance_set()) {
+    const Ocp& ocp = *instance.ocp;
+    const double reference = instance.reference.cost;
+    const std::optional<Eigen::VectorXd> start =
+        c.warm ? std::optional(near_start(ocp, instance.reference.u)) : std::nullopt;
+    const SolveResult result = solver->solve(ocp, start);
+    const double gap = (result.cost - reference) / std::abs(reference);
+    worst = std::max(worst, gap);
+    failures += !is_success(result.status);
+    EXPECT_LE(result.max_bound_violation, 1e-12) << instance.name;
+    EXPECT_LE(gap, c.tolerance) << instance.name << ": " << result.message;
+    if (c.always_succeeds) {
+      EXPECT_TRUE(is_success(result.status)) << instance.name << ": " << result.message;
+    }
+  }
+  RecordProperty("worst_relative_gap", std::to_string(worst));
+  std::cout << c.name << ": worst relative gap " << worst << ", " << failures << " unsuccessful of "
+            << instance_set().size() << "\n";
+}
+
+// Tolerances: the worst gap measured on this set, rounded up by about an
+// order of magnitude (README, "Accuracy").
+INSTANTIATE_TEST_SUITE_P(
+    Registered, EverySolver,
+    testing::Values(
+        SolverCase{"ipopt_cold", "ipopt", "{}", false, 1e-9, true},
+        SolverCase{"ipopt_warm", "ipopt", "{}", true, 1e-9, true},
+        SolverCase{"projected_newton_cold", "projected_newton", "{}", false, 1e-9, true},
+        SolverCase{"projected_newton_warm", "projected_newton", "{}", true, 1e-9, true},
+        SolverCase{"coordinate_newton_paper_cold", "coordinate_newton", "{sweeps: 10}", false, 5e4,
+                   true},
+        SolverCase{"coordinate_newton_paper_warm", "coordinate_newton",
+                   "{sweeps: 10, initial_guess: warm_start}", true, 3e3, true},
+        SolverCase{"nlopt_tnewton_cold", "nlopt", "{algorithm: LD_TNEWTON_PRECOND_RESTART}", false,
+                   0.1, true},
+        SolverCase{"nlopt_slsqp_cold", "nlopt", "{algorithm: LD_SLSQP}", false, 1e-6, true},
+        SolverCase{"nlopt_slsqp_warm", "nlopt", "{algorithm: LD_SLSQP}", true, 1e-9, true},
+        SolverCase{"nlopt_lbfgs_cold", "nlopt", "{algorithm: LD_LBFGS}", false, 0.2, true},
+        SolverCase{"nlopt_lbfgs_warm", "nlopt", "{algorithm: LD_LBFGS}", true, 2e-5, true},
+        SolverCase{"nlopt_mma_warm", "nlopt", "{algorithm: LD_MMA}", true, 1.0, false},
+        SolverCase{"nlopt_ccsaq_warm", "nlopt", "{algorithm: LD_CCSAQ}", true, 1.0, false},
+        SolverCase{"nlopt_bobyqa_warm", "nlopt", "{algorithm: LN_BOBYQA}", true, 10.0, false},
+        SolverCase{"nlopt_cobyla_warm", "nlopt", "{algorithm: LN_COBYLA}", true, 600.0, false},
+        SolverCase{"nlopt_sbplx_warm", "nlopt", "{algorithm: LN_SBPLX}", true, 100.0, false}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(InstanceSet, CoversTheIssueMatrix) {
+  const auto& set = instance_set();
+  EXPECT_GE(set.size(), 50u);
+  int interior = 0, bound_active = 0;
+  std::set<int> horizons;
+  std::set<Objective> objectives;
+  std::set<Discretisation> discretisations;
+  for (const auto& instance : set) {
+    ASSERT_TRUE(is_success(instance.reference.status)) << instance.name;
+    (instance.active_bounds == 0 ? interior : bound_active)++;
+    horizons.insert(instance.ocp->horizon());
+    objectives.insert(instance.ocp->definition().cost.objective);
+    discretisations.insert(instance.ocp->definition().discretisation);
+  }
+  EXPECT_GE(interior, 6);
+  EXPECT_GE(bound_active, 50);
+  EXPECT_TRUE(horizons.count(3) && horizons.count(5) && horizons.count(10));
+  EXPECT_EQ(objectives.size(), 2u);
+  EXPECT_EQ(discretisations.size(), 3u);
+}
+
+TEST(ProjectedNewton, ReachesTheProjectedGradientTolerance) {
+  // 1e-8 absolute, or the rounding floor of double precision where that is
+  // higher: about eps times the reduced Hessian's norm (the paper's torque
+  // weights put it near 1e-4).
+  const auto solver = make_solver("projected_newton", YAML::Load("{tolerance: 1e-8}"));
+  for (const auto& instance : instance_set()) {
+    const Ocp& ocp = *instance.ocp;
+    const SolveResult result = solver->solve(ocp);
+    Eigen::VectorXd g;
+    Eigen::MatrixXd H;
+    ocp.cost_gradient_hessian(result.u, g, H);
+    const double floor = 16.0 * DBL_EPSILON * H.norm();
+    EXPECT_LE(result.projected_gradient_norm, std::max(1e-8, floor))
+        << instance.name << ": " << result.message;
+    std::cout << instance.name << " pg " << result.projected_gradient_norm << " floor " << floor
+              << " iterations " << result.iterations << " " << result.message << "\n";
+  }
+}
+
+}  // namespace
+}  // namespace hst
