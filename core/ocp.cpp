@@ -16,18 +16,15 @@ void require(bool condition, const std::string& message) {
 }
 
 void require_size(Eigen::Index size, int expected, const char* what) {
-  require(size == expected, std::string(what) + " has size " + std::to_string(size) +
-                                ", expected 2N = " + std::to_string(expected));
+  if (size == expected) return;  // the message is built only when needed: this is a hot path
+  throw std::invalid_argument(std::string(what) + " has size " + std::to_string(size) +
+                              ", expected 2N = " + std::to_string(expected));
 }
 
 }  // namespace
 
 OcpWorkspace::OcpWorkspace(int horizon)
-    : steps_(horizon),
-      sensitivity_(4, 2 * horizon),
-      z_sensitivity_(6, 2 * horizon),
-      weighted_(6, 2 * horizon),
-      hessian_(2 * horizon, 2 * horizon) {}
+    : steps_(horizon), sensitivities_(horizon), weighted_(horizon) {}
 
 Ocp::Ocp(OcpDefinition definition)
     : definition_(std::move(definition)), coefficients_(definition_.parameters) {
@@ -134,40 +131,45 @@ double Ocp::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRe
   require_size(hessian.cols(), 2 * horizon(), "hessian columns");
   // With S_k = dx_k/dU, Z_k = dz_k/dU = [S_k-1; E_k], G_k the stage Hessian
   // and H_k,i the Hessian of step output i, the exact Hessian is
-  //   sum_k Z_k^T (A_k^T G_k A_k + sum_i mu_k,i H_k,i) Z_k,  A_k = dF/dz.
+  //   sum_k Z_k^T M_k Z_k,  M_k = A_k^T G_k A_k + sum_i mu_k,i H_k,i,  A_k = dF/dz.
   // Only the dp and omega outputs have a Hessian (rows alpha are linear).
+  // Z_k has one 6 x 2 block per input step i <= k ([S_k-1,i; 0] for i < k,
+  // [0; I] for i = k), so the sum is built from fixed-size 2 x 2 blocks.
   const double J = differentiate_steps<true>(u, workspace);
   const int N = horizon();
-  auto& S = workspace.sensitivity_;
-  auto& Z = workspace.z_sensitivity_;
-  auto& MZ = workspace.weighted_;
-  auto& H = workspace.hessian_;
-  S.setZero();
-  Z.setZero();
-  H.setZero();
+  auto& S = workspace.sensitivities_;  // S[i] = d x_k / d u_i+1 (4 x 2)
+  auto& W = workspace.weighted_;       // W[i] = M_k Z_k,i (6 x 2)
+  hessian.setZero();
   for (int k = 1; k <= N; ++k) {
     const OcpWorkspace::Step& step = workspace.steps_[k - 1];
-    const int active = 2 * k;  // inputs 1..k, time-major
-    Z.topLeftCorner(4, active) = S.leftCols(active);
-    if (k > 1) Z.block<2, 2>(4, active - 4).setZero();  // E_k: only the inputs of step k
-    Z(4, active - 2) = 1.0;
-    Z(5, active - 1) = 1.0;
     const Matrix6 M = step.jacobian.transpose() * step.stage_hessian * step.jacobian +
                       step.adjoint[kPressure] * step.hessian_dp +
                       step.adjoint[kOmegaM] * step.hessian_omega;
-    MZ.leftCols(active).noalias() = M * Z.leftCols(active);
-    H.topLeftCorner(active, active).noalias() +=
-        Z.leftCols(active).transpose() * MZ.leftCols(active);
-    S.leftCols(active).noalias() = step.jacobian * Z.leftCols(active);
+    for (int i = 0; i < k - 1; ++i) W[i].noalias() = M.leftCols<4>() * S[i];
+    W[k - 1] = M.rightCols<2>();
+    for (int j = 0; j < k; ++j) {
+      for (int i = 0; i <= j; ++i) {
+        // Z_k,i^T W_j, with Z_k,i = [S_i; 0] or [0; I].
+        const Eigen::Matrix2d block = i < k - 1
+                                          ? Eigen::Matrix2d(S[i].transpose() * W[j].topRows<4>())
+                                          : Eigen::Matrix2d(W[j].bottomRows<2>());
+        for (int a = 0; a < 2; ++a) {
+          for (int b = 0; b < 2; ++b) hessian(a * N + i, b * N + j) += block(a, b);
+        }
+      }
+    }
+    for (int i = 0; i < k - 1; ++i) S[i] = step.jacobian.leftCols<4>() * S[i];
+    S[k - 1] = step.jacobian.rightCols<2>();
     gradient[k - 1] = step.jacobian.col(4).dot(step.adjoint);
     gradient[N + k - 1] = step.jacobian.col(5).dot(step.adjoint);
   }
-  // Back from time-major to the order of eq. 14.
-  const auto index = [N](int time_major) {
-    return time_major % 2 == 0 ? time_major / 2 : N + time_major / 2;
-  };
-  for (int j = 0; j < 2 * N; ++j) {
-    for (int i = 0; i < 2 * N; ++i) hessian(index(i), index(j)) = H(i, j);
+  // Blocks were added for i <= j only.
+  for (int j = 0; j < N; ++j) {
+    for (int i = 0; i < j; ++i) {
+      for (int a = 0; a < 2; ++a) {
+        for (int b = 0; b < 2; ++b) hessian(b * N + j, a * N + i) = hessian(a * N + i, b * N + j);
+      }
+    }
   }
   return J;
 }

@@ -48,12 +48,9 @@ class OcpWorkspace {
     State<double> adjoint;  // dJ/dx_k
   };
   std::vector<Step> steps_;
-  // In time-major order [u_M,1, u_P,1, u_M,2, ...], where the inputs that
-  // influence x_k are the first 2k: a contiguous block.
-  Eigen::Matrix<double, 4, Eigen::Dynamic> sensitivity_;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> z_sensitivity_;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> weighted_;
-  Eigen::MatrixXd hessian_;
+  // Per input step: d x_k / d u_i (4 x 2), and M_k times its block of dz_k/dU.
+  std::vector<Eigen::Matrix<double, 4, 2>> sensitivities_;
+  std::vector<Eigen::Matrix<double, 6, 2>> weighted_;
 };
 
 class Ocp {

@@ -109,4 +109,38 @@ StepJet<kSecondOrder> dynamics_jet(const ModelCoefficients& c, const StepJet<kSe
   return k;
 }
 
+// dynamics_jet at the seed z itself (d x/dz = [I 0], no second derivative):
+// the chain rule collapses to the model derivatives, without the outer
+// products. Every step starts here, so it is worth the special case.
+template <bool kSecondOrder>
+StepJet<kSecondOrder> dynamics_jet_at_seed(const ModelCoefficients& c, const State<double>& x,
+                                           const Input<double>& u, const Exogenous& e) {
+  const Displacements<double> d = displacements(c, x);
+  const ModelDerivatives m = model_derivatives(c, x, d, e.omega_P, e.q_U);
+  StepJet<kSecondOrder> k;
+  k.value = dynamics(c, x, d, u, e.omega_P, e.q_U, e.tau_U);
+  k.jacobian.setZero();
+  k.jacobian(kAlphaM, kAlphaM) = -c.inv_T_uM;
+  k.jacobian(kAlphaM, 4) = c.gain_uM;
+  k.jacobian(kAlphaP, kAlphaP) = -c.inv_T_uP;
+  k.jacobian(kAlphaP, 5) = c.gain_uP;
+  k.jacobian(kPressure, kAlphaM) = m.rate_d_alpha_M;
+  k.jacobian(kPressure, kAlphaP) = m.rate_d_alpha_P;
+  k.jacobian(kPressure, kOmegaM) = m.rate_d_omega;
+  k.jacobian(kOmegaM, kAlphaM) = c.inv_J_V * m.torque.d_alpha_M;
+  k.jacobian(kOmegaM, kPressure) = c.inv_J_V * m.torque.d_dp;
+  k.jacobian(kOmegaM, kOmegaM) = -c.damping;
+  if constexpr (kSecondOrder) {
+    k.hessian_dp.setZero();
+    k.hessian_dp(kAlphaM, kAlphaM) = m.rate_d_alpha_M_alpha_M;
+    k.hessian_dp(kAlphaP, kAlphaP) = m.rate_d_alpha_P_alpha_P;
+    k.hessian_dp(kAlphaM, kOmegaM) = k.hessian_dp(kOmegaM, kAlphaM) = m.rate_d_alpha_M_omega;
+    k.hessian_omega.setZero();
+    k.hessian_omega(kAlphaM, kAlphaM) = c.inv_J_V * m.torque.d_alpha_M_alpha_M;
+    k.hessian_omega(kAlphaM, kPressure) = k.hessian_omega(kPressure, kAlphaM) =
+        c.inv_J_V * m.torque.d_alpha_M_dp;
+  }
+  return k;
+}
+
 }  // namespace hst

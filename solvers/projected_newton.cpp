@@ -26,11 +26,12 @@ class Iteration {
   using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
   using Indices = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMax, 1>;
 
-  Iteration(const Ocp& ocp, const ProjectedNewtonOptions& options)
-      : ocp_(ocp),
-        options_(options),
-        n_(ocp.num_variables()),
-        workspace_(ocp.horizon()),
+  // Storage for OCPs of this horizon, kept by the solver from one solve to
+  // the next (the closed loop solves the same size again and again).
+  Iteration(int horizon, const ProjectedNewtonOptions& options)
+      : options_(options),
+        n_(2 * horizon),
+        workspace_(horizon),
         u_(n_),
         g_(n_),
         d_(n_),
@@ -41,31 +42,38 @@ class Iteration {
         rhs_(n_),
         H_(n_, n_) {}
 
-  void run(Eigen::VectorXd& u, const SolveBudget& budget, Clock::time_point start,
+  int horizon() const { return workspace_.horizon(); }
+
+  void run(const Ocp& ocp, Eigen::VectorXd& u, const SolveBudget& budget, Clock::time_point start,
            SolveResult& result) {
-    const Eigen::VectorXd& lower = ocp_.lower_bounds();
-    const Eigen::VectorXd& upper = ocp_.upper_bounds();
+    ocp_ = &ocp;
+    const Eigen::VectorXd& lower = ocp_->lower_bounds();
+    const Eigen::VectorXd& upper = ocp_->upper_bounds();
     u_ = u;
-    double J = evaluate(result);
+    // The gradient alone decides convergence, so the Hessian is evaluated
+    // only where a step follows; the floor test uses the latest Hessian.
+    double J = evaluate_gradient(result);
+    double hessian_norm = std::numeric_limits<double>::quiet_NaN();
     const int max_iterations = std::min(options_.max_iterations, budget.max_iterations);
-    for (;;) {
-      const double pg = ocp_.projected_gradient_norm(u_, g_);
-      if (pg <= options_.tolerance) {
-        result.status = SolveStatus::kConverged;
-        break;
-      }
+    const auto converged = [&](double pg) {
+      if (pg <= options_.tolerance) return true;
       // The gradient cannot be computed more exactly than about eps ||H||
       // (inputs are of order one): 1e-4 with the paper's torque weights.
-      const double floor = kFloorFactor * std::numeric_limits<double>::epsilon() * H_.norm();
-      if (pg <= floor) {
+      const double floor = kFloorFactor * std::numeric_limits<double>::epsilon() * hessian_norm;
+      if (!(pg <= floor)) return false;
+      // No numbers formatted here: that would cost more than an iteration.
+      result.message = "converged to the rounding floor: projected gradient <= 16 eps ||H||_F";
+      return true;
+    };
+    for (;;) {
+      const double pg = ocp_->projected_gradient_norm(u_, g_);
+      if (converged(pg)) {
         result.status = SolveStatus::kConverged;
-        result.message = "converged to the rounding floor: projected gradient " +
-                         std::to_string(pg) + " <= 16 eps ||H|| = " + std::to_string(floor);
         break;
       }
-      if (!std::isfinite(J) || !g_.allFinite() || !H_.allFinite()) {
+      if (!std::isfinite(J) || !g_.allFinite()) {
         result.status = SolveStatus::kNumericalError;
-        result.message = "non-finite cost or derivatives";
+        result.message = "non-finite cost or gradient";
         break;
       }
       if (result.iterations >= max_iterations) {
@@ -74,6 +82,17 @@ class Iteration {
       }
       if (std::chrono::duration<double>(Clock::now() - start).count() > budget.max_wall_time_s) {
         result.status = SolveStatus::kTimeLimit;
+        break;
+      }
+      evaluate_hessian(result);
+      hessian_norm = H_.norm();
+      if (!std::isfinite(hessian_norm)) {
+        result.status = SolveStatus::kNumericalError;
+        result.message = "non-finite Hessian";
+        break;
+      }
+      if (converged(pg)) {
+        result.status = SolveStatus::kConverged;
         break;
       }
 
@@ -112,7 +131,7 @@ class Iteration {
         for (int i = 0; i < n_; ++i) {
           if (!is_free(i, free_count)) expected += g_[i] * (u_[i] - trial_[i]);
         }
-        const double J_trial = ocp_.cost(trial_);
+        const double J_trial = ocp_->cost(trial_);
         ++result.cost_evaluations;
         if (J - J_trial >= options_.armijo * expected - noise) {
           accepted = true;
@@ -127,17 +146,22 @@ class Iteration {
       }
       u_ = trial_;
       ++result.iterations;
-      J = evaluate(result);
+      J = evaluate_gradient(result);
     }
     u = u_;
   }
 
  private:
-  double evaluate(SolveResult& result) {
+  double evaluate_gradient(SolveResult& result) {
     ++result.cost_evaluations;
     ++result.gradient_evaluations;
+    return ocp_->cost_gradient(u_, g_, workspace_);
+  }
+
+  // At the point of the last evaluate_gradient(): J and g come out the same.
+  void evaluate_hessian(SolveResult& result) {
     ++result.hessian_evaluations;
-    return ocp_.cost_gradient_hessian(u_, g_, H_, workspace_);
+    ocp_->cost_gradient_hessian(u_, g_, H_, workspace_);
   }
 
   bool is_free(int i, int free_count) const {
@@ -180,7 +204,7 @@ class Iteration {
     if (tau > 0.0) ++result.safeguarded_steps;
   }
 
-  const Ocp& ocp_;
+  const Ocp* ocp_ = nullptr;
   const ProjectedNewtonOptions& options_;
   int n_;
   OcpWorkspace workspace_;
@@ -196,8 +220,22 @@ constexpr int kFixedCapacity = 20;
 
 }  // namespace
 
+struct ProjectedNewton::Storage {
+  std::unique_ptr<Iteration<kFixedCapacity>> small;
+  std::unique_ptr<Iteration<Eigen::Dynamic>> large;
+};
+
 ProjectedNewton::ProjectedNewton(ProjectedNewtonOptions options)
-    : Solver("projected_newton"), options_(options) {}
+    : Solver("projected_newton"), options_(options), storage_(std::make_unique<Storage>()) {}
+
+ProjectedNewton::~ProjectedNewton() = default;
+
+template <typename Iteration>
+Iteration& storage_for(std::unique_ptr<Iteration>& slot, int horizon,
+                       const ProjectedNewtonOptions& options) {
+  if (!slot || slot->horizon() != horizon) slot = std::make_unique<Iteration>(horizon, options);
+  return *slot;
+}
 
 void ProjectedNewton::do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start,
                                const SolveBudget& budget, SolveResult& result) {
@@ -206,9 +244,9 @@ void ProjectedNewton::do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start
   result.u = ocp.project(warm ? *warm_start : Eigen::VectorXd::Zero(ocp.num_variables()));
   result.initial_guess = warm ? "warm_start" : "zeros";
   if (ocp.num_variables() <= kFixedCapacity) {
-    Iteration<kFixedCapacity>(ocp, options_).run(result.u, budget, start, result);
+    storage_for(storage_->small, ocp.horizon(), options_).run(ocp, result.u, budget, start, result);
   } else {
-    Iteration<Eigen::Dynamic>(ocp, options_).run(result.u, budget, start, result);
+    storage_for(storage_->large, ocp.horizon(), options_).run(ocp, result.u, budget, start, result);
   }
   if (result.message.empty()) {
     result.message = std::string(to_string(result.status)) + " after " +

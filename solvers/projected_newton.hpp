@@ -32,6 +32,7 @@ struct ProjectedNewtonOptions {
 class ProjectedNewton final : public Solver {
  public:
   explicit ProjectedNewton(ProjectedNewtonOptions options);
+  ~ProjectedNewton() override;
   const ProjectedNewtonOptions& options() const { return options_; }
 
  protected:
@@ -40,6 +41,8 @@ class ProjectedNewton final : public Solver {
 
  private:
   ProjectedNewtonOptions options_;
+  struct Storage;  // iteration storage, reused while the horizon stays the same
+  std::unique_ptr<Storage> storage_;
 };
 
 std::unique_ptr<Solver> make_projected_newton(YamlMap& options);

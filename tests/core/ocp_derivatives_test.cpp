@@ -117,6 +117,20 @@ TEST_P(HandDerivedDerivatives, MatchAutomaticDifferentiation) {
 INSTANTIATE_TEST_SUITE_P(AllVariants, HandDerivedDerivatives, testing::ValuesIn(all_cases()),
                          case_name);
 
+TEST(StepJet, SeedShortcutEqualsTheGeneralChainRule) {
+  std::mt19937 rng(3);
+  const OcpDefinition d =
+      testing_support::random_definition(rng, Objective::kTorque, Discretisation::kHeun, 1);
+  const ModelCoefficients c(d.parameters);
+  const Input<double> u(0.8, 0.4);
+  const auto general = dynamics_jet(c, StepJet<true>::seed(d.x0), u, d.exogenous);
+  const auto shortcut = dynamics_jet_at_seed<true>(c, d.x0, u, d.exogenous);
+  EXPECT_EQ(shortcut.value, general.value);
+  EXPECT_TRUE(shortcut.jacobian.isApprox(general.jacobian, 1e-15));
+  EXPECT_TRUE(shortcut.hessian_dp.isApprox(general.hessian_dp, 1e-15));
+  EXPECT_TRUE(shortcut.hessian_omega.isApprox(general.hessian_omega, 1e-15));
+}
+
 TEST(Ocp, WorkspaceOfAnotherHorizonIsRejected) {
   OcpDefinition d;
   d.reference = Eigen::VectorXd::Constant(5, 50.0);

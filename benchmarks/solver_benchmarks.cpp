@@ -1,0 +1,152 @@
+// Every solver on fixed OCP instances at N = 5 (Euler-Heun), cold (from the
+// projected zero input) and warm (the previous step's solution shifted, the
+// state advanced one step along it, as in a closed loop). Counters: cost,
+// relative gap to an Ipopt reference at tol 1e-10, iterations, evaluations,
+// projected-gradient norm. After the run, the ratio of Ipopt's median time to
+// each solver's, from the same run, is printed per instance and start.
+//
+//   hst_solver_benchmarks --benchmark_repetitions=5
+//       --benchmark_out=solvers.json --benchmark_out_format=json
+#include <benchmark/benchmark.h>
+
+#include <iomanip>
+#include <iostream>
+#include <map>
+
+#include "core/shift.hpp"
+#include "solvers/registry.hpp"
+
+namespace hst {
+namespace {
+
+struct Instance {
+  std::string name;
+  Ocp ocp;
+  Eigen::VectorXd warm_start;  // previous step's solution, shifted
+  double reference_cost;
+};
+
+// One closed-loop step: from x0 (at rest with the inputs `u_held`), the
+// reference ramps by `rate` per step; the previous step's optimum, shifted,
+// and the state one step along it give the warm-start instance.
+Instance make_instance(const std::string& name, Objective objective, const State<double>& x0,
+                       double reference_start, double rate) {
+  OcpDefinition previous;
+  previous.cost.objective = objective;
+  previous.cost.weights = paper_simulation_weights(objective);
+  previous.x0 = x0;
+  previous.exogenous = {.omega_P = 73.3, .q_U = 1e-12 * x0[kPressure], .tau_U = 7.0};
+  previous.reference.resize(5);
+  for (int k = 0; k < 5; ++k) previous.reference[k] = reference_start + rate * (k + 1);
+  const auto reference = make_solver("ipopt", YAML::Load("{tolerance: 1e-10}"));
+  const Ocp previous_ocp(previous);
+  const Eigen::VectorXd previous_u = reference->solve(previous_ocp).u;
+
+  OcpDefinition current = previous;
+  current.x0 = previous_ocp.predict(previous_u).front();
+  current.reference.array() += rate;
+  Ocp ocp(current);
+  const double cost = reference->solve(ocp).cost;
+  return {name, std::move(ocp), shifted(previous_u), cost};
+}
+
+const std::vector<Instance>& instances() {
+  static const std::vector<Instance> set = {
+      make_instance("velocity_range1", Objective::kVelocity, State<double>(1.0, 0.55, 1.5e6, 40.0),
+                    40.0, 0.3),
+      make_instance("velocity_transition", Objective::kVelocity,
+                    State<double>(1.0, 0.95, 2.0e6, 70.0), 70.0, 0.3),
+      make_instance("velocity_range2", Objective::kVelocity, State<double>(0.7, 1.0, 2.7e6, 105.0),
+                    105.0, 0.3),
+      make_instance("torque", Objective::kTorque, State<double>(1.0, 0.7, 2.2e6, 50.0), 9.3, 0.02),
+  };
+  return set;
+}
+
+struct SolverConfig {
+  const char* label;
+  const char* solver;
+  const char* options;
+};
+
+constexpr SolverConfig kConfigs[] = {
+    {"coordinate_newton_10", "coordinate_newton", "{sweeps: 10, initial_guess: warm_start}"},
+    {"projected_newton", "projected_newton", "{tolerance: 1e-8}"},
+    {"ipopt", "ipopt", "{}"},
+    {"nlopt_slsqp", "nlopt", "{algorithm: LD_SLSQP}"},
+    {"nlopt_lbfgs", "nlopt", "{algorithm: LD_LBFGS}"},
+    {"nlopt_bobyqa", "nlopt", "{algorithm: LN_BOBYQA}"},
+};
+
+void solve(benchmark::State& state, const SolverConfig& config, const Instance& instance,
+           bool warm) {
+  const auto solver = make_solver(config.solver, YAML::Load(config.options));
+  const std::optional<Eigen::VectorXd> start =
+      warm ? std::optional(instance.warm_start) : std::nullopt;
+  SolveResult result;
+  for (auto _ : state) {
+    result = solver->solve(instance.ocp, start);
+    benchmark::DoNotOptimize(result.u.data());
+  }
+  if (result.u.size() != instance.ocp.num_variables() || result.max_bound_violation > 1e-12) {
+    state.SkipWithError("no feasible point returned");
+  }
+  state.counters["cost"] = result.cost;
+  state.counters["gap"] = (result.cost - instance.reference_cost) / instance.reference_cost;
+  state.counters["iterations"] = result.iterations;
+  state.counters["cost_evals"] = result.cost_evaluations;
+  state.counters["grad_evals"] = result.gradient_evaluations;
+  state.counters["hess_evals"] = result.hessian_evaluations;
+  state.counters["pg_norm"] = result.projected_gradient_norm;
+  state.counters["success"] = is_success(result.status);
+}
+
+// Prints the console report and keeps the medians for the ratio table.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      if (run.aggregate_name == "median") medians_[run.run_name.str()] = run.GetAdjustedRealTime();
+    }
+  }
+
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    if (medians_.empty()) return;
+    std::cout << "\nIpopt median time / solver median time (same run):\n";
+    for (const auto& [name, time] : medians_) {
+      const auto slash = name.find('/');
+      const std::string case_name = name.substr(slash + 1);
+      const auto ipopt = medians_.find("ipopt/" + case_name);
+      if (ipopt == medians_.end() || name.rfind("ipopt/", 0) == 0) continue;
+      std::cout << "  " << std::left << std::setw(50) << name << std::right << std::setw(9)
+                << std::fixed << std::setprecision(1) << ipopt->second / time << "x\n";
+    }
+  }
+
+ private:
+  std::map<std::string, double> medians_;
+};
+
+}  // namespace
+}  // namespace hst
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  for (const hst::SolverConfig& config : hst::kConfigs) {
+    for (const hst::Instance& instance : hst::instances()) {
+      for (const bool warm : {false, true}) {
+        const std::string name =
+            std::string(config.label) + "/" + instance.name + (warm ? "/warm" : "/cold");
+        benchmark::RegisterBenchmark(name.c_str(), [&config, &instance, warm](benchmark::State& s) {
+          hst::solve(s, config, instance, warm);
+        })->Unit(benchmark::kMicrosecond);
+      }
+    }
+  }
+  hst::RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
