@@ -9,19 +9,30 @@
 
 namespace hst::testing_support {
 
-inline OcpDefinition random_definition(std::mt19937& rng, Objective objective,
-                                       Discretisation discretisation, int horizon) {
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const auto between = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+// A uniform draw in [lo, hi).
+inline double between(std::mt19937& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+
+// The paper's problem with its simulation weights; state and references unset.
+inline OcpDefinition paper_definition(Objective objective, Discretisation discretisation,
+                                      int horizon) {
   OcpDefinition d;
   d.cost.objective = objective;
   d.cost.weights = paper_simulation_weights(objective);
   d.horizon = horizon;
   d.discretisation = discretisation;
+  d.reference.resize(horizon);
+  return d;
+}
+
+inline OcpDefinition random_definition(std::mt19937& rng, Objective objective,
+                                       Discretisation discretisation, int horizon) {
+  const auto between = [&](double lo, double hi) { return testing_support::between(rng, lo, hi); };
+  OcpDefinition d = paper_definition(objective, discretisation, horizon);
   d.x0 << between(0.4, 1.0), between(-0.2, 1.0), between(5e5, 6e6), between(10.0, 200.0);
   d.exogenous = {
       .omega_P = between(65.0, 80.0), .q_U = between(0.0, 5e-6), .tau_U = between(0.0, 9.0)};
-  d.reference.resize(horizon);
   const double start =
       objective == Objective::kVelocity ? between(20.0, 200.0) : between(6.0, 13.0);
   const double slope = objective == Objective::kVelocity ? between(-2.0, 2.0) : between(-0.2, 0.2);
@@ -36,13 +47,8 @@ inline OcpDefinition random_definition(std::mt19937& rng, Objective objective,
 // from the current output by up to about 10 per cent over the horizon.
 inline OcpDefinition operating_point_definition(std::mt19937& rng, Objective objective,
                                                 Discretisation discretisation, int horizon) {
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const auto between = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
-  OcpDefinition d;
-  d.cost.objective = objective;
-  d.cost.weights = paper_simulation_weights(objective);
-  d.horizon = horizon;
-  d.discretisation = discretisation;
+  const auto between = [&](double lo, double hi) { return testing_support::between(rng, lo, hi); };
+  OcpDefinition d = paper_definition(objective, discretisation, horizon);
   const HstParameters& p = d.parameters;
   const double alpha_M = between(0.35, 1.0);
   const double alpha_P = between(0.15, 1.0);
@@ -59,16 +65,15 @@ inline OcpDefinition operating_point_definition(std::mt19937& rng, Objective obj
   d.exogenous = {.omega_P = omega_P, .q_U = kLeakage * dp, .tau_U = kFriction};
   const double output = objective == Objective::kVelocity ? omega : p.V_M * sin_M * dp;
   const double target = output * between(0.9, 1.1);
-  d.reference.resize(horizon);
   for (int k = 0; k < horizon; ++k) d.reference[k] = output + (target - output) * (k + 1) / horizon;
   return d;
 }
 
 inline Eigen::VectorXd random_interior_point(std::mt19937& rng, const Ocp& ocp) {
-  std::uniform_real_distribution<double> unit(0.05, 0.95);
   Eigen::VectorXd u(ocp.num_variables());
   for (int i = 0; i < u.size(); ++i) {
-    u[i] = ocp.lower_bounds()[i] + unit(rng) * (ocp.upper_bounds()[i] - ocp.lower_bounds()[i]);
+    u[i] = ocp.lower_bounds()[i] +
+           between(rng, 0.05, 0.95) * (ocp.upper_bounds()[i] - ocp.lower_bounds()[i]);
   }
   return u;
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "../core/random_instances.hpp"
+#include "config_errors.hpp"
 #include "solvers/ipopt_solver.hpp"
 #include "solvers/nlopt_solver.hpp"
 #include "solvers/projected_newton.hpp"
@@ -11,17 +12,10 @@
 namespace hst {
 namespace {
 
-std::string error_of(const std::string& name, const std::string& options_yaml) {
-  try {
-    make_solver(name, YAML::Load(options_yaml));
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using testing_support::solver_error;
 
 void expect_error(const std::string& name, const std::string& options, const std::string& part) {
-  const std::string message = error_of(name, options);
+  const std::string message = solver_error(name, options);
   EXPECT_NE(message.find(part), std::string::npos) << name << " " << options << ": " << message;
 }
 

@@ -4,19 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include "config_errors.hpp"
 #include "solvers/coordinate_newton.hpp"
 
 namespace hst {
 namespace {
 
-std::string error_of(const std::string& name, const std::string& options_yaml) {
-  try {
-    make_solver(name, YAML::Load(options_yaml));
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing_support::solver_error;
 
 TEST(Registry, BuildsCoordinateNewtonWithItsOptions) {
   const auto solver = make_solver(
@@ -39,31 +33,32 @@ TEST(Registry, EmptyOptionsGiveThePaperDefaults) {
 }
 
 TEST(Registry, UnknownSolverSuggestsTheClosestName) {
-  const std::string message = error_of("coordinate_newtn", "{}");
+  const std::string message = solver_error("coordinate_newtn", "{}");
   EXPECT_NE(message.find("solver.name"), std::string::npos) << message;
   EXPECT_NE(message.find("did you mean 'coordinate_newton'"), std::string::npos) << message;
 }
 
 TEST(Registry, UnknownOptionIsNamedWithASuggestion) {
-  const std::string message = error_of("coordinate_newton", "{sweps: 3}");
+  const std::string message = solver_error("coordinate_newton", "{sweps: 3}");
   EXPECT_NE(message.find("solver.options.sweps"), std::string::npos) << message;
   EXPECT_NE(message.find("did you mean 'sweeps'"), std::string::npos) << message;
 }
 
 TEST(Registry, IllTypedOrOutOfRangeOptionsAreRejected) {
-  EXPECT_NE(error_of("coordinate_newton", "{sweeps: ten}").find("expected an integer"),
+  EXPECT_NE(solver_error("coordinate_newton", "{sweeps: ten}").find("expected an integer"),
             std::string::npos);
-  EXPECT_NE(error_of("coordinate_newton", "{sweeps: 2.5}").find("expected an integer"),
+  EXPECT_NE(solver_error("coordinate_newton", "{sweeps: 2.5}").find("expected an integer"),
             std::string::npos);
-  EXPECT_NE(error_of("coordinate_newton", "{sweeps: 0}").find("at least 1"), std::string::npos);
-  EXPECT_NE(error_of("coordinate_newton", "{perturbation: -1}").find("positive"),
+  EXPECT_NE(solver_error("coordinate_newton", "{sweeps: 0}").find("at least 1"), std::string::npos);
+  EXPECT_NE(solver_error("coordinate_newton", "{perturbation: -1}").find("positive"),
             std::string::npos);
-  EXPECT_NE(error_of("coordinate_newton", "{perturbation: .nan}").find("finite"),
+  EXPECT_NE(solver_error("coordinate_newton", "{perturbation: .nan}").find("finite"),
             std::string::npos);
-  EXPECT_NE(error_of("coordinate_newton", "{derivatives: adjoint}")
+  EXPECT_NE(solver_error("coordinate_newton", "{derivatives: adjoint}")
                 .find("expected central_difference or exact"),
             std::string::npos);
-  EXPECT_NE(error_of("coordinate_newton", "[1, 2]").find("expected a mapping"), std::string::npos);
+  EXPECT_NE(solver_error("coordinate_newton", "[1, 2]").find("expected a mapping"),
+            std::string::npos);
 }
 
 }  // namespace
