@@ -25,3 +25,4 @@ target_compile_definitions(test_benchmarks PRIVATE
   HSTBENCH_EXECUTABLE="$<TARGET_FILE:hstbench>"
   HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_benchmarks hstbench)
+hst_test(test_allocations solvers/allocation_test.cpp)

@@ -1,0 +1,50 @@
+// projected_newton allocates nothing in its iteration loop: the allocations
+// of a solve (the result, the framework's checks) do not grow with the
+// number of iterations. Counted by interposing malloc (glibc), so this file
+// is its own test program; sanitizer builds, which own malloc, skip it.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <random>
+
+#include "../core/random_instances.hpp"
+#include "solvers/registry.hpp"
+
+#if !defined(__SANITIZE_ADDRESS__)
+namespace {
+long allocations = 0;
+}
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* malloc(std::size_t size) {
+  ++allocations;
+  return __libc_malloc(size);
+}
+#endif
+
+namespace hst {
+namespace {
+
+TEST(ProjectedNewton, AllocatesNothingPerIteration) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "malloc belongs to the sanitizer here";
+#else
+  std::mt19937 rng(4);
+  const Ocp ocp(testing_support::operating_point_definition(rng, Objective::kVelocity,
+                                                            Discretisation::kHeun, 5));
+  const auto solver = make_solver("projected_newton", YAML::Node());
+  solver->solve(ocp);  // the first solve of a horizon sets up the storage
+  const auto count = [&](int max_iterations) {
+    const long before = allocations;
+    const SolveResult result = solver->solve(ocp, std::nullopt, {.max_iterations = max_iterations});
+    EXPECT_EQ(result.iterations, max_iterations);
+    return allocations - before;
+  };
+  const long one = count(1);
+  const long six = count(6);
+  EXPECT_GT(one, 0);  // the interposition works: the result vector at least
+  EXPECT_LE(six, one);
+#endif
+}
+
+}  // namespace
+}  // namespace hst
