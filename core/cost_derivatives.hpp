@@ -15,11 +15,9 @@ struct StageDerivatives {
   Eigen::Matrix4d hessian;
 };
 
-inline StageDerivatives stage_derivatives(const CostOptions& options, const ModelCoefficients& c,
-                                          const Exogenous& e, const State<double>& x,
-                                          double reference) {
-  const Displacements<double> d = displacements(c, x);
-  const ModelDerivatives m = model_derivatives(c, x, d, e.omega_P, e.q_U);
+// `m` holds the model derivatives at x (model_derivatives()).
+inline StageDerivatives stage_derivatives(const CostOptions& options, const State<double>& x,
+                                          const ModelDerivatives& m, double reference) {
   const CostWeights& w = options.weights;
   StageDerivatives s;
   s.gradient.setZero();

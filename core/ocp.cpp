@@ -79,15 +79,21 @@ HST_FLATTEN double Ocp::differentiate_steps(ConstVectorRef u, OcpWorkspace& work
                                 ", the OCP has " + std::to_string(N));
   }
   const OcpDefinition& d = definition_;
+  const Exogenous& e = d.exogenous;
+  // Each predicted state's displacements and model derivatives serve twice:
+  // for its stage cost and for the first stage of the next step.
   State<double> x = d.x0;
+  Displacements<double> at_x = displacements(coefficients_, x);
+  ModelDerivatives m = model_derivatives(coefficients_, x, at_x, e.omega_P, e.q_U);
   double J = 0.0;
   for (int k = 1; k <= N; ++k) {
     const Input<double> u_k(u[k - 1], u[N + k - 1]);
     const auto f = [&](const StepJet<kSecondOrder>& s) {
-      return dynamics_jet(coefficients_, s, u_k, d.exogenous);
+      return dynamics_jet(coefficients_, s, u_k, e);
     };
-    const auto next =
-        integrate_step(d.discretisation, f, StepJet<kSecondOrder>::seed(x), d.sampling_time_s);
+    const auto k1 = dynamics_jet_at_seed<kSecondOrder>(coefficients_, x, at_x, m, u_k, e);
+    const auto next = integrate_step(d.discretisation, f, StepJet<kSecondOrder>::seed(x), k1,
+                                     d.sampling_time_s);
     OcpWorkspace::Step& step = workspace.steps_[k - 1];
     step.jacobian = next.jacobian;
     if constexpr (kSecondOrder) {
@@ -95,8 +101,9 @@ HST_FLATTEN double Ocp::differentiate_steps(ConstVectorRef u, OcpWorkspace& work
       step.hessian_omega = next.hessian_omega;
     }
     x = next.value;
-    const StageDerivatives stage =
-        stage_derivatives(d.cost, coefficients_, d.exogenous, x, d.reference[k - 1]);
+    at_x = displacements(coefficients_, x);
+    m = model_derivatives(coefficients_, x, at_x, e.omega_P, e.q_U);
+    const StageDerivatives stage = stage_derivatives(d.cost, x, m, d.reference[k - 1]);
     J += stage.value;
     step.stage_gradient = stage.gradient;
     step.stage_hessian = stage.hessian;

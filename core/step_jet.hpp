@@ -112,11 +112,12 @@ StepJet<kSecondOrder> dynamics_jet(const ModelCoefficients& c, const StepJet<kSe
 // dynamics_jet at the seed z itself (d x/dz = [I 0], no second derivative):
 // the chain rule collapses to the model derivatives, without the outer
 // products. Every step starts here, so it is worth the special case.
+// `d` and `m` are the displacements and model derivatives at x.
 template <bool kSecondOrder>
 StepJet<kSecondOrder> dynamics_jet_at_seed(const ModelCoefficients& c, const State<double>& x,
-                                           const Input<double>& u, const Exogenous& e) {
-  const Displacements<double> d = displacements(c, x);
-  const ModelDerivatives m = model_derivatives(c, x, d, e.omega_P, e.q_U);
+                                           const Displacements<double>& d,
+                                           const ModelDerivatives& m, const Input<double>& u,
+                                           const Exogenous& e) {
   StepJet<kSecondOrder> k;
   k.value = dynamics(c, x, d, u, e.omega_P, e.q_U, e.tau_U);
   k.jacobian.setZero();

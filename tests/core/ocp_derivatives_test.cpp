@@ -124,7 +124,10 @@ TEST(StepJet, SeedShortcutEqualsTheGeneralChainRule) {
   const ModelCoefficients c(d.parameters);
   const Input<double> u(0.8, 0.4);
   const auto general = dynamics_jet(c, StepJet<true>::seed(d.x0), u, d.exogenous);
-  const auto shortcut = dynamics_jet_at_seed<true>(c, d.x0, u, d.exogenous);
+  const Displacements<double> at_x0 = displacements(c, d.x0);
+  const ModelDerivatives m =
+      model_derivatives(c, d.x0, at_x0, d.exogenous.omega_P, d.exogenous.q_U);
+  const auto shortcut = dynamics_jet_at_seed<true>(c, d.x0, at_x0, m, u, d.exogenous);
   EXPECT_EQ(shortcut.value, general.value);
   EXPECT_TRUE(shortcut.jacobian.isApprox(general.jacobian, 1e-15));
   EXPECT_TRUE(shortcut.hessian_dp.isApprox(general.hessian_dp, 1e-15));

@@ -40,6 +40,12 @@ Eigen::VectorXd grid_search(const Ocp& ocp) {
 
 class CoordinateNewtonOnTwoVariables : public testing::TestWithParam<Objective> {};
 
+}  // namespace
+
+void PrintTo(Objective objective, std::ostream* out) { *out << to_string(objective); }
+
+namespace {
+
 TEST_P(CoordinateNewtonOnTwoVariables, FindsTheGridSearchMinimum) {
   std::mt19937 rng(2024);
   for (int trial = 0; trial < 6; ++trial) {
