@@ -50,10 +50,14 @@ class Iteration {
     const Eigen::VectorXd& lower = ocp_->lower_bounds();
     const Eigen::VectorXd& upper = ocp_->upper_bounds();
     u_ = u;
-    // The gradient alone decides convergence, so the Hessian is evaluated
-    // only where a step follows; the floor test uses the latest Hessian.
-    double J = evaluate_gradient(result);
-    double hessian_norm = std::numeric_limits<double>::quiet_NaN();
+    // Far from convergence every point needs a Hessian, so it is evaluated
+    // with the gradient; close to it (projected gradient within 1e3 of the
+    // target, where one quadratic-convergence step may finish) the gradient
+    // alone is evaluated first, as it decides convergence. The floor test
+    // uses the latest Hessian.
+    double J = evaluate(result, true);
+    bool hessian_current = true;
+    double hessian_norm = H_.norm();
     const int max_iterations = std::min(options_.max_iterations, budget.max_iterations);
     const auto converged = [&](double pg) {
       if (pg <= options_.tolerance) return true;
@@ -84,8 +88,10 @@ class Iteration {
         result.status = SolveStatus::kTimeLimit;
         break;
       }
-      evaluate_hessian(result);
-      hessian_norm = H_.norm();
+      if (!hessian_current) {
+        add_hessian(result);
+        hessian_norm = H_.norm();
+      }
       if (!std::isfinite(hessian_norm)) {
         result.status = SolveStatus::kNumericalError;
         result.message = "non-finite Hessian";
@@ -146,20 +152,27 @@ class Iteration {
       }
       u_ = trial_;
       ++result.iterations;
-      J = evaluate_gradient(result);
+      const double target = std::max(
+          options_.tolerance, kFloorFactor * std::numeric_limits<double>::epsilon() * hessian_norm);
+      hessian_current = pg > 1e3 * target;
+      J = evaluate(result, hessian_current);
+      if (hessian_current) hessian_norm = H_.norm();
     }
     u = u_;
   }
 
  private:
-  double evaluate_gradient(SolveResult& result) {
+  // J and g at u, with H when asked for.
+  double evaluate(SolveResult& result, bool with_hessian) {
     ++result.cost_evaluations;
     ++result.gradient_evaluations;
-    return ocp_->cost_gradient(u_, g_, workspace_);
+    if (!with_hessian) return ocp_->cost_gradient(u_, g_, workspace_);
+    ++result.hessian_evaluations;
+    return ocp_->cost_gradient_hessian(u_, g_, H_, workspace_);
   }
 
-  // At the point of the last evaluate_gradient(): J and g come out the same.
-  void evaluate_hessian(SolveResult& result) {
+  // H at the point of the last evaluate() (J and g come out the same).
+  void add_hessian(SolveResult& result) {
     ++result.hessian_evaluations;
     ocp_->cost_gradient_hessian(u_, g_, H_, workspace_);
   }
