@@ -31,16 +31,21 @@ std::string case_name(const testing::TestParamInfo<DerivativeCase>& info) {
          std::string(to_string(c.pressure_unit));
 }
 
+// A random instance of the case's variant.
+Ocp case_ocp(std::mt19937& rng, const DerivativeCase& c, int horizon) {
+  OcpDefinition d = testing_support::random_definition(rng, c.objective, c.discretisation, horizon);
+  d.cost.pressure_term = c.pressure_term;
+  d.cost.pressure_unit = c.pressure_unit;
+  return Ocp(d);
+}
+
 class ExactDerivatives : public testing::TestWithParam<DerivativeCase> {};
 
 TEST_P(ExactDerivatives, MatchFiniteDifferences) {
   const DerivativeCase c = GetParam();
   std::mt19937 rng(12345);
   for (int trial = 0; trial < 10; ++trial) {
-    OcpDefinition d = testing_support::random_definition(rng, c.objective, c.discretisation, 5);
-    d.cost.pressure_term = c.pressure_term;
-    d.cost.pressure_unit = c.pressure_unit;
-    const Ocp ocp(d);
+    const Ocp ocp = case_ocp(rng, c, 5);
     const Eigen::VectorXd u = testing_support::random_interior_point(rng, ocp);
 
     Eigen::VectorXd g, g_fd, g_only;
@@ -99,10 +104,7 @@ TEST_P(HandDerivedDerivatives, MatchAutomaticDifferentiation) {
   const DerivativeCase c = GetParam();
   std::mt19937 rng(777);
   for (int trial = 0; trial < 5; ++trial) {
-    OcpDefinition d = testing_support::random_definition(rng, c.objective, c.discretisation, 3);
-    d.cost.pressure_term = c.pressure_term;
-    d.cost.pressure_unit = c.pressure_unit;
-    const Ocp ocp(d);
+    const Ocp ocp = case_ocp(rng, c, 3);
     const Eigen::VectorXd u = testing_support::random_interior_point(rng, ocp);
     Eigen::VectorXd g, g_ad;
     Eigen::MatrixXd H, H_ad;
