@@ -62,7 +62,7 @@ class Iteration {
     const auto converged = [&](double pg) {
       if (pg <= options_.tolerance) return true;
       // The gradient cannot be computed more exactly than about eps ||H||
-      // (inputs are of order one): 1e-4 with the paper's torque weights.
+      // (inputs are of order one): up to 1e-1 with the paper's torque weights.
       const double floor = kFloorFactor * std::numeric_limits<double>::epsilon() * hessian_norm;
       if (!(pg <= floor)) return false;
       // No numbers formatted here: that would cost more than an iteration.

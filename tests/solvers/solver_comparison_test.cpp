@@ -110,8 +110,8 @@ TEST(InstanceSet, CoversTheIssueMatrix) {
 
 TEST(ProjectedNewton, ReachesTheProjectedGradientTolerance) {
   // 1e-8 absolute, or the rounding floor of double precision where that is
-  // higher: about eps times the reduced Hessian's norm (the paper's torque
-  // weights put it near 1e-4).
+  // higher: about eps times the Hessian's norm (the paper's torque weights
+  // put it between 2e-3 and 8e-2 on this set).
   const auto solver = make_solver("projected_newton", YAML::Load("{tolerance: 1e-8}"));
   for (const auto& instance : instance_set()) {
     const Ocp& ocp = *instance.ocp;
