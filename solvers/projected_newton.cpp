@@ -37,6 +37,7 @@ class Iteration {
         d_(n_),
         trial_(n_),
         free_(n_),
+        held_(n_),
         reduced_(n_, n_),
         factor_(n_, n_),
         rhs_(n_),
@@ -108,7 +109,8 @@ class Iteration {
       for (int i = 0; i < n_; ++i) {
         const bool at_lower = u_[i] <= lower[i] + epsilon && g_[i] > 0.0;
         const bool at_upper = u_[i] >= upper[i] - epsilon && g_[i] < 0.0;
-        if (!at_lower && !at_upper) free_[free_count++] = i;
+        held_[i] = at_lower || at_upper;
+        if (!held_[i]) free_[free_count++] = i;
       }
       newton_direction(free_count, result);
 
@@ -135,7 +137,7 @@ class Iteration {
         trial_ = (u_ + alpha * d_).cwiseMax(lower).cwiseMin(upper);
         double expected = alpha * free_slope;
         for (int i = 0; i < n_; ++i) {
-          if (!is_free(i, free_count)) expected += g_[i] * (u_[i] - trial_[i]);
+          if (held_[i]) expected += g_[i] * (u_[i] - trial_[i]);
         }
         const double J_trial = ocp_->cost(trial_);
         ++result.cost_evaluations;
@@ -177,9 +179,6 @@ class Iteration {
     ocp_->cost_gradient_hessian(u_, g_, H_, workspace_);
   }
 
-  bool is_free(int i, int free_count) const {
-    return std::find(free_.data(), free_.data() + free_count, i) != free_.data() + free_count;
-  }
 
   // d_F = -(H_FF + tau I)^-1 g_F with the first tau of the sequence 0 (or
   // beta - min diagonal), then times 4, that makes the Cholesky factorisation
@@ -222,7 +221,8 @@ class Iteration {
   int n_;
   OcpWorkspace workspace_;
   Vector u_, g_, d_, trial_;
-  Indices free_;
+  Indices free_;  // the free variables, in order
+  Indices held_;  // 1 where a variable is in the epsilon-active set
   Matrix reduced_, factor_;
   Vector rhs_;
   Matrix H_;
