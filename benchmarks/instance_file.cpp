@@ -21,14 +21,13 @@ CostOptions parse_cost(YAML::Node node, const std::string& path, Objective objec
   cost.weights = paper_simulation_weights(objective);
   YamlMap map(node, path);
   YamlMap weights(map.child("weights"), map.child_path("weights"));
-  cost.weights.w1 = weights.get_double("w1", cost.weights.w1);
-  cost.weights.w2 = weights.get_double("w2", cost.weights.w2);
-  cost.weights.w3 = weights.get_double("w3", cost.weights.w3);
-  cost.weights.w4 = weights.get_double("w4", cost.weights.w4);
-  cost.weights.p = weights.get_double("p", cost.weights.p);
-  for (const char* w : {"w1", "w2", "w3", "w4"}) {
-    if (weights.has(w) && weights.get_double(w, 0.0) < 0.0) weights.fail(w, "must not be negative");
+  CostWeights& w = cost.weights;
+  for (const auto& [key, value] : {std::pair{"w1", &w.w1}, std::pair{"w2", &w.w2},
+                                   std::pair{"w3", &w.w3}, std::pair{"w4", &w.w4}}) {
+    *value = weights.get_double(key, *value);
+    if (*value < 0.0) weights.fail(key, "must not be negative");
   }
+  w.p = weights.get_double("p", w.p);
   if (cost.weights.p < 0.0 || cost.weights.p > 1.0) weights.fail("p", "must lie in [0, 1]");
   weights.finish();
   cost.pressure_term = map.get_enum("pressure_term", kPressureTermNames, cost.pressure_term);

@@ -16,7 +16,10 @@ CoordinateSweep::CoordinateSweep(const Ocp& ocp, DerivativeSource derivatives, d
       u_(u),
       N_(ocp.horizon()),
       x_(N_ + 1),
-      prefix_cost_(N_ + 1) {
+      prefix_cost_(N_ + 1),
+      workspace_(exact_size()),
+      gradient_(2 * exact_size()),
+      hessian_(2 * exact_size(), 2 * exact_size()) {
   x_[0] = ocp.point(ocp.definition().x0);
   prefix_cost_[0] = 0.0;
   recompute_from(1);
@@ -68,7 +71,7 @@ double CoordinateSweep::run() {
       g = (J_plus - J_minus) / (2.0 * du);            // eq. 15
       h = (J_plus - 2.0 * J0 + J_minus) / (du * du);  // eq. 15
     } else {
-      ocp_.cost_gradient_hessian(u_, gradient_, hessian_);
+      ocp_.cost_gradient_hessian(u_, gradient_, hessian_, workspace_);
       ++counts_.gradient_evaluations;
       ++counts_.hessian_evaluations;
       g = gradient_[j];

@@ -53,6 +53,8 @@ class CoordinateSweep {
   // J with element j of U set to `first`, and to `second`; the rest as is.
   std::array<double, 2> costs_with(int j, double first, double second) const;
   int step_of(int j) const { return j < N_ ? j + 1 : j - N_ + 1; }
+  // The horizon the exact-derivative storage is sized for (0: not needed).
+  int exact_size() const { return derivatives_ == DerivativeSource::kExact ? N_ : 0; }
 
   const Ocp& ocp_;
   DerivativeSource derivatives_;
@@ -61,7 +63,9 @@ class CoordinateSweep {
   int N_;
   std::vector<Ocp::Point<double>> x_;  // x_0 .. x_N for the current u
   std::vector<double> prefix_cost_;    // sum of the first k stage costs
-  Eigen::VectorXd gradient_;           // exact-derivative workspace
+  // For exact derivatives, sized once (empty with central differences).
+  OcpWorkspace workspace_;
+  Eigen::VectorXd gradient_;
   Eigen::MatrixXd hessian_;
   SweepCounts counts_;
 };
