@@ -27,9 +27,11 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(Ipopt REQUIRED IMPORTED_TARGET ipopt)
 find_package(NLopt REQUIRED)
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunmatrixdense)
 
 add_subdirectory(core)
 add_subdirectory(solvers)
+add_subdirectory(plant)
 add_subdirectory(benchmarks)
 
 if(HST_BUILD_TESTS)

@@ -2,7 +2,7 @@ add_library(hst_benchmarks
   instance_file.cpp
   result_json.cpp
 )
-target_link_libraries(hst_benchmarks PUBLIC hst_solvers nlohmann_json::nlohmann_json)
+target_link_libraries(hst_benchmarks PUBLIC hst_solvers hst_plant nlohmann_json::nlohmann_json)
 
 add_executable(hstbench main.cpp)
 target_link_libraries(hstbench PRIVATE hst_benchmarks CLI11::CLI11)

@@ -17,6 +17,9 @@ hst_test(test_solvers
   solvers/solver_comparison_test.cpp
   solvers/back_end_options_test.cpp
 )
+hst_test(test_plant
+  plant/cvode_plant_test.cpp
+)
 hst_test(test_benchmarks
   benchmarks/instance_file_test.cpp
   benchmarks/command_line_test.cpp

@@ -1,0 +1,6 @@
+add_library(hst_plant
+  cvode_plant.cpp
+)
+target_link_libraries(hst_plant
+  PUBLIC hst_core SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+         SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared)
