@@ -1,0 +1,112 @@
+// The UKF of eq. 19-27: with no noise and constant disturbances it finds the
+// true q_U and tau_U; over a long noisy run the covariance stays symmetric
+// positive definite.
+#include "core/ukf.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <random>
+
+namespace hst {
+namespace {
+
+constexpr double kTs = 0.05;
+constexpr double kPump = 73.3;
+
+// The truth: eq. 9 with constant disturbances, either exactly the filter's
+// prediction model (Euler-Heun over Ts) or RK4 at 1 ms.
+State<double> simulate(const ModelCoefficients& c, State<double> x, const Input<double>& u,
+                       double q_U, double tau_U, bool fine = true) {
+  const auto f = [&](const State<double>& s) { return dynamics(c, s, u, kPump, q_U, tau_U); };
+  if (!fine) return integrate_step(Discretisation::kHeun, f, x, kTs);
+  for (int i = 0; i < 50; ++i) x = integrate_step(Discretisation::kRk4, f, x, kTs / 50);
+  return x;
+}
+
+Input<double> input_at(int k) {
+  return Input<double>(0.8 + 0.2 * std::cos(0.05 * k), 0.6 + 0.3 * std::sin(0.03 * k));
+}
+
+struct DisturbanceCase {
+  bool fine_truth;   // RK4 at 1 ms, or the filter's own Euler-Heun model
+  double tolerance;  // relative, on q_U and tau_U
+};
+
+void PrintTo(const DisturbanceCase& c, std::ostream* out) {
+  *out << (c.fine_truth ? "fine RK4 truth" : "filter-model truth");
+}
+
+class UkfWithoutNoise : public testing::TestWithParam<DisturbanceCase> {};
+
+TEST_P(UkfWithoutNoise, FindsConstantDisturbances) {
+  const HstParameters p = rostock_like();
+  const ModelCoefficients c(p);
+  const double q_U = 2.0e-6, tau_U = 8.0;
+  State<double> x(1.0, 0.6, 2.2e6, 55.0);
+  ExtendedState<double> guess;
+  guess << 0.9, 0.5, 2.0e6, 50.0, 0.0, 4.0;  // disturbances unknown
+  UkfOptions options;
+  options.sigma_dp_Pa = 1e3;  // measurements are exact; R only keeps P_y regular
+  options.sigma_omega_rad_s = 1e-3;
+  Ukf ukf(p, options, kTs, guess);
+  for (int k = 0; k < 400; ++k) {
+    const Input<double> u = input_at(k);
+    x = simulate(c, x, u, q_U, tau_U, GetParam().fine_truth);
+    ukf.step(u, kPump, Eigen::Vector2d(x[kPressure], x[kOmegaM]));
+  }
+  const ExtendedState<double> e = ukf.estimate();
+  EXPECT_NEAR(e[kTorqueDisturbance], tau_U, GetParam().tolerance * tau_U);
+  EXPECT_NEAR(e[kLeakage], q_U, GetParam().tolerance * q_U);
+  EXPECT_NEAR(e[kOmegaM], x[kOmegaM], 0.01);
+  EXPECT_EQ(ukf.covariance_repairs(), 0);
+}
+
+// Against a finer truth, Euler-Heun's error at 50 ms is absorbed by the
+// disturbance estimates (measured: q_U 7 %, tau_U 2 % off).
+INSTANTIATE_TEST_SUITE_P(Truth, UkfWithoutNoise,
+                         testing::Values(DisturbanceCase{false, 1e-3}, DisturbanceCase{true, 0.1}),
+                         [](const auto& info) {
+                           return std::string(info.param.fine_truth ? "FineRk4" : "FilterModel");
+                         });
+
+TEST(Ukf, CovarianceStaysSymmetricPositiveDefiniteOverALongNoisyRun) {
+  const HstParameters p = rostock_like();
+  const ModelCoefficients c(p);
+  std::mt19937 rng(42);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  State<double> x(1.0, 0.5, 1.8e6, 45.0);
+  ExtendedState<double> guess;
+  guess << 1.0, 0.5, 1.8e6, 45.0, 1.8e-6, 7.0;
+  const UkfOptions options;
+  Ukf ukf(p, options, kTs, guess);
+  for (int k = 0; k < 3000; ++k) {
+    const Input<double> u = input_at(k);
+    x = simulate(c, x, u, 1.8e-6, 7.0 + std::sin(0.01 * k));
+    const Eigen::Vector2d y(x[kPressure] + options.sigma_dp_Pa * noise(rng),
+                            x[kOmegaM] + options.sigma_omega_rad_s * noise(rng));
+    ukf.step(u, kPump, y);
+    if (k % 100 != 99) continue;
+    // In the filter's own scaled units, where the entries are comparable.
+    const ExtendedState<double> unit =
+        (ExtendedState<double>() << 1, 1, 1e5, 1, 1e-3 / 60, 1).finished();
+    const Matrix6 P =
+        unit.cwiseInverse().asDiagonal() * ukf.covariance() * unit.cwiseInverse().asDiagonal();
+    ASSERT_TRUE(P.allFinite()) << "step " << k;
+    EXPECT_LT((P - P.transpose()).norm(), 1e-12 * P.norm()) << "step " << k;
+    const Eigen::SelfAdjointEigenSolver<Matrix6> eigen(P);
+    EXPECT_GT(eigen.eigenvalues().minCoeff(), 0.0) << "step " << k;
+  }
+  EXPECT_TRUE(ukf.estimate().allFinite());
+  EXPECT_NEAR(ukf.estimate()[kOmegaM], x[kOmegaM], 1.0);
+}
+
+TEST(Ukf, RejectsNonPositiveNoise) {
+  UkfOptions options;
+  options.sigma_dp_Pa = 0.0;
+  EXPECT_THROW(Ukf(rostock_like(), options, kTs, ExtendedState<double>::Zero()),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hst
