@@ -1,4 +1,5 @@
 add_library(hst_benchmarks
+  closed_loop.cpp
   instance_file.cpp
   result_json.cpp
 )

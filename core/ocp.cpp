@@ -92,8 +92,8 @@ HST_FLATTEN double Ocp::differentiate_steps(ConstVectorRef u, OcpWorkspace& work
       return dynamics_jet(coefficients_, s, u_k, e);
     };
     const auto k1 = dynamics_jet_at_seed<kSecondOrder>(coefficients_, x, at_x, m, u_k, e);
-    const auto next = integrate_step(d.discretisation, f, StepJet<kSecondOrder>::seed(x), k1,
-                                     d.sampling_time_s);
+    const auto next =
+        integrate_step(d.discretisation, f, StepJet<kSecondOrder>::seed(x), k1, d.sampling_time_s);
     OcpWorkspace::Step& step = workspace.steps_[k - 1];
     step.jacobian = next.jacobian;
     if constexpr (kSecondOrder) {
@@ -193,6 +193,20 @@ double Ocp::cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gra
   gradient.resize(2 * horizon());
   hessian.resize(2 * horizon(), 2 * horizon());
   return cost_gradient_hessian(u, gradient, hessian, workspace);
+}
+
+double Ocp::stability_criterion(ConstVectorRef u, double reference_now) const {
+  const Point<double> x0 = point(definition_.x0);
+  const double V_0 = hst::stage_cost(definition_.cost, coefficients_, definition_.exogenous, x0.x,
+                                     x0.d, reference_now);
+  const int N = horizon();
+  double S = 0.0;
+  Point<double> x = x0;
+  for (int k = 1; k <= N; ++k) {
+    x = step(x, u[k - 1], u[N + k - 1]);
+    S += stage_cost(x, k) - V_0;
+  }
+  return S;
 }
 
 Eigen::VectorXd Ocp::project(ConstVectorRef u) const { return u.cwiseMax(lower_).cwiseMin(upper_); }

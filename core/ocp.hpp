@@ -110,6 +110,10 @@ class Ocp {
   double cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
                                Eigen::MatrixXd& hessian) const;
 
+  // Eq. 18 along the prediction for U: sum over i = 1..N of (V_i - V_0),
+  // with V_0 the stage cost at x_0 against `reference_now` = r(t).
+  double stability_criterion(ConstVectorRef u, double reference_now) const;
+
   // Euclidean norm of the projected gradient P(U - g) - U: zero exactly at a
   // first-order stationary point of the box-constrained problem.
   double projected_gradient_norm(ConstVectorRef u, ConstVectorRef gradient) const;

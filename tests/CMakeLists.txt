@@ -24,6 +24,7 @@ hst_test(test_plant
 hst_test(test_benchmarks
   benchmarks/instance_file_test.cpp
   benchmarks/command_line_test.cpp
+  benchmarks/closed_loop_test.cpp
 )
 target_compile_definitions(test_benchmarks PRIVATE
   HSTBENCH_EXECUTABLE="$<TARGET_FILE:hstbench>"

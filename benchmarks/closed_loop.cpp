@@ -1,0 +1,143 @@
+#include "benchmarks/closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "core/shift.hpp"
+
+namespace hst {
+namespace {
+
+double tracked_output(const CostOptions& cost, const ModelCoefficients& plant,
+                      const State<double>& x) {
+  return cost.objective == Objective::kVelocity
+             ? x[kOmegaM]
+             : hydraulic_torque(plant, x, displacements(plant, x));
+}
+
+}  // namespace
+
+ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const Reference& reference,
+                                 Solver& solver) {
+  ClosedLoopResult result;
+  const OcpDefinition& controller = config.controller;
+  const double Ts = controller.sampling_time_s;
+  const int N = controller.horizon;
+  const ModelCoefficients plant_coefficients(config.plant_parameters);
+  CvodePlant plant(config.plant_parameters, config.disturbances, config.integrator,
+                   config.plant_x0);
+  Ukf ukf(controller.parameters, config.estimator, Ts, config.estimate_x0);
+  std::mt19937 rng(config.seed);
+  std::normal_distribution<double> unit_noise(0.0, 1.0);
+  std::optional<Eigen::VectorXd> previous;
+  Input<double> held(1.0, 0.0);
+
+  const int steps = static_cast<int>(std::lround(config.duration_s / Ts));
+  result.steps.reserve(steps);
+  for (int k = 0; k < steps; ++k) {
+    const double t = k * Ts;
+    const ExtendedState<double> estimate = ukf.estimate();
+    const double pump_speed = config.disturbances.pump_speed_rad_s.at(t);
+    OcpDefinition d = controller;
+    d.x0 = estimate.head<4>();
+    d.exogenous = {pump_speed, estimate[kLeakage], estimate[kTorqueDisturbance]};
+    d.reference.resize(N);
+    for (int i = 0; i < N; ++i) d.reference[i] = reference.at(t + (i + 1) * Ts);
+    if (!d.x0.allFinite() || !std::isfinite(d.exogenous.q_U) || !std::isfinite(d.exogenous.tau_U)) {
+      result.status = "estimator_failure";
+      result.message = "the UKF estimate is not finite";
+      break;
+    }
+    const Ocp ocp(d);
+    const std::optional<Eigen::VectorXd> warm =
+        config.warm_start && previous ? std::optional(shifted(*previous)) : std::nullopt;
+    const SolveResult solved = solver.solve(ocp, warm, config.budget);
+    const bool usable = solved.u.size() == 2 * N && solved.u.allFinite();
+    if (!is_success(solved.status)) ++result.solver_failures;
+    if (usable) {
+      held = Input<double>(solved.u[0], solved.u[N]);
+      previous = solved.u;
+    }  // otherwise the last input is held
+
+    const State<double> x = plant.state();
+    const PlantModel& model = plant.model();
+    const double acceleration = model.rhs(t, x, held)[kOmegaM];
+    StepRecord record{
+        .t = t,
+        .reference = reference.at(t),
+        .output = tracked_output(controller.cost, plant_coefficients, x),
+        .state = x,
+        .estimate = estimate,
+        .true_leakage = config.disturbances.leakage_per_pascal * x[kPressure],
+        .true_torque_disturbance =
+            config.disturbances.inertial_fraction * config.plant_parameters.J_V * acceleration +
+            model.static_torque(x[kOmegaM], t),
+        .measurement = Eigen::Vector2d::Zero(),
+        .input = held,
+        .solve_status = solved.status,
+        .iterations = solved.iterations,
+        .cost = solved.cost,
+        .solve_time_s = solved.solve_time_s,
+        .stability_criterion =
+            usable ? ocp.stability_criterion(solved.u, reference.at(t)) : std::nan(""),
+    };
+
+    if (plant.advance(held, Ts) != PlantStatus::kOk) {
+      result.steps.push_back(record);
+      result.status = std::string(to_string(plant.status()));
+      result.message = plant.message();
+      break;
+    }
+    const State<double>& next = plant.state();
+    const Eigen::Vector2d y(next[kPressure] + config.sigma_dp_Pa * unit_noise(rng),
+                            next[kOmegaM] + config.sigma_omega_rad_s * unit_noise(rng));
+    record.measurement = y;
+    result.steps.push_back(record);
+    ukf.step(held, pump_speed, y);
+  }
+  return result;
+}
+
+ClosedLoopSummary summarise(const ClosedLoopResult& result, const ClosedLoopConfig& config) {
+  const double eps_M = config.controller.parameters.eps_M;
+  ClosedLoopSummary s{};
+  double sum_sq = 0.0, sum_sq_settled = 0.0;
+  int settled = 0;
+  std::vector<double> times;
+  int negative = 0, criteria = 0;
+  const double Ts = result.steps.size() > 1 ? result.steps[1].t - result.steps[0].t : 0.0;
+  for (const StepRecord& r : result.steps) {
+    const double e = std::abs(r.reference - r.output);
+    sum_sq += e * e;
+    s.max_error = std::max(s.max_error, e);
+    s.integral_abs_error += e * Ts;
+    if (r.t >= config.settling_time_s) {
+      sum_sq_settled += e * e;
+      s.max_error_settled = std::max(s.max_error_settled, e);
+      ++settled;
+    }
+    const double violation = std::max(
+        {0.0, r.input[kUM] - 1.0, r.input[kUP] - 1.0, -1.0 - r.input[kUP], eps_M - r.input[kUM]});
+    s.max_bound_violation = std::max(s.max_bound_violation, violation);
+    times.push_back(r.solve_time_s);
+    if (std::isfinite(r.stability_criterion)) {
+      ++criteria;
+      negative += r.stability_criterion < 0.0;
+    }
+  }
+  const auto n = static_cast<double>(result.steps.size());
+  s.rms_error = n > 0 ? std::sqrt(sum_sq / n) : std::nan("");
+  s.rms_error_settled = settled > 0 ? std::sqrt(sum_sq_settled / settled) : std::nan("");
+  std::sort(times.begin(), times.end());
+  const auto quantile = [&](double q) {
+    return times.empty() ? std::nan("") : times[static_cast<std::size_t>(q * (times.size() - 1))];
+  };
+  s.solve_time_median_s = quantile(0.5);
+  s.solve_time_p99_s = quantile(0.99);
+  s.solve_time_max_s = times.empty() ? std::nan("") : times.back();
+  s.negative_criterion_fraction = criteria > 0 ? static_cast<double>(negative) / criteria : 0.0;
+  return s;
+}
+
+}  // namespace hst

@@ -1,0 +1,107 @@
+// Short closed-loop runs (Fig. 7): velocity and torque tracking with the
+// paper's solver and Ipopt against the CVODE plant through the UKF, with
+// sensor noise. Tracking errors after settling stay below the stated bounds,
+// inputs stay inside their bounds, and the same seed gives the same run.
+#include "benchmarks/closed_loop.hpp"
+
+#include <gtest/gtest.h>
+
+#include "solvers/registry.hpp"
+
+namespace hst {
+namespace {
+
+ClosedLoopConfig config_for(Objective objective) {
+  ClosedLoopConfig c;
+  c.controller.cost.objective = objective;
+  c.controller.cost.weights = paper_simulation_weights(objective);
+  c.controller.reference = Eigen::VectorXd::Zero(c.controller.horizon);
+  c.duration_s = 6.0;
+  c.settling_time_s = 2.0;
+  c.plant_x0 = State<double>(1.0, 0.4, 1.4e6, 29.0);  // near rest in range 1
+  c.estimate_x0 << 1.0, 0.4, 1.4e6, 29.0, 1.4e-6, 7.0;
+  return c;
+}
+
+// A ramp after one second, then a hold: 30 -> 50 rad/s or 8.5 -> 10 N m.
+Reference reference_for(Objective objective) {
+  return objective == Objective::kVelocity ? Reference(30.0, {{1.0, 30.0}, {3.0, 50.0}})
+                                           : Reference(8.5, {{1.0, 8.5}, {3.0, 10.0}});
+}
+
+struct LoopCase {
+  const char* name;
+  Objective objective;
+  const char* solver;
+  const char* options;
+  double rms_bound;  // after settling: rad/s or N m
+};
+
+void PrintTo(const LoopCase& c, std::ostream* out) { *out << c.name; }
+
+class ClosedLoop : public testing::TestWithParam<LoopCase> {};
+
+TEST_P(ClosedLoop, TracksWithinItsBoundAndKeepsInputsFeasible) {
+  const LoopCase& c = GetParam();
+  const ClosedLoopConfig config = config_for(c.objective);
+  const auto solver = make_solver(c.solver, YAML::Load(c.options));
+  const ClosedLoopResult result = run_closed_loop(config, reference_for(c.objective), *solver);
+  ASSERT_EQ(result.status, "ok") << result.message;
+  ASSERT_EQ(result.steps.size(), 120u);
+  const ClosedLoopSummary summary = summarise(result, config);
+  EXPECT_LT(summary.rms_error_settled, c.rms_bound);
+  EXPECT_EQ(summary.max_bound_violation, 0.0);
+  std::cout << c.name << ": RMS error after settling " << summary.rms_error_settled
+            << ", negative criterion " << summary.negative_criterion_fraction << "\n";
+}
+
+// Bounds: the measured RMS error rounded up by about half (README). The
+// paper's zero start with 10 sweeps leaves a steady error that warm starts
+// and exact solvers do not.
+INSTANTIATE_TEST_SUITE_P(
+    Short, ClosedLoop,
+    testing::Values(LoopCase{"velocity_ipopt", Objective::kVelocity, "ipopt", "{}", 0.08},
+                    LoopCase{"velocity_coordinate_newton_warm", Objective::kVelocity,
+                             "coordinate_newton", "{sweeps: 10, initial_guess: warm_start}", 0.15},
+                    LoopCase{"velocity_coordinate_newton_paper", Objective::kVelocity,
+                             "coordinate_newton", "{sweeps: 10}", 3.5},
+                    LoopCase{"torque_ipopt", Objective::kTorque, "ipopt", "{}", 0.25},
+                    LoopCase{"torque_coordinate_newton_warm", Objective::kTorque,
+                             "coordinate_newton", "{sweeps: 10, initial_guess: warm_start}", 0.2},
+                    LoopCase{"torque_coordinate_newton_paper", Objective::kTorque,
+                             "coordinate_newton", "{sweeps: 10}", 1.0}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(ClosedLoop, SameSeedGivesTheSameRunAndAnotherSeedAnother) {
+  const ClosedLoopConfig config = config_for(Objective::kVelocity);
+  const Reference reference = reference_for(Objective::kVelocity);
+  const auto run = [&](unsigned seed) {
+    ClosedLoopConfig c = config;
+    c.seed = seed;
+    c.duration_s = 2.0;
+    const auto solver = make_solver("coordinate_newton", YAML::Load("{initial_guess: warm_start}"));
+    return run_closed_loop(c, reference, *solver);
+  };
+  const ClosedLoopResult a = run(7), b = run(7), other = run(8);
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t k = 0; k < a.steps.size(); ++k) {
+    EXPECT_EQ(a.steps[k].state, b.steps[k].state) << k;
+    EXPECT_EQ(a.steps[k].input, b.steps[k].input) << k;
+    EXPECT_EQ(a.steps[k].measurement, b.steps[k].measurement) << k;
+  }
+  EXPECT_NE(a.steps.back().measurement, other.steps.back().measurement);
+}
+
+TEST(ClosedLoop, PlantFailureEndsTheRunWithItsStatusAndTheData) {
+  ClosedLoopConfig config = config_for(Objective::kVelocity);
+  config.integrator.max_steps = 1;
+  const auto solver = make_solver("coordinate_newton", YAML::Node());
+  const ClosedLoopResult result =
+      run_closed_loop(config, reference_for(Objective::kVelocity), *solver);
+  EXPECT_EQ(result.status, "too_much_work");
+  EXPECT_FALSE(result.message.empty());
+  EXPECT_EQ(result.steps.size(), 1u);
+}
+
+}  // namespace
+}  // namespace hst
