@@ -1,6 +1,7 @@
 #include "benchmarks/closed_loop.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <optional>
 
@@ -8,6 +9,12 @@
 
 namespace hst {
 namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
 
 double tracked_output(const CostOptions& cost, const ModelCoefficients& plant,
                       const State<double>& x) {
@@ -79,11 +86,16 @@ ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const Reference
         .iterations = solved.iterations,
         .cost = solved.cost,
         .solve_time_s = solved.solve_time_s,
+        .plant_time_s = 0.0,
+        .estimator_time_s = 0.0,
         .stability_criterion =
             usable ? ocp.stability_criterion(solved.u, reference.at(t)) : std::nan(""),
     };
 
-    if (plant.advance(held, Ts) != PlantStatus::kOk) {
+    const auto plant_start = Clock::now();
+    const PlantStatus plant_status = plant.advance(held, Ts);
+    record.plant_time_s = seconds_since(plant_start);
+    if (plant_status != PlantStatus::kOk) {
       result.steps.push_back(record);
       result.status = std::string(to_string(plant.status()));
       result.message = plant.message();
@@ -93,8 +105,10 @@ ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const Reference
     const Eigen::Vector2d y(next[kPressure] + config.sigma_dp_Pa * unit_noise(rng),
                             next[kOmegaM] + config.sigma_omega_rad_s * unit_noise(rng));
     record.measurement = y;
-    result.steps.push_back(record);
+    const auto estimator_start = Clock::now();
     ukf.step(held, pump_speed, y);
+    record.estimator_time_s = seconds_since(estimator_start);
+    result.steps.push_back(record);
   }
   return result;
 }
