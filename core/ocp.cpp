@@ -122,13 +122,17 @@ HST_FLATTEN double Ocp::differentiate_steps(ConstVectorRef u, OcpWorkspace& work
 double Ocp::cost_gradient(ConstVectorRef u, VectorRef gradient, OcpWorkspace& workspace) const {
   require_size(gradient.size(), 2 * horizon(), "gradient");
   const double J = differentiate_steps<false>(u, workspace);
+  gradient_from_adjoints(workspace, gradient);
+  return J;
+}
+
+void Ocp::gradient_from_adjoints(const OcpWorkspace& workspace, VectorRef gradient) const {
   const int N = horizon();
   for (int k = 1; k <= N; ++k) {  // dJ/du_k = B_k^T mu_k
     const OcpWorkspace::Step& step = workspace.steps_[k - 1];
     gradient[k - 1] = step.jacobian.col(4).dot(step.adjoint);
     gradient[N + k - 1] = step.jacobian.col(5).dot(step.adjoint);
   }
-  return J;
 }
 
 double Ocp::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
@@ -167,9 +171,8 @@ double Ocp::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRe
     }
     for (int i = 0; i < k - 1; ++i) S[i] = step.jacobian.leftCols<4>() * S[i];
     S[k - 1] = step.jacobian.rightCols<2>();
-    gradient[k - 1] = step.jacobian.col(4).dot(step.adjoint);
-    gradient[N + k - 1] = step.jacobian.col(5).dot(step.adjoint);
   }
+  gradient_from_adjoints(workspace, gradient);
   // Blocks were added for i <= j only.
   for (int j = 0; j < N; ++j) {
     for (int i = 0; i < j; ++i) {

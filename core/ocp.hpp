@@ -125,6 +125,8 @@ class Ocp {
   // Forward pass: fills the workspace's steps, returns J.
   template <bool kSecondOrder>
   double differentiate_steps(ConstVectorRef u, OcpWorkspace& workspace) const;
+  // dJ/dU from the adjoints of the last forward pass.
+  void gradient_from_adjoints(const OcpWorkspace& workspace, VectorRef gradient) const;
 
   OcpDefinition definition_;
   ModelCoefficients coefficients_;

@@ -60,12 +60,14 @@ class Iteration {
     bool hessian_current = true;
     double hessian_norm = H_.norm();
     const int max_iterations = std::min(options_.max_iterations, budget.max_iterations);
+    // The gradient cannot be computed more exactly than about eps ||H||
+    // (inputs are of order one): up to 1e-1 with the paper's torque weights.
+    const auto rounding_floor = [&] {
+      return kFloorFactor * std::numeric_limits<double>::epsilon() * hessian_norm;
+    };
     const auto converged = [&](double pg) {
       if (pg <= options_.tolerance) return true;
-      // The gradient cannot be computed more exactly than about eps ||H||
-      // (inputs are of order one): up to 1e-1 with the paper's torque weights.
-      const double floor = kFloorFactor * std::numeric_limits<double>::epsilon() * hessian_norm;
-      if (!(pg <= floor)) return false;
+      if (!(pg <= rounding_floor())) return false;
       // No numbers formatted here: that would cost more than an iteration.
       result.message = "converged to the rounding floor: projected gradient <= 16 eps ||H||_F";
       return true;
@@ -154,9 +156,7 @@ class Iteration {
       }
       u_ = trial_;
       ++result.iterations;
-      const double target = std::max(
-          options_.tolerance, kFloorFactor * std::numeric_limits<double>::epsilon() * hessian_norm);
-      hessian_current = pg > 1e3 * target;
+      hessian_current = pg > 1e3 * std::max(options_.tolerance, rounding_floor());
       J = evaluate(result, hessian_current);
       if (hessian_current) hessian_norm = H_.norm();
     }
@@ -178,7 +178,6 @@ class Iteration {
     ++result.hessian_evaluations;
     ocp_->cost_gradient_hessian(u_, g_, H_, workspace_);
   }
-
 
   // d_F = -(H_FF + tau I)^-1 g_F with the first tau of the sequence 0 (or
   // beta - min diagonal), then times 4, that makes the Cholesky factorisation
