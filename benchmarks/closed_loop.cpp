@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <random>
 
 #include "core/shift.hpp"
 
@@ -25,32 +26,40 @@ double tracked_output(const CostOptions& cost, const ModelCoefficients& plant,
 
 }  // namespace
 
-ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const Reference& reference,
-                                 Solver& solver) {
+ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& controller,
+                                 unsigned seed, Solver& solver, const ClosedLoopHooks& hooks) {
   ClosedLoopResult result;
-  const OcpDefinition& controller = config.controller;
-  const double Ts = controller.sampling_time_s;
-  const int N = controller.horizon;
-  const ModelCoefficients plant_coefficients(config.plant_parameters);
-  CvodePlant plant(config.plant_parameters, config.disturbances, config.integrator,
-                   config.plant_x0);
-  Ukf ukf(controller.parameters, config.estimator, Ts, config.estimate_x0);
-  std::mt19937 rng(config.seed);
+  const double Ts = controller.ocp.sampling_time_s;
+  const int N = controller.ocp.horizon;
+  const ModelCoefficients plant_coefficients(scenario.plant_parameters);
+  const PlantDisturbances& disturbances = scenario.disturbances;
+  CvodePlant plant(scenario.plant_parameters, disturbances, scenario.integrator,
+                   scenario.plant_x0);
+  UkfOptions estimator = scenario.estimator;
+  estimator.discretisation =
+      scenario.estimator_discretisation.value_or(controller.ocp.discretisation);
+  Ukf ukf(controller.ocp.parameters, estimator, Ts, scenario.estimate_x0);
+  std::mt19937 rng(seed);
   std::normal_distribution<double> unit_noise(0.0, 1.0);
   std::optional<Eigen::VectorXd> previous;
   Input<double> held(1.0, 0.0);
 
-  const int steps = static_cast<int>(std::lround(config.duration_s / Ts));
+  const int steps = static_cast<int>(std::lround(scenario.duration_s / Ts));
   result.steps.reserve(steps);
   for (int k = 0; k < steps; ++k) {
+    if (hooks.stop && hooks.stop->load()) {
+      result.status = "cancelled";
+      result.message = "stopped after " + std::to_string(k) + " steps";
+      break;
+    }
     const double t = k * Ts;
     const ExtendedState<double> estimate = ukf.estimate();
-    const double pump_speed = config.disturbances.pump_speed_rad_s.at(t);
-    OcpDefinition d = controller;
+    const double pump_speed = disturbances.pump_speed_rad_s.at(t);
+    OcpDefinition d = controller.ocp;
     d.x0 = estimate.head<4>();
     d.exogenous = {pump_speed, estimate[kLeakage], estimate[kTorqueDisturbance]};
     d.reference.resize(N);
-    for (int i = 0; i < N; ++i) d.reference[i] = reference.at(t + (i + 1) * Ts);
+    for (int i = 0; i < N; ++i) d.reference[i] = scenario.reference.at(t + (i + 1) * Ts);
     if (!d.x0.allFinite() || !std::isfinite(d.exogenous.q_U) || !std::isfinite(d.exogenous.tau_U)) {
       result.status = "estimator_failure";
       result.message = "the UKF estimate is not finite";
@@ -58,10 +67,12 @@ ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const Reference
     }
     const Ocp ocp(d);
     const std::optional<Eigen::VectorXd> warm =
-        config.warm_start && previous ? std::optional(shifted(*previous)) : std::nullopt;
-    const SolveResult solved = solver.solve(ocp, warm, config.budget);
+        controller.warm_start && previous ? std::optional(shifted(*previous)) : std::nullopt;
+    if (hooks.on_ocp) hooks.on_ocp(k, ocp, warm);
+    const SolveResult solved = solver.solve(ocp, warm, controller.budget);
     const bool usable = solved.u.size() == 2 * N && solved.u.allFinite();
     if (!is_success(solved.status)) ++result.solver_failures;
+    if (!usable) ++result.unusable_solutions;
     if (usable) {
       held = Input<double>(solved.u[0], solved.u[N]);
       previous = solved.u;
@@ -72,13 +83,15 @@ ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const Reference
     const double acceleration = model.rhs(t, x, held)[kOmegaM];
     StepRecord record{
         .t = t,
-        .reference = reference.at(t),
-        .output = tracked_output(controller.cost, plant_coefficients, x),
+        .reference = scenario.reference.at(t),
+        .pump_speed_rad_s = pump_speed,
+        .load_torque_Nm = disturbances.load_torque_Nm.at(t),
+        .output = tracked_output(controller.ocp.cost, plant_coefficients, x),
         .state = x,
         .estimate = estimate,
-        .true_leakage = config.disturbances.leakage_per_pascal * x[kPressure],
+        .true_leakage = disturbances.leakage_per_pascal * x[kPressure],
         .true_torque_disturbance =
-            config.disturbances.inertial_fraction * config.plant_parameters.J_V * acceleration +
+            disturbances.inertial_fraction * scenario.plant_parameters.J_V * acceleration +
             model.static_torque(x[kOmegaM], t),
         .measurement = Eigen::Vector2d::Zero(),
         .input = held,
@@ -89,7 +102,7 @@ ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const Reference
         .plant_time_s = 0.0,
         .estimator_time_s = 0.0,
         .stability_criterion =
-            usable ? ocp.stability_criterion(solved.u, reference.at(t)) : std::nan(""),
+            usable ? ocp.stability_criterion(solved.u, scenario.reference.at(t)) : std::nan(""),
     };
 
     const auto plant_start = Clock::now();
@@ -102,8 +115,8 @@ ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const Reference
       break;
     }
     const State<double>& next = plant.state();
-    const Eigen::Vector2d y(next[kPressure] + config.sigma_dp_Pa * unit_noise(rng),
-                            next[kOmegaM] + config.sigma_omega_rad_s * unit_noise(rng));
+    const Eigen::Vector2d y(next[kPressure] + scenario.sigma_dp_Pa * unit_noise(rng),
+                            next[kOmegaM] + scenario.sigma_omega_rad_s * unit_noise(rng));
     record.measurement = y;
     const auto estimator_start = Clock::now();
     ukf.step(held, pump_speed, y);
@@ -113,8 +126,11 @@ ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const Reference
   return result;
 }
 
-ClosedLoopSummary summarise(const ClosedLoopResult& result, const ClosedLoopConfig& config) {
-  const double eps_M = config.controller.parameters.eps_M;
+ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scenario,
+                            const Controller& controller) {
+  const double eps_M = controller.ocp.parameters.eps_M;
+  const double deadline = controller.deadline_s();
+  ExtendedState<double> squared_estimation_error = ExtendedState<double>::Zero();
   ClosedLoopSummary s{};
   double sum_sq = 0.0, sum_sq_settled = 0.0;
   int settled = 0;
@@ -126,7 +142,7 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const ClosedLoopConf
     sum_sq += e * e;
     s.max_error = std::max(s.max_error, e);
     s.integral_abs_error += e * Ts;
-    if (r.t >= config.settling_time_s) {
+    if (r.t >= scenario.settling_time_s) {
       sum_sq_settled += e * e;
       s.max_error_settled = std::max(s.max_error_settled, e);
       ++settled;
@@ -135,6 +151,10 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const ClosedLoopConf
         {0.0, r.input[kUM] - 1.0, r.input[kUP] - 1.0, -1.0 - r.input[kUP], eps_M - r.input[kUM]});
     s.max_bound_violation = std::max(s.max_bound_violation, violation);
     times.push_back(r.solve_time_s);
+    s.deadline_misses += r.solve_time_s > deadline;
+    ExtendedState<double> truth;
+    truth << r.state, r.true_leakage, r.true_torque_disturbance;
+    squared_estimation_error += (r.estimate - truth).array().square().matrix();
     if (std::isfinite(r.stability_criterion)) {
       ++criteria;
       negative += r.stability_criterion < 0.0;
@@ -142,6 +162,7 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const ClosedLoopConf
   }
   const auto n = static_cast<double>(result.steps.size());
   s.rms_error = n > 0 ? std::sqrt(sum_sq / n) : std::nan("");
+  s.estimation_rms_error = (squared_estimation_error / n).cwiseSqrt();
   s.rms_error_settled = settled > 0 ? std::sqrt(sum_sq_settled / settled) : std::nan("");
   std::sort(times.begin(), times.end());
   const auto quantile = [&](double q) {

@@ -5,38 +5,21 @@
 // as a status with the data up to that point.
 #pragma once
 
-#include <random>
+#include <atomic>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "core/ocp.hpp"
-#include "core/reference.hpp"
-#include "core/ukf.hpp"
-#include "plant/cvode_plant.hpp"
-#include "solvers/solver.hpp"
+#include "benchmarks/controller.hpp"
+#include "benchmarks/scenario.hpp"
 
 namespace hst {
-
-struct ClosedLoopConfig {
-  OcpDefinition controller;  // model parameters, cost, N, Ts, discretisation (x0, reference unused)
-  bool warm_start = true;    // hand the solver the shifted previous solution
-  SolveBudget budget;
-  HstParameters plant_parameters = rostock_like();
-  PlantDisturbances disturbances;
-  CvodeOptions integrator;
-  State<double> plant_x0 = State<double>(1.0, 0.0, 0.0, 0.0);
-  UkfOptions estimator;
-  ExtendedState<double> estimate_x0 = ExtendedState<double>::Zero();
-  double sigma_dp_Pa = 3e4;        // sensor noise
-  double sigma_omega_rad_s = 0.1;  // sensor noise
-  unsigned seed = 1;
-  double duration_s = 10.0;
-  double settling_time_s = 2.0;  // summary errors also after this
-};
 
 struct StepRecord {
   double t;
   double reference;
+  double pump_speed_rad_s, load_torque_Nm;
   double output;  // omega_M or the hydraulic torque, as the objective tracks
   State<double> state;
   ExtendedState<double> estimate;
@@ -56,20 +39,34 @@ struct ClosedLoopResult {
   std::vector<StepRecord> steps;
   std::string status = "ok";  // or the plant's failure
   std::string message;
-  int solver_failures = 0;  // steps whose solve was not a success
+  int solver_failures = 0;   // steps whose solve was not a success
+  int unusable_solutions = 0;  // steps whose solution was not finite: the input was held
 };
 
-ClosedLoopResult run_closed_loop(const ClosedLoopConfig& config, const Reference& reference,
-                                 Solver& solver);
+struct ClosedLoopHooks {
+  // When it becomes true the run ends before the next step, status "cancelled".
+  const std::atomic<bool>* stop = nullptr;
+  // Sees each step's OCP and the warm start handed to the solver (harvesting).
+  std::function<void(int step, const Ocp& ocp, const std::optional<Eigen::VectorXd>& warm)>
+      on_ocp;
+};
+
+// `seed` drives the sensor noise.
+ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& controller,
+                                 unsigned seed, Solver& solver, const ClosedLoopHooks& hooks = {});
 
 struct ClosedLoopSummary {
   double rms_error, max_error, integral_abs_error;  // whole run
   double rms_error_settled, max_error_settled;      // after the settling time
   double max_bound_violation;
   double solve_time_median_s, solve_time_p99_s, solve_time_max_s;
+  int deadline_misses;  // solves slower than the controller's deadline_s()
   double negative_criterion_fraction;
+  // RMS of estimate - truth: alpha_M, alpha_P, dp (Pa), omega_M, q_U, tau_U.
+  ExtendedState<double> estimation_rms_error;
 };
 
-ClosedLoopSummary summarise(const ClosedLoopResult& result, const ClosedLoopConfig& config);
+ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scenario,
+                            const Controller& controller);
 
 }  // namespace hst

@@ -15,6 +15,8 @@ HstParameters named_parameter_set(YamlMap& map, const std::string& key, const st
   map.fail(key, "unknown parameter set '" + name + "'; available: rostock_like");
 }
 
+}  // namespace
+
 CostOptions parse_cost(YAML::Node node, const std::string& path, Objective objective) {
   CostOptions cost;
   cost.objective = objective;
@@ -36,7 +38,15 @@ CostOptions parse_cost(YAML::Node node, const std::string& path, Objective objec
   return cost;
 }
 
-}  // namespace
+State<double> parse_state(YamlMap& parent, const std::string& key) {
+  if (!parent.has(key)) parent.fail(key, "is required (alpha_M, alpha_P, dp_Pa, omega_M_rad_s)");
+  YamlMap x(parent.child(key), parent.child_path(key));
+  State<double> state;
+  state << x.require_double("alpha_M"), x.require_double("alpha_P"), x.require_double("dp_Pa"),
+      x.require_double("omega_M_rad_s");
+  x.finish();
+  return state;
+}
 
 HstParameters parse_parameters(const YAML::Node& node, const std::string& path) {
   if (node.IsDefined() && node.IsScalar()) {
@@ -49,13 +59,25 @@ HstParameters parse_parameters(const YAML::Node& node, const std::string& path) 
   HstParameters parameters = named_parameter_set(map, "set", set);
   bool overridden = false;
   for_each_parameter(parameters, [&](const char* key, double& value) {
-    if (map.has(key)) overridden = true;
-    value = map.get_double(key, value);
+    const double given = map.get_double(key, value);
+    overridden = overridden || given != value;  // restating the set's value is no override
+    value = given;
   });
   map.finish();
   if (overridden) parameters.name += "+overrides";
   validate(parameters, path);
   return parameters;
+}
+
+SolveBudget parse_budget(YAML::Node node, const std::string& path) {
+  SolveBudget budget;
+  YamlMap map(node, path);
+  budget.max_wall_time_s = map.get_double("max_wall_time_s", budget.max_wall_time_s);
+  if (budget.max_wall_time_s <= 0.0) map.fail("max_wall_time_s", "must be positive");
+  budget.max_iterations = map.get_int("max_iterations", budget.max_iterations);
+  if (budget.max_iterations < 1) map.fail("max_iterations", "must be at least 1");
+  map.finish();
+  return budget;
 }
 
 OcpInstance parse_instance(const YAML::Node& root) {
@@ -73,11 +95,7 @@ OcpInstance parse_instance(const YAML::Node& root) {
   if (d.sampling_time_s <= 0.0) map.fail("sampling_time_s", "must be positive");
   d.discretisation = map.get_enum("discretisation", kDiscretisationNames, d.discretisation);
 
-  if (!map.has("x0")) map.fail("x0", "is required (alpha_M, alpha_P, dp_Pa, omega_M_rad_s)");
-  YamlMap x0(map.child("x0"), "x0");
-  d.x0 << x0.require_double("alpha_M"), x0.require_double("alpha_P"), x0.require_double("dp_Pa"),
-      x0.require_double("omega_M_rad_s");
-  x0.finish();
+  d.x0 = parse_state(map, "x0");
 
   YamlMap disturbances(map.child("disturbances"), "disturbances");
   d.exogenous.q_U = disturbances.get_double("q_U_m3_s", 0.0);
@@ -113,27 +131,26 @@ OcpInstance parse_instance(const YAML::Node& root) {
   instance.solver_options = solver.child("options");
   solver.finish();
 
-  YamlMap budget(map.child("budget"), "budget");
-  instance.budget.max_wall_time_s =
-      budget.get_double("max_wall_time_s", instance.budget.max_wall_time_s);
-  if (instance.budget.max_wall_time_s <= 0.0) budget.fail("max_wall_time_s", "must be positive");
-  instance.budget.max_iterations = budget.get_int("max_iterations", instance.budget.max_iterations);
-  if (instance.budget.max_iterations < 1) budget.fail("max_iterations", "must be at least 1");
-  budget.finish();
+  instance.budget = parse_budget(map.child("budget"), "budget");
 
   map.finish();
   return instance;
 }
 
-OcpInstance load_instance_file(const std::string& filename) {
-  if (!std::filesystem::is_regular_file(filename)) {
-    throw ConfigError(filename, "no such file");
-  }
+YAML::Node read_yaml_file(const std::string& filename) {
+  if (!std::filesystem::is_regular_file(filename)) throw ConfigError(filename, "no such file");
   try {
-    return parse_instance(YAML::LoadFile(filename));
+    return YAML::LoadFile(filename);
   } catch (const YAML::Exception& e) {
     throw ConfigError(
         filename, "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+OcpInstance load_instance_file(const std::string& filename) {
+  const YAML::Node root = read_yaml_file(filename);
+  try {
+    return parse_instance(root);
   } catch (const ConfigError& e) {
     throw ConfigError(filename, e.what());
   }

@@ -11,6 +11,7 @@
 #include "core/config_error.hpp"
 #include "core/ocp.hpp"
 #include "solvers/solver.hpp"
+#include "solvers/yaml_map.hpp"
 
 namespace hst {
 
@@ -26,7 +27,16 @@ struct OcpInstance {
 // optional `set` and any parameter overrides.
 HstParameters parse_parameters(const YAML::Node& node, const std::string& path);
 
+// Pieces of the format that scenario and campaign files share.
+CostOptions parse_cost(YAML::Node node, const std::string& path, Objective objective);
+State<double> parse_state(YamlMap& parent, const std::string& key);  // required
+SolveBudget parse_budget(YAML::Node node, const std::string& path);
+
 OcpInstance parse_instance(const YAML::Node& root);
+
+// The parsed file; a missing file or a YAML syntax error is a ConfigError
+// naming the file (and the line).
+YAML::Node read_yaml_file(const std::string& filename);
 
 // Adds the file name to every error, including YAML syntax errors.
 OcpInstance load_instance_file(const std::string& filename);

@@ -1,15 +1,26 @@
 // hstbench: the command line. Bad input of any kind ends in one message on
 // stderr and exit code 2, before anything is printed on stdout.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "benchmarks/campaign.hpp"
+#include "benchmarks/campaign_runner.hpp"
 #include "benchmarks/instance_file.hpp"
 #include "benchmarks/result_json.hpp"
+#include "benchmarks/results_store.hpp"
 #include "solvers/registry.hpp"
 
 namespace {
+
+constexpr int kExitInterrupted = 130;
+
+std::atomic<bool> stop_requested{false};
+extern "C" void request_stop(int) { stop_requested = true; }
 
 constexpr int kExitBadInput = 2;
 constexpr int kExitSolveFailed = 1;
@@ -49,6 +60,56 @@ int run_solve(const std::string& file, const std::string& solver_name,
   return hst::is_success(result.status) ? 0 : kExitSolveFailed;
 }
 
+int run_validate(const std::string& file) {
+  const hst::Campaign campaign = hst::load_campaign(file);
+  std::cout << file << ": campaign '" << campaign.name << "' is valid: "
+            << campaign.closed_loop.size() << " closed-loop runs, " << campaign.problem_sets.size()
+            << " problem sets, " << campaign.open_loop.size() << " open-loop runs -> "
+            << campaign.output_dir << "\n";
+  return 0;
+}
+
+std::pair<int, int> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  try {
+    if (slash != std::string::npos) {
+      std::size_t used_i = 0, used_n = 0;
+      const int i = std::stoi(text.substr(0, slash), &used_i);
+      const int n = std::stoi(text.substr(slash + 1), &used_n);
+      if (used_i == slash && used_n == text.size() - slash - 1 && n >= 1 && i >= 1 && i <= n) {
+        return {i, n};
+      }
+    }
+  } catch (const std::logic_error&) {
+  }
+  throw hst::ConfigError("--shard", "expected I/N with 1 <= I <= N, got '" + text + "'");
+}
+
+int run_campaign_command(const std::string& file, int jobs, const std::string& shard, bool resume,
+                         const std::string& output) {
+  hst::Campaign campaign = hst::load_campaign(file);
+  if (!output.empty()) campaign.output_dir = output;
+  hst::RunOptions options;
+  options.jobs = jobs;
+  std::tie(options.shard_index, options.shard_count) =
+      shard.empty() ? std::pair{1, 1} : parse_shard(shard);
+  options.resume = resume;
+  options.live_progress = isatty(STDERR_FILENO);
+  options.stop = &stop_requested;
+  options.log = &std::cerr;
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  const hst::CampaignOutcome outcome = hst::run_campaign(campaign, options);
+  std::cerr << "hstbench: " << outcome.folder.string() << ": " << outcome.finished << " finished ("
+            << outcome.failed << " failed), " << outcome.skipped << " already done, of "
+            << outcome.total << "\n";
+  if (outcome.interrupted) {
+    std::cerr << "hstbench: interrupted; rerun with --resume to finish\n";
+    return kExitInterrupted;
+  }
+  return outcome.failed > 0 ? kExitSolveFailed : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -76,6 +137,34 @@ int main(int argc, char** argv) {
 
   CLI::App* solvers = app.add_subcommand("solvers", "List the registered solvers.");
 
+  CLI::App* validate = app.add_subcommand(
+      "validate",
+      "Check a campaign file without running it: every key, type, range, scenario file, solver\n"
+      "and solver option. Exit codes: 0 valid, 2 invalid (the message names the YAML path).");
+  validate->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")
+      ->required();
+
+  int jobs = 1;
+  std::string shard;
+  bool resume = false;
+  std::string output;
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "Run a campaign into its results folder (docs/results.md). Exit codes: 0 every run ok,\n"
+      "1 some runs failed (recorded in the folder), 2 bad input, 130 interrupted (--resume).");
+  run->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")->required();
+  run->add_option("-j,--jobs", jobs, "runs in parallel")->check(CLI::PositiveNumber);
+  run->add_option("--shard", shard, "run only shard I of N (deterministic), e.g. 2/4")
+      ->type_name("I/N");
+  run->add_flag("--resume", resume, "continue an interrupted run: skip the finished runs");
+  run->add_option("-o,--output", output, "results folder, overrides the campaign's output");
+
+  std::vector<std::string> shard_folders;
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Join the results folders of the shards of one campaign into one folder.");
+  merge->add_option("-o,--output", output, "the merged results folder")->required();
+  merge->add_option("SHARDS", shard_folders, "shard results folders")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -92,6 +181,14 @@ int main(int argc, char** argv) {
       for (const hst::SolverEntry& entry : hst::registered_solvers()) {
         std::cout << entry.name << "\t" << entry.summary << "\n";
       }
+      return 0;
+    }
+    if (validate->parsed()) return run_validate(file);
+    if (run->parsed()) return run_campaign_command(file, jobs, shard, resume, output);
+    if (merge->parsed()) {
+      std::vector<std::filesystem::path> folders(shard_folders.begin(), shard_folders.end());
+      hst::merge_results(folders, output);
+      std::cerr << "hstbench: merged " << folders.size() << " shards into " << output << "\n";
       return 0;
     }
     return run_solve(file, solver_name, overrides);

@@ -138,16 +138,14 @@ BENCHMARK(BM_CoordinateNewtonSolve)->Arg(10);
 // Issue 4's budget: 60 s of the velocity loop (1200 steps) with the paper's
 // solver (10 sweeps), the CVODE plant and the UKF; counters split the time.
 void BM_ClosedLoop60s(benchmark::State& state) {
-  ClosedLoopConfig config;
-  config.controller.reference = Eigen::VectorXd::Zero(config.controller.horizon);
-  config.duration_s = 60.0;
-  config.plant_x0 = State<double>(1.0, 0.4, 1.4e6, 29.0);
-  config.estimate_x0 << 1.0, 0.4, 1.4e6, 29.0, 1.4e-6, 7.0;
-  const Reference reference(30.0, {{5.0, 30.0}, {20.0, 130.0}, {10.0, 130.0}, {20.0, 30.0}});
+  const Scenario scenario =
+      load_scenario_file(std::string(HST_SOURCE_DIR) + "/configs/scenarios/velocity_constant.yaml");
+  Controller controller;
+  controller.name = controller.solver = "coordinate_newton";
   CoordinateNewton solver({.sweeps = 10, .initial_guess = InitialGuess::kWarmStart});
   ClosedLoopResult result;
   for (auto _ : state) {
-    result = run_closed_loop(config, reference, solver);
+    result = run_closed_loop(scenario, controller, 1, solver);
     benchmark::DoNotOptimize(result.steps.data());
   }
   check(result.status == "ok" && result.steps.size() == 1200, state, "run did not finish");
@@ -160,7 +158,7 @@ void BM_ClosedLoop60s(benchmark::State& state) {
   state.counters["solver_s"] = solver_s;
   state.counters["plant_s"] = plant_s;
   state.counters["estimator_s"] = estimator_s;
-  state.counters["rms_error_settled"] = summarise(result, config).rms_error_settled;
+  state.counters["rms_error_settled"] = summarise(result, scenario, controller).rms_error_settled;
 }
 BENCHMARK(BM_ClosedLoop60s)->Unit(benchmark::kMillisecond);
 

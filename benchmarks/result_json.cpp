@@ -64,4 +64,12 @@ nlohmann::ordered_json describe(const OcpDefinition& d) {
   };
 }
 
+nlohmann::ordered_json to_instance_json(const OcpDefinition& definition,
+                                        const std::optional<Eigen::VectorXd>& initial_guess) {
+  nlohmann::ordered_json instance = describe(definition);
+  instance["parameters"]["set"] = "rostock_like";  // the base every set derives from
+  if (initial_guess) instance["initial_guess"] = to_vector(*initial_guess);
+  return instance;
+}
+
 }  // namespace hst

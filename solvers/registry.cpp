@@ -28,7 +28,7 @@ constexpr std::array kSolvers{
 std::span<const SolverEntry> registered_solvers() { return kSolvers; }
 
 std::unique_ptr<Solver> make_solver(const std::string& name, const YAML::Node& options,
-                                    const std::string& path) {
+                                    const std::string& path, const std::string& name_key) {
   std::vector<std::string> names;
   for (const SolverEntry& entry : kSolvers) {
     if (entry.name == name) {
@@ -44,7 +44,7 @@ std::unique_ptr<Solver> make_solver(const std::string& name, const YAML::Node& o
   if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
   message += "; available:";
   for (const std::string& n : names) message += " " + n;
-  throw ConfigError(path + ".name", message);
+  throw ConfigError(path + "." + name_key, message);
 }
 
 }  // namespace hst

@@ -24,8 +24,10 @@ struct SolverEntry {
 std::span<const SolverEntry> registered_solvers();
 
 // `path` locates the solver's mapping in its file (for messages); its
-// options are read from `options` as `path.options`.
+// options are read from `options` as `path.options`, and `path.name_key`
+// names the solver.
 std::unique_ptr<Solver> make_solver(const std::string& name, const YAML::Node& options,
-                                    const std::string& path = "solver");
+                                    const std::string& path = "solver",
+                                    const std::string& name_key = "name");
 
 }  // namespace hst

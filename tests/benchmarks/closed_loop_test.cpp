@@ -6,27 +6,32 @@
 
 #include <gtest/gtest.h>
 
-#include "solvers/registry.hpp"
 
 namespace hst {
 namespace {
 
-ClosedLoopConfig config_for(Objective objective) {
-  ClosedLoopConfig c;
-  c.controller.cost.objective = objective;
-  c.controller.cost.weights = paper_simulation_weights(objective);
-  c.controller.reference = Eigen::VectorXd::Zero(c.controller.horizon);
-  c.duration_s = 6.0;
-  c.settling_time_s = 2.0;
-  c.plant_x0 = State<double>(1.0, 0.4, 1.4e6, 29.0);  // near rest in range 1
-  c.estimate_x0 << 1.0, 0.4, 1.4e6, 29.0, 1.4e-6, 7.0;
-  return c;
+// A ramp after one second, then a hold: 30 -> 50 rad/s or 8.5 -> 10 N m.
+Scenario scenario_for(Objective objective) {
+  Scenario s;
+  s.name = "short";
+  s.objective = objective;
+  s.reference = objective == Objective::kVelocity ? Reference(30.0, {{1.0, 30.0}, {3.0, 50.0}})
+                                                  : Reference(8.5, {{1.0, 8.5}, {3.0, 10.0}});
+  s.duration_s = 6.0;
+  s.settling_time_s = 2.0;
+  s.plant_x0 = State<double>(1.0, 0.4, 1.4e6, 29.0);  // near rest in range 1
+  s.estimate_x0 << 1.0, 0.4, 1.4e6, 29.0, 1.4e-6, 7.0;
+  return s;
 }
 
-// A ramp after one second, then a hold: 30 -> 50 rad/s or 8.5 -> 10 N m.
-Reference reference_for(Objective objective) {
-  return objective == Objective::kVelocity ? Reference(30.0, {{1.0, 30.0}, {3.0, 50.0}})
-                                           : Reference(8.5, {{1.0, 8.5}, {3.0, 10.0}});
+Controller controller_for(Objective objective, const char* solver, const char* options) {
+  Controller c;
+  c.name = solver;
+  c.solver = solver;
+  c.options = YAML::Load(options);
+  c.ocp.cost.objective = objective;
+  c.ocp.cost.weights = paper_simulation_weights(objective);
+  return c;
 }
 
 struct LoopCase {
@@ -43,12 +48,13 @@ class ClosedLoop : public testing::TestWithParam<LoopCase> {};
 
 TEST_P(ClosedLoop, TracksWithinItsBoundAndKeepsInputsFeasible) {
   const LoopCase& c = GetParam();
-  const ClosedLoopConfig config = config_for(c.objective);
-  const auto solver = make_solver(c.solver, YAML::Load(c.options));
-  const ClosedLoopResult result = run_closed_loop(config, reference_for(c.objective), *solver);
+  const Scenario scenario = scenario_for(c.objective);
+  const Controller controller = controller_for(c.objective, c.solver, c.options);
+  const auto solver = controller.make_solver();
+  const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
   ASSERT_EQ(result.status, "ok") << result.message;
   ASSERT_EQ(result.steps.size(), 120u);
-  const ClosedLoopSummary summary = summarise(result, config);
+  const ClosedLoopSummary summary = summarise(result, scenario, controller);
   EXPECT_LT(summary.rms_error_settled, c.rms_bound);
   EXPECT_EQ(summary.max_bound_violation, 0.0);
   std::cout << c.name << ": RMS error after settling " << summary.rms_error_settled
@@ -73,14 +79,13 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(ClosedLoop, SameSeedGivesTheSameRunAndAnotherSeedAnother) {
-  const ClosedLoopConfig config = config_for(Objective::kVelocity);
-  const Reference reference = reference_for(Objective::kVelocity);
+  Scenario scenario = scenario_for(Objective::kVelocity);
+  scenario.duration_s = 2.0;
+  const Controller controller =
+      controller_for(Objective::kVelocity, "coordinate_newton", "{initial_guess: warm_start}");
   const auto run = [&](unsigned seed) {
-    ClosedLoopConfig c = config;
-    c.seed = seed;
-    c.duration_s = 2.0;
-    const auto solver = make_solver("coordinate_newton", YAML::Load("{initial_guess: warm_start}"));
-    return run_closed_loop(c, reference, *solver);
+    const auto solver = controller.make_solver();
+    return run_closed_loop(scenario, controller, seed, *solver);
   };
   const ClosedLoopResult a = run(7), b = run(7), other = run(8);
   ASSERT_EQ(a.steps.size(), b.steps.size());
@@ -93,11 +98,11 @@ TEST(ClosedLoop, SameSeedGivesTheSameRunAndAnotherSeedAnother) {
 }
 
 TEST(ClosedLoop, PlantFailureEndsTheRunWithItsStatusAndTheData) {
-  ClosedLoopConfig config = config_for(Objective::kVelocity);
-  config.integrator.max_steps = 1;
-  const auto solver = make_solver("coordinate_newton", YAML::Node());
-  const ClosedLoopResult result =
-      run_closed_loop(config, reference_for(Objective::kVelocity), *solver);
+  Scenario scenario = scenario_for(Objective::kVelocity);
+  scenario.integrator.max_steps = 1;
+  const Controller controller = controller_for(Objective::kVelocity, "coordinate_newton", "{}");
+  const auto solver = controller.make_solver();
+  const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
   EXPECT_EQ(result.status, "too_much_work");
   EXPECT_FALSE(result.message.empty());
   EXPECT_EQ(result.steps.size(), 1u);

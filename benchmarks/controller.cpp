@@ -1,0 +1,40 @@
+#include "benchmarks/controller.hpp"
+
+#include <cmath>
+
+#include "benchmarks/instance_file.hpp"
+#include "solvers/registry.hpp"
+
+namespace hst {
+
+double Controller::deadline_s() const {
+  return std::isfinite(budget.max_wall_time_s) ? budget.max_wall_time_s : ocp.sampling_time_s;
+}
+
+std::unique_ptr<Solver> Controller::make_solver() const {
+  return hst::make_solver(solver, options, path, "solver");
+}
+
+Controller parse_controller(const YAML::Node& node, const std::string& path, Objective objective) {
+  Controller c;
+  c.path = path;
+  YamlMap map(node, path);
+  c.name = map.require_string("name");
+  c.solver = map.require_string("solver");
+  c.options = map.child("options");
+  OcpDefinition& d = c.ocp;
+  d.parameters = parse_parameters(map.child("model_parameters"), map.child_path("model_parameters"));
+  d.cost = parse_cost(map.child("cost"), map.child_path("cost"), objective);
+  d.horizon = map.get_int("horizon", d.horizon);
+  if (d.horizon < 1) map.fail("horizon", "must be at least 1");
+  d.sampling_time_s = map.get_double("sampling_time_s", d.sampling_time_s);
+  if (d.sampling_time_s <= 0.0) map.fail("sampling_time_s", "must be positive");
+  d.discretisation = map.get_enum("discretisation", kDiscretisationNames, d.discretisation);
+  c.warm_start = map.get_bool("warm_start", c.warm_start);
+  c.budget = parse_budget(map.child("budget"), map.child_path("budget"));
+  map.finish();
+  c.make_solver();  // validates the solver name and every option now, not at run time
+  return c;
+}
+
+}  // namespace hst

@@ -1,0 +1,34 @@
+// A controller: which solver with which options, and the OCP it solves at
+// each sampling step (model parameters, horizon N, Ts, discretisation, cost
+// variant and weights, warm start, budget). The solver's options are checked
+// by building the solver, so a typo fails when the file is read.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <memory>
+#include <string>
+
+#include "core/ocp.hpp"
+#include "solvers/solver.hpp"
+
+namespace hst {
+
+struct Controller {
+  std::string name;
+  std::string path;  // where it was defined, for messages
+  std::string solver;
+  YAML::Node options;
+  OcpDefinition ocp;  // x0, exogenous inputs and reference are set per step
+  bool warm_start = true;
+  SolveBudget budget;
+  // The real-time deadline for one solve: the budget's wall time, else Ts.
+  double deadline_s() const;
+
+  std::unique_ptr<Solver> make_solver() const;
+};
+
+// The cost weights default to the paper's for `objective` (the scenario's).
+Controller parse_controller(const YAML::Node& node, const std::string& path, Objective objective);
+
+}  // namespace hst

@@ -1,0 +1,49 @@
+# The default campaign (README's main command): the paper's four scenarios
+# (V.A) and its Table I study, for the paper's solver and four others, plus
+# an open-loop problem set harvested from the same scenarios.
+# The format is documented in configs/README.md.
+campaign: default
+output: results/default
+seeds: [1]
+
+controllers:
+  # The paper's NMPC: 10 coordinate-wise Newton-Raphson sweeps from u = 0.
+  - name: coordinate_newton_paper
+    solver: coordinate_newton
+    options: {sweeps: 10, initial_guess: zeros}
+    warm_start: false
+  - name: projected_newton
+    solver: projected_newton
+  - name: ipopt
+    solver: ipopt
+  - name: nlopt_slsqp
+    solver: nlopt
+    options: {algorithm: LD_SLSQP}
+  - name: nlopt_lbfgs
+    solver: nlopt
+    options: {algorithm: LD_LBFGS}
+
+scenarios:
+  - file: scenarios/velocity_constant.yaml
+  - file: scenarios/velocity_harmonic.yaml
+  - file: scenarios/torque_constant.yaml
+  - file: scenarios/torque_harmonic.yaml
+
+experiments:
+  - name: paper_scenarios
+    scenarios: all
+    controllers: all
+  # Table I: the prediction model discretised three ways (the estimator
+  # follows the controller's discretisation).
+  - name: table_I
+    scenarios: [velocity_constant]
+    controllers: [coordinate_newton_paper, projected_newton]
+    sweep:
+      discretisation: [euler, heun, rk4]
+
+open_loop:
+  repeats: 5
+  controllers: all
+  problem_sets:
+    - name: harvested
+      harvest: {scenarios: all, controller: projected_newton, every: 50}
