@@ -15,17 +15,17 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-// Recursively merges `overrides` into a clone of `base` (mappings merge,
-// everything else is replaced).
-YAML::Node merged(const YAML::Node& base, const YAML::Node& overrides) {
-  if (!overrides || overrides.IsNull()) return YAML::Clone(base);
-  if (!base.IsMap() || !overrides.IsMap()) return YAML::Clone(overrides);
-  YAML::Node out = YAML::Clone(base);
+// Merges `overrides` into `base` in place (mappings merge, everything else
+// is replaced). No cloning: YAML::Clone drops the line numbers that error
+// messages point to.
+YAML::Node merged(YAML::Node base, const YAML::Node& overrides) {
+  if (!overrides || overrides.IsNull()) return base;
+  if (!base.IsMap() || !overrides.IsMap()) return overrides;
   for (const auto& entry : overrides) {
     const std::string key = entry.first.as<std::string>();
-    out[key] = out[key] ? merged(out[key], entry.second) : YAML::Clone(entry.second);
+    base[key] = base[key] ? merged(base[key], entry.second) : entry.second;
   }
-  return out;
+  return base;
 }
 
 // Sets `dotted.key` in a mapping, creating the mappings on the way.
@@ -89,6 +89,8 @@ class CampaignLoader {
     Campaign c;
     c.file = file_;
     YamlMap map(root, "");
+    map.expect_keys({"campaign", "output", "seeds", "budget", "parameter_sets", "scenarios",
+                     "controllers", "experiments", "open_loop"});
     c.name = map.require_string("campaign");
     c.output_dir = map.get_string("output", "results/" + c.name);
     seeds_ = seeds_list(map, {1});
@@ -150,7 +152,7 @@ class CampaignLoader {
         entry.finish();
         context = file;
       } else {
-        yaml = YAML::Clone(list[i]);
+        yaml = list[i];
       }
       if (yaml["plant"]) substitute_parameter_set(yaml["plant"], "parameters");
       Scenario scenario =
@@ -180,8 +182,8 @@ class CampaignLoader {
     }
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string path = "controllers[" + std::to_string(i) + "]";
-      YAML::Node yaml = YAML::Clone(list[i]);
-      if (yaml.IsMap() && !yaml["budget"] && budget_) yaml["budget"] = YAML::Clone(budget_);
+      YAML::Node yaml = list[i];  // not cloned: messages keep their line numbers
+      if (yaml.IsMap() && !yaml["budget"] && budget_) yaml["budget"] = budget_;
       if (yaml.IsMap()) substitute_parameter_set(yaml, "model_parameters");
       const Controller controller = parse_controller(yaml, path, Objective::kVelocity);
       if (controller_yaml_.count(controller.name)) {
@@ -199,7 +201,7 @@ class CampaignLoader {
 
   void parse_experiments(YamlMap& map, Campaign& c) {
     const YAML::Node list = map.child("experiments");
-    if (!list) {
+    if (list.IsNull()) {
       YAML::Node all;
       all["name"] = "all";
       add_experiment(all, "experiments", c);
@@ -252,7 +254,8 @@ class CampaignLoader {
       const Scenario& scenario = scenarios_.at(scenario_name);
       for (const std::string& controller_name : controllers) {
         for (const auto& [label, assignment] : variants) {
-          YAML::Node yaml = YAML::Clone(controller_yaml_.at(controller_name).first);
+          const YAML::Node& base = controller_yaml_.at(controller_name).first;
+          YAML::Node yaml = assignment.empty() ? base : YAML::Clone(base);
           for (const auto& [field, value] : assignment) set_path(yaml, field, value);
           Controller controller;
           try {
@@ -294,7 +297,7 @@ class CampaignLoader {
     const std::vector<std::string> controllers =
         names_list(map, "controllers", controller_names_);
     const YAML::Node list = map.child("problem_sets");
-    if (!list || !list.IsSequence() || list.size() == 0) {
+    if (!list.IsSequence() || list.size() == 0) {
       map.fail("problem_sets", "expected a non-empty list of problem sets");
     }
     for (std::size_t i = 0; i < list.size(); ++i) {

@@ -118,12 +118,14 @@ std::optional<std::string> run_closed_loop_task(const ClosedLoopRun& run, const 
     if (status == "ok" && result.unusable_solutions > 0) {
       status = "solver_failure";
       message = std::to_string(result.unusable_solutions) +
-                " steps returned no finite solution; the previous input was held";
+                " steps returned no finite solution, the previous input was held (first failure " +
+                result.first_failure + ")";
     }
     out["status"] = status;
     out["message"] = message;
     out["steps"] = result.steps.size();
     out["solver_failures"] = result.solver_failures;
+    out["first_solver_failure"] = result.first_failure;
     out["summary"] = to_json(summarise(result, run.scenario, run.controller));
     std::ostringstream csv;
     write_trajectory_csv(csv, result);

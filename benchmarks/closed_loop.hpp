@@ -41,6 +41,7 @@ struct ClosedLoopResult {
   std::string message;
   int solver_failures = 0;   // steps whose solve was not a success
   int unusable_solutions = 0;  // steps whose solution was not finite: the input was held
+  std::string first_failure;   // status and message of the first unsuccessful solve
 };
 
 struct ClosedLoopHooks {

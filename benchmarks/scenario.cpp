@@ -33,8 +33,10 @@ Reference parse_reference(YamlMap& parent) {
   const double initial = map.require_double("initial");
   std::vector<Reference::Segment> segments;
   const YAML::Node list = map.child("segments");
-  if (list && !list.IsSequence()) map.fail("segments", "expected a list of {duration_s, to}");
-  for (std::size_t i = 0; list && i < list.size(); ++i) {
+  if (!list.IsNull() && !list.IsSequence()) {
+    map.fail("segments", "expected a list of {duration_s, to}");
+  }
+  for (std::size_t i = 0; list.IsSequence() && i < list.size(); ++i) {
     YamlMap segment(list[i], "reference.segments[" + std::to_string(i) + "]");
     const double duration = segment.require_double("duration_s");
     if (duration < 0.0) segment.fail("duration_s", "must not be negative");
@@ -165,6 +167,9 @@ Scenario parse_scenario(const YAML::Node& node, const std::string& path) {
   try {
     Scenario s;
     YamlMap map(node, "");
+    map.expect_keys({"name", "description", "objective", "reference", "duration_s",
+                     "settling_time_s", "pump_speed_rpm", "pump_speed_rad_s", "load_torque_Nm",
+                     "plant", "sensor", "estimator"});
     s.name = map.require_string("name");
     map.get_string("description", "");
     s.objective = map.get_enum("objective", kObjectiveNames, s.objective);

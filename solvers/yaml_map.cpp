@@ -149,6 +149,13 @@ YAML::Node YamlMap::child(const std::string& key) {
   return value ? *value : YAML::Node();
 }
 
+void YamlMap::expect_keys(const std::vector<std::string>& known) {
+  const std::set<std::string> asked = asked_;
+  asked_.insert(known.begin(), known.end());
+  finish();
+  asked_ = asked;
+}
+
 void YamlMap::finish() const {
   if (!node_.IsMap()) return;
   const std::vector<std::string> known(asked_.begin(), asked_.end());

@@ -47,6 +47,10 @@ class YamlMap {
 
   // Throws on the first key that no getter asked for, so call it last.
   void finish() const;
+  // finish() against a fixed list of keys, before reading any: for mappings
+  // with required keys, so that a misspelt key is reported as a typo rather
+  // than as a missing required key.
+  void expect_keys(const std::vector<std::string>& known);
 
  private:
   std::optional<YAML::Node> lookup(const std::string& key);

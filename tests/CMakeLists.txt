@@ -25,6 +25,10 @@ hst_test(test_benchmarks
   benchmarks/instance_file_test.cpp
   benchmarks/command_line_test.cpp
   benchmarks/closed_loop_test.cpp
+  benchmarks/scenario_test.cpp
+  benchmarks/campaign_test.cpp
+  benchmarks/campaign_runner_test.cpp
+  benchmarks/table_one_test.cpp
 )
 target_compile_definitions(test_benchmarks PRIVATE
   HSTBENCH_EXECUTABLE="$<TARGET_FILE:hstbench>"

@@ -1,5 +1,5 @@
 # Torque tracking (eq. 29-30), constant pump speed, no external load (paper
-# V.A, Figs. 13-17). The reference ramps between 8 and 12 N m; with no load
+# V.A, Figs. 15-16). The reference ramps between 8 and 12 N m; with no load
 # the speed follows the torque, and the higher torque drives the motor past
 # the range-1 boundary.
 name: torque_constant

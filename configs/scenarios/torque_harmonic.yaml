@@ -1,19 +1,20 @@
 # Torque tracking (eq. 29-30) with a harmonic pump speed and load torque (paper
-# V.A, Figs. 13-17). The reference ramps between 8 and 12 N m; with no load
-# the speed follows the torque, and the higher torque drives the motor past
-# the range-1 boundary.
+# V.A, Fig. 17). The load (5 +- 5 N m) needs a higher torque than the
+# no-load scenario: the reference ramps between 14 and 17 N m, and the speed,
+# set by torque minus load, swings across the range-1 boundary. When the load
+# peaks in the first seconds the motor slows almost to a stop.
 name: torque_harmonic
 description: torque tracking, harmonic pump speed (700 +- 50 rpm) and load (5 +- 5 N m, 0.1 Hz)
 objective: torque
 duration_s: 60
 settling_time_s: 2
 reference:
-  initial: 8
+  initial: 14
   segments:
-    - {duration_s: 5, to: 8}
-    - {duration_s: 20, to: 12}
-    - {duration_s: 10, to: 12}
-    - {duration_s: 20, to: 8}
+    - {duration_s: 5, to: 14}
+    - {duration_s: 20, to: 17}
+    - {duration_s: 10, to: 17}
+    - {duration_s: 20, to: 14}
 pump_speed_rad_s: {offset: 73.3, amplitude: 5.2, frequency_hz: 0.1}
 load_torque_Nm: {offset: 5.0, amplitude: 5.0, frequency_hz: 0.1}
 plant:

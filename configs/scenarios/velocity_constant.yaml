@@ -1,5 +1,5 @@
 # Velocity tracking (eq. 10), constant pump speed, no external load (paper
-# V.A, Figs. 8-12). The reference ramps from 30 to 130 rad/s and back, so the
+# V.A, Figs. 8-11). The reference ramps from 30 to 130 rad/s and back, so the
 # pump saturates in range 1 and the motor angle then drops (range 2, Fig. 10).
 name: velocity_constant
 description: velocity tracking, constant pump speed 700 rpm, no load

@@ -1,5 +1,5 @@
 # Velocity tracking (eq. 10) with a harmonic pump speed and load torque (paper
-# V.A, Figs. 8-12). The reference ramps from 30 to 130 rad/s and back, so the
+# V.A, Figs. 12-14). The reference ramps from 30 to 130 rad/s and back, so the
 # pump saturates in range 1 and the motor angle then drops (range 2, Fig. 10).
 name: velocity_harmonic
 description: velocity tracking, harmonic pump speed (700 +- 50 rpm) and load (5 +- 5 N m, 0.1 Hz)

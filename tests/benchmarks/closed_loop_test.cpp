@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
+#include "benchmarks/closed_loop_record.hpp"
+
 
 namespace hst {
 namespace {
@@ -95,6 +99,44 @@ TEST(ClosedLoop, SameSeedGivesTheSameRunAndAnotherSeedAnother) {
     EXPECT_EQ(a.steps[k].measurement, b.steps[k].measurement) << k;
   }
   EXPECT_NE(a.steps.back().measurement, other.steps.back().measurement);
+}
+
+TEST(ClosedLoop, SummaryCountsDeadlineMissesAndEstimationErrors) {
+  Scenario scenario = scenario_for(Objective::kVelocity);
+  scenario.duration_s = 1.0;
+  Controller controller =
+      controller_for(Objective::kVelocity, "coordinate_newton", "{initial_guess: warm_start}");
+  const auto solver = controller.make_solver();
+  const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
+  const ClosedLoopSummary relaxed = summarise(result, scenario, controller);
+  EXPECT_EQ(relaxed.deadline_misses, 0);  // tens of microseconds against Ts = 50 ms
+  controller.budget.max_wall_time_s = 1e-12;  // no solve is that fast
+  EXPECT_EQ(summarise(result, scenario, controller).deadline_misses, 20);
+  // The estimate starts at the true state, so its errors stay small.
+  EXPECT_TRUE(relaxed.estimation_rms_error.allFinite());
+  EXPECT_LT(relaxed.estimation_rms_error[kOmegaM], 1.0);
+  EXPECT_LT(relaxed.estimation_rms_error[kPressure], 2e5);
+}
+
+TEST(ClosedLoop, TrajectoryCsvHasOneRowPerStepAndEveryColumn) {
+  Scenario scenario = scenario_for(Objective::kVelocity);
+  scenario.duration_s = 0.5;
+  const Controller controller = controller_for(Objective::kVelocity, "coordinate_newton", "{}");
+  const auto solver = controller.make_solver();
+  const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
+  std::ostringstream csv;
+  write_trajectory_csv(csv, result);
+  std::istringstream lines(csv.str());
+  std::string header, line;
+  std::getline(lines, header);
+  const auto columns = std::count(header.begin(), header.end(), ',') + 1;
+  EXPECT_EQ(columns, 28);
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 10);
 }
 
 TEST(ClosedLoop, PlantFailureEndsTheRunWithItsStatusAndTheData) {

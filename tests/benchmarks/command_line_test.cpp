@@ -1,9 +1,11 @@
 // `hstbench` as a user runs it: the JSON it prints, and bad input ending in
 // one message naming file and key, exit code 2 and nothing on stdout.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -14,6 +16,7 @@ namespace hst {
 namespace {
 
 using testing_support::kValidInstance;
+using testing::HasSubstr;
 using testing_support::TempDir;
 
 struct Outcome {
@@ -124,6 +127,61 @@ TEST(CommandLine, NoCommandIsAUsageError) {
   const Outcome o = run("");
   EXPECT_EQ(o.exit_code, 2);
   EXPECT_EQ(o.out, "");
+}
+
+// Six short velocity runs of the paper's solver, one after another.
+std::string six_runs_campaign(const TempDir& dir, double duration_s = 20.0) {
+  return dir.write("c.yaml", "campaign: six\nseeds: [1, 2, 3, 4, 5, 6]\n"
+                             "scenarios:\n  - file: " HST_SOURCE_DIR
+                             "/configs/scenarios/velocity_constant.yaml\n"
+                             "    set: {duration_s: " + std::to_string(duration_s) + "}\n"
+                             "controllers:\n  - {name: paper, solver: coordinate_newton}\n");
+}
+
+TEST(CommandLine, ValidateAcceptsTheDefaultCampaignAndRejectsATypo) {
+  const Outcome good = run(std::string("validate ") + HST_SOURCE_DIR + "/configs/default.yaml");
+  EXPECT_EQ(good.exit_code, 0) << good.err;
+  EXPECT_THAT(good.out, HasSubstr("is valid"));
+  const TempDir dir;
+  std::string text = "campaign: x\nscenarios:\n  - file: " HST_SOURCE_DIR
+                     "/configs/scenarios/velocity_constant.yaml\n"
+                     "controllers:\n  - {name: a, solver: nlopt, options: {algoritm: LD_MMA}}\n";
+  const Outcome bad = run("validate " + dir.write("bad.yaml", text));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("controllers[0].options.algoritm (line 5): unknown key"));
+  EXPECT_EQ(bad.out, "");
+}
+
+TEST(CommandLine, RunInterruptedByCtrlCResumesToTheEnd) {
+  const TempDir dir;
+  const std::string campaign = six_runs_campaign(dir);
+  const std::string out = dir.path("results");
+  // Start the run, wait for its first finished run, then send SIGINT.
+  const std::string script = std::string(HSTBENCH_EXECUTABLE) + " run " + campaign + " -o " +
+                             out + " 2>" + dir.path("log") + " & pid=$!; " +
+                             "while ! ls " + out + "/runs/*.json >/dev/null 2>&1; do sleep 0.01; "
+                             "done; kill -INT $pid; wait $pid; echo $? >" + dir.path("rc");
+  ASSERT_EQ(std::system(("sh -c '" + script + "'").c_str()), 0);
+  int rc = -1;
+  std::ifstream(dir.path("rc")) >> rc;
+  EXPECT_EQ(rc, 130);
+  const auto count = [&] {
+    return std::distance(std::filesystem::directory_iterator(out + "/runs"),
+                         std::filesystem::directory_iterator{});
+  };
+  EXPECT_LT(count(), 12);  // a JSON and a CSV per finished run
+  EXPECT_EQ(run("run " + campaign + " -o " + out).exit_code, 2);  // no --resume: refused
+  const Outcome resumed = run("run " + campaign + " -o " + out + " --resume");
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(count(), 12);
+  EXPECT_THAT(resumed.err, HasSubstr("already done"));
+}
+
+TEST(CommandLine, RunRejectsABadShard) {
+  const TempDir dir;
+  const Outcome o = run("run " + six_runs_campaign(dir, 3.0) + " --shard 3/2");
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_THAT(o.err, HasSubstr("--shard"));
 }
 
 }  // namespace

@@ -1,0 +1,45 @@
+// A small campaign for the loader and runner tests: two short scenarios
+// (one a shipped file cut to one second), two fast controllers, a random
+// open-loop problem set.
+#pragma once
+
+#include <string>
+
+namespace hst::testing_support {
+
+inline std::string small_campaign(const std::string& output, const std::string& extra = "") {
+  return "campaign: small\n"
+         "output: " + output + "\n"
+         "seeds: [1, 2]\n"
+         "scenarios:\n"
+         "  - file: " HST_SOURCE_DIR "/configs/scenarios/velocity_constant.yaml\n"
+         "    set: {duration_s: 0.5, settling_time_s: 0.2}\n"
+         "  - name: torque_short\n"
+         "    objective: torque\n"
+         "    duration_s: 0.5\n"
+         "    settling_time_s: 0.2\n"
+         "    reference: {initial: 10}\n"
+         "    plant: {x0: {alpha_M: 1.0, alpha_P: 0.4, dp_Pa: 1.4e6, omega_M_rad_s: 29.0}}\n"
+         "controllers:\n"
+         "  - name: newton\n"
+         "    solver: projected_newton\n"
+         "  - name: paper\n"
+         "    solver: coordinate_newton\n"
+         "    options: {sweeps: 10}\n"
+         "    warm_start: false\n"
+         "experiments:\n"
+         "  - name: main\n"
+         "  - name: horizons\n"
+         "    scenarios: [velocity_constant]\n"
+         "    controllers: [newton]\n"
+         "    seeds: [1]\n"
+         "    sweep: {horizon: [3, 10]}\n"
+         "open_loop:\n"
+         "  repeats: 2\n"
+         "  problem_sets:\n"
+         "    - name: random\n"
+         "      random: {count: 3, seed: 5}\n" +
+         extra;
+}
+
+}  // namespace hst::testing_support
