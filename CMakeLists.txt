@@ -33,6 +33,7 @@ find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunm
 add_subdirectory(core)
 add_subdirectory(solvers)
 add_subdirectory(plant)
+add_subdirectory(reports)
 add_subdirectory(benchmarks)
 
 if(HST_BUILD_TESTS)

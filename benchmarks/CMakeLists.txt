@@ -21,7 +21,7 @@ set_source_files_properties(results_store.cpp PROPERTIES COMPILE_DEFINITIONS
   "HST_GIT_COMMIT=\"${HST_GIT_COMMIT}\";HST_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 
 add_executable(hstbench main.cpp)
-target_link_libraries(hstbench PRIVATE hst_benchmarks CLI11::CLI11)
+target_link_libraries(hstbench PRIVATE hst_benchmarks hst_reports CLI11::CLI11)
 
 if(HST_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -118,12 +118,9 @@ class CampaignLoader {
     Json problem_sets = Json::array(), open_loop = Json::array();
     for (const ProblemSetSpec& p : c.problem_sets) problem_sets.push_back(p.definition);
     for (const OpenLoopRun& r : c.open_loop) open_loop.push_back(r.definition);
-    c.resolved = {{"campaign", c.name},
-                  {"file", c.file},
-                  {"source", yaml_to_json(root)},
-                  {"closed_loop_runs", experiments},
-                  {"problem_sets", problem_sets},
-                  {"open_loop_runs", open_loop}};
+    c.resolved = {{"campaign", c.name},           {"file", c.file},
+                  {"source", yaml_to_json(root)}, {"closed_loop_runs", experiments},
+                  {"problem_sets", problem_sets}, {"open_loop_runs", open_loop}};
     return c;
   }
 
@@ -183,7 +180,7 @@ class CampaignLoader {
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string path = "controllers[" + std::to_string(i) + "]";
       YAML::Node yaml = list[i];  // not cloned: messages keep their line numbers
-      if (yaml.IsMap() && !yaml["budget"] && budget_) yaml["budget"] = budget_;
+      if (yaml.IsMap() && !yaml["budget"] && budget_.IsMap()) yaml["budget"] = budget_;
       if (yaml.IsMap()) substitute_parameter_set(yaml, "model_parameters");
       const Controller controller = parse_controller(yaml, path, Objective::kVelocity);
       if (controller_yaml_.count(controller.name)) {
@@ -217,8 +214,7 @@ class CampaignLoader {
     YamlMap map(node, path);
     const std::string experiment = map.require_string("name");
     const std::vector<std::string> scenarios = names_list(map, "scenarios", scenario_names_);
-    const std::vector<std::string> controllers =
-        names_list(map, "controllers", controller_names_);
+    const std::vector<std::string> controllers = names_list(map, "controllers", controller_names_);
     const std::vector<unsigned> seeds = seeds_list(map, seeds_);
     // The sweep: the cartesian product over every listed controller field.
     std::vector<std::pair<std::string, YAML::Node>> sweep;
@@ -294,8 +290,7 @@ class CampaignLoader {
     YamlMap map(root.child("open_loop"), "open_loop");
     const int repeats = map.get_int("repeats", 5);
     if (repeats < 1) map.fail("repeats", "must be at least 1");
-    const std::vector<std::string> controllers =
-        names_list(map, "controllers", controller_names_);
+    const std::vector<std::string> controllers = names_list(map, "controllers", controller_names_);
     const YAML::Node list = map.child("problem_sets");
     if (!list.IsSequence() || list.size() == 0) {
       map.fail("problem_sets", "expected a non-empty list of problem sets");
@@ -393,7 +388,8 @@ Json yaml_to_json(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Map: {
       Json out = Json::object();
-      for (const auto& entry : node) out[entry.first.as<std::string>()] = yaml_to_json(entry.second);
+      for (const auto& entry : node)
+        out[entry.first.as<std::string>()] = yaml_to_json(entry.second);
       return out;
     }
     case YAML::NodeType::Sequence: {

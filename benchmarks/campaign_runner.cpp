@@ -54,7 +54,7 @@ class Progress {
     if (options_.live_progress) {
       *options_.log << "\r" << line.str() << "   " << std::flush;
     } else {
-      *options_.log << line.str() << ": " << task.label << ": " << status << " ("
+      *options_.log << line.str() << ": " << task.label << ": " << status << " (" << std::fixed
                     << std::setprecision(seconds < 10.0 ? 1 : 0) << seconds << " s)\n";
     }
   }
@@ -106,6 +106,16 @@ Json record_header(const std::string& id, const Json& definition) {
 std::optional<std::string> run_closed_loop_task(const ClosedLoopRun& run, const fs::path& folder,
                                                 const RunOptions& options) {
   Json out = record_header(run.id, run.definition);
+  const OcpDefinition& ocp = run.controller.ocp;
+  out["resolved"] = {{"objective", to_string(run.scenario.objective)},
+                     {"horizon", ocp.horizon},
+                     {"sampling_time_s", ocp.sampling_time_s},
+                     {"discretisation", to_string(ocp.discretisation)},
+                     {"deadline_s", run.controller.deadline_s()},
+                     {"u_M_bounds", {ocp.parameters.eps_M, 1.0}},
+                     {"u_P_bounds", {-1.0, 1.0}},
+                     {"plant_parameters", run.scenario.plant_parameters.name},
+                     {"model_parameters", ocp.parameters.name}};
   const auto start = Clock::now();
   try {
     const auto solver = options.make_solver(run.controller);
@@ -198,8 +208,7 @@ bool in_shard(std::size_t index, const RunOptions& options) {
 
 std::string campaign_hash(const Campaign& campaign) {
   const Json& r = campaign.resolved;
-  return definition_hash(
-      {r["closed_loop_runs"], r["problem_sets"], r["open_loop_runs"]});
+  return definition_hash({r["closed_loop_runs"], r["problem_sets"], r["open_loop_runs"]});
 }
 
 CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options) {
@@ -258,8 +267,8 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
     ++outcome.total;
     if (done(folder / "runs" / (run->id + ".json"))) continue;
     const std::string label = run->scenario.name + " / " + run->controller.name +
-                              (run->variant.empty() ? "" : " [" + run->variant + "]") +
-                              " / seed " + std::to_string(run->seed);
+                              (run->variant.empty() ? "" : " [" + run->variant + "]") + " / seed " +
+                              std::to_string(run->seed);
     first.push_back({label, [=, &options] { return run_closed_loop_task(*run, folder, options); },
                      run->controller.solver == "ipopt"});
   }
@@ -285,10 +294,9 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
   Json manifest = {{"schema_version", kResultsSchemaVersion},
                    {"campaign", campaign.name},
                    {"config_hash", hash},
-                   {"shard", options.shard_count == 1
-                                 ? Json(nullptr)
-                                 : Json({{"index", options.shard_index},
-                                         {"count", options.shard_count}})},
+                   {"shard", options.shard_count == 1 ? Json(nullptr)
+                                                      : Json({{"index", options.shard_index},
+                                                              {"count", options.shard_count}})},
                    {"status", "running"},
                    {"provenance", provenance()},
                    {"config", campaign.resolved}};

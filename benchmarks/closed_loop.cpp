@@ -33,8 +33,7 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
   const int N = controller.ocp.horizon;
   const ModelCoefficients plant_coefficients(scenario.plant_parameters);
   const PlantDisturbances& disturbances = scenario.disturbances;
-  CvodePlant plant(scenario.plant_parameters, disturbances, scenario.integrator,
-                   scenario.plant_x0);
+  CvodePlant plant(scenario.plant_parameters, disturbances, scenario.integrator, scenario.plant_x0);
   UkfOptions estimator = scenario.estimator;
   estimator.discretisation =
       scenario.estimator_discretisation.value_or(controller.ocp.discretisation);

@@ -39,7 +39,7 @@ struct ClosedLoopResult {
   std::vector<StepRecord> steps;
   std::string status = "ok";  // or the plant's failure
   std::string message;
-  int solver_failures = 0;   // steps whose solve was not a success
+  int solver_failures = 0;     // steps whose solve was not a success
   int unusable_solutions = 0;  // steps whose solution was not finite: the input was held
   std::string first_failure;   // status and message of the first unsuccessful solve
 };
@@ -48,8 +48,7 @@ struct ClosedLoopHooks {
   // When it becomes true the run ends before the next step, status "cancelled".
   const std::atomic<bool>* stop = nullptr;
   // Sees each step's OCP and the warm start handed to the solver (harvesting).
-  std::function<void(int step, const Ocp& ocp, const std::optional<Eigen::VectorXd>& warm)>
-      on_ocp;
+  std::function<void(int step, const Ocp& ocp, const std::optional<Eigen::VectorXd>& warm)> on_ocp;
 };
 
 // `seed` drives the sensor noise.

@@ -28,8 +28,8 @@ void write_trajectory_csv(std::ostream& out, const ClosedLoopResult& result) {
     for (double v : {r.t, r.reference, r.output, r.pump_speed_rad_s, r.load_torque_Nm}) field(v);
     for (int i = 0; i < 4; ++i) field(r.state[i]);
     for (int i = 0; i < 6; ++i) field(r.estimate[i]);
-    for (double v : {r.true_leakage, r.true_torque_disturbance, r.measurement[0],
-                     r.measurement[1], r.input[kUM], r.input[kUP]}) {
+    for (double v : {r.true_leakage, r.true_torque_disturbance, r.measurement[0], r.measurement[1],
+                     r.input[kUM], r.input[kUP]}) {
       field(v);
     }
     out << to_string(r.solve_status) << ',' << r.iterations << ',';

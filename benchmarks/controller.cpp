@@ -23,7 +23,8 @@ Controller parse_controller(const YAML::Node& node, const std::string& path, Obj
   c.solver = map.require_string("solver");
   c.options = map.child("options");
   OcpDefinition& d = c.ocp;
-  d.parameters = parse_parameters(map.child("model_parameters"), map.child_path("model_parameters"));
+  d.parameters =
+      parse_parameters(map.child("model_parameters"), map.child_path("model_parameters"));
   d.cost = parse_cost(map.child("cost"), map.child_path("cost"), objective);
   d.horizon = map.get_int("horizon", d.horizon);
   if (d.horizon < 1) map.fail("horizon", "must be at least 1");

@@ -13,6 +13,7 @@
 #include "benchmarks/instance_file.hpp"
 #include "benchmarks/result_json.hpp"
 #include "benchmarks/results_store.hpp"
+#include "reports/report.hpp"
 #include "solvers/registry.hpp"
 
 namespace {
@@ -62,10 +63,10 @@ int run_solve(const std::string& file, const std::string& solver_name,
 
 int run_validate(const std::string& file) {
   const hst::Campaign campaign = hst::load_campaign(file);
-  std::cout << file << ": campaign '" << campaign.name << "' is valid: "
-            << campaign.closed_loop.size() << " closed-loop runs, " << campaign.problem_sets.size()
-            << " problem sets, " << campaign.open_loop.size() << " open-loop runs -> "
-            << campaign.output_dir << "\n";
+  std::cout << file << ": campaign '" << campaign.name
+            << "' is valid: " << campaign.closed_loop.size() << " closed-loop runs, "
+            << campaign.problem_sets.size() << " problem sets, " << campaign.open_loop.size()
+            << " open-loop runs -> " << campaign.output_dir << "\n";
   return 0;
 }
 
@@ -141,8 +142,7 @@ int main(int argc, char** argv) {
       "validate",
       "Check a campaign file without running it: every key, type, range, scenario file, solver\n"
       "and solver option. Exit codes: 0 valid, 2 invalid (the message names the YAML path).");
-  validate->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")
-      ->required();
+  validate->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")->required();
 
   int jobs = 1;
   std::string shard;
@@ -165,6 +165,26 @@ int main(int argc, char** argv) {
   merge->add_option("-o,--output", output, "the merged results folder")->required();
   merge->add_option("SHARDS", shard_folders, "shard results folders")->required();
 
+  std::string results_folder;
+  hst::report::ReportOptions report_options;
+  std::string report_output = "report.html";
+  CLI::App* report = app.add_subcommand(
+      "report",
+      "Render a results folder as one self-contained HTML page (figures by gnuplot, inlined as\n"
+      "SVG) and a Markdown summary beside it (report.md); the gnuplot scripts and SVG files go\n"
+      "to report_files/. Reads only the folder. Exit codes: 0 written, 2 unreadable folder.");
+  report->add_option("RESULTS", results_folder, "results folder of 'hstbench run'")->required();
+  report->add_option("-o,--output", report_output, "the HTML file (default report.html)");
+  report
+      ->add_option("--velocity-target", report_options.velocity_target,
+                   "accuracy target of the recommendation: RMS velocity error after settling, "
+                   "rad/s")
+      ->capture_default_str();
+  report
+      ->add_option("--torque-target", report_options.torque_target,
+                   "accuracy target of the recommendation: RMS torque error after settling, N m")
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -182,6 +202,18 @@ int main(int argc, char** argv) {
         std::cout << entry.name << "\t" << entry.summary << "\n";
       }
       return 0;
+    }
+    if (report->parsed()) {
+      report_options.html = report_output;
+      try {
+        const auto written = hst::report::write_report(results_folder, report_options);
+        std::cerr << "hstbench: wrote " << written.html.string() << " (" << written.figures
+                  << " figures) and " << written.markdown.string() << "\n";
+        return 0;
+      } catch (const std::runtime_error& e) {
+        std::cerr << "hstbench: error: " << e.what() << "\n";
+        return kExitBadInput;
+      }
     }
     if (validate->parsed()) return run_validate(file);
     if (run->parsed()) return run_campaign_command(file, jobs, shard, resume, output);

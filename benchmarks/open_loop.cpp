@@ -48,8 +48,8 @@ OpenLoopRow solve_repeatedly(const ProblemInstance& p, int index, const std::str
 }  // namespace
 
 std::optional<std::vector<OpenLoopRow>> solve_problem_set(const ProblemSet& set,
-                                                          const Controller& controller,
-                                                          int repeats, const MakeSolver& make,
+                                                          const Controller& controller, int repeats,
+                                                          const MakeSolver& make,
                                                           const std::atomic<bool>* stop) {
   std::vector<OpenLoopRow> rows;
   for (std::size_t i = 0; i < set.instances.size(); ++i) {

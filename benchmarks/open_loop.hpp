@@ -37,8 +37,8 @@ struct OpenLoopRow {
 
 // nullopt if `stop` was raised.
 std::optional<std::vector<OpenLoopRow>> solve_problem_set(const ProblemSet& set,
-                                                          const Controller& controller,
-                                                          int repeats, const MakeSolver& make,
+                                                          const Controller& controller, int repeats,
+                                                          const MakeSolver& make,
                                                           const std::atomic<bool>* stop = nullptr);
 
 nlohmann::ordered_json to_json(const OpenLoopRow& row);

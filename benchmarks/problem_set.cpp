@@ -33,8 +33,8 @@ std::vector<ProblemInstance> random_instances(const RandomProblems& spec) {
     const double omega = uniform(20.0, 140.0);
     d.x0 = State<double>(uniform(0.3, 1.0), uniform(0.0, 1.0), uniform(0.5e6, 5e6), omega);
     d.exogenous = {73.3, 1e-12 * d.x0[kPressure], 7.0 * std::tanh(omega / 0.1)};
-    const double target = spec.objective == Objective::kVelocity ? omega + uniform(-10.0, 10.0)
-                                                                 : uniform(8.0, 12.0);
+    const double target =
+        spec.objective == Objective::kVelocity ? omega + uniform(-10.0, 10.0) : uniform(8.0, 12.0);
     d.reference = Eigen::VectorXd::Constant(spec.horizon, target);
     instances.push_back(std::move(p));
   }
@@ -51,18 +51,18 @@ std::optional<std::vector<ProblemInstance>> harvested_instances(const HarvestedP
     hooks.stop = stop;
     hooks.on_ocp = [&](int k, const Ocp& ocp, const std::optional<Eigen::VectorXd>& warm) {
       if (k == 0 || k % spec.every != 0) return;  // step 0 has no warm start
-      instances.push_back({scenario.name + " step " + std::to_string(k), ocp.definition(), warm,
-                           0.0, ""});
+      instances.push_back(
+          {scenario.name + " step " + std::to_string(k), ocp.definition(), warm, 0.0, ""});
     };
     const auto solver = controller.make_solver();
-    const ClosedLoopResult result = run_closed_loop(scenario, controller, spec.seed, *solver, hooks);
+    const ClosedLoopResult result =
+        run_closed_loop(scenario, controller, spec.seed, *solver, hooks);
     if (result.status == "cancelled") return std::nullopt;
   }
   return instances;
 }
 
-void find_best_known_costs(std::vector<ProblemInstance>& instances,
-                           const std::atomic<bool>* stop) {
+void find_best_known_costs(std::vector<ProblemInstance>& instances, const std::atomic<bool>* stop) {
   const auto ipopt = make_solver("ipopt", YAML::Load("{tolerance: 1e-10, max_iterations: 3000}"));
   const auto newton = make_solver("projected_newton", YAML::Node());
   for (ProblemInstance& p : instances) {
@@ -101,12 +101,12 @@ std::optional<ProblemSet> build_problem_set(const ProblemSetSpec& spec,
 Json to_json(const ProblemSet& set) {
   Json instances = Json::array();
   for (const ProblemInstance& p : set.instances) {
-    instances.push_back({{"source", p.source},
-                         {"best_known_cost", std::isfinite(p.best_known_cost)
-                                                 ? Json(p.best_known_cost)
-                                                 : Json(nullptr)},
-                         {"best_known_by", p.best_known_by},
-                         {"instance", to_instance_json(p.definition, p.warm_start)}});
+    instances.push_back(
+        {{"source", p.source},
+         {"best_known_cost",
+          std::isfinite(p.best_known_cost) ? Json(p.best_known_cost) : Json(nullptr)},
+         {"best_known_by", p.best_known_by},
+         {"instance", to_instance_json(p.definition, p.warm_start)}});
   }
   return {{"name", set.name}, {"instances", instances}};
 }

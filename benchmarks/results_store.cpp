@@ -1,5 +1,7 @@
 #include "benchmarks/results_store.hpp"
 
+#include <coin/IpoptConfig.h>
+#include <sundials/sundials_config.h>
 #include <unistd.h>
 
 #include <Eigen/Core>
@@ -12,9 +14,6 @@
 #include <nlopt.hpp>
 #include <sstream>
 #include <thread>
-
-#include <coin/IpoptConfig.h>
-#include <sundials/sundials_config.h>
 
 #include "benchmarks/open_loop.hpp"
 #include "core/config_error.hpp"
@@ -81,15 +80,16 @@ Json summary_row(const Json& run) {
               {"message", run["message"]},
               {"steps", run.value("steps", 0)}};
   const Json& s = run.contains("summary") ? run["summary"] : Json::object();
-  for (const char* key : {"rms_error", "max_error", "integral_abs_error", "rms_error_settled",
-                          "max_error_settled", "max_bound_violation", "solve_time_median_s",
-                          "solve_time_p99_s", "solve_time_max_s", "deadline_misses",
-                          "negative_criterion_fraction"}) {
+  for (const char* key :
+       {"rms_error", "max_error", "integral_abs_error", "rms_error_settled", "max_error_settled",
+        "max_bound_violation", "solve_time_median_s", "solve_time_p99_s", "solve_time_max_s",
+        "deadline_misses", "negative_criterion_fraction"}) {
     row[key] = s.contains(key) ? s[key] : Json(nullptr);
   }
   for (const char* key : {"alpha_M", "alpha_P", "dp_Pa", "omega_M_rad_s", "q_U_m3_s", "tau_U_Nm"}) {
     const bool has = s.contains("estimation_rms_error");
-    row[std::string("estimation_rms_") + key] = has ? s["estimation_rms_error"][key] : Json(nullptr);
+    row[std::string("estimation_rms_") + key] =
+        has ? s["estimation_rms_error"][key] : Json(nullptr);
   }
   row["solver_failures"] = run.value("solver_failures", 0);
   row["wall_time_s"] = run.value("wall_time_s", 0.0);
@@ -144,17 +144,17 @@ void write_open_loop_summaries(const fs::path& dir) {
                                          : Json(nullptr)}});
         }
         const double n = static_cast<double>(rows.size());
-        summary.push_back({{"problem_set", set},
-                           {"start", start},
-                           {"profile", profile.name},
-                           {"max_suboptimality", profile.max_suboptimality},
-                           {"controller", controller},
-                           {"instances", rows.size()},
-                           {"successes", successes},
-                           {"success_rate", successes / n},
-                           {"shift_s", 1e-4 * Ts},
-                           {"shifted_geometric_mean_time_s",
-                            shifted_geometric_mean(times, 1e-4 * Ts)}});
+        summary.push_back(
+            {{"problem_set", set},
+             {"start", start},
+             {"profile", profile.name},
+             {"max_suboptimality", profile.max_suboptimality},
+             {"controller", controller},
+             {"instances", rows.size()},
+             {"successes", successes},
+             {"success_rate", successes / n},
+             {"shift_s", 1e-4 * Ts},
+             {"shifted_geometric_mean_time_s", shifted_geometric_mean(times, 1e-4 * Ts)}});
       }
     }
   }
@@ -208,8 +208,8 @@ Json provenance() {
       {"compiler", __VERSION__},
       {"versions",
        {{"ipopt", IPOPT_VERSION},
-        {"nlopt", std::to_string(major) + "." + std::to_string(minor) + "." +
-                      std::to_string(bugfix)},
+        {"nlopt",
+         std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix)},
         {"sundials", SUNDIALS_VERSION},
         {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
                       "." + std::to_string(EIGEN_MINOR_VERSION)}}},

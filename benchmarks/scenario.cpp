@@ -101,8 +101,7 @@ void parse_plant(YamlMap& parent, Scenario& s) {
   d.leakage_per_pascal = disturbances.get_double("leakage_per_pascal", d.leakage_per_pascal);
   d.inertial_fraction = disturbances.get_double("inertial_fraction", d.inertial_fraction);
   d.friction_torque_Nm = disturbances.get_double("friction_torque_Nm", d.friction_torque_Nm);
-  d.friction_speed_rad_s =
-      disturbances.get_double("friction_speed_rad_s", d.friction_speed_rad_s);
+  d.friction_speed_rad_s = disturbances.get_double("friction_speed_rad_s", d.friction_speed_rad_s);
   if (d.friction_speed_rad_s <= 0.0) disturbances.fail("friction_speed_rad_s", "must be positive");
   if (d.inertial_fraction <= -1.0) disturbances.fail("inertial_fraction", "must exceed -1");
   disturbances.finish();

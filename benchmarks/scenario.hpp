@@ -23,7 +23,7 @@ struct Scenario {
   Objective objective = Objective::kVelocity;
   Reference reference{0.0, {}};
   double duration_s = 60.0;
-  double settling_time_s = 2.0;  // summary errors also after this
+  double settling_time_s = 2.0;                     // summary errors also after this
   HstParameters plant_parameters = rostock_like();  // after the uncertainty
   ParameterUncertainty uncertainty;
   PlantDisturbances disturbances;

@@ -28,15 +28,18 @@ scenarios:
   - file: scenarios/velocity_harmonic.yaml
   - file: scenarios/torque_constant.yaml
   - file: scenarios/torque_harmonic.yaml
+  # Table I once more without sensor noise: the discretisation's own effect.
+  - file: scenarios/velocity_constant.yaml
+    set: {name: velocity_constant_noise_free, sensor: {sigma_dp_Pa: 0, sigma_omega_rad_s: 0}}
 
 experiments:
   - name: paper_scenarios
-    scenarios: all
+    scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
     controllers: all
   # Table I: the prediction model discretised three ways (the estimator
   # follows the controller's discretisation).
   - name: table_I
-    scenarios: [velocity_constant]
+    scenarios: [velocity_constant, velocity_constant_noise_free]
     controllers: [coordinate_newton_paper, projected_newton]
     sweep:
       discretisation: [euler, heun, rk4]
@@ -46,4 +49,7 @@ open_loop:
   controllers: all
   problem_sets:
     - name: harvested
-      harvest: {scenarios: all, controller: projected_newton, every: 50}
+      harvest:
+        scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
+        controller: projected_newton
+        every: 50

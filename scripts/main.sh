@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds the release preset and
-# solves the shipped example instance with the paper's solver. (Campaigns and
-# reports replace this once they exist.)
+# The main job: installs what is missing, builds the release preset, runs the
+# default campaign (configs/default.yaml: the paper's four scenarios, its
+# Table I study and an open-loop problem set) into results/default and renders
+# the report, results/default/report.html. Rerun after an interruption, it
+# resumes the campaign where it stopped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake --preset release
 cmake --build --preset release
-./build/release/benchmarks/hstbench solve configs/instances/velocity_step.yaml
+hstbench=./build/release/benchmarks/hstbench
+"$hstbench" run configs/default.yaml -j "$(nproc)" --resume
+"$hstbench" report results/default -o results/default/report.html

@@ -10,6 +10,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev libnlopt-cxx-dev libsundials-dev
+  gnuplot-nox chromium
 )
 
 missing=()

@@ -105,8 +105,8 @@ TEST(CampaignRunner, TwoShardsMergedEqualTheUnshardedRun) {
     shard.output_dir = dir.path("shard" + std::to_string(i));
     const CampaignOutcome outcome =
         run_campaign(shard, {.jobs = 2, .shard_index = i, .shard_count = 2});
-    total += static_cast<int>(std::distance(fs::directory_iterator(fs::path(shard.output_dir) / "runs"),
-                                            fs::directory_iterator{}));
+    total += static_cast<int>(std::distance(
+        fs::directory_iterator(fs::path(shard.output_dir) / "runs"), fs::directory_iterator{}));
     EXPECT_LT(outcome.total, 13);
     shards.push_back(shard.output_dir);
   }

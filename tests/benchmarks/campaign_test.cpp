@@ -34,8 +34,10 @@ TEST(Campaign, ExpandsScenariosControllersSweepsAndSeeds) {
       EXPECT_EQ(run.controller.ocp.horizon, 10);
     }
     if (run.scenario.name == "torque_short") {
-      EXPECT_EQ(run.controller.ocp.cost.objective, Objective::kTorque);  // the paper's torque weights
-      EXPECT_EQ(run.controller.ocp.cost.weights.w1, paper_simulation_weights(Objective::kTorque).w1);
+      EXPECT_EQ(run.controller.ocp.cost.objective,
+                Objective::kTorque);  // the paper's torque weights
+      EXPECT_EQ(run.controller.ocp.cost.weights.w1,
+                paper_simulation_weights(Objective::kTorque).w1);
     }
   }
   EXPECT_EQ(ids.size(), 10u);
@@ -85,7 +87,8 @@ TEST(Campaign, ATypoInASolverOptionFailsAtLoadWithPathAndLine) {
 }
 
 TEST(Campaign, EveryKindOfBadInputIsNamed) {
-  EXPECT_THAT(error_of(edited("controllers:", "controlers:")), HasSubstr("did you mean 'controllers'"));
+  EXPECT_THAT(error_of(edited("controllers:", "controlers:")),
+              HasSubstr("did you mean 'controllers'"));
   EXPECT_THAT(error_of(edited("solver: projected_newton", "solver: projected_newtn")),
               HasSubstr("controllers[0].solver: unknown solver 'projected_newtn' (did you mean "
                         "'projected_newton'?)"));

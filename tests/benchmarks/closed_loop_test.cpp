@@ -10,7 +10,6 @@
 
 #include "benchmarks/closed_loop_record.hpp"
 
-
 namespace hst {
 namespace {
 
@@ -109,7 +108,7 @@ TEST(ClosedLoop, SummaryCountsDeadlineMissesAndEstimationErrors) {
   const auto solver = controller.make_solver();
   const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
   const ClosedLoopSummary relaxed = summarise(result, scenario, controller);
-  EXPECT_EQ(relaxed.deadline_misses, 0);  // tens of microseconds against Ts = 50 ms
+  EXPECT_EQ(relaxed.deadline_misses, 0);      // tens of microseconds against Ts = 50 ms
   controller.budget.max_wall_time_s = 1e-12;  // no solve is that fast
   EXPECT_EQ(summarise(result, scenario, controller).deadline_misses, 20);
   // The estimate starts at the true state, so its errors stay small.

@@ -15,8 +15,8 @@
 namespace hst {
 namespace {
 
-using testing_support::kValidInstance;
 using testing::HasSubstr;
+using testing_support::kValidInstance;
 using testing_support::TempDir;
 
 struct Outcome {
@@ -131,11 +131,14 @@ TEST(CommandLine, NoCommandIsAUsageError) {
 
 // Six short velocity runs of the paper's solver, one after another.
 std::string six_runs_campaign(const TempDir& dir, double duration_s = 20.0) {
-  return dir.write("c.yaml", "campaign: six\nseeds: [1, 2, 3, 4, 5, 6]\n"
-                             "scenarios:\n  - file: " HST_SOURCE_DIR
-                             "/configs/scenarios/velocity_constant.yaml\n"
-                             "    set: {duration_s: " + std::to_string(duration_s) + "}\n"
-                             "controllers:\n  - {name: paper, solver: coordinate_newton}\n");
+  return dir.write("c.yaml",
+                   "campaign: six\nseeds: [1, 2, 3, 4, 5, 6]\n"
+                   "scenarios:\n  - file: " HST_SOURCE_DIR
+                   "/configs/scenarios/velocity_constant.yaml\n"
+                   "    set: {duration_s: " +
+                       std::to_string(duration_s) +
+                       "}\n"
+                       "controllers:\n  - {name: paper, solver: coordinate_newton}\n");
 }
 
 TEST(CommandLine, ValidateAcceptsTheDefaultCampaignAndRejectsATypo) {
@@ -157,10 +160,11 @@ TEST(CommandLine, RunInterruptedByCtrlCResumesToTheEnd) {
   const std::string campaign = six_runs_campaign(dir);
   const std::string out = dir.path("results");
   // Start the run, wait for its first finished run, then send SIGINT.
-  const std::string script = std::string(HSTBENCH_EXECUTABLE) + " run " + campaign + " -o " +
-                             out + " 2>" + dir.path("log") + " & pid=$!; " +
-                             "while ! ls " + out + "/runs/*.json >/dev/null 2>&1; do sleep 0.01; "
-                             "done; kill -INT $pid; wait $pid; echo $? >" + dir.path("rc");
+  const std::string script = std::string(HSTBENCH_EXECUTABLE) + " run " + campaign + " -o " + out +
+                             " 2>" + dir.path("log") + " & pid=$!; " + "while ! ls " + out +
+                             "/runs/*.json >/dev/null 2>&1; do sleep 0.01; "
+                             "done; kill -INT $pid; wait $pid; echo $? >" +
+                             dir.path("rc");
   ASSERT_EQ(std::system(("sh -c '" + script + "'").c_str()), 0);
   int rc = -1;
   std::ifstream(dir.path("rc")) >> rc;

@@ -97,9 +97,9 @@ TEST(Scenario, RandomPerturbationIsReproducibleAndWithinItsSpread) {
 
 TEST(Scenario, TheEstimatorFollowsTheControllersDiscretisationUnlessTold) {
   EXPECT_FALSE(parse(std::string(kMinimal) + "}").estimator_discretisation);
-  EXPECT_EQ(parse(std::string(kMinimal) + ", estimator: {discretisation: rk4}}")
-                .estimator_discretisation,
-            Discretisation::kRk4);
+  EXPECT_EQ(
+      parse(std::string(kMinimal) + ", estimator: {discretisation: rk4}}").estimator_discretisation,
+      Discretisation::kRk4);
 }
 
 }  // namespace

@@ -9,10 +9,13 @@ namespace hst::testing_support {
 
 inline std::string small_campaign(const std::string& output, const std::string& extra = "") {
   return "campaign: small\n"
-         "output: " + output + "\n"
+         "output: " +
+         output +
+         "\n"
          "seeds: [1, 2]\n"
          "scenarios:\n"
-         "  - file: " HST_SOURCE_DIR "/configs/scenarios/velocity_constant.yaml\n"
+         "  - file: " HST_SOURCE_DIR
+         "/configs/scenarios/velocity_constant.yaml\n"
          "    set: {duration_s: 0.5, settling_time_s: 0.2}\n"
          "  - name: torque_short\n"
          "    objective: torque\n"

@@ -12,8 +12,8 @@ namespace hst {
 namespace {
 
 double rms_error(Discretisation discretisation) {
-  Scenario scenario = load_scenario_file(std::string(HST_SOURCE_DIR) +
-                                         "/configs/scenarios/velocity_constant.yaml");
+  Scenario scenario =
+      load_scenario_file(std::string(HST_SOURCE_DIR) + "/configs/scenarios/velocity_constant.yaml");
   scenario.duration_s = 15.0;
   scenario.sigma_dp_Pa = scenario.sigma_omega_rad_s = 0.0;
   scenario.estimator.sigma_dp_Pa = 1e3;
@@ -31,8 +31,8 @@ TEST(TableOne, EulerIsWorstRk4BestAndHeunCloseToRk4) {
   const double euler = rms_error(Discretisation::kEuler);
   const double heun = rms_error(Discretisation::kHeun);
   const double rk4 = rms_error(Discretisation::kRk4);
-  std::cout << "RMS tracking error (rad/s): Euler " << euler << ", Euler-Heun " << heun
-            << ", RK4 " << rk4 << "\n";
+  std::cout << "RMS tracking error (rad/s): Euler " << euler << ", Euler-Heun " << heun << ", RK4 "
+            << rk4 << "\n";
   EXPECT_GT(euler, heun);
   EXPECT_GT(heun, rk4);
   // "Close": Heun's gap to RK4 is a small part of Euler's.

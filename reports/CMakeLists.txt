@@ -1,0 +1,8 @@
+# Reports read result files only: this library links no solver or plant code.
+add_library(hst_reports
+  gnuplot.cpp
+  report.cpp
+  results_folder.cpp
+)
+target_include_directories(hst_reports PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hst_reports PUBLIC nlohmann_json::nlohmann_json)

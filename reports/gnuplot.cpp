@@ -1,0 +1,71 @@
+#include "reports/gnuplot.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace hst::report {
+
+namespace fs = std::filesystem;
+
+std::string data_block_text(const DataBlock& block) {
+  std::ostringstream out;
+  out.precision(9);
+  out << "$" << block.name << " << EOD\n";
+  const std::size_t rows = block.columns.empty() ? 0 : block.columns.front().size();
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t c = 0; c < block.columns.size(); ++c) {
+      const double v = block.columns[c][i];
+      out << (c ? " " : "");
+      if (std::isfinite(v)) {
+        out << v;
+      } else {
+        out << "?";
+      }
+    }
+    out << "\n";
+  }
+  out << "EOD\n";
+  return out.str();
+}
+
+std::string gnuplot_quote(const std::string& text) {
+  std::string quoted = "'";
+  for (char ch : text) quoted += ch == '\'' ? std::string("''") : std::string(1, ch);
+  return quoted + "'";
+}
+
+std::string render_svg(const fs::path& folder, const std::string& name, const std::string& script,
+                       int width, int height) {
+  fs::create_directories(folder);
+  const fs::path script_file = folder / (name + ".gp");
+  const fs::path svg_file = folder / (name + ".svg");
+  const fs::path log_file = folder / (name + ".log");
+  {
+    std::ofstream out(script_file);
+    out << "set terminal svg size " << width << "," << height
+        << " dynamic enhanced font 'Helvetica,12' background rgb 'white'\n"
+        << "set output " << gnuplot_quote(svg_file.string()) << "\n"
+        << "set datafile missing '?'\n"
+        << script;
+  }
+  const std::string command =
+      "gnuplot " + gnuplot_quote(script_file.string()) + " 2>" + gnuplot_quote(log_file.string());
+  const int status = std::system(command.c_str());
+  std::ifstream log(log_file);
+  const std::string messages{std::istreambuf_iterator<char>(log), {}};
+  if (status != 0) {
+    throw std::runtime_error("gnuplot failed on " + script_file.string() +
+                             (messages.empty() ? " (is gnuplot installed?)" : ": " + messages));
+  }
+  fs::remove(log_file);
+  std::ifstream in(svg_file);
+  std::string svg{std::istreambuf_iterator<char>(in), {}};
+  const auto start = svg.find("<svg");
+  if (start == std::string::npos) throw std::runtime_error(svg_file.string() + ": no SVG written");
+  return svg.substr(start);
+}
+
+}  // namespace hst::report

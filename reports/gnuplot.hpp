@@ -1,0 +1,31 @@
+// Figures through gnuplot: a generated script (data inlined as data blocks)
+// is kept next to the report, so a figure can be regenerated or restyled,
+// and gnuplot's SVG is what the page inlines.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace hst::report {
+
+// A named gnuplot data block ($name << EOD ... EOD) of numeric columns;
+// non-finite values are written as "?" and set as missing.
+struct DataBlock {
+  std::string name;
+  std::vector<std::vector<double>> columns;
+};
+
+std::string data_block_text(const DataBlock& block);
+
+// Gnuplot's string literal for `text` (single-quoted, quotes doubled).
+std::string gnuplot_quote(const std::string& text);
+
+// Writes `<name>.gp` into `folder`, runs gnuplot on it to make `<name>.svg`
+// and returns the SVG element (without the XML prologue). The script gets a
+// terminal and output line prepended. Throws std::runtime_error with
+// gnuplot's message if it fails.
+std::string render_svg(const std::filesystem::path& folder, const std::string& name,
+                       const std::string& script, int width, int height);
+
+}  // namespace hst::report

@@ -1,0 +1,754 @@
+#include "reports/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "reports/gnuplot.hpp"
+#include "reports/results_folder.hpp"
+
+namespace hst::report {
+namespace {
+
+namespace fs = std::filesystem;
+using Rows = std::vector<std::vector<std::string>>;
+
+// The paper's Table I: RMS velocity error (rad/s) by discretisation.
+const std::map<std::string, double> kPaperTableOne = {
+    {"euler", 0.4279}, {"heun", 0.2571}, {"rk4", 0.2219}};
+
+std::string escape(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    switch (ch) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += ch;
+    }
+  }
+  return out;
+}
+
+std::string fmt(double value, int digits = 3) {
+  if (!std::isfinite(value)) return "n/a";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*g", digits, value);
+  return text;
+}
+
+std::string fmt_time(double seconds) {
+  if (!std::isfinite(seconds)) return "n/a";
+  if (seconds < 1e-3) return fmt(seconds * 1e6) + " us";
+  if (seconds < 1.0) return fmt(seconds * 1e3) + " ms";
+  return fmt(seconds) + " s";
+}
+
+double number(const Json& value) { return value.is_number() ? value.get<double>() : std::nan(""); }
+
+std::string text(const Json& value) {
+  return value.is_string() ? value.get<std::string>() : value.is_null() ? "" : value.dump();
+}
+
+double mean(const std::vector<double>& values) {
+  double sum = 0.0;
+  int n = 0;
+  for (double v : values) {
+    if (std::isfinite(v)) {
+      sum += v;
+      ++n;
+    }
+  }
+  return n ? sum / n : std::nan("");
+}
+
+// The page and its Markdown twin, written side by side.
+class Document {
+ public:
+  void section(const std::string& id, const std::string& title) {
+    html_ += "<h2 id=\"" + id + "\">" + escape(title) + "</h2>\n";
+    md_ += "\n## " + title + "\n\n";
+  }
+  void subsection(const std::string& title) {
+    html_ += "<h3>" + escape(title) + "</h3>\n";
+    md_ += "\n### " + title + "\n\n";
+  }
+  void paragraph(const std::string& text) {
+    html_ += "<p>" + escape(text) + "</p>\n";
+    md_ += text + "\n\n";
+  }
+  void table(const std::vector<std::string>& header, const Rows& rows) {
+    html_ += "<table>\n<thead><tr>";
+    for (const std::string& h : header) html_ += "<th>" + escape(h) + "</th>";
+    html_ += "</tr></thead>\n<tbody>\n";
+    md_ += "|";
+    for (const std::string& h : header) md_ += " " + h + " |";
+    md_ += "\n|";
+    for (std::size_t i = 0; i < header.size(); ++i) md_ += "---|";
+    md_ += "\n";
+    for (const auto& row : rows) {
+      html_ += "<tr>";
+      md_ += "|";
+      for (const std::string& cell : row) {
+        html_ += "<td>" + escape(cell) + "</td>";
+        std::string flat = cell;
+        std::replace(flat.begin(), flat.end(), '|', '/');
+        std::replace(flat.begin(), flat.end(), '\n', ' ');
+        md_ += " " + flat + " |";
+      }
+      html_ += "</tr>\n";
+      md_ += "\n";
+    }
+    html_ += "</tbody>\n</table>\n";
+    md_ += "\n";
+  }
+  void figure(const std::string& svg, const std::string& file, const std::string& caption) {
+    html_ += "<figure>" + svg + "<figcaption>" + escape(caption) + "</figcaption></figure>\n";
+    md_ += "![" + caption + "](" + file + ")\n\n";
+    ++figures_;
+  }
+  void preformatted(const std::string& text) {
+    html_ += "<pre>" + escape(text) + "</pre>\n";
+    md_ += "```\n" + text + "\n```\n\n";
+  }
+  void note(const std::string& text) {
+    html_ += "<p class=\"note\">" + escape(text) + "</p>\n";
+    md_ += "> " + text + "\n\n";
+  }
+  const std::string& html() const { return html_; }
+  const std::string& markdown() const { return md_; }
+  int figures() const { return figures_; }
+
+ private:
+  std::string html_, md_;
+  int figures_ = 0;
+};
+
+struct Context {
+  const ResultsFolder& results;
+  const ReportOptions& options;
+  fs::path figure_folder;
+  std::string figure_link;  // the folder as the Markdown links it
+  Document doc;
+};
+
+void add_figure(Context& c, const std::string& name, const std::string& script, int width,
+                int height, const std::string& caption) {
+  const std::string svg = render_svg(c.figure_folder, name, script, width, height);
+  c.doc.figure(svg, c.figure_link + "/" + name + ".svg", caption);
+}
+
+std::string summary_text(const ClosedLoopRecord& run, const char* key) {
+  return fmt(number(run.record["summary"][key]));
+}
+
+double summary_number(const ClosedLoopRecord& run, const char* key) {
+  return run.record.contains("summary") ? number(run.record["summary"][key]) : std::nan("");
+}
+
+std::vector<std::string> scenarios_of(const ResultsFolder& r) {
+  std::vector<std::string> names;
+  for (const ClosedLoopRecord& run : r.runs) {
+    if (std::find(names.begin(), names.end(), run.scenario) == names.end()) {
+      names.push_back(run.scenario);
+    }
+  }
+  return names;
+}
+
+// ---- 1. Header -------------------------------------------------------------
+
+void header(Context& c) {
+  const Json& m = c.results.manifest;
+  const Json& p = m["provenance"];
+  c.doc.section("header", "Campaign");
+  std::set<std::string> parameter_sets;
+  for (const ClosedLoopRecord& run : c.results.runs) {
+    if (!run.record.contains("resolved")) continue;
+    parameter_sets.insert("plant " + text(run.record["resolved"]["plant_parameters"]));
+    parameter_sets.insert("model " + text(run.record["resolved"]["model_parameters"]));
+  }
+  std::string sets;
+  for (const std::string& s : parameter_sets) sets += (sets.empty() ? "" : ", ") + s;
+  const Json& v = p["versions"];
+  const Json& machine = p["machine"];
+  c.doc.table(
+      {"", ""},
+      {{"campaign", text(m["campaign"])},
+       {"status", text(m["status"])},
+       {"date", text(p["date"])},
+       {"git commit", text(p["git_commit"])},
+       {"build", text(p["build_type"]) + ", " + text(p["compiler"])},
+       {"machine", text(machine["cpu_model"]) + ", " + text(machine["cores"]) +
+                       " cores, load average " + fmt(number(machine["load_average_1min"])) +
+                       " at start, " + fmt(number(m["load_average_at_end"])) + " at end"},
+       {"libraries", "Ipopt " + text(v["ipopt"]) + ", NLopt " + text(v["nlopt"]) + ", SUNDIALS " +
+                         text(v["sundials"]) + ", Eigen " + text(v["eigen"])},
+       {"parameter sets", sets.empty() ? "n/a" : sets},
+       {"results", c.results.path.string()}});
+  c.doc.note(
+      "rostock_like is an assumed parameter set: the test rig's values are not published, so the "
+      "figures show the method on a plausible HST, not the rig (hst-parameters.md).");
+  for (const std::string& note : c.results.notes) c.doc.note(note);
+}
+
+// ---- 2. Recommendation -----------------------------------------------------
+
+struct Candidate {
+  std::string label;
+  double rms_settled, max_error, median_time, p99_time, deadline_s;
+  int misses = 0, runs = 0, not_ok = 0;
+  bool accurate() const { return std::isfinite(rms_settled); }
+};
+
+void recommendation(Context& c) {
+  c.doc.section("recommendation", "Recommendation");
+  c.doc.paragraph(
+      "Per scenario, the solver configurations that meet the accuracy target (RMS tracking error "
+      "after settling at most " +
+      fmt(c.options.velocity_target) + " rad/s for velocity, " + fmt(c.options.torque_target) +
+      " N m for torque) within the time budget (no solve slower "
+      "than its deadline: the budget's wall time, else the sampling time), ranked by their "
+      "99th-percentile solve time. Means over seeds.");
+  for (const std::string& scenario : scenarios_of(c.results)) {
+    std::map<std::string, std::vector<const ClosedLoopRecord*>> by_label;
+    std::string objective;
+    for (const ClosedLoopRecord& run : c.results.runs) {
+      if (run.scenario != scenario) continue;
+      by_label[run.label()].push_back(&run);
+      objective = run.objective;
+    }
+    const double target =
+        objective == "torque" ? c.options.torque_target : c.options.velocity_target;
+    std::vector<Candidate> candidates;
+    for (const auto& [label, runs] : by_label) {
+      Candidate k{label, 0, 0, 0, 0, 0};
+      std::vector<double> rms, max_error, median, p99;
+      for (const ClosedLoopRecord* run : runs) {
+        ++k.runs;
+        k.not_ok += run->status != "ok";
+        rms.push_back(summary_number(*run, "rms_error_settled"));
+        max_error.push_back(summary_number(*run, "max_error"));
+        median.push_back(summary_number(*run, "solve_time_median_s"));
+        p99.push_back(summary_number(*run, "solve_time_p99_s"));
+        k.misses += static_cast<int>(std::max(0.0, summary_number(*run, "deadline_misses")));
+        k.deadline_s = run->record.contains("resolved")
+                           ? number(run->record["resolved"]["deadline_s"])
+                           : std::nan("");
+      }
+      k.rms_settled = mean(rms);
+      k.max_error = mean(max_error);
+      k.median_time = mean(median);
+      k.p99_time = mean(p99);
+      candidates.push_back(k);
+    }
+    const auto meets = [&](const Candidate& k) {
+      return k.not_ok == 0 && k.rms_settled <= target && k.misses == 0;
+    };
+    std::sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
+      if (meets(a) != meets(b)) return meets(a);
+      return meets(a) ? a.p99_time < b.p99_time : a.rms_settled < b.rms_settled;
+    });
+    c.doc.subsection(scenario);
+    if (candidates.empty() || !meets(candidates.front())) {
+      c.doc.paragraph("No configuration meets both targets in this scenario.");
+    } else {
+      const Candidate& best = candidates.front();
+      c.doc.paragraph("Recommended: " + best.label + " (RMS error after settling " +
+                      fmt(best.rms_settled) + ", 99th-percentile solve " + fmt_time(best.p99_time) +
+                      " against a deadline of " + fmt_time(best.deadline_s) + ").");
+    }
+    Rows rows;
+    int rank = 0;
+    for (const Candidate& k : candidates) {
+      rows.push_back(
+          {meets(k) ? std::to_string(++rank) : "-", k.label, fmt(k.rms_settled), fmt(k.max_error),
+           fmt_time(k.median_time), fmt_time(k.p99_time), std::to_string(k.misses),
+           k.not_ok ? std::to_string(k.not_ok) + " not ok" : "ok", meets(k) ? "yes" : "no"});
+    }
+    c.doc.table({"rank", "controller", "RMS error settled", "max error", "median solve",
+                 "p99 solve", "deadline misses", "runs", "meets targets"},
+                rows);
+  }
+}
+
+// ---- 3. Closed-loop figures ------------------------------------------------
+
+// One run per controller for the figures: the lowest seed, no sweep variant
+// unless the scenario has only variants.
+std::vector<const ClosedLoopRecord*> figure_runs(const ResultsFolder& r,
+                                                 const std::string& scenario) {
+  std::vector<const ClosedLoopRecord*> chosen;
+  for (bool variants : {false, true}) {
+    std::map<std::string, const ClosedLoopRecord*> best;
+    for (const ClosedLoopRecord& run : r.runs) {
+      if (run.scenario != scenario || run.trajectory.size() == 0) continue;
+      if (!variants && !run.variant.empty()) continue;
+      auto [it, inserted] = best.emplace(run.label(), &run);
+      if (!inserted && run.seed < it->second->seed) it->second = &run;
+    }
+    for (const auto& [label, run] : best) chosen.push_back(run);
+    if (!chosen.empty()) break;
+  }
+  return chosen;
+}
+
+std::string plot_list(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : ", \\\n     ") + item;
+  return out;
+}
+
+void closed_loop_figures(Context& c) {
+  c.doc.section("closed-loop", "Closed loop");
+  int index = 0;
+  for (const std::string& scenario : scenarios_of(c.results)) {
+    const auto runs = figure_runs(c.results, scenario);
+    if (runs.empty()) continue;
+    const bool torque = runs.front()->objective == "torque";
+    std::string script = "set termoption noenhanced\nset grid\nset key below\n";
+    std::vector<std::string> output, error, alpha_M, alpha_P, criterion, criterion_positive,
+        pressure;
+    double eps_M = 0.0;
+    bool varying = false;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const Table& t = runs[k]->trajectory;
+      const auto time = t.numbers("t_s"), ref = t.numbers("reference"), y = t.numbers("output");
+      const auto S = t.numbers("stability_criterion");
+      std::vector<double> e(y.size()), magnitude(S.size()), positive(S.size()), bar(y.size());
+      for (std::size_t i = 0; i < y.size(); ++i) e[i] = y[i] - ref[i];
+      for (std::size_t i = 0; i < S.size(); ++i) {
+        magnitude[i] = S[i] != 0.0 ? std::abs(S[i]) : std::nan("");
+        positive[i] = S[i] > 0.0 ? S[i] : std::nan("");
+      }
+      const auto dp = t.numbers("dp_Pa");
+      for (std::size_t i = 0; i < dp.size(); ++i) bar[i] = dp[i] * 1e-5;
+      const std::string name = "run" + std::to_string(k);
+      script +=
+          data_block_text({name,
+                           {time, ref, y, e, t.numbers("alpha_M"), t.numbers("alpha_P"),
+                            t.numbers("u_M"), t.numbers("u_P"), magnitude, positive,
+                            t.numbers("pump_speed_rad_s"), t.numbers("load_torque_Nm"), bar}});
+      const std::string title = " title " + gnuplot_quote(runs[k]->label());
+      const std::string style = " with lines lw 1.2 lc " + std::to_string(k + 1);
+      output.push_back("$" + name + " using 1:3" + style + title);
+      error.push_back("$" + name + " using 1:4" + style + title);
+      alpha_M.push_back("$" + name + " using 1:5" + style + title);
+      alpha_P.push_back("$" + name + " using 1:6" + style + title);
+      criterion.push_back("$" + name + " using 1:9" + style + title);
+      criterion_positive.push_back("$" + name + " using 1:10 with points pt 7 ps 0.4 lc rgb 'red'" +
+                                   (k == 0 ? " title 'S > 0 (criterion not met)'" : " notitle"));
+      pressure.push_back("$" + name + " using 1:13" + style + title);
+      const auto pump = t.numbers("pump_speed_rad_s"), load = t.numbers("load_torque_Nm");
+      for (std::size_t i = 1; i < pump.size(); ++i) {
+        varying = varying || pump[i] != pump[0] || load[i] != load[0];
+      }
+      if (runs[k]->record.contains("resolved")) {
+        eps_M = number(runs[k]->record["resolved"]["u_M_bounds"][0]);
+      }
+    }
+    const std::string bound = " with lines dt 2 lc rgb 'gray40'";
+    script += "set multiplot layout 3,2 title " + gnuplot_quote(scenario) + "\n";
+    script += "set xlabel 't (s)'\n";
+    script +=
+        std::string("set ylabel '") + (torque ? "hydraulic torque (N m)" : "omega_M (rad/s)") +
+        "'\nplot $run0 using 1:2 with lines dt 2 lw 2 lc rgb 'black' title 'reference', \\\n     " +
+        plot_list(output) + "\n";
+    script += std::string("set ylabel '") + (torque ? "error (N m)" : "error (rad/s)") +
+              "'\nplot " + plot_list(error) + "\n";
+    script += "set ylabel 'alpha_M (-)'\nplot " + plot_list(alpha_M) + ", \\\n     " +
+              fmt(eps_M, 6) + bound + " title 'bounds of u_M', 1" + bound + " notitle\n";
+    script += "set ylabel 'alpha_P (-)'\nplot " + plot_list(alpha_P) + ", \\\n     -1" + bound +
+              " title 'bounds of u_P', 1" + bound + " notitle\n";
+    script +=
+        "set logscale y\nset format y '10^{%L}'\nset termoption enhanced\n"
+        "set ylabel '|S| (eq. 18)'\nplot " +
+        plot_list(criterion) + ", \\\n     " + plot_list(criterion_positive) + "\n";
+    script += "unset logscale y\nset format y '%g'\nset termoption noenhanced\n";
+    if (varying) {
+      script +=
+          "set ylabel 'pump speed (rad/s)'\nset y2label 'load torque (N m)'\n"
+          "set y2tics\nplot $run0 using 1:11 with lines lw 1.5 title 'pump speed', "
+          "$run0 using 1:12 axes x1y2 with lines lw 1.5 title 'load torque'\n"
+          "unset y2tics\nunset y2label\n";
+    } else {
+      script += "set ylabel 'dp (bar)'\nplot " + plot_list(pressure) + "\n";
+    }
+    script += "unset multiplot\n";
+    add_figure(c, "closed_loop_" + std::to_string(index++), script, 1100, 1150,
+               scenario +
+                   ": reference and output, tracking error, both displacements with the "
+                   "input bounds, the stability criterion of eq. 18 (magnitude; red where "
+                   "positive), " +
+                   (varying ? "pump speed and load." : "the pressure."));
+  }
+  // The numbers behind the figures, every run.
+  Rows rows;
+  for (const ClosedLoopRecord& run : c.results.runs) {
+    if (!run.record.contains("summary")) continue;
+    const Json& e = run.record["summary"]["estimation_rms_error"];
+    rows.push_back({run.scenario, run.label(), std::to_string(run.seed), run.status,
+                    summary_text(run, "rms_error"), summary_text(run, "rms_error_settled"),
+                    summary_text(run, "max_error"), summary_text(run, "integral_abs_error"),
+                    summary_text(run, "negative_criterion_fraction"),
+                    fmt(number(e["omega_M_rad_s"])), fmt(number(e["tau_U_Nm"]))});
+  }
+  c.doc.subsection("Tracking, criterion and estimation, every run");
+  c.doc.table({"scenario", "controller", "seed", "status", "RMS error", "RMS settled", "max error",
+               "IAE", "S < 0 fraction", "est. omega RMS (rad/s)", "est. tau_U RMS (N m)"},
+              rows);
+}
+
+// ---- 4. Timing -------------------------------------------------------------
+
+void timing(Context& c) {
+  c.doc.section("timing", "Timing");
+  std::map<std::string, std::vector<double>> times;  // per controller, every step of every run
+  double Ts = std::nan("");
+  for (const ClosedLoopRecord& run : c.results.runs) {
+    if (!run.variant.empty()) continue;
+    for (double t : run.trajectory.numbers("solve_time_s")) {
+      if (std::isfinite(t) && t > 0.0) times[run.controller].push_back(t);
+    }
+    if (run.record.contains("resolved")) Ts = number(run.record["resolved"]["sampling_time_s"]);
+  }
+  if (times.empty()) {
+    c.doc.paragraph("No per-step solve times in this folder.");
+    return;
+  }
+  std::string script =
+      "set termoption noenhanced\nset grid\nset key below\nset logscale x\n"
+      "set xlabel 'solve time per step (s)'\nset ylabel 'fraction of steps'\n"
+      "set yrange [0:1.02]\n";
+  std::vector<std::string> curves;
+  Rows rows;
+  int k = 0;
+  for (auto& [controller, values] : times) {
+    std::sort(values.begin(), values.end());
+    const std::size_t n = values.size(), stride = std::max<std::size_t>(1, n / 1500);
+    std::vector<double> x, y;
+    for (std::size_t i = 0; i < n; i += stride) {
+      x.push_back(values[i]);
+      y.push_back(static_cast<double>(i + 1) / n);
+    }
+    x.push_back(values.back());
+    y.push_back(1.0);
+    const std::string name = "cdf" + std::to_string(k++);
+    script += data_block_text({name, {x, y}});
+    curves.push_back("$" + name + " using 1:2 with steps lw 1.5 title " +
+                     gnuplot_quote(controller));
+    rows.push_back({controller, std::to_string(n), fmt_time(values[n / 2]),
+                    fmt_time(values[static_cast<std::size_t>(0.99 * (n - 1))]),
+                    fmt_time(values.back())});
+  }
+  if (std::isfinite(Ts)) {
+    script += "set arrow from " + fmt(Ts, 6) + ", graph 0 to " + fmt(Ts, 6) +
+              ", graph 1 nohead dt 2 lw 2 lc rgb 'red'\nset label 'Ts = " + fmt_time(Ts) + "' at " +
+              fmt(Ts, 6) + ", graph 0.5 right offset -1,0 tc rgb 'red'\n";
+  }
+  script += "plot " + plot_list(curves) + "\n";
+  add_figure(c, "solve_time_cdf", script, 1000, 520,
+             "Distribution of the solve time per closed-loop step, per controller, all scenarios "
+             "(sweep variants left out); the red line is the sampling time.");
+  c.doc.table({"controller", "steps", "median", "p99", "max"}, rows);
+
+  // Tracking error against time: the lower left is better.
+  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> points;
+  for (const ClosedLoopRecord& run : c.results.runs) {
+    if (!run.record.contains("summary")) continue;
+    points[run.controller].first.push_back(summary_number(run, "solve_time_median_s"));
+    points[run.controller].second.push_back(summary_number(run, "rms_error_settled"));
+  }
+  std::string pareto =
+      "set termoption noenhanced\nset grid\nset key below\nset logscale xy\n"
+      "set xlabel 'median solve time per step (s)'\n"
+      "set ylabel 'RMS tracking error after settling'\n";
+  std::vector<std::string> series;
+  k = 0;
+  for (const auto& [controller, xy] : points) {
+    const std::string name = "p" + std::to_string(k);
+    pareto += data_block_text({name, {xy.first, xy.second}});
+    series.push_back("$" + name + " using 1:2 with points pt " + std::to_string(5 + k % 8) +
+                     " ps 1.3 title " + gnuplot_quote(controller));
+    ++k;
+  }
+  pareto += "plot " + plot_list(series) + "\n";
+  add_figure(c, "error_vs_time", pareto, 1000, 520,
+             "Tracking error against solve time, one point per closed-loop run (the units of the "
+             "error are the scenario's: rad/s or N m); the lower left is better.");
+}
+
+// ---- 5. Open loop ----------------------------------------------------------
+
+void open_loop(Context& c) {
+  c.doc.section("open-loop", "Open loop");
+  const Table& s = c.results.open_loop_summary;
+  if (s.size() == 0) {
+    c.doc.paragraph("This campaign has no open-loop problem sets.");
+    return;
+  }
+  c.doc.paragraph(
+      "Every solver configuration on every instance of each problem set, from a cold start (no "
+      "initial guess) and warm (the guess the harvesting controller was given). Success: status "
+      "success and relative suboptimality against the best known cost within the profile's "
+      "tolerance (high 1e-9, medium 1e-6, low 1e-3). Shifted geometric mean of the median solve "
+      "time, with failures counted as a whole sampling time and a shift of 1e-4 of the sampling "
+      "time.");
+  const auto set = s.texts("problem_set"), start = s.texts("start"), profile = s.texts("profile"),
+             controller = s.texts("controller");
+  const auto rate = s.numbers("success_rate"), sgm = s.numbers("shifted_geometric_mean_time_s"),
+             instances = s.numbers("instances");
+  std::map<std::vector<std::string>, std::map<std::string, std::pair<double, double>>> table;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    table[{set[i], start[i], controller[i], fmt(instances[i])}][profile[i]] = {rate[i], sgm[i]};
+  }
+  Rows success, speed;
+  for (const auto& [key, by_profile] : table) {
+    std::vector<std::string> a = key, b = key;
+    for (const char* p : {"high", "medium", "low"}) {
+      const auto it = by_profile.find(p);
+      a.push_back(it == by_profile.end() ? "n/a" : fmt(100.0 * it->second.first) + " %");
+      b.push_back(it == by_profile.end() ? "n/a" : fmt_time(it->second.second));
+    }
+    success.push_back(a);
+    speed.push_back(b);
+  }
+  c.doc.subsection("Success rate per tolerance profile");
+  c.doc.table({"problem set", "start", "controller", "instances", "high", "medium", "low"},
+              success);
+  c.doc.subsection("Shifted geometric mean of solve time");
+  c.doc.table({"problem set", "start", "controller", "instances", "high", "medium", "low"}, speed);
+
+  // Dolan-More: the fraction of instances solved within tau times the best.
+  const Table& p = c.results.performance_ratios;
+  const auto p_set = p.texts("problem_set"), p_start = p.texts("start"),
+             p_profile = p.texts("profile"), p_controller = p.texts("controller");
+  const auto ratio = p.numbers("ratio");
+  std::map<std::string, std::map<std::string, std::vector<double>>> curves;  // panel -> controller
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p_profile[i] != "medium") continue;
+    curves[p_set[i] + " (" + p_start[i] + " start)"][p_controller[i]].push_back(ratio[i]);
+  }
+  if (curves.empty()) return;
+  std::string script =
+      "set termoption noenhanced\nset grid\nset key bottom right\n"
+      "set logscale x 2\nset xlabel 'tau (time / best time)'\n"
+      "set ylabel 'fraction of instances'\nset yrange [0:1.02]\n"
+      "set multiplot layout 1," +
+      std::to_string(curves.size()) + "\n";
+  int k = 0;
+  for (const auto& [panel, by_controller] : curves) {
+    std::vector<std::string> series;
+    double tau_max = 2.0;
+    for (const auto& [controller, values] : by_controller) {
+      std::vector<double> solved;
+      for (double v : values) {
+        if (std::isfinite(v)) solved.push_back(v);
+      }
+      std::sort(solved.begin(), solved.end());
+      if (!solved.empty()) tau_max = std::max(tau_max, solved.back() * 1.5);
+      std::vector<double> x{1.0}, y{0.0};
+      for (std::size_t i = 0; i < solved.size(); ++i) {
+        x.push_back(solved[i]);
+        y.push_back(static_cast<double>(i + 1) / values.size());
+      }
+      const std::string name = "pp" + std::to_string(k++);
+      script += data_block_text({name, {x, y}});
+      series.push_back("$" + name + " using 1:2 with steps lw 1.5 title " +
+                       gnuplot_quote(controller));
+    }
+    script += "set xrange [1:" + fmt(tau_max, 6) + "]\nset title " + gnuplot_quote(panel) +
+              "\nplot " + plot_list(series) + "\n";
+  }
+  script += "unset multiplot\n";
+  add_figure(c, "performance_profiles", script, 1100, 520,
+             "Dolan-More performance profiles, medium profile (suboptimality within 1e-6): the "
+             "fraction of instances each controller solves within tau times the fastest "
+             "successful controller's time.");
+}
+
+// ---- 6. Table I --------------------------------------------------------------
+
+void table_one(Context& c) {
+  c.doc.section("table-i", "Table I: discretisation of the prediction model");
+  // (experiment, scenario, controller) -> discretisation -> RMS errors over seeds
+  std::map<std::vector<std::string>, std::map<std::string, std::vector<double>>> whole, settled;
+  for (const ClosedLoopRecord& run : c.results.runs) {
+    const std::string prefix = "discretisation=";
+    if (run.variant.rfind(prefix, 0) != 0 || run.objective != "velocity") continue;
+    const std::string method = run.variant.substr(prefix.size());
+    const std::vector<std::string> key{run.experiment, run.scenario, run.controller};
+    whole[key][method].push_back(summary_number(run, "rms_error"));
+    settled[key][method].push_back(summary_number(run, "rms_error_settled"));
+  }
+  if (whole.empty()) {
+    c.doc.paragraph("This campaign has no sweep over the discretisation of a velocity scenario.");
+    return;
+  }
+  c.doc.paragraph(
+      "RMS velocity tracking error (rad/s) over the whole run and after settling, means over "
+      "seeds, with the controller's prediction model (and the estimator's) discretised by Euler, "
+      "Euler-Heun and RK4, beside the paper's Table I. The paper's values come from its own "
+      "parameters and reference, so compare the ordering, not the figures.");
+  Rows rows{{"paper (Dang and Aschemann, Table I)", "", "", fmt(kPaperTableOne.at("euler"), 4),
+             fmt(kPaperTableOne.at("heun"), 4), fmt(kPaperTableOne.at("rk4"), 4), "", "", ""}};
+  for (const auto& [key, by_method] : whole) {
+    std::vector<std::string> row{key[2], key[1], key[0]};
+    for (const char* m : {"euler", "heun", "rk4"}) {
+      row.push_back(by_method.count(m) ? fmt(mean(by_method.at(m)), 4) : "n/a");
+    }
+    for (const char* m : {"euler", "heun", "rk4"}) {
+      row.push_back(settled[key].count(m) ? fmt(mean(settled[key].at(m)), 4) : "n/a");
+    }
+    rows.push_back(row);
+  }
+  c.doc.table({"controller", "scenario", "experiment", "Euler", "Euler-Heun", "RK4",
+               "Euler settled", "Euler-Heun settled", "RK4 settled"},
+              rows);
+}
+
+// ---- 7. Failures -------------------------------------------------------------
+
+void failures(Context& c) {
+  c.doc.section("failures", "Failures");
+  Rows runs, steps;
+  for (const ClosedLoopRecord& run : c.results.runs) {
+    if (run.status != "ok") {
+      runs.push_back({text(run.record["id"]), run.scenario, run.label(), std::to_string(run.seed),
+                      run.status, text(run.record["message"])});
+    }
+    const int failed = run.record.value("solver_failures", 0);
+    if (failed > 0) {
+      std::map<std::string, int> statuses;
+      for (const std::string& s : run.trajectory.texts("solve_status")) {
+        if (s != "converged" && s != "completed") ++statuses[s];
+      }
+      std::string counts;
+      for (const auto& [s, n] : statuses)
+        counts += (counts.empty() ? "" : ", ") + s + " " + std::to_string(n);
+      steps.push_back({run.scenario, run.label(), std::to_string(run.seed), std::to_string(failed),
+                       counts, text(run.record["first_solver_failure"])});
+    }
+  }
+  for (const Json& ol : c.results.open_loop_runs) {
+    if (text(ol["status"]) != "ok") {
+      runs.push_back({text(ol["id"]), "open loop: " + text(ol["definition"]["problem_set"]),
+                      text(ol["definition"]["controller"]["name"]), "", text(ol["status"]),
+                      text(ol["message"])});
+    }
+  }
+  if (runs.empty()) {
+    c.doc.paragraph("Every run finished with status ok.");
+  } else {
+    c.doc.subsection("Runs that did not finish ok");
+    c.doc.table({"id", "scenario", "controller", "seed", "status", "message"}, runs);
+  }
+  if (!steps.empty()) {
+    c.doc.subsection("Closed-loop steps whose solve was not a success");
+    c.doc.paragraph(
+        "The controller applied the solver's returned point where it was finite, "
+        "otherwise it held the previous input.");
+    c.doc.table({"scenario", "controller", "seed", "steps", "statuses", "first failure"}, steps);
+  }
+  std::map<std::pair<std::string, std::string>, int> instance_failures;
+  for (const Json& ol : c.results.open_loop_runs) {
+    for (const Json& row : ol["instances"]) {
+      if (!row.value("success", false)) {
+        ++instance_failures[{text(ol["definition"]["controller"]["name"]), text(row["status"])}];
+      }
+    }
+  }
+  if (!instance_failures.empty()) {
+    Rows rows;
+    for (const auto& [key, n] : instance_failures) {
+      rows.push_back({key.first, key.second, std::to_string(n)});
+    }
+    c.doc.subsection("Open-loop solves whose status was not a success");
+    c.doc.table({"controller", "status", "solves"}, rows);
+  }
+}
+
+// ---- 8. Configuration --------------------------------------------------------
+
+void configuration(Context& c) {
+  c.doc.section("configuration", "Configuration");
+  c.doc.paragraph(
+      "The campaign file as it was read, and the run definitions that the run ids "
+      "hash, are in the manifest; the file:");
+  const Json& config = c.results.manifest["config"];
+  c.doc.preformatted(config.contains("source") ? config["source"].dump(2) : "n/a");
+}
+
+const char* kStyle =
+    R"(body { font-family: Helvetica, Arial, sans-serif; margin: 2em auto; max-width: 1160px; color: #222; }
+h1 { border-bottom: 2px solid #444; }
+h2 { border-bottom: 1px solid #aaa; margin-top: 2em; }
+table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; }
+th { background: #eee; }
+figure { margin: 1em 0; }
+figure svg { max-width: 100%; height: auto; }
+figcaption { font-size: 0.9em; color: #555; }
+pre { background: #f6f6f6; padding: 1em; overflow-x: auto; font-size: 0.8em; }
+.note { background: #fff8dc; padding: 0.5em 1em; border-left: 4px solid #e0b000; }
+nav a { margin-right: 1em; })";
+
+}  // namespace
+
+ReportOutcome write_report(const fs::path& results, const ReportOptions& options) {
+  const ResultsFolder folder = read_results_folder(results);
+  ReportOutcome outcome;
+  outcome.html = options.html;
+  outcome.markdown = fs::path(options.html).replace_extension(".md");
+  const std::string stem = fs::path(options.html).stem().string();
+  Context c{folder,
+            options,
+            fs::absolute(options.html).parent_path() / (stem + "_files"),
+            stem + "_files",
+            {}};
+  header(c);
+  recommendation(c);
+  closed_loop_figures(c);
+  timing(c);
+  open_loop(c);
+  table_one(c);
+  failures(c);
+  configuration(c);
+
+  const std::string title = "hstbench report: " + text(folder.manifest["campaign"]);
+  std::string html =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
+      escape(title) + "</title>\n<style>\n" + kStyle + "\n</style>\n</head>\n<body>\n<h1>" +
+      escape(title) + "</h1>\n<nav>";
+  for (const auto& [id, name] :
+       std::vector<std::pair<std::string, std::string>>{{"recommendation", "Recommendation"},
+                                                        {"closed-loop", "Closed loop"},
+                                                        {"timing", "Timing"},
+                                                        {"open-loop", "Open loop"},
+                                                        {"table-i", "Table I"},
+                                                        {"failures", "Failures"},
+                                                        {"configuration", "Configuration"}}) {
+    html += "<a href=\"#" + id + "\">" + name + "</a>";
+  }
+  html += "</nav>\n" + c.doc.html() + "</body>\n</html>\n";
+  std::ofstream(outcome.html) << html;
+  std::ofstream(outcome.markdown) << "# " << title << "\n" << c.doc.markdown();
+  outcome.figures = c.doc.figures();
+  return outcome;
+}
+
+}  // namespace hst::report

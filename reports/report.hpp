@@ -1,0 +1,29 @@
+// `hstbench report`: one self-contained HTML page (figures inlined as SVG,
+// made by gnuplot) and a Markdown summary, from a results folder alone. The
+// sections follow a design review: recommendation first, then the figures,
+// then the tables, failures and the configuration.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace hst::report {
+
+struct ReportOptions {
+  std::filesystem::path html = "report.html";  // report.md and report_files/ go beside it
+  // The accuracy target of the recommendation: RMS tracking error after
+  // settling, per objective (rad/s and N m).
+  double velocity_target = 0.5;
+  double torque_target = 0.5;
+};
+
+struct ReportOutcome {
+  std::filesystem::path html, markdown;
+  int figures = 0;
+};
+
+// Throws std::runtime_error for a folder it cannot read (no manifest, a
+// newer schema) or when gnuplot fails.
+ReportOutcome write_report(const std::filesystem::path& results, const ReportOptions& options);
+
+}  // namespace hst::report

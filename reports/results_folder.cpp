@@ -1,0 +1,168 @@
+#include "reports/results_folder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace hst::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+// One CSV record; quoted fields may hold commas and doubled quotes.
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = false;
+      } else {
+        fields.back() += ch;
+      }
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += ch;
+    }
+  }
+  return fields;
+}
+
+Json read_json(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": cannot open");
+  try {
+    return Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw std::runtime_error(file.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+std::vector<fs::path> json_files(const fs::path& dir) {
+  std::vector<fs::path> files;
+  if (!fs::is_directory(dir)) return files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string text_of(const Json& value) {
+  return value.is_string() ? value.get<std::string>() : value.is_null() ? "" : value.dump();
+}
+
+}  // namespace
+
+std::vector<double> Table::numbers(const std::string& column) const {
+  const auto it = std::find(header.begin(), header.end(), column);
+  std::vector<double> values;
+  if (it == header.end()) return values;
+  const auto index = static_cast<std::size_t>(it - header.begin());
+  for (const auto& row : rows) {
+    double value = std::nan("");
+    if (index < row.size() && !row[index].empty()) {
+      char* end = nullptr;
+      const double parsed = std::strtod(row[index].c_str(), &end);
+      if (end && *end == '\0') value = parsed;
+    }
+    values.push_back(value);
+  }
+  return values;
+}
+
+std::vector<std::string> Table::texts(const std::string& column) const {
+  const auto it = std::find(header.begin(), header.end(), column);
+  std::vector<std::string> values;
+  if (it == header.end()) return values;
+  const auto index = static_cast<std::size_t>(it - header.begin());
+  for (const auto& row : rows) values.push_back(index < row.size() ? row[index] : "");
+  return values;
+}
+
+Table read_csv(const fs::path& file) {
+  Table table;
+  std::ifstream in(file);
+  std::string line;
+  if (!std::getline(in, line)) return table;
+  table.header = split_csv_line(line);
+  while (std::getline(in, line)) {
+    if (!line.empty()) table.rows.push_back(split_csv_line(line));
+  }
+  return table;
+}
+
+std::string ClosedLoopRecord::label() const {
+  return variant.empty() ? controller : controller + " [" + variant + "]";
+}
+
+ResultsFolder read_results_folder(const fs::path& folder) {
+  ResultsFolder r;
+  r.path = folder;
+  if (!fs::is_regular_file(folder / "manifest.json")) {
+    throw std::runtime_error(folder.string() + ": not a results folder (no manifest.json)");
+  }
+  r.manifest = read_json(folder / "manifest.json");
+  const int version = r.manifest.value("schema_version", 0);
+  if (version > kSupportedSchemaVersion) {
+    throw std::runtime_error(folder.string() + ": results schema version " +
+                             std::to_string(version) + " is newer than this hstbench reads (" +
+                             std::to_string(kSupportedSchemaVersion) +
+                             "); render it with a newer hstbench");
+  }
+  if (r.manifest.value("status", "") != "complete") {
+    r.notes.push_back("The campaign did not finish (manifest status '" +
+                      r.manifest.value("status", "unknown") +
+                      "'): this report shows the runs "
+                      "that did.");
+  }
+  for (const fs::path& file : json_files(folder / "runs")) {
+    ClosedLoopRecord run;
+    try {
+      run.record = read_json(file);
+    } catch (const std::exception& e) {
+      r.notes.push_back(std::string("Skipped an unreadable run file: ") + e.what());
+      continue;
+    }
+    const Json& d = run.record["definition"];
+    run.scenario = text_of(d["scenario"]["name"]);
+    run.controller = text_of(d["controller"]["name"]);
+    run.variant = text_of(d["variant"]);
+    run.experiment = text_of(d["experiment"]);
+    run.objective = run.record.contains("resolved")
+                        ? text_of(run.record["resolved"]["objective"])
+                        : text_of(d["scenario"].value("objective", Json("velocity")));
+    run.status = text_of(run.record["status"]);
+    run.seed = d.value("seed", 0u);
+    fs::path csv = file;
+    csv.replace_extension(".csv");
+    if (fs::is_regular_file(csv)) {
+      run.trajectory = read_csv(csv);
+    } else if (run.status != "failed") {
+      r.notes.push_back("Run " + text_of(run.record["id"]) + " (" + run.scenario + " / " +
+                        run.label() + ") has no trajectory file; it is left out of the figures.");
+    }
+    r.runs.push_back(std::move(run));
+  }
+  for (const fs::path& file : json_files(folder / "open_loop")) {
+    r.open_loop_runs.push_back(read_json(file));
+  }
+  if (fs::is_regular_file(folder / "open_loop_summary.csv")) {
+    r.open_loop_summary = read_csv(folder / "open_loop_summary.csv");
+    r.performance_ratios = read_csv(folder / "performance_ratios.csv");
+  } else if (!r.open_loop_runs.empty()) {
+    r.notes.push_back("open_loop_summary.csv is missing: the open-loop summaries are not shown.");
+  }
+  if (r.runs.empty()) r.notes.push_back("The folder holds no closed-loop runs.");
+  return r;
+}
+
+}  // namespace hst::report

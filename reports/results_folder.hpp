@@ -1,0 +1,51 @@
+// A results folder as the report sees it (docs/results.md), read from its
+// files alone: no solver or plant code is linked, so a folder made on any
+// machine renders anywhere. Missing optional files become notes, not errors.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace hst::report {
+
+using Json = nlohmann::ordered_json;
+
+// A CSV file as columns: numbers (NaN where empty or not a number) and the
+// text of every field, by column name.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<double> numbers(const std::string& column) const;
+  std::vector<std::string> texts(const std::string& column) const;
+  std::size_t size() const { return rows.size(); }
+};
+
+Table read_csv(const std::filesystem::path& file);
+
+struct ClosedLoopRecord {
+  Json record;       // runs/<id>.json
+  Table trajectory;  // runs/<id>.csv, empty if the run left none
+  std::string scenario, controller, variant, experiment, objective, status;
+  unsigned seed;
+  std::string label() const;  // controller [variant]
+};
+
+struct ResultsFolder {
+  std::filesystem::path path;
+  Json manifest;
+  std::vector<ClosedLoopRecord> runs;
+  std::vector<Json> open_loop_runs;
+  Table open_loop_summary, performance_ratios;
+  std::vector<std::string> notes;  // what is missing or odd
+};
+
+inline constexpr int kSupportedSchemaVersion = 1;
+
+// Throws std::runtime_error for a folder without a readable manifest or with
+// a newer schema version than this build understands.
+ResultsFolder read_results_folder(const std::filesystem::path& folder);
+
+}  // namespace hst::report

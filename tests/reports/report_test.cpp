@@ -1,0 +1,171 @@
+// The report: rendered from a small results folder it has every section,
+// one inlined SVG per expected figure and no NaN; headless Chromium loads it
+// without console errors; a failed run, a missing file or a newer schema
+// are said, not crashed on.
+#include "reports/report.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "../benchmarks/small_campaign.hpp"
+#include "../benchmarks/temp_file.hpp"
+#include "benchmarks/campaign_runner.hpp"
+#include "benchmarks/results_store.hpp"
+
+namespace hst {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::HasSubstr;
+using testing_support::small_campaign;
+using testing_support::TempDir;
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// Checks on a page print the missing piece, not the page.
+bool has(const std::string& page, const std::string& what) {
+  return page.find(what) != std::string::npos;
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The small campaign's results; the "paper" controller's solver throws, so
+// its runs end as solver failures.
+class Report : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    const Campaign c = load_campaign(dir_->write("c.yaml", small_campaign(dir_->path("results"))));
+    RunOptions options;
+    options.make_solver = [](const Controller& controller) -> std::unique_ptr<Solver> {
+      if (controller.name != "paper") return controller.make_solver();
+      struct Throwing final : Solver {
+        Throwing() : Solver("throwing") {}
+        void do_solve(const Ocp&, const Eigen::VectorXd*, const SolveBudget&,
+                      SolveResult&) override {
+          throw std::runtime_error("the back end fell over");
+        }
+      };
+      return std::make_unique<Throwing>();
+    };
+    run_campaign(c, options);
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static fs::path results() { return dir_->path("results"); }
+  static fs::path copy_of_results(const std::string& name) {
+    const fs::path copy = dir_->path(name);
+    fs::copy(results(), copy, fs::copy_options::recursive);
+    return copy;
+  }
+
+  static TempDir* dir_;
+};
+
+TempDir* Report::dir_ = nullptr;
+
+TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
+  const TempDir out;
+  const auto written = report::write_report(results(), {.html = out.path("r.html")});
+  const std::string html = slurp(written.html);
+  for (const char* id : {"header", "recommendation", "closed-loop", "timing", "open-loop",
+                         "table-i", "failures", "configuration"}) {
+    EXPECT_TRUE(has(html, std::string("<h2 id=\"") + id + "\""))
+        << std::string("<h2 id=\"") + id + "\"";
+  }
+  // Two scenarios, the solve-time distribution, error against time, performance profiles.
+  EXPECT_EQ(written.figures, 5);
+  EXPECT_EQ(count(html, "<svg"), 5u);
+  EXPECT_EQ(count(html, "</svg>"), 5u);
+  for (const std::string tag : {"table", "figure", "p", "pre", "h2", "h3"}) {
+    EXPECT_EQ(count(html, "<" + tag + ">") + count(html, "<" + tag + " "),
+              count(html, "</" + tag + ">"))
+        << tag;
+  }
+  EXPECT_FALSE(std::regex_search(html, std::regex("\\b(nan|NaN|inf)\\b"))) << "NaN in the page";
+  EXPECT_TRUE(has(html, "rostock_like is an assumed parameter set"))
+      << "rostock_like is an assumed parameter set";
+  EXPECT_TRUE(has(html, "the back end fell over"))
+      << "the back end fell over";                                          // the failures section
+  EXPECT_FALSE(std::regex_search(html, std::regex("(src|href)=.https?:")))  // self-contained
+      << "the page fetches a resource";
+  const std::string markdown = slurp(written.markdown);
+  EXPECT_THAT(markdown, HasSubstr("## Recommendation"));
+  EXPECT_THAT(markdown, HasSubstr("| rank | controller |"));
+  EXPECT_TRUE(fs::exists(out.path("r_files/solve_time_cdf.gp")));  // the scripts are kept
+}
+
+// Headless Chromium loads the page and screenshots it; any console message
+// (an error, an uncaught exception) is a failure. The check is first shown
+// to catch a page that does log an error.
+std::string chromium_console(const fs::path& page, const fs::path& screenshot) {
+  const fs::path log = screenshot.string() + ".log";
+  const std::string command =
+      "timeout 120 chromium --headless --no-sandbox --disable-gpu --hide-scrollbars "
+      "--enable-logging=stderr --v=0 --window-size=1200,3000 --screenshot=" +
+      screenshot.string() + " file://" + fs::absolute(page).string() + " >" + log.string() +
+      " 2>&1";
+  EXPECT_EQ(std::system(command.c_str()), 0) << slurp(log);
+  std::istringstream lines(slurp(log));
+  std::string console;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find(":CONSOLE") != std::string::npos) console += line + "\n";
+  }
+  return console;
+}
+
+TEST_F(Report, OpensInHeadlessChromiumWithoutConsoleErrors) {
+  const TempDir out;
+  const std::string bad = out.write("bad.html",
+                                    "<!DOCTYPE html><html><body><script>"
+                                    "console.error('boom');</script></body></html>");
+  EXPECT_THAT(chromium_console(bad, out.path("bad.png")), HasSubstr("boom"));
+
+  const auto written = report::write_report(results(), {.html = out.path("r.html")});
+  EXPECT_EQ(chromium_console(written.html, out.path("r.png")), "");
+  ASSERT_TRUE(fs::exists(out.path("r.png")));
+  EXPECT_GT(fs::file_size(out.path("r.png")), 10000u);  // a page was drawn
+}
+
+TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
+  const fs::path folder = copy_of_results("partial");
+  // A run's trajectory is lost, the open-loop summary too, and the run was interrupted.
+  const fs::path csv =
+      *std::find_if(fs::directory_iterator(folder / "runs"), fs::directory_iterator{},
+                    [](const auto& e) { return e.path().extension() == ".csv"; });
+  fs::remove(csv);
+  fs::remove(folder / "open_loop_summary.csv");
+  nlohmann::ordered_json manifest = read_json_file(folder / "manifest.json");
+  manifest["status"] = "interrupted";
+  std::ofstream(folder / "manifest.json") << manifest.dump();
+  const TempDir out;
+  const std::string html = slurp(report::write_report(folder, {.html = out.path("r.html")}).html);
+  EXPECT_TRUE(has(html, "has no trajectory file")) << "has no trajectory file";
+  EXPECT_TRUE(has(html, "open_loop_summary.csv is missing")) << "open_loop_summary.csv is missing";
+  EXPECT_TRUE(has(html, "did not finish")) << "did not finish";
+
+  manifest["schema_version"] = 2;
+  std::ofstream(folder / "manifest.json") << manifest.dump();
+  try {
+    report::write_report(folder, {.html = out.path("r2.html")});
+    ADD_FAILURE() << "a newer schema was rendered";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("schema version 2 is newer"));
+  }
+  EXPECT_THROW(report::write_report(out.path("nowhere"), {.html = out.path("r3.html")}),
+               std::runtime_error);
+}
+
+}  // namespace
+}  // namespace hst
