@@ -3,14 +3,9 @@
 #include <cmath>
 #include <iomanip>
 
+#include "benchmarks/result_json.hpp"
+
 namespace hst {
-namespace {
-
-nlohmann::ordered_json number(double value) {
-  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
-}
-
-}  // namespace
 
 void write_trajectory_csv(std::ostream& out, const ClosedLoopResult& result) {
   out << "t_s,reference,output,pump_speed_rad_s,load_torque_Nm,"
@@ -42,24 +37,24 @@ void write_trajectory_csv(std::ostream& out, const ClosedLoopResult& result) {
 nlohmann::ordered_json to_json(const ClosedLoopSummary& s) {
   const ExtendedState<double>& e = s.estimation_rms_error;
   return {
-      {"rms_error", number(s.rms_error)},
-      {"max_error", number(s.max_error)},
-      {"integral_abs_error", number(s.integral_abs_error)},
-      {"rms_error_settled", number(s.rms_error_settled)},
-      {"max_error_settled", number(s.max_error_settled)},
-      {"max_bound_violation", number(s.max_bound_violation)},
-      {"solve_time_median_s", number(s.solve_time_median_s)},
-      {"solve_time_p99_s", number(s.solve_time_p99_s)},
-      {"solve_time_max_s", number(s.solve_time_max_s)},
+      {"rms_error", json_number(s.rms_error)},
+      {"max_error", json_number(s.max_error)},
+      {"integral_abs_error", json_number(s.integral_abs_error)},
+      {"rms_error_settled", json_number(s.rms_error_settled)},
+      {"max_error_settled", json_number(s.max_error_settled)},
+      {"max_bound_violation", json_number(s.max_bound_violation)},
+      {"solve_time_median_s", json_number(s.solve_time_median_s)},
+      {"solve_time_p99_s", json_number(s.solve_time_p99_s)},
+      {"solve_time_max_s", json_number(s.solve_time_max_s)},
       {"deadline_misses", s.deadline_misses},
-      {"negative_criterion_fraction", number(s.negative_criterion_fraction)},
+      {"negative_criterion_fraction", json_number(s.negative_criterion_fraction)},
       {"estimation_rms_error",
-       {{"alpha_M", number(e[0])},
-        {"alpha_P", number(e[1])},
-        {"dp_Pa", number(e[2])},
-        {"omega_M_rad_s", number(e[3])},
-        {"q_U_m3_s", number(e[4])},
-        {"tau_U_Nm", number(e[5])}}},
+       {{"alpha_M", json_number(e[0])},
+        {"alpha_P", json_number(e[1])},
+        {"dp_Pa", json_number(e[2])},
+        {"omega_M_rad_s", json_number(e[3])},
+        {"q_U_m3_s", json_number(e[4])},
+        {"tau_U_Nm", json_number(e[5])}}},
   };
 }
 

@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
       "Run a campaign into its results folder (docs/results.md). Exit codes: 0 every run ok,\n"
       "1 some runs failed (recorded in the folder), 2 bad input, 130 interrupted (--resume).");
   run->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")->required();
-  run->add_option("-j,--jobs", jobs, "runs in parallel")->check(CLI::PositiveNumber);
+  run->add_option("-j,--jobs", jobs, "runs in parallel (default 1)")->check(CLI::PositiveNumber);
   run->add_option("--shard", shard, "run only shard I of N (deterministic), e.g. 2/4")
       ->type_name("I/N");
   run->add_flag("--resume", resume, "continue an interrupted run: skip the finished runs");
@@ -171,8 +171,9 @@ int main(int argc, char** argv) {
   CLI::App* report = app.add_subcommand(
       "report",
       "Render a results folder as one self-contained HTML page (figures by gnuplot, inlined as\n"
-      "SVG) and a Markdown summary beside it (report.md); the gnuplot scripts and SVG files go\n"
-      "to report_files/. Reads only the folder. Exit codes: 0 written, 2 unreadable folder.");
+      "SVG) and a Markdown summary beside it (NAME.md for NAME.html); the gnuplot scripts and\n"
+      "SVG files go to NAME_files/. Reads only the folder. Exit codes: 0 written, 2 the folder\n"
+      "cannot be read (or is of a newer schema) or gnuplot failed.");
   report->add_option("RESULTS", results_folder, "results folder of 'hstbench run'")->required();
   report->add_option("-o,--output", report_output, "the HTML file (default report.html)");
   report

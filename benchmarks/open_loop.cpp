@@ -3,12 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "benchmarks/result_json.hpp"
+
 namespace hst {
 namespace {
-
-nlohmann::ordered_json number(double value) {
-  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
-}
 
 OpenLoopRow solve_repeatedly(const ProblemInstance& p, int index, const std::string& start,
                              const std::optional<Eigen::VectorXd>& guess,
@@ -71,11 +69,11 @@ nlohmann::ordered_json to_json(const OpenLoopRow& r) {
           {"sampling_time_s", r.sampling_time_s},
           {"status", r.status},
           {"success", r.success},
-          {"cost", number(r.cost)},
-          {"best_known_cost", number(r.best_known_cost)},
-          {"suboptimality", number(r.suboptimality)},
-          {"max_bound_violation", number(r.max_bound_violation)},
-          {"projected_gradient_norm", number(r.projected_gradient_norm)},
+          {"cost", json_number(r.cost)},
+          {"best_known_cost", json_number(r.best_known_cost)},
+          {"suboptimality", json_number(r.suboptimality)},
+          {"max_bound_violation", json_number(r.max_bound_violation)},
+          {"projected_gradient_norm", json_number(r.projected_gradient_norm)},
           {"iterations", r.iterations},
           {"cost_evaluations", r.cost_evaluations},
           {"gradient_evaluations", r.gradient_evaluations},

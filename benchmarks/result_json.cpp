@@ -6,13 +6,13 @@
 namespace hst {
 namespace {
 
-nlohmann::ordered_json number(double value) {
-  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
-}
-
 std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 
 }  // namespace
+
+nlohmann::ordered_json json_number(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+}
 
 nlohmann::ordered_json to_json(const SolveResult& r) {
   const int N = static_cast<int>(r.u.size()) / 2;
@@ -26,9 +26,9 @@ nlohmann::ordered_json to_json(const SolveResult& r) {
       {"u", to_vector(r.u)},
       {"u_M", to_vector(r.u.head(N))},
       {"u_P", to_vector(r.u.tail(N))},
-      {"cost", number(r.cost)},
-      {"max_bound_violation", number(r.max_bound_violation)},
-      {"projected_gradient_norm", number(r.projected_gradient_norm)},
+      {"cost", json_number(r.cost)},
+      {"max_bound_violation", json_number(r.max_bound_violation)},
+      {"projected_gradient_norm", json_number(r.projected_gradient_norm)},
       {"solve_time_s", r.solve_time_s},
       {"setup_time_s", r.setup_time_s},
       {"iterations", r.iterations},

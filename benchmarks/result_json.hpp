@@ -10,6 +10,9 @@
 
 namespace hst {
 
+// A number, or null when it is not finite (JSON has no NaN).
+nlohmann::ordered_json json_number(double value);
+
 nlohmann::ordered_json to_json(const SolveResult& result);
 // What the instance was: parameter set, objective, cost variant, N, Ts, ...
 nlohmann::ordered_json describe(const OcpDefinition& definition);

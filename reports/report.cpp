@@ -418,13 +418,15 @@ void closed_loop_figures(Context& c) {
 void timing(Context& c) {
   c.doc.section("timing", "Timing");
   std::map<std::string, std::vector<double>> times;  // per controller, every step of every run
-  double Ts = std::nan("");
+  std::set<double> deadlines;                        // the sampling time or the budgets
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (!run.variant.empty()) continue;
     for (double t : run.trajectory.numbers("solve_time_s")) {
       if (std::isfinite(t) && t > 0.0) times[run.controller].push_back(t);
     }
-    if (run.record.contains("resolved")) Ts = number(run.record["resolved"]["sampling_time_s"]);
+    if (run.record.contains("resolved")) {
+      deadlines.insert(number(run.record["resolved"]["deadline_s"]));
+    }
   }
   if (times.empty()) {
     c.doc.paragraph("No per-step solve times in this folder.");
@@ -432,7 +434,7 @@ void timing(Context& c) {
   }
   std::string script =
       "set termoption noenhanced\nset grid\nset key below\nset logscale x\n"
-      "set xlabel 'solve time per step (s)'\nset ylabel 'fraction of steps'\n"
+      "set xlabel 'solve time per step'\nset format x '%.0s %cs'\nset ylabel 'fraction of steps'\n"
       "set yrange [0:1.02]\n";
   std::vector<std::string> curves;
   Rows rows;
@@ -455,15 +457,17 @@ void timing(Context& c) {
                     fmt_time(values[static_cast<std::size_t>(0.99 * (n - 1))]),
                     fmt_time(values.back())});
   }
-  if (std::isfinite(Ts)) {
-    script += "set arrow from " + fmt(Ts, 6) + ", graph 0 to " + fmt(Ts, 6) +
-              ", graph 1 nohead dt 2 lw 2 lc rgb 'red'\nset label 'Ts = " + fmt_time(Ts) + "' at " +
-              fmt(Ts, 6) + ", graph 0.5 right offset -1,0 tc rgb 'red'\n";
+  for (double deadline : deadlines) {
+    if (!std::isfinite(deadline)) continue;
+    script += "set arrow from " + fmt(deadline, 6) + ", graph 0 to " + fmt(deadline, 6) +
+              ", graph 1 nohead dt 2 lw 2 lc rgb 'red'\nset label 'deadline " + fmt_time(deadline) +
+              "' at " + fmt(deadline, 6) + ", graph 0.5 right offset -1,0 tc rgb 'red'\n";
   }
   script += "plot " + plot_list(curves) + "\n";
   add_figure(c, "solve_time_cdf", script, 1000, 520,
              "Distribution of the solve time per closed-loop step, per controller, all scenarios "
-             "(sweep variants left out); the red line is the sampling time.");
+             "(sweep variants left out); red: the deadlines (the budget's wall time, else the "
+             "sampling time).");
   c.doc.table({"controller", "steps", "median", "p99", "max"}, rows);
 
   // Tracking error against time: the lower left is better.
@@ -475,7 +479,7 @@ void timing(Context& c) {
   }
   std::string pareto =
       "set termoption noenhanced\nset grid\nset key below\nset logscale xy\n"
-      "set xlabel 'median solve time per step (s)'\n"
+      "set xlabel 'median solve time per step'\nset format x '%.0s %cs'\n"
       "set ylabel 'RMS tracking error after settling'\n";
   std::vector<std::string> series;
   k = 0;

@@ -72,6 +72,7 @@ class Iteration {
       result.message = "converged to the rounding floor: projected gradient <= 16 eps ||H||_F";
       return true;
     };
+    int stalled = 0;  // consecutive steps that decreased J only within rounding
     for (;;) {
       const double pg = ocp_->projected_gradient_norm(u_, g_);
       if (converged(pg)) {
@@ -133,7 +134,7 @@ class Iteration {
       const double noise = 16.0 * std::numeric_limits<double>::epsilon() * std::abs(J);
       double free_slope = 0.0;
       for (int a = 0; a < free_count; ++a) free_slope -= g_[free_[a]] * d_[free_[a]];
-      double alpha = 1.0;
+      double alpha = 1.0, J_trial = J;
       bool accepted = false;
       for (int trial = 0; trial < 60; ++trial, alpha *= options_.backtracking) {
         trial_ = (u_ + alpha * d_).cwiseMax(lower).cwiseMin(upper);
@@ -141,7 +142,7 @@ class Iteration {
         for (int i = 0; i < n_; ++i) {
           if (held_[i]) expected += g_[i] * (u_[i] - trial_[i]);
         }
-        const double J_trial = ocp_->cost(trial_);
+        J_trial = ocp_->cost(trial_);
         ++result.cost_evaluations;
         if (J - J_trial >= options_.armijo * expected - noise) {
           accepted = true;
@@ -154,8 +155,19 @@ class Iteration {
             "line search found no decrease (projected gradient " + std::to_string(pg) + ")";
         break;
       }
+      // Accepted only within rounding in J, twice running: Newton steps no
+      // longer find a decrease that double precision can show, so the point
+      // is as good as this method gets (its projected gradient can stay above
+      // the 16 eps ||H|| floor when H is badly conditioned).
+      stalled = J - J_trial <= noise ? stalled + 1 : 0;
       u_ = trial_;
       ++result.iterations;
+      if (stalled >= 2) {
+        result.status = SolveStatus::kConverged;
+        result.message = "converged to rounding: J no longer decreases beyond rounding";
+        J = evaluate(result, false);
+        break;
+      }
       hessian_current = pg > 1e3 * std::max(options_.tolerance, rounding_floor());
       J = evaluate(result, hessian_current);
       if (hessian_current) hessian_norm = H_.norm();

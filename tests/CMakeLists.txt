@@ -17,7 +17,9 @@ hst_test(test_solvers
   solvers/registry_test.cpp
   solvers/solver_comparison_test.cpp
   solvers/back_end_options_test.cpp
+  solvers/projected_newton_test.cpp
 )
+target_compile_definitions(test_solvers PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hst_test(test_plant
   plant/cvode_plant_test.cpp
 )
