@@ -5,7 +5,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <regex>
 #include <set>
 
 #include "core/config_error.hpp"
@@ -29,7 +28,9 @@ TEST(Campaign, ExpandsScenariosControllersSweepsAndSeeds) {
   for (const ClosedLoopRun& run : c.closed_loop) {
     ids.insert(run.id);
     variants.insert(run.variant);
-    EXPECT_TRUE(std::regex_match(run.id, std::regex("cl-[0-9a-f]{12}"))) << run.id;
+    EXPECT_EQ(run.id.size(), 15u) << run.id;
+    EXPECT_EQ(run.id.rfind("cl-", 0), 0u) << run.id;
+    EXPECT_EQ(run.id.find_first_not_of("0123456789abcdef", 3), std::string::npos) << run.id;
     if (run.variant == "horizon=10") {
       EXPECT_EQ(run.controller.ocp.horizon, 10);
     }

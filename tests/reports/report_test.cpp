@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "../benchmarks/small_campaign.hpp"
@@ -32,6 +31,19 @@ std::string slurp(const fs::path& file) {
 // Checks on a page print the missing piece, not the page.
 bool has(const std::string& page, const std::string& what) {
   return page.find(what) != std::string::npos;
+}
+
+// `word` standing alone (not inside a longer name), as a NaN printed would.
+bool has_word(const std::string& text, const std::string& word) {
+  const auto is_name = [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+  };
+  for (auto at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) {
+    const bool starts = at == 0 || !is_name(text[at - 1]);
+    const bool ends = at + word.size() == text.size() || !is_name(text[at + word.size()]);
+    if (starts && ends) return true;
+  }
+  return false;
 }
 
 std::size_t count(const std::string& text, const std::string& what) {
@@ -93,13 +105,16 @@ TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
               count(html, "</" + tag + ">"))
         << tag;
   }
-  EXPECT_FALSE(std::regex_search(html, std::regex("\\b(nan|NaN|inf)\\b"))) << "NaN in the page";
+  for (const char* word : {"nan", "NaN", "inf", "Inf"}) {
+    EXPECT_FALSE(has_word(html, word)) << word << " in the page";
+  }
   EXPECT_TRUE(has(html, "rostock_like is an assumed parameter set"))
       << "rostock_like is an assumed parameter set";
   EXPECT_TRUE(has(html, "the back end fell over"))
-      << "the back end fell over";                                          // the failures section
-  EXPECT_FALSE(std::regex_search(html, std::regex("(src|href)=.https?:")))  // self-contained
-      << "the page fetches a resource";
+      << "the back end fell over";  // the failures section
+  for (const char* fetch : {"src=\"http", "href=\"http", "src='http", "href='http", "url(http"}) {
+    EXPECT_FALSE(has(html, fetch)) << "the page fetches a resource: " << fetch;  // self-contained
+  }
   const std::string markdown = slurp(written.markdown);
   EXPECT_THAT(markdown, HasSubstr("## Recommendation"));
   EXPECT_THAT(markdown, HasSubstr("| rank | controller |"));
