@@ -32,6 +32,7 @@ Controller parse_controller(const YAML::Node& node, const std::string& path, Obj
   if (d.sampling_time_s <= 0.0) map.fail("sampling_time_s", "must be positive");
   d.discretisation = map.get_enum("discretisation", kDiscretisationNames, d.discretisation);
   c.warm_start = map.get_bool("warm_start", c.warm_start);
+  c.shift = map.get_enum("shift", kShiftNames, c.shift);
   c.budget = parse_budget(map.child("budget"), map.child_path("budget"));
   map.finish();
   c.make_solver();  // validates the solver name and every option now, not at run time

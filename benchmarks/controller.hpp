@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/ocp.hpp"
+#include "core/shift.hpp"
 #include "solvers/solver.hpp"
 
 namespace hst {
@@ -21,6 +22,7 @@ struct Controller {
   YAML::Node options;
   OcpDefinition ocp;  // x0, exogenous inputs and reference are set per step
   bool warm_start = true;
+  Shift shift = Shift::kRepeatLast;  // how the previous solution becomes the warm start
   SolveBudget budget;
   // The real-time deadline for one solve: the budget's wall time, else Ts.
   double deadline_s() const;

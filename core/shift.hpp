@@ -1,20 +1,35 @@
-// The shifted previous solution, the usual NMPC warm start: the inputs of
-// steps 2..N move forward one step and the last one is repeated, for both
-// halves of U = [u_M,1..N, u_P,1..N] (eq. 14).
+// The shifted previous solution, the NMPC warm start, for both halves of
+// U = [u_M,1..N, u_P,1..N] (eq. 14): the inputs of steps 2..N move forward
+// one step, and the last place is filled by
+// - kRepeatLast: the old u_N (the textbook shift), or
+// - kDropLast: the old u_N-1, which then fills the last two places. The old
+//   u_N acts on J only through the actuator lag of the final step, so the
+//   optimiser can leave it poorly determined; moved to step N-1 it starts the
+//   next solve far from its optimum. Measured on 1200 closed-loop steps with
+//   projected_newton: velocity tracking 9 -> 5 median iterations, torque
+//   tracking 15 -> 18 (there u_M,N acts on the tracked torque directly).
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+
+#include "core/enum_names.hpp"
 
 namespace hst {
 
-inline Eigen::VectorXd shifted(const Eigen::VectorXd& u) {
+enum class Shift { kRepeatLast, kDropLast };
+inline constexpr EnumNames<Shift, 2> kShiftNames{
+    {{Shift::kRepeatLast, "repeat_last"}, {Shift::kDropLast, "drop_last"}}};
+
+inline Eigen::VectorXd shifted(const Eigen::VectorXd& u, Shift shift = Shift::kRepeatLast) {
   const Eigen::Index N = u.size() / 2;
+  if (N < 2) return u;
+  const Eigen::Index last_kept = shift == Shift::kRepeatLast ? N - 1 : N - 2;
   Eigen::VectorXd next(u.size());
   for (Eigen::Index half = 0; half < 2; ++half) {
     const auto from = u.segment(half * N, N);
     auto to = next.segment(half * N, N);
-    to.head(N - 1) = from.tail(N - 1);
-    to[N - 1] = from[N - 1];
+    for (Eigen::Index k = 0; k < N; ++k) to[k] = from[std::min(k + 1, last_kept)];
   }
   return next;
 }

@@ -101,6 +101,8 @@ TEST(Campaign, EveryKindOfBadInputIsNamed) {
               HasSubstr("needs a non-empty list"));
   EXPECT_THAT(error_of(edited("seeds: [1, 2]", "seeds: [1, two]")), HasSubstr("seeds"));
   EXPECT_THAT(error_of(edited("warm_start: false", "warm_start: maybe")), HasSubstr("warm_start"));
+  EXPECT_THAT(error_of(edited("warm_start: false", "shift: sideways")),
+              HasSubstr("shift (line 19): expected repeat_last or drop_last"));
   EXPECT_THAT(error_of(edited("velocity_constant.yaml", "velocity_missing.yaml")),
               HasSubstr("no such file"));
   EXPECT_THAT(error_of(edited("name: paper", "name: newton")), HasSubstr("defined twice"));
