@@ -1,6 +1,7 @@
 # The default campaign (README's main command): the paper's four scenarios
-# (V.A) and its Table I study, for the paper's solver and four others, plus
-# an open-loop problem set harvested from the same scenarios.
+# (V.A) and its Table I study, for the paper's solver (as published and
+# warm-started) and four others, plus an open-loop problem set harvested
+# from the same scenarios.
 # The format is documented in configs/README.md.
 campaign: default
 output: results/default
@@ -12,6 +13,12 @@ controllers:
     solver: coordinate_newton
     options: {sweeps: 10, initial_guess: zeros}
     warm_start: false
+  # The same 10 sweeps, warm-started from the previous solution shifted
+  # without its weakly determined last input (core/shift.hpp).
+  - name: coordinate_newton_warm
+    solver: coordinate_newton
+    options: {sweeps: 10, initial_guess: warm_start}
+    shift: drop_last
   - name: projected_newton
     solver: projected_newton
   - name: ipopt
@@ -40,7 +47,7 @@ experiments:
   # follows the controller's discretisation).
   - name: table_I
     scenarios: [velocity_constant, velocity_constant_noise_free]
-    controllers: [coordinate_newton_paper, projected_newton]
+    controllers: [coordinate_newton_paper, coordinate_newton_warm, projected_newton]
     sweep:
       discretisation: [euler, heun, rk4]
 
