@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -223,7 +224,8 @@ void recommendation(Context& c) {
       fmt(c.options.velocity_target) + " rad/s for velocity, " + fmt(c.options.torque_target) +
       " N m for torque) within the time budget (no solve slower "
       "than its deadline: the budget's wall time, else the sampling time), ranked by their "
-      "99th-percentile solve time. Means over seeds.");
+      "error (to two significant digits), then by their 99th-percentile solve time. Means over "
+      "seeds.");
   for (const std::string& scenario : scenarios_of(c.results)) {
     std::map<std::string, std::vector<const ClosedLoopRecord*>> by_label;
     std::string objective;
@@ -261,7 +263,15 @@ void recommendation(Context& c) {
     };
     std::sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
       if (meets(a) != meets(b)) return meets(a);
-      return meets(a) ? a.p99_time < b.p99_time : a.rms_settled < b.rms_settled;
+      // Within the budget every configuration is fast enough: the more
+      // accurate one is better (errors equal to two digits are a tie: the
+      // exact solvers find the same optimum), the faster one breaks ties.
+      const auto two_digits = [](double v) {
+        return std::isfinite(v) ? std::stod(fmt(v, 2)) : std::numeric_limits<double>::infinity();
+      };
+      const double ea = two_digits(a.rms_settled), eb = two_digits(b.rms_settled);
+      if (ea != eb) return ea < eb;
+      return a.p99_time < b.p99_time;
     });
     c.doc.subsection(scenario);
     if (candidates.empty() || !meets(candidates.front())) {
