@@ -61,10 +61,6 @@ std::string fmt_time(double seconds) {
 
 double number(const Json& value) { return value.is_number() ? value.get<double>() : std::nan(""); }
 
-std::string text(const Json& value) {
-  return value.is_string() ? value.get<std::string>() : value.is_null() ? "" : value.dump();
-}
-
 double mean(const std::vector<double>& values) {
   double sum = 0.0;
   int n = 0;
@@ -180,27 +176,27 @@ void header(Context& c) {
   std::set<std::string> parameter_sets;
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (!run.record.contains("resolved")) continue;
-    parameter_sets.insert("plant " + text(run.record["resolved"]["plant_parameters"]));
-    parameter_sets.insert("model " + text(run.record["resolved"]["model_parameters"]));
+    parameter_sets.insert("plant " + json_text(run.record["resolved"]["plant_parameters"]));
+    parameter_sets.insert("model " + json_text(run.record["resolved"]["model_parameters"]));
   }
   std::string sets;
   for (const std::string& s : parameter_sets) sets += (sets.empty() ? "" : ", ") + s;
   const Json& v = p["versions"];
   const Json& machine = p["machine"];
-  c.doc.table(
-      {"", ""},
-      {{"campaign", text(m["campaign"])},
-       {"status", text(m["status"])},
-       {"date", text(p["date"])},
-       {"git commit", text(p["git_commit"])},
-       {"build", text(p["build_type"]) + ", " + text(p["compiler"])},
-       {"machine", text(machine["cpu_model"]) + ", " + text(machine["cores"]) +
-                       " cores, load average " + fmt(number(machine["load_average_1min"])) +
-                       " at start, " + fmt(number(m["load_average_at_end"])) + " at end"},
-       {"libraries", "Ipopt " + text(v["ipopt"]) + ", NLopt " + text(v["nlopt"]) + ", SUNDIALS " +
-                         text(v["sundials"]) + ", Eigen " + text(v["eigen"])},
-       {"parameter sets", sets.empty() ? "n/a" : sets},
-       {"results", c.results.path.string()}});
+  c.doc.table({"", ""},
+              {{"campaign", json_text(m["campaign"])},
+               {"status", json_text(m["status"])},
+               {"date", json_text(p["date"])},
+               {"git commit", json_text(p["git_commit"])},
+               {"build", json_text(p["build_type"]) + ", " + json_text(p["compiler"])},
+               {"machine", json_text(machine["cpu_model"]) + ", " + json_text(machine["cores"]) +
+                               " cores, load average " + fmt(number(machine["load_average_1min"])) +
+                               " at start, " + fmt(number(m["load_average_at_end"])) + " at end"},
+               {"libraries", "Ipopt " + json_text(v["ipopt"]) + ", NLopt " + json_text(v["nlopt"]) +
+                                 ", SUNDIALS " + json_text(v["sundials"]) + ", Eigen " +
+                                 json_text(v["eigen"])},
+               {"parameter sets", sets.empty() ? "n/a" : sets},
+               {"results", c.results.path.string()}});
   c.doc.note(
       "rostock_like is an assumed parameter set: the test rig's values are not published, so the "
       "figures show the method on a plausible HST, not the rig (hst-parameters.md).");
@@ -642,8 +638,8 @@ void failures(Context& c) {
   Rows runs, steps;
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (run.status != "ok") {
-      runs.push_back({text(run.record["id"]), run.scenario, run.label(), std::to_string(run.seed),
-                      run.status, text(run.record["message"])});
+      runs.push_back({json_text(run.record["id"]), run.scenario, run.label(),
+                      std::to_string(run.seed), run.status, json_text(run.record["message"])});
     }
     const int failed = run.record.value("solver_failures", 0);
     if (failed > 0) {
@@ -655,14 +651,15 @@ void failures(Context& c) {
       for (const auto& [s, n] : statuses)
         counts += (counts.empty() ? "" : ", ") + s + " " + std::to_string(n);
       steps.push_back({run.scenario, run.label(), std::to_string(run.seed), std::to_string(failed),
-                       counts, text(run.record["first_solver_failure"])});
+                       counts, json_text(run.record["first_solver_failure"])});
     }
   }
   for (const Json& ol : c.results.open_loop_runs) {
-    if (text(ol["status"]) != "ok") {
-      runs.push_back({text(ol["id"]), "open loop: " + text(ol["definition"]["problem_set"]),
-                      text(ol["definition"]["controller"]["name"]), "", text(ol["status"]),
-                      text(ol["message"])});
+    if (json_text(ol["status"]) != "ok") {
+      runs.push_back({json_text(ol["id"]),
+                      "open loop: " + json_text(ol["definition"]["problem_set"]),
+                      json_text(ol["definition"]["controller"]["name"]), "",
+                      json_text(ol["status"]), json_text(ol["message"])});
     }
   }
   if (runs.empty()) {
@@ -682,7 +679,8 @@ void failures(Context& c) {
   for (const Json& ol : c.results.open_loop_runs) {
     for (const Json& row : ol["instances"]) {
       if (!row.value("success", false)) {
-        ++instance_failures[{text(ol["definition"]["controller"]["name"]), text(row["status"])}];
+        ++instance_failures[{json_text(ol["definition"]["controller"]["name"]),
+                             json_text(row["status"])}];
       }
     }
   }
@@ -743,7 +741,7 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
   failures(c);
   configuration(c);
 
-  const std::string title = "hstbench report: " + text(folder.manifest["campaign"]);
+  const std::string title = "hstbench report: " + json_text(folder.manifest["campaign"]);
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
       escape(title) + "</title>\n<style>\n" + kStyle + "\n</style>\n</head>\n<body>\n<h1>" +

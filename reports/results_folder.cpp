@@ -56,27 +56,10 @@ std::vector<fs::path> json_files(const fs::path& dir) {
   return files;
 }
 
-std::string text_of(const Json& value) {
-  return value.is_string() ? value.get<std::string>() : value.is_null() ? "" : value.dump();
-}
-
 }  // namespace
 
-std::vector<double> Table::numbers(const std::string& column) const {
-  const auto it = std::find(header.begin(), header.end(), column);
-  std::vector<double> values;
-  if (it == header.end()) return values;
-  const auto index = static_cast<std::size_t>(it - header.begin());
-  for (const auto& row : rows) {
-    double value = std::nan("");
-    if (index < row.size() && !row[index].empty()) {
-      char* end = nullptr;
-      const double parsed = std::strtod(row[index].c_str(), &end);
-      if (end && *end == '\0') value = parsed;
-    }
-    values.push_back(value);
-  }
-  return values;
+std::string json_text(const Json& value) {
+  return value.is_string() ? value.get<std::string>() : value.is_null() ? "" : value.dump();
 }
 
 std::vector<std::string> Table::texts(const std::string& column) const {
@@ -85,6 +68,16 @@ std::vector<std::string> Table::texts(const std::string& column) const {
   if (it == header.end()) return values;
   const auto index = static_cast<std::size_t>(it - header.begin());
   for (const auto& row : rows) values.push_back(index < row.size() ? row[index] : "");
+  return values;
+}
+
+std::vector<double> Table::numbers(const std::string& column) const {
+  std::vector<double> values;
+  for (const std::string& text : texts(column)) {
+    char* end = nullptr;
+    const double parsed = text.empty() ? 0.0 : std::strtod(text.c_str(), &end);
+    values.push_back(!text.empty() && *end == '\0' ? parsed : std::nan(""));
+  }
   return values;
 }
 
@@ -133,21 +126,21 @@ ResultsFolder read_results_folder(const fs::path& folder) {
       continue;
     }
     const Json& d = run.record["definition"];
-    run.scenario = text_of(d["scenario"]["name"]);
-    run.controller = text_of(d["controller"]["name"]);
-    run.variant = text_of(d["variant"]);
-    run.experiment = text_of(d["experiment"]);
+    run.scenario = json_text(d["scenario"]["name"]);
+    run.controller = json_text(d["controller"]["name"]);
+    run.variant = json_text(d["variant"]);
+    run.experiment = json_text(d["experiment"]);
     run.objective = run.record.contains("resolved")
-                        ? text_of(run.record["resolved"]["objective"])
-                        : text_of(d["scenario"].value("objective", Json("velocity")));
-    run.status = text_of(run.record["status"]);
+                        ? json_text(run.record["resolved"]["objective"])
+                        : json_text(d["scenario"].value("objective", Json("velocity")));
+    run.status = json_text(run.record["status"]);
     run.seed = d.value("seed", 0u);
     fs::path csv = file;
     csv.replace_extension(".csv");
     if (fs::is_regular_file(csv)) {
       run.trajectory = read_csv(csv);
     } else if (run.status != "failed") {
-      r.notes.push_back("Run " + text_of(run.record["id"]) + " (" + run.scenario + " / " +
+      r.notes.push_back("Run " + json_text(run.record["id"]) + " (" + run.scenario + " / " +
                         run.label() + ") has no trajectory file; it is left out of the figures.");
     }
     r.runs.push_back(std::move(run));

@@ -19,9 +19,12 @@ struct Table {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
   std::vector<double> numbers(const std::string& column) const;
-  std::vector<std::string> texts(const std::string& column) const;
+  std::vector<std::string> texts(const std::string& column) const;  // empty if no such column
   std::size_t size() const { return rows.size(); }
 };
+
+// A JSON value as text: strings as they are, null as "", others dumped.
+std::string json_text(const Json& value);
 
 Table read_csv(const std::filesystem::path& file);
 
