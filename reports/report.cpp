@@ -313,6 +313,12 @@ std::vector<const ClosedLoopRecord*> figure_runs(const ResultsFolder& r,
   return chosen;
 }
 
+// A key entry shown as written, also where enhanced text is on (the log
+// axes' 10^{n} labels): names hold underscores.
+std::string title(const std::string& text) {
+  return " title " + gnuplot_quote(text) + " noenhanced";
+}
+
 std::string plot_list(const std::vector<std::string>& items) {
   std::string out;
   for (const std::string& item : items) out += (out.empty() ? "" : ", \\\n     ") + item;
@@ -349,16 +355,16 @@ void closed_loop_figures(Context& c) {
                            {time, ref, y, e, t.numbers("alpha_M"), t.numbers("alpha_P"),
                             t.numbers("u_M"), t.numbers("u_P"), magnitude, positive,
                             t.numbers("pump_speed_rad_s"), t.numbers("load_torque_Nm"), bar}});
-      const std::string title = " title " + gnuplot_quote(runs[k]->label());
+      const std::string label = title(runs[k]->label());
       const std::string style = " with lines lw 1.2 lc " + std::to_string(k + 1);
-      output.push_back("$" + name + " using 1:3" + style + title);
-      error.push_back("$" + name + " using 1:4" + style + title);
-      alpha_M.push_back("$" + name + " using 1:5" + style + title);
-      alpha_P.push_back("$" + name + " using 1:6" + style + title);
-      criterion.push_back("$" + name + " using 1:9" + style + title);
+      output.push_back("$" + name + " using 1:3" + style + label);
+      error.push_back("$" + name + " using 1:4" + style + label);
+      alpha_M.push_back("$" + name + " using 1:5" + style + label);
+      alpha_P.push_back("$" + name + " using 1:6" + style + label);
+      criterion.push_back("$" + name + " using 1:9" + style + label);
       criterion_positive.push_back("$" + name + " using 1:10 with points pt 7 ps 0.4 lc rgb 'red'" +
-                                   (k == 0 ? " title 'S > 0 (criterion not met)'" : " notitle"));
-      pressure.push_back("$" + name + " using 1:13" + style + title);
+                                   (k == 0 ? title("S > 0 (criterion not met)") : " notitle"));
+      pressure.push_back("$" + name + " using 1:13" + style + label);
       const auto pump = t.numbers("pump_speed_rad_s"), load = t.numbers("load_torque_Nm");
       for (std::size_t i = 1; i < pump.size(); ++i) {
         varying = varying || pump[i] != pump[0] || load[i] != load[0];
@@ -457,8 +463,7 @@ void timing(Context& c) {
     y.push_back(1.0);
     const std::string name = "cdf" + std::to_string(k++);
     script += data_block_text({name, {x, y}});
-    curves.push_back("$" + name + " using 1:2 with steps lw 1.5 title " +
-                     gnuplot_quote(controller));
+    curves.push_back("$" + name + " using 1:2 with steps lw 1.5" + title(controller));
     rows.push_back({controller, std::to_string(n), fmt_time(values[n / 2]),
                     fmt_time(values[static_cast<std::size_t>(0.99 * (n - 1))]),
                     fmt_time(values.back())});
@@ -493,7 +498,7 @@ void timing(Context& c) {
     const std::string name = "p" + std::to_string(k);
     pareto += data_block_text({name, {xy.first, xy.second}});
     series.push_back("$" + name + " using 1:2 with points pt " + std::to_string(5 + k % 8) +
-                     " ps 1.3 title " + gnuplot_quote(controller));
+                     " ps 1.3" + title(controller));
     ++k;
   }
   pareto += "plot " + plot_list(series) + "\n";
@@ -578,8 +583,7 @@ void open_loop(Context& c) {
       }
       const std::string name = "pp" + std::to_string(k++);
       script += data_block_text({name, {x, y}});
-      series.push_back("$" + name + " using 1:2 with steps lw 1.5 title " +
-                       gnuplot_quote(controller));
+      series.push_back("$" + name + " using 1:2 with steps lw 1.5" + title(controller));
     }
     script += "set xrange [1:" + fmt(tau_max, 6) + "]\nset title " + gnuplot_quote(panel) +
               "\nplot " + plot_list(series) + "\n";
