@@ -66,7 +66,8 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
     }
     const Ocp ocp(d);
     const std::optional<Eigen::VectorXd> warm =
-        controller.warm_start && previous ? std::optional(shifted(*previous, controller.shift)) : std::nullopt;
+        controller.warm_start && previous ? std::optional(shifted(*previous, controller.shift))
+                                          : std::nullopt;
     if (hooks.on_ocp) hooks.on_ocp(k, ocp, warm);
     const SolveResult solved = solver.solve(ocp, warm, controller.budget);
     const bool usable = solved.u.size() == 2 * N && solved.u.allFinite();

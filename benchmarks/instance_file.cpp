@@ -1,14 +1,11 @@
 #include "benchmarks/instance_file.hpp"
 
 #include <filesystem>
-#include <numbers>
 
 #include "solvers/yaml_map.hpp"
 
 namespace hst {
 namespace {
-
-constexpr double kRpmToRadPerSecond = 2.0 * std::numbers::pi / 60.0;
 
 HstParameters named_parameter_set(YamlMap& map, const std::string& key, const std::string& name) {
   if (name == "rostock_like") return rostock_like();

@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <numbers>
 #include <optional>
 #include <string>
 
@@ -26,6 +27,9 @@ struct OcpInstance {
 // `parameters:` either names a set (`rostock_like`) or is a mapping with an
 // optional `set` and any parameter overrides.
 HstParameters parse_parameters(const YAML::Node& node, const std::string& path);
+
+// Users type pump speeds in rpm (`pump_speed_rpm`); inside, rad/s.
+inline constexpr double kRpmToRadPerSecond = 2.0 * std::numbers::pi / 60.0;
 
 // Pieces of the format that scenario and campaign files share.
 CostOptions parse_cost(YAML::Node node, const std::string& path, Objective objective);

@@ -32,7 +32,10 @@ std::vector<ProblemInstance> random_instances(const RandomProblems& spec) {
     d.discretisation = spec.discretisation;
     const double omega = uniform(20.0, 140.0);
     d.x0 = State<double>(uniform(0.3, 1.0), uniform(0.0, 1.0), uniform(0.5e6, 5e6), omega);
-    d.exogenous = {73.3, 1e-12 * d.x0[kPressure], 7.0 * std::tanh(omega / 0.1)};
+    // The disturbances eq. 28 gives in steady state at this speed (the plant's defaults).
+    const PlantDisturbances plant;
+    d.exogenous = {73.3, plant.leakage_per_pascal * d.x0[kPressure],
+                   plant.friction_torque_Nm * std::tanh(omega / plant.friction_speed_rad_s)};
     const double target =
         spec.objective == Objective::kVelocity ? omega + uniform(-10.0, 10.0) : uniform(8.0, 12.0);
     d.reference = Eigen::VectorXd::Constant(spec.horizon, target);

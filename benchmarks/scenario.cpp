@@ -1,14 +1,10 @@
 #include "benchmarks/scenario.hpp"
 
-#include <numbers>
-
 #include "benchmarks/instance_file.hpp"
 #include "solvers/yaml_map.hpp"
 
 namespace hst {
 namespace {
-
-constexpr double kRpmToRadPerSecond = 2.0 * std::numbers::pi / 60.0;
 
 // A constant (a number) or {offset, amplitude, frequency_hz}.
 Harmonic parse_harmonic(YamlMap& parent, const std::string& key, Harmonic fallback,
