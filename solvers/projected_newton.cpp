@@ -1,6 +1,5 @@
 #include "solvers/projected_newton.hpp"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +14,8 @@ using Clock = std::chrono::steady_clock;
 constexpr double kRoundingStep = 8.0 * std::numeric_limits<double>::epsilon();
 // The rounding floor of the projected gradient, in units of eps ||H||_F.
 constexpr double kFloorFactor = 16.0;
+// A full step this short (largest change in u) leaves H for the next step.
+constexpr double kChordStep = 1e-3;
 
 // The iteration, on vectors and matrices of at most kMax entries per side:
 // fixed-capacity storage for small horizons (no heap at all), dynamic storage
@@ -35,12 +36,13 @@ class Iteration {
         u_(n_),
         g_(n_),
         d_(n_),
+        Hd_(n_),
         trial_(n_),
         free_(n_),
         held_(n_),
-        reduced_(n_, n_),
         factor_(n_, n_),
         rhs_(n_),
+        inverse_pivot_(n_),
         H_(n_, n_) {}
 
   int horizon() const { return workspace_.horizon(); }
@@ -51,13 +53,8 @@ class Iteration {
     const Eigen::VectorXd& lower = ocp_->lower_bounds();
     const Eigen::VectorXd& upper = ocp_->upper_bounds();
     u_ = u;
-    // Far from convergence every point needs a Hessian, so it is evaluated
-    // with the gradient; close to it (projected gradient within 1e3 of the
-    // target, where one quadratic-convergence step may finish) the gradient
-    // alone is evaluated first, as it decides convergence. The floor test
-    // uses the latest Hessian.
     double J = evaluate(result, true);
-    bool hessian_current = true;
+    bool hessian_at_u = true;  // else H is from the previous point, a short step away
     double hessian_norm = H_.norm();
     const int max_iterations = std::min(options_.max_iterations, budget.max_iterations);
     // The gradient cannot be computed more exactly than about eps ||H||
@@ -65,23 +62,23 @@ class Iteration {
     const auto rounding_floor = [&] {
       return kFloorFactor * std::numeric_limits<double>::epsilon() * hessian_norm;
     };
-    const auto converged = [&](double pg) {
-      if (pg <= options_.tolerance) return true;
-      if (!(pg <= rounding_floor())) return false;
-      // No numbers formatted here: that would cost more than an iteration.
-      result.message = "converged to the rounding floor: projected gradient <= 16 eps ||H||_F";
-      return true;
-    };
     int stalled = 0;  // consecutive steps that decreased J only within rounding
+    double previous_step = std::numeric_limits<double>::infinity();
     for (;;) {
       const double pg = ocp_->projected_gradient_norm(u_, g_);
-      if (converged(pg)) {
+      if (pg <= options_.tolerance) {
         result.status = SolveStatus::kConverged;
         break;
       }
-      if (!std::isfinite(J) || !g_.allFinite()) {
+      if (pg <= rounding_floor()) {
+        result.status = SolveStatus::kConverged;
+        // No numbers formatted here: that would cost more than an iteration.
+        result.message = "converged to the rounding floor: projected gradient <= 16 eps ||H||_F";
+        break;
+      }
+      if (!std::isfinite(J) || !g_.allFinite() || !std::isfinite(hessian_norm)) {
         result.status = SolveStatus::kNumericalError;
-        result.message = "non-finite cost or gradient";
+        result.message = "non-finite cost or derivatives";
         break;
       }
       if (result.iterations >= max_iterations) {
@@ -92,34 +89,20 @@ class Iteration {
         result.status = SolveStatus::kTimeLimit;
         break;
       }
-      if (!hessian_current) {
-        add_hessian(result);
-        hessian_norm = H_.norm();
-      }
-      if (!std::isfinite(hessian_norm)) {
-        result.status = SolveStatus::kNumericalError;
-        result.message = "non-finite Hessian";
-        break;
-      }
-      if (converged(pg)) {
-        result.status = SolveStatus::kConverged;
-        break;
-      }
 
       // Epsilon-active set: near a bound with the gradient pushing outward.
       const double epsilon = std::min(options_.active_set_epsilon, pg);
-      int free_count = 0;
       for (int i = 0; i < n_; ++i) {
         const bool at_lower = u_[i] <= lower[i] + epsilon && g_[i] > 0.0;
         const bool at_upper = u_[i] >= upper[i] - epsilon && g_[i] < 0.0;
         held_[i] = at_lower || at_upper;
-        if (!held_[i]) free_[free_count++] = i;
       }
-      newton_direction(free_count, result);
+      const bool regularised = newton_direction(result) > 0.0;
 
       // A full step that no longer moves u beyond rounding cannot improve it.
       trial_ = (u_ + d_).cwiseMax(lower).cwiseMin(upper);
-      if ((trial_ - u_).cwiseAbs().maxCoeff() <= kRoundingStep) {
+      const double step_size = (trial_ - u_).cwiseAbs().maxCoeff();
+      if (step_size <= kRoundingStep) {
         result.status = SolveStatus::kConverged;
         result.message =
             "converged to rounding: the Newton step is below 8 eps (projected "
@@ -128,26 +111,27 @@ class Iteration {
         break;
       }
 
-      // Armijo search along the projection arc P(u + alpha d); the decrease
-      // expected is alpha (-g_F . d_F) on the free variables plus g . (u - u(alpha))
-      // on the active ones. Rounding in J is allowed for near the optimum.
+      // Armijo search along P(u + alpha d), which is u + alpha d for alpha
+      // <= 1 (u + d lies in the box). Rounding in J is allowed for near the
+      // optimum.
       const double noise = 16.0 * std::numeric_limits<double>::epsilon() * std::abs(J);
-      double free_slope = 0.0;
-      for (int a = 0; a < free_count; ++a) free_slope -= g_[free_[a]] * d_[free_[a]];
+      const double slope = -g_.dot(d_);
       double alpha = 1.0, J_trial = J;
       bool accepted = false;
       for (int trial = 0; trial < 60; ++trial, alpha *= options_.backtracking) {
         trial_ = (u_ + alpha * d_).cwiseMax(lower).cwiseMin(upper);
-        double expected = alpha * free_slope;
-        for (int i = 0; i < n_; ++i) {
-          if (held_[i]) expected += g_[i] * (u_[i] - trial_[i]);
-        }
         J_trial = ocp_->cost(trial_);
         ++result.cost_evaluations;
-        if (J - J_trial >= options_.armijo * expected - noise) {
+        if (J - J_trial >= options_.armijo * alpha * slope - noise) {
           accepted = true;
           break;
         }
+      }
+      if (!accepted && !hessian_at_u) {  // the previous point's H misled: refresh it
+        add_hessian(result);
+        hessian_norm = H_.norm();
+        hessian_at_u = true;
+        continue;
       }
       if (!accepted) {
         result.status = SolveStatus::kNumericalError;
@@ -159,7 +143,7 @@ class Iteration {
       // longer find a decrease that double precision can show, so the point
       // is as good as this method gets (its projected gradient can stay above
       // the 16 eps ||H|| floor when H is badly conditioned).
-      stalled = J - J_trial <= noise ? stalled + 1 : 0;
+      stalled = J - J_trial <= noise && hessian_at_u ? stalled + 1 : 0;
       u_ = trial_;
       ++result.iterations;
       if (stalled >= 2) {
@@ -168,9 +152,15 @@ class Iteration {
         J = evaluate(result, false);
         break;
       }
-      hessian_current = pg > 1e3 * std::max(options_.tolerance, rounding_floor());
-      J = evaluate(result, hessian_current);
-      if (hessian_current) hessian_norm = H_.norm();
+      // After a short, contracting, unregularised full step H has barely
+      // changed: the next step reuses it (a chord step, whose rate is the
+      // relative change of H, about the step size), which saves two thirds of
+      // an evaluation. Convergence is tested on the gradient alone.
+      hessian_at_u = !(alpha == 1.0 && !regularised && step_size <= kChordStep &&
+                       step_size <= 0.1 * previous_step);
+      previous_step = step_size;
+      J = evaluate(result, hessian_at_u);
+      if (hessian_at_u) hessian_norm = H_.norm();
     }
     u = u_;
   }
@@ -191,51 +181,170 @@ class Iteration {
     ocp_->cost_gradient_hessian(u_, g_, H_, workspace_);
   }
 
-  // d_F = -(H_FF + tau I)^-1 g_F with the first tau of the sequence 0 (or
-  // beta - min diagonal), then times 4, that makes the Cholesky factorisation
-  // succeed (Nocedal and Wright, Alg. 3.3); d_A = -g_A / H_ii, a scaled
-  // gradient step.
-  void newton_direction(int free_count, SolveResult& result) {
+  // The step d minimising the quadratic model m(d) = g.d + d.(H + tau I)d / 2
+  // over the box l <= u + d <= up, by a primal active-set loop started from
+  // the epsilon-active set: the held variables go to their bounds, the free
+  // ones move towards the minimiser on that face. A free variable the move
+  // would carry past its bound stops there and is held; on the face's
+  // minimiser, the held variable whose multiplier has the wrong sign (m falls
+  // moving it into the box) is released. Each change lowers m, so d is a
+  // descent direction; the loop makes at most 2n + 1 changes. Without it, a
+  // variable next to its bound whose Newton step points outward is clipped
+  // every iteration while the others move as if it were free, and the method
+  // crawls (250 iterations at the p99 of closed-loop torque steps, 6 of 2400
+  // at the 500 limit; now 15 and none). tau is chosen on the first face
+  // (regularise) and kept, so that every face has the same model. Returns tau.
+  double newton_direction(SolveResult& result) {
+    const Eigen::VectorXd& lower = ocp_->lower_bounds();
+    const Eigen::VectorXd& upper = ocp_->upper_bounds();
     for (int i = 0; i < n_; ++i) {
-      const double curvature = H_(i, i) > 0.0 ? H_(i, i) : 1.0;
-      d_[i] = -g_[i] / curvature;
+      d_[i] = held_[i] ? (g_[i] > 0.0 ? lower[i] : upper[i]) - u_[i] : 0.0;
     }
-    if (free_count == 0) return;
+    double tau = -1.0;  // not chosen yet
+    for (int change = 0; change <= 2 * n_; ++change) {
+      int free_count = 0;
+      for (int i = 0; i < n_; ++i) {
+        if (!held_[i]) free_[free_count++] = i;
+      }
+      if (free_count > 0) {
+        if (tau < 0.0) {
+          tau = regularise(free_count);
+          if (tau > 0.0) ++result.safeguarded_steps;
+        } else if (factorise(free_count, tau) >= 0) {
+          break;  // a released face on which H + tau I is not convex: keep d
+        }
+        // Newton step on the face, towards its minimiser d_F + p_F.
+        Hd_.noalias() = H_ * d_;
+        for (int a = 0; a < free_count; ++a) {
+          const int i = free_[a];
+          rhs_[a] = -g_[i] - Hd_[i] - tau * d_[i];
+        }
+        solve_factorised(free_count);
+        double beta = 1.0;
+        int blocking = -1;
+        for (int a = 0; a < free_count; ++a) {
+          const int i = free_[a];
+          const double room = rhs_[a] < 0.0 ? lower[i] - u_[i] - d_[i] : upper[i] - u_[i] - d_[i];
+          if (rhs_[a] != 0.0 && room / rhs_[a] < beta) {
+            beta = std::max(room / rhs_[a], 0.0);
+            blocking = a;
+          }
+        }
+        for (int a = 0; a < free_count; ++a) d_[free_[a]] += beta * rhs_[a];
+        if (blocking >= 0) {
+          const int i = free_[blocking];
+          d_[i] = (rhs_[blocking] < 0.0 ? lower[i] : upper[i]) - u_[i];
+          held_[i] = 1;
+          continue;
+        }
+      }
+      Hd_.noalias() = H_ * d_;
+      const int release = wrong_sign_multiplier(tau);
+      if (release < 0) break;
+      held_[release] = 0;
+    }
+    return tau;
+  }
+
+  // The held variable whose model gradient points furthest into the box, or -1.
+  int wrong_sign_multiplier(double tau) const {
+    const Eigen::VectorXd& lower = ocp_->lower_bounds();
+    int release = -1;
+    double worst = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      if (!held_[i]) continue;
+      const double r = g_[i] + Hd_[i] + std::max(tau, 0.0) * d_[i];
+      const double into_box = u_[i] + d_[i] <= lower[i] ? -r : r;
+      if (into_box > worst) {
+        worst = into_box;
+        release = i;
+      }
+    }
+    return release;
+  }
+
+  // The smallest tau of the safeguard's sequence for which H_FF + tau I has a
+  // Cholesky factor (Nocedal and Wright, Alg. 3.3: 0 or beta - the least
+  // diagonal entry, then times 4, here also at least the shift a failed
+  // factorisation proves necessary); leaves that factor in factor_.
+  double regularise(int free_count) {
+    double min_diagonal = std::numeric_limits<double>::infinity(), max_diagonal = 0.0;
     for (int a = 0; a < free_count; ++a) {
-      for (int b = 0; b < free_count; ++b) reduced_(a, b) = H_(free_[a], free_[b]);
+      const double h = H_(free_[a], free_[a]);
+      min_diagonal = std::min(min_diagonal, h);
+      max_diagonal = std::max(max_diagonal, std::abs(h));
     }
-    auto reduced = reduced_.topLeftCorner(free_count, free_count);
-    const double min_diagonal = reduced.diagonal().minCoeff();
     // A small start for tau: the diagonal spans decades here, and a tau of
     // 1e-3 of its largest entry would flatten the weakly curved directions.
-    const double beta = std::max(1e-8 * reduced.diagonal().cwiseAbs().maxCoeff(), 1e-12);
+    const double beta = std::max(1e-8 * max_diagonal, 1e-12);
     double tau = min_diagonal > 0.0 ? 0.0 : beta - min_diagonal;
-    for (;;) {
-      auto factor = factor_.topLeftCorner(free_count, free_count);
-      factor = reduced;
-      factor.diagonal().array() += tau;
-      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(factor);
-      if (llt.info() == Eigen::Success) {
-        auto rhs = rhs_.head(free_count);
-        for (int a = 0; a < free_count; ++a) rhs[a] = -g_[free_[a]];
-        llt.solveInPlace(rhs);
-        for (int a = 0; a < free_count; ++a) d_[free_[a]] = rhs[a];
-        break;
-      }
-      tau = std::max(4.0 * tau, beta);
+    for (int failed; (failed = factorise(free_count, tau)) >= 0;) {
+      tau = std::max({4.0 * tau, beta, tau + necessary_shift(failed)});
     }
-    if (tau > 0.0) ++result.safeguarded_steps;
+    return tau;
+  }
+
+  // Cholesky factor L of H_FF + tau I in the lower triangle of factor_, or
+  // the column where it fails (-1 on success: the matrix is positive
+  // definite). Written out, column by column with independent updates: at
+  // these sizes a general library call costs more than the arithmetic.
+  int factorise(int free_count, double tau) {
+    for (int b = 0; b < free_count; ++b) {
+      for (int a = b; a < free_count; ++a) factor_(a, b) = H_(free_[a], free_[b]);
+      factor_(b, b) += tau;
+    }
+    for (int j = 0; j < free_count; ++j) {
+      if (!(factor_(j, j) > 0.0)) return j;
+      const double pivot = std::sqrt(factor_(j, j));
+      factor_(j, j) = pivot;
+      inverse_pivot_[j] = 1.0 / pivot;  // divisions are slow: one per column
+      for (int i = j + 1; i < free_count; ++i) factor_(i, j) *= inverse_pivot_[j];
+      for (int k = j + 1; k < free_count; ++k) {
+        const double l_kj = factor_(k, j);
+        for (int i = k; i < free_count; ++i) factor_(i, k) -= factor_(i, j) * l_kj;
+      }
+    }
+    return -1;
+  }
+
+  // After factorise() failed at column j with pivot p <= 0: with A the
+  // leading j + 1 block and v = [-A_j^-1 b; 1] (b its last column above the
+  // diagonal), v.A v = p, so lambda_min <= p / |v|^2 and the shift must grow
+  // by at least -p / |v|^2. A_j^-1 b = L_j^-T l, with l row j of L.
+  double necessary_shift(int j) {
+    double norm2 = 1.0;
+    for (int i = j - 1; i >= 0; --i) {
+      double w = factor_(j, i);
+      for (int k = i + 1; k < j; ++k) w -= factor_(k, i) * rhs_[k];
+      rhs_[i] = w * inverse_pivot_[i];
+      norm2 += rhs_[i] * rhs_[i];
+    }
+    return -factor_(j, j) / norm2;
+  }
+
+  // rhs <- (L L^T)^-1 rhs on the first free_count entries.
+  void solve_factorised(int free_count) {
+    for (int i = 0; i < free_count; ++i) {
+      double sum = rhs_[i];
+      for (int k = 0; k < i; ++k) sum -= factor_(i, k) * rhs_[k];
+      rhs_[i] = sum * inverse_pivot_[i];
+    }
+    for (int i = free_count - 1; i >= 0; --i) {
+      double sum = rhs_[i];
+      for (int k = i + 1; k < free_count; ++k) sum -= factor_(k, i) * rhs_[k];
+      rhs_[i] = sum * inverse_pivot_[i];
+    }
   }
 
   const Ocp* ocp_ = nullptr;
   const ProjectedNewtonOptions& options_;
   int n_;
   OcpWorkspace workspace_;
-  Vector u_, g_, d_, trial_;
+  Vector u_, g_, d_, Hd_, trial_;
   Indices free_;  // the free variables, in order
-  Indices held_;  // 1 where a variable is in the epsilon-active set
-  Matrix reduced_, factor_;
-  Vector rhs_;
+  Indices held_;  // 1 where a variable is held at a bound (the face)
+  Matrix factor_;
+  Vector rhs_, inverse_pivot_;
   Matrix H_;
 };
 

@@ -4,12 +4,14 @@
 // Hessian that the paper avoided is a 10 x 10 matrix, cheap to factorise.
 //
 // Each iteration: the epsilon-active set (variables within eps of a bound with
-// the gradient pushing outward), a Newton step on the free variables with the
-// exact reduced Hessian (a multiple of the identity added until Cholesky
-// succeeds when it is not positive definite: counted in safeguarded_steps), a
-// scaled gradient step on the active ones, and an Armijo backtracking search
-// along the projection arc. Converged when the projected-gradient norm is
-// at most `tolerance`.
+// the gradient pushing outward) as the first guess of the face, the Newton
+// step on the quadratic model with the exact Hessian over the box, found by
+// a primal active-set loop from that face (variables the step would carry
+// past a bound are held there; held ones whose multiplier has the wrong sign
+// are released), a multiple of the identity added when the reduced Hessian
+// is not positive definite (counted in safeguarded_steps), and an Armijo
+// backtracking search along the step. Converged when the projected-gradient
+// norm is at most `tolerance`, or at its rounding floor.
 #pragma once
 
 #include <memory>
