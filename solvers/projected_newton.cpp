@@ -53,7 +53,7 @@ class Iteration {
     const Eigen::VectorXd& lower = ocp_->lower_bounds();
     const Eigen::VectorXd& upper = ocp_->upper_bounds();
     u_ = u;
-    double J = evaluate(result, true);
+    double J = evaluate(u_, true, result);
     bool hessian_at_u = true;  // else H is from the previous point, a short step away
     double hessian_norm = H_.norm();
     const int max_iterations = std::min(options_.max_iterations, budget.max_iterations);
@@ -113,22 +113,34 @@ class Iteration {
 
       // Armijo search along P(u + alpha d), which is u + alpha d for alpha
       // <= 1 (u + d lies in the box). Rounding in J is allowed for near the
-      // optimum.
+      // optimum. The full step, accepted nearly always, is tried with the
+      // derivatives the next iteration needs: one evaluation then gives them
+      // and J (g and H at u are not needed once d and the slope are known).
+      // After a short, contracting, unregularised full step H has barely
+      // changed, and the next step reuses it (a chord step, whose rate is the
+      // relative change of H, about the step size): that saves two thirds of
+      // an evaluation, and convergence is tested on the gradient alone.
+      const bool chord_next =
+          !regularised && step_size <= kChordStep && step_size <= 0.1 * previous_step;
       const double noise = 16.0 * std::numeric_limits<double>::epsilon() * std::abs(J);
       const double slope = -g_.dot(d_);
       double alpha = 1.0, J_trial = J;
       bool accepted = false;
       for (int trial = 0; trial < 60; ++trial, alpha *= options_.backtracking) {
         trial_ = (u_ + alpha * d_).cwiseMax(lower).cwiseMin(upper);
-        J_trial = ocp_->cost(trial_);
-        ++result.cost_evaluations;
+        if (trial == 0) {
+          J_trial = evaluate(trial_, !chord_next, result);
+        } else {
+          J_trial = ocp_->cost(trial_);
+          ++result.cost_evaluations;
+        }
         if (J - J_trial >= options_.armijo * alpha * slope - noise) {
           accepted = true;
           break;
         }
       }
       if (!accepted && !hessian_at_u) {  // the previous point's H misled: refresh it
-        add_hessian(result);
+        J = evaluate(u_, true, result);
         hessian_norm = H_.norm();
         hessian_at_u = true;
         continue;
@@ -146,39 +158,32 @@ class Iteration {
       stalled = J - J_trial <= noise && hessian_at_u ? stalled + 1 : 0;
       u_ = trial_;
       ++result.iterations;
+      previous_step = step_size;
+      if (alpha == 1.0) {
+        J = J_trial;
+        hessian_at_u = !chord_next;
+      } else {
+        J = evaluate(u_, true, result);
+        hessian_at_u = true;
+      }
+      if (hessian_at_u) hessian_norm = H_.norm();
       if (stalled >= 2) {
         result.status = SolveStatus::kConverged;
         result.message = "converged to rounding: J no longer decreases beyond rounding";
-        J = evaluate(result, false);
         break;
       }
-      // After a short, contracting, unregularised full step H has barely
-      // changed: the next step reuses it (a chord step, whose rate is the
-      // relative change of H, about the step size), which saves two thirds of
-      // an evaluation. Convergence is tested on the gradient alone.
-      hessian_at_u = !(alpha == 1.0 && !regularised && step_size <= kChordStep &&
-                       step_size <= 0.1 * previous_step);
-      previous_step = step_size;
-      J = evaluate(result, hessian_at_u);
-      if (hessian_at_u) hessian_norm = H_.norm();
     }
     u = u_;
   }
 
  private:
-  // J and g at u, with H when asked for.
-  double evaluate(SolveResult& result, bool with_hessian) {
+  // J and g at `at`, with H when asked for.
+  double evaluate(const Vector& at, bool with_hessian, SolveResult& result) {
     ++result.cost_evaluations;
     ++result.gradient_evaluations;
-    if (!with_hessian) return ocp_->cost_gradient(u_, g_, workspace_);
+    if (!with_hessian) return ocp_->cost_gradient(at, g_, workspace_);
     ++result.hessian_evaluations;
-    return ocp_->cost_gradient_hessian(u_, g_, H_, workspace_);
-  }
-
-  // H at the point of the last evaluate() (J and g come out the same).
-  void add_hessian(SolveResult& result) {
-    ++result.hessian_evaluations;
-    ocp_->cost_gradient_hessian(u_, g_, H_, workspace_);
+    return ocp_->cost_gradient_hessian(at, g_, H_, workspace_);
   }
 
   // The step d minimising the quadratic model m(d) = g.d + d.(H + tau I)d / 2
