@@ -1,6 +1,9 @@
 // Every solver on fixed OCP instances at N = 5 (Euler-Heun), cold (from the
 // projected zero input) and warm (the previous step's solution shifted, the
-// state advanced one step along it, as in a closed loop). Counters: cost,
+// state advanced one step along it, as in a closed loop): `warm` with the
+// textbook shift, `warm_drop_last` with the closed loop's other option
+// (core/shift.hpp). Time is the framework's solve_time_s (around the whole
+// solve, without its re-evaluation of J and g afterwards). Counters: cost,
 // relative gap to an Ipopt reference at tol 1e-10, iterations, evaluations,
 // projected-gradient norm. After the run, the ratio of Ipopt's median time to
 // each solver's, from the same run, is printed per instance and start.
@@ -22,7 +25,8 @@ namespace {
 struct Instance {
   std::string name;
   Ocp ocp;
-  Eigen::VectorXd warm_start;  // previous step's solution, shifted
+  Eigen::VectorXd warm_start;            // previous step's solution, shifted
+  Eigen::VectorXd warm_start_drop_last;  // the same without its last input
   double reference_cost;
 };
 
@@ -47,7 +51,7 @@ Instance make_instance(const std::string& name, Objective objective, const State
   current.reference.array() += rate;
   Ocp ocp(current);
   const double cost = reference->solve(ocp).cost;
-  return {name, std::move(ocp), shifted(previous_u), cost};
+  return {name, std::move(ocp), shifted(previous_u), shifted(previous_u, Shift::kDropLast), cost};
 }
 
 const std::vector<Instance>& instances() {
@@ -78,15 +82,21 @@ constexpr SolverConfig kConfigs[] = {
     {"nlopt_bobyqa", "nlopt", "{algorithm: LN_BOBYQA}"},
 };
 
+enum class Start { kCold, kWarm, kWarmDropLast };
+constexpr std::pair<Start, const char*> kStarts[] = {
+    {Start::kCold, "cold"}, {Start::kWarm, "warm"}, {Start::kWarmDropLast, "warm_drop_last"}};
+
 void solve(benchmark::State& state, const SolverConfig& config, const Instance& instance,
-           bool warm) {
+           Start from) {
   const auto solver = make_solver(config.solver, YAML::Load(config.options));
-  const std::optional<Eigen::VectorXd> start =
-      warm ? std::optional(instance.warm_start) : std::nullopt;
+  std::optional<Eigen::VectorXd> start;
+  if (from == Start::kWarm) start = instance.warm_start;
+  if (from == Start::kWarmDropLast) start = instance.warm_start_drop_last;
   SolveResult result;
   for (auto _ : state) {
     result = solver->solve(instance.ocp, start);
     benchmark::DoNotOptimize(result.u.data());
+    state.SetIterationTime(result.solve_time_s);
   }
   if (result.u.size() != instance.ocp.num_variables() || result.max_bound_violation > 1e-12) {
     state.SkipWithError("no feasible point returned");
@@ -136,12 +146,14 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   for (const hst::SolverConfig& config : hst::kConfigs) {
     for (const hst::Instance& instance : hst::instances()) {
-      for (const bool warm : {false, true}) {
-        const std::string name =
-            std::string(config.label) + "/" + instance.name + (warm ? "/warm" : "/cold");
-        benchmark::RegisterBenchmark(name.c_str(), [&config, &instance, warm](benchmark::State& s) {
-          hst::solve(s, config, instance, warm);
-        })->Unit(benchmark::kMicrosecond);
+      for (const auto& [start, start_name] : hst::kStarts) {
+        const std::string name = std::string(config.label) + "/" + instance.name + "/" + start_name;
+        benchmark::RegisterBenchmark(name.c_str(),
+                                     [&config, &instance, start](benchmark::State& s) {
+                                       hst::solve(s, config, instance, start);
+                                     })
+            ->UseManualTime()
+            ->Unit(benchmark::kMicrosecond);
       }
     }
   }
