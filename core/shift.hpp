@@ -6,8 +6,8 @@
 //   u_N acts on J only through the actuator lag of the final step, so the
 //   optimiser can leave it poorly determined; moved to step N-1 it starts the
 //   next solve far from its optimum. Measured on 1200 closed-loop steps with
-//   projected_newton: velocity tracking 9 -> 5 median iterations, torque
-//   tracking 15 -> 18 (there u_M,N acts on the tracked torque directly).
+//   projected_newton: velocity tracking 7 -> 5 median iterations, torque
+//   tracking 8 -> 10 (there u_M,N acts on the tracked torque directly).
 #pragma once
 
 #include <Eigen/Core>
