@@ -127,10 +127,10 @@ class Iteration {
       double alpha = 1.0, J_trial = J;
       bool accepted = false;
       for (int trial = 0; trial < 60; ++trial, alpha *= options_.backtracking) {
-        trial_ = (u_ + alpha * d_).cwiseMax(lower).cwiseMin(upper);
-        if (trial == 0) {
+        if (trial == 0) {  // trial_ is already u + d, clipped against rounding
           J_trial = evaluate(trial_, !chord_next, result);
         } else {
+          trial_ = (u_ + alpha * d_).cwiseMax(lower).cwiseMin(upper);
           J_trial = ocp_->cost(trial_);
           ++result.cost_evaluations;
         }
