@@ -33,6 +33,10 @@ find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunlinsoldense sunm
 add_subdirectory(core)
 add_subdirectory(solvers)
 add_subdirectory(plant)
+add_subdirectory(experiments)
+add_subdirectory(config)
+add_subdirectory(results)
+add_subdirectory(campaign)
 add_subdirectory(reports)
 add_subdirectory(benchmarks)
 

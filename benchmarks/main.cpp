@@ -8,11 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "benchmarks/campaign.hpp"
-#include "benchmarks/campaign_runner.hpp"
-#include "benchmarks/instance_file.hpp"
-#include "benchmarks/result_json.hpp"
-#include "benchmarks/results_store.hpp"
+#include "config/campaign_file.hpp"
+#include "campaign/campaign_runner.hpp"
+#include "config/campaign_file.hpp"
+#include "config/instance_file.hpp"
+#include "results/solve_result_json.hpp"
+#include "results/results_store.hpp"
 #include "reports/report.hpp"
 #include "solvers/registry.hpp"
 

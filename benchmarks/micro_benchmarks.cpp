@@ -6,7 +6,8 @@
 
 #include <stdexcept>
 
-#include "benchmarks/closed_loop.hpp"
+#include "config/scenario_file.hpp"
+#include "results/metrics.hpp"
 #include "solvers/coordinate_newton.hpp"
 
 namespace hst {

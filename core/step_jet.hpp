@@ -13,12 +13,10 @@
 #include <Eigen/Core>
 #include <type_traits>
 
+#include "core/aliases.hpp"
 #include "core/model_derivatives.hpp"
 
 namespace hst {
-
-using Matrix46 = Eigen::Matrix<double, 4, 6>;
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
 template <bool kSecondOrder>
 struct StepJet {

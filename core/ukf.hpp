@@ -15,12 +15,11 @@
 
 #include <Eigen/Core>
 
+#include "core/aliases.hpp"
 #include "core/discretisation.hpp"
 #include "core/model.hpp"
 
 namespace hst {
-
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
 
 struct UkfOptions {
   double alpha = 1.0;

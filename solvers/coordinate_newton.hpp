@@ -8,7 +8,7 @@
 
 #include "solvers/coordinate_sweep.hpp"
 #include "solvers/solver.hpp"
-#include "solvers/yaml_map.hpp"
+#include "config/yaml_map.hpp"
 
 namespace hst {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "solvers/solver.hpp"
-#include "solvers/yaml_map.hpp"
+#include "config/yaml_map.hpp"
 
 namespace Ipopt {
 class IpoptApplication;

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "solvers/solver.hpp"
-#include "solvers/yaml_map.hpp"
+#include "config/yaml_map.hpp"
 
 namespace hst {
 

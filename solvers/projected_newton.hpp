@@ -18,7 +18,7 @@
 
 #include "solvers/coordinate_newton.hpp"
 #include "solvers/solver.hpp"
-#include "solvers/yaml_map.hpp"
+#include "config/yaml_map.hpp"
 
 namespace hst {
 

@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "solvers/solver.hpp"
-#include "solvers/yaml_map.hpp"
+#include "config/yaml_map.hpp"
 
 namespace hst {
 

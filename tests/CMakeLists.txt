@@ -2,7 +2,7 @@ include(GoogleTest)
 
 function(hst_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hst_benchmarks GTest::gmock GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE hst_campaign GTest::gmock GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -23,14 +23,23 @@ target_compile_definitions(test_solvers PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE
 hst_test(test_plant
   plant/cvode_plant_test.cpp
 )
+hst_test(test_experiments
+  experiments/closed_loop_test.cpp
+  experiments/table_one_test.cpp
+)
+target_compile_definitions(test_experiments PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hst_test(test_config
+  config/instance_file_test.cpp
+  config/scenario_file_test.cpp
+  config/campaign_file_test.cpp
+)
+target_compile_definitions(test_config PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hst_test(test_campaign
+  campaign/campaign_runner_test.cpp
+)
+target_compile_definitions(test_campaign PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hst_test(test_benchmarks
-  benchmarks/instance_file_test.cpp
   benchmarks/command_line_test.cpp
-  benchmarks/closed_loop_test.cpp
-  benchmarks/scenario_test.cpp
-  benchmarks/campaign_test.cpp
-  benchmarks/campaign_runner_test.cpp
-  benchmarks/table_one_test.cpp
 )
 target_compile_definitions(test_benchmarks PRIVATE
   HSTBENCH_EXECUTABLE="$<TARGET_FILE:hstbench>"

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "temp_file.hpp"
+#include "tests/temp_file.hpp"
 
 namespace hst {
 namespace {

@@ -10,10 +10,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "../benchmarks/small_campaign.hpp"
-#include "../benchmarks/temp_file.hpp"
-#include "benchmarks/campaign_runner.hpp"
-#include "benchmarks/results_store.hpp"
+#include "tests/campaign/small_campaign.hpp"
+#include "tests/temp_file.hpp"
+#include "campaign/campaign_runner.hpp"
+#include "config/campaign_file.hpp"
+#include "results/results_store.hpp"
 
 namespace hst {
 namespace {

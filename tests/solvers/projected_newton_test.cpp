@@ -4,7 +4,7 @@
 // 1e-12, inside the bounds.
 #include <gtest/gtest.h>
 
-#include "benchmarks/instance_file.hpp"
+#include "config/instance_file.hpp"
 #include "solvers/registry.hpp"
 
 namespace hst {

@@ -1,0 +1,5 @@
+# The campaign runner: thread pool, shards, resume.
+add_library(hst_campaign
+  campaign_runner.cpp
+)
+target_link_libraries(hst_campaign PUBLIC hst_config hst_results Threads::Threads)

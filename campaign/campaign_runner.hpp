@@ -1,0 +1,44 @@
+// Runs a campaign into its results folder: closed-loop runs and problem sets
+// first, then the open-loop runs, on a pool of threads. A run's files are
+// written when it finishes, the JSON last, so a run counts as done exactly
+// when its JSON exists: --resume skips those and loses none. A run that
+// fails is recorded with its status and message and the campaign goes on.
+#pragma once
+
+#include <atomic>
+#include <filesystem>
+#include <ostream>
+
+#include "experiments/open_loop.hpp"
+#include "experiments/runs.hpp"
+
+namespace hst {
+
+struct RunOptions {
+  int jobs = 1;
+  int shard_index = 1;  // this machine runs shard I of N (1-based)
+  int shard_count = 1;
+  bool resume = false;
+  bool live_progress = false;               // one rewritten line (a terminal), else a line per run
+  const std::atomic<bool>* stop = nullptr;  // raised by Ctrl-C: finish nothing new
+  MakeSolver make_solver = [](const Controller& c) { return c.make_solver(); };
+  std::ostream* log = nullptr;  // progress; nothing when null
+};
+
+struct CampaignOutcome {
+  std::filesystem::path folder;
+  int total = 0;    // runs and problem sets of this shard
+  int skipped = 0;  // already done (resume)
+  int finished = 0;
+  int failed = 0;  // finished with a status other than ok
+  bool interrupted = false;
+};
+
+// Throws ConfigError if the folder already holds results and `resume` is
+// not set, or holds another campaign's results.
+CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options);
+
+// The hash of what the campaign runs (not of its comments or file name).
+std::string campaign_hash(const Campaign& campaign);
+
+}  // namespace hst

@@ -1,0 +1,430 @@
+#include "config/campaign_file.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "config/controller_file.hpp"
+#include "config/instance_file.hpp"
+#include "config/scenario_file.hpp"
+#include "config/yaml_map.hpp"
+
+namespace hst {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+// Merges `overrides` into `base` in place (mappings merge, everything else
+// is replaced). No cloning: YAML::Clone drops the line numbers that error
+// messages point to.
+YAML::Node merged(YAML::Node base, const YAML::Node& overrides) {
+  if (!overrides || overrides.IsNull()) return base;
+  if (!base.IsMap() || !overrides.IsMap()) return overrides;
+  for (const auto& entry : overrides) {
+    const std::string key = entry.first.as<std::string>();
+    base[key] = base[key] ? merged(base[key], entry.second) : entry.second;
+  }
+  return base;
+}
+
+// Sets `dotted.key` in a mapping, creating the mappings on the way.
+void set_path(YAML::Node node, const std::string& dotted, const YAML::Node& value) {
+  const auto dot = dotted.find('.');
+  if (dot == std::string::npos) {
+    node[dotted] = value;
+    return;
+  }
+  const std::string head = dotted.substr(0, dot);
+  if (!node[head] || !node[head].IsMap()) node[head] = YAML::Node(YAML::NodeType::Map);
+  set_path(node[head], dotted.substr(dot + 1), value);
+}
+
+std::vector<std::string> names_list(YamlMap& map, const std::string& key,
+                                    const std::vector<std::string>& all) {
+  if (!map.has(key)) return all;
+  const YAML::Node node = map.child(key);
+  if (node.IsScalar() && node.as<std::string>() == "all") return all;
+  if (!node.IsSequence()) map.fail(key, "expected 'all' or a list of names");
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string name = node[i].as<std::string>();
+    if (std::find(all.begin(), all.end(), name) == all.end()) {
+      std::string message = "unknown name '" + name + "'";
+      const std::string suggestion = closest_match(name, all);
+      if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
+      map.fail(key, message);
+    }
+    names.push_back(name);
+  }
+  return names;
+}
+
+std::vector<unsigned> seeds_list(YamlMap& map, const std::vector<unsigned>& fallback) {
+  if (!map.has("seeds")) return fallback;
+  std::vector<unsigned> seeds;
+  for (double s : map.require_doubles("seeds")) {
+    if (s < 0.0 || s != std::floor(s)) map.fail("seeds", "expected non-negative integers");
+    seeds.push_back(static_cast<unsigned>(s));
+  }
+  if (seeds.empty()) map.fail("seeds", "must not be empty");
+  return seeds;
+}
+
+class CampaignLoader {
+ public:
+  explicit CampaignLoader(std::string file) : file_(std::move(file)) {}
+
+  Campaign load() {
+    const YAML::Node root = read_yaml_file(file_);
+    try {
+      return parse(root);
+    } catch (const ConfigError& e) {
+      throw ConfigError(file_, e.what());
+    }
+  }
+
+ private:
+  Campaign parse(const YAML::Node& root) {
+    Campaign c;
+    c.file = file_;
+    YamlMap map(root, "");
+    map.expect_keys({"campaign", "output", "seeds", "budget", "parameter_sets", "scenarios",
+                     "controllers", "experiments", "open_loop"});
+    c.name = map.require_string("campaign");
+    c.output_dir = map.get_string("output", "results/" + c.name);
+    seeds_ = seeds_list(map, {1});
+    budget_ = map.child("budget");
+    parse_budget(budget_, "budget");  // checked here, applied per controller
+
+    YamlMap sets(map.child("parameter_sets"), "parameter_sets");
+    for (const auto& entry : map.child("parameter_sets")) {
+      const std::string name = entry.first.as<std::string>();
+      parameter_sets_[name] = sets.child(name);
+      parse_parameters(parameter_sets_[name], "parameter_sets." + name);
+    }
+    sets.finish();
+
+    parse_scenarios(map);
+    parse_controllers(map);
+    parse_experiments(map, c);
+    parse_open_loop(map, c);
+    map.finish();
+
+    Json experiments = Json::array();
+    for (const ClosedLoopRun& run : c.closed_loop) {
+      experiments.push_back({{"id", run.id}, {"definition", run.definition}});
+    }
+    Json problem_sets = Json::array(), open_loop = Json::array();
+    for (const ProblemSetSpec& p : c.problem_sets) problem_sets.push_back(p.definition);
+    for (const OpenLoopRun& r : c.open_loop) open_loop.push_back(r.definition);
+    c.resolved = {{"campaign", c.name},           {"file", c.file},
+                  {"source", yaml_to_json(root)}, {"closed_loop_runs", experiments},
+                  {"problem_sets", problem_sets}, {"open_loop_runs", open_loop}};
+    return c;
+  }
+
+  // A parameter-set name used as `parameters:` becomes that set's mapping.
+  void substitute_parameter_set(YAML::Node node, const std::string& key) {
+    const YAML::Node value = node[key];
+    if (value && value.IsScalar()) {
+      const auto it = parameter_sets_.find(value.as<std::string>());
+      if (it != parameter_sets_.end()) node[key] = YAML::Clone(it->second);
+    }
+  }
+
+  void parse_scenarios(YamlMap& map) {
+    if (!map.has("scenarios")) map.fail("scenarios", "is required (a list of scenarios)");
+    const YAML::Node list = map.child("scenarios");
+    if (!list.IsSequence() || list.size() == 0) map.fail("scenarios", "expected a non-empty list");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string path = "scenarios[" + std::to_string(i) + "]";
+      YAML::Node yaml;
+      std::string context;  // where errors point
+      if (list[i]["file"]) {
+        YamlMap entry(list[i], path);
+        const std::string file =
+            (fs::path(file_).parent_path() / entry.require_string("file")).lexically_normal();
+        yaml = merged(read_yaml_file(file), entry.child("set"));
+        entry.finish();
+        context = file;
+      } else {
+        yaml = list[i];
+      }
+      if (yaml["plant"]) substitute_parameter_set(yaml["plant"], "parameters");
+      Scenario scenario =
+          context.empty() ? parse_scenario_at(yaml, path) : parse_scenario(yaml, context);
+      if (scenario_yaml_.count(scenario.name)) {
+        throw ConfigError(path + ".name", "scenario '" + scenario.name + "' is defined twice");
+      }
+      scenario_names_.push_back(scenario.name);
+      scenario_yaml_[scenario.name] = yaml;
+      scenarios_[scenario.name] = std::move(scenario);
+    }
+  }
+
+  static Scenario parse_scenario_at(const YAML::Node& yaml, const std::string& path) {
+    try {
+      return parse_scenario(yaml, "");
+    } catch (const ConfigError& e) {
+      throw ConfigError(path, e.what());
+    }
+  }
+
+  void parse_controllers(YamlMap& map) {
+    if (!map.has("controllers")) map.fail("controllers", "is required (a list of controllers)");
+    const YAML::Node list = map.child("controllers");
+    if (!list.IsSequence() || list.size() == 0) {
+      map.fail("controllers", "expected a non-empty list");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string path = "controllers[" + std::to_string(i) + "]";
+      YAML::Node yaml = list[i];  // not cloned: messages keep their line numbers
+      if (yaml.IsMap() && !yaml["budget"] && budget_.IsMap()) yaml["budget"] = budget_;
+      if (yaml.IsMap()) substitute_parameter_set(yaml, "model_parameters");
+      const Controller controller = parse_controller(yaml, path, Objective::kVelocity);
+      if (controller_yaml_.count(controller.name)) {
+        throw ConfigError(path + ".name", "controller '" + controller.name + "' is defined twice");
+      }
+      controller_names_.push_back(controller.name);
+      controller_yaml_[controller.name] = {yaml, path};
+    }
+  }
+
+  Controller controller_for(const std::string& name, Objective objective,
+                            const YAML::Node& yaml) const {
+    return parse_controller(yaml, controller_yaml_.at(name).second, objective);
+  }
+
+  void parse_experiments(YamlMap& map, Campaign& c) {
+    const YAML::Node list = map.child("experiments");
+    if (list.IsNull()) {
+      YAML::Node all;
+      all["name"] = "all";
+      add_experiment(all, "experiments", c);
+      return;
+    }
+    if (!list.IsSequence()) map.fail("experiments", "expected a list of experiments");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      add_experiment(list[i], "experiments[" + std::to_string(i) + "]", c);
+    }
+  }
+
+  void add_experiment(const YAML::Node& node, const std::string& path, Campaign& c) {
+    YamlMap map(node, path);
+    const std::string experiment = map.require_string("name");
+    const std::vector<std::string> scenarios = names_list(map, "scenarios", scenario_names_);
+    const std::vector<std::string> controllers = names_list(map, "controllers", controller_names_);
+    const std::vector<unsigned> seeds = seeds_list(map, seeds_);
+    // The sweep: the cartesian product over every listed controller field.
+    std::vector<std::pair<std::string, YAML::Node>> sweep;
+    if (map.has("sweep")) {
+      const YAML::Node fields = map.child("sweep");
+      if (!fields.IsMap()) map.fail("sweep", "expected a mapping of field: [values]");
+      for (const auto& field : fields) {
+        if (!field.second.IsSequence() || field.second.size() == 0) {
+          map.fail("sweep", "field '" + field.first.as<std::string>() +
+                                "' needs a non-empty list of values");
+        }
+        sweep.emplace_back(field.first.as<std::string>(), field.second);
+      }
+    }
+    map.finish();
+
+    std::vector<std::pair<std::string, std::vector<std::pair<std::string, YAML::Node>>>> variants{
+        {"", {}}};
+    for (const auto& [field, values] : sweep) {
+      std::vector<std::pair<std::string, std::vector<std::pair<std::string, YAML::Node>>>> next;
+      for (const auto& [label, assignment] : variants) {
+        for (std::size_t v = 0; v < values.size(); ++v) {
+          auto extended = assignment;
+          extended.emplace_back(field, values[v]);
+          const std::string part = field + "=" + values[v].as<std::string>();
+          next.emplace_back(label.empty() ? part : label + "," + part, extended);
+        }
+      }
+      variants = std::move(next);
+    }
+
+    for (const std::string& scenario_name : scenarios) {
+      const Scenario& scenario = scenarios_.at(scenario_name);
+      for (const std::string& controller_name : controllers) {
+        for (const auto& [label, assignment] : variants) {
+          const YAML::Node& base = controller_yaml_.at(controller_name).first;
+          YAML::Node yaml = assignment.empty() ? base : YAML::Clone(base);
+          for (const auto& [field, value] : assignment) set_path(yaml, field, value);
+          Controller controller;
+          try {
+            controller = controller_for(controller_name, scenario.objective, yaml);
+          } catch (const ConfigError& e) {
+            throw ConfigError(path + ".sweep", std::string(e.what()) + " (variant " + label + ")");
+          }
+          for (unsigned seed : seeds) {
+            ClosedLoopRun run;
+            run.experiment = experiment;
+            run.variant = label;
+            run.scenario = scenario;
+            run.controller = controller;
+            run.seed = seed;
+            run.definition = {{"kind", "closed_loop"},
+                              {"experiment", experiment},
+                              {"variant", label},
+                              {"scenario", yaml_to_json(scenario_yaml_.at(scenario_name))},
+                              {"controller", yaml_to_json(yaml)},
+                              {"seed", seed}};
+            run.id = "cl-" + definition_hash(run.definition);
+            if (!run_ids_.insert(run.id).second) {
+              throw ConfigError(path, "run " + scenario_name + " / " + controller_name + " " +
+                                          label + " seed " + std::to_string(seed) +
+                                          " appears twice in this experiment");
+            }
+            c.closed_loop.push_back(std::move(run));
+          }
+        }
+      }
+    }
+  }
+
+  void parse_open_loop(YamlMap& root, Campaign& c) {
+    if (!root.has("open_loop")) return;
+    YamlMap map(root.child("open_loop"), "open_loop");
+    const int repeats = map.get_int("repeats", 5);
+    if (repeats < 1) map.fail("repeats", "must be at least 1");
+    const std::vector<std::string> controllers = names_list(map, "controllers", controller_names_);
+    const YAML::Node list = map.child("problem_sets");
+    if (!list.IsSequence() || list.size() == 0) {
+      map.fail("problem_sets", "expected a non-empty list of problem sets");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      c.problem_sets.push_back(
+          parse_problem_set(list[i], "open_loop.problem_sets[" + std::to_string(i) + "]"));
+    }
+    map.finish();
+    for (const ProblemSetSpec& set : c.problem_sets) {
+      for (const std::string& name : controllers) {
+        const YAML::Node& yaml = controller_yaml_.at(name).first;
+        OpenLoopRun run;
+        run.problem_set_id = set.id;
+        run.problem_set = set.name;
+        run.controller = controller_for(name, Objective::kVelocity, yaml);
+        run.repeats = repeats;
+        run.definition = {{"kind", "open_loop"},
+                          {"problem_set", set.name},
+                          {"problem_set_id", set.id},
+                          {"controller", yaml_to_json(yaml)},
+                          {"repeats", repeats}};
+        run.id = "ol-" + definition_hash(run.definition);
+        c.open_loop.push_back(std::move(run));
+      }
+    }
+  }
+
+  ProblemSetSpec parse_problem_set(const YAML::Node& node, const std::string& path) {
+    ProblemSetSpec set;
+    YamlMap map(node, path);
+    set.name = map.require_string("name");
+    const int kinds = map.has("random") + map.has("harvest") + map.has("file");
+    if (kinds != 1) map.fail("name", "give exactly one of random, harvest or file");
+    if (map.has("random")) {
+      YamlMap r(map.child("random"), map.child_path("random"));
+      RandomProblems p;
+      p.count = r.get_int("count", p.count);
+      if (p.count < 1) r.fail("count", "must be at least 1");
+      p.seed = static_cast<unsigned>(r.get_int("seed", 1));
+      p.objective = r.get_enum("objective", kObjectiveNames, p.objective);
+      p.horizon = r.get_int("horizon", p.horizon);
+      if (p.horizon < 1) r.fail("horizon", "must be at least 1");
+      p.discretisation = r.get_enum("discretisation", kDiscretisationNames, p.discretisation);
+      r.finish();
+      set.random = p;
+    } else if (map.has("harvest")) {
+      YamlMap h(map.child("harvest"), map.child_path("harvest"));
+      HarvestedProblems p;
+      const std::vector<std::string> scenarios = names_list(h, "scenarios", scenario_names_);
+      const std::string controller = h.require_string("controller");
+      if (!controller_yaml_.count(controller)) {
+        h.fail("controller", "unknown controller '" + controller + "'");
+      }
+      p.every = h.get_int("every", p.every);
+      if (p.every < 1) h.fail("every", "must be at least 1");
+      p.seed = static_cast<unsigned>(h.get_int("seed", 1));
+      h.finish();
+      Json sources = Json::array();
+      for (const std::string& name : scenarios) {
+        p.scenarios.push_back(scenarios_.at(name));
+        p.controllers.push_back(controller_for(controller, scenarios_.at(name).objective,
+                                               controller_yaml_.at(controller).first));
+        sources.push_back(yaml_to_json(scenario_yaml_.at(name)));
+      }
+      set.harvest = std::move(p);
+      set.definition["harvest_scenarios"] = sources;
+      set.definition["harvest_controller"] = yaml_to_json(controller_yaml_.at(controller).first);
+    } else {
+      set.file = (fs::path(file_).parent_path() / map.require_string("file")).lexically_normal();
+      if (!fs::is_regular_file(set.file)) map.fail("file", "no such file: " + set.file);
+    }
+    Json spec = yaml_to_json(node);
+    set.definition["name"] = set.name;
+    set.definition["spec"] = spec;
+    set.id = "ps-" + definition_hash(set.definition);
+    map.finish();
+    return set;
+  }
+
+  std::string file_;
+  std::vector<unsigned> seeds_;
+  YAML::Node budget_;
+  std::map<std::string, YAML::Node> parameter_sets_;
+  std::vector<std::string> scenario_names_, controller_names_;
+  std::map<std::string, Scenario> scenarios_;
+  std::map<std::string, YAML::Node> scenario_yaml_;
+  std::map<std::string, std::pair<YAML::Node, std::string>> controller_yaml_;  // with its path
+  std::set<std::string> run_ids_;
+};
+
+}  // namespace
+
+Json yaml_to_json(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Map: {
+      Json out = Json::object();
+      for (const auto& entry : node)
+        out[entry.first.as<std::string>()] = yaml_to_json(entry.second);
+      return out;
+    }
+    case YAML::NodeType::Sequence: {
+      Json out = Json::array();
+      for (const auto& item : node) out.push_back(yaml_to_json(item));
+      return out;
+    }
+    case YAML::NodeType::Scalar: {
+      const std::string text = node.Scalar();
+      if (node.Tag() == "!") return text;  // quoted: a string
+      if (text == "true" || text == "false") return text == "true";
+      long long integer;
+      if (YAML::convert<long long>::decode(node, integer)) return integer;
+      double real;
+      if (YAML::convert<double>::decode(node, real)) return real;
+      return text;
+    }
+    default:
+      return nullptr;
+  }
+}
+
+std::string definition_hash(const Json& definition) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (const unsigned char byte : definition.dump()) {
+    hash ^= byte;
+    hash *= 1099511628211ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return std::string(hex, 12);
+}
+
+Campaign load_campaign(const std::string& filename) { return CampaignLoader(filename).load(); }
+
+}  // namespace hst

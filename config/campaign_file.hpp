@@ -1,0 +1,25 @@
+// A campaign file (configs/README.md): parameter sets, scenarios, controllers,
+// experiments (scenarios x controllers x sweeps x seeds) and open-loop
+// problem sets, expanded into runs with stable ids. Everything is parsed and
+// every solver is built at load time, so a bad campaign fails before the
+// first run, with the YAML path and line of the mistake.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "experiments/runs.hpp"
+
+namespace hst {
+
+// Throws ConfigError naming the file, the YAML path and the line.
+Campaign load_campaign(const std::string& filename);
+
+// FNV-1a over the compact dump, as 12 hex digits: stable across machines.
+std::string definition_hash(const nlohmann::ordered_json& definition);
+
+nlohmann::ordered_json yaml_to_json(const YAML::Node& node);
+
+}  // namespace hst

@@ -1,0 +1,32 @@
+#include "config/controller_file.hpp"
+
+#include "config/instance_file.hpp"
+#include "config/yaml_map.hpp"
+
+namespace hst {
+
+Controller parse_controller(const YAML::Node& node, const std::string& path, Objective objective) {
+  Controller c;
+  c.path = path;
+  YamlMap map(node, path);
+  c.name = map.require_string("name");
+  c.solver = map.require_string("solver");
+  c.options = map.child("options");
+  OcpDefinition& d = c.ocp;
+  d.parameters =
+      parse_parameters(map.child("model_parameters"), map.child_path("model_parameters"));
+  d.cost = parse_cost(map.child("cost"), map.child_path("cost"), objective);
+  d.horizon = map.get_int("horizon", d.horizon);
+  if (d.horizon < 1) map.fail("horizon", "must be at least 1");
+  d.sampling_time_s = map.get_double("sampling_time_s", d.sampling_time_s);
+  if (d.sampling_time_s <= 0.0) map.fail("sampling_time_s", "must be positive");
+  d.discretisation = map.get_enum("discretisation", kDiscretisationNames, d.discretisation);
+  c.warm_start = map.get_bool("warm_start", c.warm_start);
+  c.shift = map.get_enum("shift", kShiftNames, c.shift);
+  c.budget = parse_budget(map.child("budget"), map.child_path("budget"));
+  map.finish();
+  c.make_solver();  // validates the solver name and every option now, not at run time
+  return c;
+}
+
+}  // namespace hst

@@ -1,0 +1,146 @@
+#include "config/yaml_map.hpp"
+
+#include "core/text.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hst {
+namespace {
+
+std::string where(const YAML::Node& node, const std::string& path) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.line < 0) return path;
+  return path + " (line " + std::to_string(mark.line + 1) + ")";
+}
+
+std::string shown(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+}  // namespace
+
+double yaml_to_double(const YAML::Node& node, const std::string& path) {
+  double value = 0.0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value)) {
+    throw ConfigError(where(node, path), "expected a number, got " + shown(node));
+  }
+  if (!std::isfinite(value))
+    throw ConfigError(where(node, path), "must be finite, got " + shown(node));
+  return value;
+}
+
+YamlMap::YamlMap(YAML::Node node, std::string path) : node_(node), path_(std::move(path)) {
+  if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
+    throw ConfigError(where(node_, path_.empty() ? "top level" : path_),
+                      "expected a mapping of key: value, got " + shown(node_));
+  }
+  // yaml-cpp keeps the first of two equal keys silently; a user means one.
+  std::set<std::string> seen;
+  if (!node_.IsMap()) return;
+  for (const auto& entry : node_) {
+    if (!seen.insert(entry.first.Scalar()).second) {
+      throw ConfigError(where(entry.first, child_path(entry.first.Scalar())), "duplicate key");
+    }
+  }
+}
+
+std::string YamlMap::child_path(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+bool YamlMap::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+
+std::optional<YAML::Node> YamlMap::lookup(const std::string& key) {
+  asked_.insert(key);
+  if (!has(key)) return std::nullopt;
+  return node_[key];
+}
+
+void YamlMap::fail(const std::string& key, const std::string& what) const {
+  const YAML::Node value = has(key) ? node_[key] : node_;
+  throw ConfigError(where(value, child_path(key)), what);
+}
+
+double YamlMap::get_double(const std::string& key, double fallback) {
+  const auto value = lookup(key);
+  return value ? yaml_to_double(*value, child_path(key)) : fallback;
+}
+
+double YamlMap::require_double(const std::string& key) {
+  if (!has(key)) fail(key, "is required (a number)");
+  return get_double(key, 0.0);
+}
+
+int YamlMap::get_int(const std::string& key, int fallback) {
+  const auto value = lookup(key);
+  if (!value) return fallback;
+  int result = 0;
+  if (!value->IsScalar() || !YAML::convert<int>::decode(*value, result)) {
+    fail(key, "expected an integer, got " + shown(*value));
+  }
+  return result;
+}
+
+bool YamlMap::get_bool(const std::string& key, bool fallback) {
+  const auto value = lookup(key);
+  if (!value) return fallback;
+  bool result = false;
+  if (!value->IsScalar() || !YAML::convert<bool>::decode(*value, result)) {
+    fail(key, "expected true or false, got " + shown(*value));
+  }
+  return result;
+}
+
+std::string YamlMap::get_string(const std::string& key, const std::string& fallback) {
+  const auto value = lookup(key);
+  if (!value) return fallback;
+  if (!value->IsScalar()) fail(key, "expected a name, got " + shown(*value));
+  return value->Scalar();
+}
+
+std::string YamlMap::require_string(const std::string& key) {
+  if (!has(key)) fail(key, "is required (a name)");
+  return get_string(key, "");
+}
+
+std::vector<double> YamlMap::require_doubles(const std::string& key) {
+  const auto value = lookup(key);
+  if (!value) fail(key, "is required (a list of numbers)");
+  if (!value->IsSequence()) fail(key, "expected a list of numbers, got " + shown(*value));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < value->size(); ++i) {
+    out.push_back(yaml_to_double((*value)[i], child_path(key) + "[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
+YAML::Node YamlMap::child(const std::string& key) {
+  const auto value = lookup(key);
+  return value ? *value : YAML::Node();
+}
+
+void YamlMap::expect_keys(const std::vector<std::string>& known) {
+  const std::set<std::string> asked = asked_;
+  asked_.insert(known.begin(), known.end());
+  finish();
+  asked_ = asked;
+}
+
+void YamlMap::finish() const {
+  if (!node_.IsMap()) return;
+  const std::vector<std::string> known(asked_.begin(), asked_.end());
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.Scalar();
+    if (asked_.count(key)) continue;
+    std::string message = "unknown key '" + key + "'";
+    const std::string suggestion = closest_match(key, known);
+    if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
+    throw ConfigError(where(entry.first, child_path(key)), message);
+  }
+}
+
+}  // namespace hst

@@ -1,0 +1,68 @@
+// Typed, strict reading of one YAML mapping: every read names the YAML path
+// and line on failure, and finish() rejects any key that was never read, with
+// a "did you mean" suggestion. Solver options and input files both use it, so
+// an unknown or ill-typed entry is an error everywhere, never ignored.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/config_error.hpp"
+#include "core/enum_names.hpp"
+#include "core/text.hpp"
+
+namespace hst {
+
+class YamlMap {
+ public:
+  // A null or missing node reads as an empty mapping.
+  YamlMap(YAML::Node node, std::string path);
+
+  const std::string& path() const { return path_; }
+  bool has(const std::string& key) const;
+
+  double get_double(const std::string& key, double fallback);
+  double require_double(const std::string& key);
+  int get_int(const std::string& key, int fallback);
+  bool get_bool(const std::string& key, bool fallback);
+  std::string get_string(const std::string& key, const std::string& fallback);
+  std::string require_string(const std::string& key);
+  std::vector<double> require_doubles(const std::string& key);
+  template <typename Enum, std::size_t Size>
+  Enum get_enum(const std::string& key, const EnumNames<Enum, Size>& names, Enum fallback) {
+    const std::string name = get_string(key, std::string(enum_name(names, fallback)));
+    const auto value = enum_from_name(names, name);
+    if (!value) fail(key, "expected " + enum_choices(names) + ", got '" + name + "'");
+    return *value;
+  }
+  // The raw child (marked as read): for nested mappings and free-form options.
+  YAML::Node child(const std::string& key);
+  std::string child_path(const std::string& key) const;
+
+  // Checks on values that have been read.
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+
+  // Throws on the first key that no getter asked for, so call it last.
+  void finish() const;
+  // finish() against a fixed list of keys, before reading any: for mappings
+  // with required keys, so that a misspelt key is reported as a typo rather
+  // than as a missing required key.
+  void expect_keys(const std::vector<std::string>& known);
+
+ private:
+  std::optional<YAML::Node> lookup(const std::string& key);
+
+  YAML::Node node_;
+  std::string path_;
+  std::set<std::string> asked_;  // every key a getter asked for: the valid ones
+};
+
+// A scalar node read as a finite double, or a ConfigError naming `path`.
+double yaml_to_double(const YAML::Node& node, const std::string& path);
+
+
+}  // namespace hst

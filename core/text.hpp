@@ -1,0 +1,13 @@
+// Small text helpers shared by every reader of user input.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hst {
+
+// The closest of `candidates` to `word` when it is close enough to be a
+// plausible typo, else an empty string ("did you mean" in messages).
+std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
+
+}  // namespace hst

@@ -1,0 +1,132 @@
+#include "experiments/closed_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <random>
+
+#include "core/shift.hpp"
+
+namespace hst {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double tracked_output(const CostOptions& cost, const ModelCoefficients& plant,
+                      const State<double>& x) {
+  return cost.objective == Objective::kVelocity
+             ? x[kOmegaM]
+             : hydraulic_torque(plant, x, displacements(plant, x));
+}
+
+}  // namespace
+
+ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& controller,
+                                 unsigned seed, Solver& solver, const ClosedLoopHooks& hooks) {
+  ClosedLoopResult result;
+  const double Ts = controller.ocp.sampling_time_s;
+  const int N = controller.ocp.horizon;
+  const ModelCoefficients plant_coefficients(scenario.plant_parameters);
+  const PlantDisturbances& disturbances = scenario.disturbances;
+  CvodePlant plant(scenario.plant_parameters, disturbances, scenario.integrator, scenario.plant_x0);
+  UkfOptions estimator = scenario.estimator;
+  estimator.discretisation =
+      scenario.estimator_discretisation.value_or(controller.ocp.discretisation);
+  Ukf ukf(controller.ocp.parameters, estimator, Ts, scenario.estimate_x0);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> unit_noise(0.0, 1.0);
+  std::optional<Eigen::VectorXd> previous;
+  Input<double> held(1.0, 0.0);
+
+  const int steps = static_cast<int>(std::lround(scenario.duration_s / Ts));
+  result.steps.reserve(steps);
+  for (int k = 0; k < steps; ++k) {
+    if (hooks.stop && hooks.stop->load()) {
+      result.status = "cancelled";
+      result.message = "stopped after " + std::to_string(k) + " steps";
+      break;
+    }
+    const double t = k * Ts;
+    const ExtendedState<double> estimate = ukf.estimate();
+    const double pump_speed = disturbances.pump_speed_rad_s.at(t);
+    OcpDefinition d = controller.ocp;
+    d.x0 = estimate.head<4>();
+    d.exogenous = {pump_speed, estimate[kLeakage], estimate[kTorqueDisturbance]};
+    d.reference.resize(N);
+    for (int i = 0; i < N; ++i) d.reference[i] = scenario.reference.at(t + (i + 1) * Ts);
+    if (!d.x0.allFinite() || !std::isfinite(d.exogenous.q_U) || !std::isfinite(d.exogenous.tau_U)) {
+      result.status = "estimator_failure";
+      result.message = "the UKF estimate is not finite";
+      break;
+    }
+    const Ocp ocp(d);
+    const std::optional<Eigen::VectorXd> warm =
+        controller.warm_start && previous ? std::optional(shifted(*previous, controller.shift))
+                                          : std::nullopt;
+    if (hooks.on_ocp) hooks.on_ocp(k, ocp, warm);
+    const SolveResult solved = solver.solve(ocp, warm, controller.budget);
+    const bool usable = solved.u.size() == 2 * N && solved.u.allFinite();
+    if (!is_success(solved.status) && result.solver_failures++ == 0) {
+      result.first_failure = "step " + std::to_string(k) + ": " +
+                             std::string(to_string(solved.status)) + ": " + solved.message;
+    }
+    if (!usable) ++result.unusable_solutions;
+    if (usable) {
+      held = Input<double>(solved.u[0], solved.u[N]);
+      previous = solved.u;
+    }  // otherwise the last input is held
+
+    const State<double> x = plant.state();
+    const PlantModel& model = plant.model();
+    const double acceleration = model.rhs(t, x, held)[kOmegaM];
+    StepRecord record{
+        .t = t,
+        .reference = scenario.reference.at(t),
+        .pump_speed_rad_s = pump_speed,
+        .load_torque_Nm = disturbances.load_torque_Nm.at(t),
+        .output = tracked_output(controller.ocp.cost, plant_coefficients, x),
+        .state = x,
+        .estimate = estimate,
+        .true_leakage = disturbances.leakage_per_pascal * x[kPressure],
+        .true_torque_disturbance =
+            disturbances.inertial_fraction * scenario.plant_parameters.J_V * acceleration +
+            model.static_torque(x[kOmegaM], t),
+        .measurement = Eigen::Vector2d::Zero(),
+        .input = held,
+        .solve_status = solved.status,
+        .iterations = solved.iterations,
+        .cost = solved.cost,
+        .solve_time_s = solved.solve_time_s,
+        .plant_time_s = 0.0,
+        .estimator_time_s = 0.0,
+        .stability_criterion =
+            usable ? ocp.stability_criterion(solved.u, scenario.reference.at(t)) : std::nan(""),
+    };
+
+    const auto plant_start = Clock::now();
+    const PlantStatus plant_status = plant.advance(held, Ts);
+    record.plant_time_s = seconds_since(plant_start);
+    if (plant_status != PlantStatus::kOk) {
+      result.steps.push_back(record);
+      result.status = std::string(to_string(plant.status()));
+      result.message = plant.message();
+      break;
+    }
+    const State<double>& next = plant.state();
+    const Eigen::Vector2d y(next[kPressure] + scenario.sigma_dp_Pa * unit_noise(rng),
+                            next[kOmegaM] + scenario.sigma_omega_rad_s * unit_noise(rng));
+    record.measurement = y;
+    const auto estimator_start = Clock::now();
+    ukf.step(held, pump_speed, y);
+    record.estimator_time_s = seconds_since(estimator_start);
+    result.steps.push_back(record);
+  }
+  return result;
+}
+
+}  // namespace hst

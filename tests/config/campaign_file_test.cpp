@@ -1,0 +1,117 @@
+// Campaign files: expansion into runs with stable ids, and every kind of bad
+// input failing at load time (not at run 37) with its YAML path and line.
+#include "config/campaign_file.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "core/config_error.hpp"
+#include "tests/campaign/small_campaign.hpp"
+#include "tests/temp_file.hpp"
+
+namespace hst {
+namespace {
+
+using testing::HasSubstr;
+using testing_support::small_campaign;
+using testing_support::TempDir;
+
+TEST(Campaign, ExpandsScenariosControllersSweepsAndSeeds) {
+  const TempDir dir;
+  const Campaign c = load_campaign(dir.write("c.yaml", small_campaign("out")));
+  EXPECT_EQ(c.name, "small");
+  // main: 2 scenarios x 2 controllers x 2 seeds; horizons: 1 x 1 x 2 values x 1 seed.
+  ASSERT_EQ(c.closed_loop.size(), 10u);
+  std::set<std::string> ids, variants;
+  for (const ClosedLoopRun& run : c.closed_loop) {
+    ids.insert(run.id);
+    variants.insert(run.variant);
+    EXPECT_EQ(run.id.size(), 15u) << run.id;
+    EXPECT_EQ(run.id.rfind("cl-", 0), 0u) << run.id;
+    EXPECT_EQ(run.id.find_first_not_of("0123456789abcdef", 3), std::string::npos) << run.id;
+    if (run.variant == "horizon=10") {
+      EXPECT_EQ(run.controller.ocp.horizon, 10);
+    }
+    if (run.scenario.name == "torque_short") {
+      EXPECT_EQ(run.controller.ocp.cost.objective,
+                Objective::kTorque);  // the paper's torque weights
+      EXPECT_EQ(run.controller.ocp.cost.weights.w1,
+                paper_simulation_weights(Objective::kTorque).w1);
+    }
+  }
+  EXPECT_EQ(ids.size(), 10u);
+  EXPECT_EQ(variants, (std::set<std::string>{"", "horizon=3", "horizon=10"}));
+  ASSERT_EQ(c.problem_sets.size(), 1u);
+  EXPECT_EQ(c.open_loop.size(), 2u);  // every controller on the one set
+}
+
+TEST(Campaign, IdsAreStableAndFollowTheDefinition) {
+  const TempDir dir;
+  const Campaign a = load_campaign(dir.write("a.yaml", small_campaign("out")));
+  const Campaign b = load_campaign(dir.write("b.yaml", "# a comment\n" + small_campaign("other")));
+  std::string changed = small_campaign("out");
+  changed.replace(changed.find("sweeps: 10"), 10, "sweeps: 11");
+  const Campaign c = load_campaign(dir.write("c.yaml", changed));
+  int same = 0;
+  for (std::size_t i = 0; i < a.closed_loop.size(); ++i) {
+    EXPECT_EQ(a.closed_loop[i].id, b.closed_loop[i].id);
+    same += a.closed_loop[i].id == c.closed_loop[i].id;
+  }
+  EXPECT_EQ(same, 6);  // only the four runs of the edited controller changed
+}
+
+std::string error_of(const std::string& campaign_text) {
+  const TempDir dir;
+  try {
+    load_campaign(dir.write("c.yaml", campaign_text));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+std::string edited(const std::string& from, const std::string& to) {
+  std::string text = small_campaign("out");
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(Campaign, ATypoInASolverOptionFailsAtLoadWithPathAndLine) {
+  const std::string message = error_of(edited("sweeps: 10", "sweps: 10"));
+  EXPECT_THAT(message, HasSubstr("c.yaml"));
+  EXPECT_THAT(message, HasSubstr("controllers[1].options"));
+  EXPECT_THAT(message, HasSubstr("did you mean 'sweeps'"));
+  EXPECT_THAT(message, HasSubstr("line 18"));
+}
+
+TEST(Campaign, EveryKindOfBadInputIsNamed) {
+  EXPECT_THAT(error_of(edited("controllers:", "controlers:")),
+              HasSubstr("did you mean 'controllers'"));
+  EXPECT_THAT(error_of(edited("solver: projected_newton", "solver: projected_newtn")),
+              HasSubstr("controllers[0].solver: unknown solver 'projected_newtn' (did you mean "
+                        "'projected_newton'?)"));
+  EXPECT_THAT(error_of(edited("scenarios: [velocity_constant]", "scenarios: [velocity_constnt]")),
+              HasSubstr("did you mean 'velocity_constant'"));
+  EXPECT_THAT(error_of(edited("horizon: [3, 10]", "horizon: [3, 0]")),
+              HasSubstr("horizon (line 26): must be at least 1 (variant horizon=0)"));
+  EXPECT_THAT(error_of(edited("horizon: [3, 10]", "horizon: []")),
+              HasSubstr("needs a non-empty list"));
+  EXPECT_THAT(error_of(edited("seeds: [1, 2]", "seeds: [1, two]")), HasSubstr("seeds"));
+  EXPECT_THAT(error_of(edited("warm_start: false", "warm_start: maybe")), HasSubstr("warm_start"));
+  EXPECT_THAT(error_of(edited("warm_start: false", "shift: sideways")),
+              HasSubstr("shift (line 19): expected repeat_last or drop_last"));
+  EXPECT_THAT(error_of(edited("velocity_constant.yaml", "velocity_missing.yaml")),
+              HasSubstr("no such file"));
+  EXPECT_THAT(error_of(edited("name: paper", "name: newton")), HasSubstr("defined twice"));
+  EXPECT_THAT(error_of(edited("count: 3", "count: 0")),
+              HasSubstr("open_loop.problem_sets[0].random.count (line 31): must be at least 1"));
+  EXPECT_THAT(error_of(edited("duration_s: 0.5\n    settling", "duration_s: -1\n    settling")),
+              HasSubstr("scenarios[1]: duration_s"));
+  EXPECT_THAT(error_of("campaign: [unclosed"), HasSubstr("YAML syntax error at line"));
+}
+
+}  // namespace
+}  // namespace hst

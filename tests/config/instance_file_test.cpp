@@ -1,0 +1,154 @@
+// The OCP instance format: a valid file, and every kind of bad input giving
+// a ConfigError that names the file and the key.
+#include "config/instance_file.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/temp_file.hpp"
+
+namespace hst {
+namespace {
+
+using testing_support::kValidInstance;
+using testing_support::TempDir;
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at == std::string::npos) throw std::logic_error("test bug: '" + from + "' not in text");
+  return text.replace(at, from.size(), to);
+}
+
+std::string load_error(const std::string& text) {
+  const TempDir dir;
+  const std::string file = dir.write("instance.yaml", text);
+  try {
+    load_instance_file(file);
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind(file, 0), 0u) << "message must start with the file name: " << message;
+    return message;
+  }
+  return "";
+}
+
+TEST(InstanceFile, ReadsEveryField) {
+  const TempDir dir;
+  const OcpInstance instance = load_instance_file(dir.write(
+      "i.yaml", std::string(kValidInstance) +
+                    "cost: {weights: {w1: 2.3e4}, pressure_term: level, pressure_unit: Pa}\n"
+                    "initial_guess: [1, 1, 1, 0.5, 0.5, 0.5]\n"
+                    "solver: {name: coordinate_newton, options: {sweeps: 4}}\n"
+                    "budget: {max_wall_time_s: 0.01, max_iterations: 3}\n"));
+  const OcpDefinition& d = instance.definition;
+  EXPECT_EQ(d.parameters.name, "rostock_like");
+  EXPECT_EQ(d.horizon, 3);
+  EXPECT_EQ(d.discretisation, Discretisation::kHeun);
+  EXPECT_NEAR(d.exogenous.omega_P, 73.30382858, 1e-8);
+  EXPECT_EQ(d.exogenous.tau_U, 7.0);
+  EXPECT_EQ(d.x0[kPressure], 1.5e6);
+  EXPECT_EQ(d.reference, Eigen::Vector3d(41, 42, 43));
+  EXPECT_EQ(d.cost.weights.w1, 2.3e4);
+  EXPECT_EQ(d.cost.weights.w3, 1e6);  // the paper's, not overridden
+  EXPECT_EQ(d.cost.pressure_term, PressureTerm::kLevel);
+  EXPECT_EQ(d.cost.pressure_unit, PressureUnit::kPa);
+  ASSERT_TRUE(instance.initial_guess.has_value());
+  EXPECT_EQ(instance.initial_guess->size(), 6);
+  EXPECT_EQ(instance.solver_options["sweeps"].as<int>(), 4);
+  EXPECT_EQ(instance.budget.max_iterations, 3);
+}
+
+TEST(InstanceFile, TorqueObjectiveTakesThePaperTorqueWeights) {
+  const TempDir dir;
+  const OcpInstance instance =
+      load_instance_file(dir.write("i.yaml", replace(kValidInstance, "velocity", "torque")));
+  EXPECT_EQ(instance.definition.cost.weights.w1, 4.5e7);
+}
+
+TEST(InstanceFile, ParameterOverridesAreMarkedAndValidated) {
+  const TempDir dir;
+  const OcpInstance instance = load_instance_file(
+      dir.write("i.yaml", replace(kValidInstance, "parameters: rostock_like",
+                                  "parameters: {set: rostock_like, C_H: 2.0e-12}")));
+  EXPECT_EQ(instance.definition.parameters.C_H, 2.0e-12);
+  EXPECT_EQ(instance.definition.parameters.name, "rostock_like+overrides");
+}
+
+struct BadInput {
+  const char* name;
+  std::string text;
+  const char* expected;  // a regular expression the message must contain
+};
+
+void PrintTo(const BadInput& value, std::ostream* out) { *out << value.name; }
+
+class InstanceFileRejects : public testing::TestWithParam<BadInput> {};
+
+TEST_P(InstanceFileRejects, WithAMessageNamingTheKey) {
+  const std::string message = load_error(GetParam().text);
+  EXPECT_THAT(message, testing::ContainsRegex(GetParam().expected));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInputs, InstanceFileRejects,
+    testing::Values(
+        BadInput{"SyntaxError", std::string(kValidInstance) + "reference: [1, 2\n",
+                 "YAML syntax error at line"},
+        BadInput{"NotAMapping", "- 1\n- 2\n", "expected a mapping"},
+        BadInput{"UnknownKey", std::string(kValidInstance) + "horizn: 3\n",
+                 "horizn \\(line 10\\): unknown key 'horizn' \\(did you mean 'horizon'\\?\\)"},
+        BadInput{"DuplicateKey", std::string(kValidInstance) + "horizon: 4\n",
+                 "horizon \\(line 10\\): duplicate key"},
+        BadInput{"WrongType", replace(kValidInstance, "horizon: 3", "horizon: three"),
+                 "horizon \\(line 3\\): expected an integer, got 'three'"},
+        BadInput{"HorizonBelowOne", replace(kValidInstance, "horizon: 3", "horizon: 0"),
+                 "horizon.*must be at least 1"},
+        BadInput{"ReferenceTooShort", replace(kValidInstance, "[41, 42, 43]", "[41, 42]"),
+                 "reference.*has 2 values, expected one per horizon step \\(N = 3\\)"},
+        BadInput{"NaNInReference", replace(kValidInstance, "[41, 42, 43]", "[41, .nan, 43]"),
+                 "reference\\[1\\].*must be finite"},
+        BadInput{"NaNInState", replace(kValidInstance, "dp_Pa: 1.5e6", "dp_Pa: .nan"),
+                 "x0.dp_Pa.*must be finite"},
+        BadInput{"InfinitePumpSpeed",
+                 replace(kValidInstance, "pump_speed_rpm: 700", "pump_speed_rpm: .inf"),
+                 "pump_speed_rpm.*must be finite"},
+        BadInput{"MissingState", replace(kValidInstance, "dp_Pa: 1.5e6, ", ""),
+                 "x0.dp_Pa.*is required"},
+        BadInput{"UnknownObjective",
+                 replace(kValidInstance, "objective: velocity", "objective: speed"),
+                 "objective.*expected velocity or torque, got 'speed'"},
+        BadInput{"UnknownDiscretisation",
+                 replace(kValidInstance, "discretisation: heun", "discretisation: rk45"),
+                 "discretisation.*expected euler, heun or rk4"},
+        BadInput{"UnknownParameterSet", replace(kValidInstance, "rostock_like", "bochum"),
+                 "parameters.set.*unknown parameter set 'bochum'"},
+        BadInput{"UnknownParameter",
+                 replace(kValidInstance, "parameters: rostock_like", "parameters: {C_h: 1e-12}"),
+                 "parameters.C_h.*unknown key 'C_h' \\(did you mean 'C_H'\\?\\)"},
+        BadInput{"NegativeParameter",
+                 replace(kValidInstance, "parameters: rostock_like", "parameters: {J_V: -0.2}"),
+                 "parameters.J_V: must be positive"},
+        BadInput{"EpsMOutOfRange",
+                 replace(kValidInstance, "parameters: rostock_like", "parameters: {eps_M: 1.5}"),
+                 "parameters.eps_M: must lie in \\(0, 1\\)"},
+        BadInput{"NegativeWeight", std::string(kValidInstance) + "cost: {weights: {w3: -1}}\n",
+                 "cost.weights.w3.*must not be negative"},
+        BadInput{"InitialGuessWrongLength", std::string(kValidInstance) + "initial_guess: [1, 1]\n",
+                 "initial_guess.*expected 2N = 6"},
+        BadInput{"BothPumpSpeeds", std::string(kValidInstance) + "pump_speed_rad_s: 73\n",
+                 "give the pump speed once"},
+        BadInput{"BadBudget", std::string(kValidInstance) + "budget: {max_iterations: 0}\n",
+                 "budget.max_iterations.*at least 1"}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(InstanceFile, MissingFileIsNamed) {
+  try {
+    load_instance_file("/nonexistent/instance.yaml");
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent/instance.yaml: no such file");
+  }
+}
+
+}  // namespace
+}  // namespace hst

@@ -1,0 +1,106 @@
+// Scenario files: the paper's four load as the paper describes them (V.A),
+// and bad input names its key; parameter uncertainty is reproducible.
+#include "config/scenario_file.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/config_error.hpp"
+
+namespace hst {
+namespace {
+
+using testing::HasSubstr;
+
+std::string scenario_file(const std::string& name) {
+  return std::string(HST_SOURCE_DIR) + "/configs/scenarios/" + name + ".yaml";
+}
+
+TEST(Scenario, ThePapersFourLoadWithTheirObjectiveAndSignals) {
+  for (const char* name :
+       {"velocity_constant", "velocity_harmonic", "torque_constant", "torque_harmonic"}) {
+    const Scenario s = load_scenario_file(scenario_file(name));
+    EXPECT_EQ(s.name, name);
+    const bool velocity = s.name.rfind("velocity", 0) == 0;
+    const bool harmonic = s.name.find("harmonic") != std::string::npos;
+    EXPECT_EQ(s.objective, velocity ? Objective::kVelocity : Objective::kTorque) << name;
+    EXPECT_EQ(s.duration_s, 60.0);
+    EXPECT_EQ(s.disturbances.pump_speed_rad_s.amplitude > 0.0, harmonic) << name;
+    EXPECT_EQ(s.disturbances.load_torque_Nm.amplitude > 0.0, harmonic) << name;
+    EXPECT_NEAR(s.disturbances.pump_speed_rad_s.offset, 73.3, 0.01) << name;
+    EXPECT_EQ(s.plant_parameters.name, "rostock_like");
+  }
+  // The velocity reference crosses the range-1 boundary and comes back.
+  const Scenario v = load_scenario_file(scenario_file("velocity_constant"));
+  EXPECT_EQ(v.reference.at(0.0), 30.0);
+  EXPECT_EQ(v.reference.at(30.0), 130.0);
+  EXPECT_EQ(v.reference.at(59.0), 30.0);
+}
+
+Scenario parse(const std::string& yaml) { return parse_scenario(YAML::Load(yaml), "s.yaml"); }
+
+const char* kMinimal = "{name: x, reference: {initial: 30}, duration_s: 5";
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse(yaml);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Scenario, BadInputNamesTheFileAndTheKey) {
+  EXPECT_THAT(error_of(std::string(kMinimal) + ", settling_tim_s: 3}"),
+              HasSubstr("did you mean 'settling_time_s'"));
+  EXPECT_THAT(error_of("{name: x, duration_s: 5}"), HasSubstr("s.yaml: reference"));
+  EXPECT_THAT(error_of(std::string(kMinimal) + ", settling_time_s: 9}"),
+              HasSubstr("settling_time_s"));
+  EXPECT_THAT(error_of(std::string(kMinimal) + ", plant: {integrator: {method: rk45}}}"),
+              HasSubstr("plant.integrator.method"));
+  EXPECT_THAT(error_of(std::string(kMinimal) + ", pump_speed_rad_s: {offset: 5, amplitude: 6}}"),
+              HasSubstr("must stay positive"));
+  EXPECT_THAT(error_of(std::string(kMinimal) + ", estimator: {process_std: [1, 2]}}"),
+              HasSubstr("estimator.process_std"));
+  EXPECT_THAT(error_of(std::string(kMinimal) + ", plant: {uncertainty: wobbly}}"),
+              HasSubstr("unknown perturbation 'wobbly'"));
+  EXPECT_THAT(error_of(std::string(kMinimal) +
+                       ", plant: {uncertainty: {kind: random, spread: {C_X: 0.1}}}}"),
+              HasSubstr("C_X: is not a model parameter"));
+}
+
+TEST(Scenario, NamedPerturbationScalesThePlantNotTheModel) {
+  const Scenario s = parse(std::string(kMinimal) + ", plant: {uncertainty: soft_heavy}}");
+  const HstParameters nominal = rostock_like();
+  EXPECT_DOUBLE_EQ(s.plant_parameters.C_H, 1.4 * nominal.C_H);
+  EXPECT_DOUBLE_EQ(s.plant_parameters.J_V, 1.2 * nominal.J_V);
+  EXPECT_DOUBLE_EQ(s.plant_parameters.V_P, nominal.V_P);
+  EXPECT_EQ(s.plant_parameters.name, "rostock_like+soft_heavy");
+}
+
+TEST(Scenario, RandomPerturbationIsReproducibleAndWithinItsSpread) {
+  const auto draw = [](int seed) {
+    return parse(std::string(kMinimal) +
+                 ", plant: {uncertainty: {kind: random, seed: " + std::to_string(seed) + "}}}")
+        .plant_parameters;
+  };
+  const HstParameters a = draw(3), b = draw(3), c = draw(4), nominal = rostock_like();
+  EXPECT_EQ(a.C_H, b.C_H);
+  EXPECT_EQ(a.J_V, b.J_V);
+  EXPECT_NE(a.C_H, c.C_H);
+  // The suggested spread: C_H and d_V by 40 %, J_V and time constants by 20 %.
+  EXPECT_LE(std::abs(a.C_H / nominal.C_H - 1.0), 0.4);
+  EXPECT_LE(std::abs(a.J_V / nominal.J_V - 1.0), 0.2);
+  EXPECT_NE(a.J_V, nominal.J_V);
+  EXPECT_EQ(a.V_M, nominal.V_M);
+}
+
+TEST(Scenario, TheEstimatorFollowsTheControllersDiscretisationUnlessTold) {
+  EXPECT_FALSE(parse(std::string(kMinimal) + "}").estimator_discretisation);
+  EXPECT_EQ(
+      parse(std::string(kMinimal) + ", estimator: {discretisation: rk4}}").estimator_discretisation,
+      Discretisation::kRk4);
+}
+
+}  // namespace
+}  // namespace hst

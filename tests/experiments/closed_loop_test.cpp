@@ -1,0 +1,153 @@
+// Short closed-loop runs (Fig. 7): velocity and torque tracking with the
+// paper's solver and Ipopt against the CVODE plant through the UKF, with
+// sensor noise. Tracking errors after settling stay below the stated bounds,
+// inputs stay inside their bounds, and the same seed gives the same run.
+#include "results/metrics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "results/run_records.hpp"
+
+namespace hst {
+namespace {
+
+// A ramp after one second, then a hold: 30 -> 50 rad/s or 8.5 -> 10 N m.
+Scenario scenario_for(Objective objective) {
+  Scenario s;
+  s.name = "short";
+  s.objective = objective;
+  s.reference = objective == Objective::kVelocity ? Reference(30.0, {{1.0, 30.0}, {3.0, 50.0}})
+                                                  : Reference(8.5, {{1.0, 8.5}, {3.0, 10.0}});
+  s.duration_s = 6.0;
+  s.settling_time_s = 2.0;
+  s.plant_x0 = State<double>(1.0, 0.4, 1.4e6, 29.0);  // near rest in range 1
+  s.estimate_x0 << 1.0, 0.4, 1.4e6, 29.0, 1.4e-6, 7.0;
+  return s;
+}
+
+Controller controller_for(Objective objective, const char* solver, const char* options) {
+  Controller c;
+  c.name = solver;
+  c.solver = solver;
+  c.options = YAML::Load(options);
+  c.ocp.cost.objective = objective;
+  c.ocp.cost.weights = paper_simulation_weights(objective);
+  return c;
+}
+
+struct LoopCase {
+  const char* name;
+  Objective objective;
+  const char* solver;
+  const char* options;
+  double rms_bound;  // after settling: rad/s or N m
+};
+
+void PrintTo(const LoopCase& c, std::ostream* out) { *out << c.name; }
+
+class ClosedLoop : public testing::TestWithParam<LoopCase> {};
+
+TEST_P(ClosedLoop, TracksWithinItsBoundAndKeepsInputsFeasible) {
+  const LoopCase& c = GetParam();
+  const Scenario scenario = scenario_for(c.objective);
+  const Controller controller = controller_for(c.objective, c.solver, c.options);
+  const auto solver = controller.make_solver();
+  const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
+  ASSERT_EQ(result.status, "ok") << result.message;
+  ASSERT_EQ(result.steps.size(), 120u);
+  const ClosedLoopSummary summary = summarise(result, scenario, controller);
+  EXPECT_LT(summary.rms_error_settled, c.rms_bound);
+  EXPECT_EQ(summary.max_bound_violation, 0.0);
+  std::cout << c.name << ": RMS error after settling " << summary.rms_error_settled
+            << ", negative criterion " << summary.negative_criterion_fraction << "\n";
+}
+
+// Bounds: the measured RMS error rounded up by about half (README). The
+// paper's zero start with 10 sweeps leaves a steady error that warm starts
+// and exact solvers do not.
+INSTANTIATE_TEST_SUITE_P(
+    Short, ClosedLoop,
+    testing::Values(LoopCase{"velocity_ipopt", Objective::kVelocity, "ipopt", "{}", 0.08},
+                    LoopCase{"velocity_coordinate_newton_warm", Objective::kVelocity,
+                             "coordinate_newton", "{sweeps: 10, initial_guess: warm_start}", 0.15},
+                    LoopCase{"velocity_coordinate_newton_paper", Objective::kVelocity,
+                             "coordinate_newton", "{sweeps: 10}", 3.5},
+                    LoopCase{"torque_ipopt", Objective::kTorque, "ipopt", "{}", 0.25},
+                    LoopCase{"torque_coordinate_newton_warm", Objective::kTorque,
+                             "coordinate_newton", "{sweeps: 10, initial_guess: warm_start}", 0.2},
+                    LoopCase{"torque_coordinate_newton_paper", Objective::kTorque,
+                             "coordinate_newton", "{sweeps: 10}", 1.0}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(ClosedLoop, SameSeedGivesTheSameRunAndAnotherSeedAnother) {
+  Scenario scenario = scenario_for(Objective::kVelocity);
+  scenario.duration_s = 2.0;
+  const Controller controller =
+      controller_for(Objective::kVelocity, "coordinate_newton", "{initial_guess: warm_start}");
+  const auto run = [&](unsigned seed) {
+    const auto solver = controller.make_solver();
+    return run_closed_loop(scenario, controller, seed, *solver);
+  };
+  const ClosedLoopResult a = run(7), b = run(7), other = run(8);
+  ASSERT_EQ(a.steps.size(), b.steps.size());
+  for (std::size_t k = 0; k < a.steps.size(); ++k) {
+    EXPECT_EQ(a.steps[k].state, b.steps[k].state) << k;
+    EXPECT_EQ(a.steps[k].input, b.steps[k].input) << k;
+    EXPECT_EQ(a.steps[k].measurement, b.steps[k].measurement) << k;
+  }
+  EXPECT_NE(a.steps.back().measurement, other.steps.back().measurement);
+}
+
+TEST(ClosedLoop, SummaryCountsDeadlineMissesAndEstimationErrors) {
+  Scenario scenario = scenario_for(Objective::kVelocity);
+  scenario.duration_s = 1.0;
+  Controller controller =
+      controller_for(Objective::kVelocity, "coordinate_newton", "{initial_guess: warm_start}");
+  const auto solver = controller.make_solver();
+  const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
+  const ClosedLoopSummary relaxed = summarise(result, scenario, controller);
+  EXPECT_EQ(relaxed.deadline_misses, 0);      // tens of microseconds against Ts = 50 ms
+  controller.budget.max_wall_time_s = 1e-12;  // no solve is that fast
+  EXPECT_EQ(summarise(result, scenario, controller).deadline_misses, 20);
+  // The estimate starts at the true state, so its errors stay small.
+  EXPECT_TRUE(relaxed.estimation_rms_error.allFinite());
+  EXPECT_LT(relaxed.estimation_rms_error[kOmegaM], 1.0);
+  EXPECT_LT(relaxed.estimation_rms_error[kPressure], 2e5);
+}
+
+TEST(ClosedLoop, TrajectoryCsvHasOneRowPerStepAndEveryColumn) {
+  Scenario scenario = scenario_for(Objective::kVelocity);
+  scenario.duration_s = 0.5;
+  const Controller controller = controller_for(Objective::kVelocity, "coordinate_newton", "{}");
+  const auto solver = controller.make_solver();
+  const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
+  std::ostringstream csv;
+  write_trajectory_csv(csv, result);
+  std::istringstream lines(csv.str());
+  std::string header, line;
+  std::getline(lines, header);
+  const auto columns = std::count(header.begin(), header.end(), ',') + 1;
+  EXPECT_EQ(columns, 28);
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 10);
+}
+
+TEST(ClosedLoop, PlantFailureEndsTheRunWithItsStatusAndTheData) {
+  Scenario scenario = scenario_for(Objective::kVelocity);
+  scenario.integrator.max_steps = 1;
+  const Controller controller = controller_for(Objective::kVelocity, "coordinate_newton", "{}");
+  const auto solver = controller.make_solver();
+  const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
+  EXPECT_EQ(result.status, "too_much_work");
+  EXPECT_FALSE(result.message.empty());
+  EXPECT_EQ(result.steps.size(), 1u);
+}
+
+}  // namespace
+}  // namespace hst
