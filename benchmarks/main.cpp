@@ -15,7 +15,7 @@
 #include "results/solve_result_json.hpp"
 #include "results/results_store.hpp"
 #include "reports/report.hpp"
-#include "solvers/registry.hpp"
+#include "config/solver_options_file.hpp"
 
 namespace {
 
@@ -47,15 +47,17 @@ int run_solve(const std::string& file, const std::string& solver_name,
   // The file's options belong to the file's solver.
   const YAML::Node file_options =
       name == instance.solver_name ? instance.solver_options : YAML::Node();
-  std::unique_ptr<hst::Solver> solver;
+  hst::SolverOptions options;
   try {
-    solver = hst::make_solver(name, with_overrides(file_options, overrides));
+    options = hst::read_solver_options(name, with_overrides(file_options, overrides));
   } catch (const hst::ConfigError& e) {
     throw hst::ConfigError(file, e.what());
   }
+  const std::unique_ptr<hst::Solver> solver = hst::make_solver(options);
   const hst::Ocp ocp(instance.definition);
   const hst::SolveResult result = solver->solve(ocp, instance.initial_guess, instance.budget);
   nlohmann::ordered_json out = hst::to_json(result);
+  out["solver_options"] = hst::to_json(options)["options"];
   out["instance"] = hst::describe(instance.definition);
   out["instance"]["file"] = file;
   std::cout << out.dump(2) << "\n";

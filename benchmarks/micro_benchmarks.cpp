@@ -142,8 +142,10 @@ void BM_ClosedLoop60s(benchmark::State& state) {
   const Scenario scenario =
       load_scenario_file(std::string(HST_SOURCE_DIR) + "/configs/scenarios/velocity_constant.yaml");
   Controller controller;
-  controller.name = controller.solver = "coordinate_newton";
-  CoordinateNewton solver({.sweeps = 10, .initial_guess = InitialGuess::kWarmStart});
+  const CoordinateNewtonOptions options{.sweeps = 10, .initial_guess = InitialGuess::kWarmStart};
+  controller.name = "coordinate_newton";
+  controller.solver = options;
+  CoordinateNewton solver(options);
   ClosedLoopResult result;
   for (auto _ : state) {
     result = run_closed_loop(scenario, controller, 1, solver);

@@ -17,7 +17,7 @@
 #include <map>
 
 #include "core/shift.hpp"
-#include "solvers/registry.hpp"
+#include "config/solver_options_file.hpp"
 
 namespace hst {
 namespace {

@@ -11,6 +11,7 @@
 
 #include "config/campaign_file.hpp"
 #include "config/problem_set_file.hpp"
+#include "config/solver_options_file.hpp"
 #include "results/results_store.hpp"
 #include "results/run_records.hpp"
 #include "core/config_error.hpp"
@@ -116,7 +117,8 @@ std::optional<std::string> run_closed_loop_task(const ClosedLoopRun& run, const 
                      {"u_M_bounds", {ocp.parameters.eps_M, 1.0}},
                      {"u_P_bounds", {-1.0, 1.0}},
                      {"plant_parameters", run.scenario.plant_parameters.name},
-                     {"model_parameters", ocp.parameters.name}};
+                     {"model_parameters", ocp.parameters.name},
+                     {"solver", to_json(run.controller.solver)}};
   const auto start = Clock::now();
   try {
     const auto solver = options.make_solver(run.controller);
@@ -174,6 +176,7 @@ std::optional<std::string> problem_set_task(const ProblemSetSpec& spec, const fs
 std::optional<std::string> open_loop_task(const OpenLoopRun& run, const fs::path& folder,
                                           const RunOptions& options) {
   Json out = record_header(run.id, run.definition);
+  out["resolved"] = {{"solver", to_json(run.controller.solver)}};
   const auto start = Clock::now();
   try {
     const Json stored = read_json_file(problem_set_file(folder, run.problem_set_id));
@@ -272,7 +275,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
                               (run->variant.empty() ? "" : " [" + run->variant + "]") + " / seed " +
                               std::to_string(run->seed);
     first.push_back({label, [=, &options] { return run_closed_loop_task(*run, folder, options); },
-                     run->controller.solver == "ipopt"});
+                     !solver_entry(run->controller.solver).capabilities.reentrant});
   }
   for (const ProblemSetSpec& spec : campaign.problem_sets) {
     const bool needed = std::any_of(open.begin(), open.end(), [&](const OpenLoopRun* r) {
@@ -290,7 +293,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
     if (done(folder / "open_loop" / (run->id + ".json"))) continue;
     second.push_back({"open loop " + run->problem_set + " / " + run->controller.name,
                       [=, &options] { return open_loop_task(*run, folder, options); },
-                      run->controller.solver == "ipopt"});
+                      !solver_entry(run->controller.solver).capabilities.reentrant});
   }
 
   Json manifest = {{"schema_version", kResultsSchemaVersion},

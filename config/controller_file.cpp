@@ -1,6 +1,7 @@
 #include "config/controller_file.hpp"
 
 #include "config/instance_file.hpp"
+#include "config/solver_options_file.hpp"
 #include "config/yaml_map.hpp"
 
 namespace hst {
@@ -10,8 +11,8 @@ Controller parse_controller(const YAML::Node& node, const std::string& path, Obj
   c.path = path;
   YamlMap map(node, path);
   c.name = map.require_string("name");
-  c.solver = map.require_string("solver");
-  c.options = map.child("options");
+  const std::string solver = map.require_string("solver");
+  const YAML::Node options = map.child("options");
   OcpDefinition& d = c.ocp;
   d.parameters =
       parse_parameters(map.child("model_parameters"), map.child_path("model_parameters"));
@@ -25,7 +26,8 @@ Controller parse_controller(const YAML::Node& node, const std::string& path, Obj
   c.shift = map.get_enum("shift", kShiftNames, c.shift);
   c.budget = parse_budget(map.child("budget"), map.child_path("budget"));
   map.finish();
-  c.make_solver();  // validates the solver name and every option now, not at run time
+  // Every option checked now, not at run time.
+  c.solver = read_solver_options(solver, options, path, "solver");
   return c;
 }
 

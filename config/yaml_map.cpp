@@ -61,6 +61,11 @@ std::optional<YAML::Node> YamlMap::lookup(const std::string& key) {
 }
 
 void YamlMap::fail(const std::string& key, const std::string& what) const {
+  // A dotted key names a key of a nested mapping: report it at its own line.
+  const auto dot = key.find('.');
+  if (dot != std::string::npos && has(key.substr(0, dot)) && node_[key.substr(0, dot)].IsMap()) {
+    YamlMap(node_[key.substr(0, dot)], child_path(key.substr(0, dot))).fail(key.substr(dot + 1), what);
+  }
   const YAML::Node value = has(key) ? node_[key] : node_;
   throw ConfigError(where(value, child_path(key)), what);
 }

@@ -4,22 +4,20 @@
 // config/controller_file.hpp.
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "core/ocp.hpp"
 #include "core/shift.hpp"
-#include "solvers/solver.hpp"
+#include "solvers/registry.hpp"
 
 namespace hst {
 
 struct Controller {
   std::string name;
   std::string path;  // where it was defined, for messages
-  std::string solver;
-  YAML::Node options;
+  SolverOptions solver;  // which back end, with every option resolved
   OcpDefinition ocp;  // x0, exogenous inputs and reference are set per step
   bool warm_start = true;
   Shift shift = Shift::kRepeatLast;  // how the previous solution becomes the warm start
@@ -27,7 +25,8 @@ struct Controller {
   // The real-time deadline for one solve: the budget's wall time, else Ts.
   double deadline_s() const;
 
-  std::unique_ptr<Solver> make_solver() const;
+  std::string_view solver_name() const { return solver_entry(solver).name; }
+  std::unique_ptr<Solver> make_solver() const { return hst::make_solver(solver); }
 };
 
 }  // namespace hst

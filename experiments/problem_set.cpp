@@ -4,7 +4,8 @@
 #include <random>
 
 #include "experiments/closed_loop.hpp"
-#include "solvers/registry.hpp"
+#include "solvers/ipopt_solver.hpp"
+#include "solvers/projected_newton.hpp"
 
 namespace hst {
 namespace {
@@ -61,13 +62,13 @@ std::optional<std::vector<ProblemInstance>> harvested_instances(const HarvestedP
 }
 
 void find_best_known_costs(std::vector<ProblemInstance>& instances, const std::atomic<bool>* stop) {
-  const auto ipopt = make_solver("ipopt", YAML::Load("{tolerance: 1e-10, max_iterations: 3000}"));
-  const auto newton = make_solver("projected_newton", YAML::Node());
+  IpoptSolver ipopt({.tolerance = 1e-10, .max_iterations = 3000});
+  ProjectedNewton newton({});
   for (ProblemInstance& p : instances) {
     if (stop && stop->load()) return;
     const Ocp ocp(p.definition);
     p.best_known_cost = std::numeric_limits<double>::infinity();
-    for (Solver* solver : {ipopt.get(), newton.get()}) {
+    for (Solver* solver : std::initializer_list<Solver*>{&ipopt, &newton}) {
       const SolveResult r = solver->solve(ocp, p.warm_start, {});
       if (std::isfinite(r.cost) && r.max_bound_violation <= 1e-12 && r.cost < p.best_known_cost) {
         p.best_known_cost = r.cost;

@@ -5,7 +5,6 @@ add_library(hst_solvers
   nlopt_solver.cpp
   projected_newton.cpp
   registry.cpp
-  ${PROJECT_SOURCE_DIR}/config/yaml_map.cpp  # until solver options are typed
   solver.cpp
 )
-target_link_libraries(hst_solvers PUBLIC hst_core yaml-cpp PRIVATE PkgConfig::Ipopt NLopt::nlopt)
+target_link_libraries(hst_solvers PUBLIC hst_core PRIVATE PkgConfig::Ipopt NLopt::nlopt)

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <optional>
 
+#include "core/config_error.hpp"
+
 namespace hst {
 namespace {
 
@@ -215,20 +217,28 @@ struct IpoptSolver::Application {
   std::optional<OcpTnlp::Multipliers> previous;  // bound multipliers of the last solve
 };
 
-IpoptSolver::IpoptSolver(IpoptOptions options, const std::string& path)
-    : Solver("ipopt"), options_(std::move(options)), app_(std::make_unique<Application>()) {
+void IpoptOptions::validate() const {
+  if (!(tolerance > 0.0)) throw ConfigError("tolerance", "must be positive");
+  if (!(acceptable_tolerance > 0.0)) throw ConfigError("acceptable_tolerance", "must be positive");
+  if (max_iterations < 1) throw ConfigError("max_iterations", "must be at least 1");
+  if (!(max_cpu_time_s > 0.0)) throw ConfigError("max_cpu_time_s", "must be positive");
+}
+
+IpoptSolver::IpoptSolver(const IpoptOptions& options)
+    : Solver("ipopt", options.initial_guess, options.max_iterations),
+      options_(options),
+      app_(std::make_unique<Application>()) {
+  options_.validate();
   // No console journal unless output is asked for: Ipopt prints nothing else.
   app_->ipopt = new Ipopt::IpoptApplication(options_.print_level > 0);
   app_->ipopt->RethrowNonIpoptException(false);
   Ipopt::OptionsList& list = *app_->ipopt->Options();
-  // `key` is where the value stands in the YAML options.
-  const auto set = [&](const std::string& name, const std::variant<double, int, std::string>& value,
+  // `key` is the option's name in hstbench.
+  const auto set = [&](const std::string& name, const PassThroughValue& value,
                        const std::string& key) {
     const Ipopt::SmartPtr<const Ipopt::RegisteredOption> option =
         app_->ipopt->RegOptions()->GetOption(name);
-    if (!Ipopt::IsValid(option)) {
-      throw ConfigError(path + "." + key, "Ipopt has no option '" + name + "'");
-    }
+    if (!Ipopt::IsValid(option)) throw ConfigError(key, "Ipopt has no option '" + name + "'");
     bool accepted = false;
     switch (option->Type()) {
       case Ipopt::OT_Number:
@@ -249,8 +259,8 @@ IpoptSolver::IpoptSolver(IpoptOptions options, const std::string& path)
         break;
     }
     if (!accepted) {
-      throw ConfigError(path + "." + key, "Ipopt rejected the value for its option '" + name +
-                                              "' (see Ipopt's documentation for type and range)");
+      throw ConfigError(key, "Ipopt rejected the value for its option '" + name +
+                                 "' (see Ipopt's documentation for type and range)");
     }
   };
   set("tol", options_.tolerance, "tolerance");
@@ -258,88 +268,40 @@ IpoptSolver::IpoptSolver(IpoptOptions options, const std::string& path)
   set("max_iter", options_.max_iterations, "max_iterations");
   set("max_cpu_time", options_.max_cpu_time_s, "max_cpu_time_s");
   set("mu_strategy", options_.mu_strategy, "mu_strategy");
-  set("hessian_approximation", options_.hessian, "hessian");
+  set("hessian_approximation", std::string(enum_name(kIpoptHessianNames, options_.hessian)),
+      "hessian");
   set("linear_solver", options_.linear_solver, "linear_solver");
   set("print_level", options_.print_level, "print_level");
   set("sb", std::string("yes"), "ipopt.sb");  // no banner
-  for (const auto& [name, value] : options_.passthrough) set(name, value, "ipopt." + name);
+  for (const auto& [name, value] : options_.ipopt) set(name, value, "ipopt." + name);
   const Ipopt::ApplicationReturnStatus status = app_->ipopt->Initialize();
   if (status != Ipopt::Solve_Succeeded) {
-    throw ConfigError(path,
-                      std::string("Ipopt did not accept the options: ") + status_name(status));
+    throw ConfigError("", std::string("Ipopt did not accept the options: ") + status_name(status));
   }
 }
 
 IpoptSolver::~IpoptSolver() = default;
 
-void IpoptSolver::do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start,
-                           const SolveBudget& budget, SolveResult& result) {
-  const auto start = Clock::now();
+void IpoptSolver::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
   const int n = ocp.num_variables();
-  const Eigen::VectorXd initial = ocp.project(warm_start ? *warm_start : Eigen::VectorXd::Zero(n));
-  result.initial_guess = warm_start ? "warm_start" : "zeros";
   const OcpTnlp::Multipliers* multipliers = nullptr;
-  if (options_.warm_start && warm_start && app_->previous && app_->previous->lower.size() == n) {
+  if (options_.reuse_multipliers && request.start == InitialGuess::kWarmStart && app_->previous &&
+      app_->previous->lower.size() == n) {
     multipliers = &*app_->previous;
   }
   Ipopt::OptionsList& list = *app_->ipopt->Options();
   list.SetStringValue("warm_start_init_point", multipliers ? "yes" : "no");
-  list.SetIntegerValue("max_iter", std::min(options_.max_iterations, budget.max_iterations));
-
-  const auto deadline = std::isfinite(budget.max_wall_time_s)
-                            ? start + std::chrono::duration_cast<Clock::duration>(
-                                          std::chrono::duration<double>(budget.max_wall_time_s))
-                            : Clock::time_point::max();
-  Ipopt::SmartPtr<OcpTnlp> nlp = new OcpTnlp(ocp, initial, multipliers, deadline, result);
+  list.SetIntegerValue("max_iter", request.max_iterations);
+  Ipopt::SmartPtr<OcpTnlp> nlp =
+      new OcpTnlp(ocp, request.initial, multipliers, request.deadline, result);
   const Ipopt::ApplicationReturnStatus status = app_->ipopt->OptimizeTNLP(nlp);
-
   result.status = map_status(status, nlp->deadline_hit);
   result.native_status = static_cast<int>(status);
   result.message = status_name(status);
   if (nlp->started) {
-    result.setup_time_s = std::chrono::duration<double>(nlp->set_up_at - start).count();
+    result.setup_time_s = std::chrono::duration<double>(nlp->set_up_at - request.started).count();
   }
   if (result.u.size() == n) app_->previous = nlp->final_multipliers;
-}
-
-std::unique_ptr<Solver> make_ipopt(YamlMap& options) {
-  IpoptOptions o;
-  o.tolerance = options.get_double("tolerance", o.tolerance);
-  o.acceptable_tolerance = options.get_double("acceptable_tolerance", o.acceptable_tolerance);
-  o.max_iterations = options.get_int("max_iterations", o.max_iterations);
-  if (o.max_iterations < 1) options.fail("max_iterations", "must be at least 1");
-  o.max_cpu_time_s = options.get_double("max_cpu_time_s", o.max_cpu_time_s);
-  o.mu_strategy = options.get_string("mu_strategy", o.mu_strategy);
-  o.hessian = options.get_string("hessian", o.hessian);
-  if (o.hessian != "exact" && o.hessian != "limited-memory") {
-    options.fail("hessian", "expected exact or limited-memory, got '" + o.hessian + "'");
-  }
-  o.warm_start = options.get_bool("warm_start", o.warm_start);
-  o.linear_solver = options.get_string("linear_solver", o.linear_solver);
-  o.print_level = options.get_int("print_level", o.print_level);
-  const YAML::Node extra = options.child("ipopt");
-  if (!extra.IsNull() && !extra.IsMap()) {
-    options.fail("ipopt", "expected a mapping of Ipopt option: value");
-  }
-  if (extra.IsMap()) {
-    for (const auto& entry : extra) {
-      const std::string name = entry.first.Scalar();
-      const YAML::Node& value = entry.second;
-      int integer = 0;
-      double number = 0.0;
-      if (!value.IsScalar()) {
-        options.fail("ipopt", "option '" + name + "' must be a single value");
-      } else if (YAML::convert<int>::decode(value, integer)) {
-        o.passthrough.emplace_back(name, integer);
-      } else if (YAML::convert<double>::decode(value, number)) {  // finite, or an error:
-        o.passthrough.emplace_back(name,
-                                   yaml_to_double(value, options.child_path("ipopt." + name)));
-      } else {
-        o.passthrough.emplace_back(name, value.Scalar());
-      }
-    }
-  }
-  return std::make_unique<IpoptSolver>(o, options.path());
 }
 
 }  // namespace hst

@@ -5,6 +5,9 @@
 #include <nlopt.hpp>
 #include <vector>
 
+#include "core/config_error.hpp"
+#include "core/text.hpp"
+
 namespace hst {
 namespace {
 
@@ -84,32 +87,39 @@ bool needs_more_than_bounds(const std::string& name) {
 
 }  // namespace
 
-NloptSolver::NloptSolver(NloptOptions options, const std::string& path)
-    : Solver("nlopt"), options_(std::move(options)) {
-  algorithm_ = nlopt_algorithm_from_string(options_.algorithm.c_str());
-  if (algorithm_ < 0) {
+void NloptOptions::validate() const {
+  if (nlopt_algorithm_from_string(algorithm.c_str()) < 0) {
     std::vector<std::string> names;
     for (int a = 0; a < NLOPT_NUM_ALGORITHMS; ++a) {
       names.emplace_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(a)));
     }
-    std::string message = "unknown NLopt algorithm '" + options_.algorithm + "'";
-    const std::string suggestion = closest_match(options_.algorithm, names);
+    std::string message = "unknown NLopt algorithm '" + algorithm + "'";
+    const std::string suggestion = closest_match(algorithm, names);
     if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
-    throw ConfigError(path + ".algorithm", message);
+    throw ConfigError("algorithm", message);
   }
-  if (needs_more_than_bounds(options_.algorithm)) {
-    throw ConfigError(path + ".algorithm", "'" + options_.algorithm +
-                                               "' needs a subsidiary optimiser; choose an "
-                                               "algorithm that takes bound constraints directly");
+  if (needs_more_than_bounds(algorithm)) {
+    throw ConfigError("algorithm", "'" + algorithm +
+                                       "' needs a subsidiary optimiser; choose an algorithm that "
+                                       "takes bound constraints directly");
   }
+  for (const auto& [key, value] : {std::pair{"xtol_rel", xtol_rel}, std::pair{"xtol_abs", xtol_abs},
+                                   std::pair{"ftol_rel", ftol_rel}, std::pair{"ftol_abs", ftol_abs},
+                                   std::pair{"maxtime_s", maxtime_s}}) {
+    if (!(value >= 0.0)) throw ConfigError(key, "must not be negative");
+  }
+  if (maxeval < 1) throw ConfigError("maxeval", "must be at least 1");
 }
 
-void NloptSolver::do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start,
-                           const SolveBudget& budget, SolveResult& result) {
-  const int n = ocp.num_variables();
-  const Eigen::VectorXd initial = ocp.project(warm_start ? *warm_start : Eigen::VectorXd::Zero(n));
-  result.initial_guess = warm_start ? "warm_start" : "zeros";
+NloptSolver::NloptSolver(const NloptOptions& options)
+    : Solver("nlopt", options.initial_guess, options.maxeval), options_(options) {
+  options_.validate();
+  algorithm_ = nlopt_algorithm_from_string(options_.algorithm.c_str());
+}
 
+void NloptSolver::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
+  const int n = ocp.num_variables();
+  const Eigen::VectorXd& initial = request.initial;
   nlopt::opt opt(static_cast<nlopt::algorithm>(algorithm_), static_cast<unsigned>(n));
   const auto& lower = ocp.lower_bounds();
   const auto& upper = ocp.upper_bounds();
@@ -125,10 +135,12 @@ void NloptSolver::do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start,
   opt.set_xtol_abs(options_.xtol_abs);
   opt.set_ftol_rel(options_.ftol_rel);
   opt.set_ftol_abs(options_.ftol_abs);
-  opt.set_maxeval(std::min(options_.maxeval, budget.max_iterations));
+  opt.set_maxeval(request.max_iterations);
   double maxtime = options_.maxtime_s;
-  if (std::isfinite(budget.max_wall_time_s)) {
-    maxtime = maxtime > 0.0 ? std::min(maxtime, budget.max_wall_time_s) : budget.max_wall_time_s;
+  if (request.has_deadline()) {
+    // NLopt's clock starts here; what is left of the budget, and never 0 (none).
+    const double left = std::max(request.remaining_s(), 1e-9);
+    maxtime = maxtime > 0.0 ? std::min(maxtime, left) : left;
   }
   opt.set_maxtime(maxtime);
 
@@ -147,25 +159,6 @@ void NloptSolver::do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start,
                        ? result_name(outcome)
                        : std::string(result_name(outcome)) + ": " + result.message;
   result.u = Eigen::Map<const Eigen::VectorXd>(x.data(), n);
-}
-
-std::unique_ptr<Solver> make_nlopt(YamlMap& options) {
-  NloptOptions o;
-  o.algorithm = options.get_string("algorithm", o.algorithm);
-  const auto non_negative = [&](const char* key, double fallback) {
-    const double value = options.get_double(key, fallback);
-    if (value < 0.0) options.fail(key, "must not be negative");
-    return value;
-  };
-  o.xtol_rel = non_negative("xtol_rel", o.xtol_rel);
-  o.xtol_abs = non_negative("xtol_abs", o.xtol_abs);
-  o.ftol_rel = non_negative("ftol_rel", o.ftol_rel);
-  o.ftol_abs = non_negative("ftol_abs", o.ftol_abs);
-  o.maxtime_s = non_negative("maxtime_s", o.maxtime_s);
-  o.maxeval = options.get_int("maxeval", o.maxeval);
-  o.scale_objective = options.get_bool("scale_objective", o.scale_objective);
-  if (o.maxeval < 1) options.fail("maxeval", "must be at least 1");
-  return std::make_unique<NloptSolver>(o, options.path());
 }
 
 }  // namespace hst

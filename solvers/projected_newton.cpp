@@ -1,14 +1,13 @@
 #include "solvers/projected_newton.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
+#include "core/config_error.hpp"
+
 namespace hst {
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 // Inputs are of order one: a step below this changes them by a few ulps only.
 constexpr double kRoundingStep = 8.0 * std::numeric_limits<double>::epsilon();
@@ -47,16 +46,14 @@ class Iteration {
 
   int horizon() const { return workspace_.horizon(); }
 
-  void run(const Ocp& ocp, Eigen::VectorXd& u, const SolveBudget& budget, Clock::time_point start,
-           SolveResult& result) {
+  void run(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
     ocp_ = &ocp;
     const Eigen::VectorXd& lower = ocp_->lower_bounds();
     const Eigen::VectorXd& upper = ocp_->upper_bounds();
-    u_ = u;
+    u_ = request.initial;
     double J = evaluate(u_, true, result);
     bool hessian_at_u = true;  // else H is from the previous point, a short step away
     double hessian_norm = H_.norm();
-    const int max_iterations = std::min(options_.max_iterations, budget.max_iterations);
     // The gradient cannot be computed more exactly than about eps ||H||
     // (inputs are of order one): up to 1e-1 with the paper's torque weights.
     const auto rounding_floor = [&] {
@@ -81,11 +78,11 @@ class Iteration {
         result.message = "non-finite cost or derivatives";
         break;
       }
-      if (result.iterations >= max_iterations) {
+      if (result.iterations >= request.max_iterations) {
         result.status = SolveStatus::kIterationLimit;
         break;
       }
-      if (std::chrono::duration<double>(Clock::now() - start).count() > budget.max_wall_time_s) {
+      if (request.past_deadline()) {
         result.status = SolveStatus::kTimeLimit;
         break;
       }
@@ -173,7 +170,7 @@ class Iteration {
         break;
       }
     }
-    u = u_;
+    result.u = u_;
   }
 
  private:
@@ -363,8 +360,24 @@ struct ProjectedNewton::Storage {
   std::unique_ptr<Iteration<Eigen::Dynamic>> large;
 };
 
-ProjectedNewton::ProjectedNewton(ProjectedNewtonOptions options)
-    : Solver("projected_newton"), options_(options), storage_(std::make_unique<Storage>()) {}
+void ProjectedNewtonOptions::validate() const {
+  if (!(tolerance > 0.0)) throw ConfigError("tolerance", "must be positive");
+  if (max_iterations < 1) throw ConfigError("max_iterations", "must be at least 1");
+  if (!(armijo > 0.0 && armijo < 0.5)) throw ConfigError("armijo", "must lie in (0, 0.5)");
+  if (!(backtracking > 0.0 && backtracking < 1.0)) {
+    throw ConfigError("backtracking", "must lie in (0, 1)");
+  }
+  if (!(active_set_epsilon >= 0.0)) {
+    throw ConfigError("active_set_epsilon", "must not be negative");
+  }
+}
+
+ProjectedNewton::ProjectedNewton(const ProjectedNewtonOptions& options)
+    : Solver("projected_newton", options.initial_guess, options.max_iterations),
+      options_(options),
+      storage_(std::make_unique<Storage>()) {
+  options_.validate();
+}
 
 ProjectedNewton::~ProjectedNewton() = default;
 
@@ -375,39 +388,17 @@ Iteration& storage_for(std::unique_ptr<Iteration>& slot, int horizon,
   return *slot;
 }
 
-void ProjectedNewton::do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start,
-                               const SolveBudget& budget, SolveResult& result) {
-  const auto start = Clock::now();
-  const bool warm = options_.initial_guess == InitialGuess::kWarmStart && warm_start != nullptr;
-  result.u = ocp.project(warm ? *warm_start : Eigen::VectorXd::Zero(ocp.num_variables()));
-  result.initial_guess = warm ? "warm_start" : "zeros";
+void ProjectedNewton::do_solve(const Ocp& ocp, const SolveRequest& request,
+                               SolveResult& result) {
   if (ocp.num_variables() <= kFixedCapacity) {
-    storage_for(storage_->small, ocp.horizon(), options_).run(ocp, result.u, budget, start, result);
+    storage_for(storage_->small, ocp.horizon(), options_).run(ocp, request, result);
   } else {
-    storage_for(storage_->large, ocp.horizon(), options_).run(ocp, result.u, budget, start, result);
+    storage_for(storage_->large, ocp.horizon(), options_).run(ocp, request, result);
   }
   if (result.message.empty()) {
     result.message = std::string(to_string(result.status)) + " after " +
                      std::to_string(result.iterations) + " iterations";
   }
-}
-
-std::unique_ptr<Solver> make_projected_newton(YamlMap& options) {
-  ProjectedNewtonOptions o;
-  o.tolerance = options.get_double("tolerance", o.tolerance);
-  if (o.tolerance <= 0.0) options.fail("tolerance", "must be positive");
-  o.max_iterations = options.get_int("max_iterations", o.max_iterations);
-  if (o.max_iterations < 1) options.fail("max_iterations", "must be at least 1");
-  o.armijo = options.get_double("armijo", o.armijo);
-  if (o.armijo <= 0.0 || o.armijo >= 0.5) options.fail("armijo", "must lie in (0, 0.5)");
-  o.backtracking = options.get_double("backtracking", o.backtracking);
-  if (o.backtracking <= 0.0 || o.backtracking >= 1.0) {
-    options.fail("backtracking", "must lie in (0, 1)");
-  }
-  o.active_set_epsilon = options.get_double("active_set_epsilon", o.active_set_epsilon);
-  if (o.active_set_epsilon < 0.0) options.fail("active_set_epsilon", "must not be negative");
-  o.initial_guess = options.get_enum("initial_guess", kInitialGuessNames, o.initial_guess);
-  return std::make_unique<ProjectedNewton>(o);
 }
 
 }  // namespace hst

@@ -16,37 +16,48 @@
 
 #include <memory>
 
-#include "solvers/coordinate_newton.hpp"
 #include "solvers/solver.hpp"
-#include "config/yaml_map.hpp"
 
 namespace hst {
 
+class ProjectedNewton;
+
 struct ProjectedNewtonOptions {
+  using Solver = ProjectedNewton;
+
   double tolerance = 1e-8;  // on the projected-gradient norm
   int max_iterations = 500;
   double armijo = 1e-4;              // sufficient-decrease fraction
   double backtracking = 0.5;         // step shrink factor in (0, 1)
   double active_set_epsilon = 1e-4;  // Bertsekas' epsilon (upper limit)
   InitialGuess initial_guess = InitialGuess::kWarmStart;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("tolerance", tolerance);
+    v.field("max_iterations", max_iterations);
+    v.field("armijo", armijo);
+    v.field("backtracking", backtracking);
+    v.field("active_set_epsilon", active_set_epsilon);
+    v.field("initial_guess", initial_guess, kInitialGuessNames);
+  }
+  // Throws ConfigError naming the field.
+  void validate() const;
 };
 
 class ProjectedNewton final : public Solver {
  public:
-  explicit ProjectedNewton(ProjectedNewtonOptions options);
+  explicit ProjectedNewton(const ProjectedNewtonOptions& options);
   ~ProjectedNewton() override;
   const ProjectedNewtonOptions& options() const { return options_; }
 
  protected:
-  void do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start, const SolveBudget& budget,
-                SolveResult& result) override;
+  void do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) override;
 
  private:
   ProjectedNewtonOptions options_;
   struct Storage;  // iteration storage, reused while the horizon stays the same
   std::unique_ptr<Storage> storage_;
 };
-
-std::unique_ptr<Solver> make_projected_newton(YamlMap& options);
 
 }  // namespace hst

@@ -1,50 +1,49 @@
 #include "solvers/registry.hpp"
 
-#include <array>
 #include <vector>
 
-#include "solvers/coordinate_newton.hpp"
-#include "solvers/ipopt_solver.hpp"
-#include "solvers/nlopt_solver.hpp"
-#include "solvers/projected_newton.hpp"
-
 namespace hst {
-namespace {
 
-constexpr std::array kSolvers{
-    SolverEntry{"coordinate_newton",
-                "the paper's coordinate-wise Newton-Raphson method (III.B-C, eq. 15-16)",
-                &make_coordinate_newton},
-    SolverEntry{"projected_newton",
-                "projected Newton with the exact Hessian and Armijo search (Bertsekas 1982)",
-                &make_projected_newton},
-    SolverEntry{"ipopt", "Ipopt interior point, exact or limited-memory Hessian", &make_ipopt},
-    SolverEntry{"nlopt", "NLopt, any bound-constrained algorithm by name (option algorithm)",
-                &make_nlopt},
-};
+std::span<const SolverEntry> registered_solvers() {
+  static const std::vector<SolverEntry> entries{
+      {"coordinate_newton",
+       "the paper's coordinate-wise Newton-Raphson method (III.B-C, eq. 15-16)",
+       {},
+       CoordinateNewtonOptions{}},
+      {"projected_newton",
+       "projected Newton with the exact Hessian and Armijo search (Bertsekas 1982)",
+       {},
+       ProjectedNewtonOptions{}},
+      {"ipopt",
+       "Ipopt interior point, exact or limited-memory Hessian",
+       {.reentrant = false},
+       IpoptOptions{}},
+      {"nlopt", "NLopt, any bound-constrained algorithm by name (option algorithm)", {},
+       NloptOptions{}},
+  };
+  return entries;
+}
 
-}  // namespace
-
-std::span<const SolverEntry> registered_solvers() { return kSolvers; }
-
-std::unique_ptr<Solver> make_solver(const std::string& name, const YAML::Node& options,
-                                    const std::string& path, const std::string& name_key) {
-  std::vector<std::string> names;
-  for (const SolverEntry& entry : kSolvers) {
-    if (entry.name == name) {
-      YamlMap reader(options, path + ".options");
-      std::unique_ptr<Solver> solver = entry.make(reader);
-      reader.finish();
-      return solver;
-    }
-    names.emplace_back(entry.name);
+const SolverEntry* find_solver(std::string_view name) {
+  for (const SolverEntry& entry : registered_solvers()) {
+    if (entry.name == name) return &entry;
   }
-  std::string message = "unknown solver '" + name + "'";
-  const std::string suggestion = closest_match(name, names);
-  if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
-  message += "; available:";
-  for (const std::string& n : names) message += " " + n;
-  throw ConfigError(path + "." + name_key, message);
+  return nullptr;
+}
+
+const SolverEntry& solver_entry(const SolverOptions& options) {
+  for (const SolverEntry& entry : registered_solvers()) {
+    if (entry.defaults.index() == options.index()) return entry;
+  }
+  throw std::logic_error("a SolverOptions alternative without a registry entry");
+}
+
+std::unique_ptr<Solver> make_solver(const SolverOptions& options) {
+  return std::visit(
+      [](const auto& o) -> std::unique_ptr<Solver> {
+        return std::make_unique<typename std::decay_t<decltype(o)>::Solver>(o);
+      },
+      options);
 }
 
 }  // namespace hst

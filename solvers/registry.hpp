@@ -1,33 +1,46 @@
-// Solvers by name: a factory per back end that reads (and so validates) its
-// options from a YAML mapping. Unknown names and unknown or ill-typed options
-// are ConfigErrors naming the YAML path.
+// Solvers by name. Each back end is one alternative of SolverOptions (its
+// typed options struct) and one entry here: its name, a summary and what it
+// can do. config/ reads the options from YAML; make_solver builds the solver,
+// validating the options.
 #pragma once
 
 #include <memory>
 #include <span>
-#include <string>
 #include <string_view>
+#include <variant>
 
+#include "solvers/coordinate_newton.hpp"
+#include "solvers/ipopt_solver.hpp"
+#include "solvers/nlopt_solver.hpp"
+#include "solvers/projected_newton.hpp"
 #include "solvers/solver.hpp"
-#include "config/yaml_map.hpp"
 
 namespace hst {
 
-using SolverFactory = std::unique_ptr<Solver> (*)(YamlMap& options);
+using SolverOptions =
+    std::variant<CoordinateNewtonOptions, ProjectedNewtonOptions, IpoptOptions, NloptOptions>;
+
+struct SolverCapabilities {
+  // Two solvers of this kind may solve at the same time in different threads.
+  // Ipopt with MUMPS may not: MUMPS keeps global state.
+  bool reentrant = true;
+};
 
 struct SolverEntry {
   std::string_view name;
   std::string_view summary;
-  SolverFactory make;
+  SolverCapabilities capabilities;
+  SolverOptions defaults;  // the alternative this entry builds, with its defaults
 };
 
 std::span<const SolverEntry> registered_solvers();
 
-// `path` locates the solver's mapping in its file (for messages); its
-// options are read from `options` as `path.options`, and `path.name_key`
-// names the solver.
-std::unique_ptr<Solver> make_solver(const std::string& name, const YAML::Node& options,
-                                    const std::string& path = "solver",
-                                    const std::string& name_key = "name");
+// nullptr for an unknown name.
+const SolverEntry* find_solver(std::string_view name);
+// The entry of the back end these options are for.
+const SolverEntry& solver_entry(const SolverOptions& options);
+
+// Throws ConfigError naming the option when the options are invalid.
+std::unique_ptr<Solver> make_solver(const SolverOptions& options);
 
 }  // namespace hst

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -33,6 +34,17 @@ inline constexpr EnumNames<SolveStatus, 7> kSolveStatusNames{{
 
 inline std::string_view to_string(SolveStatus s) { return enum_name(kSolveStatusNames, s); }
 
+// Where a solve starts. kZeros is the paper's u_opt = 0 (projected onto the
+// box, so u_M starts at eps_M); kWarmStart is the caller's guess (a
+// controller's previous solution, shifted), projected. A solver told to
+// start warm starts from zeros when it is given no guess.
+enum class InitialGuess { kZeros, kWarmStart };
+
+inline constexpr EnumNames<InitialGuess, 2> kInitialGuessNames{
+    {{InitialGuess::kZeros, "zeros"}, {InitialGuess::kWarmStart, "warm_start"}}};
+
+inline std::string_view to_string(InitialGuess g) { return enum_name(kInitialGuessNames, g); }
+
 // A usable answer: converged, or finished as configured.
 inline bool is_success(SolveStatus s) {
   return s == SolveStatus::kConverged || s == SolveStatus::kCompleted;
@@ -46,9 +58,10 @@ struct SolveResult {
   SolveStatus status = SolveStatus::kSolverError;
   int native_status = 0;      // the back end's own return code
   std::string message;        // the back end's own words, or the framework's
-  std::string initial_guess;  // "zeros" (the paper's) or "warm_start"
+  InitialGuess initial_guess = InitialGuess::kZeros;  // the start actually used
 
-  // Measured by the framework at the returned point.
+  // Measured by the framework, at the start and at the returned point.
+  double initial_cost = kNaN;
   double cost = kNaN;
   double max_bound_violation = kNaN;
   double projected_gradient_norm = kNaN;
@@ -61,6 +74,9 @@ struct SolveResult {
   int gradient_evaluations = 0;
   int hessian_evaluations = 0;
   int safeguarded_steps = 0;  // updates where a safeguard replaced the plain step
+
+  // A point a controller can apply: 2N finite inputs with a finite cost.
+  bool has_usable_point() const { return u.size() > 0 && u.allFinite() && std::isfinite(cost); }
 };
 
 }  // namespace hst

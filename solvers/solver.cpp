@@ -1,9 +1,15 @@
 #include "solvers/solver.hpp"
 
-#include <chrono>
+#include <algorithm>
+#include <cmath>
 #include <exception>
 
 namespace hst {
+
+double SolveRequest::remaining_s() const {
+  if (!has_deadline()) return std::numeric_limits<double>::infinity();
+  return std::chrono::duration<double>(deadline - Clock::now()).count();
+}
 
 SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& warm_start,
                           const SolveBudget& budget) {
@@ -21,16 +27,28 @@ SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& 
     return result;
   }
 
-  const auto start = std::chrono::steady_clock::now();
+  SolveRequest request;
+  request.started = SolveRequest::Clock::now();
+  if (std::isfinite(budget.max_wall_time_s)) {
+    request.deadline = request.started + std::chrono::duration_cast<SolveRequest::Clock::duration>(
+                                             std::chrono::duration<double>(budget.max_wall_time_s));
+  }
+  request.max_iterations = std::min(max_iterations_, budget.max_iterations);
+  request.clamped_by_budget = budget.max_iterations < max_iterations_;
+  const bool warm = initial_guess_ == InitialGuess::kWarmStart && warm_start.has_value();
+  request.start = warm ? InitialGuess::kWarmStart : InitialGuess::kZeros;
+  request.initial = ocp.project(warm ? *warm_start : Eigen::VectorXd::Zero(n));
+  result.initial_guess = request.start;
   try {
-    do_solve(ocp, warm_start ? &*warm_start : nullptr, budget, result);
+    do_solve(ocp, request, result);
   } catch (const std::exception& e) {
     result.status = SolveStatus::kSolverError;
     result.message = e.what();
   }
   result.solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::chrono::duration<double>(SolveRequest::Clock::now() - request.started).count();
 
+  result.initial_cost = ocp.cost(request.initial);
   if (result.u.size() != n || !result.u.allFinite()) {
     if (result.status != SolveStatus::kSolverError) {
       result.status = SolveStatus::kNumericalError;

@@ -1,9 +1,12 @@
-// The one interface every optimiser is used through. solve() is non-virtual:
-// it checks the initial guess once, times the back end's do_solve(), and then
-// measures cost, bound violation and projected-gradient norm itself, so that
-// no back end is trusted for the figures that are compared.
+// The one interface every optimiser is used through. solve() is non-virtual
+// (Drake's SolverBase habit): it checks the initial guess and the budget,
+// resolves the start, the iteration limit and the deadline once for every
+// back end, times the back end's do_solve(), and then measures cost, bound
+// violation and projected-gradient norm itself, so that no back end is
+// trusted for the figures that are compared.
 #pragma once
 
+#include <chrono>
 #include <limits>
 #include <optional>
 #include <string>
@@ -19,9 +22,29 @@ struct SolveBudget {
   int max_iterations = std::numeric_limits<int>::max();
 };
 
+// What solve() has resolved for the back end.
+struct SolveRequest {
+  using Clock = std::chrono::steady_clock;
+
+  Eigen::VectorXd initial;  // the start, projected onto the box
+  InitialGuess start = InitialGuess::kZeros;
+  int max_iterations = 1;  // the back end's own limit, clamped by the budget
+  bool clamped_by_budget = false;  // the budget, not the option, set max_iterations
+  Clock::time_point started;
+  Clock::time_point deadline = Clock::time_point::max();  // none: max()
+
+  bool has_deadline() const { return deadline != Clock::time_point::max(); }
+  bool past_deadline() const { return Clock::now() > deadline; }
+  // What is left of the wall-time budget (infinite without one).
+  double remaining_s() const;
+};
+
 class Solver {
  public:
-  explicit Solver(std::string name) : name_(std::move(name)) {}
+  // `initial_guess` and `max_iterations` are the back end's own options: the
+  // start it takes when given a guess, and its iteration limit.
+  Solver(std::string name, InitialGuess initial_guess, int max_iterations)
+      : name_(std::move(name)), initial_guess_(initial_guess), max_iterations_(max_iterations) {}
   virtual ~Solver() = default;
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
@@ -29,17 +52,18 @@ class Solver {
   const std::string& name() const { return name_; }
 
   // `warm_start`, when given, is an initial guess of size 2N (already shifted
-  // by the caller); whether it is used is the solver's option.
+  // by the caller); whether it is used is the solver's initial_guess option.
   SolveResult solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& warm_start = std::nullopt,
                     const SolveBudget& budget = {});
 
  protected:
-  // Fills u, status, native outcome, counts and initial_guess.
-  virtual void do_solve(const Ocp& ocp, const Eigen::VectorXd* warm_start,
-                        const SolveBudget& budget, SolveResult& result) = 0;
+  // Fills u, status, native outcome and counts.
+  virtual void do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) = 0;
 
  private:
   std::string name_;
+  InitialGuess initial_guess_;
+  int max_iterations_;
 };
 
 }  // namespace hst

@@ -14,7 +14,6 @@ hst_test(test_core
 )
 hst_test(test_solvers
   solvers/coordinate_newton_test.cpp
-  solvers/registry_test.cpp
   solvers/solver_comparison_test.cpp
   solvers/back_end_options_test.cpp
   solvers/projected_newton_test.cpp
@@ -32,6 +31,7 @@ hst_test(test_config
   config/instance_file_test.cpp
   config/scenario_file_test.cpp
   config/campaign_file_test.cpp
+  config/solver_options_file_test.cpp
 )
 target_compile_definitions(test_config PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hst_test(test_campaign

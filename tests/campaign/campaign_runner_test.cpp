@@ -126,17 +126,16 @@ TEST(CampaignRunner, TwoShardsMergedEqualTheUnshardedRun) {
 
 class ThrowingSolver final : public Solver {
  public:
-  ThrowingSolver() : Solver("throwing") {}
-  void do_solve(const Ocp&, const Eigen::VectorXd*, const SolveBudget&, SolveResult&) override {
+  ThrowingSolver() : Solver("throwing", InitialGuess::kWarmStart, 1) {}
+  void do_solve(const Ocp&, const SolveRequest&, SolveResult&) override {
     throw std::runtime_error("the back end fell over");
   }
 };
 
 class NanSolver final : public Solver {
  public:
-  NanSolver() : Solver("nan") {}
-  void do_solve(const Ocp& ocp, const Eigen::VectorXd*, const SolveBudget&,
-                SolveResult& result) override {
+  NanSolver() : Solver("nan", InitialGuess::kWarmStart, 1) {}
+  void do_solve(const Ocp& ocp, const SolveRequest&, SolveResult& result) override {
     result.u = Eigen::VectorXd::Constant(ocp.num_variables(), std::nan(""));
     result.status = SolveStatus::kConverged;
   }

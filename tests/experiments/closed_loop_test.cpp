@@ -8,6 +8,7 @@
 
 #include <sstream>
 
+#include "config/solver_options_file.hpp"
 #include "results/run_records.hpp"
 
 namespace hst {
@@ -30,8 +31,7 @@ Scenario scenario_for(Objective objective) {
 Controller controller_for(Objective objective, const char* solver, const char* options) {
   Controller c;
   c.name = solver;
-  c.solver = solver;
-  c.options = YAML::Load(options);
+  c.solver = read_solver_options(solver, YAML::Load(options));
   c.ocp.cost.objective = objective;
   c.ocp.cost.weights = paper_simulation_weights(objective);
   return c;

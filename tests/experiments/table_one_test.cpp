@@ -20,7 +20,8 @@ double rms_error(Discretisation discretisation) {
   scenario.estimator.sigma_dp_Pa = 1e3;
   scenario.estimator.sigma_omega_rad_s = 1e-3;
   Controller controller;
-  controller.name = controller.solver = "projected_newton";
+  controller.name = "projected_newton";
+  controller.solver = ProjectedNewtonOptions{};
   controller.ocp.discretisation = discretisation;
   const auto solver = controller.make_solver();
   const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);

@@ -64,9 +64,8 @@ class Report : public testing::Test {
     options.make_solver = [](const Controller& controller) -> std::unique_ptr<Solver> {
       if (controller.name != "paper") return controller.make_solver();
       struct Throwing final : Solver {
-        Throwing() : Solver("throwing") {}
-        void do_solve(const Ocp&, const Eigen::VectorXd*, const SolveBudget&,
-                      SolveResult&) override {
+        Throwing() : Solver("throwing", InitialGuess::kWarmStart, 1) {}
+        void do_solve(const Ocp&, const SolveRequest&, SolveResult&) override {
           throw std::runtime_error("the back end fell over");
         }
       };

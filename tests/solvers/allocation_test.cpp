@@ -8,7 +8,7 @@
 #include <random>
 
 #include "../core/random_instances.hpp"
-#include "solvers/registry.hpp"
+#include "config/solver_options_file.hpp"
 
 #if !defined(__SANITIZE_ADDRESS__)
 namespace {

@@ -2,12 +2,13 @@
 // algorithm names) and their status mapping, including budgets.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "../core/random_instances.hpp"
 #include "config_errors.hpp"
 #include "solvers/ipopt_solver.hpp"
 #include "solvers/nlopt_solver.hpp"
 #include "solvers/projected_newton.hpp"
-#include "solvers/registry.hpp"
 
 namespace hst {
 namespace {
@@ -24,23 +25,19 @@ TEST(IpoptOptions, AreValidatedAgainstIpopt) {
   expect_error("ipopt", "{max_iterations: 2.5}", "expected an integer");
   expect_error("ipopt", "{hessian: bfgs}", "expected exact or limited-memory");
   expect_error("ipopt", "{mu_strategy: fastest}",
-               "solver.options.mu_strategy: Ipopt rejected the value for its option 'mu_strategy'");
-  expect_error("ipopt", "{tolerance: -1}", "solver.options.tolerance: Ipopt rejected");
+               "solver.options.mu_strategy (line 1): Ipopt rejected the value for its option 'mu_strategy'");
+  expect_error("ipopt", "{tolerance: -1}", "solver.options.tolerance (line 1): must be positive");
   expect_error("ipopt", "{ipopt: {no_such_option: 3}}",
-               "solver.options.ipopt.no_such_option: Ipopt has no option 'no_such_option'");
+               "solver.options.ipopt.no_such_option (line 1): Ipopt has no option 'no_such_option'");
   expect_error("ipopt", "{ipopt: {bound_push: 'far'}}",
-               "solver.options.ipopt.bound_push: Ipopt rejected");
+               "solver.options.ipopt.bound_push (line 1): Ipopt rejected");
   expect_error("ipopt", "{ipopt: {max_iter: 1.5}}",
-               "solver.options.ipopt.max_iter: Ipopt rejected");
-  expect_error("ipopt", "{ipopt: [1]}", "expected a mapping of Ipopt option");
+               "solver.options.ipopt.max_iter (line 1): Ipopt rejected");
+  expect_error("ipopt", "{ipopt: [1]}", "solver.options.ipopt (line 1): expected a mapping of option: value");
   expect_error("ipopt", "{tolerence: 1e-8}", "did you mean 'tolerance'");
-}
-
-TEST(IpoptOptions, PassThroughOptionsAreApplied) {
-  const auto solver = make_solver(
-      "ipopt", YAML::Load("{ipopt: {bound_push: 0.001, max_soc: 2, nlp_scaling_method: none}}"));
-  const auto& ipopt = dynamic_cast<const IpoptSolver&>(*solver);
-  EXPECT_EQ(ipopt.options().passthrough.size(), 3u);
+  // A nested option is reported at its own line.
+  expect_error("ipopt", "tolerance: 1e-8\nipopt:\n  bound_push: far\n",
+               "solver.options.ipopt.bound_push (line 3): Ipopt rejected");
 }
 
 TEST(NloptOptions, AlgorithmsAreCheckedByName) {
@@ -69,6 +66,19 @@ Ocp velocity_instance(int seed) {
   std::mt19937 rng(seed);
   return Ocp(testing_support::operating_point_definition(rng, Objective::kVelocity,
                                                          Discretisation::kHeun, 5));
+}
+
+TEST(IpoptOptions, PassThroughOptionsReachIpopt) {
+  const Ocp ocp = velocity_instance(10);
+  const SolveResult exact = make_solver("ipopt", YAML::Node())->solve(ocp);
+  // Ipopt's own name for the Hessian option, handed through: Ipopt then
+  // never asks for the exact Hessian.
+  const SolveResult quasi_newton =
+      make_solver("ipopt", YAML::Load("{ipopt: {hessian_approximation: limited-memory}}"))
+          ->solve(ocp);
+  ASSERT_TRUE(is_success(exact.status) && is_success(quasi_newton.status));
+  EXPECT_GT(exact.hessian_evaluations, 0);
+  EXPECT_EQ(quasi_newton.hessian_evaluations, 0);
 }
 
 struct BudgetCase {
@@ -128,14 +138,35 @@ TEST(Ipopt, ReportsSetupTimeAndEvaluations) {
   EXPECT_GT(result.iterations, 0);
 }
 
-TEST(Ipopt, WarmStartReusesTheMultipliersOfTheLastSolve) {
-  const Ocp ocp = velocity_instance(15);
-  const auto solver = make_solver("ipopt", YAML::Load("{warm_start: true}"));
-  const SolveResult first = solver->solve(ocp);
-  const SolveResult second = solver->solve(ocp, first.u);
-  ASSERT_TRUE(is_success(second.status)) << second.message;
-  EXPECT_LE(second.iterations, first.iterations);
-  EXPECT_NEAR(second.cost, first.cost, 1e-9 * first.cost);
+// The next sampling step's problem from the last one's solution: with the
+// last solve's bound multipliers (warm_start_init_point) Ipopt takes another
+// path than from its default multipliers, to the same cost. It is not a
+// shorter one here: with Ipopt's default mu_init and bound_push the reused
+// multipliers cost 0 to 4 more iterations on these instances
+// (docs/solvers.md), so the test checks that they reach Ipopt, not a gain.
+TEST(Ipopt, ReuseMultipliersStartsTheNextSolveFromTheLastMultipliers) {
+  int differs = 0;
+  const int instances = 6;
+  for (int seed = 20; seed < 20 + instances; ++seed) {
+    std::mt19937 rng(seed);
+    OcpDefinition d = testing_support::operating_point_definition(rng, Objective::kVelocity,
+                                                                  Discretisation::kHeun, 5);
+    const Ocp now(d);
+    d.reference.array() += 0.5;  // the reference has moved on a little
+    const Ocp next(d);
+    std::array<SolveResult, 2> second;
+    for (const bool reuse : {false, true}) {
+      const auto solver = make_solver(
+          "ipopt", YAML::Load(std::string("{reuse_multipliers: ") + (reuse ? "true" : "false") + "}"));
+      const SolveResult first = solver->solve(now);
+      ASSERT_TRUE(is_success(first.status)) << first.message;
+      second[reuse] = solver->solve(next, first.u);
+      ASSERT_TRUE(is_success(second[reuse].status)) << second[reuse].message;
+    }
+    EXPECT_NEAR(second[1].cost, second[0].cost, 1e-8 * second[0].cost) << "seed " << seed;
+    differs += second[1].iterations != second[0].iterations;
+  }
+  EXPECT_GE(differs, instances / 2);
 }
 
 TEST(Nlopt, OwnEvaluationLimitMapsToTheIterationLimitStatus) {

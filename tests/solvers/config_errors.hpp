@@ -3,7 +3,8 @@
 
 #include <string>
 
-#include "solvers/registry.hpp"
+#include "config/solver_options_file.hpp"
+#include "core/config_error.hpp"
 
 namespace hst::testing_support {
 

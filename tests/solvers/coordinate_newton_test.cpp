@@ -151,8 +151,8 @@ TEST(CoordinateNewton, WarmStartIsUsedOnlyWhenAskedFor) {
   const SolveResult cold = CoordinateNewton({.sweeps = 1}).solve(ocp, guess);
   const SolveResult warm =
       CoordinateNewton({.sweeps = 1, .initial_guess = InitialGuess::kWarmStart}).solve(ocp, guess);
-  EXPECT_EQ(cold.initial_guess, "zeros");
-  EXPECT_EQ(warm.initial_guess, "warm_start");
+  EXPECT_EQ(cold.initial_guess, InitialGuess::kZeros);
+  EXPECT_EQ(warm.initial_guess, InitialGuess::kWarmStart);
   EXPECT_NE(cold.u, warm.u);
 }
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "../core/random_instances.hpp"
-#include "solvers/registry.hpp"
+#include "config/solver_options_file.hpp"
 
 namespace hst::testing_support {
 

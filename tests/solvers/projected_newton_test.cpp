@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "config/instance_file.hpp"
-#include "solvers/registry.hpp"
+#include "config/solver_options_file.hpp"
 
 namespace hst {
 namespace {

@@ -1,10 +1,10 @@
 // Solvers by name from YAML options: unknown names and unknown or ill-typed
 // options are errors that name the YAML path.
-#include "solvers/registry.hpp"
+#include "config/solver_options_file.hpp"
 
 #include <gtest/gtest.h>
 
-#include "config_errors.hpp"
+#include "tests/solvers/config_errors.hpp"
 #include "solvers/coordinate_newton.hpp"
 
 namespace hst {
