@@ -151,7 +151,7 @@ void BM_ClosedLoop60s(benchmark::State& state) {
     result = run_closed_loop(scenario, controller, 1, solver);
     benchmark::DoNotOptimize(result.steps.data());
   }
-  check(result.status == "ok" && result.steps.size() == 1200, state, "run did not finish");
+  check(result.status == RunStatus::kOk && result.steps.size() == 1200, state, "run did not finish");
   double solver_s = 0.0, plant_s = 0.0, estimator_s = 0.0;
   for (const StepRecord& r : result.steps) {
     solver_s += r.solve_time_s;

@@ -1,5 +1,6 @@
 # The campaign runner: thread pool, shards, resume.
 add_library(hst_campaign
   campaign_runner.cpp
+  task_pool.cpp
 )
 target_link_libraries(hst_campaign PUBLIC hst_config hst_results Threads::Threads)

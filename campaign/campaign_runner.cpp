@@ -2,17 +2,17 @@
 
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <iomanip>
 #include <map>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "config/campaign_file.hpp"
 #include "config/problem_set_file.hpp"
 #include "config/solver_options_file.hpp"
+#include "campaign/task_pool.hpp"
 #include "results/results_store.hpp"
+#include "results/schema.hpp"
 #include "results/run_records.hpp"
 #include "core/config_error.hpp"
 
@@ -20,6 +20,7 @@ namespace hst {
 namespace {
 
 namespace fs = std::filesystem;
+namespace key = schema::key;
 using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
 
@@ -27,26 +28,14 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// A unit of work: returns its status ("ok" or a failure), or nullopt when it
-// was interrupted and wrote nothing.
-struct Task {
-  std::string label;
-  std::function<std::optional<std::string>()> run;
-  bool uses_ipopt = false;
-};
-
-// MUMPS, Ipopt's linear solver, is not reentrant (two Ipopt solves in
-// parallel threads abort the process), so tasks that run Ipopt take turns.
-std::mutex ipopt_turn;
-
 class Progress {
  public:
   Progress(const RunOptions& options, int total) : options_(options), total_(total) {}
 
-  void finished(const Task& task, const std::string& status, double seconds) {
+  void finished(const Task& task, RunStatus status, double seconds) {
     const std::lock_guard lock(mutex_);
     ++done_;
-    failed_ += status != "ok";
+    failed_ += status != RunStatus::kOk;
     if (!options_.log) return;
     const double elapsed = seconds_since(start_);
     const double eta = elapsed / done_ * (total_ - done_);
@@ -56,7 +45,7 @@ class Progress {
     if (options_.live_progress) {
       *options_.log << "\r" << line.str() << "   " << std::flush;
     } else {
-      *options_.log << line.str() << ": " << task.label << ": " << status << " (" << std::fixed
+      *options_.log << line.str() << ": " << task.label << ": " << to_string(status) << " (" << std::fixed
                     << std::setprecision(seconds < 10.0 ? 1 : 0) << seconds << " s)\n";
     }
   }
@@ -77,132 +66,121 @@ class Progress {
   const Clock::time_point start_ = Clock::now();
 };
 
-// Runs the tasks on `jobs` threads; returns how many were interrupted.
-int run_tasks(const std::vector<Task>& tasks, int jobs, Progress& progress) {
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> interrupted{0};
-  const auto worker = [&] {
-    for (std::size_t i; (i = next++) < tasks.size();) {
-      std::unique_lock<std::mutex> turn(ipopt_turn, std::defer_lock);
-      if (tasks[i].uses_ipopt) turn.lock();
-      const auto start = Clock::now();
-      const std::optional<std::string> status = tasks[i].run();
-      if (status) {
-        progress.finished(tasks[i], *status, seconds_since(start));
-      } else {
-        ++interrupted;
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (std::thread& t : threads) t.join();
-  return interrupted;
-}
-
 Json record_header(const std::string& id, const Json& definition) {
-  return {{"schema_version", kResultsSchemaVersion}, {"id", id}, {"definition", definition}};
+  return {{key::kSchemaVersion, schema::kVersion}, {key::kId, id}, {key::kDefinition, definition}};
 }
 
-std::optional<std::string> run_closed_loop_task(const ClosedLoopRun& run, const fs::path& folder,
-                                                const RunOptions& options) {
-  Json out = record_header(run.id, run.definition);
+// Records `status` in `out` and returns it.
+RunStatus set_status(Json& out, RunStatus status, const std::string& message) {
+  out[key::kStatus] = to_string(status);
+  out[key::kMessage] = message;
+  return status;
+}
+
+Json resolved_closed_loop(const ClosedLoopRun& run) {
+  namespace r = schema::resolved;
   const OcpDefinition& ocp = run.controller.ocp;
-  out["resolved"] = {{"objective", to_string(run.scenario.objective)},
-                     {"horizon", ocp.horizon},
-                     {"sampling_time_s", ocp.sampling_time_s},
-                     {"discretisation", to_string(ocp.discretisation)},
-                     {"deadline_s", run.controller.deadline_s()},
-                     {"u_M_bounds", {ocp.parameters.eps_M, 1.0}},
-                     {"u_P_bounds", {-1.0, 1.0}},
-                     {"plant_parameters", run.scenario.plant_parameters.name},
-                     {"model_parameters", ocp.parameters.name},
-                     {"solver", to_json(run.controller.solver)}};
+  return {{r::kObjective, to_string(run.scenario.objective)},
+          {r::kHorizon, ocp.horizon},
+          {r::kSamplingTime, ocp.sampling_time_s},
+          {r::kDiscretisation, to_string(ocp.discretisation)},
+          {r::kEstimatorDiscretisation,
+           to_string(run.scenario.estimator_discretisation.value_or(ocp.discretisation))},
+          {r::kDeadline, run.controller.deadline_s()},
+          {r::kUMBounds, {ocp.parameters.eps_M, 1.0}},
+          {r::kUPBounds, {-1.0, 1.0}},
+          {r::kPlantParameters, run.scenario.plant_parameters.name},
+          {r::kModelParameters, ocp.parameters.name},
+          {r::kSolver, to_json(run.controller.solver)}};
+}
+
+std::optional<RunStatus> run_closed_loop_task(const ClosedLoopRun& run, const fs::path& folder,
+                                              const RunOptions& options) {
+  Json out = record_header(run.id, run.definition);
+  out[key::kResolved] = resolved_closed_loop(run);
   const auto start = Clock::now();
+  RunStatus status = RunStatus::kFailed;
   try {
     const auto solver = options.make_solver(run.controller);
     ClosedLoopHooks hooks;
     hooks.stop = options.stop;
     const ClosedLoopResult result =
         run_closed_loop(run.scenario, run.controller, run.seed, *solver, hooks);
-    if (result.status == "cancelled") return std::nullopt;
-    std::string status = result.status, message = result.message;
-    if (status == "ok" && result.unusable_solutions > 0) {
-      status = "solver_failure";
-      message = std::to_string(result.unusable_solutions) +
-                " steps returned no finite solution, the previous input was held (first failure " +
-                result.first_failure + ")";
+    if (result.status == RunStatus::kCancelled) return std::nullopt;
+    if (result.status == RunStatus::kOk && result.unusable_solutions > 0) {
+      status = set_status(out, RunStatus::kSolverFailure,
+                          std::to_string(result.unusable_solutions) +
+                              " steps returned no finite solution, the previous input was held "
+                              "(first failure " +
+                              result.first_failure + ")");
+    } else {
+      status = set_status(out, result.status, result.message);
     }
-    out["status"] = status;
-    out["message"] = message;
-    out["steps"] = result.steps.size();
-    out["solver_failures"] = result.solver_failures;
-    out["first_solver_failure"] = result.first_failure;
-    out["summary"] = to_json(summarise(result, run.scenario, run.controller));
+    out[key::kSteps] = result.steps.size();
+    out[key::kSolverFailures] = result.solver_failures;
+    out[key::kFirstSolverFailure] = result.first_failure;
+    out[key::kSummary] = to_json(summarise(result, run.scenario, run.controller));
     std::ostringstream csv;
     write_trajectory_csv(csv, result);
-    write_file_atomically(folder / "runs" / (run.id + ".csv"), csv.str());
+    write_file_atomically(folder / schema::file::kRuns / (run.id + ".csv"), csv.str());
   } catch (const std::exception& e) {
-    out["status"] = "failed";
-    out["message"] = e.what();
+    status = set_status(out, RunStatus::kFailed, e.what());
   }
-  out["wall_time_s"] = seconds_since(start);
-  write_file_atomically(folder / "runs" / (run.id + ".json"), out.dump(2) + "\n");
-  return out["status"].get<std::string>();
+  out[key::kWallTime] = seconds_since(start);
+  write_file_atomically(folder / schema::file::kRuns / (run.id + ".json"), out.dump(2) + "\n");
+  return status;
 }
 
 fs::path problem_set_file(const fs::path& folder, const std::string& id) {
-  return folder / "problem_sets" / (id + ".json");
+  return folder / schema::file::kProblemSets / (id + ".json");
 }
 
-std::optional<std::string> problem_set_task(const ProblemSetSpec& spec, const fs::path& folder,
-                                            const RunOptions& options) {
+std::optional<RunStatus> problem_set_task(const ProblemSetSpec& spec, const fs::path& folder,
+                                          const RunOptions& options) {
   Json out = record_header(spec.id, spec.definition);
+  RunStatus status = RunStatus::kFailed;
   try {
     const std::optional<ProblemSet> set = spec.file.empty() ? build_problem_set(spec, options.stop)
                                                             : load_problem_set_file(spec.file);
     if (!set) return std::nullopt;
-    out["status"] = "ok";
-    out["problem_set"] = to_json(*set);
+    status = set_status(out, RunStatus::kOk, "");
+    out[key::kProblemSet] = to_json(*set);
   } catch (const std::exception& e) {
-    out["status"] = "failed";
-    out["message"] = e.what();
+    status = set_status(out, RunStatus::kFailed, e.what());
   }
   write_file_atomically(problem_set_file(folder, spec.id), out.dump(1) + "\n");
-  return out["status"].get<std::string>();
+  return status;
 }
 
-std::optional<std::string> open_loop_task(const OpenLoopRun& run, const fs::path& folder,
-                                          const RunOptions& options) {
+std::optional<RunStatus> open_loop_task(const OpenLoopRun& run, const fs::path& folder,
+                                        const RunOptions& options) {
   Json out = record_header(run.id, run.definition);
-  out["resolved"] = {{"solver", to_json(run.controller.solver)}};
+  out[key::kResolved] = {{schema::resolved::kSolver, to_json(run.controller.solver)}};
   const auto start = Clock::now();
+  RunStatus status = RunStatus::kFailed;
   try {
-    const Json stored = read_json_file(problem_set_file(folder, run.problem_set_id));
-    if (stored["status"] != "ok") {
+    const fs::path set_file = problem_set_file(folder, run.problem_set_id);
+    const Json stored = read_json_file(set_file);
+    if (stored[key::kStatus] != schema::status::kOk) {
       throw std::runtime_error("problem set '" + run.problem_set +
-                               "' could not be built: " + stored.value("message", ""));
+                               "' could not be built: " + stored.value(key::kMessage, ""));
     }
-    const ProblemSet set =
-        problem_set_from_json(stored["problem_set"], problem_set_file(folder, run.problem_set_id));
+    const ProblemSet set = problem_set_from_json(stored[key::kProblemSet], set_file);
     const auto rows =
         solve_problem_set(set, run.controller, run.repeats, options.make_solver, options.stop);
     if (!rows) return std::nullopt;
     std::vector<Json> instances;
     for (const OpenLoopRow& row : *rows) instances.push_back(to_json(row));
-    out["status"] = "ok";
-    out["message"] = "";
-    out["instances"] = instances;
-    write_file_atomically(folder / "open_loop" / (run.id + ".csv"), to_csv(instances));
+    status = set_status(out, RunStatus::kOk, "");
+    out[key::kInstances] = instances;
+    write_file_atomically(folder / schema::file::kOpenLoop / (run.id + ".csv"), to_csv(instances));
   } catch (const std::exception& e) {
-    out["status"] = "failed";
-    out["message"] = e.what();
-    out["instances"] = Json::array();
+    status = set_status(out, RunStatus::kFailed, e.what());
+    out[key::kInstances] = Json::array();
   }
-  out["wall_time_s"] = seconds_since(start);
-  write_file_atomically(folder / "open_loop" / (run.id + ".json"), out.dump(1) + "\n");
-  return out["status"].get<std::string>();
+  out[key::kWallTime] = seconds_since(start);
+  write_file_atomically(folder / schema::file::kOpenLoop / (run.id + ".json"), out.dump(1) + "\n");
+  return status;
 }
 
 bool in_shard(std::size_t index, const RunOptions& options) {
@@ -225,7 +203,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
   const fs::path folder = campaign.output_dir;
   outcome.folder = folder;
   const std::string hash = campaign_hash(campaign);
-  const fs::path manifest_file = folder / "manifest.json";
+  const fs::path manifest_file = folder / schema::file::kManifest;
   if (fs::exists(manifest_file)) {
     const Json old = read_json_file(manifest_file);
     if (!options.resume) {
@@ -233,10 +211,10 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
                         "already holds results; pass --resume to continue that campaign, or "
                         "remove the folder");
     }
-    if (old.value("config_hash", "") != hash) {
+    if (old.value(key::kConfigHash, "") != hash) {
       throw ConfigError(folder.string(),
                         "holds the results of a different campaign definition (config hash " +
-                            old.value("config_hash", "?") + ", this file " + hash + ")");
+                            old.value(key::kConfigHash, "?") + ", this file " + hash + ")");
     }
   }
 
@@ -270,12 +248,12 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
   };
   for (const ClosedLoopRun* run : closed) {
     ++outcome.total;
-    if (done(folder / "runs" / (run->id + ".json"))) continue;
+    if (done(folder / schema::file::kRuns / (run->id + ".json"))) continue;
     const std::string label = run->scenario.name + " / " + run->controller.name +
                               (run->variant.empty() ? "" : " [" + run->variant + "]") + " / seed " +
                               std::to_string(run->seed);
     first.push_back({label, [=, &options] { return run_closed_loop_task(*run, folder, options); },
-                     !solver_entry(run->controller.solver).capabilities.reentrant});
+                     solver_entry(run->controller.solver).capabilities.reentrant});
   }
   for (const ProblemSetSpec& spec : campaign.problem_sets) {
     const bool needed = std::any_of(open.begin(), open.end(), [&](const OpenLoopRun* r) {
@@ -286,39 +264,44 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
     if (done(problem_set_file(folder, spec.id))) continue;
     first.push_back({"problem set " + spec.name,
                      [=, &spec, &options] { return problem_set_task(spec, folder, options); },
-                     true});  // the best known costs come from Ipopt
+                     solver_entry(IpoptOptions{}).capabilities.reentrant});  // best known costs
   }
   for (const OpenLoopRun* run : open) {
     ++outcome.total;
-    if (done(folder / "open_loop" / (run->id + ".json"))) continue;
+    if (done(folder / schema::file::kOpenLoop / (run->id + ".json"))) continue;
     second.push_back({"open loop " + run->problem_set + " / " + run->controller.name,
                       [=, &options] { return open_loop_task(*run, folder, options); },
-                      !solver_entry(run->controller.solver).capabilities.reentrant});
+                      solver_entry(run->controller.solver).capabilities.reentrant});
   }
 
-  Json manifest = {{"schema_version", kResultsSchemaVersion},
-                   {"campaign", campaign.name},
-                   {"config_hash", hash},
-                   {"shard", options.shard_count == 1 ? Json(nullptr)
-                                                      : Json({{"index", options.shard_index},
-                                                              {"count", options.shard_count}})},
-                   {"status", "running"},
-                   {"provenance", provenance()},
-                   {"config", campaign.resolved}};
+  Json manifest = {{key::kSchemaVersion, schema::kVersion},
+                   {key::kCampaign, campaign.name},
+                   {key::kConfigHash, hash},
+                   {key::kShard, options.shard_count == 1 ? Json(nullptr)
+                                                          : Json({{"index", options.shard_index},
+                                                                  {"count", options.shard_count}})},
+                   {key::kStatus, schema::status::kRunning},
+                   {key::kProvenance, provenance()},
+                   {key::kConfig, campaign.resolved}};
   write_file_atomically(manifest_file, manifest.dump(2) + "\n");
 
   Progress progress(options, static_cast<int>(first.size() + second.size()));
   const int jobs = std::max(1, options.jobs);
-  int interrupted = run_tasks(first, jobs, progress);
-  if (!(options.stop && options.stop->load())) interrupted += run_tasks(second, jobs, progress);
+  const TaskFinished finished = [&](const Task& task, RunStatus status, double seconds) {
+    progress.finished(task, status, seconds);
+  };
+  int interrupted = run_tasks(first, jobs, finished);
+  if (!(options.stop && options.stop->load())) interrupted += run_tasks(second, jobs, finished);
   progress.end();
   outcome.interrupted = interrupted > 0 || (options.stop && options.stop->load());
   outcome.failed = progress.failed();
   outcome.finished = progress.done();
 
-  manifest["status"] = outcome.interrupted ? "interrupted" : "complete";
-  manifest["finished_at"] = provenance()["date"];
-  manifest["load_average_at_end"] = provenance()["machine"]["load_average_1min"];
+  manifest[key::kStatus] = outcome.interrupted ? schema::status::kInterrupted
+                                                : schema::status::kComplete;
+  const Json end = provenance();
+  manifest[key::kFinishedAt] = end["date"];
+  manifest[key::kLoadAverageAtEnd] = end["machine"]["load_average_1min"];
   write_file_atomically(manifest_file, manifest.dump(2) + "\n");
   write_summaries(folder);
   return outcome;

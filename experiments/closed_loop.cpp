@@ -47,7 +47,7 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
   result.steps.reserve(steps);
   for (int k = 0; k < steps; ++k) {
     if (hooks.stop && hooks.stop->load()) {
-      result.status = "cancelled";
+      result.status = RunStatus::kCancelled;
       result.message = "stopped after " + std::to_string(k) + " steps";
       break;
     }
@@ -60,7 +60,7 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
     d.reference.resize(N);
     for (int i = 0; i < N; ++i) d.reference[i] = scenario.reference.at(t + (i + 1) * Ts);
     if (!d.x0.allFinite() || !std::isfinite(d.exogenous.q_U) || !std::isfinite(d.exogenous.tau_U)) {
-      result.status = "estimator_failure";
+      result.status = RunStatus::kEstimatorFailure;
       result.message = "the UKF estimate is not finite";
       break;
     }
@@ -113,7 +113,7 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
     record.plant_time_s = seconds_since(plant_start);
     if (plant_status != PlantStatus::kOk) {
       result.steps.push_back(record);
-      result.status = std::string(to_string(plant.status()));
+      result.status = run_status(plant.status());
       result.message = plant.message();
       break;
     }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "experiments/controller.hpp"
+#include "experiments/run_status.hpp"
 #include "experiments/scenario.hpp"
 
 namespace hst {
@@ -37,7 +38,7 @@ struct StepRecord {
 
 struct ClosedLoopResult {
   std::vector<StepRecord> steps;
-  std::string status = "ok";  // or the plant's failure
+  RunStatus status = RunStatus::kOk;  // or the estimator's or the plant's failure
   std::string message;
   int solver_failures = 0;     // steps whose solve was not a success
   int unusable_solutions = 0;  // steps whose solution was not finite: the input was held
@@ -45,7 +46,7 @@ struct ClosedLoopResult {
 };
 
 struct ClosedLoopHooks {
-  // When it becomes true the run ends before the next step, status "cancelled".
+  // When it becomes true the run ends before the next step, status kCancelled.
   const std::atomic<bool>* stop = nullptr;
   // Sees each step's OCP and the warm start handed to the solver (harvesting).
   std::function<void(int step, const Ocp& ocp, const std::optional<Eigen::VectorXd>& warm)> on_ocp;

@@ -56,7 +56,7 @@ std::optional<std::vector<ProblemInstance>> harvested_instances(const HarvestedP
     const auto solver = controller.make_solver();
     const ClosedLoopResult result =
         run_closed_loop(scenario, controller, spec.seed, *solver, hooks);
-    if (result.status == "cancelled") return std::nullopt;
+    if (result.status == RunStatus::kCancelled) return std::nullopt;
   }
   return instances;
 }

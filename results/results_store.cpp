@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "results/metrics.hpp"
+#include "results/schema.hpp"
 #include "core/config_error.hpp"
 
 #ifndef HST_GIT_COMMIT
@@ -29,6 +30,7 @@ namespace hst {
 namespace {
 
 namespace fs = std::filesystem;
+namespace key = schema::key;
 using Json = nlohmann::ordered_json;
 
 std::string csv_field(const Json& value) {
@@ -68,58 +70,56 @@ std::vector<fs::path> files_in(const fs::path& dir, const std::string& extension
 
 // One flat row per closed-loop run.
 Json summary_row(const Json& run) {
-  const Json& d = run["definition"];
-  Json row = {{"id", run["id"]},
+  const Json& d = run[key::kDefinition];
+  Json row = {{key::kId, run[key::kId]},
               {"experiment", d["experiment"]},
               {"scenario", d["scenario"]["name"]},
               {"controller", d["controller"]["name"]},
               {"variant", d["variant"]},
               {"solver", d["controller"]["solver"]},
               {"seed", d["seed"]},
-              {"status", run["status"]},
-              {"message", run["message"]},
-              {"steps", run.value("steps", 0)}};
-  const Json& s = run.contains("summary") ? run["summary"] : Json::object();
-  for (const char* key :
-       {"rms_error", "max_error", "integral_abs_error", "rms_error_settled", "max_error_settled",
-        "max_bound_violation", "solve_time_median_s", "solve_time_p99_s", "solve_time_max_s",
-        "deadline_misses", "negative_criterion_fraction"}) {
-    row[key] = s.contains(key) ? s[key] : Json(nullptr);
+              {key::kStatus, run[key::kStatus]},
+              {key::kMessage, run[key::kMessage]},
+              {key::kSteps, run.value(key::kSteps, 0)}};
+  const Json& s = run.contains(key::kSummary) ? run[key::kSummary] : Json::object();
+  for (const char* metric : schema::summary::kMetrics) {
+    row[metric] = s.contains(metric) ? s[metric] : Json(nullptr);
   }
-  for (const char* key : {"alpha_M", "alpha_P", "dp_Pa", "omega_M_rad_s", "q_U_m3_s", "tau_U_Nm"}) {
-    const bool has = s.contains("estimation_rms_error");
-    row[std::string("estimation_rms_") + key] =
-        has ? s["estimation_rms_error"][key] : Json(nullptr);
+  const char* estimation = schema::summary::kEstimationRmsError;
+  for (const char* state : schema::summary::kEstimatedStates) {
+    row[std::string("estimation_rms_") + state] =
+        s.contains(estimation) ? s[estimation][state] : Json(nullptr);
   }
-  row["solver_failures"] = run.value("solver_failures", 0);
-  row["wall_time_s"] = run.value("wall_time_s", 0.0);
+  row[key::kSolverFailures] = run.value(key::kSolverFailures, 0);
+  row[key::kWallTime] = run.value(key::kWallTime, 0.0);
   return row;
 }
 
 void write_open_loop_summaries(const fs::path& dir) {
   // (problem set, start) -> controller -> instance -> row
   std::map<std::pair<std::string, std::string>, std::map<std::string, std::map<int, Json>>> table;
-  for (const fs::path& file : files_in(dir / "open_loop", ".json")) {
+  namespace col = schema::open_loop;
+  for (const fs::path& file : files_in(dir / schema::file::kOpenLoop, ".json")) {
     const Json run = read_json_file(file);
-    const std::string set = run["definition"]["problem_set"];
-    const std::string controller = run["definition"]["controller"]["name"];
-    for (const Json& row : run["instances"]) {
-      table[{set, row["start"]}][controller][row["instance"].get<int>()] = row;
+    const std::string set = run[key::kDefinition][col::kProblemSet];
+    const std::string controller = run[key::kDefinition][col::kController]["name"];
+    for (const Json& row : run[key::kInstances]) {
+      table[{set, row[col::kStart]}][controller][row[col::kInstance].get<int>()] = row;
     }
   }
   std::vector<Json> summary, ratios;
   for (const auto& [key, by_controller] : table) {
     const auto& [set, start] = key;
-    for (const ToleranceProfile& profile : tolerance_profiles()) {
+    for (const schema::ToleranceProfile& profile : schema::kToleranceProfiles) {
       const auto solved = [&](const Json& row) {
-        return row["success"].get<bool>() && row["suboptimality"].is_number() &&
-               row["suboptimality"].get<double>() <= profile.max_suboptimality;
+        return row[col::kSuccess].get<bool>() && row[col::kSuboptimality].is_number() &&
+               row[col::kSuboptimality].get<double>() <= profile.max_suboptimality;
       };
       std::map<int, double> best_time;
       for (const auto& [controller, rows] : by_controller) {
         for (const auto& [instance, row] : rows) {
           if (!solved(row)) continue;
-          const double t = row["median_time_s"];
+          const double t = row[col::kMedianTime];
           auto [it, inserted] = best_time.emplace(instance, t);
           if (!inserted) it->second = std::min(it->second, t);
         }
@@ -129,37 +129,37 @@ void write_open_loop_summaries(const fs::path& dir) {
         std::vector<double> times;
         double Ts = 0.0;
         for (const auto& [instance, row] : rows) {
-          Ts = row["sampling_time_s"];
+          Ts = row[col::kSamplingTime];
           const bool ok = solved(row);
           successes += ok;
           // A failure costs the whole sampling interval: the step is lost.
-          times.push_back(ok ? row["median_time_s"].get<double>() : Ts);
+          const double time = row[col::kMedianTime].get<double>();
+          times.push_back(ok ? time : Ts);
           const auto best = best_time.find(instance);
-          ratios.push_back({{"problem_set", set},
-                            {"start", start},
-                            {"profile", profile.name},
-                            {"controller", controller},
-                            {"instance", instance},
-                            {"ratio", ok ? Json(row["median_time_s"].get<double>() / best->second)
-                                         : Json(nullptr)}});
+          ratios.push_back({{col::kProblemSet, set},
+                            {col::kStart, start},
+                            {col::kProfile, profile.name},
+                            {col::kController, controller},
+                            {col::kInstance, instance},
+                            {col::kRatio, ok ? Json(time / best->second) : Json(nullptr)}});
         }
         const double n = static_cast<double>(rows.size());
-        summary.push_back(
-            {{"problem_set", set},
-             {"start", start},
-             {"profile", profile.name},
-             {"max_suboptimality", profile.max_suboptimality},
-             {"controller", controller},
-             {"instances", rows.size()},
-             {"successes", successes},
-             {"success_rate", successes / n},
-             {"shift_s", 1e-4 * Ts},
-             {"shifted_geometric_mean_time_s", shifted_geometric_mean(times, 1e-4 * Ts)}});
+        const double shift = schema::kGeometricMeanShiftPerSamplingTime * Ts;
+        summary.push_back({{col::kProblemSet, set},
+                           {col::kStart, start},
+                           {col::kProfile, profile.name},
+                           {col::kMaxSuboptimality, profile.max_suboptimality},
+                           {col::kController, controller},
+                           {col::kInstances, rows.size()},
+                           {col::kSuccesses, successes},
+                           {col::kSuccessRate, successes / n},
+                           {col::kShift, shift},
+                           {col::kShiftedGeometricMean, shifted_geometric_mean(times, shift)}});
       }
     }
   }
-  write_file_atomically(dir / "open_loop_summary.csv", to_csv(summary));
-  write_file_atomically(dir / "performance_ratios.csv", to_csv(ratios));
+  write_file_atomically(dir / schema::file::kOpenLoopSummary, to_csv(summary));
+  write_file_atomically(dir / schema::file::kPerformanceRatios, to_csv(ratios));
 }
 
 }  // namespace
@@ -234,10 +234,10 @@ Json read_json_file(const fs::path& path) {
 
 void write_summaries(const fs::path& dir) {
   std::vector<Json> rows;
-  for (const fs::path& file : files_in(dir / "runs", ".json")) {
+  for (const fs::path& file : files_in(dir / schema::file::kRuns, ".json")) {
     rows.push_back(summary_row(read_json_file(file)));
   }
-  write_file_atomically(dir / "summary.csv", to_csv(rows));
+  write_file_atomically(dir / schema::file::kSummary, to_csv(rows));
   write_open_loop_summaries(dir);
 }
 
@@ -246,22 +246,22 @@ void merge_results(const std::vector<fs::path>& shards, const fs::path& out) {
   Json manifest;
   Json shard_list = Json::array();
   for (const fs::path& shard : shards) {
-    const Json m = read_json_file(shard / "manifest.json");
+    const Json m = read_json_file(shard / schema::file::kManifest);
     if (manifest.is_null()) {
       manifest = m;
-    } else if (m["config_hash"] != manifest["config_hash"]) {
+    } else if (m[key::kConfigHash] != manifest[key::kConfigHash]) {
       throw ConfigError(shard.string(), "is a shard of another campaign (config hash " +
-                                            m["config_hash"].get<std::string>() + ", expected " +
-                                            manifest["config_hash"].get<std::string>() + ")");
+                                            m[key::kConfigHash].get<std::string>() + ", expected " +
+                                            manifest[key::kConfigHash].get<std::string>() + ")");
     }
-    shard_list.push_back({{"folder", shard.string()}, {"shard", m["shard"]}});
-    for (const char* sub : {"runs", "problem_sets", "open_loop"}) {
+    shard_list.push_back({{"folder", shard.string()}, {key::kShard, m[key::kShard]}});
+    for (const char* sub : {schema::file::kRuns, schema::file::kProblemSets, schema::file::kOpenLoop}) {
       if (!fs::is_directory(shard / sub)) continue;
       for (const auto& entry : fs::directory_iterator(shard / sub)) {
         const fs::path target = out / sub / entry.path().filename();
         std::ifstream in(entry.path(), std::ios::binary);
         const std::string content{std::istreambuf_iterator<char>(in), {}};
-        if (fs::exists(target) && sub != std::string("problem_sets")) {
+        if (fs::exists(target) && sub != std::string(schema::file::kProblemSets)) {
           std::ifstream old(target, std::ios::binary);
           const std::string existing{std::istreambuf_iterator<char>(old), {}};
           if (existing != content) {
@@ -272,9 +272,9 @@ void merge_results(const std::vector<fs::path>& shards, const fs::path& out) {
       }
     }
   }
-  manifest["shard"] = nullptr;
-  manifest["merged_from"] = shard_list;
-  write_file_atomically(out / "manifest.json", manifest.dump(2) + "\n");
+  manifest[key::kShard] = nullptr;
+  manifest[key::kMergedFrom] = shard_list;
+  write_file_atomically(out / schema::file::kManifest, manifest.dump(2) + "\n");
   write_summaries(out);
 }
 

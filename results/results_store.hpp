@@ -1,4 +1,4 @@
-// The results folder (docs/results.md, schema version kResultsSchemaVersion):
+// The results folder (docs/results.md, names in results/schema.hpp):
 // manifest.json, runs/<id>.json and .csv, problem_sets/<id>.json,
 // open_loop/<id>.json and .csv, and the flat summaries rebuilt from them.
 // Every file is written atomically (a temporary file, then rename), so an
@@ -11,8 +11,6 @@
 #include <vector>
 
 namespace hst {
-
-inline constexpr int kResultsSchemaVersion = 1;
 
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
 

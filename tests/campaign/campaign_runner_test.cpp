@@ -13,6 +13,7 @@
 
 #include "config/problem_set_file.hpp"
 #include "results/results_store.hpp"
+#include "results/schema.hpp"
 #include "core/config_error.hpp"
 #include "tests/campaign/small_campaign.hpp"
 #include "tests/temp_file.hpp"
@@ -182,7 +183,7 @@ TEST(CampaignRunner, EveryFileParsesBackWithTheDocumentedFields) {
   run_campaign(c, {.jobs = 2});
   const fs::path out = c.output_dir;
   const Json manifest = read_json_file(out / "manifest.json");
-  EXPECT_EQ(manifest["schema_version"], kResultsSchemaVersion);
+  EXPECT_EQ(manifest["schema_version"], schema::kVersion);
   EXPECT_EQ(manifest["campaign"], "small");
   EXPECT_EQ(manifest["status"], "complete");
   for (const char* key : {"ipopt", "nlopt", "sundials", "eigen"}) {
@@ -196,7 +197,7 @@ TEST(CampaignRunner, EveryFileParsesBackWithTheDocumentedFields) {
 
   for (const ClosedLoopRun& run : c.closed_loop) {
     const Json record = read_json_file(out / "runs" / (run.id + ".json"));
-    EXPECT_EQ(record["schema_version"], kResultsSchemaVersion);
+    EXPECT_EQ(record["schema_version"], schema::kVersion);
     EXPECT_EQ(record["id"], run.id);
     EXPECT_EQ(record["definition"]["seed"], run.seed);
     EXPECT_EQ(record["steps"], 10);

@@ -55,7 +55,7 @@ TEST_P(ClosedLoop, TracksWithinItsBoundAndKeepsInputsFeasible) {
   const Controller controller = controller_for(c.objective, c.solver, c.options);
   const auto solver = controller.make_solver();
   const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
-  ASSERT_EQ(result.status, "ok") << result.message;
+  ASSERT_EQ(result.status, RunStatus::kOk) << result.message;
   ASSERT_EQ(result.steps.size(), 120u);
   const ClosedLoopSummary summary = summarise(result, scenario, controller);
   EXPECT_LT(summary.rms_error_settled, c.rms_bound);
@@ -144,7 +144,7 @@ TEST(ClosedLoop, PlantFailureEndsTheRunWithItsStatusAndTheData) {
   const Controller controller = controller_for(Objective::kVelocity, "coordinate_newton", "{}");
   const auto solver = controller.make_solver();
   const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
-  EXPECT_EQ(result.status, "too_much_work");
+  EXPECT_EQ(result.status, RunStatus::kTooMuchWork);
   EXPECT_FALSE(result.message.empty());
   EXPECT_EQ(result.steps.size(), 1u);
 }

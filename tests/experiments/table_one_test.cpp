@@ -25,7 +25,7 @@ double rms_error(Discretisation discretisation) {
   controller.ocp.discretisation = discretisation;
   const auto solver = controller.make_solver();
   const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
-  EXPECT_EQ(result.status, "ok") << result.message;
+  EXPECT_EQ(result.status, RunStatus::kOk) << result.message;
   return summarise(result, scenario, controller).rms_error;
 }
 
