@@ -11,6 +11,7 @@
 
 #include "reports/gnuplot.hpp"
 #include "reports/results_folder.hpp"
+#include "results/schema.hpp"
 
 namespace hst::report {
 namespace {
@@ -60,6 +61,7 @@ std::string fmt_time(double seconds) {
 }
 
 double number(const Json& value) { return value.is_number() ? value.get<double>() : std::nan(""); }
+
 
 double mean(const std::vector<double>& values) {
   double sum = 0.0;
@@ -149,12 +151,18 @@ void add_figure(Context& c, const std::string& name, const std::string& script, 
   c.doc.figure(svg, c.figure_link + "/" + name + ".svg", caption);
 }
 
-std::string summary_text(const ClosedLoopRecord& run, const char* key) {
-  return fmt(number(run.record["summary"][key]));
+double summary_number(const ClosedLoopRecord& run, const char* key) {
+  return number(at(at(run.record, schema::key::kSummary), key));
 }
 
-double summary_number(const ClosedLoopRecord& run, const char* key) {
-  return run.record.contains("summary") ? number(run.record["summary"][key]) : std::nan("");
+std::string summary_text(const ClosedLoopRecord& run, const char* key) {
+  return fmt(summary_number(run, key));
+}
+
+// A number of the run's resolved block (NaN for a run file without one).
+double resolved_number(const ClosedLoopRecord& run, const char* key, std::size_t index = 0) {
+  const Json& value = at(at(run.record, schema::key::kResolved), key);
+  return number(value.is_array() && index < value.size() ? value[index] : value);
 }
 
 std::vector<std::string> scenarios_of(const ResultsFolder& r) {
@@ -171,30 +179,31 @@ std::vector<std::string> scenarios_of(const ResultsFolder& r) {
 
 void header(Context& c) {
   const Json& m = c.results.manifest;
-  const Json& p = m["provenance"];
+  const Json& p = at(m, "provenance");
   c.doc.section("header", "Campaign");
   std::set<std::string> parameter_sets;
   for (const ClosedLoopRecord& run : c.results.runs) {
-    if (!run.record.contains("resolved")) continue;
-    parameter_sets.insert("plant " + json_text(run.record["resolved"]["plant_parameters"]));
-    parameter_sets.insert("model " + json_text(run.record["resolved"]["model_parameters"]));
+    const Json& resolved = at(run.record, schema::key::kResolved);
+    if (resolved.is_null()) continue;
+    parameter_sets.insert("plant " + json_text(at(resolved, schema::resolved::kPlantParameters)));
+    parameter_sets.insert("model " + json_text(at(resolved, schema::resolved::kModelParameters)));
   }
   std::string sets;
   for (const std::string& s : parameter_sets) sets += (sets.empty() ? "" : ", ") + s;
-  const Json& v = p["versions"];
-  const Json& machine = p["machine"];
+  const Json& v = at(p, "versions");
+  const Json& machine = at(p, "machine");
   c.doc.table({"", ""},
-              {{"campaign", json_text(m["campaign"])},
-               {"status", json_text(m["status"])},
-               {"date", json_text(p["date"])},
-               {"git commit", json_text(p["git_commit"])},
-               {"build", json_text(p["build_type"]) + ", " + json_text(p["compiler"])},
-               {"machine", json_text(machine["cpu_model"]) + ", " + json_text(machine["cores"]) +
-                               " cores, load average " + fmt(number(machine["load_average_1min"])) +
-                               " at start, " + fmt(number(m["load_average_at_end"])) + " at end"},
-               {"libraries", "Ipopt " + json_text(v["ipopt"]) + ", NLopt " + json_text(v["nlopt"]) +
-                                 ", SUNDIALS " + json_text(v["sundials"]) + ", Eigen " +
-                                 json_text(v["eigen"])},
+              {{"campaign", json_text(at(m, "campaign"))},
+               {"status", json_text(at(m, "status"))},
+               {"date", json_text(at(p, "date"))},
+               {"git commit", json_text(at(p, "git_commit"))},
+               {"build", json_text(at(p, "build_type")) + ", " + json_text(at(p, "compiler"))},
+               {"machine", json_text(at(machine, "cpu_model")) + ", " + json_text(at(machine, "cores")) +
+                               " cores, load average " + fmt(number(at(machine, "load_average_1min"))) +
+                               " at start, " + fmt(number(at(m, "load_average_at_end"))) + " at end"},
+               {"libraries", "Ipopt " + json_text(at(v, "ipopt")) + ", NLopt " + json_text(at(v, "nlopt")) +
+                                 ", SUNDIALS " + json_text(at(v, "sundials")) + ", Eigen " +
+                                 json_text(at(v, "eigen"))},
                {"parameter sets", sets.empty() ? "n/a" : sets},
                {"results", c.results.path.string()}});
   c.doc.note(
@@ -238,15 +247,14 @@ void recommendation(Context& c) {
       std::vector<double> rms, max_error, median, p99;
       for (const ClosedLoopRecord* run : runs) {
         ++k.runs;
-        k.not_ok += run->status != "ok";
-        rms.push_back(summary_number(*run, "rms_error_settled"));
-        max_error.push_back(summary_number(*run, "max_error"));
-        median.push_back(summary_number(*run, "solve_time_median_s"));
-        p99.push_back(summary_number(*run, "solve_time_p99_s"));
-        k.misses += static_cast<int>(std::max(0.0, summary_number(*run, "deadline_misses")));
-        k.deadline_s = run->record.contains("resolved")
-                           ? number(run->record["resolved"]["deadline_s"])
-                           : std::nan("");
+        k.not_ok += run->status != schema::status::kOk;
+        rms.push_back(summary_number(*run, schema::summary::kRmsErrorSettled));
+        max_error.push_back(summary_number(*run, schema::summary::kMaxError));
+        median.push_back(summary_number(*run, schema::summary::kSolveTimeMedian));
+        p99.push_back(summary_number(*run, schema::summary::kSolveTimeP99));
+        k.misses += static_cast<int>(
+            std::max(0.0, summary_number(*run, schema::summary::kDeadlineMisses)));
+        k.deadline_s = resolved_number(*run, schema::resolved::kDeadline);
       }
       k.rms_settled = mean(rms);
       k.max_error = mean(max_error);
@@ -339,22 +347,24 @@ void closed_loop_figures(Context& c) {
     bool varying = false;
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const Table& t = runs[k]->trajectory;
-      const auto time = t.numbers("t_s"), ref = t.numbers("reference"), y = t.numbers("output");
-      const auto S = t.numbers("stability_criterion");
+      namespace col = schema::trajectory;
+      const auto time = t.numbers(col::kTime), ref = t.numbers(col::kReference),
+                 y = t.numbers(col::kOutput);
+      const auto S = t.numbers(col::kStabilityCriterion);
       std::vector<double> e(y.size()), magnitude(S.size()), positive(S.size()), bar(y.size());
       for (std::size_t i = 0; i < y.size(); ++i) e[i] = y[i] - ref[i];
       for (std::size_t i = 0; i < S.size(); ++i) {
         magnitude[i] = S[i] != 0.0 ? std::abs(S[i]) : std::nan("");
         positive[i] = S[i] > 0.0 ? S[i] : std::nan("");
       }
-      const auto dp = t.numbers("dp_Pa");
+      const auto dp = t.numbers(col::kPressure);
       for (std::size_t i = 0; i < dp.size(); ++i) bar[i] = dp[i] * 1e-5;
       const std::string name = "run" + std::to_string(k);
       script +=
           data_block_text({name,
-                           {time, ref, y, e, t.numbers("alpha_M"), t.numbers("alpha_P"),
-                            t.numbers("u_M"), t.numbers("u_P"), magnitude, positive,
-                            t.numbers("pump_speed_rad_s"), t.numbers("load_torque_Nm"), bar}});
+                           {time, ref, y, e, t.numbers(col::kAlphaM), t.numbers(col::kAlphaP),
+                            t.numbers(col::kUM), t.numbers(col::kUP), magnitude, positive,
+                            t.numbers(col::kPumpSpeed), t.numbers(col::kLoadTorque), bar}});
       const std::string label = title(runs[k]->label());
       const std::string style = " with lines lw 1.2 lc " + std::to_string(k + 1);
       output.push_back("$" + name + " using 1:3" + style + label);
@@ -365,13 +375,12 @@ void closed_loop_figures(Context& c) {
       criterion_positive.push_back("$" + name + " using 1:10 with points pt 7 ps 0.4 lc rgb 'red'" +
                                    (k == 0 ? title("S > 0 (criterion not met)") : " notitle"));
       pressure.push_back("$" + name + " using 1:13" + style + label);
-      const auto pump = t.numbers("pump_speed_rad_s"), load = t.numbers("load_torque_Nm");
+      const auto pump = t.numbers(col::kPumpSpeed), load = t.numbers(col::kLoadTorque);
       for (std::size_t i = 1; i < pump.size(); ++i) {
         varying = varying || pump[i] != pump[0] || load[i] != load[0];
       }
-      if (runs[k]->record.contains("resolved")) {
-        eps_M = number(runs[k]->record["resolved"]["u_M_bounds"][0]);
-      }
+      const double lower_u_M = resolved_number(*runs[k], schema::resolved::kUMBounds, 0);
+      if (std::isfinite(lower_u_M)) eps_M = lower_u_M;
     }
     const std::string bound = " with lines dt 2 lc rgb 'gray40'";
     script += "set multiplot layout 3,2 title " + gnuplot_quote(scenario) + "\n";
@@ -411,13 +420,14 @@ void closed_loop_figures(Context& c) {
   // The numbers behind the figures, every run.
   Rows rows;
   for (const ClosedLoopRecord& run : c.results.runs) {
-    if (!run.record.contains("summary")) continue;
-    const Json& e = run.record["summary"]["estimation_rms_error"];
+    namespace k = schema::summary;
+    if (!run.record.contains(schema::key::kSummary)) continue;
+    const Json& e = at(at(run.record, schema::key::kSummary), k::kEstimationRmsError);
     rows.push_back({run.scenario, run.label(), std::to_string(run.seed), run.status,
-                    summary_text(run, "rms_error"), summary_text(run, "rms_error_settled"),
-                    summary_text(run, "max_error"), summary_text(run, "integral_abs_error"),
-                    summary_text(run, "negative_criterion_fraction"),
-                    fmt(number(e["omega_M_rad_s"])), fmt(number(e["tau_U_Nm"]))});
+                    summary_text(run, k::kRmsError), summary_text(run, k::kRmsErrorSettled),
+                    summary_text(run, k::kMaxError), summary_text(run, k::kIntegralAbsError),
+                    summary_text(run, k::kNegativeCriterionFraction),
+                    fmt(number(at(e, k::kEstimatedStates[3]))), fmt(number(at(e, k::kEstimatedStates[5])))});
   }
   c.doc.subsection("Tracking, criterion and estimation, every run");
   c.doc.table({"scenario", "controller", "seed", "status", "RMS error", "RMS settled", "max error",
@@ -433,12 +443,10 @@ void timing(Context& c) {
   std::set<double> deadlines;                        // the sampling time or the budgets
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (!run.variant.empty()) continue;
-    for (double t : run.trajectory.numbers("solve_time_s")) {
+    for (double t : run.trajectory.numbers(schema::trajectory::kSolveTime)) {
       if (std::isfinite(t) && t > 0.0) times[run.controller].push_back(t);
     }
-    if (run.record.contains("resolved")) {
-      deadlines.insert(number(run.record["resolved"]["deadline_s"]));
-    }
+    deadlines.insert(resolved_number(run, schema::resolved::kDeadline));
   }
   if (times.empty()) {
     c.doc.paragraph("No per-step solve times in this folder.");
@@ -464,9 +472,10 @@ void timing(Context& c) {
     const std::string name = "cdf" + std::to_string(k++);
     script += data_block_text({name, {x, y}});
     curves.push_back("$" + name + " using 1:2 with steps lw 1.5" + title(controller));
-    rows.push_back({controller, std::to_string(n), fmt_time(values[n / 2]),
-                    fmt_time(values[static_cast<std::size_t>(0.99 * (n - 1))]),
-                    fmt_time(values.back())});
+    rows.push_back({controller, std::to_string(n),
+                    fmt_time(schema::quantile_of_sorted(values, 0.5)),
+                    fmt_time(schema::quantile_of_sorted(values, 0.99)),
+                    fmt_time(schema::quantile_of_sorted(values, 1.0))});
   }
   for (double deadline : deadlines) {
     if (!std::isfinite(deadline)) continue;
@@ -485,8 +494,10 @@ void timing(Context& c) {
   std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> points;
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (!run.record.contains("summary")) continue;
-    points[run.controller].first.push_back(summary_number(run, "solve_time_median_s"));
-    points[run.controller].second.push_back(summary_number(run, "rms_error_settled"));
+    points[run.controller].first.push_back(
+        summary_number(run, schema::summary::kSolveTimeMedian));
+    points[run.controller].second.push_back(
+        summary_number(run, schema::summary::kRmsErrorSettled));
   }
   std::string pareto =
       "set termoption noenhanced\nset grid\nset key below\nset logscale xy\n"
@@ -523,10 +534,11 @@ void open_loop(Context& c) {
       "tolerance (high 1e-9, medium 1e-6, low 1e-3). Shifted geometric mean of the median solve "
       "time, with failures counted as a whole sampling time and a shift of 1e-4 of the sampling "
       "time.");
-  const auto set = s.texts("problem_set"), start = s.texts("start"), profile = s.texts("profile"),
-             controller = s.texts("controller");
-  const auto rate = s.numbers("success_rate"), sgm = s.numbers("shifted_geometric_mean_time_s"),
-             instances = s.numbers("instances");
+  namespace col = schema::open_loop;
+  const auto set = s.texts(col::kProblemSet), start = s.texts(col::kStart),
+             profile = s.texts(col::kProfile), controller = s.texts(col::kController);
+  const auto rate = s.numbers(col::kSuccessRate), sgm = s.numbers(col::kShiftedGeometricMean),
+             instances = s.numbers(col::kInstances);
   std::map<std::vector<std::string>, std::map<std::string, std::pair<double, double>>> table;
   for (std::size_t i = 0; i < s.size(); ++i) {
     table[{set[i], start[i], controller[i], fmt(instances[i])}][profile[i]] = {rate[i], sgm[i]};
@@ -534,8 +546,8 @@ void open_loop(Context& c) {
   Rows success, speed;
   for (const auto& [key, by_profile] : table) {
     std::vector<std::string> a = key, b = key;
-    for (const char* p : {"high", "medium", "low"}) {
-      const auto it = by_profile.find(p);
+    for (const schema::ToleranceProfile& p : schema::kToleranceProfiles) {
+      const auto it = by_profile.find(p.name);
       a.push_back(it == by_profile.end() ? "n/a" : fmt(100.0 * it->second.first) + " %");
       b.push_back(it == by_profile.end() ? "n/a" : fmt_time(it->second.second));
     }
@@ -550,12 +562,12 @@ void open_loop(Context& c) {
 
   // Dolan-More: the fraction of instances solved within tau times the best.
   const Table& p = c.results.performance_ratios;
-  const auto p_set = p.texts("problem_set"), p_start = p.texts("start"),
-             p_profile = p.texts("profile"), p_controller = p.texts("controller");
-  const auto ratio = p.numbers("ratio");
+  const auto p_set = p.texts(col::kProblemSet), p_start = p.texts(col::kStart),
+             p_profile = p.texts(col::kProfile), p_controller = p.texts(col::kController);
+  const auto ratio = p.numbers(col::kRatio);
   std::map<std::string, std::map<std::string, std::vector<double>>> curves;  // panel -> controller
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p_profile[i] != "medium") continue;
+    if (p_profile[i] != schema::kShownProfile) continue;
     curves[p_set[i] + " (" + p_start[i] + " start)"][p_controller[i]].push_back(ratio[i]);
   }
   if (curves.empty()) return;
@@ -597,20 +609,48 @@ void open_loop(Context& c) {
 
 // ---- 6. Table I --------------------------------------------------------------
 
+// The variant label without its discretisation field: runs that differ only
+// in the prediction model share a row.
+std::string without_discretisation(const std::string& variant) {
+  std::string kept;
+  std::size_t begin = 0;
+  while (begin <= variant.size()) {
+    const std::size_t end = std::min(variant.find(',', begin), variant.size());
+    const std::string part = variant.substr(begin, end - begin);
+    if (!part.empty() && part.rfind("discretisation=", 0) != 0) {
+      kept += (kept.empty() ? "" : ",") + part;
+    }
+    begin = end + 1;
+  }
+  return kept;
+}
+
 void table_one(Context& c) {
   c.doc.section("table-i", "Table I: discretisation of the prediction model");
-  // (experiment, scenario, controller) -> discretisation -> RMS errors over seeds
+  // An experiment enters the table when its velocity runs use more than one
+  // discretisation (by a sweep, or by controllers that fix their own).
+  std::map<std::string, std::set<std::string>> methods_of;
+  for (const ClosedLoopRecord& run : c.results.runs) {
+    if (run.objective == "velocity" && !run.discretisation.empty()) {
+      methods_of[run.experiment].insert(run.discretisation);
+    }
+  }
+  // (experiment, scenario, controller [other sweep fields]) -> discretisation -> RMS errors
   std::map<std::vector<std::string>, std::map<std::string, std::vector<double>>> whole, settled;
   for (const ClosedLoopRecord& run : c.results.runs) {
-    const std::string prefix = "discretisation=";
-    if (run.variant.rfind(prefix, 0) != 0 || run.objective != "velocity") continue;
-    const std::string method = run.variant.substr(prefix.size());
-    const std::vector<std::string> key{run.experiment, run.scenario, run.controller};
-    whole[key][method].push_back(summary_number(run, "rms_error"));
-    settled[key][method].push_back(summary_number(run, "rms_error_settled"));
+    if (run.objective != "velocity" || methods_of[run.experiment].size() < 2) continue;
+    const std::string rest = without_discretisation(run.variant);
+    const std::vector<std::string> key{run.experiment, run.scenario,
+                                       rest.empty() ? run.controller
+                                                    : run.controller + " [" + rest + "]"};
+    whole[key][run.discretisation].push_back(summary_number(run, schema::summary::kRmsError));
+    settled[key][run.discretisation].push_back(
+        summary_number(run, schema::summary::kRmsErrorSettled));
   }
   if (whole.empty()) {
-    c.doc.paragraph("This campaign has no sweep over the discretisation of a velocity scenario.");
+    c.doc.paragraph(
+        "This campaign has no experiment that runs a velocity scenario with more than one "
+        "discretisation of the prediction model.");
     return;
   }
   c.doc.paragraph(
@@ -641,29 +681,29 @@ void failures(Context& c) {
   c.doc.section("failures", "Failures");
   Rows runs, steps;
   for (const ClosedLoopRecord& run : c.results.runs) {
-    if (run.status != "ok") {
-      runs.push_back({json_text(run.record["id"]), run.scenario, run.label(),
-                      std::to_string(run.seed), run.status, json_text(run.record["message"])});
+    if (run.status != schema::status::kOk) {
+      runs.push_back({json_text(at(run.record, "id")), run.scenario, run.label(),
+                      std::to_string(run.seed), run.status, json_text(at(run.record, "message"))});
     }
     const int failed = run.record.value("solver_failures", 0);
     if (failed > 0) {
       std::map<std::string, int> statuses;
       for (const std::string& s : run.trajectory.texts("solve_status")) {
-        if (s != "converged" && s != "completed") ++statuses[s];
+        if (s != schema::status::kConverged && s != schema::status::kCompleted) ++statuses[s];
       }
       std::string counts;
       for (const auto& [s, n] : statuses)
         counts += (counts.empty() ? "" : ", ") + s + " " + std::to_string(n);
       steps.push_back({run.scenario, run.label(), std::to_string(run.seed), std::to_string(failed),
-                       counts, json_text(run.record["first_solver_failure"])});
+                       counts, json_text(at(run.record, "first_solver_failure"))});
     }
   }
   for (const Json& ol : c.results.open_loop_runs) {
-    if (json_text(ol["status"]) != "ok") {
-      runs.push_back({json_text(ol["id"]),
-                      "open loop: " + json_text(ol["definition"]["problem_set"]),
-                      json_text(ol["definition"]["controller"]["name"]), "",
-                      json_text(ol["status"]), json_text(ol["message"])});
+    if (json_text(at(ol, schema::key::kStatus)) != schema::status::kOk) {
+      runs.push_back({json_text(at(ol, "id")),
+                      "open loop: " + json_text(at(at(ol, "definition"), "problem_set")),
+                      json_text(at(at(at(ol, "definition"), "controller"), "name")), "",
+                      json_text(at(ol, "status")), json_text(at(ol, "message"))});
     }
   }
   if (runs.empty()) {
@@ -681,10 +721,10 @@ void failures(Context& c) {
   }
   std::map<std::pair<std::string, std::string>, int> instance_failures;
   for (const Json& ol : c.results.open_loop_runs) {
-    for (const Json& row : ol["instances"]) {
+    for (const Json& row : at(ol, "instances")) {
       if (!row.value("success", false)) {
-        ++instance_failures[{json_text(ol["definition"]["controller"]["name"]),
-                             json_text(row["status"])}];
+        ++instance_failures[{json_text(at(at(at(ol, "definition"), "controller"), "name")),
+                             json_text(at(row, "status"))}];
       }
     }
   }
@@ -705,8 +745,8 @@ void configuration(Context& c) {
   c.doc.paragraph(
       "The campaign file as it was read, and the run definitions that the run ids "
       "hash, are in the manifest; the file:");
-  const Json& config = c.results.manifest["config"];
-  c.doc.preformatted(config.contains("source") ? config["source"].dump(2) : "n/a");
+  const Json& config = at(c.results.manifest, "config");
+  c.doc.preformatted(config.contains("source") ? at(config, "source").dump(2) : "n/a");
 }
 
 const char* kStyle =
@@ -745,7 +785,7 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
   failures(c);
   configuration(c);
 
-  const std::string title = "hstbench report: " + json_text(folder.manifest["campaign"]);
+  const std::string title = "hstbench report: " + json_text(at(folder.manifest, "campaign"));
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
       escape(title) + "</title>\n<style>\n" + kStyle + "\n</style>\n</head>\n<body>\n<h1>" +

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "results/schema.hpp"
+
 namespace hst::report {
 namespace {
 
@@ -62,6 +64,13 @@ std::string json_text(const Json& value) {
   return value.is_string() ? value.get<std::string>() : value.is_null() ? "" : value.dump();
 }
 
+const Json& at(const Json& object, const char* key) {
+  static const Json null;
+  if (!object.is_object()) return null;
+  const auto it = object.find(key);
+  return it == object.end() ? null : *it;
+}
+
 std::vector<std::string> Table::texts(const std::string& column) const {
   const auto it = std::find(header.begin(), header.end(), column);
   std::vector<std::string> values;
@@ -100,24 +109,24 @@ std::string ClosedLoopRecord::label() const {
 ResultsFolder read_results_folder(const fs::path& folder) {
   ResultsFolder r;
   r.path = folder;
-  if (!fs::is_regular_file(folder / "manifest.json")) {
+  if (!fs::is_regular_file(folder / schema::file::kManifest)) {
     throw std::runtime_error(folder.string() + ": not a results folder (no manifest.json)");
   }
-  r.manifest = read_json(folder / "manifest.json");
-  const int version = r.manifest.value("schema_version", 0);
-  if (version > kSupportedSchemaVersion) {
+  r.manifest = read_json(folder / schema::file::kManifest);
+  const int version = r.manifest.value(schema::key::kSchemaVersion, 0);
+  if (version > schema::kVersion) {
     throw std::runtime_error(folder.string() + ": results schema version " +
                              std::to_string(version) + " is newer than this hstbench reads (" +
-                             std::to_string(kSupportedSchemaVersion) +
+                             std::to_string(schema::kVersion) +
                              "); render it with a newer hstbench");
   }
-  if (r.manifest.value("status", "") != "complete") {
+  if (r.manifest.value(schema::key::kStatus, "") != schema::status::kComplete) {
     r.notes.push_back("The campaign did not finish (manifest status '" +
                       r.manifest.value("status", "unknown") +
                       "'): this report shows the runs "
                       "that did.");
   }
-  for (const fs::path& file : json_files(folder / "runs")) {
+  for (const fs::path& file : json_files(folder / schema::file::kRuns)) {
     ClosedLoopRecord run;
     try {
       run.record = read_json(file);
@@ -125,32 +134,36 @@ ResultsFolder read_results_folder(const fs::path& folder) {
       r.notes.push_back(std::string("Skipped an unreadable run file: ") + e.what());
       continue;
     }
-    const Json& d = run.record["definition"];
-    run.scenario = json_text(d["scenario"]["name"]);
-    run.controller = json_text(d["controller"]["name"]);
-    run.variant = json_text(d["variant"]);
-    run.experiment = json_text(d["experiment"]);
-    run.objective = run.record.contains("resolved")
-                        ? json_text(run.record["resolved"]["objective"])
-                        : json_text(d["scenario"].value("objective", Json("velocity")));
-    run.status = json_text(run.record["status"]);
-    run.seed = d.value("seed", 0u);
+    const Json& d = at(run.record, schema::key::kDefinition);
+    const Json& resolved = at(run.record, schema::key::kResolved);
+    run.scenario = json_text(at(at(d, "scenario"), "name"));
+    run.controller = json_text(at(at(d, "controller"), "name"));
+    run.variant = json_text(at(d, "variant"));
+    run.experiment = json_text(at(d, "experiment"));
+    // A run file without a resolved block: the scenario as written, velocity by default.
+    run.objective = json_text(at(resolved, schema::resolved::kObjective));
+    if (run.objective.empty()) run.objective = json_text(at(at(d, "scenario"), "objective"));
+    if (run.objective.empty()) run.objective = "velocity";
+    run.discretisation = json_text(at(resolved, schema::resolved::kDiscretisation));
+    run.status = json_text(at(run.record, schema::key::kStatus));
+    const Json& seed = at(d, "seed");
+    run.seed = seed.is_number_unsigned() ? seed.get<unsigned>() : 0u;
     fs::path csv = file;
     csv.replace_extension(".csv");
     if (fs::is_regular_file(csv)) {
       run.trajectory = read_csv(csv);
-    } else if (run.status != "failed") {
-      r.notes.push_back("Run " + json_text(run.record["id"]) + " (" + run.scenario + " / " +
+    } else if (run.status != schema::status::kFailed) {
+      r.notes.push_back("Run " + json_text(at(run.record, "id")) + " (" + run.scenario + " / " +
                         run.label() + ") has no trajectory file; it is left out of the figures.");
     }
     r.runs.push_back(std::move(run));
   }
-  for (const fs::path& file : json_files(folder / "open_loop")) {
+  for (const fs::path& file : json_files(folder / schema::file::kOpenLoop)) {
     r.open_loop_runs.push_back(read_json(file));
   }
-  if (fs::is_regular_file(folder / "open_loop_summary.csv")) {
-    r.open_loop_summary = read_csv(folder / "open_loop_summary.csv");
-    r.performance_ratios = read_csv(folder / "performance_ratios.csv");
+  if (fs::is_regular_file(folder / schema::file::kOpenLoopSummary)) {
+    r.open_loop_summary = read_csv(folder / schema::file::kOpenLoopSummary);
+    r.performance_ratios = read_csv(folder / schema::file::kPerformanceRatios);
   } else if (!r.open_loop_runs.empty()) {
     r.notes.push_back("open_loop_summary.csv is missing: the open-loop summaries are not shown.");
   }

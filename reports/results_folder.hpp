@@ -26,12 +26,17 @@ struct Table {
 // A JSON value as text: strings as they are, null as "", others dumped.
 std::string json_text(const Json& value);
 
+// object[key], or null when `object` is not an object or has no such key
+// (a const Json must not be indexed by a missing key).
+const Json& at(const Json& object, const char* key);
+
 Table read_csv(const std::filesystem::path& file);
 
 struct ClosedLoopRecord {
   Json record;       // runs/<id>.json
   Table trajectory;  // runs/<id>.csv, empty if the run left none
   std::string scenario, controller, variant, experiment, objective, status;
+  std::string discretisation;  // of the controller's prediction model (resolved)
   unsigned seed;
   std::string label() const;  // controller [variant]
 };
@@ -45,10 +50,8 @@ struct ResultsFolder {
   std::vector<std::string> notes;  // what is missing or odd
 };
 
-inline constexpr int kSupportedSchemaVersion = 1;
-
 // Throws std::runtime_error for a folder without a readable manifest or with
-// a newer schema version than this build understands.
+// a newer schema version (results/schema.hpp) than this build understands.
 ResultsFolder read_results_folder(const std::filesystem::path& folder);
 
 }  // namespace hst::report

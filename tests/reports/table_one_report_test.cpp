@@ -1,0 +1,97 @@
+// Table I of the report reads each run's resolved discretisation, not its
+// variant label: a sweep over two fields and controllers that fix their own
+// discretisation both land in the right columns. The results folder is
+// written by hand with known numbers.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "reports/report.hpp"
+#include "results/schema.hpp"
+#include "tests/temp_file.hpp"
+
+namespace hst {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+void write(const fs::path& file, const Json& json) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file) << json.dump(1);
+}
+
+void write_run(const fs::path& folder, const std::string& id, const std::string& experiment,
+               const std::string& controller, const std::string& variant,
+               const std::string& discretisation, double rms_error) {
+  write(folder / schema::file::kRuns / (id + ".json"),
+        {{schema::key::kSchemaVersion, schema::kVersion},
+         {schema::key::kId, id},
+         {schema::key::kDefinition,
+          {{"experiment", experiment},
+           {"variant", variant},
+           {"scenario", {{"name", "velocity_constant"}}},
+           {"controller", {{"name", controller}}},
+           {"seed", 1}}},
+         {schema::key::kResolved,
+          {{schema::resolved::kObjective, "velocity"},
+           {schema::resolved::kDiscretisation, discretisation},
+           {schema::resolved::kDeadline, 0.05},
+           {schema::resolved::kUMBounds, {0.3, 1.0}}}},
+         {schema::key::kStatus, schema::status::kOk},
+         {schema::key::kMessage, ""},
+         {schema::key::kSummary,
+          {{schema::summary::kRmsError, rms_error},
+           {schema::summary::kRmsErrorSettled, rms_error / 2.0}}}});
+}
+
+// The Markdown line of the Table I row that starts with `label`.
+std::string table_one_row(const std::string& markdown, const std::string& label) {
+  const auto section = markdown.find("Table I: discretisation");
+  if (section == std::string::npos) return "no Table I section";
+  const auto at = markdown.find("| " + label + " |", section);
+  if (at == std::string::npos) return "no row " + label;
+  return markdown.substr(at, markdown.find('\n', at) - at);
+}
+
+TEST(TableOneReport, ReadsTheResolvedDiscretisation) {
+  const testing_support::TempDir dir;
+  const fs::path folder = dir.path("results");
+  write(folder / schema::file::kManifest,
+        {{schema::key::kSchemaVersion, schema::kVersion},
+         {schema::key::kCampaign, "table_one"},
+         {schema::key::kStatus, schema::status::kComplete},
+         {schema::key::kProvenance, {{"versions", Json::object()}, {"machine", Json::object()}}},
+         {schema::key::kConfig, Json::object()}});
+  // A sweep over two fields: the horizon keeps its rows apart.
+  write_run(folder, "cl-1", "sweep", "pn", "discretisation=euler,horizon=5", "euler", 0.4);
+  write_run(folder, "cl-2", "sweep", "pn", "discretisation=rk4,horizon=5", "rk4", 0.2);
+  write_run(folder, "cl-3", "sweep", "pn", "horizon=10,discretisation=euler", "euler", 0.3);
+  write_run(folder, "cl-4", "sweep", "pn", "horizon=10,discretisation=rk4", "rk4", 0.1);
+  // Controllers that fix their discretisation themselves, no sweep.
+  write_run(folder, "cl-5", "fixed", "pn_heun", "", "heun", 0.25);
+  write_run(folder, "cl-6", "fixed", "pn_rk4", "", "rk4", 0.15);
+  // One discretisation only: not a Table I experiment.
+  write_run(folder, "cl-7", "plain", "other", "", "heun", 9.0);
+
+  report::ReportOptions options;
+  options.html = dir.path("report.html");
+  report::write_report(folder, options);
+  std::ifstream in(dir.path("report.md"));
+  const std::string markdown{std::istreambuf_iterator<char>(in), {}};
+
+  // Columns: controller, scenario, experiment, Euler, Euler-Heun, RK4, then settled.
+  EXPECT_EQ(table_one_row(markdown, "pn [horizon=5]"),
+            "| pn [horizon=5] | velocity_constant | sweep | 0.4 | n/a | 0.2 | 0.2 | n/a | 0.1 |");
+  EXPECT_EQ(table_one_row(markdown, "pn [horizon=10]"),
+            "| pn [horizon=10] | velocity_constant | sweep | 0.3 | n/a | 0.1 | 0.15 | n/a | 0.05 |");
+  EXPECT_EQ(table_one_row(markdown, "pn_heun"),
+            "| pn_heun | velocity_constant | fixed | n/a | 0.25 | n/a | n/a | 0.125 | n/a |");
+  EXPECT_EQ(table_one_row(markdown, "pn_rk4"),
+            "| pn_rk4 | velocity_constant | fixed | n/a | n/a | 0.15 | n/a | n/a | 0.075 |");
+  EXPECT_EQ(table_one_row(markdown, "other"), "no row other");
+}
+
+}  // namespace
+}  // namespace hst
