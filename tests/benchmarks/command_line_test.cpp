@@ -159,11 +159,11 @@ TEST(CommandLine, RunInterruptedByCtrlCResumesToTheEnd) {
   const TempDir dir;
   const std::string campaign = six_runs_campaign(dir);
   const std::string out = dir.path("results");
-  // Start the run, wait for its first finished run, then send SIGINT.
+  // Start the run, wait (60 s at most) for its first finished run, then send SIGINT.
   const std::string script = std::string(HSTBENCH_EXECUTABLE) + " run " + campaign + " -o " + out +
-                             " 2>" + dir.path("log") + " & pid=$!; " + "while ! ls " + out +
-                             "/runs/*.json >/dev/null 2>&1; do sleep 0.01; "
-                             "done; kill -INT $pid; wait $pid; echo $? >" +
+                             " 2>" + dir.path("log") + " & pid=$!; i=0; " + "while ! ls " + out +
+                             "/runs/*.json >/dev/null 2>&1 && [ $i -lt 6000 ]; do sleep 0.01; "
+                             "i=$((i+1)); done; kill -INT $pid; wait $pid; echo $? >" +
                              dir.path("rc");
   ASSERT_EQ(std::system(("sh -c '" + script + "'").c_str()), 0);
   int rc = -1;

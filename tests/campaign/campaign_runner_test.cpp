@@ -31,7 +31,8 @@ Campaign campaign_into(const TempDir& dir, const std::string& output) {
   return load_campaign(dir.write(output + ".yaml", small_campaign(dir.path(output))));
 }
 
-// A CSV file without its timing columns (those differ from run to run).
+// A CSV file without the columns that depend on timing (they differ from run
+// to run): times, time ratios and deadline misses.
 std::vector<std::vector<std::string>> untimed(const fs::path& file) {
   std::ifstream in(file);
   std::vector<std::vector<std::string>> rows;
@@ -42,7 +43,8 @@ std::vector<std::vector<std::string>> untimed(const fs::path& file) {
     for (std::string cell; std::getline(cells, cell, ',');) fields.push_back(cell);
     if (keep.empty()) {
       for (const std::string& name : fields) {
-        keep.push_back(name.find("time") == std::string::npos && name != "ratio");
+        keep.push_back(name.find("time") == std::string::npos && name != "ratio" &&
+                       name != "deadline_misses");
       }
     }
     for (std::size_t i = 0; i < fields.size() && i < keep.size(); ++i) {

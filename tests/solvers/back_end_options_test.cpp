@@ -2,6 +2,7 @@
 // algorithm names) and their status mapping, including budgets.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 
 #include "../core/random_instances.hpp"
@@ -111,14 +112,23 @@ TEST_P(EverySolverBudget, ExhaustedTimeIsTheTimeLimitStatus) {
   EXPECT_LE(result.max_bound_violation, 1e-12);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Registered, EverySolverBudget,
-    testing::Values(BudgetCase{"coordinate_newton", "coordinate_newton", "{sweeps: 10}"},
-                    BudgetCase{"projected_newton", "projected_newton", "{}"},
-                    BudgetCase{"ipopt", "ipopt", "{}"},
-                    BudgetCase{"nlopt_slsqp", "nlopt", "{algorithm: LD_SLSQP}"},
-                    BudgetCase{"nlopt_bobyqa", "nlopt", "{algorithm: LN_BOBYQA}"}),
-    [](const auto& info) { return std::string(info.param.name); });
+const BudgetCase kBudgetCases[] = {
+    {"coordinate_newton", "coordinate_newton", "{sweeps: 10}"},
+    {"projected_newton", "projected_newton", "{}"},
+    {"ipopt", "ipopt", "{}"},
+    {"nlopt_slsqp", "nlopt", "{algorithm: LD_SLSQP}"},
+    {"nlopt_bobyqa", "nlopt", "{algorithm: LN_BOBYQA}"}};
+
+INSTANTIATE_TEST_SUITE_P(Registered, EverySolverBudget, testing::ValuesIn(kBudgetCases),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(EverySolverBudget, CoversEveryRegisteredSolver) {
+  for (const SolverEntry& entry : registered_solvers()) {
+    const bool covered = std::any_of(std::begin(kBudgetCases), std::end(kBudgetCases),
+                                     [&](const BudgetCase& c) { return c.solver == entry.name; });
+    EXPECT_TRUE(covered) << entry.name << " has no case in kBudgetCases";
+  }
+}
 
 TEST(Ipopt, OwnIterationLimitMapsToTheIterationLimitStatus) {
   const Ocp ocp = velocity_instance(13);

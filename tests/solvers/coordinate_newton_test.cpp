@@ -71,7 +71,8 @@ TEST(CoordinateNewton, NeverLeavesTheBoundsOnRandomInstances) {
   std::uniform_int_distribution<int> horizon(1, 10);
   std::uniform_int_distribution<int> sweeps(1, 5);
   std::uniform_real_distribution<double> log_perturbation(-7.0, -1.0);
-  int instances = 0;
+  std::uniform_real_distribution<double> far(-3.0, 3.0);
+  int instances = 0, started_outside = 0;
   for (Objective objective : {Objective::kVelocity, Objective::kTorque}) {
     for (Discretisation d : {Discretisation::kEuler, Discretisation::kHeun, Discretisation::kRk4}) {
       for (int trial = 0; trial < 400; ++trial, ++instances) {
@@ -80,8 +81,9 @@ TEST(CoordinateNewton, NeverLeavesTheBoundsOnRandomInstances) {
                                         .perturbation = std::pow(10.0, log_perturbation(rng))};
         options.initial_guess = trial % 2 ? InitialGuess::kWarmStart : InitialGuess::kZeros;
         CoordinateNewton solver(options);
-        const Eigen::VectorXd guess =
-            Eigen::VectorXd::Random(ocp.num_variables()) * 3.0;  // far outside, on purpose
+        Eigen::VectorXd guess(ocp.num_variables());  // far outside, on purpose
+        for (Eigen::Index i = 0; i < guess.size(); ++i) guess[i] = far(rng);
+        started_outside += ocp.max_bound_violation(guess) > 0.0;
         const SolveResult result = solver.solve(ocp, guess);
         ASSERT_TRUE(is_success(result.status)) << result.message;
         ASSERT_TRUE(result.u.allFinite());
@@ -89,7 +91,8 @@ TEST(CoordinateNewton, NeverLeavesTheBoundsOnRandomInstances) {
       }
     }
   }
-  EXPECT_EQ(instances, 2400);
+  // The warm starts did start outside the box (the zero starts do for u_M).
+  EXPECT_GT(started_outside, instances / 4);
 }
 
 TEST(CoordinateNewton, SafeguardHandlesNegativeCurvature) {

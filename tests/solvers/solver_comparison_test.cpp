@@ -3,6 +3,7 @@
 // reference (README, "Accuracy"), and the bounds hold to 1e-12.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cfloat>
 #include <set>
 
@@ -63,9 +64,7 @@ TEST_P(EverySolver, MatchesTheIpoptReferenceWithinItsTolerance) {
 
 // Tolerances: the worst gap measured on this set, rounded up by about an
 // order of magnitude (README, "Accuracy").
-INSTANTIATE_TEST_SUITE_P(
-    Registered, EverySolver,
-    testing::Values(
+const SolverCase kSolverCases[] = {
         SolverCase{"ipopt_cold", "ipopt", "{}", false, 1e-9, true},
         SolverCase{"ipopt_warm", "ipopt", "{}", true, 1e-9, true},
         SolverCase{"projected_newton_cold", "projected_newton", "{}", false, 1e-9, true},
@@ -84,8 +83,20 @@ INSTANTIATE_TEST_SUITE_P(
         SolverCase{"nlopt_ccsaq_warm", "nlopt", "{algorithm: LD_CCSAQ}", true, 1.0, false},
         SolverCase{"nlopt_bobyqa_warm", "nlopt", "{algorithm: LN_BOBYQA}", true, 10.0, false},
         SolverCase{"nlopt_cobyla_warm", "nlopt", "{algorithm: LN_COBYLA}", true, 600.0, false},
-        SolverCase{"nlopt_sbplx_warm", "nlopt", "{algorithm: LN_SBPLX}", true, 100.0, false}),
-    [](const auto& info) { return std::string(info.param.name); });
+        SolverCase{"nlopt_sbplx_warm", "nlopt", "{algorithm: LN_SBPLX}", true, 100.0, false}};
+
+INSTANTIATE_TEST_SUITE_P(Registered, EverySolver, testing::ValuesIn(kSolverCases),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// A new back end cannot miss the shared test body: every registered solver
+// has at least one case above.
+TEST(EverySolver, CoversEveryRegisteredSolver) {
+  for (const SolverEntry& entry : registered_solvers()) {
+    const bool covered = std::any_of(std::begin(kSolverCases), std::end(kSolverCases),
+                                     [&](const SolverCase& c) { return c.solver == entry.name; });
+    EXPECT_TRUE(covered) << entry.name << " has no case in kSolverCases";
+  }
+}
 
 TEST(InstanceSet, CoversTheIssueMatrix) {
   const auto& set = instance_set();
