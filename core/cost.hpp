@@ -1,7 +1,7 @@
 // Stage cost of the NMPC objective: eq. 10 / eq. 17 for velocity tracking,
 // eq. 29 with the hydraulic torque of eq. 30 for torque tracking. Term 2 is
 // the pressure rate (eq. 17, 29; default) or the pressure level (eq. 10 as
-// printed), in bar (default) or Pa; see hst-parameters.md for why.
+// printed), in bar (default) or Pa; see docs/parameters.md for why.
 #pragma once
 
 #include "core/enum_names.hpp"

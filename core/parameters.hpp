@@ -1,6 +1,6 @@
 // Physical parameters of the HST model (eq. 1-9) and the named default set.
 // The rig's true values are unpublished: `rostock_like` is an assumed,
-// physically plausible set (see hst-parameters.md and the README).
+// physically plausible set (see docs/parameters.md and the README).
 #pragma once
 
 #include <string>

@@ -1,5 +1,5 @@
 // Reference signals for the closed loop: holds joined by smooth cosine ramps
-// (hst-parameters.md: velocity between about 30 and 130 rad/s, torque between
+// (docs/parameters.md: velocity between about 30 and 130 rad/s, torque between
 // about 8 and 12 N m), r(t) continuous with a continuous slope.
 #pragma once
 

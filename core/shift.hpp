@@ -5,9 +5,8 @@
 // - kDropLast: the old u_N-1, which then fills the last two places. The old
 //   u_N acts on J only through the actuator lag of the final step, so the
 //   optimiser can leave it poorly determined; moved to step N-1 it starts the
-//   next solve far from its optimum. Measured on 1200 closed-loop steps with
-//   projected_newton: velocity tracking 7 -> 5 median iterations, torque
-//   tracking 8 -> 10 (there u_M,N acts on the tracked torque directly).
+//   next solve far from its optimum. What it saves is measured in
+//   docs/solvers.md ("Warm starts").
 #pragma once
 
 #include <Eigen/Core>

@@ -1,7 +1,7 @@
 // System uncertainty for robustness studies: the plant's parameter set
 // differs from the controller's. Either a named perturbation (fixed relative
 // factors) or random draws, each parameter scaled by 1 + s u with u uniform in
-// [-1, 1], s its spread and the draws fixed by a seed (hst-parameters.md,
+// [-1, 1], s its spread and the draws fixed by a seed (docs/parameters.md,
 // "Parameter uncertainty").
 #pragma once
 
@@ -22,7 +22,7 @@ struct ParameterUncertainty {
 // Relative factors of the named perturbations, by name.
 const std::map<std::string, std::map<std::string, double>>& named_perturbations();
 
-// The spread hst-parameters.md suggests: C_H and d_V by 40 %, J_V and the
+// The spread docs/parameters.md suggests: C_H and d_V by 40 %, J_V and the
 // actuator time constants by 20 %.
 std::map<std::string, double> suggested_spread();
 

@@ -208,7 +208,7 @@ void header(Context& c) {
                {"results", c.results.path.string()}});
   c.doc.note(
       "rostock_like is an assumed parameter set: the test rig's values are not published, so the "
-      "figures show the method on a plausible HST, not the rig (hst-parameters.md).");
+      "figures show the method on a plausible HST, not the rig (docs/parameters.md).");
   for (const std::string& note : c.results.notes) c.doc.note(note);
 }
 

@@ -1,5 +1,5 @@
 // Eq. 9 against values computed by hand (independently, from the printed
-// equations), and steady states of rostock_like against hst-parameters.md.
+// equations), and steady states of rostock_like against docs/parameters.md.
 #include "core/model.hpp"
 
 #include <gtest/gtest.h>

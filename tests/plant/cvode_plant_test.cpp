@@ -75,7 +75,7 @@ TEST(PlantModel, SolvesEq8ForTheImplicitDisturbanceTorque) {
 }
 
 TEST(CvodePlant, SettlesAtTheSteadyStateOfTheParameterNotes) {
-  // Pump and motor full at 700 rpm: 73.1 rad/s at 20.6 bar (hst-parameters.md).
+  // Pump and motor full at 700 rpm: 73.1 rad/s at 20.6 bar (docs/parameters.md).
   CvodePlant plant(rostock_like(), PlantDisturbances{}, CvodeOptions{},
                    State<double>(1.0, 1.0, 0.0, 0.0));
   for (int k = 0; k < 600; ++k)
