@@ -70,7 +70,7 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
                                           : std::nullopt;
     if (hooks.on_ocp) hooks.on_ocp(k, ocp, warm);
     const SolveResult solved = solver.solve(ocp, warm, controller.budget);
-    const bool usable = solved.u.size() == 2 * N && solved.u.allFinite();
+    const bool usable = solved.has_usable_point();
     if (!is_success(solved.status) && result.solver_failures++ == 0) {
       result.first_failure = "step " + std::to_string(k) + ": " +
                              std::string(to_string(solved.status)) + ": " + solved.message;

@@ -11,7 +11,8 @@ void CoordinateNewtonOptions::validate() const {
 }
 
 CoordinateNewton::CoordinateNewton(const CoordinateNewtonOptions& options)
-    : Solver("coordinate_newton", options.initial_guess, options.sweeps), options_(options) {
+    : Solver("coordinate_newton", options.initial_guess, options.sweeps, ZeroStart::kLiteral),
+      options_(options) {
   options_.validate();
 }
 

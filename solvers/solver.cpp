@@ -37,7 +37,13 @@ SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& 
   request.clamped_by_budget = budget.max_iterations < max_iterations_;
   const bool warm = initial_guess_ == InitialGuess::kWarmStart && warm_start.has_value();
   request.start = warm ? InitialGuess::kWarmStart : InitialGuess::kZeros;
-  request.initial = ocp.project(warm ? *warm_start : Eigen::VectorXd::Zero(n));
+  if (warm) {
+    request.initial = ocp.project(*warm_start);
+  } else if (zero_start_ == ZeroStart::kLiteral) {
+    request.initial = Eigen::VectorXd::Zero(n);
+  } else {
+    request.initial = ocp.project(Eigen::VectorXd::Zero(n));
+  }
   result.initial_guess = request.start;
   try {
     do_solve(ocp, request, result);

@@ -26,7 +26,7 @@ struct SolveBudget {
 struct SolveRequest {
   using Clock = std::chrono::steady_clock;
 
-  Eigen::VectorXd initial;  // the start, projected onto the box
+  Eigen::VectorXd initial;  // the start, projected onto the box (see ZeroStart)
   InitialGuess start = InitialGuess::kZeros;
   int max_iterations = 1;  // the back end's own limit, clamped by the budget
   bool clamped_by_budget = false;  // the budget, not the option, set max_iterations
@@ -39,12 +39,21 @@ struct SolveRequest {
   double remaining_s() const;
 };
 
+// The zero start as a back end takes it: projected onto the box (u_M =
+// eps_M), or literally u = 0 as the paper's listing has it (u_M outside its
+// bound until its first update).
+enum class ZeroStart { kProjected, kLiteral };
+
 class Solver {
  public:
   // `initial_guess` and `max_iterations` are the back end's own options: the
   // start it takes when given a guess, and its iteration limit.
-  Solver(std::string name, InitialGuess initial_guess, int max_iterations)
-      : name_(std::move(name)), initial_guess_(initial_guess), max_iterations_(max_iterations) {}
+  Solver(std::string name, InitialGuess initial_guess, int max_iterations,
+         ZeroStart zero_start = ZeroStart::kProjected)
+      : name_(std::move(name)),
+        initial_guess_(initial_guess),
+        max_iterations_(max_iterations),
+        zero_start_(zero_start) {}
   virtual ~Solver() = default;
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
@@ -64,6 +73,7 @@ class Solver {
   std::string name_;
   InitialGuess initial_guess_;
   int max_iterations_;
+  ZeroStart zero_start_;
 };
 
 }  // namespace hst

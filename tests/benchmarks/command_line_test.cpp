@@ -55,6 +55,15 @@ TEST(CommandLine, SolvePrintsTheSolveResultAsJson) {
     EXPECT_TRUE(result.contains(key)) << key;
   }
   EXPECT_EQ(result["instance"]["parameters"]["set"], "rostock_like");
+  // The start and every option as the solver ran, defaults included.
+  EXPECT_EQ(result["initial_guess"], "zeros");
+  EXPECT_GE(result["initial_cost"].get<double>(), result["cost"].get<double>());
+  const nlohmann::json& options = result["solver_options"];
+  EXPECT_EQ(options["sweeps"], 3);
+  EXPECT_EQ(options["perturbation"], 1e-4);
+  EXPECT_EQ(options["derivatives"], "central_difference");
+  EXPECT_EQ(options["initial_guess"], "zeros");
+  EXPECT_EQ(options["step_tolerance"], 0.0);
 }
 
 TEST(CommandLine, ShippedExampleInstanceSolves) {
