@@ -30,6 +30,8 @@ nlohmann::ordered_json to_json(const SolveResult& r) {
       {"cost", json_number(r.cost)},
       {"max_bound_violation", json_number(r.max_bound_violation)},
       {"projected_gradient_norm", json_number(r.projected_gradient_norm)},
+      {"stationarity", json_number(r.stationarity)},
+      {"verified_decrease", json_number(r.verified_decrease)},
       {"solve_time_s", r.solve_time_s},
       {"setup_time_s", r.setup_time_s},
       {"iterations", r.iterations},

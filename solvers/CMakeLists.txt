@@ -1,5 +1,6 @@
 add_library(hst_solvers
   coordinate_newton.cpp
+  convergence_check.cpp
   coordinate_sweep.cpp
   ipopt_solver.cpp
   nlopt_solver.cpp

@@ -13,7 +13,8 @@
 namespace hst {
 
 enum class SolveStatus {
-  kConverged,       // the back end's convergence test was met
+  kConverged,       // the back end's convergence test was met, and the framework verified it
+  kNotConverged,    // the back end claimed convergence; the framework's check refuted it
   kCompleted,       // a fixed-iteration method ran its configured iterations
   kIterationLimit,  // stopped by an iteration or evaluation budget
   kTimeLimit,       // stopped by a wall-time budget
@@ -22,8 +23,9 @@ enum class SolveStatus {
   kSolverError,     // the back end failed or threw
 };
 
-inline constexpr EnumNames<SolveStatus, 7> kSolveStatusNames{{
+inline constexpr EnumNames<SolveStatus, 8> kSolveStatusNames{{
     {SolveStatus::kConverged, "converged"},
+    {SolveStatus::kNotConverged, "not_converged"},
     {SolveStatus::kCompleted, "completed"},
     {SolveStatus::kIterationLimit, "iteration_limit"},
     {SolveStatus::kTimeLimit, "time_limit"},
@@ -64,7 +66,11 @@ struct SolveResult {
   double initial_cost = kNaN;
   double cost = kNaN;
   double max_bound_violation = kNaN;
-  double projected_gradient_norm = kNaN;
+  double projected_gradient_norm = kNaN;  // ||P(u - g) - u||_2
+  double stationarity = kNaN;             // ||P(u - g / |J|) - u||_inf (convergence_check.hpp)
+  // The verification of a convergence claim: the largest decrease of J,
+  // relative to |J|, along the projected-gradient arc (NaN: no claim checked).
+  double verified_decrease = kNaN;
   double solve_time_s = 0.0;  // around the whole solve, set-up included
   double setup_time_s = 0.0;  // the part of it a back end spends setting up
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
+
+#include "solvers/convergence_check.hpp"
 
 namespace hst {
 
@@ -66,9 +69,21 @@ SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& 
   result.cost = ocp.cost_gradient(result.u, gradient);
   result.max_bound_violation = ocp.max_bound_violation(result.u);
   result.projected_gradient_norm = ocp.projected_gradient_norm(result.u, gradient);
+  result.stationarity = stationarity(ocp, result.u, gradient, result.cost);
   if (!std::isfinite(result.cost) && is_success(result.status)) {
     result.status = SolveStatus::kNumericalError;
     result.message = "cost is not finite at the returned point";
+  }
+  if (result.status == SolveStatus::kConverged) {
+    const VerificationResult check = verify_stationarity(ocp, result.u, gradient, result.cost);
+    result.verified_decrease = check.relative_decrease;
+    if (!check.verified()) {
+      result.status = SolveStatus::kNotConverged;
+      char decrease[32];
+      std::snprintf(decrease, sizeof decrease, "%.2g", check.relative_decrease);
+      result.message = "claimed converged (" + result.message +
+                       "), but a projected-gradient step lowers J by " + decrease + " |J|";
+    }
   }
   return result;
 }

@@ -17,7 +17,7 @@ namespace hst::testing_support {
 struct ReferencedInstance {
   std::string name;
   std::shared_ptr<const Ocp> ocp;
-  SolveResult reference;  // Ipopt at tol 1e-10
+  SolveResult reference;  // the best verified result of Ipopt at tol 1e-10 and projected_newton
   int active_bounds;      // at the reference
 };
 
@@ -34,10 +34,23 @@ inline const std::vector<ReferencedInstance>& instance_set() {
   static const std::vector<ReferencedInstance> set = [] {
     std::vector<ReferencedInstance> out;
     std::mt19937 rng(20240521);
-    const auto reference = make_solver("ipopt", YAML::Load("{tolerance: 1e-10}"));
+    const auto ipopt = make_solver("ipopt", YAML::Load("{tolerance: 1e-10}"));
+    const auto newton = make_solver("projected_newton", YAML::Node());
+    // Ipopt's interior points can stop a little above a bound-active optimum
+    // (its claim then fails the framework's check): projected_newton, from
+    // Ipopt's point and from zeros, gives the other candidates.
+    const auto best_verified = [&](const Ocp& ocp) {
+      SolveResult best = ipopt->solve(ocp);
+      for (const SolveResult& r : {newton->solve(ocp, best.u), newton->solve(ocp)}) {
+        const bool better = r.status == SolveStatus::kConverged &&
+                            (best.status != SolveStatus::kConverged || r.cost < best.cost);
+        if (better) best = r;
+      }
+      return best;
+    };
     const auto add = [&](const std::string& name, const OcpDefinition& d) {
       auto ocp = std::make_shared<const Ocp>(d);
-      SolveResult r = reference->solve(*ocp);
+      SolveResult r = best_verified(*ocp);
       const int active = count_active_bounds(*ocp, r.u);
       out.push_back({name, std::move(ocp), std::move(r), active});
     };

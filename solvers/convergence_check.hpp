@@ -1,0 +1,42 @@
+// How hstbench tells a converged point from a premature stop, whatever the
+// back end (docs/solvers.md, "Verified convergence"). Both measures are
+// scale-invariant: they do not change when J is multiplied by a constant.
+//
+// - The stationarity: ||P(u - g / |J|) - u||_inf, the projected-gradient step
+//   of J / |J|. Zero exactly at a first-order stationary point of the box.
+// - The verification: the largest decrease of J, relative to |J|, found along
+//   two arcs from u: the projected-gradient arc P(u - t g) at the step
+//   lengths ||t g||_inf = 2^-k, and the projected Newton arc P(u + 2^-k d),
+//   d the Newton step on the variables not held at a bound (when the exact
+//   Hessian there is positive definite), k = 0 .. kVerificationSteps - 1. A
+//   `converged` claim stands when that decrease is at most kVerifiedDecrease;
+//   otherwise it is refuted (`not_converged`). The gradient arc alone misses
+//   stops in long, flat valleys (where J is badly conditioned, as with the
+//   paper's weights); the Newton arc does not.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "core/ocp.hpp"
+
+namespace hst {
+
+inline constexpr double kVerifiedDecrease = 1e-9;
+inline constexpr int kVerificationSteps = 41;
+
+double stationarity(const Ocp& ocp, const Eigen::VectorXd& u, const Eigen::VectorXd& gradient,
+                    double cost);
+
+struct VerificationResult {
+  double relative_decrease = 0.0;  // (J(u) - min J along the arc) / |J(u)|, >= 0
+  Eigen::VectorXd best_point;      // the point of that decrease (u if none)
+  int cost_evaluations = 0;
+  bool verified() const { return relative_decrease <= kVerifiedDecrease; }
+};
+
+// `gradient` and `cost` are J's at u. Stops at the first point that refutes
+// the claim; evaluates the Hessian once when the gradient arc finds none.
+VerificationResult verify_stationarity(const Ocp& ocp, const Eigen::VectorXd& u,
+                                       const Eigen::VectorXd& gradient, double cost);
+
+}  // namespace hst
