@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
-#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <optional>
 #include <vector>
 
@@ -31,20 +31,24 @@ bool search_arc(const Ocp& ocp, const Eigen::VectorXd& u, const Eigen::VectorXd&
   return false;
 }
 
-// The Newton step on the variables not held at a bound (held: on the bound
-// with the gradient pushing outward), or nothing when the reduced Hessian
-// is not positive definite.
+// The Newton step on the variables not held at a bound (held: at the bound,
+// to 1e-10 of the box, with the gradient pushing outward), on the reduced
+// Hessian with its eigenvalues made positive (each at least 1e-12 of the
+// largest), so that the step is a descent direction wherever H is not
+// positive definite. Nothing without free variables or finite derivatives.
 std::optional<Eigen::VectorXd> newton_direction(const Ocp& ocp, const Eigen::VectorXd& u) {
   Eigen::VectorXd g;
   Eigen::MatrixXd H;
   ocp.cost_gradient_hessian(u, g, H);
+  if (!H.allFinite() || !g.allFinite()) return std::nullopt;
   std::vector<Eigen::Index> free;
   for (Eigen::Index i = 0; i < u.size(); ++i) {
-    const bool held = (u[i] <= ocp.lower_bounds()[i] && g[i] > 0.0) ||
-                      (u[i] >= ocp.upper_bounds()[i] && g[i] < 0.0);
+    const double margin = 1e-10 * (ocp.upper_bounds()[i] - ocp.lower_bounds()[i]);
+    const bool held = (u[i] <= ocp.lower_bounds()[i] + margin && g[i] > 0.0) ||
+                      (u[i] >= ocp.upper_bounds()[i] - margin && g[i] < 0.0);
     if (!held) free.push_back(i);
   }
-  if (free.empty() || !H.allFinite() || !g.allFinite()) return std::nullopt;
+  if (free.empty()) return std::nullopt;
   const auto n = static_cast<Eigen::Index>(free.size());
   Eigen::MatrixXd H_free(n, n);
   Eigen::VectorXd g_free(n);
@@ -52,9 +56,14 @@ std::optional<Eigen::VectorXd> newton_direction(const Ocp& ocp, const Eigen::Vec
     g_free[a] = g[free[a]];
     for (Eigen::Index b = 0; b < n; ++b) H_free(a, b) = H(free[a], free[b]);
   }
-  const Eigen::LLT<Eigen::MatrixXd> llt(H_free);
-  if (llt.info() != Eigen::Success) return std::nullopt;
-  const Eigen::VectorXd step = llt.solve(-g_free);
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(H_free);
+  if (eigen.info() != Eigen::Success) return std::nullopt;
+  const Eigen::VectorXd& lambda = eigen.eigenvalues();
+  const double floor = 1e-12 * lambda.cwiseAbs().maxCoeff();
+  if (!(floor > 0.0)) return std::nullopt;
+  const Eigen::VectorXd inverse = lambda.cwiseAbs().cwiseMax(floor).cwiseInverse();
+  const Eigen::VectorXd step =
+      -eigen.eigenvectors() * (inverse.asDiagonal() * (eigen.eigenvectors().transpose() * g_free));
   Eigen::VectorXd d = Eigen::VectorXd::Zero(u.size());
   for (Eigen::Index a = 0; a < n; ++a) d[free[a]] = step[a];
   if (!d.allFinite()) return std::nullopt;

@@ -7,8 +7,8 @@
 // - The verification: the largest decrease of J, relative to |J|, found along
 //   two arcs from u: the projected-gradient arc P(u - t g) at the step
 //   lengths ||t g||_inf = 2^-k, and the projected Newton arc P(u + 2^-k d),
-//   d the Newton step on the variables not held at a bound (when the exact
-//   Hessian there is positive definite), k = 0 .. kVerificationSteps - 1. A
+//   d the Newton step on the variables not held at a bound (the exact
+//   Hessian's eigenvalues made positive), k = 0 .. kVerificationSteps - 1. A
 //   `converged` claim stands when that decrease is at most kVerifiedDecrease;
 //   otherwise it is refuted (`not_converged`). The gradient arc alone misses
 //   stops in long, flat valleys (where J is badly conditioned, as with the

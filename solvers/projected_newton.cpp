@@ -5,14 +5,16 @@
 #include <limits>
 
 #include "core/config_error.hpp"
+#include "solvers/convergence_check.hpp"
 
 namespace hst {
 namespace {
 
 // Inputs are of order one: a step below this changes them by a few ulps only.
 constexpr double kRoundingStep = 8.0 * std::numeric_limits<double>::epsilon();
-// The rounding floor of the projected gradient, in units of eps ||H||_F.
-constexpr double kFloorFactor = 16.0;
+// A decrease the Newton model predicts below this fraction of |J| is no
+// decrease: three orders below what the framework's check refutes.
+constexpr double kNegligibleDecrease = 1e-12;
 // A full step this short (largest change in u) leaves H for the next step.
 constexpr double kChordStep = 1e-3;
 
@@ -53,27 +55,37 @@ class Iteration {
     u_ = request.initial;
     double J = evaluate(u_, true, result);
     bool hessian_at_u = true;  // else H is from the previous point, a short step away
-    double hessian_norm = H_.norm();
-    // The gradient cannot be computed more exactly than about eps ||H||
-    // (inputs are of order one): up to 1e-1 with the paper's torque weights.
-    const auto rounding_floor = [&] {
-      return kFloorFactor * std::numeric_limits<double>::epsilon() * hessian_norm;
-    };
     int stalled = 0;  // consecutive steps that decreased J only within rounding
     double previous_step = std::numeric_limits<double>::infinity();
+    // Where rounding stops the Newton iteration (a step too short to move u,
+    // a line search that finds nothing, decreases within rounding) while the
+    // model still predicts a decrease, the framework's own check
+    // (convergence_check.hpp) decides: converged if it finds no lower point,
+    // else the iteration goes on from the point it found. Returns true to stop.
+    const auto stop_if_verified = [&] {
+      const VerificationResult check =
+          verify_stationarity(*ocp_, Eigen::VectorXd(u_), Eigen::VectorXd(g_), J);
+      result.cost_evaluations += check.cost_evaluations;
+      if (check.verified()) {
+        result.status = SolveStatus::kConverged;
+        result.message = "converged: no step along the gradient or Newton arc lowers J beyond "
+                         "1e-9 |J|";
+        return true;
+      }
+      u_ = check.best_point;
+      J = evaluate(u_, true, result);
+      hessian_at_u = true;
+      stalled = 0;
+      previous_step = std::numeric_limits<double>::infinity();
+      return false;
+    };
     for (;;) {
       const double pg = ocp_->projected_gradient_norm(u_, g_);
       if (pg <= options_.tolerance) {
         result.status = SolveStatus::kConverged;
         break;
       }
-      if (pg <= rounding_floor()) {
-        result.status = SolveStatus::kConverged;
-        // No numbers formatted here: that would cost more than an iteration.
-        result.message = "converged to the rounding floor: projected gradient <= 16 eps ||H||_F";
-        break;
-      }
-      if (!std::isfinite(J) || !g_.allFinite() || !std::isfinite(hessian_norm)) {
+      if (!std::isfinite(J) || !g_.allFinite() || !H_.allFinite()) {
         result.status = SolveStatus::kNumericalError;
         result.message = "non-finite cost or derivatives";
         break;
@@ -95,17 +107,23 @@ class Iteration {
         held_[i] = at_lower || at_upper;
       }
       const bool regularised = newton_direction(result) > 0.0;
+      // The decrease the exact quadratic model predicts for the full step.
+      Hd_.noalias() = H_ * d_;
+      const double predicted = -g_.dot(d_) - 0.5 * d_.dot(Hd_);
+      const bool model_says_optimal =
+          !regularised && predicted <= kNegligibleDecrease * std::abs(J);
+      if (model_says_optimal) {
+        result.status = SolveStatus::kConverged;
+        result.message = "converged: the Newton model predicts a decrease below 1e-12 |J|";
+        break;
+      }
 
       // A full step that no longer moves u beyond rounding cannot improve it.
       trial_ = (u_ + d_).cwiseMax(lower).cwiseMin(upper);
       const double step_size = (trial_ - u_).cwiseAbs().maxCoeff();
       if (step_size <= kRoundingStep) {
-        result.status = SolveStatus::kConverged;
-        result.message =
-            "converged to rounding: the Newton step is below 8 eps (projected "
-            "gradient " +
-            std::to_string(pg) + ")";
-        break;
+        if (stop_if_verified()) break;
+        continue;
       }
 
       // Armijo search along P(u + alpha d), which is u + alpha d for alpha
@@ -138,15 +156,12 @@ class Iteration {
       }
       if (!accepted && !hessian_at_u) {  // the previous point's H misled: refresh it
         J = evaluate(u_, true, result);
-        hessian_norm = H_.norm();
         hessian_at_u = true;
         continue;
       }
-      if (!accepted) {
-        result.status = SolveStatus::kNumericalError;
-        result.message =
-            "line search found no decrease (projected gradient " + std::to_string(pg) + ")";
-        break;
+      if (!accepted) {  // the Newton direction found nothing: the check decides
+        if (stop_if_verified()) break;
+        continue;
       }
       // Accepted only within rounding in J, twice running: Newton steps no
       // longer find a decrease that double precision can show, so the point
@@ -163,11 +178,8 @@ class Iteration {
         J = evaluate(u_, true, result);
         hessian_at_u = true;
       }
-      if (hessian_at_u) hessian_norm = H_.norm();
-      if (stalled >= 2) {
-        result.status = SolveStatus::kConverged;
-        result.message = "converged to rounding: J no longer decreases beyond rounding";
-        break;
+      if (stalled >= 2) {  // Newton steps no longer lower J beyond rounding
+        if (stop_if_verified()) break;
       }
     }
     result.u = u_;

@@ -1,0 +1,194 @@
+// Verified convergence on the badly scaled and hostile instances a new user
+// meets (docs/solvers.md, "Verified convergence"): torque with the paper's
+// weights, N from 1 to 20, the three discretisations, the level term and
+// pressure in Pa, Ts of 0.02 and 0.1 s, parameter overrides; cold and warm.
+// For every registered solver: the bounds hold to 1e-12, and a `converged`
+// result passes an independent, finer projected-gradient test and is within
+// 1e-8 of the best known cost or a confirmed local minimum.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <random>
+
+#include "config/solver_options_file.hpp"
+#include "tests/core/random_instances.hpp"
+
+namespace hst {
+namespace {
+
+struct Family {
+  const char* name;
+  Objective objective;
+  Discretisation discretisation;
+  int horizon;
+  void (*modify)(OcpDefinition&);
+};
+
+void none(OcpDefinition&) {}
+void level_in_pa(OcpDefinition& d) {
+  d.cost.pressure_term = PressureTerm::kLevel;
+  d.cost.pressure_unit = PressureUnit::kPa;
+}
+void rate_in_pa(OcpDefinition& d) { d.cost.pressure_unit = PressureUnit::kPa; }
+void long_sample(OcpDefinition& d) { d.sampling_time_s = 0.1; }
+void short_sample(OcpDefinition& d) { d.sampling_time_s = 0.02; }
+void stiff_light(OcpDefinition& d) {
+  d.parameters.C_H *= 0.5;
+  d.parameters.J_V *= 0.6;
+  d.parameters.d_V *= 2.0;
+}
+
+const Family kFamilies[] = {
+    {"torque_paper_N5", Objective::kTorque, Discretisation::kHeun, 5, none},
+    {"torque_N8", Objective::kTorque, Discretisation::kHeun, 8, none},
+    {"velocity_N8", Objective::kVelocity, Discretisation::kHeun, 8, none},
+    {"velocity_N1", Objective::kVelocity, Discretisation::kRk4, 1, none},
+    {"torque_euler_N10", Objective::kTorque, Discretisation::kEuler, 10, none},
+    {"velocity_rk4_N20", Objective::kVelocity, Discretisation::kRk4, 20, none},
+    {"torque_N20", Objective::kTorque, Discretisation::kHeun, 20, none},
+    {"velocity_level_pa", Objective::kVelocity, Discretisation::kHeun, 5, level_in_pa},
+    {"torque_rate_pa", Objective::kTorque, Discretisation::kHeun, 5, rate_in_pa},
+    {"velocity_ts_0.1", Objective::kVelocity, Discretisation::kHeun, 5, long_sample},
+    {"torque_ts_0.02", Objective::kTorque, Discretisation::kRk4, 5, short_sample},
+    {"velocity_overrides", Objective::kVelocity, Discretisation::kHeun, 8, stiff_light},
+};
+
+struct Instance {
+  std::string name;
+  std::shared_ptr<const Ocp> ocp;
+  std::optional<Eigen::VectorXd> warm;  // a point near the optimum, or none
+  double best_known;
+};
+
+// Draws per family, seeded (HST_VERIFY_SEED replaces the seed, for fresh
+// instances: a failure names its instance and can be replayed); each
+// instance's best known cost is the lowest verified result of Ipopt and
+// projected_newton, from zeros and from each other's points.
+const std::vector<Instance>& instances() {
+  static const std::vector<Instance> set = [] {
+    std::vector<Instance> out;
+    const auto ipopt = make_solver("ipopt", YAML::Load("{tolerance: 1e-10}"));
+    const auto newton = make_solver("projected_newton", YAML::Node());
+    const char* seed = std::getenv("HST_VERIFY_SEED");
+    std::mt19937 rng(seed ? static_cast<unsigned>(std::strtoul(seed, nullptr, 10)) : 4711u);
+    for (const Family& f : kFamilies) {
+      for (int draw = 0; draw < 2; ++draw) {
+        OcpDefinition d =
+            testing_support::operating_point_definition(rng, f.objective, f.discretisation,
+                                                        f.horizon);
+        f.modify(d);
+        auto ocp = std::make_shared<const Ocp>(d);
+        double best = std::numeric_limits<double>::infinity();
+        Eigen::VectorXd best_u;
+        const auto consider = [&](const SolveResult& r) {
+          if (r.status == SolveStatus::kConverged && r.cost < best) {
+            best = r.cost;
+            best_u = r.u;
+          }
+        };
+        const SolveResult a = ipopt->solve(*ocp), b = newton->solve(*ocp);
+        consider(a);
+        consider(b);
+        consider(newton->solve(*ocp, a.u));
+        consider(ipopt->solve(*ocp, b.u));
+        std::optional<Eigen::VectorXd> warm;
+        if (draw == 1 && best_u.size() > 0) {  // within 0.05 of the optimum
+          std::uniform_real_distribution<double> offset(-0.05, 0.05);
+          Eigen::VectorXd u = best_u;
+          for (Eigen::Index i = 0; i < u.size(); ++i) u[i] += offset(rng);
+          warm = ocp->project(u);
+        }
+        out.push_back({std::string(f.name) + (draw ? "_warm" : "_cold"), ocp, warm, best});
+      }
+    }
+    return out;
+  }();
+  return set;
+}
+
+// An independent check of a converged point, finer than the framework's: J
+// along P(u - t g) at 80 step lengths from 1e-16 to 10 times the box.
+double largest_gradient_arc_decrease(const Ocp& ocp, const Eigen::VectorXd& u) {
+  Eigen::VectorXd g;
+  const double J = ocp.cost_gradient(u, g);
+  const double scale = g.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0)) return 0.0;
+  double best = J;
+  for (int k = 0; k < 80; ++k) {
+    const double length = std::pow(10.0, 1.0 - 17.0 * k / 79.0);
+    best = std::min(best, ocp.cost(ocp.project(u - (length / scale) * g)));
+  }
+  return (J - best) / std::abs(J);
+}
+
+struct SolverCase {
+  const char* name;
+  const char* solver;
+  const char* options;
+};
+
+void PrintTo(const SolverCase& c, std::ostream* out) { *out << c.name; }
+
+const SolverCase kCases[] = {
+    {"coordinate_newton_warm", "coordinate_newton",
+     "{sweeps: 200, initial_guess: warm_start, step_tolerance: 1e-12}"},
+    {"projected_newton", "projected_newton", "{}"},
+    {"ipopt", "ipopt", "{}"},
+    {"nlopt_slsqp", "nlopt", "{algorithm: LD_SLSQP}"},
+    {"nlopt_lbfgs", "nlopt", "{algorithm: LD_LBFGS}"},
+};
+
+class VerifiedConvergence : public testing::TestWithParam<SolverCase> {};
+
+TEST_P(VerifiedConvergence, NoClaimFarFromTheOptimum) {
+  const auto solver = make_solver(GetParam().solver, YAML::Load(GetParam().options));
+  const auto local = make_solver("projected_newton", YAML::Node());
+  int verified = 0;
+  for (const Instance& instance : instances()) {
+    const Ocp& ocp = *instance.ocp;
+    const SolveResult r = solver->solve(ocp, instance.warm);
+    EXPECT_LE(r.max_bound_violation, 1e-12) << instance.name;
+    if (r.status != SolveStatus::kConverged) continue;
+    ++verified;
+    EXPECT_LE(largest_gradient_arc_decrease(ocp, r.u), 1e-9) << instance.name << ": " << r.message;
+    const double gap = (r.cost - instance.best_known) / std::abs(instance.best_known);
+    if (gap > 1e-8) {  // then it must be a local minimum: a local solve finds nothing lower
+      const SolveResult from_there = local->solve(ocp, r.u);
+      EXPECT_GE(from_there.cost, r.cost * (1.0 - 1e-8))
+          << instance.name << ": verified " << gap << " above the best known, but a local solve "
+          << "lowers J from " << r.cost << " to " << from_there.cost;
+    }
+  }
+  RecordProperty("verified", verified);
+  std::cout << GetParam().name << ": " << verified << " of " << instances().size()
+            << " verified converged\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, VerifiedConvergence, testing::ValuesIn(kCases),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(VerifiedConvergence, CoversEveryRegisteredSolver) {
+  for (const SolverEntry& entry : registered_solvers()) {
+    const bool covered = std::any_of(std::begin(kCases), std::end(kCases),
+                                     [&](const SolverCase& c) { return c.solver == entry.name; });
+    EXPECT_TRUE(covered) << entry.name;
+  }
+}
+
+// projected_newton, the method the paper's problem was measured with, must
+// verify on every one of them.
+TEST(VerifiedConvergence, ProjectedNewtonVerifiesOnEveryHostileInstance) {
+  const auto solver = make_solver("projected_newton", YAML::Node());
+  for (const Instance& instance : instances()) {
+    const SolveResult r = solver->solve(*instance.ocp, instance.warm);
+    EXPECT_EQ(r.status, SolveStatus::kConverged) << instance.name << ": " << r.message;
+    EXPECT_LE((r.cost - instance.best_known) / std::abs(instance.best_known), 1e-8)
+        << instance.name;
+  }
+}
+
+}  // namespace
+}  // namespace hst
