@@ -3,9 +3,20 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solvers/projected_newton.hpp"
+
 
 namespace hst {
 namespace {
+
+// Where a result stands against the best known cost (OpenLoopRow::outcome).
+std::string outcome(const Ocp& ocp, const SolveResult& r, double suboptimality) {
+  if (!r.has_usable_point()) return "no_point";
+  if (suboptimality <= 1e-8) return "optimal";
+  const SolveResult local = ProjectedNewton({}).solve(ocp, r.u);
+  const bool lower = local.has_usable_point() && local.cost < r.cost - 1e-8 * std::abs(r.cost);
+  return lower ? "premature_stop" : "local_minimum";
+}
 
 OpenLoopRow solve_repeatedly(const ProblemInstance& p, int index, const std::string& start,
                              const std::optional<Eigen::VectorXd>& guess,
@@ -20,6 +31,7 @@ OpenLoopRow solve_repeatedly(const ProblemInstance& p, int index, const std::str
   }
   std::sort(times.begin(), times.end());
   const double J_star = p.best_known_cost;
+  const double suboptimality = (r.cost - J_star) / std::max(std::abs(J_star), 1e-12);
   return {
       .instance = index,
       .source = p.source,
@@ -27,11 +39,16 @@ OpenLoopRow solve_repeatedly(const ProblemInstance& p, int index, const std::str
       .sampling_time_s = p.definition.sampling_time_s,
       .status = std::string(to_string(r.status)),
       .success = is_success(r.status),
+      .claimed_converged =
+          r.status == SolveStatus::kConverged || r.status == SolveStatus::kNotConverged,
       .cost = r.cost,
       .best_known_cost = J_star,
-      .suboptimality = (r.cost - J_star) / std::max(std::abs(J_star), 1e-12),
+      .suboptimality = suboptimality,
+      .outcome = outcome(ocp, r, suboptimality),
       .max_bound_violation = r.max_bound_violation,
       .projected_gradient_norm = r.projected_gradient_norm,
+      .stationarity = r.stationarity,
+      .verified_decrease = r.verified_decrease,
       .iterations = r.iterations,
       .cost_evaluations = r.cost_evaluations,
       .gradient_evaluations = r.gradient_evaluations,

@@ -25,8 +25,13 @@ struct OpenLoopRow {
   double sampling_time_s;
   std::string status;
   bool success;
+  bool claimed_converged;  // the back end claimed convergence (verified or not)
   double cost, best_known_cost, suboptimality;  // (J - J*) / max(|J*|, 1e-12)
-  double max_bound_violation, projected_gradient_norm;
+  // optimal (within 1e-8 of J*), local_minimum (above it, and a local solve
+  // from the point finds nothing lower), premature_stop (it does), or
+  // no_point (the solver returned no usable point).
+  std::string outcome;
+  double max_bound_violation, projected_gradient_norm, stationarity, verified_decrease;
   int iterations, cost_evaluations, gradient_evaluations, hessian_evaluations;
   double median_time_s, min_time_s;
   std::string message;

@@ -61,6 +61,10 @@ std::optional<std::vector<ProblemInstance>> harvested_instances(const HarvestedP
   return instances;
 }
 
+// The lowest verified cost (the framework's check passed, bounds to 1e-12)
+// of Ipopt at tol 1e-10 and projected_newton, each from zeros and from the
+// warm start, and each from the other's point: the problem is not convex,
+// and starts reach different stationary points.
 void find_best_known_costs(std::vector<ProblemInstance>& instances, const std::atomic<bool>* stop) {
   IpoptSolver ipopt({.tolerance = 1e-10, .max_iterations = 3000});
   ProjectedNewton newton({});
@@ -68,12 +72,24 @@ void find_best_known_costs(std::vector<ProblemInstance>& instances, const std::a
     if (stop && stop->load()) return;
     const Ocp ocp(p.definition);
     p.best_known_cost = std::numeric_limits<double>::infinity();
-    for (Solver* solver : std::initializer_list<Solver*>{&ipopt, &newton}) {
-      const SolveResult r = solver->solve(ocp, p.warm_start, {});
-      if (std::isfinite(r.cost) && r.max_bound_violation <= 1e-12 && r.cost < p.best_known_cost) {
+    const auto consider = [&](const SolveResult& r, const std::string& how) {
+      if (r.status == SolveStatus::kConverged && r.max_bound_violation <= 1e-12 &&
+          r.cost < p.best_known_cost) {
         p.best_known_cost = r.cost;
-        p.best_known_by = r.solver;
+        p.best_known_by = r.solver + " " + how;
       }
+      return r;
+    };
+    const std::string warm = p.warm_start ? "warm" : "cold";
+    const SolveResult ipopt_cold = consider(ipopt.solve(ocp), "cold");
+    const SolveResult newton_cold = consider(newton.solve(ocp), "cold");
+    const SolveResult ipopt_warm = consider(ipopt.solve(ocp, p.warm_start), warm);
+    const SolveResult newton_warm = consider(newton.solve(ocp, p.warm_start), warm);
+    for (const SolveResult* r : {&ipopt_cold, &ipopt_warm}) {
+      if (r->has_usable_point()) consider(newton.solve(ocp, r->u), "from ipopt");
+    }
+    for (const SolveResult* r : {&newton_cold, &newton_warm}) {
+      if (r->has_usable_point()) consider(ipopt.solve(ocp, r->u), "from projected_newton");
     }
   }
 }

@@ -1,7 +1,7 @@
 // Open-loop problem sets: lists of OCP instances (the 2N-variable problem of
 // one NMPC step), harvested from closed-loop runs or drawn at random, each
-// with the best cost known for it (Ipopt at tol 1e-10 and projected_newton,
-// lowest wins). Stored as JSON in the instance format
+// with the best cost known for it (the lowest verified result of Ipopt at tol
+// 1e-10 and projected_newton from several starts). Stored as JSON in the instance format
 // (config/problem_set_file.hpp), so a set can be shared, reused by another
 // campaign, or solved one instance at a time.
 #pragma once

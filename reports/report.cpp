@@ -560,6 +560,32 @@ void open_loop(Context& c) {
   c.doc.subsection("Shifted geometric mean of solve time");
   c.doc.table({"problem set", "start", "controller", "instances", "high", "medium", "low"}, speed);
 
+  // Claims of convergence and what the framework's check made of them
+  // (qpbenchmark's correct rate), and the results above the best known cost.
+  const auto claimed = s.numbers(col::kClaimed), verified = s.numbers(col::kVerified),
+             correct = s.numbers(col::kCorrectRate), minima = s.numbers(col::kLocalMinima),
+             premature = s.numbers(col::kPrematureStops);
+  Rows claims;
+  for (std::size_t i = 0; i < s.size() && !claimed.empty(); ++i) {
+    if (profile[i] != schema::kShownProfile) continue;  // the same in every profile
+    claims.push_back({set[i], start[i], controller[i], fmt(instances[i]), fmt(claimed[i]),
+                      fmt(verified[i]),
+                      std::isfinite(correct[i]) ? fmt(100.0 * correct[i]) + " %" : "n/a",
+                      fmt(minima[i]), fmt(premature[i])});
+  }
+  if (!claims.empty()) {
+    c.doc.subsection("Verified convergence");
+    c.doc.paragraph(
+        "A claim of convergence stands when no step along the projected-gradient or the "
+        "projected Newton arc from the returned point lowers J by more than 1e-9 |J| "
+        "(docs/solvers.md); a refuted claim is the status not_converged. Results above the best "
+        "known cost (by more than 1e-8) are local minima when a local solve from them finds "
+        "nothing lower, else premature stops.");
+    c.doc.table({"problem set", "start", "controller", "instances", "claimed converged",
+                 "verified", "correct rate", "local minima", "premature stops"},
+                claims);
+  }
+
   // Dolan-More: the fraction of instances solved within tau times the best.
   const Table& p = c.results.performance_ratios;
   const auto p_set = p.texts(col::kProblemSet), p_start = p.texts(col::kStart),

@@ -125,11 +125,17 @@ void write_open_loop_summaries(const fs::path& dir) {
         }
       }
       for (const auto& [controller, rows] : by_controller) {
-        int successes = 0;
+        int successes = 0, claimed = 0, verified = 0, local_minima = 0, premature = 0;
         std::vector<double> times;
         double Ts = 0.0;
         for (const auto& [instance, row] : rows) {
           Ts = row[col::kSamplingTime];
+          const bool claim = row.value(col::kClaimedConverged, false);
+          claimed += claim;
+          verified += claim && row[col::kStatus] == schema::status::kConverged;
+          const std::string outcome = row.value(col::kOutcome, "");
+          local_minima += outcome == "local_minimum";
+          premature += outcome == "premature_stop";
           const bool ok = solved(row);
           successes += ok;
           // A failure costs the whole sampling interval: the step is lost.
@@ -154,7 +160,12 @@ void write_open_loop_summaries(const fs::path& dir) {
                            {col::kSuccesses, successes},
                            {col::kSuccessRate, successes / n},
                            {col::kShift, shift},
-                           {col::kShiftedGeometricMean, shifted_geometric_mean(times, shift)}});
+                           {col::kShiftedGeometricMean, shifted_geometric_mean(times, shift)},
+                           {col::kClaimed, claimed},
+                           {col::kVerified, verified},
+                           {col::kCorrectRate, claimed ? Json(double(verified) / claimed) : Json()},
+                           {col::kLocalMinima, local_minima},
+                           {col::kPrematureStops, premature}});
       }
     }
   }

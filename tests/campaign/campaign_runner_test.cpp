@@ -223,6 +223,16 @@ TEST(CampaignRunner, EveryFileParsesBackWithTheDocumentedFields) {
       EXPECT_EQ(row["start"], "cold");
       EXPECT_TRUE(row["suboptimality"].is_number());
       EXPECT_GT(row["median_time_s"].get<double>(), 0.0);
+      EXPECT_TRUE(row["claimed_converged"].is_boolean());
+      EXPECT_TRUE(row["stationarity"].is_number());
+      const std::string outcome = row["outcome"];
+      EXPECT_TRUE(outcome == "optimal" || outcome == "local_minimum" ||
+                  outcome == "premature_stop" || outcome == "no_point")
+          << outcome;
+      // A verified claim is never a premature stop.
+      if (row["status"] == "converged") {
+        EXPECT_NE(outcome, "premature_stop");
+      }
     }
   }
   // 2 controllers x 3 profiles, one start.

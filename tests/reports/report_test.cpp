@@ -96,6 +96,7 @@ TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
     EXPECT_TRUE(has(html, std::string("<h2 id=\"") + id + "\""))
         << std::string("<h2 id=\"") + id + "\"";
   }
+  EXPECT_TRUE(has(html, "Verified convergence"));
   // Two scenarios, the solve-time distribution, error against time, performance profiles.
   EXPECT_EQ(written.figures, 5);
   EXPECT_EQ(count(html, "<svg"), 5u);
