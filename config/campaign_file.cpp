@@ -94,7 +94,7 @@ class CampaignLoader {
     map.expect_keys({"campaign", "output", "seeds", "budget", "parameter_sets", "scenarios",
                      "controllers", "experiments", "open_loop"});
     c.name = map.require_string("campaign");
-    c.output_dir = map.get_string("output", "results/" + c.name);
+    c.output_dir = map.get_string("output", "output/" + c.name);
     seeds_ = seeds_list(map, {1});
     budget_ = map.child("budget");
     parse_budget(budget_, "budget");  // checked here, applied per controller

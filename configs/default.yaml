@@ -4,7 +4,7 @@
 # from the same scenarios.
 # The format is documented in configs/README.md.
 campaign: default
-output: results/default
+output: output/default
 seeds: [1]
 
 controllers:

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds the release preset, runs the
 # default campaign (configs/default.yaml: the paper's four scenarios, its
-# Table I study and an open-loop problem set) into results/default and renders
-# the report, results/default/report.html. Rerun after an interruption, it
+# Table I study and an open-loop problem set) into output/default and renders
+# the report, output/default/report.html. Rerun after an interruption, it
 # resumes the campaign where it stopped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,4 +11,4 @@ cmake --preset release
 cmake --build --preset release
 hstbench=./build/release/benchmarks/hstbench
 "$hstbench" run configs/default.yaml -j "$(nproc)" --resume
-"$hstbench" report results/default -o results/default/report.html
+"$hstbench" report output/default -o output/default/report.html

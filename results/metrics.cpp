@@ -1,0 +1,63 @@
+#include "results/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "results/schema.hpp"
+
+namespace hst {
+
+ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scenario,
+                            const Controller& controller) {
+  const double eps_M = controller.ocp.parameters.eps_M;
+  const double deadline = controller.deadline_s();
+  ExtendedState<double> squared_estimation_error = ExtendedState<double>::Zero();
+  ClosedLoopSummary s{};
+  double sum_sq = 0.0, sum_sq_settled = 0.0;
+  int settled = 0;
+  std::vector<double> times;
+  int negative = 0, criteria = 0;
+  const double Ts = result.steps.size() > 1 ? result.steps[1].t - result.steps[0].t : 0.0;
+  for (const StepRecord& r : result.steps) {
+    const double e = std::abs(r.reference - r.output);
+    sum_sq += e * e;
+    s.max_error = std::max(s.max_error, e);
+    s.integral_abs_error += e * Ts;
+    if (r.t >= scenario.settling_time_s) {
+      sum_sq_settled += e * e;
+      s.max_error_settled = std::max(s.max_error_settled, e);
+      ++settled;
+    }
+    const double violation = std::max(
+        {0.0, r.input[kUM] - 1.0, r.input[kUP] - 1.0, -1.0 - r.input[kUP], eps_M - r.input[kUM]});
+    s.max_bound_violation = std::max(s.max_bound_violation, violation);
+    times.push_back(r.solve_time_s);
+    s.deadline_misses += r.solve_time_s > deadline;
+    ExtendedState<double> truth;
+    truth << r.state, r.true_leakage, r.true_torque_disturbance;
+    squared_estimation_error += (r.estimate - truth).array().square().matrix();
+    if (std::isfinite(r.stability_criterion)) {
+      ++criteria;
+      negative += r.stability_criterion < 0.0;
+    }
+  }
+  const auto n = static_cast<double>(result.steps.size());
+  s.rms_error = n > 0 ? std::sqrt(sum_sq / n) : std::nan("");
+  s.estimation_rms_error = (squared_estimation_error / n).cwiseSqrt();
+  s.rms_error_settled = settled > 0 ? std::sqrt(sum_sq_settled / settled) : std::nan("");
+  std::sort(times.begin(), times.end());
+  s.solve_time_median_s = schema::quantile_of_sorted(times, 0.5);
+  s.solve_time_p99_s = schema::quantile_of_sorted(times, 0.99);
+  s.solve_time_max_s = schema::quantile_of_sorted(times, 1.0);
+  s.negative_criterion_fraction = criteria > 0 ? static_cast<double>(negative) / criteria : 0.0;
+  return s;
+}
+
+double shifted_geometric_mean(const std::vector<double>& times, double shift) {
+  if (times.empty()) return std::nan("");
+  double sum = 0.0;
+  for (double t : times) sum += std::log(t + shift);
+  return std::exp(sum / static_cast<double>(times.size())) - shift;
+}
+
+}  // namespace hst

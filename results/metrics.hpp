@@ -1,0 +1,31 @@
+// What the results folder summarises: a closed-loop run's metrics, and the
+// open-loop comparison per solver and tolerance profile (qpbenchmark's idea):
+// success rate, shifted geometric mean of time, and the time ratios of
+// Dolan-More performance profiles.
+#pragma once
+
+#include <vector>
+
+#include "experiments/closed_loop.hpp"
+
+namespace hst {
+
+struct ClosedLoopSummary {
+  double rms_error, max_error, integral_abs_error;  // whole run
+  double rms_error_settled, max_error_settled;      // after the settling time
+  double max_bound_violation;
+  double solve_time_median_s, solve_time_p99_s, solve_time_max_s;
+  int deadline_misses;  // solves slower than the controller's deadline_s()
+  double negative_criterion_fraction;
+  // RMS of estimate - truth: alpha_M, alpha_P, dp (Pa), omega_M, q_U, tau_U.
+  ExtendedState<double> estimation_rms_error;
+};
+
+ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scenario,
+                            const Controller& controller);
+
+// The shifted geometric mean exp(mean(log(t + shift))) - shift: the shift
+// keeps times far below it from dominating.
+double shifted_geometric_mean(const std::vector<double>& times, double shift);
+
+}  // namespace hst

@@ -1,0 +1,183 @@
+// The results folder's schema (docs/results.md), named once: the files, the
+// keys of the JSON records, the columns of the CSV files, and the
+// definitions the summaries use (tolerance profiles, the shifted geometric
+// mean's shift, quantiles). The writers in results/ and campaign/ and the
+// report in reports/ both use these names; this header depends on nothing,
+// so the report links no solver or plant code.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace hst::schema {
+
+inline constexpr int kVersion = 1;
+
+namespace file {
+inline constexpr const char* kManifest = "manifest.json";
+inline constexpr const char* kRuns = "runs";                  // cl-<id>.json and .csv
+inline constexpr const char* kProblemSets = "problem_sets";   // ps-<id>.json
+inline constexpr const char* kOpenLoop = "open_loop";         // ol-<id>.json and .csv
+inline constexpr const char* kSummary = "summary.csv";
+inline constexpr const char* kOpenLoopSummary = "open_loop_summary.csv";
+inline constexpr const char* kPerformanceRatios = "performance_ratios.csv";
+}  // namespace file
+
+// Keys shared by the manifest and the run records.
+namespace key {
+inline constexpr const char* kSchemaVersion = "schema_version";
+inline constexpr const char* kId = "id";
+inline constexpr const char* kDefinition = "definition";
+inline constexpr const char* kResolved = "resolved";
+inline constexpr const char* kStatus = "status";
+inline constexpr const char* kMessage = "message";
+inline constexpr const char* kSummary = "summary";
+inline constexpr const char* kSteps = "steps";
+inline constexpr const char* kSolverFailures = "solver_failures";
+inline constexpr const char* kFirstSolverFailure = "first_solver_failure";
+inline constexpr const char* kWallTime = "wall_time_s";
+inline constexpr const char* kInstances = "instances";
+inline constexpr const char* kProblemSet = "problem_set";
+// manifest.json
+inline constexpr const char* kCampaign = "campaign";
+inline constexpr const char* kConfigHash = "config_hash";
+inline constexpr const char* kShard = "shard";
+inline constexpr const char* kProvenance = "provenance";
+inline constexpr const char* kConfig = "config";
+inline constexpr const char* kFinishedAt = "finished_at";
+inline constexpr const char* kLoadAverageAtEnd = "load_average_at_end";
+inline constexpr const char* kMergedFrom = "merged_from";
+}  // namespace key
+
+// The `resolved` block of a closed-loop run: what the run was, every default
+// applied.
+namespace resolved {
+inline constexpr const char* kObjective = "objective";
+inline constexpr const char* kHorizon = "horizon";
+inline constexpr const char* kSamplingTime = "sampling_time_s";
+inline constexpr const char* kDiscretisation = "discretisation";
+inline constexpr const char* kEstimatorDiscretisation = "estimator_discretisation";
+inline constexpr const char* kDeadline = "deadline_s";
+inline constexpr const char* kUMBounds = "u_M_bounds";
+inline constexpr const char* kUPBounds = "u_P_bounds";
+inline constexpr const char* kPlantParameters = "plant_parameters";
+inline constexpr const char* kModelParameters = "model_parameters";
+inline constexpr const char* kSolver = "solver";
+}  // namespace resolved
+
+// Values of `status` in manifest.json and in run records.
+namespace status {
+inline constexpr const char* kRunning = "running";
+inline constexpr const char* kComplete = "complete";
+inline constexpr const char* kInterrupted = "interrupted";
+inline constexpr const char* kOk = "ok";          // a run or problem set that finished as asked
+inline constexpr const char* kFailed = "failed";  // an exception: no trajectory
+// Solve statuses that count as a success (SolveStatus names).
+inline constexpr const char* kConverged = "converged";
+inline constexpr const char* kCompleted = "completed";
+}  // namespace status
+
+// The `summary` of a closed-loop run, and the same columns of summary.csv.
+namespace summary {
+inline constexpr const char* kRmsError = "rms_error";
+inline constexpr const char* kMaxError = "max_error";
+inline constexpr const char* kIntegralAbsError = "integral_abs_error";
+inline constexpr const char* kRmsErrorSettled = "rms_error_settled";
+inline constexpr const char* kMaxErrorSettled = "max_error_settled";
+inline constexpr const char* kMaxBoundViolation = "max_bound_violation";
+inline constexpr const char* kSolveTimeMedian = "solve_time_median_s";
+inline constexpr const char* kSolveTimeP99 = "solve_time_p99_s";
+inline constexpr const char* kSolveTimeMax = "solve_time_max_s";
+inline constexpr const char* kDeadlineMisses = "deadline_misses";
+inline constexpr const char* kNegativeCriterionFraction = "negative_criterion_fraction";
+inline constexpr const char* kEstimationRmsError = "estimation_rms_error";
+inline constexpr std::array<const char*, 11> kMetrics{
+    kRmsError,       kMaxError,       kIntegralAbsError, kRmsErrorSettled,
+    kMaxErrorSettled, kMaxBoundViolation, kSolveTimeMedian, kSolveTimeP99,
+    kSolveTimeMax,   kDeadlineMisses, kNegativeCriterionFraction};
+// The keys of estimation_rms_error, in the order of the extended state.
+inline constexpr std::array<const char*, 6> kEstimatedStates{
+    "alpha_M", "alpha_P", "dp_Pa", "omega_M_rad_s", "q_U_m3_s", "tau_U_Nm"};
+}  // namespace summary
+
+// Columns of runs/cl-<id>.csv, one row per sampling step, in file order.
+namespace trajectory {
+inline constexpr const char* kTime = "t_s";
+inline constexpr const char* kReference = "reference";
+inline constexpr const char* kOutput = "output";
+inline constexpr const char* kPumpSpeed = "pump_speed_rad_s";
+inline constexpr const char* kLoadTorque = "load_torque_Nm";
+inline constexpr const char* kAlphaM = "alpha_M";
+inline constexpr const char* kAlphaP = "alpha_P";
+inline constexpr const char* kPressure = "dp_Pa";
+inline constexpr const char* kOmegaM = "omega_M_rad_s";
+inline constexpr const char* kUM = "u_M";
+inline constexpr const char* kUP = "u_P";
+inline constexpr const char* kSolveStatus = "solve_status";
+inline constexpr const char* kSolveTime = "solve_time_s";
+inline constexpr const char* kStabilityCriterion = "stability_criterion";
+inline constexpr std::array<const char*, 28> kColumns{
+    kTime,           kReference,        kOutput,           kPumpSpeed,
+    kLoadTorque,     kAlphaM,           kAlphaP,           kPressure,
+    kOmegaM,         "est_alpha_M",     "est_alpha_P",     "est_dp_Pa",
+    "est_omega_M_rad_s", "est_q_U_m3_s", "est_tau_U_Nm",   "true_q_U_m3_s",
+    "true_tau_U_Nm", "y_dp_Pa",         "y_omega_M_rad_s", kUM,
+    kUP,             kSolveStatus,      "iterations",      "cost",
+    kSolveTime,      "plant_time_s",    "estimator_time_s", kStabilityCriterion};
+}  // namespace trajectory
+
+// Open-loop rows (open_loop/ol-<id>.json) and their summaries.
+namespace open_loop {
+inline constexpr const char* kProblemSet = "problem_set";
+inline constexpr const char* kStart = "start";
+inline constexpr const char* kProfile = "profile";
+inline constexpr const char* kMaxSuboptimality = "max_suboptimality";
+inline constexpr const char* kController = "controller";
+inline constexpr const char* kInstance = "instance";
+inline constexpr const char* kInstances = "instances";
+inline constexpr const char* kSuccesses = "successes";
+inline constexpr const char* kSuccessRate = "success_rate";
+inline constexpr const char* kShift = "shift_s";
+inline constexpr const char* kShiftedGeometricMean = "shifted_geometric_mean_time_s";
+inline constexpr const char* kRatio = "ratio";
+inline constexpr const char* kSuccess = "success";
+inline constexpr const char* kClaimedConverged = "claimed_converged";
+inline constexpr const char* kOutcome = "outcome";  // optimal, local_minimum, premature_stop, no_point
+inline constexpr const char* kClaimed = "claimed";            // summary: claims of convergence
+inline constexpr const char* kVerified = "verified";          // summary: of them, verified
+inline constexpr const char* kCorrectRate = "correct_rate";   // verified / claimed
+inline constexpr const char* kLocalMinima = "local_minima";
+inline constexpr const char* kPrematureStops = "premature_stops";
+inline constexpr const char* kSuboptimality = "suboptimality";
+inline constexpr const char* kMedianTime = "median_time_s";
+inline constexpr const char* kSamplingTime = "sampling_time_s";
+inline constexpr const char* kStatus = "status";
+}  // namespace open_loop
+
+// A solve counts as solved within a profile when it succeeded and its
+// relative suboptimality is at most max_suboptimality.
+struct ToleranceProfile {
+  const char* name;
+  double max_suboptimality;
+};
+inline constexpr std::array<ToleranceProfile, 3> kToleranceProfiles{
+    {{"high", 1e-9}, {"medium", 1e-6}, {"low", 1e-3}}};
+// The profile the report's performance-profile figure shows.
+inline constexpr const char* kShownProfile = "medium";
+
+// The shifted geometric mean's shift, as a fraction of the sampling time
+// (5 us at Ts = 50 ms); a failed solve counts as the whole sampling time.
+inline constexpr double kGeometricMeanShiftPerSamplingTime = 1e-4;
+
+// The q-quantile of sorted values: the value at index floor(q (n - 1)), so
+// the median of an even count is the lower middle one. NaN when empty.
+inline double quantile_of_sorted(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return std::nan("");
+  const auto index = static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1));
+  return sorted[std::min(index, sorted.size() - 1)];
+}
+
+}  // namespace hst::schema
