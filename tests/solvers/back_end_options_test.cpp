@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 
+#include "tests/solvers/registry_coverage.hpp"
 #include "../core/random_instances.hpp"
 #include "config_errors.hpp"
 #include "solvers/ipopt_solver.hpp"
@@ -123,11 +124,7 @@ INSTANTIATE_TEST_SUITE_P(Registered, EverySolverBudget, testing::ValuesIn(kBudge
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(EverySolverBudget, CoversEveryRegisteredSolver) {
-  for (const SolverEntry& entry : registered_solvers()) {
-    const bool covered = std::any_of(std::begin(kBudgetCases), std::end(kBudgetCases),
-                                     [&](const BudgetCase& c) { return c.solver == entry.name; });
-    EXPECT_TRUE(covered) << entry.name << " has no case in kBudgetCases";
-  }
+  testing_support::expect_every_registered_solver_in(kBudgetCases);
 }
 
 TEST(Ipopt, OwnIterationLimitMapsToTheIterationLimitStatus) {

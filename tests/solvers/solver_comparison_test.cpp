@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <set>
 
+#include "tests/solvers/registry_coverage.hpp"
 #include "instance_set.hpp"
 
 namespace hst {
@@ -101,11 +102,7 @@ INSTANTIATE_TEST_SUITE_P(Registered, EverySolver, testing::ValuesIn(kSolverCases
 // A new back end cannot miss the shared test body: every registered solver
 // has at least one case above.
 TEST(EverySolver, CoversEveryRegisteredSolver) {
-  for (const SolverEntry& entry : registered_solvers()) {
-    const bool covered = std::any_of(std::begin(kSolverCases), std::end(kSolverCases),
-                                     [&](const SolverCase& c) { return c.solver == entry.name; });
-    EXPECT_TRUE(covered) << entry.name << " has no case in kSolverCases";
-  }
+  testing_support::expect_every_registered_solver_in(kSolverCases);
 }
 
 TEST(InstanceSet, CoversTheIssueMatrix) {

@@ -13,6 +13,7 @@
 #include <iostream>
 #include <random>
 
+#include "tests/solvers/registry_coverage.hpp"
 #include "config/solver_options_file.hpp"
 #include "tests/core/random_instances.hpp"
 
@@ -171,11 +172,7 @@ INSTANTIATE_TEST_SUITE_P(Registered, VerifiedConvergence, testing::ValuesIn(kCas
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(VerifiedConvergence, CoversEveryRegisteredSolver) {
-  for (const SolverEntry& entry : registered_solvers()) {
-    const bool covered = std::any_of(std::begin(kCases), std::end(kCases),
-                                     [&](const SolverCase& c) { return c.solver == entry.name; });
-    EXPECT_TRUE(covered) << entry.name;
-  }
+  testing_support::expect_every_registered_solver_in(kCases);
 }
 
 // projected_newton, the method the paper's problem was measured with, must
