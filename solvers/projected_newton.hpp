@@ -11,7 +11,9 @@
 // are released), a multiple of the identity added when the reduced Hessian
 // is not positive definite (counted in safeguarded_steps), and an Armijo
 // backtracking search along the step. Converged when the projected-gradient
-// norm is at most `tolerance`, or at its rounding floor.
+// norm is at most `tolerance`, when the Newton model predicts a decrease
+// below 1e-12 |J|, or, where rounding stops the iteration, when the
+// framework's check (convergence_check.hpp) finds no lower point.
 #pragma once
 
 #include <memory>
