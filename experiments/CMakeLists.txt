@@ -1,6 +1,7 @@
 # Scenarios, controllers, run types, the closed and open loops, problem sets:
 # no file formats and no files.
 add_library(hst_experiments
+  best_known.cpp
   closed_loop.cpp
   controller.cpp
   open_loop.cpp

@@ -3,9 +3,8 @@
 #include <cmath>
 #include <random>
 
+#include "experiments/best_known.hpp"
 #include "experiments/closed_loop.hpp"
-#include "solvers/ipopt_solver.hpp"
-#include "solvers/projected_newton.hpp"
 
 namespace hst {
 namespace {
@@ -61,36 +60,13 @@ std::optional<std::vector<ProblemInstance>> harvested_instances(const HarvestedP
   return instances;
 }
 
-// The lowest verified cost (the framework's check passed, bounds to 1e-12)
-// of Ipopt at tol 1e-10 and projected_newton, each from zeros and from the
-// warm start, and each from the other's point: the problem is not convex,
-// and starts reach different stationary points.
 void find_best_known_costs(std::vector<ProblemInstance>& instances, const std::atomic<bool>* stop) {
-  IpoptSolver ipopt({.tolerance = 1e-10, .max_iterations = 3000});
-  ProjectedNewton newton({});
+  BestKnownSearch search;
   for (ProblemInstance& p : instances) {
     if (stop && stop->load()) return;
-    const Ocp ocp(p.definition);
-    p.best_known_cost = std::numeric_limits<double>::infinity();
-    const auto consider = [&](const SolveResult& r, const std::string& how) {
-      if (r.status == SolveStatus::kConverged && r.max_bound_violation <= 1e-12 &&
-          r.cost < p.best_known_cost) {
-        p.best_known_cost = r.cost;
-        p.best_known_by = r.solver + " " + how;
-      }
-      return r;
-    };
-    const std::string warm = p.warm_start ? "warm" : "cold";
-    const SolveResult ipopt_cold = consider(ipopt.solve(ocp), "cold");
-    const SolveResult newton_cold = consider(newton.solve(ocp), "cold");
-    const SolveResult ipopt_warm = consider(ipopt.solve(ocp, p.warm_start), warm);
-    const SolveResult newton_warm = consider(newton.solve(ocp, p.warm_start), warm);
-    for (const SolveResult* r : {&ipopt_cold, &ipopt_warm}) {
-      if (r->has_usable_point()) consider(newton.solve(ocp, r->u), "from ipopt");
-    }
-    for (const SolveResult* r : {&newton_cold, &newton_warm}) {
-      if (r->has_usable_point()) consider(ipopt.solve(ocp, r->u), "from projected_newton");
-    }
+    const BestKnown best = search.find(Ocp(p.definition), p.warm_start);
+    p.best_known_cost = best.result ? best.result->cost : std::numeric_limits<double>::infinity();
+    p.best_known_by = best.by;
   }
 }
 

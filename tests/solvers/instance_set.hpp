@@ -1,5 +1,5 @@
-// The fixed set of OCP instances every solver is checked on, with a tight
-// Ipopt reference: both objectives, the three discretisations, N in
+// The fixed set of OCP instances every solver is checked on, with the best
+// known solution as reference (experiments/best_known.hpp): both objectives, the three discretisations, N in
 // {3, 5, 10}, at closed-loop-like operating points (most optima have some
 // inputs on a bound), plus instances with a weak motor-angle weight whose
 // optima are interior.
@@ -11,13 +11,14 @@
 
 #include "../core/random_instances.hpp"
 #include "config/solver_options_file.hpp"
+#include "experiments/best_known.hpp"
 
 namespace hst::testing_support {
 
 struct ReferencedInstance {
   std::string name;
   std::shared_ptr<const Ocp> ocp;
-  SolveResult reference;  // the best verified result of Ipopt at tol 1e-10 and projected_newton
+  SolveResult reference;  // the best known solution (experiments/best_known.hpp)
   int active_bounds;      // at the reference
 };
 
@@ -34,23 +35,11 @@ inline const std::vector<ReferencedInstance>& instance_set() {
   static const std::vector<ReferencedInstance> set = [] {
     std::vector<ReferencedInstance> out;
     std::mt19937 rng(20240521);
-    const auto ipopt = make_solver("ipopt", YAML::Load("{tolerance: 1e-10}"));
-    const auto newton = make_solver("projected_newton", YAML::Node());
-    // Ipopt's interior points can stop a little above a bound-active optimum
-    // (its claim then fails the framework's check): projected_newton, from
-    // Ipopt's point and from zeros, gives the other candidates.
-    const auto best_verified = [&](const Ocp& ocp) {
-      SolveResult best = ipopt->solve(ocp);
-      for (const SolveResult& r : {newton->solve(ocp, best.u), newton->solve(ocp)}) {
-        const bool better = r.status == SolveStatus::kConverged &&
-                            (best.status != SolveStatus::kConverged || r.cost < best.cost);
-        if (better) best = r;
-      }
-      return best;
-    };
+    BestKnownSearch best_known;
     const auto add = [&](const std::string& name, const OcpDefinition& d) {
       auto ocp = std::make_shared<const Ocp>(d);
-      SolveResult r = best_verified(*ocp);
+      const BestKnown best = best_known.find(*ocp);
+      SolveResult r = best.result.value_or(SolveResult{});  // a failure the set's test reports
       const int active = count_active_bounds(*ocp, r.u);
       out.push_back({name, std::move(ocp), std::move(r), active});
     };

@@ -15,6 +15,7 @@
 
 #include "tests/solvers/registry_coverage.hpp"
 #include "config/solver_options_file.hpp"
+#include "experiments/best_known.hpp"
 #include "tests/core/random_instances.hpp"
 
 namespace hst {
@@ -65,14 +66,12 @@ struct Instance {
 };
 
 // Draws per family, seeded (HST_VERIFY_SEED replaces the seed, for fresh
-// instances: a failure names its instance and can be replayed); each
-// instance's best known cost is the lowest verified result of Ipopt and
-// projected_newton, from zeros and from each other's points.
+// instances: a failure names its instance and can be replayed), each with
+// its best known cost (experiments/best_known.hpp).
 const std::vector<Instance>& instances() {
   static const std::vector<Instance> set = [] {
     std::vector<Instance> out;
-    const auto ipopt = make_solver("ipopt", YAML::Load("{tolerance: 1e-10}"));
-    const auto newton = make_solver("projected_newton", YAML::Node());
+    BestKnownSearch best_known;
     const char* seed = std::getenv("HST_VERIFY_SEED");
     std::mt19937 rng(seed ? static_cast<unsigned>(std::strtoul(seed, nullptr, 10)) : 4711u);
     for (const Family& f : kFamilies) {
@@ -82,27 +81,17 @@ const std::vector<Instance>& instances() {
                                                         f.horizon);
         f.modify(d);
         auto ocp = std::make_shared<const Ocp>(d);
-        double best = std::numeric_limits<double>::infinity();
-        Eigen::VectorXd best_u;
-        const auto consider = [&](const SolveResult& r) {
-          if (r.status == SolveStatus::kConverged && r.cost < best) {
-            best = r.cost;
-            best_u = r.u;
-          }
-        };
-        const SolveResult a = ipopt->solve(*ocp), b = newton->solve(*ocp);
-        consider(a);
-        consider(b);
-        consider(newton->solve(*ocp, a.u));
-        consider(ipopt->solve(*ocp, b.u));
+        const BestKnown best = best_known.find(*ocp);
         std::optional<Eigen::VectorXd> warm;
-        if (draw == 1 && best_u.size() > 0) {  // within 0.05 of the optimum
+        if (draw == 1 && best.result) {  // within 0.05 of the optimum
           std::uniform_real_distribution<double> offset(-0.05, 0.05);
-          Eigen::VectorXd u = best_u;
+          Eigen::VectorXd u = best.result->u;
           for (Eigen::Index i = 0; i < u.size(); ++i) u[i] += offset(rng);
           warm = ocp->project(u);
         }
-        out.push_back({std::string(f.name) + (draw ? "_warm" : "_cold"), ocp, warm, best});
+        const double cost =
+            best.result ? best.result->cost : std::numeric_limits<double>::infinity();
+        out.push_back({std::string(f.name) + (draw ? "_warm" : "_cold"), ocp, warm, cost});
       }
     }
     return out;
