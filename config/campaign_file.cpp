@@ -24,7 +24,7 @@ YAML::Node merged(YAML::Node base, const YAML::Node& overrides) {
   if (!overrides || overrides.IsNull()) return base;
   if (!base.IsMap() || !overrides.IsMap()) return overrides;
   for (const auto& entry : overrides) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = yaml_key(entry.first, "set");
     base[key] = base[key] ? merged(base[key], entry.second) : entry.second;
   }
   return base;
@@ -46,11 +46,13 @@ std::vector<std::string> names_list(YamlMap& map, const std::string& key,
                                     const std::vector<std::string>& all) {
   if (!map.has(key)) return all;
   const YAML::Node node = map.child(key);
-  if (node.IsScalar() && node.as<std::string>() == "all") return all;
-  if (!node.IsSequence()) map.fail(key, "expected 'all' or a list of names");
+  if (node.IsScalar() && node.Scalar() == "all") return all;
+  if (!node.IsSequence() || node.size() == 0) {
+    map.fail(key, "expected 'all' or a non-empty list of names");
+  }
   std::vector<std::string> names;
   for (std::size_t i = 0; i < node.size(); ++i) {
-    const std::string name = node[i].as<std::string>();
+    const std::string name = yaml_to_name(node[i], map.child_path(key) + "[" + std::to_string(i) + "]");
     if (std::find(all.begin(), all.end(), name) == all.end()) {
       std::string message = "unknown name '" + name + "'";
       const std::string suggestion = closest_match(name, all);
@@ -60,6 +62,12 @@ std::vector<std::string> names_list(YamlMap& map, const std::string& key,
     names.push_back(name);
   }
   return names;
+}
+
+// A sweep value as its variant label shows it: a scalar as typed, a list or
+// mapping as compact JSON.
+std::string variant_text(const YAML::Node& value) {
+  return value.IsScalar() ? value.Scalar() : yaml_to_json(value).dump();
 }
 
 std::vector<unsigned> seeds_list(YamlMap& map, const std::vector<unsigned>& fallback) {
@@ -101,7 +109,7 @@ class CampaignLoader {
 
     YamlMap sets(map.child("parameter_sets"), "parameter_sets");
     for (const auto& entry : map.child("parameter_sets")) {
-      const std::string name = entry.first.as<std::string>();
+      const std::string name = yaml_key(entry.first, "parameter_sets");
       parameter_sets_[name] = sets.child(name);
       parse_parameters(parameter_sets_[name], "parameter_sets." + name);
     }
@@ -130,7 +138,7 @@ class CampaignLoader {
   void substitute_parameter_set(YAML::Node node, const std::string& key) {
     const YAML::Node value = node[key];
     if (value && value.IsScalar()) {
-      const auto it = parameter_sets_.find(value.as<std::string>());
+      const auto it = parameter_sets_.find(value.Scalar());
       if (it != parameter_sets_.end()) node[key] = YAML::Clone(it->second);
     }
   }
@@ -223,12 +231,13 @@ class CampaignLoader {
     if (map.has("sweep")) {
       const YAML::Node fields = map.child("sweep");
       if (!fields.IsMap()) map.fail("sweep", "expected a mapping of field: [values]");
+      YamlMap checked_keys(fields, map.child_path("sweep"));  // names, no duplicates
       for (const auto& field : fields) {
+        const std::string name = field.first.Scalar();
         if (!field.second.IsSequence() || field.second.size() == 0) {
-          map.fail("sweep", "field '" + field.first.as<std::string>() +
-                                "' needs a non-empty list of values");
+          map.fail("sweep", "field '" + shortened(name) + "' needs a non-empty list of values");
         }
-        sweep.emplace_back(field.first.as<std::string>(), field.second);
+        sweep.emplace_back(name, field.second);
       }
     }
     map.finish();
@@ -241,7 +250,7 @@ class CampaignLoader {
         for (std::size_t v = 0; v < values.size(); ++v) {
           auto extended = assignment;
           extended.emplace_back(field, values[v]);
-          const std::string part = field + "=" + values[v].as<std::string>();
+          const std::string part = field + "=" + variant_text(values[v]);
           next.emplace_back(label.empty() ? part : label + "," + part, extended);
         }
       }
@@ -390,8 +399,7 @@ Json yaml_to_json(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Map: {
       Json out = Json::object();
-      for (const auto& entry : node)
-        out[entry.first.as<std::string>()] = yaml_to_json(entry.second);
+      for (const auto& entry : node) out[yaml_key(entry.first, "")] = yaml_to_json(entry.second);
       return out;
     }
     case YAML::NodeType::Sequence: {

@@ -138,9 +138,17 @@ OcpInstance parse_instance(const YAML::Node& root) {
 }
 
 YAML::Node read_yaml_file(const std::string& filename) {
-  if (!std::filesystem::is_regular_file(filename)) throw ConfigError(filename, "no such file");
+  std::error_code error;
+  const auto status = std::filesystem::status(filename, error);
+  if (!std::filesystem::exists(status)) throw ConfigError(filename, "no such file");
+  if (std::filesystem::is_directory(status)) throw ConfigError(filename, "is a folder, not a file");
+  if (!std::filesystem::is_regular_file(status)) {
+    throw ConfigError(filename, "is not a regular file (a device, a pipe or a socket)");
+  }
   try {
     return YAML::LoadFile(filename);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(filename, "cannot be read");
   } catch (const YAML::Exception& e) {
     throw ConfigError(
         filename, "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);

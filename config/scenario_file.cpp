@@ -50,7 +50,7 @@ ParameterUncertainty parse_uncertainty(YamlMap& plant) {
   const YAML::Node node = plant.child("uncertainty");
   const std::string path = plant.child_path("uncertainty");
   if (node.IsScalar()) {
-    u.kind = node.as<std::string>();
+    u.kind = yaml_to_name(node, path);
   } else {
     YamlMap map(node, path);
     u.kind = map.get_string("kind", "random");
@@ -58,7 +58,7 @@ ParameterUncertainty parse_uncertainty(YamlMap& plant) {
     if (map.has("spread")) {
       YamlMap spread(map.child("spread"), map.child_path("spread"));
       for (const auto& entry : map.child("spread")) {
-        const std::string key = entry.first.as<std::string>();
+        const std::string key = entry.first.Scalar();
         u.spread[key] = spread.get_double(key, 0.0);
       }
       spread.finish();

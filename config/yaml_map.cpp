@@ -14,14 +14,28 @@ std::string where(const YAML::Node& node, const std::string& path) {
   return path + " (line " + std::to_string(mark.line + 1) + ")";
 }
 
+}  // namespace
+
 std::string shown(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsScalar()) return "'" + shortened(node.Scalar()) + "'";
   if (node.IsSequence()) return "a list";
   if (node.IsMap()) return "a mapping";
   return "nothing";
 }
 
-}  // namespace
+std::string yaml_to_name(const YAML::Node& node, const std::string& path) {
+  if (!node.IsScalar()) throw ConfigError(where(node, path), "expected a name, got " + shown(node));
+  if (node.Scalar().empty()) throw ConfigError(where(node, path), "must not be empty");
+  return node.Scalar();
+}
+
+std::string yaml_key(const YAML::Node& key, const std::string& mapping_path) {
+  if (!key.IsScalar() || key.Scalar().empty()) {
+    throw ConfigError(where(key, mapping_path.empty() ? "top level" : mapping_path),
+                      "expected a name as key, got " + (key.IsScalar() ? "''" : shown(key)));
+  }
+  return key.Scalar();
+}
 
 double yaml_to_double(const YAML::Node& node, const std::string& path) {
   double value = 0.0;
@@ -42,8 +56,9 @@ YamlMap::YamlMap(YAML::Node node, std::string path) : node_(node), path_(std::mo
   std::set<std::string> seen;
   if (!node_.IsMap()) return;
   for (const auto& entry : node_) {
-    if (!seen.insert(entry.first.Scalar()).second) {
-      throw ConfigError(where(entry.first, child_path(entry.first.Scalar())), "duplicate key");
+    const std::string key = yaml_key(entry.first, path_);
+    if (!seen.insert(key).second) {
+      throw ConfigError(where(entry.first, child_path(key)), "duplicate key");
     }
   }
 }
@@ -104,6 +119,7 @@ std::string YamlMap::get_string(const std::string& key, const std::string& fallb
   const auto value = lookup(key);
   if (!value) return fallback;
   if (!value->IsScalar()) fail(key, "expected a name, got " + shown(*value));
+  if (value->Scalar().empty()) fail(key, "must not be empty");
   return value->Scalar();
 }
 
@@ -141,7 +157,7 @@ void YamlMap::finish() const {
   for (const auto& entry : node_) {
     const std::string key = entry.first.Scalar();
     if (asked_.count(key)) continue;
-    std::string message = "unknown key '" + key + "'";
+    std::string message = "unknown key '" + shortened(key) + "'";
     const std::string suggestion = closest_match(key, known);
     if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
     throw ConfigError(where(entry.first, child_path(key)), message);

@@ -64,5 +64,16 @@ class YamlMap {
 // A scalar node read as a finite double, or a ConfigError naming `path`.
 double yaml_to_double(const YAML::Node& node, const std::string& path);
 
+// A scalar node read as a non-empty name, or a ConfigError naming `path`:
+// wherever a name is expected, a list, a mapping or "" is an error.
+std::string yaml_to_name(const YAML::Node& node, const std::string& path);
+
+// A mapping's key as a name (a list or mapping as a key is an error).
+std::string yaml_key(const YAML::Node& key, const std::string& mapping_path);
+
+// A node as a message shows it: a scalar quoted and cut to a bounded length,
+// else what kind of node it is. Messages never echo an unbounded value.
+std::string shown(const YAML::Node& node);
+
 
 }  // namespace hst

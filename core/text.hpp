@@ -10,4 +10,8 @@ namespace hst {
 // plausible typo, else an empty string ("did you mean" in messages).
 std::string closest_match(const std::string& word, const std::vector<std::string>& candidates);
 
+// `text` cut to at most `limit` characters (with "..." and the full length):
+// a message quotes what the user typed, never an unbounded value.
+std::string shortened(const std::string& text, std::size_t limit = 60);
+
 }  // namespace hst
