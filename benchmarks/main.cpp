@@ -1,21 +1,25 @@
 // hstbench: the command line. Bad input of any kind ends in one message on
-// stderr and exit code 2, before anything is printed on stdout.
+// stderr and exit code 2, before anything is printed on stdout; stdout
+// carries only the command's result. Exit codes are listed in --help and in
+// the README.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <csignal>
+#include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include "config/campaign_file.hpp"
 #include "campaign/campaign_runner.hpp"
 #include "config/campaign_file.hpp"
 #include "config/instance_file.hpp"
-#include "results/solve_result_json.hpp"
-#include "results/results_store.hpp"
-#include "reports/report.hpp"
 #include "config/solver_options_file.hpp"
+#include "core/text.hpp"
+#include "reports/report.hpp"
+#include "results/merge.hpp"
+#include "results/results_store.hpp"
+#include "results/solve_result_json.hpp"
 
 namespace {
 
@@ -24,15 +28,42 @@ constexpr int kExitInterrupted = 130;
 std::atomic<bool> stop_requested{false};
 extern "C" void request_stop(int) { stop_requested = true; }
 
-constexpr int kExitBadInput = 2;
 constexpr int kExitSolveFailed = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitCannotWrite = 3;
+constexpr int kExitInternalError = 4;
+constexpr int kMaxJobs = 1024;
+
+// While alive, whatever writes to stdout (a library's message, say) goes to
+// stderr instead, so that stdout holds the JSON result alone.
+class StdoutToStderr {
+ public:
+  StdoutToStderr() : saved_(::dup(STDOUT_FILENO)) {
+    std::fflush(stdout);
+    std::cout.flush();
+    ::dup2(STDERR_FILENO, STDOUT_FILENO);
+  }
+  ~StdoutToStderr() {
+    std::fflush(stdout);
+    std::cout.flush();
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDOUT_FILENO);
+      ::close(saved_);
+    }
+  }
+  StdoutToStderr(const StdoutToStderr&) = delete;
+  StdoutToStderr& operator=(const StdoutToStderr&) = delete;
+
+ private:
+  int saved_;
+};
 
 YAML::Node with_overrides(YAML::Node options, const std::vector<std::string>& overrides) {
   YAML::Node merged = options.IsMap() ? YAML::Clone(options) : YAML::Node(YAML::NodeType::Map);
   for (const std::string& entry : overrides) {
     const auto equals = entry.find('=');
     if (equals == std::string::npos || equals == 0) {
-      throw hst::ConfigError("--option", "expected key=value, got '" + entry + "'");
+      throw hst::ConfigError("--option", "expected key=value, got '" + hst::shortened(entry) + "'");
     }
     // A plain scalar node (no source line): the value came from the command line.
     merged[entry.substr(0, equals)] = YAML::Node(entry.substr(equals + 1));
@@ -48,14 +79,19 @@ int run_solve(const std::string& file, const std::string& solver_name,
   const YAML::Node file_options =
       name == instance.solver_name ? instance.solver_options : YAML::Node();
   hst::SolverOptions options;
-  try {
-    options = hst::read_solver_options(name, with_overrides(file_options, overrides));
-  } catch (const hst::ConfigError& e) {
-    throw hst::ConfigError(file, e.what());
+  std::unique_ptr<hst::Solver> solver;
+  hst::SolveResult result;
+  {
+    const StdoutToStderr quiet;  // Ipopt prints option errors and banners on stdout
+    try {
+      options = hst::read_solver_options(name, with_overrides(file_options, overrides));
+    } catch (const hst::ConfigError& e) {
+      throw hst::ConfigError(file, e.what());
+    }
+    solver = hst::make_solver(options);
+    const hst::Ocp ocp(instance.definition);
+    result = solver->solve(ocp, instance.initial_guess, instance.budget);
   }
-  const std::unique_ptr<hst::Solver> solver = hst::make_solver(options);
-  const hst::Ocp ocp(instance.definition);
-  const hst::SolveResult result = solver->solve(ocp, instance.initial_guess, instance.budget);
   nlohmann::ordered_json out = hst::to_json(result);
   out["solver_options"] = hst::to_json(options)["options"];
   out["instance"] = hst::describe(instance.definition);
@@ -86,11 +122,12 @@ std::pair<int, int> parse_shard(const std::string& text) {
     }
   } catch (const std::logic_error&) {
   }
-  throw hst::ConfigError("--shard", "expected I/N with 1 <= I <= N, got '" + text + "'");
+  throw hst::ConfigError("--shard",
+                         "expected I/N with 1 <= I <= N, got '" + hst::shortened(text) + "'");
 }
 
 int run_campaign_command(const std::string& file, int jobs, const std::string& shard, bool resume,
-                         const std::string& output) {
+                         bool allow_mixed_builds, const std::string& output) {
   hst::Campaign campaign = hst::load_campaign(file);
   if (!output.empty()) campaign.output_dir = output;
   hst::RunOptions options;
@@ -98,12 +135,20 @@ int run_campaign_command(const std::string& file, int jobs, const std::string& s
   std::tie(options.shard_index, options.shard_count) =
       shard.empty() ? std::pair{1, 1} : parse_shard(shard);
   options.resume = resume;
+  options.allow_mixed_builds = allow_mixed_builds;
   options.live_progress = isatty(STDERR_FILENO);
   options.stop = &stop_requested;
   options.log = &std::cerr;
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  const hst::CampaignOutcome outcome = hst::run_campaign(campaign, options);
+  hst::CampaignOutcome outcome;
+  try {
+    outcome = hst::run_campaign(campaign, options);
+  } catch (const hst::ResultsWriteError& e) {
+    std::cerr << "hstbench: error: " << e.what() << "\nhstbench: the campaign stopped; the runs "
+              << "finished before are kept: free space or fix the folder, then rerun with --resume\n";
+    return kExitCannotWrite;
+  }
   std::cerr << "hstbench: " << outcome.folder.string() << ": " << outcome.finished << " finished ("
             << outcome.failed << " failed), " << outcome.skipped << " already done, of "
             << outcome.total << "\n";
@@ -154,19 +199,38 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand(
       "run",
       "Run a campaign into its results folder (docs/results.md). Exit codes: 0 every run ok,\n"
-      "1 some runs failed (recorded in the folder), 2 bad input, 130 interrupted (--resume).");
+      "1 some runs failed (recorded in the folder), 2 bad input (or the folder is in use or\n"
+      "not writable), 3 a result could not be written mid-run (the finished runs are kept:\n"
+      "free space, then --resume), 130 interrupted (--resume).");
   run->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")->required();
-  run->add_option("-j,--jobs", jobs, "runs in parallel (default 1)")->check(CLI::PositiveNumber);
+  run->add_option("-j,--jobs", jobs,
+                  "runs in parallel (default 1; at most " + std::to_string(kMaxJobs) +
+                      ", and never more than there are runs)")
+      ->check(CLI::Range(1, kMaxJobs));
   run->add_option("--shard", shard, "run only shard I of N (deterministic), e.g. 2/4")
       ->type_name("I/N");
-  run->add_flag("--resume", resume, "continue an interrupted run: skip the finished runs");
+  run->add_flag("--resume", resume,
+                "continue an interrupted or failed run: skip the finished runs, run again the "
+                "damaged ones");
+  bool allow_mixed_builds = false;
+  run->add_flag("--allow-mixed-builds", allow_mixed_builds,
+                "with --resume: continue results made by another build of hstbench (the "
+                "manifest and the report then say that the folder mixes builds)");
   run->add_option("-o,--output", output, "results folder, overrides the campaign's output");
 
   std::vector<std::string> shard_folders;
+  bool allow_partial = false;
   CLI::App* merge = app.add_subcommand(
-      "merge", "Join the results folders of the shards of one campaign into one folder.");
-  merge->add_option("-o,--output", output, "the merged results folder")->required();
+      "merge",
+      "Join the results folders of the shards of one campaign (run --shard I/K) into one\n"
+      "folder. Every shard 1..K must be given once and be complete. Exit codes: 0 merged,\n"
+      "2 refused (nothing is written), 3 the merged folder could not be written.");
+  merge->add_option("-o,--output", output, "the merged results folder (new, or an empty folder)")
+      ->required();
   merge->add_option("SHARDS", shard_folders, "shard results folders")->required();
+  merge->add_flag("--allow-partial", allow_partial,
+                  "merge even with shards missing or unfinished (the manifest's status is then "
+                  "'partial' and the report says which shards are missing)");
 
   std::string results_folder;
   hst::report::ReportOptions report_options;
@@ -189,6 +253,17 @@ int main(int argc, char** argv) {
                    "accuracy target of the recommendation: RMS torque error after settling, N m")
       ->capture_default_str();
 
+  std::vector<std::string> names;
+  for (const CLI::App* command : app.get_subcommands({})) names.push_back(command->get_name());
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+    std::string message = "unknown command '" + hst::shortened(argv[1]) + "'";
+    const std::string suggestion = hst::closest_match(argv[1], names);
+    if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
+    std::cerr << "hstbench: error: " << message << "; the commands are solve, solvers, validate, "
+              << "run, merge and report (see --help)\n";
+    return kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -220,16 +295,28 @@ int main(int argc, char** argv) {
       }
     }
     if (validate->parsed()) return run_validate(file);
-    if (run->parsed()) return run_campaign_command(file, jobs, shard, resume, output);
+    if (run->parsed()) {
+      return run_campaign_command(file, jobs, shard, resume, allow_mixed_builds, output);
+    }
     if (merge->parsed()) {
       std::vector<std::filesystem::path> folders(shard_folders.begin(), shard_folders.end());
-      hst::merge_results(folders, output);
-      std::cerr << "hstbench: merged " << folders.size() << " shards into " << output << "\n";
+      const hst::MergeOutcome merged = hst::merge_results(folders, output, {allow_partial});
+      std::cerr << "hstbench: merged " << merged.shards << " of " << merged.shard_count
+                << " shards into " << output << (merged.partial() ? " (partial)" : "") << "\n";
       return 0;
     }
     return run_solve(file, solver_name, overrides);
   } catch (const hst::ConfigError& e) {
     std::cerr << "hstbench: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const hst::ResultsWriteError& e) {
+    std::cerr << "hstbench: error: " << e.what() << "\n";
+    return kExitCannotWrite;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "hstbench: error: " << e.what() << "\n";
+    return kExitCannotWrite;
+  } catch (const std::exception& e) {
+    std::cerr << "hstbench: internal error: " << e.what() << " (please report it)\n";
+    return kExitInternalError;
   }
 }

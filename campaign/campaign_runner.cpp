@@ -11,8 +11,10 @@
 #include "config/problem_set_file.hpp"
 #include "config/solver_options_file.hpp"
 #include "campaign/task_pool.hpp"
+#include "results/folder_lock.hpp"
+#include "results/provenance.hpp"
+#include "results/record_checks.hpp"
 #include "results/results_store.hpp"
-#include "results/schema.hpp"
 #include "results/run_records.hpp"
 #include "core/config_error.hpp"
 
@@ -67,7 +69,10 @@ class Progress {
 };
 
 Json record_header(const std::string& id, const Json& definition) {
-  return {{key::kSchemaVersion, schema::kVersion}, {key::kId, id}, {key::kDefinition, definition}};
+  return {{key::kSchemaVersion, schema::kVersion},
+          {key::kId, id},
+          {key::kDefinition, definition},
+          {key::kProvenance, build_provenance()}};
 }
 
 // Records `status` in `out` and returns it.
@@ -123,6 +128,8 @@ std::optional<RunStatus> run_closed_loop_task(const ClosedLoopRun& run, const fs
     std::ostringstream csv;
     write_trajectory_csv(csv, result);
     write_file_atomically(folder / schema::file::kRuns / (run.id + ".csv"), csv.str());
+  } catch (const ResultsWriteError&) {
+    throw;  // not the run's failure: the campaign stops
   } catch (const std::exception& e) {
     status = set_status(out, RunStatus::kFailed, e.what());
   }
@@ -145,6 +152,8 @@ std::optional<RunStatus> problem_set_task(const ProblemSetSpec& spec, const fs::
     if (!set) return std::nullopt;
     status = set_status(out, RunStatus::kOk, "");
     out[key::kProblemSet] = to_json(*set);
+  } catch (const ResultsWriteError&) {
+    throw;  // not the run's failure: the campaign stops
   } catch (const std::exception& e) {
     status = set_status(out, RunStatus::kFailed, e.what());
   }
@@ -174,6 +183,8 @@ std::optional<RunStatus> open_loop_task(const OpenLoopRun& run, const fs::path& 
     status = set_status(out, RunStatus::kOk, "");
     out[key::kInstances] = instances;
     write_file_atomically(folder / schema::file::kOpenLoop / (run.id + ".csv"), to_csv(instances));
+  } catch (const ResultsWriteError&) {
+    throw;  // not the run's failure: the campaign stops
   } catch (const std::exception& e) {
     status = set_status(out, RunStatus::kFailed, e.what());
     out[key::kInstances] = Json::array();
@@ -185,6 +196,67 @@ std::optional<RunStatus> open_loop_task(const OpenLoopRun& run, const fs::path& 
 
 bool in_shard(std::size_t index, const RunOptions& options) {
   return static_cast<int>(index % options.shard_count) == options.shard_index - 1;
+}
+
+// What is wrong with a finished run's files, or "": its record must parse and
+// have the shape of one, and a closed-loop or open-loop run that finished ok
+// must have its CSV. A damaged run is run again.
+std::string damage(const fs::path& record_file) {
+  Json record;
+  try {
+    record = read_json_file(record_file);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  const std::string problem = schema::run_record_problem(record, record_file.stem().string());
+  if (!problem.empty()) return record_file.string() + " " + problem;
+  fs::path csv = record_file;
+  csv.replace_extension(".csv");
+  const bool has_csv = record_file.parent_path().filename() != schema::file::kProblemSets;
+  if (has_csv && record[key::kStatus] != schema::status::kFailed && !fs::is_regular_file(csv)) {
+    return csv.string() + " is missing";
+  }
+  return "";
+}
+
+// The manifest of an earlier run of this campaign in `folder`, checked
+// against this one: the same definition, and the same build unless allowed.
+// Returns null when the folder holds no results yet.
+Json earlier_manifest(const fs::path& folder, const std::string& hash, const RunOptions& options) {
+  const fs::path manifest_file = folder / schema::file::kManifest;
+  if (!fs::exists(manifest_file)) {
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      if (entry.path().filename() != ".lock") {
+        throw ConfigError(folder.string(),
+                          "is not empty and holds no results (no manifest.json); use a new or "
+                          "empty folder");
+      }
+    }
+    return nullptr;
+  }
+  const Json old = read_manifest(folder);
+  if (!options.resume) {
+    throw ConfigError(folder.string(),
+                      "already holds results; pass --resume to continue that campaign, or "
+                      "remove the folder");
+  }
+  if (old[key::kConfigHash] != hash) {
+    throw ConfigError(folder.string(), "holds the results of a different campaign definition "
+                                       "(config hash " +
+                                           old[key::kConfigHash].get<std::string>() +
+                                           ", this file " + hash + ")");
+  }
+  if (!same_build(old[key::kProvenance], build_provenance()) && !options.allow_mixed_builds) {
+    const Json& p = old[key::kProvenance];
+    throw ConfigError(folder.string(),
+                      "was run by another build (commit " + schema::at(p, "git_commit").dump() +
+                          ", " + schema::at(p, "build_type").dump() + "); this is commit " +
+                          build_provenance()["git_commit"].dump() +
+                          ". Resuming would mix the results of two programs; pass "
+                          "--allow-mixed-builds to resume anyway (the manifest and the report "
+                          "then say so)");
+  }
+  return old;
 }
 
 }  // namespace
@@ -202,21 +274,10 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
   CampaignOutcome outcome;
   const fs::path folder = campaign.output_dir;
   outcome.folder = folder;
+  const FolderLock lock(folder, FolderLock::Mode::kExclusive);
   const std::string hash = campaign_hash(campaign);
   const fs::path manifest_file = folder / schema::file::kManifest;
-  if (fs::exists(manifest_file)) {
-    const Json old = read_json_file(manifest_file);
-    if (!options.resume) {
-      throw ConfigError(folder.string(),
-                        "already holds results; pass --resume to continue that campaign, or "
-                        "remove the folder");
-    }
-    if (old.value(key::kConfigHash, "") != hash) {
-      throw ConfigError(folder.string(),
-                        "holds the results of a different campaign definition (config hash " +
-                            old.value(key::kConfigHash, "?") + ", this file " + hash + ")");
-    }
-  }
+  const Json earlier = earlier_manifest(folder, hash, options);
 
   // This shard's share: every run whose position in id order falls to it.
   std::vector<const ClosedLoopRun*> closed;
@@ -243,6 +304,10 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
   std::vector<Task> first, second;
   const auto done = [&](const fs::path& file) {
     if (!fs::exists(file)) return false;
+    if (const std::string problem = damage(file); !problem.empty()) {
+      if (options.log) *options.log << "hstbench: running again a damaged run: " << problem << "\n";
+      return false;
+    }
     ++outcome.skipped;
     return true;
   };
@@ -283,15 +348,40 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
                    {key::kStatus, schema::status::kRunning},
                    {key::kProvenance, provenance()},
                    {key::kConfig, campaign.resolved}};
+  if (!earlier.is_null()) {
+    // The first run's provenance stays; each resume adds its own.
+    manifest[key::kProvenance] = earlier[key::kProvenance];
+    manifest[key::kResumes] = schema::at(earlier, key::kResumes).is_array()
+                                  ? earlier[key::kResumes]
+                                  : Json::array();
+    manifest[key::kResumes].push_back(provenance());
+    if (earlier.contains(key::kMixedBuilds) ||
+        !same_build(earlier[key::kProvenance], build_provenance())) {
+      manifest[key::kMixedBuilds] = true;
+    }
+  }
   write_file_atomically(manifest_file, manifest.dump(2) + "\n");
 
   Progress progress(options, static_cast<int>(first.size() + second.size()));
-  const int jobs = std::max(1, options.jobs);
+  const int jobs = std::clamp(options.jobs, 1, std::max<int>(1, first.size() + second.size()));
   const TaskFinished finished = [&](const Task& task, RunStatus status, double seconds) {
     progress.finished(task, status, seconds);
   };
-  int interrupted = run_tasks(first, jobs, finished);
-  if (!(options.stop && options.stop->load())) interrupted += run_tasks(second, jobs, finished);
+  int interrupted = 0;
+  try {
+    interrupted = run_tasks(first, jobs, finished);
+    if (!(options.stop && options.stop->load())) interrupted += run_tasks(second, jobs, finished);
+  } catch (const std::exception& e) {
+    // A result could not be written: record why, if the disk still lets us.
+    progress.end();
+    manifest[key::kStatus] = schema::status::kFailed;
+    manifest[key::kMessage] = e.what();
+    try {
+      write_file_atomically(manifest_file, manifest.dump(2) + "\n");
+    } catch (const ResultsWriteError&) {
+    }
+    throw;
+  }
   progress.end();
   outcome.interrupted = interrupted > 0 || (options.stop && options.stop->load());
   outcome.failed = progress.failed();

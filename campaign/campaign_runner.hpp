@@ -19,6 +19,7 @@ struct RunOptions {
   int shard_index = 1;  // this machine runs shard I of N (1-based)
   int shard_count = 1;
   bool resume = false;
+  bool allow_mixed_builds = false;  // resume results made by another build (marked as such)
   bool live_progress = false;               // one rewritten line (a terminal), else a line per run
   const std::atomic<bool>* stop = nullptr;  // raised by Ctrl-C: finish nothing new
   MakeSolver make_solver = [](const Controller& c) { return c.make_solver(); };
@@ -34,8 +35,13 @@ struct CampaignOutcome {
   bool interrupted = false;
 };
 
-// Throws ConfigError if the folder already holds results and `resume` is
-// not set, or holds another campaign's results.
+// Throws ConfigError when the folder cannot be written or is in use by
+// another hstbench (results/folder_lock.hpp), when it already holds results
+// and `resume` is not set, holds another campaign's results or another
+// build's (unless allowed), or is not empty and holds no results. Throws
+// ResultsWriteError when a result cannot be written mid-run; the manifest
+// then says "failed" if the disk allows, and every run finished before is
+// kept for --resume.
 CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options);
 
 // The hash of what the campaign runs (not of its comments or file name).

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <exception>
+#include <system_error>
 #include <mutex>
 #include <thread>
 
@@ -15,6 +17,7 @@ int run_tasks(const std::vector<Task>& tasks, int jobs, const TaskFinished& fini
   std::size_t first_open = 0;  // every task before it is taken
   bool exclusive_running = false;
   int interrupted = 0;
+  std::exception_ptr error;  // the first task that threw: no task starts after it
 
   // Under the lock: the first task not taken that may start now.
   const auto next_runnable = [&] {
@@ -29,9 +32,9 @@ int run_tasks(const std::vector<Task>& tasks, int jobs, const TaskFinished& fini
       std::size_t i = kNone;
       changed.wait(lock, [&] {
         i = next_runnable();
-        return i != kNone || first_open == tasks.size();
+        return i != kNone || first_open == tasks.size() || error;
       });
-      if (i == kNone) return;  // every task is taken
+      if (i == kNone || error) return;  // every task is taken, or one failed
       taken[i] = true;
       while (first_open < tasks.size() && taken[first_open]) ++first_open;
       const Task& task = tasks[i];
@@ -39,21 +42,33 @@ int run_tasks(const std::vector<Task>& tasks, int jobs, const TaskFinished& fini
       lock.unlock();
 
       const auto start = std::chrono::steady_clock::now();
-      const std::optional<RunStatus> status = task.run();
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (status) finished(task, *status, seconds);
+      std::optional<RunStatus> status;
+      std::exception_ptr thrown;
+      try {
+        status = task.run();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (status) finished(task, *status, seconds);
+      } catch (...) {
+        thrown = std::current_exception();
+      }
 
       lock.lock();
-      if (!status) ++interrupted;
+      if (thrown && !error) error = thrown;
+      if (!status && !thrown) ++interrupted;
       if (!task.reentrant) exclusive_running = false;
       changed.notify_all();
     }
   };
   std::vector<std::thread> threads;
-  for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  try {
+    for (int j = 1; j < jobs; ++j) threads.emplace_back(worker);
+  } catch (const std::system_error&) {
+    // The machine starts no more threads: go on with those it started.
+  }
   worker();
   for (std::thread& t : threads) t.join();
+  if (error) std::rethrow_exception(error);
   return interrupted;
 }
 

@@ -23,7 +23,10 @@ struct Task {
 using TaskFinished = std::function<void(const Task&, RunStatus, double seconds)>;
 
 // Calls `finished` (from the worker's thread) after each task that was not
-// interrupted; returns how many were interrupted.
+// interrupted; returns how many were interrupted. A task that throws stops
+// the pool: no task starts after it, the running ones finish, and the
+// exception is rethrown here. Runs on fewer threads than `jobs` when the
+// machine starts no more.
 int run_tasks(const std::vector<Task>& tasks, int jobs, const TaskFinished& finished);
 
 }  // namespace hst

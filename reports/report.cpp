@@ -711,7 +711,8 @@ void failures(Context& c) {
       runs.push_back({json_text(at(run.record, "id")), run.scenario, run.label(),
                       std::to_string(run.seed), run.status, json_text(at(run.record, "message"))});
     }
-    const int failed = run.record.value("solver_failures", 0);
+    const Json& failures = at(run.record, "solver_failures");
+    const long long failed = failures.is_number_integer() ? failures.get<long long>() : 0;
     if (failed > 0) {
       std::map<std::string, int> statuses;
       for (const std::string& s : run.trajectory.texts("solve_status")) {
@@ -748,7 +749,7 @@ void failures(Context& c) {
   std::map<std::pair<std::string, std::string>, int> instance_failures;
   for (const Json& ol : c.results.open_loop_runs) {
     for (const Json& row : at(ol, "instances")) {
-      if (!row.value("success", false)) {
+      if (at(row, "success") != true) {
         ++instance_failures[{json_text(at(at(at(ol, "definition"), "controller"), "name")),
                              json_text(at(row, "status"))}];
       }

@@ -64,13 +64,6 @@ std::string json_text(const Json& value) {
   return value.is_string() ? value.get<std::string>() : value.is_null() ? "" : value.dump();
 }
 
-const Json& at(const Json& object, const char* key) {
-  static const Json null;
-  if (!object.is_object()) return null;
-  const auto it = object.find(key);
-  return it == object.end() ? null : *it;
-}
-
 std::vector<std::string> Table::texts(const std::string& column) const {
   const auto it = std::find(header.begin(), header.end(), column);
   std::vector<std::string> values;
@@ -93,11 +86,18 @@ std::vector<double> Table::numbers(const std::string& column) const {
 Table read_csv(const fs::path& file) {
   Table table;
   std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": cannot open");
   std::string line;
   if (!std::getline(in, line)) return table;
   table.header = split_csv_line(line);
-  while (std::getline(in, line)) {
-    if (!line.empty()) table.rows.push_back(split_csv_line(line));
+  for (std::size_t number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    table.rows.push_back(split_csv_line(line));
+    if (table.rows.back().size() != table.header.size()) {
+      throw std::runtime_error(file.string() + ": damaged: line " + std::to_string(number) +
+                               " has " + std::to_string(table.rows.back().size()) +
+                               " fields, the header " + std::to_string(table.header.size()));
+    }
   }
   return table;
 }
@@ -113,23 +113,20 @@ ResultsFolder read_results_folder(const fs::path& folder) {
     throw std::runtime_error(folder.string() + ": not a results folder (no manifest.json)");
   }
   r.manifest = read_json(folder / schema::file::kManifest);
-  const int version = r.manifest.value(schema::key::kSchemaVersion, 0);
-  if (version > schema::kVersion) {
-    throw std::runtime_error(folder.string() + ": results schema version " +
-                             std::to_string(version) + " is newer than this hstbench reads (" +
-                             std::to_string(schema::kVersion) +
-                             "); render it with a newer hstbench");
+  if (const std::string problem = schema::manifest_problem(r.manifest); !problem.empty()) {
+    throw std::runtime_error((folder / schema::file::kManifest).string() + " " + problem);
   }
-  if (r.manifest.value(schema::key::kStatus, "") != schema::status::kComplete) {
-    r.notes.push_back("The campaign did not finish (manifest status '" +
-                      r.manifest.value("status", "unknown") +
-                      "'): this report shows the runs "
-                      "that did.");
+  const std::string status = r.manifest[schema::key::kStatus];
+  if (status != schema::status::kComplete) {
+    r.notes.push_back("The campaign did not finish (manifest status '" + status +
+                      "'): this report shows the runs that did.");
   }
   for (const fs::path& file : json_files(folder / schema::file::kRuns)) {
     ClosedLoopRecord run;
     try {
       run.record = read_json(file);
+      const std::string problem = schema::run_record_problem(run.record, file.stem().string());
+      if (!problem.empty()) throw std::runtime_error(file.string() + " " + problem);
     } catch (const std::exception& e) {
       r.notes.push_back(std::string("Skipped an unreadable run file: ") + e.what());
       continue;
@@ -151,7 +148,11 @@ ResultsFolder read_results_folder(const fs::path& folder) {
     fs::path csv = file;
     csv.replace_extension(".csv");
     if (fs::is_regular_file(csv)) {
-      run.trajectory = read_csv(csv);
+      try {
+        run.trajectory = read_csv(csv);
+      } catch (const std::runtime_error& e) {
+        r.notes.push_back(std::string("Left a trajectory out of the figures: ") + e.what());
+      }
     } else if (run.status != schema::status::kFailed) {
       r.notes.push_back("Run " + json_text(at(run.record, "id")) + " (" + run.scenario + " / " +
                         run.label() + ") has no trajectory file; it is left out of the figures.");
@@ -159,11 +160,24 @@ ResultsFolder read_results_folder(const fs::path& folder) {
     r.runs.push_back(std::move(run));
   }
   for (const fs::path& file : json_files(folder / schema::file::kOpenLoop)) {
-    r.open_loop_runs.push_back(read_json(file));
+    try {
+      Json record = read_json(file);
+      const std::string problem = schema::run_record_problem(record, file.stem().string());
+      if (!problem.empty()) throw std::runtime_error(file.string() + " " + problem);
+      r.open_loop_runs.push_back(std::move(record));
+    } catch (const std::exception& e) {
+      r.notes.push_back(std::string("Skipped an unreadable open-loop file: ") + e.what());
+    }
   }
   if (fs::is_regular_file(folder / schema::file::kOpenLoopSummary)) {
-    r.open_loop_summary = read_csv(folder / schema::file::kOpenLoopSummary);
-    r.performance_ratios = read_csv(folder / schema::file::kPerformanceRatios);
+    try {
+      r.open_loop_summary = read_csv(folder / schema::file::kOpenLoopSummary);
+      r.performance_ratios = read_csv(folder / schema::file::kPerformanceRatios);
+    } catch (const std::runtime_error& e) {
+      r.open_loop_summary = {};
+      r.performance_ratios = {};
+      r.notes.push_back(std::string("The open-loop summaries are not shown: ") + e.what());
+    }
   } else if (!r.open_loop_runs.empty()) {
     r.notes.push_back("open_loop_summary.csv is missing: the open-loop summaries are not shown.");
   }

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "results/record_checks.hpp"
+
 namespace hst::report {
 
 using Json = nlohmann::ordered_json;
@@ -26,9 +28,7 @@ struct Table {
 // A JSON value as text: strings as they are, null as "", others dumped.
 std::string json_text(const Json& value);
 
-// object[key], or null when `object` is not an object or has no such key
-// (a const Json must not be indexed by a missing key).
-const Json& at(const Json& object, const char* key);
+using schema::at;
 
 Table read_csv(const std::filesystem::path& file);
 
@@ -50,8 +50,10 @@ struct ResultsFolder {
   std::vector<std::string> notes;  // what is missing or odd
 };
 
-// Throws std::runtime_error for a folder without a readable manifest or with
-// a newer schema version (results/schema.hpp) than this build understands.
+// Throws std::runtime_error for a folder without a readable manifest, or with
+// a manifest of the wrong shape or another schema version (results/schema.hpp)
+// than this build reads. Run files of the wrong shape and damaged CSV files
+// are left out, each with a note.
 ResultsFolder read_results_folder(const std::filesystem::path& folder);
 
 }  // namespace hst::report

@@ -1,30 +1,18 @@
 #include "results/results_store.hpp"
 
-#include <coin/IpoptConfig.h>
-#include <sundials/sundials_config.h>
 #include <unistd.h>
 
-#include <Eigen/Core>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <map>
-#include <nlopt.hpp>
 #include <sstream>
 #include <thread>
 
 #include "results/metrics.hpp"
-#include "results/schema.hpp"
+#include "results/record_checks.hpp"
 #include "core/config_error.hpp"
-
-#ifndef HST_GIT_COMMIT
-#define HST_GIT_COMMIT "unknown"
-#endif
-#ifndef HST_BUILD_TYPE
-#define HST_BUILD_TYPE "unknown"
-#endif
 
 namespace hst {
 namespace {
@@ -43,56 +31,63 @@ std::string csv_field(const Json& value) {
   return quoted + "\"";
 }
 
-std::string cpu_model() {
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  for (std::string line; std::getline(cpuinfo, line);) {
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  }
-  return "unknown";
-}
-
-std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  return text;
-}
-
-std::vector<fs::path> files_in(const fs::path& dir, const std::string& extension) {
-  std::vector<fs::path> files;
-  if (!fs::is_directory(dir)) return files;
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    if (entry.path().extension() == extension) files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 // One flat row per closed-loop run.
+// One flat row per closed-loop run (fields it lacks are empty).
 Json summary_row(const Json& run) {
-  const Json& d = run[key::kDefinition];
-  Json row = {{key::kId, run[key::kId]},
-              {"experiment", d["experiment"]},
-              {"scenario", d["scenario"]["name"]},
-              {"controller", d["controller"]["name"]},
-              {"variant", d["variant"]},
-              {"solver", d["controller"]["solver"]},
-              {"seed", d["seed"]},
-              {key::kStatus, run[key::kStatus]},
-              {key::kMessage, run[key::kMessage]},
-              {key::kSteps, run.value(key::kSteps, 0)}};
-  const Json& s = run.contains(key::kSummary) ? run[key::kSummary] : Json::object();
-  for (const char* metric : schema::summary::kMetrics) {
-    row[metric] = s.contains(metric) ? s[metric] : Json(nullptr);
-  }
-  const char* estimation = schema::summary::kEstimationRmsError;
+  using schema::at;
+  const Json& d = at(run, key::kDefinition);
+  Json row = {{key::kId, at(run, key::kId)},
+              {"experiment", at(d, "experiment")},
+              {"scenario", at(at(d, "scenario"), "name")},
+              {"controller", at(at(d, "controller"), "name")},
+              {"variant", at(d, "variant")},
+              {"solver", at(at(d, "controller"), "solver")},
+              {"seed", at(d, "seed")},
+              {key::kStatus, at(run, key::kStatus)},
+              {key::kMessage, at(run, key::kMessage)},
+              {key::kSteps, at(run, key::kSteps)}};
+  const Json& s = at(run, key::kSummary);
+  for (const char* metric : schema::summary::kMetrics) row[metric] = at(s, metric);
+  const Json& estimation = at(s, schema::summary::kEstimationRmsError);
   for (const char* state : schema::summary::kEstimatedStates) {
-    row[std::string("estimation_rms_") + state] =
-        s.contains(estimation) ? s[estimation][state] : Json(nullptr);
+    row[std::string("estimation_rms_") + state] = at(estimation, state);
   }
-  row[key::kSolverFailures] = run.value(key::kSolverFailures, 0);
-  row[key::kWallTime] = run.value(key::kWallTime, 0.0);
+  row[key::kSolverFailures] = at(run, key::kSolverFailures);
+  row[key::kWallTime] = at(run, key::kWallTime);
   return row;
+}
+
+// A run file as the summaries read it: checked, or ConfigError naming it.
+Json read_record(const fs::path& file) {
+  Json record = read_json_file(file);
+  const std::string problem = schema::run_record_problem(record, file.stem().string());
+  if (!problem.empty()) throw ConfigError(file.string(), problem);
+  return record;
+}
+
+// What is wrong with an open-loop row for the summaries, or "": each field
+// they read, with its type.
+std::string open_loop_row_problem(const Json& row) {
+  namespace col = schema::open_loop;
+  using schema::at;
+  if (!row.is_object()) return "is not an object";
+  const std::pair<const char*, bool (Json::*)() const noexcept> required[] = {
+      {col::kStart, &Json::is_string},       {col::kInstance, &Json::is_number_integer},
+      {col::kSuccess, &Json::is_boolean},    {col::kMedianTime, &Json::is_number},
+      {col::kSamplingTime, &Json::is_number}, {col::kStatus, &Json::is_string}};
+  for (const auto& [name, is_type] : required) {
+    if (!(at(row, name).*is_type)()) return std::string("has no valid '") + name + "'";
+  }
+  const std::pair<const char*, bool (Json::*)() const noexcept> optional[] = {
+      {col::kSuboptimality, &Json::is_number},
+      {col::kClaimedConverged, &Json::is_boolean},
+      {col::kOutcome, &Json::is_string}};
+  for (const auto& [name, is_type] : optional) {
+    if (!at(row, name).is_null() && !(at(row, name).*is_type)()) {
+      return std::string("has an invalid '") + name + "'";
+    }
+  }
+  return "";
 }
 
 void write_open_loop_summaries(const fs::path& dir) {
@@ -100,10 +95,18 @@ void write_open_loop_summaries(const fs::path& dir) {
   std::map<std::pair<std::string, std::string>, std::map<std::string, std::map<int, Json>>> table;
   namespace col = schema::open_loop;
   for (const fs::path& file : files_in(dir / schema::file::kOpenLoop, ".json")) {
-    const Json run = read_json_file(file);
-    const std::string set = run[key::kDefinition][col::kProblemSet];
-    const std::string controller = run[key::kDefinition][col::kController]["name"];
-    for (const Json& row : run[key::kInstances]) {
+    const Json run = read_record(file);
+    const Json& definition = run[key::kDefinition];
+    const Json& set = schema::at(definition, col::kProblemSet);
+    const Json& controller = schema::at(schema::at(definition, col::kController), "name");
+    const Json& rows = schema::at(run, key::kInstances);
+    if (!set.is_string() || !controller.is_string() || !rows.is_array()) {
+      throw ConfigError(file.string(), "damaged: no problem set, controller name or instances");
+    }
+    for (const Json& row : rows) {
+      if (const std::string problem = open_loop_row_problem(row); !problem.empty()) {
+        throw ConfigError(file.string(), "damaged: an instance row " + problem);
+      }
       table[{set, row[col::kStart]}][controller][row[col::kInstance].get<int>()] = row;
     }
   }
@@ -112,8 +115,9 @@ void write_open_loop_summaries(const fs::path& dir) {
     const auto& [set, start] = key;
     for (const schema::ToleranceProfile& profile : schema::kToleranceProfiles) {
       const auto solved = [&](const Json& row) {
-        return row[col::kSuccess].get<bool>() && row[col::kSuboptimality].is_number() &&
-               row[col::kSuboptimality].get<double>() <= profile.max_suboptimality;
+        const Json& suboptimality = schema::at(row, col::kSuboptimality);
+        return row[col::kSuccess].get<bool>() && suboptimality.is_number() &&
+               suboptimality.get<double>() <= profile.max_suboptimality;
       };
       std::map<int, double> best_time;
       for (const auto& [controller, rows] : by_controller) {
@@ -130,10 +134,10 @@ void write_open_loop_summaries(const fs::path& dir) {
         double Ts = 0.0;
         for (const auto& [instance, row] : rows) {
           Ts = row[col::kSamplingTime];
-          const bool claim = row.value(col::kClaimedConverged, false);
+          const bool claim = schema::at(row, col::kClaimedConverged) == true;
           claimed += claim;
           verified += claim && row[col::kStatus] == schema::status::kConverged;
-          const std::string outcome = row.value(col::kOutcome, "");
+          const Json& outcome = schema::at(row, col::kOutcome);
           local_minima += outcome == "local_minimum";
           premature += outcome == "premature_stop";
           const bool ok = solved(row);
@@ -175,18 +179,34 @@ void write_open_loop_summaries(const fs::path& dir) {
 
 }  // namespace
 
+std::vector<fs::path> files_in(const fs::path& dir, const std::string& extension) {
+  std::vector<fs::path> files;
+  if (!fs::is_directory(dir)) return files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == extension) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 void write_file_atomically(const fs::path& path, const std::string& content) {
-  fs::create_directories(path.parent_path());
   std::ostringstream suffix;
   suffix << ".tmp." << ::getpid() << "." << std::this_thread::get_id();
   const fs::path temporary = path.string() + suffix.str();
-  {
+  std::error_code error;
+  fs::create_directories(path.parent_path(), error);
+  if (!error) {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out << content;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + temporary.string());
+    out.close();
+    if (!out) error = std::error_code(errno ? errno : EIO, std::generic_category());
   }
-  fs::rename(temporary, path);
+  if (!error) fs::rename(temporary, path, error);
+  if (error) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw ResultsWriteError("cannot write " + path.string() + ": " + error.message());
+  }
 }
 
 std::string to_csv(const std::vector<Json>& rows) {
@@ -206,36 +226,13 @@ std::string to_csv(const std::vector<Json>& rows) {
   return csv;
 }
 
-Json provenance() {
-  int major = 0, minor = 0, bugfix = 0;
-  nlopt::version(major, minor, bugfix);
-  double load[3] = {0.0, 0.0, 0.0};
-  const int loads = getloadavg(load, 3);
-  char host[256] = "unknown";
-  gethostname(host, sizeof host - 1);
-  return {
-      {"git_commit", HST_GIT_COMMIT},
-      {"build_type", HST_BUILD_TYPE},
-      {"compiler", __VERSION__},
-      {"versions",
-       {{"ipopt", IPOPT_VERSION},
-        {"nlopt",
-         std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix)},
-        {"sundials", SUNDIALS_VERSION},
-        {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
-                      "." + std::to_string(EIGEN_MINOR_VERSION)}}},
-      {"machine",
-       {{"host", host},
-        {"cpu_model", cpu_model()},
-        {"cores", std::thread::hardware_concurrency()},
-        {"load_average_1min", loads > 0 ? Json(load[0]) : Json(nullptr)}}},
-      {"date", utc_now()},
-  };
-}
-
 Json read_json_file(const fs::path& path) {
+  std::error_code error;
+  const auto status = fs::status(path, error);
+  if (!fs::exists(status)) throw ConfigError(path.string(), "no such file");
+  if (!fs::is_regular_file(status)) throw ConfigError(path.string(), "is not a regular file");
   std::ifstream in(path);
-  if (!in) throw ConfigError(path.string(), "cannot open");
+  if (!in) throw ConfigError(path.string(), "cannot be read");
   try {
     return Json::parse(in);
   } catch (const Json::parse_error& e) {
@@ -243,50 +240,22 @@ Json read_json_file(const fs::path& path) {
   }
 }
 
+Json read_manifest(const fs::path& folder) {
+  const fs::path file = folder / schema::file::kManifest;
+  Json manifest = read_json_file(file);
+  if (const std::string problem = schema::manifest_problem(manifest); !problem.empty()) {
+    throw ConfigError(file.string(), problem);
+  }
+  return manifest;
+}
+
 void write_summaries(const fs::path& dir) {
   std::vector<Json> rows;
   for (const fs::path& file : files_in(dir / schema::file::kRuns, ".json")) {
-    rows.push_back(summary_row(read_json_file(file)));
+    rows.push_back(summary_row(read_record(file)));
   }
   write_file_atomically(dir / schema::file::kSummary, to_csv(rows));
   write_open_loop_summaries(dir);
-}
-
-void merge_results(const std::vector<fs::path>& shards, const fs::path& out) {
-  if (shards.empty()) throw ConfigError("merge", "no shard folders given");
-  Json manifest;
-  Json shard_list = Json::array();
-  for (const fs::path& shard : shards) {
-    const Json m = read_json_file(shard / schema::file::kManifest);
-    if (manifest.is_null()) {
-      manifest = m;
-    } else if (m[key::kConfigHash] != manifest[key::kConfigHash]) {
-      throw ConfigError(shard.string(), "is a shard of another campaign (config hash " +
-                                            m[key::kConfigHash].get<std::string>() + ", expected " +
-                                            manifest[key::kConfigHash].get<std::string>() + ")");
-    }
-    shard_list.push_back({{"folder", shard.string()}, {key::kShard, m[key::kShard]}});
-    for (const char* sub : {schema::file::kRuns, schema::file::kProblemSets, schema::file::kOpenLoop}) {
-      if (!fs::is_directory(shard / sub)) continue;
-      for (const auto& entry : fs::directory_iterator(shard / sub)) {
-        const fs::path target = out / sub / entry.path().filename();
-        std::ifstream in(entry.path(), std::ios::binary);
-        const std::string content{std::istreambuf_iterator<char>(in), {}};
-        if (fs::exists(target) && sub != std::string(schema::file::kProblemSets)) {
-          std::ifstream old(target, std::ios::binary);
-          const std::string existing{std::istreambuf_iterator<char>(old), {}};
-          if (existing != content) {
-            throw ConfigError(entry.path().string(), "differs from the same run in another shard");
-          }
-        }
-        write_file_atomically(target, content);
-      }
-    }
-  }
-  manifest[key::kShard] = nullptr;
-  manifest[key::kMergedFrom] = shard_list;
-  write_file_atomically(out / schema::file::kManifest, manifest.dump(2) + "\n");
-  write_summaries(out);
 }
 
 }  // namespace hst

@@ -7,30 +7,40 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace hst {
 
+// A result file could not be written (the disk is full, the folder went
+// read-only): the campaign cannot record anything more and stops.
+struct ResultsWriteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Throws ResultsWriteError, leaving neither the file half-written nor its
+// temporary behind.
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
 
 // Rows of flat JSON objects as CSV: the first row's keys are the header,
 // null is an empty field, strings are quoted when they must be.
 std::string to_csv(const std::vector<nlohmann::ordered_json>& rows);
 
-// Where and with what the results were made: git commit, build type,
-// compiler, library versions, CPU model, core count, load average, date.
-nlohmann::ordered_json provenance();
-
 // Rebuilds summary.csv, open_loop_summary.csv and performance_ratios.csv
 // from the run files in `dir`.
 void write_summaries(const std::filesystem::path& dir);
 
-// Joins shard folders into `out` (created). Throws ConfigError when the
-// shards are of different campaigns or a run appears twice with other content.
-void merge_results(const std::vector<std::filesystem::path>& shards,
-                   const std::filesystem::path& out);
-
+// Throws ConfigError naming the file when it cannot be read or is not JSON.
 nlohmann::ordered_json read_json_file(const std::filesystem::path& path);
+
+// The folder's manifest.json, checked (results/record_checks.hpp): throws
+// ConfigError when it is of the wrong shape or another schema version.
+nlohmann::ordered_json read_manifest(const std::filesystem::path& folder);
+
+// Every file directly in `dir` with this extension, sorted; none when `dir`
+// is not a folder.
+std::vector<std::filesystem::path> files_in(const std::filesystem::path& dir,
+                                            const std::string& extension);
 
 }  // namespace hst

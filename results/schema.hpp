@@ -50,6 +50,10 @@ inline constexpr const char* kConfig = "config";
 inline constexpr const char* kFinishedAt = "finished_at";
 inline constexpr const char* kLoadAverageAtEnd = "load_average_at_end";
 inline constexpr const char* kMergedFrom = "merged_from";
+inline constexpr const char* kMissingShards = "missing_shards";        // a partial merge
+inline constexpr const char* kUnfinishedShards = "unfinished_shards";  // a partial merge
+inline constexpr const char* kMixedBuilds = "mixed_builds";  // runs made by more than one build
+inline constexpr const char* kResumes = "resumes";           // provenance of each --resume
 }  // namespace key
 
 // The `resolved` block of a closed-loop run: what the run was, every default
@@ -73,6 +77,7 @@ namespace status {
 inline constexpr const char* kRunning = "running";
 inline constexpr const char* kComplete = "complete";
 inline constexpr const char* kInterrupted = "interrupted";
+inline constexpr const char* kPartial = "partial";  // merged with shards missing or unfinished
 inline constexpr const char* kOk = "ok";          // a run or problem set that finished as asked
 inline constexpr const char* kFailed = "failed";  // an exception: no trajectory
 // Solve statuses that count as a success (SolveStatus names).

@@ -26,7 +26,7 @@ const std::map<std::string, std::set<std::string>> kMayUse = {
     {"config", {"core", "solvers", "plant", "experiments", "config"}},
     {"results", {"core", "solvers", "plant", "experiments", "results"}},
     {"campaign", {"core", "solvers", "plant", "experiments", "config", "results", "campaign"}},
-    {"reports", {"reports"}},  // and results/schema.hpp, below
+    {"reports", {"reports"}},  // and results/schema.hpp and record_checks.hpp, below
     {"benchmarks",
      {"core", "solvers", "plant", "experiments", "config", "results", "campaign", "reports"}},
 };
@@ -74,8 +74,10 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
       const std::string header = project_include(line);
       if (header.empty()) continue;
       const std::string folder = header.substr(0, header.find('/'));
+      if (folder == "generated") continue;  // written by the build (results/CMakeLists.txt)
       const bool allowed = kMayUse.at(s.folder).count(folder) > 0 ||
-                           (s.folder == "reports" && header == "results/schema.hpp");
+                           (s.folder == "reports" && (header == "results/schema.hpp" ||
+                                                      header == "results/record_checks.hpp"));
       EXPECT_TRUE(allowed) << s.path.string() << " includes " << header;
     }
   }

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "config/problem_set_file.hpp"
+#include "results/merge.hpp"
 #include "results/results_store.hpp"
 #include "results/schema.hpp"
 #include "core/config_error.hpp"

@@ -177,7 +177,7 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
     report::write_report(folder, {.html = out.path("r2.html")});
     ADD_FAILURE() << "a newer schema was rendered";
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("schema version 2 is newer"));
+    EXPECT_THAT(e.what(), HasSubstr("schema version 2, newer"));
   }
   EXPECT_THROW(report::write_report(out.path("nowhere"), {.html = out.path("r3.html")}),
                std::runtime_error);

@@ -61,6 +61,7 @@ TEST(TableOneReport, ReadsTheResolvedDiscretisation) {
   write(folder / schema::file::kManifest,
         {{schema::key::kSchemaVersion, schema::kVersion},
          {schema::key::kCampaign, "table_one"},
+         {schema::key::kConfigHash, "0123456789ab"},
          {schema::key::kStatus, schema::status::kComplete},
          {schema::key::kProvenance, {{"versions", Json::object()}, {"machine", Json::object()}}},
          {schema::key::kConfig, Json::object()}});
