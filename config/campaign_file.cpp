@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -20,12 +21,12 @@ using Json = nlohmann::ordered_json;
 // Merges `overrides` into `base` in place (mappings merge, everything else
 // is replaced). No cloning: YAML::Clone drops the line numbers that error
 // messages point to.
-YAML::Node merged(YAML::Node base, const YAML::Node& overrides) {
+YAML::Node merged(YAML::Node base, const YAML::Node& overrides, const std::string& path) {
   if (!overrides || overrides.IsNull()) return base;
   if (!base.IsMap() || !overrides.IsMap()) return overrides;
   for (const auto& entry : overrides) {
-    const std::string key = yaml_key(entry.first, "set");
-    base[key] = base[key] ? merged(base[key], entry.second) : entry.second;
+    const std::string key = yaml_key(entry.first, path);
+    base[key] = base[key] ? merged(base[key], entry.second, path + "." + key) : entry.second;
   }
   return base;
 }
@@ -54,7 +55,7 @@ std::vector<std::string> names_list(YamlMap& map, const std::string& key,
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string name = yaml_to_name(node[i], map.child_path(key) + "[" + std::to_string(i) + "]");
     if (std::find(all.begin(), all.end(), name) == all.end()) {
-      std::string message = "unknown name '" + name + "'";
+      std::string message = "unknown name '" + shortened(name) + "'";
       const std::string suggestion = closest_match(name, all);
       if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
       map.fail(key, message);
@@ -70,11 +71,17 @@ std::string variant_text(const YAML::Node& value) {
   return value.IsScalar() ? value.Scalar() : yaml_to_json(value).dump();
 }
 
+constexpr int kMaxSeed = std::numeric_limits<int>::max();
+constexpr int kMaxRepeats = 1000;
+constexpr int kMaxRandomProblems = 100000;
+
 std::vector<unsigned> seeds_list(YamlMap& map, const std::vector<unsigned>& fallback) {
   if (!map.has("seeds")) return fallback;
   std::vector<unsigned> seeds;
   for (double s : map.require_doubles("seeds")) {
-    if (s < 0.0 || s != std::floor(s)) map.fail("seeds", "expected non-negative integers");
+    if (s < 0.0 || s != std::floor(s) || s > kMaxSeed) {
+      map.fail("seeds", "expected integers in [0, " + std::to_string(kMaxSeed) + "]");
+    }
     seeds.push_back(static_cast<unsigned>(s));
   }
   if (seeds.empty()) map.fail("seeds", "must not be empty");
@@ -155,7 +162,7 @@ class CampaignLoader {
         YamlMap entry(list[i], path);
         const std::string file =
             (fs::path(file_).parent_path() / entry.require_string("file")).lexically_normal();
-        yaml = merged(read_yaml_file(file), entry.child("set"));
+        yaml = merged(read_yaml_file(file), entry.child("set"), entry.child_path("set"));
         entry.finish();
         context = file;
       } else {
@@ -299,8 +306,7 @@ class CampaignLoader {
   void parse_open_loop(YamlMap& root, Campaign& c) {
     if (!root.has("open_loop")) return;
     YamlMap map(root.child("open_loop"), "open_loop");
-    const int repeats = map.get_int("repeats", 5);
-    if (repeats < 1) map.fail("repeats", "must be at least 1");
+    const int repeats = map.get_int_in("repeats", 5, 1, kMaxRepeats);
     const std::vector<std::string> controllers = names_list(map, "controllers", controller_names_);
     const YAML::Node list = map.child("problem_sets");
     if (!list.IsSequence() || list.size() == 0) {
@@ -339,12 +345,10 @@ class CampaignLoader {
     if (map.has("random")) {
       YamlMap r(map.child("random"), map.child_path("random"));
       RandomProblems p;
-      p.count = r.get_int("count", p.count);
-      if (p.count < 1) r.fail("count", "must be at least 1");
-      p.seed = static_cast<unsigned>(r.get_int("seed", 1));
+      p.count = r.get_int_in("count", p.count, 1, kMaxRandomProblems);
+      p.seed = static_cast<unsigned>(r.get_int_in("seed", 1, 0, kMaxSeed));
       p.objective = r.get_enum("objective", kObjectiveNames, p.objective);
-      p.horizon = r.get_int("horizon", p.horizon);
-      if (p.horizon < 1) r.fail("horizon", "must be at least 1");
+      p.horizon = r.get_int_in("horizon", p.horizon, 1, kMaxHorizon);
       p.discretisation = r.get_enum("discretisation", kDiscretisationNames, p.discretisation);
       r.finish();
       set.random = p;
@@ -354,11 +358,11 @@ class CampaignLoader {
       const std::vector<std::string> scenarios = names_list(h, "scenarios", scenario_names_);
       const std::string controller = h.require_string("controller");
       if (!controller_yaml_.count(controller)) {
-        h.fail("controller", "unknown controller '" + controller + "'");
+        h.fail("controller", "unknown controller '" + shortened(controller) + "'");
       }
       p.every = h.get_int("every", p.every);
       if (p.every < 1) h.fail("every", "must be at least 1");
-      p.seed = static_cast<unsigned>(h.get_int("seed", 1));
+      p.seed = static_cast<unsigned>(h.get_int_in("seed", 1, 0, kMaxSeed));
       h.finish();
       Json sources = Json::array();
       for (const std::string& name : scenarios) {

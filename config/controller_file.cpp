@@ -17,10 +17,7 @@ Controller parse_controller(const YAML::Node& node, const std::string& path, Obj
   d.parameters =
       parse_parameters(map.child("model_parameters"), map.child_path("model_parameters"));
   d.cost = parse_cost(map.child("cost"), map.child_path("cost"), objective);
-  d.horizon = map.get_int("horizon", d.horizon);
-  if (d.horizon < 1) map.fail("horizon", "must be at least 1");
-  d.sampling_time_s = map.get_double("sampling_time_s", d.sampling_time_s);
-  if (d.sampling_time_s <= 0.0) map.fail("sampling_time_s", "must be positive");
+  read_horizon_and_sampling_time(map, d);
   d.discretisation = map.get_enum("discretisation", kDiscretisationNames, d.discretisation);
   c.warm_start = map.get_bool("warm_start", c.warm_start);
   c.shift = map.get_enum("shift", kShiftNames, c.shift);

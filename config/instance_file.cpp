@@ -10,7 +10,7 @@ namespace {
 
 HstParameters named_parameter_set(YamlMap& map, const std::string& key, const std::string& name) {
   if (name == "rostock_like") return rostock_like();
-  map.fail(key, "unknown parameter set '" + name + "'; available: rostock_like");
+  map.fail(key, "unknown parameter set '" + shortened(name) + "'; available: rostock_like");
 }
 
 std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
@@ -38,12 +38,26 @@ CostOptions parse_cost(YAML::Node node, const std::string& path, Objective objec
   return cost;
 }
 
+void read_horizon_and_sampling_time(YamlMap& map, OcpDefinition& d) {
+  d.horizon = map.get_int_in("horizon", d.horizon, 1, kMaxHorizon);
+  d.sampling_time_s = map.get_double("sampling_time_s", d.sampling_time_s);
+  if (d.sampling_time_s <= 0.0 || d.sampling_time_s > kMaxSamplingTime) {
+    map.fail("sampling_time_s", "must lie in (0, " + std::to_string(kMaxSamplingTime) + "] s");
+  }
+}
+
 State<double> parse_state(YamlMap& parent, const std::string& key) {
   if (!parent.has(key)) parent.fail(key, "is required (alpha_M, alpha_P, dp_Pa, omega_M_rad_s)");
   YamlMap x(parent.child(key), parent.child_path(key));
+  for (const char* name : {"alpha_M", "alpha_P", "dp_Pa", "omega_M_rad_s"}) {
+    if (!x.has(name)) x.fail(name, "is required (a number)");
+  }
+  // The displacements are fractions of their maxima; the pressure and speed
+  // bounds are far past what the rig can reach (1000 bar, about 9500 rpm).
   State<double> state;
-  state << x.require_double("alpha_M"), x.require_double("alpha_P"), x.require_double("dp_Pa"),
-      x.require_double("omega_M_rad_s");
+  state << x.get_double_in("alpha_M", 0.0, 0.0, 1.0), x.get_double_in("alpha_P", 0.0, -1.0, 1.0),
+      x.get_double_in("dp_Pa", 0.0, -kMaxAbsPressurePa, kMaxAbsPressurePa),
+      x.get_double_in("omega_M_rad_s", 0.0, -kMaxAbsSpeedRadS, kMaxAbsSpeedRadS);
   x.finish();
   return state;
 }
@@ -89,10 +103,7 @@ OcpInstance parse_instance(const YAML::Node& root) {
   const Objective objective = map.get_enum("objective", kObjectiveNames, Objective::kVelocity);
   d.cost = parse_cost(map.child("cost"), "cost", objective);
 
-  d.horizon = map.get_int("horizon", d.horizon);
-  if (d.horizon < 1) map.fail("horizon", "must be at least 1");
-  d.sampling_time_s = map.get_double("sampling_time_s", d.sampling_time_s);
-  if (d.sampling_time_s <= 0.0) map.fail("sampling_time_s", "must be positive");
+  read_horizon_and_sampling_time(map, d);
   d.discretisation = map.get_enum("discretisation", kDiscretisationNames, d.discretisation);
 
   d.x0 = parse_state(map, "x0");
@@ -108,6 +119,10 @@ OcpInstance parse_instance(const YAML::Node& root) {
   d.exogenous.omega_P = map.has("pump_speed_rad_s")
                             ? map.get_double("pump_speed_rad_s", 0.0)
                             : map.get_double("pump_speed_rpm", 700.0) * kRpmToRadPerSecond;
+  if (d.exogenous.omega_P < 0.0 || d.exogenous.omega_P > kMaxAbsSpeedRadS) {
+    map.fail(map.has("pump_speed_rad_s") ? "pump_speed_rad_s" : "pump_speed_rpm",
+             "must lie in [0, " + std::to_string(static_cast<int>(kMaxAbsSpeedRadS)) + "] rad/s");
+  }
 
   const std::vector<double> reference = map.require_doubles("reference");
   if (static_cast<int>(reference.size()) != d.horizon) {

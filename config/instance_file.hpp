@@ -1,6 +1,7 @@
 // Reading OCP instances (one NMPC step of the paper's problem) and parameter
-// sets from YAML, and writing an instance back in the same format. The format is documented in docs/instance-format.md; every
-// error is a ConfigError naming the file, the YAML path and the line.
+// sets from YAML, and writing an instance back in the same format. The format
+// is documented in docs/instance-format.md; every error is a ConfigError
+// naming the file, the YAML path and the line.
 #pragma once
 
 #include <yaml-cpp/yaml.h>
@@ -30,8 +31,14 @@ HstParameters parse_parameters(const YAML::Node& node, const std::string& path);
 
 // Pieces of the format that scenario and campaign files share.
 CostOptions parse_cost(YAML::Node node, const std::string& path, Objective objective);
-State<double> parse_state(YamlMap& parent, const std::string& key);  // required
+// A state: alpha_M in [0, 1], alpha_P in [-1, 1], |dp| and |omega_M| below
+// the bounds below. Required.
+inline constexpr double kMaxAbsPressurePa = 1e8;  // 1000 bar
+inline constexpr double kMaxAbsSpeedRadS = 1000.0;
+State<double> parse_state(YamlMap& parent, const std::string& key);
 SolveBudget parse_budget(YAML::Node node, const std::string& path);
+// horizon in [1, kMaxHorizon], sampling_time_s in (0, kMaxSamplingTime].
+void read_horizon_and_sampling_time(YamlMap& map, OcpDefinition& definition);
 
 OcpInstance parse_instance(const YAML::Node& root);
 

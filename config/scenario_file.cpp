@@ -1,11 +1,16 @@
 #include "config/scenario_file.hpp"
 
+#include <limits>
+
 #include "config/instance_file.hpp"
 #include "config/yaml_map.hpp"
 #include "core/units.hpp"
 
 namespace hst {
 namespace {
+
+// The longest scenario a file may ask for: an hour is 72000 steps at 50 ms.
+constexpr double kMaxDurationS = 3600.0;
 
 // A constant (a number) or {offset, amplitude, frequency_hz}.
 Harmonic parse_harmonic(YamlMap& parent, const std::string& key, Harmonic fallback,
@@ -54,7 +59,7 @@ ParameterUncertainty parse_uncertainty(YamlMap& plant) {
   } else {
     YamlMap map(node, path);
     u.kind = map.get_string("kind", "random");
-    u.seed = static_cast<unsigned>(map.get_int("seed", 1));
+    u.seed = static_cast<unsigned>(map.get_int_in("seed", 1, 0, std::numeric_limits<int>::max()));
     if (map.has("spread")) {
       YamlMap spread(map.child("spread"), map.child_path("spread"));
       for (const auto& entry : map.child("spread")) {
@@ -100,6 +105,8 @@ void parse_plant(YamlMap& parent, Scenario& s) {
   d.friction_torque_Nm = disturbances.get_double("friction_torque_Nm", d.friction_torque_Nm);
   d.friction_speed_rad_s = disturbances.get_double("friction_speed_rad_s", d.friction_speed_rad_s);
   if (d.friction_speed_rad_s <= 0.0) disturbances.fail("friction_speed_rad_s", "must be positive");
+  if (d.leakage_per_pascal < 0.0) disturbances.fail("leakage_per_pascal", "must not be negative");
+  if (d.friction_torque_Nm < 0.0) disturbances.fail("friction_torque_Nm", "must not be negative");
   if (d.inertial_fraction <= -1.0) disturbances.fail("inertial_fraction", "must exceed -1");
   disturbances.finish();
 
@@ -107,7 +114,9 @@ void parse_plant(YamlMap& parent, Scenario& s) {
   YamlMap integrator(plant.child("integrator"), "plant.integrator");
   c.method = integrator.get_enum("method", kCvodeMethodNames, c.method);
   c.relative_tolerance = integrator.get_double("relative_tolerance", c.relative_tolerance);
-  if (c.relative_tolerance <= 0.0) integrator.fail("relative_tolerance", "must be positive");
+  if (c.relative_tolerance <= 0.0 || c.relative_tolerance >= 1.0) {
+    integrator.fail("relative_tolerance", "must lie in (0, 1)");
+  }
   if (integrator.has("absolute_tolerance")) {
     const std::vector<double> atol = integrator.require_doubles("absolute_tolerance");
     if (atol.size() != 4) integrator.fail("absolute_tolerance", "expected 4 values, one per state");
@@ -131,8 +140,9 @@ void parse_estimator(YamlMap& parent, Scenario& s) {
   u.sigma_omega_rad_s = s.sigma_omega_rad_s > 0.0 ? s.sigma_omega_rad_s : 1e-3;
   YamlMap map(parent.child("estimator"), "estimator");
   u.alpha = map.get_double("alpha", u.alpha);
-  if (u.alpha <= 0.0) map.fail("alpha", "must be positive");
+  if (u.alpha <= 0.0 || u.alpha > 1.0) map.fail("alpha", "must lie in (0, 1]");
   u.beta = map.get_double("beta", u.beta);
+  if (u.beta < 0.0) map.fail("beta", "must not be negative");
   u.kappa = map.get_double("kappa", u.kappa);
   if (u.kappa <= -6.0) map.fail("kappa", "must exceed -n = -6");
   const std::string discretisation = map.get_string("discretisation", "controller");
@@ -140,7 +150,7 @@ void parse_estimator(YamlMap& parent, Scenario& s) {
     s.estimator_discretisation = enum_from_name(kDiscretisationNames, discretisation);
     if (!s.estimator_discretisation) {
       map.fail("discretisation", "expected controller, " + enum_choices(kDiscretisationNames) +
-                                     ", got '" + discretisation + "'");
+                                     ", got '" + shortened(discretisation) + "'");
     }
   }
   u.process_std = parse_std(map, "process_std", u.process_std);
@@ -171,7 +181,9 @@ Scenario parse_scenario(const YAML::Node& node, const std::string& path) {
     s.objective = map.get_enum("objective", kObjectiveNames, s.objective);
     s.reference = parse_reference(map);
     s.duration_s = map.get_double("duration_s", s.reference.duration_s());
-    if (s.duration_s <= 0.0) map.fail("duration_s", "must be positive");
+    if (s.duration_s <= 0.0 || s.duration_s > kMaxDurationS) {
+      map.fail("duration_s", "must lie in (0, " + std::to_string(int(kMaxDurationS)) + "] s");
+    }
     s.settling_time_s = map.get_double("settling_time_s", s.settling_time_s);
     if (s.settling_time_s < 0.0 || s.settling_time_s >= s.duration_s) {
       map.fail("settling_time_s", "must lie in [0, duration_s)");

@@ -68,7 +68,7 @@ struct JsonFieldWriter {
 [[noreturn]] void unknown_solver(const std::string& name, const std::string& where) {
   std::vector<std::string> names;
   for (const SolverEntry& entry : registered_solvers()) names.emplace_back(entry.name);
-  std::string message = "unknown solver '" + name + "'";
+  std::string message = "unknown solver '" + shortened(name) + "'";
   const std::string suggestion = closest_match(name, names);
   if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
   message += "; available:";

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace hst {
 namespace {
@@ -103,6 +104,32 @@ int YamlMap::get_int(const std::string& key, int fallback) {
     fail(key, "expected an integer, got " + shown(*value));
   }
   return result;
+}
+
+namespace {
+std::string number_text(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
+}
+}  // namespace
+
+double YamlMap::get_double_in(const std::string& key, double fallback, double lo, double hi) {
+  const double value = get_double(key, fallback);
+  if (value < lo || value > hi) {
+    fail(key, "must lie in [" + number_text(lo) + ", " + number_text(hi) + "], got " +
+                  number_text(value));
+  }
+  return value;
+}
+
+int YamlMap::get_int_in(const std::string& key, int fallback, int lo, int hi) {
+  const int value = get_int(key, fallback);
+  if (value < lo || value > hi) {
+    fail(key, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                  std::to_string(value));
+  }
+  return value;
 }
 
 bool YamlMap::get_bool(const std::string& key, bool fallback) {

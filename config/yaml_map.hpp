@@ -28,6 +28,9 @@ class YamlMap {
   double get_double(const std::string& key, double fallback);
   double require_double(const std::string& key);
   int get_int(const std::string& key, int fallback);
+  // The value checked to lie in [lo, hi] ("must lie in [lo, hi]" otherwise).
+  double get_double_in(const std::string& key, double fallback, double lo, double hi);
+  int get_int_in(const std::string& key, int fallback, int lo, int hi);
   bool get_bool(const std::string& key, bool fallback);
   std::string get_string(const std::string& key, const std::string& fallback);
   std::string require_string(const std::string& key);
@@ -36,7 +39,7 @@ class YamlMap {
   Enum get_enum(const std::string& key, const EnumNames<Enum, Size>& names, Enum fallback) {
     const std::string name = get_string(key, std::string(enum_name(names, fallback)));
     const auto value = enum_from_name(names, name);
-    if (!value) fail(key, "expected " + enum_choices(names) + ", got '" + name + "'");
+    if (!value) fail(key, "expected " + enum_choices(names) + ", got '" + shortened(name) + "'");
     return *value;
   }
   // The raw child (marked as read): for nested mappings and free-form options.

@@ -20,6 +20,14 @@ using ConstVectorRef = Eigen::Ref<const Eigen::VectorXd>;
 using VectorRef = Eigen::Ref<Eigen::VectorXd>;
 using MatrixRef = Eigen::Ref<Eigen::MatrixXd>;
 
+// The longest horizon a file may ask for: the dense solvers hold (2N)^2
+// numbers and factorise them each iteration, and at Ts = 50 ms it is a
+// 10 s prediction, far past the rig's time constants.
+inline constexpr int kMaxHorizon = 200;
+// The longest sampling time a file may ask for: the rig's pressure mode is
+// near 11.5 rad/s, so one step of a second already spans two of its periods.
+inline constexpr double kMaxSamplingTime = 1.0;
+
 struct OcpDefinition {
   HstParameters parameters = rostock_like();
   CostOptions cost;

@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "core/text.hpp"
 #include "core/config_error.hpp"
 
 namespace hst {
@@ -62,7 +63,7 @@ HstParameters perturbed(const HstParameters& nominal, const ParameterUncertainty
   } else {
     std::string names = "none, random";
     for (const auto& [name, unused] : named_perturbations()) names += ", " + name;
-    throw ConfigError("uncertainty", "unknown perturbation '" + kind + "'; available: " + names);
+    throw ConfigError("uncertainty", "unknown perturbation '" + shortened(kind) + "'; available: " + names);
   }
   HstParameters p = scaled(nominal, factors, "uncertainty");
   p.name = nominal.name + "+" + kind +

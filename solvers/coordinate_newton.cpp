@@ -21,9 +21,14 @@ void CoordinateNewton::do_solve(const Ocp& ocp, const SolveRequest& request, Sol
   u = request.initial;
   CoordinateSweep sweep(ocp, options_.derivatives, options_.perturbation, u);
   result.status = request.clamped_by_budget ? SolveStatus::kIterationLimit : SolveStatus::kCompleted;
+  const auto past_deadline = [&] { return request.past_deadline(); };
   for (int i = 0; i < request.max_iterations; ++i) {
-    const double largest_move = sweep.run();
+    const double largest_move = sweep.run(past_deadline);
     ++result.iterations;
+    if (sweep.stopped()) {
+      result.status = SolveStatus::kTimeLimit;
+      break;
+    }
     if (options_.step_tolerance > 0.0 && largest_move <= options_.step_tolerance) {
       result.status = SolveStatus::kConverged;
       break;

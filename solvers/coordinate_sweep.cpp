@@ -56,12 +56,16 @@ HST_FLATTEN std::array<double, 2> CoordinateSweep::costs_with(int j, double firs
   return {J_a, J_b};
 }
 
-double CoordinateSweep::run() {
+double CoordinateSweep::run(const std::function<bool()>& stop) {
   const Eigen::VectorXd& lower = ocp_.lower_bounds();
   const Eigen::VectorXd& upper = ocp_.upper_bounds();
   const double du = perturbation_;
   double largest_move = 0.0;
   for (int j = 0; j < 2 * N_; ++j) {
+    if (stop && j > 0 && j % kCoordinatesBetweenStopChecks == 0 && stop()) {
+      stopped_ = true;
+      break;
+    }
     const double J0 = cost();
     double g = 0.0;
     double h = 0.0;

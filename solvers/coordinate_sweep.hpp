@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "core/enum_names.hpp"
@@ -43,7 +44,12 @@ class CoordinateSweep {
                   Eigen::VectorXd& u);
 
   // One pass over all 2N elements; returns the largest change of any u_j.
-  double run();
+  // `stop` is asked every kCoordinatesBetweenStopChecks elements: a long
+  // horizon's sweep ends early (at a point no worse than it started) when it
+  // returns true, so a wall-time budget holds inside a sweep too.
+  double run(const std::function<bool()>& stop = {});
+  bool stopped() const { return stopped_; }
+  static constexpr int kCoordinatesBetweenStopChecks = 16;
 
   double cost() const { return prefix_cost_[N_]; }
   const SweepCounts& counts() const { return counts_; }
@@ -58,6 +64,7 @@ class CoordinateSweep {
 
   const Ocp& ocp_;
   DerivativeSource derivatives_;
+  bool stopped_ = false;
   double perturbation_;
   Eigen::VectorXd& u_;
   int N_;

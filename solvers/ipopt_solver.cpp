@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 
+#include "core/text.hpp"
 #include "core/config_error.hpp"
 
 namespace hst {
@@ -238,7 +239,7 @@ IpoptSolver::IpoptSolver(const IpoptOptions& options)
                        const std::string& key) {
     const Ipopt::SmartPtr<const Ipopt::RegisteredOption> option =
         app_->ipopt->RegOptions()->GetOption(name);
-    if (!Ipopt::IsValid(option)) throw ConfigError(key, "Ipopt has no option '" + name + "'");
+    if (!Ipopt::IsValid(option)) throw ConfigError(key, "Ipopt has no option '" + shortened(name) + "'");
     bool accepted = false;
     switch (option->Type()) {
       case Ipopt::OT_Number:

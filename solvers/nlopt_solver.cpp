@@ -93,7 +93,7 @@ void NloptOptions::validate() const {
     for (int a = 0; a < NLOPT_NUM_ALGORITHMS; ++a) {
       names.emplace_back(nlopt_algorithm_to_string(static_cast<nlopt_algorithm>(a)));
     }
-    std::string message = "unknown NLopt algorithm '" + algorithm + "'";
+    std::string message = "unknown NLopt algorithm '" + shortened(algorithm) + "'";
     const std::string suggestion = closest_match(algorithm, names);
     if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
     throw ConfigError("algorithm", message);

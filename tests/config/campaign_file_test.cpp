@@ -96,7 +96,7 @@ TEST(Campaign, EveryKindOfBadInputIsNamed) {
   EXPECT_THAT(error_of(edited("scenarios: [velocity_constant]", "scenarios: [velocity_constnt]")),
               HasSubstr("did you mean 'velocity_constant'"));
   EXPECT_THAT(error_of(edited("horizon: [3, 10]", "horizon: [3, 0]")),
-              HasSubstr("horizon (line 26): must be at least 1 (variant horizon=0)"));
+              HasSubstr("horizon (line 26): must lie in [1, 200], got 0 (variant horizon=0)"));
   EXPECT_THAT(error_of(edited("horizon: [3, 10]", "horizon: []")),
               HasSubstr("needs a non-empty list"));
   EXPECT_THAT(error_of(edited("seeds: [1, 2]", "seeds: [1, two]")), HasSubstr("seeds"));
@@ -107,10 +107,52 @@ TEST(Campaign, EveryKindOfBadInputIsNamed) {
               HasSubstr("no such file"));
   EXPECT_THAT(error_of(edited("name: paper", "name: newton")), HasSubstr("defined twice"));
   EXPECT_THAT(error_of(edited("count: 3", "count: 0")),
-              HasSubstr("open_loop.problem_sets[0].random.count (line 31): must be at least 1"));
+              HasSubstr("open_loop.problem_sets[0].random.count (line 31): must lie in [1, 100000], got 0"));
   EXPECT_THAT(error_of(edited("duration_s: 0.5\n    settling", "duration_s: -1\n    settling")),
               HasSubstr("scenarios[1]: duration_s"));
   EXPECT_THAT(error_of("campaign: [unclosed"), HasSubstr("YAML syntax error at line"));
+}
+
+// Wherever a name stands, a list, a mapping or an empty name is a ConfigError
+// naming the place, never an uncaught exception (error_of catches only
+// ConfigError, so anything else fails the test).
+TEST(Campaign, AListAMappingOrNothingWhereANameBelongsIsNamed) {
+  const std::pair<std::pair<const char*, const char*>, const char*> cases[] = {
+      {{"campaign: small", "campaign: [small]"}, "campaign (line 1): expected a name, got a list"},
+      {{"campaign: small", "campaign: ''"}, "campaign (line 1): must not be empty"},
+      {{"output: out", "output: {a: 1}"}, "output (line 2): expected a name, got a mapping"},
+      {{"name: newton", "name: [newton]"}, "controllers[0].name (line 14): expected a name"},
+      {{"solver: projected_newton", "solver: [projected_newton]"},
+       "controllers[0].solver (line 15): expected a name, got a list"},
+      {{"scenarios: [velocity_constant]", "scenarios: [[velocity_constant]]"},
+       "experiments[1].scenarios[0] (line 23): expected a name, got a list"},
+      {{"controllers: [newton]", "controllers: [{newton: 1}]"},
+       "experiments[1].controllers[0] (line 24): expected a name, got a mapping"},
+      {{"controllers: [newton]", "controllers: ['']"},
+       "experiments[1].controllers[0] (line 24): must not be empty"},
+      {{"controllers: [newton]", "controllers: []"},
+       "experiments[1].controllers (line 24): expected 'all' or a non-empty list of names"},
+      {{"sweep: {horizon: [3, 10]}", "sweep: {horizon: [[3, 10]]}"},
+       "controllers[0].horizon (line 26): expected an integer, got a list (variant "
+       "horizon=[3,10])"},
+      {{"sweep: {horizon: [3, 10]}", "sweep: {[horizon]: [3, 10]}"},
+       "experiments[1].sweep (line 26): expected a name as key, got a list"},
+      {{"sweep: {horizon: [3, 10]}", "sweep: {discretisation: [{a: 1}]}"},
+       "controllers[0].discretisation (line 26): expected a name, got a mapping"},
+      {{"set: {duration_s: 0.5,", "set: {[a]: 1, duration_s: 0.5,"},
+       "scenarios[0].set (line 6): expected a name as key, got a list"},
+      {{"name: random", "name: [random]"},
+       "open_loop.problem_sets[0].name (line 30): expected a name, got a list"},
+      {{"random: {count: 3, seed: 5}", "random: {count: [3], seed: 5}"},
+       "random.count (line 31): expected an integer, got a list"},
+      {{"random: {count: 3, seed: 5}", "random: {count: 3, seed: -5}"},
+       "random.seed (line 31): must lie in [0, 2147483647], got -5"},
+      {{"seeds: [1, 2]", "seeds: [1, 1e12]"}, "seeds (line 3): expected integers in [0, 2147483647]"},
+      {{"repeats: 2", "repeats: 100000000"}, "open_loop.repeats (line 28): must lie in [1, 1000]"},
+  };
+  for (const auto& [edit, expected] : cases) {
+    EXPECT_THAT(error_of(edited(edit.first, edit.second)), HasSubstr(expected)) << edit.second;
+  }
 }
 
 }  // namespace

@@ -69,6 +69,25 @@ TEST(Scenario, BadInputNamesTheFileAndTheKey) {
               HasSubstr("C_X: is not a model parameter"));
 }
 
+TEST(Scenario, ValuesThatCannotBeMeantAreRefused) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"{name: x, reference: {initial: 1}, duration_s: 1e9}", "duration_s (line 1): must lie in"},
+      {", plant: {disturbances: {leakage_per_pascal: -1e-12}}}", "leakage_per_pascal"},
+      {", plant: {disturbances: {friction_torque_Nm: -1}}}", "friction_torque_Nm"},
+      {", plant: {integrator: {relative_tolerance: 2}}}", "relative_tolerance"},
+      {", plant: {uncertainty: {kind: random, seed: -1}}}", "seed (line 1): must lie in [0, "},
+      {", plant: {uncertainty: ['']}}", "uncertainty (line 1): expected a mapping"},
+      {", plant: {x0: {alpha_M: 5, alpha_P: 0, dp_Pa: 0, omega_M_rad_s: 0}}}",
+       "plant.x0.alpha_M (line 1): must lie in [0, 1], got 5"},
+      {", estimator: {alpha: 3}}", "estimator.alpha"},
+      {"{name: '', reference: {initial: 1}}", "name (line 1): must not be empty"},
+  };
+  for (const auto& [text, expected] : cases) {
+    const std::string file = text[0] == '{' ? std::string(text) : std::string(kMinimal) + text;
+    EXPECT_THAT(error_of(file), HasSubstr(expected)) << text;
+  }
+}
+
 TEST(Scenario, NamedPerturbationScalesThePlantNotTheModel) {
   const Scenario s = parse(std::string(kMinimal) + ", plant: {uncertainty: soft_heavy}}");
   const HstParameters nominal = rostock_like();
