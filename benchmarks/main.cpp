@@ -58,8 +58,10 @@ class StdoutToStderr {
   int saved_;
 };
 
+// The file's options with the command line's on top. Not cloned: a clone
+// loses the line numbers that error messages point to.
 YAML::Node with_overrides(YAML::Node options, const std::vector<std::string>& overrides) {
-  YAML::Node merged = options.IsMap() ? YAML::Clone(options) : YAML::Node(YAML::NodeType::Map);
+  YAML::Node merged = options.IsMap() ? options : YAML::Node(YAML::NodeType::Map);
   for (const std::string& entry : overrides) {
     const auto equals = entry.find('=');
     if (equals == std::string::npos || equals == 0) {

@@ -121,6 +121,18 @@ ResultsFolder read_results_folder(const fs::path& folder) {
     r.notes.push_back("The campaign did not finish (manifest status '" + status +
                       "'): this report shows the runs that did.");
   }
+  const Json& missing = at(r.manifest, schema::key::kMissingShards);
+  const Json& unfinished = at(r.manifest, schema::key::kUnfinishedShards);
+  if (!missing.empty() || !unfinished.empty()) {
+    r.notes.push_back("A partial merge: shards " + json_text(missing) + " are missing and " +
+                      json_text(unfinished) +
+                      " did not finish; every figure and table lacks their runs.");
+  }
+  if (at(r.manifest, schema::key::kMixedBuilds) == true) {
+    r.notes.push_back(
+        "The runs were made by more than one build of hstbench (a resume or a merge across "
+        "builds; each run file names its build): timings and results may not be comparable.");
+  }
   for (const fs::path& file : json_files(folder / schema::file::kRuns)) {
     ClosedLoopRecord run;
     try {

@@ -129,13 +129,43 @@ INSTANTIATE_TEST_SUITE_P(
                 "--option: expected key=value"},
         BadCall{"NaNOption", kValidInstance, "--option perturbation=.nan",
                 "solver.options.perturbation: must be finite"},
-        BadCall{"UnknownFlag", kValidInstance, "--fast", "--fast"}),
+        BadCall{"UnknownFlag", kValidInstance, "--fast", "--fast"},
+        // stdout stays empty even when Ipopt itself complains about a value.
+        BadCall{"OptionIpoptRejects",
+                std::string(kValidInstance) +
+                    "solver:\n  name: ipopt\n  options:\n    ipopt: {mu_strategy: sideways}\n",
+                "", "solver.options.ipopt.mu_strategy (line 13): Ipopt rejected the value"},
+        BadCall{"HugeMalformedOption", kValidInstance, "--option " + std::string(100000, 'x'),
+                "expected key=value, got 'xxxxxxxxxx"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(CommandLine, NoCommandIsAUsageError) {
   const Outcome o = run("");
   EXPECT_EQ(o.exit_code, 2);
   EXPECT_EQ(o.out, "");
+}
+
+TEST(CommandLine, MessagesSayWhatIsWrongAndStayShort) {
+  const Outcome unknown = run("frobnicate x");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("unknown command 'frobnicate'"));
+  EXPECT_THAT(run("sovle x").err, HasSubstr("(did you mean 'solve'?)"));
+  const TempDir dir;
+  EXPECT_THAT(run("solve " + dir.path("")).err, HasSubstr("is a folder, not a file"));
+  EXPECT_THAT(run("solve /dev/null").err, HasSubstr("is not a regular file"));
+  EXPECT_THAT(run("validate " + dir.path("")).err, HasSubstr("is a folder, not a file"));
+  const Outcome long_shard = run("run x.yaml --shard " + std::string(50000, '7'));
+  EXPECT_LT(long_shard.err.size(), 300u) << "the value is not echoed whole";
+}
+
+TEST(CommandLine, StdoutHoldsOnlyTheJsonResult) {
+  const TempDir dir;
+  const std::string file = dir.write(
+      "i.yaml", std::string(kValidInstance) + "solver: {name: ipopt, options: {print_level: 5}}\n");
+  const Outcome o = run("solve " + file);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(o.out)["solver"], "ipopt");  // Ipopt's own log went to stderr
+  EXPECT_THAT(o.err, HasSubstr("Ipopt"));
 }
 
 // Six short velocity runs of the paper's solver, one after another.
@@ -188,6 +218,69 @@ TEST(CommandLine, RunInterruptedByCtrlCResumesToTheEnd) {
   EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(count(), 12);
   EXPECT_THAT(resumed.err, HasSubstr("already done"));
+}
+
+// A shell command's exit code, with stdout and stderr in files of `dir`.
+int shell(const TempDir& dir, const std::string& script) {
+  const std::string command = "bash -c '" + script + "' >" + dir.path("sh.out") + " 2>" +
+                              dir.path("sh.err");
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(CommandLine, AFullDiskStopsTheRunWithExitCode3AndResumeFinishesIt) {
+  const TempDir dir;
+  const std::string campaign = six_runs_campaign(dir, 4.0);
+  const std::string out = dir.path("results");
+  // No file may grow past 20 KiB (the manifest is smaller, a trajectory larger): as when
+  // the disk fills up during the first run.
+  const int rc = shell(dir, "ulimit -f 20; trap \"\" XFSZ; exec " + std::string(HSTBENCH_EXECUTABLE) +
+                                " run " + campaign + " -o " + out);
+  std::ostringstream err;
+  err << std::ifstream(dir.path("sh.err")).rdbuf();
+  EXPECT_EQ(rc, 3) << err.str();
+  EXPECT_THAT(err.str(), HasSubstr("cannot write"));
+  EXPECT_THAT(err.str(), HasSubstr("rerun with --resume"));
+  const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(out + "/manifest.json"));
+  EXPECT_EQ(manifest["status"], "failed");
+  for (const auto& entry : std::filesystem::directory_iterator(out + "/runs")) {
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << "no temporary left";
+  }
+  const Outcome resumed = run("run " + campaign + " -o " + out + " --resume");
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(out + "/manifest.json"))["status"], "complete");
+}
+
+TEST(CommandLine, UnusableOutputsAndLimitsAreRefusedWithExitCode2) {
+  const TempDir dir;
+  const std::string campaign = six_runs_campaign(dir, 4.0);
+  const std::string a_file = dir.write("a_file", "x");
+  for (const std::string& arguments :
+       {"run " + campaign + " -o " + a_file, "run " + campaign + " -o /proc/hstbench",
+        "run " + campaign + " -j 100000", "run " + campaign + " -j 0",
+        "merge -o " + a_file + " " + dir.path("")}) {
+    const Outcome o = run(arguments);
+    EXPECT_EQ(o.exit_code, 2) << arguments << ": " << o.err;
+    EXPECT_THAT(o.err, HasSubstr("hstbench: error: ")) << arguments;
+    EXPECT_EQ(o.out, "");
+  }
+}
+
+TEST(CommandLine, MergeRefusesAMissingShardUnlessAllowed) {
+  const TempDir dir;
+  const std::string campaign = six_runs_campaign(dir, 4.0);
+  for (const char* i : {"1", "3"}) {
+    ASSERT_EQ(run("run " + campaign + " --shard " + i + "/3 -o " + dir.path(i)).exit_code, 0);
+  }
+  const std::string shards = dir.path("1") + " " + dir.path("3");
+  const Outcome refused = run("merge -o " + dir.path("m") + " " + shards);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("shard 2 of 3 is missing"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path("m")));
+  const Outcome partial = run("merge --allow-partial -o " + dir.path("m") + " " + shards);
+  EXPECT_EQ(partial.exit_code, 0) << partial.err;
+  EXPECT_THAT(partial.err, HasSubstr("merged 2 of 3 shards"));
+  EXPECT_THAT(partial.err, HasSubstr("(partial)"));
 }
 
 TEST(CommandLine, RunRejectsABadShard) {

@@ -45,4 +45,21 @@ inline std::string small_campaign(const std::string& output, const std::string& 
          extra;
 }
 
+// The smallest campaign that runs: one short scenario, one fast controller,
+// one closed-loop run per seed (three seeds: three shards of one run each).
+inline std::string tiny_campaign(const std::string& output) {
+  return "campaign: tiny\n"
+         "output: " +
+         output +
+         "\n"
+         "seeds: [1, 2, 3]\n"
+         "scenarios:\n"
+         "  - file: " HST_SOURCE_DIR
+         "/configs/scenarios/velocity_constant.yaml\n"
+         "    set: {duration_s: 0.3, settling_time_s: 0.1}\n"
+         "controllers:\n"
+         "  - name: newton\n"
+         "    solver: projected_newton\n";
+}
+
 }  // namespace hst::testing_support

@@ -171,6 +171,25 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   EXPECT_TRUE(has(html, "open_loop_summary.csv is missing")) << "open_loop_summary.csv is missing";
   EXPECT_TRUE(has(html, "did not finish")) << "did not finish";
 
+  // A damaged trajectory, a partial merge across builds, an open-loop file of the wrong shape.
+  const fs::path other_csv =
+      *std::find_if(fs::directory_iterator(folder / "runs"), fs::directory_iterator{},
+                    [](const auto& e) { return e.path().extension() == ".csv"; });
+  std::ofstream(other_csv, std::ios::app) << "1,2,3\n";
+  manifest["status"] = "partial";
+  manifest["missing_shards"] = {2};
+  manifest["unfinished_shards"] = nlohmann::ordered_json::array();
+  manifest["mixed_builds"] = true;
+  std::ofstream(folder / "manifest.json") << manifest.dump();
+  const fs::path open_loop = *fs::directory_iterator(folder / "open_loop");
+  std::ofstream(open_loop.parent_path() / "ol-000000000000.json") << "[\"not a record\"]";
+  const std::string damaged =
+      slurp(report::write_report(folder, {.html = out.path("damaged.html")}).html);
+  EXPECT_TRUE(has(damaged, "has 3 fields, the header 28")) << "the damaged row is named";
+  EXPECT_TRUE(has(damaged, "A partial merge: shards [2] are missing")) << "partial";
+  EXPECT_TRUE(has(damaged, "more than one build of hstbench")) << "mixed builds";
+  EXPECT_TRUE(has(damaged, "ol-000000000000.json is not a JSON object")) << "wrong shape";
+
   manifest["schema_version"] = 2;
   std::ofstream(folder / "manifest.json") << manifest.dump();
   try {
