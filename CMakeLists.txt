@@ -12,6 +12,7 @@ endif()
 option(HST_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HST_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
 option(HST_WERROR "Treat compiler warnings as errors" OFF)
+option(HST_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # errno is never read; without it the compiler may treat sin and tan as pure.
@@ -39,6 +40,9 @@ add_subdirectory(results)
 add_subdirectory(campaign)
 add_subdirectory(reports)
 add_subdirectory(benchmarks)
+if(HST_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(HST_BUILD_TESTS)
   find_package(GTest REQUIRED)

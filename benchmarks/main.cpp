@@ -98,7 +98,7 @@ int run_solve(const std::string& file, const std::string& solver_name,
   out["solver_options"] = hst::to_json(options)["options"];
   out["instance"] = hst::describe(instance.definition);
   out["instance"]["file"] = file;
-  std::cout << out.dump(2) << "\n";
+  std::cout << out.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
   return hst::is_success(result.status) ? 0 : kExitSolveFailed;
 }
 
@@ -147,8 +147,9 @@ int run_campaign_command(const std::string& file, int jobs, const std::string& s
   try {
     outcome = hst::run_campaign(campaign, options);
   } catch (const hst::ResultsWriteError& e) {
-    std::cerr << "hstbench: error: " << e.what() << "\nhstbench: the campaign stopped; the runs "
-              << "finished before are kept: free space or fix the folder, then rerun with --resume\n";
+    std::cerr
+        << "hstbench: error: " << e.what() << "\nhstbench: the campaign stopped; the runs "
+        << "finished before are kept: free space or fix the folder, then rerun with --resume\n";
     return kExitCannotWrite;
   }
   std::cerr << "hstbench: " << outcome.folder.string() << ": " << outcome.finished << " finished ("

@@ -7,16 +7,16 @@
 #include <mutex>
 #include <sstream>
 
+#include "campaign/task_pool.hpp"
 #include "config/campaign_file.hpp"
 #include "config/problem_set_file.hpp"
 #include "config/solver_options_file.hpp"
-#include "campaign/task_pool.hpp"
+#include "core/config_error.hpp"
 #include "results/folder_lock.hpp"
 #include "results/provenance.hpp"
 #include "results/record_checks.hpp"
 #include "results/results_store.hpp"
 #include "results/run_records.hpp"
-#include "core/config_error.hpp"
 
 namespace hst {
 namespace {
@@ -47,8 +47,9 @@ class Progress {
     if (options_.live_progress) {
       *options_.log << "\r" << line.str() << "   " << std::flush;
     } else {
-      *options_.log << line.str() << ": " << task.label << ": " << to_string(status) << " (" << std::fixed
-                    << std::setprecision(seconds < 10.0 ? 1 : 0) << seconds << " s)\n";
+      *options_.log << line.str() << ": " << task.label << ": " << to_string(status) << " ("
+                    << std::fixed << std::setprecision(seconds < 10.0 ? 1 : 0) << seconds
+                    << " s)\n";
     }
   }
 
@@ -134,7 +135,7 @@ std::optional<RunStatus> run_closed_loop_task(const ClosedLoopRun& run, const fs
     status = set_status(out, RunStatus::kFailed, e.what());
   }
   out[key::kWallTime] = seconds_since(start);
-  write_file_atomically(folder / schema::file::kRuns / (run.id + ".json"), out.dump(2) + "\n");
+  write_file_atomically(folder / schema::file::kRuns / (run.id + ".json"), json_file_text(out, 2));
   return status;
 }
 
@@ -157,7 +158,7 @@ std::optional<RunStatus> problem_set_task(const ProblemSetSpec& spec, const fs::
   } catch (const std::exception& e) {
     status = set_status(out, RunStatus::kFailed, e.what());
   }
-  write_file_atomically(problem_set_file(folder, spec.id), out.dump(1) + "\n");
+  write_file_atomically(problem_set_file(folder, spec.id), json_file_text(out, 1));
   return status;
 }
 
@@ -190,7 +191,8 @@ std::optional<RunStatus> open_loop_task(const OpenLoopRun& run, const fs::path& 
     out[key::kInstances] = Json::array();
   }
   out[key::kWallTime] = seconds_since(start);
-  write_file_atomically(folder / schema::file::kOpenLoop / (run.id + ".json"), out.dump(1) + "\n");
+  write_file_atomically(folder / schema::file::kOpenLoop / (run.id + ".json"),
+                        json_file_text(out, 1));
   return status;
 }
 
@@ -241,10 +243,10 @@ Json earlier_manifest(const fs::path& folder, const std::string& hash, const Run
                       "remove the folder");
   }
   if (old[key::kConfigHash] != hash) {
-    throw ConfigError(folder.string(), "holds the results of a different campaign definition "
-                                       "(config hash " +
-                                           old[key::kConfigHash].get<std::string>() +
-                                           ", this file " + hash + ")");
+    throw ConfigError(folder.string(),
+                      "holds the results of a different campaign definition "
+                      "(config hash " +
+                          old[key::kConfigHash].get<std::string>() + ", this file " + hash + ")");
   }
   if (!same_build(old[key::kProvenance], build_provenance()) && !options.allow_mixed_builds) {
     const Json& p = old[key::kProvenance];
@@ -351,16 +353,15 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
   if (!earlier.is_null()) {
     // The first run's provenance stays; each resume adds its own.
     manifest[key::kProvenance] = earlier[key::kProvenance];
-    manifest[key::kResumes] = schema::at(earlier, key::kResumes).is_array()
-                                  ? earlier[key::kResumes]
-                                  : Json::array();
+    manifest[key::kResumes] =
+        schema::at(earlier, key::kResumes).is_array() ? earlier[key::kResumes] : Json::array();
     manifest[key::kResumes].push_back(provenance());
     if (earlier.contains(key::kMixedBuilds) ||
         !same_build(earlier[key::kProvenance], build_provenance())) {
       manifest[key::kMixedBuilds] = true;
     }
   }
-  write_file_atomically(manifest_file, manifest.dump(2) + "\n");
+  write_file_atomically(manifest_file, json_file_text(manifest, 2));
 
   Progress progress(options, static_cast<int>(first.size() + second.size()));
   const int jobs = std::clamp(options.jobs, 1, std::max<int>(1, first.size() + second.size()));
@@ -377,7 +378,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
     manifest[key::kStatus] = schema::status::kFailed;
     manifest[key::kMessage] = e.what();
     try {
-      write_file_atomically(manifest_file, manifest.dump(2) + "\n");
+      write_file_atomically(manifest_file, json_file_text(manifest, 2));
     } catch (const ResultsWriteError&) {
     }
     throw;
@@ -387,12 +388,12 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
   outcome.failed = progress.failed();
   outcome.finished = progress.done();
 
-  manifest[key::kStatus] = outcome.interrupted ? schema::status::kInterrupted
-                                                : schema::status::kComplete;
+  manifest[key::kStatus] =
+      outcome.interrupted ? schema::status::kInterrupted : schema::status::kComplete;
   const Json end = provenance();
   manifest[key::kFinishedAt] = end["date"];
   manifest[key::kLoadAverageAtEnd] = end["machine"]["load_average_1min"];
-  write_file_atomically(manifest_file, manifest.dump(2) + "\n");
+  write_file_atomically(manifest_file, json_file_text(manifest, 2));
   write_summaries(folder);
   return outcome;
 }

@@ -19,7 +19,7 @@ struct RunOptions {
   int shard_index = 1;  // this machine runs shard I of N (1-based)
   int shard_count = 1;
   bool resume = false;
-  bool allow_mixed_builds = false;  // resume results made by another build (marked as such)
+  bool allow_mixed_builds = false;          // resume results made by another build (marked as such)
   bool live_progress = false;               // one rewritten line (a terminal), else a line per run
   const std::atomic<bool>* stop = nullptr;  // raised by Ctrl-C: finish nothing new
   MakeSolver make_solver = [](const Controller& c) { return c.make_solver(); };

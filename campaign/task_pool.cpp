@@ -3,8 +3,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <exception>
-#include <system_error>
 #include <mutex>
+#include <system_error>
 #include <thread>
 
 namespace hst {

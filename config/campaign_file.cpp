@@ -2,8 +2,8 @@
 
 #include <cstdint>
 #include <cstdio>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -53,7 +53,8 @@ std::vector<std::string> names_list(YamlMap& map, const std::string& key,
   }
   std::vector<std::string> names;
   for (std::size_t i = 0; i < node.size(); ++i) {
-    const std::string name = yaml_to_name(node[i], map.child_path(key) + "[" + std::to_string(i) + "]");
+    const std::string name =
+        yaml_to_name(node[i], map.child_path(key) + "[" + std::to_string(i) + "]");
     if (std::find(all.begin(), all.end(), name) == all.end()) {
       std::string message = "unknown name '" + shortened(name) + "'";
       const std::string suggestion = closest_match(name, all);
@@ -143,6 +144,7 @@ class CampaignLoader {
 
   // A parameter-set name used as `parameters:` becomes that set's mapping.
   void substitute_parameter_set(YAML::Node node, const std::string& key) {
+    if (!node.IsMap()) return;  // the parser names what is wrong with it
     const YAML::Node value = node[key];
     if (value && value.IsScalar()) {
       const auto it = parameter_sets_.find(value.Scalar());
@@ -158,7 +160,7 @@ class CampaignLoader {
       const std::string path = "scenarios[" + std::to_string(i) + "]";
       YAML::Node yaml;
       std::string context;  // where errors point
-      if (list[i]["file"]) {
+      if (list[i].IsMap() && list[i]["file"]) {
         YamlMap entry(list[i], path);
         const std::string file =
             (fs::path(file_).parent_path() / entry.require_string("file")).lexically_normal();
@@ -168,7 +170,7 @@ class CampaignLoader {
       } else {
         yaml = list[i];
       }
-      if (yaml["plant"]) substitute_parameter_set(yaml["plant"], "parameters");
+      if (yaml.IsMap() && yaml["plant"]) substitute_parameter_set(yaml["plant"], "parameters");
       Scenario scenario =
           context.empty() ? parse_scenario_at(yaml, path) : parse_scenario(yaml, context);
       if (scenario_yaml_.count(scenario.name)) {
@@ -399,20 +401,32 @@ class CampaignLoader {
 
 }  // namespace
 
-Json yaml_to_json(const YAML::Node& node) {
+namespace {
+
+// YAML aliases share nodes; JSON copies them. A file of nested aliases (an
+// "alias bomb") would expand exponentially, so the copy has a size limit.
+constexpr std::size_t kMaxJsonNodes = 1'000'000;
+
+Json yaml_to_json(const YAML::Node& node, std::size_t& budget) {
+  if (budget-- == 0) {
+    throw ConfigError("top level", "expands to more than " + std::to_string(kMaxJsonNodes) +
+                                       " values (nested YAML aliases?)");
+  }
   switch (node.Type()) {
     case YAML::NodeType::Map: {
       Json out = Json::object();
-      for (const auto& entry : node) out[yaml_key(entry.first, "")] = yaml_to_json(entry.second);
+      for (const auto& entry : node) {
+        out[yaml_key(entry.first, "")] = yaml_to_json(entry.second, budget);
+      }
       return out;
     }
     case YAML::NodeType::Sequence: {
       Json out = Json::array();
-      for (const auto& item : node) out.push_back(yaml_to_json(item));
+      for (const auto& item : node) out.push_back(yaml_to_json(item, budget));
       return out;
     }
     case YAML::NodeType::Scalar: {
-      const std::string text = node.Scalar();
+      const std::string text = yaml_text(node, "a value");
       if (node.Tag() == "!") return text;  // quoted: a string
       if (text == "true" || text == "false") return text == "true";
       long long integer;
@@ -426,9 +440,16 @@ Json yaml_to_json(const YAML::Node& node) {
   }
 }
 
+}  // namespace
+
+Json yaml_to_json(const YAML::Node& node) {
+  std::size_t budget = kMaxJsonNodes;
+  return yaml_to_json(node, budget);
+}
+
 std::string definition_hash(const Json& definition) {
   std::uint64_t hash = 14695981039346656037ull;
-  for (const unsigned char byte : definition.dump()) {
+  for (const unsigned char byte : definition.dump(-1, ' ', false, Json::error_handler_t::replace)) {
     hash ^= byte;
     hash *= 1099511628211ull;
   }

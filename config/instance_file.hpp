@@ -10,10 +10,10 @@
 #include <optional>
 #include <string>
 
+#include "config/yaml_map.hpp"
 #include "core/config_error.hpp"
 #include "core/ocp.hpp"
 #include "solvers/solver.hpp"
-#include "config/yaml_map.hpp"
 
 namespace hst {
 

@@ -1,10 +1,10 @@
 #include "config/yaml_map.hpp"
 
-#include "core/text.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+
+#include "core/text.hpp"
 
 namespace hst {
 namespace {
@@ -24,18 +24,24 @@ std::string shown(const YAML::Node& node) {
   return "nothing";
 }
 
-std::string yaml_to_name(const YAML::Node& node, const std::string& path) {
-  if (!node.IsScalar()) throw ConfigError(where(node, path), "expected a name, got " + shown(node));
-  if (node.Scalar().empty()) throw ConfigError(where(node, path), "must not be empty");
+std::string yaml_text(const YAML::Node& node, const std::string& path) {
+  if (!is_valid_utf8(node.Scalar())) throw ConfigError(where(node, path), "is not UTF-8 text");
   return node.Scalar();
 }
 
+std::string yaml_to_name(const YAML::Node& node, const std::string& path) {
+  if (!node.IsScalar()) throw ConfigError(where(node, path), "expected a name, got " + shown(node));
+  if (node.Scalar().empty()) throw ConfigError(where(node, path), "must not be empty");
+  return yaml_text(node, path);
+}
+
 std::string yaml_key(const YAML::Node& key, const std::string& mapping_path) {
+  const std::string path = mapping_path.empty() ? "top level" : mapping_path;
   if (!key.IsScalar() || key.Scalar().empty()) {
-    throw ConfigError(where(key, mapping_path.empty() ? "top level" : mapping_path),
+    throw ConfigError(where(key, path),
                       "expected a name as key, got " + (key.IsScalar() ? "''" : shown(key)));
   }
-  return key.Scalar();
+  return yaml_text(key, path);
 }
 
 double yaml_to_double(const YAML::Node& node, const std::string& path) {
@@ -80,7 +86,8 @@ void YamlMap::fail(const std::string& key, const std::string& what) const {
   // A dotted key names a key of a nested mapping: report it at its own line.
   const auto dot = key.find('.');
   if (dot != std::string::npos && has(key.substr(0, dot)) && node_[key.substr(0, dot)].IsMap()) {
-    YamlMap(node_[key.substr(0, dot)], child_path(key.substr(0, dot))).fail(key.substr(dot + 1), what);
+    YamlMap(node_[key.substr(0, dot)], child_path(key.substr(0, dot)))
+        .fail(key.substr(dot + 1), what);
   }
   const YAML::Node value = has(key) ? node_[key] : node_;
   throw ConfigError(where(value, child_path(key)), what);
@@ -147,6 +154,7 @@ std::string YamlMap::get_string(const std::string& key, const std::string& fallb
   if (!value) return fallback;
   if (!value->IsScalar()) fail(key, "expected a name, got " + shown(*value));
   if (value->Scalar().empty()) fail(key, "must not be empty");
+  if (!is_valid_utf8(value->Scalar())) fail(key, "is not UTF-8 text");
   return value->Scalar();
 }
 

@@ -71,12 +71,14 @@ double yaml_to_double(const YAML::Node& node, const std::string& path);
 // wherever a name is expected, a list, a mapping or "" is an error.
 std::string yaml_to_name(const YAML::Node& node, const std::string& path);
 
+// A scalar's text, which must be UTF-8 (it goes into JSON records).
+std::string yaml_text(const YAML::Node& node, const std::string& path);
+
 // A mapping's key as a name (a list or mapping as a key is an error).
 std::string yaml_key(const YAML::Node& key, const std::string& mapping_path);
 
 // A node as a message shows it: a scalar quoted and cut to a bounded length,
 // else what kind of node it is. Messages never echo an unbounded value.
 std::string shown(const YAML::Node& node);
-
 
 }  // namespace hst

@@ -35,7 +35,7 @@ struct StepJet {
     StepJet s;
     s.value = x;
     s.jacobian.setZero();
-    s.jacobian.leftCols<4>().setIdentity();
+    s.jacobian.template leftCols<4>().setIdentity();
     if constexpr (kSecondOrder) {
       s.hessian_dp.setZero();
       s.hessian_omega.setZero();

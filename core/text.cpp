@@ -1,6 +1,7 @@
 #include "core/text.hpp"
 
 #include <algorithm>
+#include <utility>
 
 namespace hst {
 namespace {
@@ -34,6 +35,30 @@ std::string closest_match(const std::string& word, const std::vector<std::string
     }
   }
   return best;
+}
+
+bool is_valid_utf8(const std::string& text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    // The sequence's length and the smallest code point it may encode.
+    const auto [length, smallest] = byte < 0x80             ? std::pair{1, 0x0u}
+                                    : (byte & 0xE0) == 0xC0 ? std::pair{2, 0x80u}
+                                    : (byte & 0xF0) == 0xE0 ? std::pair{3, 0x800u}
+                                    : (byte & 0xF8) == 0xF0 ? std::pair{4, 0x10000u}
+                                                            : std::pair{0, 0x0u};
+    if (length == 0 || i + length > text.size()) return false;
+    unsigned code = length == 1 ? byte : byte & (0x7Fu >> length);
+    for (int k = 1; k < length; ++k) {
+      const auto next = static_cast<unsigned char>(text[i + k]);
+      if ((next & 0xC0) != 0x80) return false;
+      code = (code << 6) | (next & 0x3Fu);
+    }
+    // Overlong forms, UTF-16 surrogates and code points past U+10FFFF are not UTF-8.
+    if (code < smallest || (code >= 0xD800 && code <= 0xDFFF) || code > 0x10FFFF) return false;
+    i += static_cast<std::size_t>(length);
+  }
+  return true;
 }
 
 std::string shortened(const std::string& text, std::size_t limit) {

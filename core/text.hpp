@@ -14,4 +14,7 @@ std::string closest_match(const std::string& word, const std::vector<std::string
 // a message quotes what the user typed, never an unbounded value.
 std::string shortened(const std::string& text, std::size_t limit = 60);
 
+// Whether `text` is well-formed UTF-8 (what JSON text must be).
+bool is_valid_utf8(const std::string& text);
+
 }  // namespace hst

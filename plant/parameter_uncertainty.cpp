@@ -2,8 +2,8 @@
 
 #include <random>
 
-#include "core/text.hpp"
 #include "core/config_error.hpp"
+#include "core/text.hpp"
 
 namespace hst {
 namespace {
@@ -19,7 +19,8 @@ HstParameters scaled(const HstParameters& nominal, const std::map<std::string, d
     }
   });
   if (used != factors.size()) {
-    for (const auto& [key, factor] : factors) {
+    for (const auto& entry : factors) {
+      const std::string& key = entry.first;  // clang 14 captures no structured binding
       bool known = false;
       for_each_parameter(p, [&](const char* name, double&) { known = known || key == name; });
       if (!known) throw ConfigError(path + "." + key, "is not a model parameter");
@@ -63,7 +64,8 @@ HstParameters perturbed(const HstParameters& nominal, const ParameterUncertainty
   } else {
     std::string names = "none, random";
     for (const auto& [name, unused] : named_perturbations()) names += ", " + name;
-    throw ConfigError("uncertainty", "unknown perturbation '" + shortened(kind) + "'; available: " + names);
+    throw ConfigError("uncertainty",
+                      "unknown perturbation '" + shortened(kind) + "'; available: " + names);
   }
   HstParameters p = scaled(nominal, factors, "uncertainty");
   p.name = nominal.name + "+" + kind +

@@ -40,7 +40,8 @@ struct Shard {
 
 // Copies one shard's record files into `out`, checking each.
 void copy_records(const Shard& shard, const fs::path& out) {
-  for (const char* sub : {schema::file::kRuns, schema::file::kProblemSets, schema::file::kOpenLoop}) {
+  for (const char* sub :
+       {schema::file::kRuns, schema::file::kProblemSets, schema::file::kOpenLoop}) {
     for (const char* extension : {".json", ".csv"}) {
       for (const fs::path& file : files_in(shard.folder / sub, extension)) {
         const std::string content = slurp(file);
@@ -90,10 +91,10 @@ MergeOutcome merge_results(const std::vector<fs::path>& folders, const fs::path&
     if (!shards.empty()) {
       const Json& first = shards.front().manifest;
       if (s.manifest[key::kConfigHash] != first[key::kConfigHash]) {
-        throw ConfigError(folder.string(),
-                          "is a shard of another campaign (config hash " +
-                              s.manifest[key::kConfigHash].get<std::string>() + ", expected " +
-                              first[key::kConfigHash].get<std::string>() + ")");
+        throw ConfigError(folder.string(), "is a shard of another campaign (config hash " +
+                                               s.manifest[key::kConfigHash].get<std::string>() +
+                                               ", expected " +
+                                               first[key::kConfigHash].get<std::string>() + ")");
       }
       if (s.count != shards.front().count) {
         throw ConfigError(folder.string(), "is shard " + std::to_string(s.index) + "/" +
@@ -117,7 +118,8 @@ MergeOutcome merge_results(const std::vector<fs::path>& folders, const fs::path&
   std::vector<bool> given(outcome.shard_count + 1, false);
   for (const Shard& s : shards) {
     given[s.index] = true;
-    if (s.manifest[key::kStatus] != schema::status::kComplete) outcome.unfinished.push_back(s.index);
+    if (s.manifest[key::kStatus] != schema::status::kComplete)
+      outcome.unfinished.push_back(s.index);
   }
   for (int i = 1; i <= outcome.shard_count; ++i) {
     if (!given[i]) outcome.missing.push_back(i);
@@ -126,8 +128,8 @@ MergeOutcome merge_results(const std::vector<fs::path>& folders, const fs::path&
     const std::string advice =
         "; pass --allow-partial to merge what there is (the manifest and the report then say so)";
     if (!outcome.missing.empty()) {
-      throw ConfigError("merge", "shard " + list(outcome.missing, outcome.shard_count) +
-                                     " is missing" + advice);
+      throw ConfigError(
+          "merge", "shard " + list(outcome.missing, outcome.shard_count) + " is missing" + advice);
     }
     if (!outcome.unfinished.empty()) {
       throw ConfigError("merge", "shard " + list(outcome.unfinished, outcome.shard_count) +
@@ -158,15 +160,15 @@ MergeOutcome merge_results(const std::vector<fs::path>& folders, const fs::path&
       mixed_builds |= !same_build(s.manifest[key::kProvenance], manifest[key::kProvenance]);
     }
     manifest[key::kShard] = nullptr;
-    manifest[key::kStatus] = outcome.partial() ? schema::status::kPartial
-                                               : schema::status::kComplete;
+    manifest[key::kStatus] =
+        outcome.partial() ? schema::status::kPartial : schema::status::kComplete;
     manifest[key::kMergedFrom] = merged_from;
     if (outcome.partial()) {
       manifest[key::kMissingShards] = outcome.missing;
       manifest[key::kUnfinishedShards] = outcome.unfinished;
     }
     if (mixed_builds) manifest[key::kMixedBuilds] = true;
-    write_file_atomically(staging / schema::file::kManifest, manifest.dump(2) + "\n");
+    write_file_atomically(staging / schema::file::kManifest, json_file_text(manifest, 2));
     write_summaries(staging);
     fs::rename(staging, out);
   } catch (...) {

@@ -17,9 +17,9 @@ struct MergeOptions {
 };
 
 struct MergeOutcome {
-  int shards = 0;            // folders merged
-  int shard_count = 0;       // K of the campaign's I/K
-  std::vector<int> missing;  // shard indices not given
+  int shards = 0;               // folders merged
+  int shard_count = 0;          // K of the campaign's I/K
+  std::vector<int> missing;     // shard indices not given
   std::vector<int> unfinished;  // shard indices whose manifest is not complete
   bool partial() const { return !missing.empty() || !unfinished.empty(); }
 };

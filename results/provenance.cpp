@@ -44,17 +44,17 @@ std::string utc_now() {
 Json build_provenance() {
   int major = 0, minor = 0, bugfix = 0;
   nlopt::version(major, minor, bugfix);
-  return {{"git_commit", HST_GIT_COMMIT},
-          {"build_type", HST_BUILD_TYPE},
-          {"compiler", __VERSION__},
-          {"versions",
-           {{"ipopt", IPOPT_VERSION},
-            {"nlopt",
-             std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix)},
-            {"sundials", SUNDIALS_VERSION},
-            {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." +
-                          std::to_string(EIGEN_MAJOR_VERSION) + "." +
-                          std::to_string(EIGEN_MINOR_VERSION)}}}};
+  return {
+      {"git_commit", HST_GIT_COMMIT},
+      {"build_type", HST_BUILD_TYPE},
+      {"compiler", __VERSION__},
+      {"versions",
+       {{"ipopt", IPOPT_VERSION},
+        {"nlopt",
+         std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix)},
+        {"sundials", SUNDIALS_VERSION},
+        {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                      "." + std::to_string(EIGEN_MINOR_VERSION)}}}};
 }
 
 Json provenance() {

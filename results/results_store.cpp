@@ -10,9 +10,9 @@
 #include <sstream>
 #include <thread>
 
+#include "core/config_error.hpp"
 #include "results/metrics.hpp"
 #include "results/record_checks.hpp"
-#include "core/config_error.hpp"
 
 namespace hst {
 namespace {
@@ -23,7 +23,7 @@ using Json = nlohmann::ordered_json;
 
 std::string csv_field(const Json& value) {
   if (value.is_null()) return "";
-  if (!value.is_string()) return value.dump();
+  if (!value.is_string()) return value.dump(-1, ' ', false, Json::error_handler_t::replace);
   const std::string text = value.get<std::string>();
   if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
   std::string quoted = "\"";
@@ -72,8 +72,8 @@ std::string open_loop_row_problem(const Json& row) {
   using schema::at;
   if (!row.is_object()) return "is not an object";
   const std::pair<const char*, bool (Json::*)() const noexcept> required[] = {
-      {col::kStart, &Json::is_string},       {col::kInstance, &Json::is_number_integer},
-      {col::kSuccess, &Json::is_boolean},    {col::kMedianTime, &Json::is_number},
+      {col::kStart, &Json::is_string},        {col::kInstance, &Json::is_number_integer},
+      {col::kSuccess, &Json::is_boolean},     {col::kMedianTime, &Json::is_number},
       {col::kSamplingTime, &Json::is_number}, {col::kStatus, &Json::is_string}};
   for (const auto& [name, is_type] : required) {
     if (!(at(row, name).*is_type)()) return std::string("has no valid '") + name + "'";
@@ -207,6 +207,10 @@ void write_file_atomically(const fs::path& path, const std::string& content) {
     fs::remove(temporary, ignored);
     throw ResultsWriteError("cannot write " + path.string() + ": " + error.message());
   }
+}
+
+std::string json_file_text(const Json& record, int indent) {
+  return record.dump(indent, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 std::string to_csv(const std::vector<Json>& rows) {

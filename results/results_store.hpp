@@ -23,6 +23,11 @@ struct ResultsWriteError : std::runtime_error {
 // temporary behind.
 void write_file_atomically(const std::filesystem::path& path, const std::string& content);
 
+// A record as the file's text: indented, newline-terminated, and bytes that
+// are not UTF-8 (a path or a library's message may hold them) replaced by
+// U+FFFD rather than failing the write.
+std::string json_file_text(const nlohmann::ordered_json& record, int indent = 2);
+
 // Rows of flat JSON objects as CSV: the first row's keys are the header,
 // null is an empty field, strings are quoted when they must be.
 std::string to_csv(const std::vector<nlohmann::ordered_json>& rows);

@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev libnlopt-cxx-dev libsundials-dev
   gnuplot-nox chromium
+  clang
 )
 
 missing=()

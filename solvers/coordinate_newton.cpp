@@ -20,7 +20,8 @@ void CoordinateNewton::do_solve(const Ocp& ocp, const SolveRequest& request, Sol
   Eigen::VectorXd& u = result.u;
   u = request.initial;
   CoordinateSweep sweep(ocp, options_.derivatives, options_.perturbation, u);
-  result.status = request.clamped_by_budget ? SolveStatus::kIterationLimit : SolveStatus::kCompleted;
+  result.status =
+      request.clamped_by_budget ? SolveStatus::kIterationLimit : SolveStatus::kCompleted;
   const auto past_deadline = [&] { return request.past_deadline(); };
   for (int i = 0; i < request.max_iterations; ++i) {
     const double largest_move = sweep.run(past_deadline);

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <optional>
 
-#include "core/text.hpp"
 #include "core/config_error.hpp"
+#include "core/text.hpp"
 
 namespace hst {
 namespace {
@@ -239,7 +239,8 @@ IpoptSolver::IpoptSolver(const IpoptOptions& options)
                        const std::string& key) {
     const Ipopt::SmartPtr<const Ipopt::RegisteredOption> option =
         app_->ipopt->RegOptions()->GetOption(name);
-    if (!Ipopt::IsValid(option)) throw ConfigError(key, "Ipopt has no option '" + shortened(name) + "'");
+    if (!Ipopt::IsValid(option))
+      throw ConfigError(key, "Ipopt has no option '" + shortened(name) + "'");
     bool accepted = false;
     switch (option->Type()) {
       case Ipopt::OT_Number:

@@ -29,6 +29,9 @@ const std::map<std::string, std::set<std::string>> kMayUse = {
     {"reports", {"reports"}},  // and results/schema.hpp and record_checks.hpp, below
     {"benchmarks",
      {"core", "solvers", "plant", "experiments", "config", "results", "campaign", "reports"}},
+    {"fuzz",
+     {"core", "solvers", "plant", "experiments", "config", "results", "campaign", "reports",
+      "fuzz"}},
 };
 
 struct Source {

@@ -222,8 +222,8 @@ TEST(CommandLine, RunInterruptedByCtrlCResumesToTheEnd) {
 
 // A shell command's exit code, with stdout and stderr in files of `dir`.
 int shell(const TempDir& dir, const std::string& script) {
-  const std::string command = "bash -c '" + script + "' >" + dir.path("sh.out") + " 2>" +
-                              dir.path("sh.err");
+  const std::string command =
+      "bash -c '" + script + "' >" + dir.path("sh.out") + " 2>" + dir.path("sh.err");
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -234,8 +234,9 @@ TEST(CommandLine, AFullDiskStopsTheRunWithExitCode3AndResumeFinishesIt) {
   const std::string out = dir.path("results");
   // No file may grow past 20 KiB (the manifest is smaller, a trajectory larger): as when
   // the disk fills up during the first run.
-  const int rc = shell(dir, "ulimit -f 20; trap \"\" XFSZ; exec " + std::string(HSTBENCH_EXECUTABLE) +
-                                " run " + campaign + " -o " + out);
+  const int rc =
+      shell(dir, "ulimit -f 20; trap \"\" XFSZ; exec " + std::string(HSTBENCH_EXECUTABLE) +
+                     " run " + campaign + " -o " + out);
   std::ostringstream err;
   err << std::ifstream(dir.path("sh.err")).rdbuf();
   EXPECT_EQ(rc, 3) << err.str();

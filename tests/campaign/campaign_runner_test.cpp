@@ -3,7 +3,6 @@
 // that throws or returns NaN fails only its own runs; every file it writes
 // parses back and has the documented fields (docs/results.md).
 #include "campaign/campaign_runner.hpp"
-#include "config/campaign_file.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,11 +10,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "config/campaign_file.hpp"
 #include "config/problem_set_file.hpp"
+#include "core/config_error.hpp"
 #include "results/merge.hpp"
 #include "results/results_store.hpp"
 #include "results/schema.hpp"
-#include "core/config_error.hpp"
 #include "tests/campaign/small_campaign.hpp"
 #include "tests/temp_file.hpp"
 

@@ -113,7 +113,9 @@ TEST(ResultsFolder, MergeTakesOnlyAWholeSetOfCompleteShards) {
   EXPECT_EQ(merged["unfinished_shards"], Json::array({3}));
   EXPECT_EQ(merged["merged_from"].size(), 2u);
   // The destination must be new or empty.
-  EXPECT_THAT(error_of<ConfigError>([&] { merge_results({s[0], s[2]}, dir.path("partial"), {true}); }),
+  EXPECT_THAT(error_of<ConfigError>([&] {
+                merge_results({s[0], s[2]}, dir.path("partial"), {true});
+              }),
               HasSubstr("exists and is not an empty folder"));
 }
 
@@ -141,11 +143,30 @@ TEST(ResultsFolder, WrongShapedManifestsAreNamedNotIndexed) {
   const std::pair<Json, const char*> cases[] = {
       {Json::array({1}), "is not a JSON object"},
       {Json::object(), "has no integer schema_version"},
-      {[&] { Json m = good; m["schema_version"] = 99; return m; }(), "schema version 99, newer"},
-      {[&] { Json m = good; m["config_hash"] = 7; return m; }(), "has no text field 'config_hash'"},
-      {[&] { Json m = good; m["shard"] = {{"index", 4}, {"count", 3}}; return m; }(),
+      {[&] {
+         Json m = good;
+         m["schema_version"] = 99;
+         return m;
+       }(),
+       "schema version 99, newer"},
+      {[&] {
+         Json m = good;
+         m["config_hash"] = 7;
+         return m;
+       }(),
+       "has no text field 'config_hash'"},
+      {[&] {
+         Json m = good;
+         m["shard"] = {{"index", 4}, {"count", 3}};
+         return m;
+       }(),
        "has a shard that is not {index, count}"},
-      {[&] { Json m = good; m["provenance"] = "x"; return m; }(), "has no provenance object"},
+      {[&] {
+         Json m = good;
+         m["provenance"] = "x";
+         return m;
+       }(),
+       "has no provenance object"},
   };
   for (const auto& [content, expected] : cases) {
     write_text(manifest, content.dump());
@@ -182,8 +203,7 @@ TEST(ResultsFolder, ResumeByAnotherBuildIsRefusedUnlessAllowedAndThenMarked) {
   write_text(manifest_file, manifest.dump());
   EXPECT_THAT(error_of<ConfigError>([&] { run_campaign(c, {.resume = true}); }),
               HasSubstr("was run by another build (commit \"0123456789ab\""));
-  const CampaignOutcome resumed =
-      run_campaign(c, {.resume = true, .allow_mixed_builds = true});
+  const CampaignOutcome resumed = run_campaign(c, {.resume = true, .allow_mixed_builds = true});
   EXPECT_EQ(resumed.finished, 3);
   const Json after = read_json_file(manifest_file);
   EXPECT_EQ(after["provenance"]["git_commit"], "0123456789ab");  // the original is kept
@@ -191,7 +211,8 @@ TEST(ResultsFolder, ResumeByAnotherBuildIsRefusedUnlessAllowedAndThenMarked) {
   ASSERT_EQ(after["resumes"].size(), 1u);
   EXPECT_NE(after["resumes"][0]["git_commit"], "0123456789ab");
   // Every run file names the build that made it.
-  const Json run = read_json_file(fs::path(c.output_dir) / "runs" / (c.closed_loop[0].id + ".json"));
+  const Json run =
+      read_json_file(fs::path(c.output_dir) / "runs" / (c.closed_loop[0].id + ".json"));
   EXPECT_EQ(run["provenance"]["git_commit"], after["resumes"][0]["git_commit"]);
   EXPECT_TRUE(run["provenance"].contains("versions"));
 }

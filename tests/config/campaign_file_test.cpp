@@ -106,8 +106,10 @@ TEST(Campaign, EveryKindOfBadInputIsNamed) {
   EXPECT_THAT(error_of(edited("velocity_constant.yaml", "velocity_missing.yaml")),
               HasSubstr("no such file"));
   EXPECT_THAT(error_of(edited("name: paper", "name: newton")), HasSubstr("defined twice"));
-  EXPECT_THAT(error_of(edited("count: 3", "count: 0")),
-              HasSubstr("open_loop.problem_sets[0].random.count (line 31): must lie in [1, 100000], got 0"));
+  EXPECT_THAT(
+      error_of(edited("count: 3", "count: 0")),
+      HasSubstr(
+          "open_loop.problem_sets[0].random.count (line 31): must lie in [1, 100000], got 0"));
   EXPECT_THAT(error_of(edited("duration_s: 0.5\n    settling", "duration_s: -1\n    settling")),
               HasSubstr("scenarios[1]: duration_s"));
   EXPECT_THAT(error_of("campaign: [unclosed"), HasSubstr("YAML syntax error at line"));
@@ -120,6 +122,10 @@ TEST(Campaign, AListAMappingOrNothingWhereANameBelongsIsNamed) {
   const std::pair<std::pair<const char*, const char*>, const char*> cases[] = {
       {{"campaign: small", "campaign: [small]"}, "campaign (line 1): expected a name, got a list"},
       {{"campaign: small", "campaign: ''"}, "campaign (line 1): must not be empty"},
+      // Found by fuzz/fuzz_campaign_file: text that is not UTF-8 cannot go into the records.
+      {{"campaign: small", "campaign: sm\xb4ll"}, "campaign (line 1): is not UTF-8 text"},
+      {{"sweep: {horizon: [3, 10]}", "sweep: {horizon: [3, 10], \"\xc0\xaf\": [1]}"},
+       "experiments[1].sweep (line 26): is not UTF-8 text"},
       {{"output: out", "output: {a: 1}"}, "output (line 2): expected a name, got a mapping"},
       {{"name: newton", "name: [newton]"}, "controllers[0].name (line 14): expected a name"},
       {{"solver: projected_newton", "solver: [projected_newton]"},
@@ -147,7 +153,13 @@ TEST(Campaign, AListAMappingOrNothingWhereANameBelongsIsNamed) {
        "random.count (line 31): expected an integer, got a list"},
       {{"random: {count: 3, seed: 5}", "random: {count: 3, seed: -5}"},
        "random.seed (line 31): must lie in [0, 2147483647], got -5"},
-      {{"seeds: [1, 2]", "seeds: [1, 1e12]"}, "seeds (line 3): expected integers in [0, 2147483647]"},
+      {{"seeds: [1, 2]", "seeds: [1, 1e12]"},
+       "seeds (line 3): expected integers in [0, 2147483647]"},
+      // Found by fuzz/fuzz_campaign_file: a scenario entry that is a name, not a mapping.
+      {{"  - name: torque_short", "  - just_a_name\n  - name: torque_short"},
+       "scenarios[1]: top level (line 7): expected a mapping of key: value, got 'just_a_name'"},
+      {{"random: {count: 3, seed: 5}", "random: [3]"},
+       "open_loop.problem_sets[0].random (line 31): expected a mapping of key: value, got a list"},
       {{"repeats: 2", "repeats: 100000000"}, "open_loop.repeats (line 28): must lie in [1, 1000]"},
   };
   for (const auto& [edit, expected] : cases) {

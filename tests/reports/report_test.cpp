@@ -10,11 +10,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "tests/campaign/small_campaign.hpp"
-#include "tests/temp_file.hpp"
 #include "campaign/campaign_runner.hpp"
 #include "config/campaign_file.hpp"
 #include "results/results_store.hpp"
+#include "tests/campaign/small_campaign.hpp"
+#include "tests/temp_file.hpp"
 
 namespace hst {
 namespace {

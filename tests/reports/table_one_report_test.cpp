@@ -85,8 +85,9 @@ TEST(TableOneReport, ReadsTheResolvedDiscretisation) {
   // Columns: controller, scenario, experiment, Euler, Euler-Heun, RK4, then settled.
   EXPECT_EQ(table_one_row(markdown, "pn [horizon=5]"),
             "| pn [horizon=5] | velocity_constant | sweep | 0.4 | n/a | 0.2 | 0.2 | n/a | 0.1 |");
-  EXPECT_EQ(table_one_row(markdown, "pn [horizon=10]"),
-            "| pn [horizon=10] | velocity_constant | sweep | 0.3 | n/a | 0.1 | 0.15 | n/a | 0.05 |");
+  EXPECT_EQ(
+      table_one_row(markdown, "pn [horizon=10]"),
+      "| pn [horizon=10] | velocity_constant | sweep | 0.3 | n/a | 0.1 | 0.15 | n/a | 0.05 |");
   EXPECT_EQ(table_one_row(markdown, "pn_heun"),
             "| pn_heun | velocity_constant | fixed | n/a | 0.25 | n/a | n/a | 0.125 | n/a |");
   EXPECT_EQ(table_one_row(markdown, "pn_rk4"),

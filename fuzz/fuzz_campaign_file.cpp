@@ -1,0 +1,24 @@
+// libFuzzer target: a campaign file (configs/README.md), expanded into its
+// runs as `hstbench validate` does. It is written into a folder that also
+// holds the shipped scenario files, so `file: scenarios/...` entries resolve.
+#include <filesystem>
+
+#include "config/campaign_file.hpp"
+#include "fuzz/fuzz_input.hpp"
+
+#ifndef HST_SOURCE_DIR
+#error "HST_SOURCE_DIR must name the source tree"
+#endif
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const std::filesystem::path folder = [] {
+    const std::filesystem::path f = hst::fuzzing::fresh_folder("campaign");
+    std::filesystem::copy(std::filesystem::path(HST_SOURCE_DIR) / "configs" / "scenarios",
+                          f / "scenarios", std::filesystem::copy_options::recursive);
+    return f;
+  }();
+  const std::filesystem::path file = folder / "campaign.yaml";
+  hst::fuzzing::write(file, hst::fuzzing::as_text(data, size));
+  hst::fuzzing::expect_only_config_errors([&] { hst::load_campaign(file.string()); });
+  return 0;
+}
