@@ -1,8 +1,8 @@
 // The layout's rules (docs/architecture.md), checked on the sources: every
 // project include points down the dependency order, no solver and no
-// experiment sees YAML, experiments open no files, the report includes
-// nothing of the results but the schema header, and no folder holds more
-// than 30 % of the code.
+// experiment sees YAML (only config/ and the programs do), experiments open
+// no files, the report includes nothing of the results but the schema and
+// its record checks, and no folder holds more than 30 % of the code.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -88,7 +88,7 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
 
 TEST(Architecture, OnlyConfigSeesYamlAndExperimentsOpenNoFiles) {
   for (const Source& s : sources()) {
-    if (s.folder != "config" && s.folder != "benchmarks") {
+    if (s.folder != "config" && s.folder != "benchmarks" && s.folder != "fuzz") {
       EXPECT_FALSE(includes_system(s, "yaml-cpp")) << s.path.string();
     }
     if (s.folder == "experiments" || s.folder == "solvers" || s.folder == "core") {
