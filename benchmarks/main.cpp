@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -33,6 +34,20 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitCannotWrite = 3;
 constexpr int kExitInternalError = 4;
 constexpr int kMaxJobs = 1024;
+
+// CLI11 checks: an empty name or path given on the command line is an error,
+// never "not given"; a target must be a positive finite number.
+const CLI::Validator kNonEmpty(
+    [](std::string& value) { return value.empty() ? std::string("must not be empty") : ""; },
+    "", "NonEmpty");
+const CLI::Validator kPositiveFinite(
+    [](std::string& value) {
+      double number = 0.0;
+      const bool parsed = CLI::detail::lexical_cast(value, number);
+      return parsed && number > 0.0 && std::isfinite(number) ? std::string()
+                                                               : "must be a positive number";
+    },
+    "", "PositiveFinite");
 
 // While alive, whatever writes to stdout (a library's message, say) goes to
 // stderr instead, so that stdout holds the JSON result alone.
@@ -178,10 +193,12 @@ int main(int argc, char** argv) {
       "Solve one OCP instance (one NMPC step, 2N inputs) and print the SolveResult as JSON.\n"
       "Exit codes: 0 solved, 1 the solver reported a failure status, 2 bad input.");
   solve->add_option("INSTANCE", file, "OCP instance file (YAML, see docs/instance-format.md)")
-      ->required();
+      ->required()
+      ->check(kNonEmpty);
   solve->add_option("--solver", solver_name,
                     "solver name, overrides the file's solver.name; the file's solver.options then "
-                    "apply only if it names the same solver (see 'hstbench solvers')");
+                    "apply only if it names the same solver (see 'hstbench solvers')")
+      ->check(kNonEmpty);
   solve
       ->add_option("--option", overrides,
                    "solver option key=value, overrides the file's solver.options (repeatable)")
@@ -193,7 +210,9 @@ int main(int argc, char** argv) {
       "validate",
       "Check a campaign file without running it: every key, type, range, scenario file, solver\n"
       "and solver option. Exit codes: 0 valid, 2 invalid (the message names the YAML path).");
-  validate->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")->required();
+  validate->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")
+      ->required()
+      ->check(kNonEmpty);
 
   int jobs = 1;
   std::string shard;
@@ -205,13 +224,16 @@ int main(int argc, char** argv) {
       "1 some runs failed (recorded in the folder), 2 bad input (or the folder is in use or\n"
       "not writable), 3 a result could not be written mid-run (the finished runs are kept:\n"
       "free space, then --resume), 130 interrupted (--resume).");
-  run->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")->required();
+  run->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")
+      ->required()
+      ->check(kNonEmpty);
   run->add_option("-j,--jobs", jobs,
                   "runs in parallel (default 1; at most " + std::to_string(kMaxJobs) +
                       ", and never more than there are runs)")
       ->check(CLI::Range(1, kMaxJobs));
   run->add_option("--shard", shard, "run only shard I of N (deterministic), e.g. 2/4")
-      ->type_name("I/N");
+      ->type_name("I/N")
+      ->check(kNonEmpty);
   run->add_flag("--resume", resume,
                 "continue an interrupted or failed run: skip the finished runs, run again the "
                 "damaged ones");
@@ -219,7 +241,8 @@ int main(int argc, char** argv) {
   run->add_flag("--allow-mixed-builds", allow_mixed_builds,
                 "with --resume: continue results made by another build of hstbench (the "
                 "manifest and the report then say that the folder mixes builds)");
-  run->add_option("-o,--output", output, "results folder, overrides the campaign's output");
+  run->add_option("-o,--output", output, "results folder, overrides the campaign's output")
+      ->check(kNonEmpty);
 
   std::vector<std::string> shard_folders;
   bool allow_partial = false;
@@ -229,8 +252,9 @@ int main(int argc, char** argv) {
       "folder. Every shard 1..K must be given once and be complete. Exit codes: 0 merged,\n"
       "2 refused (nothing is written), 3 the merged folder could not be written.");
   merge->add_option("-o,--output", output, "the merged results folder (new, or an empty folder)")
-      ->required();
-  merge->add_option("SHARDS", shard_folders, "shard results folders")->required();
+      ->required()
+      ->check(kNonEmpty);
+  merge->add_option("SHARDS", shard_folders, "shard results folders")->required()->check(kNonEmpty);
   merge->add_flag("--allow-partial", allow_partial,
                   "merge even with shards missing or unfinished (the manifest's status is then "
                   "'partial' and the report says which shards are missing)");
@@ -244,16 +268,21 @@ int main(int argc, char** argv) {
       "SVG) and a Markdown summary beside it (NAME.md for NAME.html); the gnuplot scripts and\n"
       "SVG files go to NAME_files/. Reads only the folder. Exit codes: 0 written, 2 the folder\n"
       "cannot be read (or is of a newer schema) or gnuplot failed.");
-  report->add_option("RESULTS", results_folder, "results folder of 'hstbench run'")->required();
-  report->add_option("-o,--output", report_output, "the HTML file (default report.html)");
+  report->add_option("RESULTS", results_folder, "results folder of 'hstbench run'")
+      ->required()
+      ->check(kNonEmpty);
+  report->add_option("-o,--output", report_output, "the HTML file (default report.html)")
+      ->check(kNonEmpty);
   report
       ->add_option("--velocity-target", report_options.velocity_target,
                    "accuracy target of the recommendation: RMS velocity error after settling, "
                    "rad/s")
+      ->check(kPositiveFinite)
       ->capture_default_str();
   report
       ->add_option("--torque-target", report_options.torque_target,
                    "accuracy target of the recommendation: RMS torque error after settling, N m")
+      ->check(kPositiveFinite)
       ->capture_default_str();
 
   std::vector<std::string> names;

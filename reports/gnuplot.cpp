@@ -50,6 +50,8 @@ std::string render_svg(const fs::path& folder, const std::string& name, const st
         << "set output " << gnuplot_quote(svg_file.string()) << "\n"
         << "set datafile missing '?'\n"
         << script;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + script_file.string());
   }
   const std::string command =
       "gnuplot " + gnuplot_quote(script_file.string()) + " 2>" + gnuplot_quote(log_file.string());

@@ -792,7 +792,24 @@ nav a { margin-right: 1em; })";
 
 }  // namespace
 
+// Throws std::runtime_error when the file cannot be written whole.
+void write_text_file(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
 ReportOutcome write_report(const fs::path& results, const ReportOptions& options) {
+  if (options.html.empty()) throw std::runtime_error("no HTML file named");
+  if (fs::is_directory(options.html)) {
+    throw std::runtime_error(options.html.string() + ": is a folder; name the HTML file");
+  }
+  for (const double target : {options.velocity_target, options.torque_target}) {
+    if (!(target > 0.0 && std::isfinite(target))) {
+      throw std::runtime_error("the accuracy targets must be positive and finite");
+    }
+  }
   const ResultsFolder folder = read_results_folder(results);
   ReportOutcome outcome;
   outcome.html = options.html;
@@ -828,8 +845,8 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
     html += "<a href=\"#" + id + "\">" + name + "</a>";
   }
   html += "</nav>\n" + c.doc.html() + "</body>\n</html>\n";
-  std::ofstream(outcome.html) << html;
-  std::ofstream(outcome.markdown) << "# " << title << "\n" << c.doc.markdown();
+  write_text_file(outcome.html, html);
+  write_text_file(outcome.markdown, "# " + title + "\n" + c.doc.markdown());
   outcome.figures = c.doc.figures();
   return outcome;
 }

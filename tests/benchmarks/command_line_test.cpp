@@ -259,12 +259,29 @@ TEST(CommandLine, UnusableOutputsAndLimitsAreRefusedWithExitCode2) {
   for (const std::string& arguments :
        {"run " + campaign + " -o " + a_file, "run " + campaign + " -o /proc/hstbench",
         "run " + campaign + " -j 100000", "run " + campaign + " -j 0",
-        "merge -o " + a_file + " " + dir.path("")}) {
+        "merge -o " + a_file + " " + dir.path(""), "run " + campaign + " -o ''",
+        "run " + campaign + " --shard ''", "merge -o '' " + dir.path(""),
+        "solve " + dir.write("i.yaml", kValidInstance) + " --solver ''"}) {
     const Outcome o = run(arguments);
     EXPECT_EQ(o.exit_code, 2) << arguments << ": " << o.err;
     EXPECT_THAT(o.err, HasSubstr("hstbench: error: ")) << arguments;
     EXPECT_EQ(o.out, "");
   }
+}
+
+TEST(CommandLine, ReportRefusesBadTargetsAndAFolderForItsFile) {
+  const TempDir dir;
+  const std::string results = dir.path("results");
+  ASSERT_EQ(run("run " + six_runs_campaign(dir, 4.0) + " -o " + results).exit_code, 0);
+  const std::vector<std::string> bad = {"--velocity-target -1", "--torque-target nan",
+                                        "--velocity-target 0",  "-o " + dir.path(""),
+                                        "-o ''",                "-o /proc/hstbench/report.html"};
+  for (const std::string& arguments : bad) {
+    const Outcome o = run("report " + results + " " + arguments);
+    EXPECT_EQ(o.exit_code, 2) << arguments << ": " << o.err;
+    EXPECT_THAT(o.err, HasSubstr("hstbench: error: ")) << arguments;
+  }
+  EXPECT_EQ(run("report " + results + " -o " + dir.path("r.html")).exit_code, 0);
 }
 
 TEST(CommandLine, MergeRefusesAMissingShardUnlessAllowed) {
