@@ -1,6 +1,9 @@
 #include "campaign/campaign_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <fstream>
+#include <iterator>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -200,9 +203,16 @@ bool in_shard(std::size_t index, const RunOptions& options) {
   return static_cast<int>(index % options.shard_count) == options.shard_index - 1;
 }
 
+// The number of lines of a text file (0 when it cannot be read).
+std::size_t line_count(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return static_cast<std::size_t>(std::count(std::istreambuf_iterator<char>(in), {}, '\n'));
+}
+
 // What is wrong with a finished run's files, or "": its record must parse and
-// have the shape of one, and a closed-loop or open-loop run that finished ok
-// must have its CSV. A damaged run is run again.
+// have the shape of one, and a closed-loop or open-loop run that did not fail
+// must have its CSV, a header and one line per step or instance. A damaged
+// run is run again.
 std::string damage(const fs::path& record_file) {
   Json record;
   try {
@@ -215,8 +225,16 @@ std::string damage(const fs::path& record_file) {
   fs::path csv = record_file;
   csv.replace_extension(".csv");
   const bool has_csv = record_file.parent_path().filename() != schema::file::kProblemSets;
-  if (has_csv && record[key::kStatus] != schema::status::kFailed && !fs::is_regular_file(csv)) {
-    return csv.string() + " is missing";
+  if (!has_csv || record[key::kStatus] == schema::status::kFailed) return "";
+  if (!fs::is_regular_file(csv)) return csv.string() + " is missing";
+  const Json& steps = schema::at(record, key::kSteps);
+  const Json& instances = schema::at(record, key::kInstances);
+  const std::size_t rows = steps.is_number_unsigned() ? steps.get<std::size_t>()
+                           : instances.is_array()     ? instances.size()
+                                                      : 0;
+  if (line_count(csv) != rows + 1) {
+    return csv.string() + " has " + std::to_string(line_count(csv)) + " lines, expected " +
+           std::to_string(rows + 1);
   }
   return "";
 }

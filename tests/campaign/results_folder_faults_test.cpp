@@ -184,10 +184,13 @@ TEST(ResultsFolder, ResumeRunsDamagedRunsAgain) {
   const fs::path runs = fs::path(c.output_dir) / "runs";
   write_text(runs / (c.closed_loop[0].id + ".json"), "{\"id\": 3}");  // wrong shape
   fs::remove(runs / (c.closed_loop[1].id + ".csv"));                  // its trajectory lost
+  const fs::path cut = runs / (c.closed_loop[2].id + ".csv");
+  fs::resize_file(cut, fs::file_size(cut) / 2);  // its trajectory cut short
   std::ostringstream log;
   const CampaignOutcome resumed = run_campaign(c, {.resume = true, .log = &log});
-  EXPECT_EQ(resumed.finished, 2);
-  EXPECT_EQ(resumed.skipped, 1);
+  EXPECT_EQ(resumed.finished, 3);
+  EXPECT_EQ(resumed.skipped, 0);
+  EXPECT_THAT(log.str(), HasSubstr("lines, expected 7"));
   EXPECT_THAT(log.str(), HasSubstr("running again a damaged run"));
   EXPECT_TRUE(fs::exists(runs / (c.closed_loop[1].id + ".csv")));
 }
