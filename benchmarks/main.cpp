@@ -184,6 +184,10 @@ int main(int argc, char** argv) {
       "hstbench: benchmarks NMPC optimisers on the hydrostatic transmission problem of\n"
       "Dang and Aschemann (coordinate-wise Newton-Raphson NMPC)."};
   app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 done; 1 a solve or some runs failed (recorded); 2 bad input, nothing\n"
+      "written; 3 a result could not be written (the finished runs are kept); 4 an internal\n"
+      "error (please report it); 130 interrupted. Each command's --help says more.");
 
   std::string file;
   std::string solver_name;
@@ -266,8 +270,10 @@ int main(int argc, char** argv) {
       "report",
       "Render a results folder as one self-contained HTML page (figures by gnuplot, inlined as\n"
       "SVG) and a Markdown summary beside it (NAME.md for NAME.html); the gnuplot scripts and\n"
-      "SVG files go to NAME_files/. Reads only the folder. Exit codes: 0 written, 2 the folder\n"
-      "cannot be read (or is of a newer schema) or gnuplot failed.");
+      "SVG files go to NAME_files/. Reads only the folder; run files of the wrong shape and\n"
+      "damaged CSV files are left out with a note. Exit codes: 0 written, 2 the folder cannot be\n"
+      "read (no manifest, a manifest of the wrong shape or of another schema version), a file\n"
+      "cannot be written, or gnuplot failed.");
   report->add_option("RESULTS", results_folder, "results folder of 'hstbench run'")
       ->required()
       ->check(kNonEmpty);

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <fstream>
-#include <iterator>
 #include <cmath>
+#include <fstream>
 #include <iomanip>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <sstream>
@@ -232,7 +232,7 @@ std::string damage(const fs::path& record_file) {
   const std::size_t rows = steps.is_number_unsigned() ? steps.get<std::size_t>()
                            : instances.is_array()     ? instances.size()
                                                       : 0;
-  if (line_count(csv) != rows + 1) {
+  if (rows > 0 && line_count(csv) != rows + 1) {  // (an empty table may have no header)
     return csv.string() + " has " + std::to_string(line_count(csv)) + " lines, expected " +
            std::to_string(rows + 1);
   }
