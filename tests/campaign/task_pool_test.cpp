@@ -10,6 +10,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <stdexcept>
+#include <thread>
 #include <vector>
 
 namespace hst {
@@ -84,6 +86,30 @@ TEST(TaskPool, CountsInterruptedTasksAndReportsTheOthers) {
   EXPECT_EQ(interrupted, 2);
   EXPECT_EQ(reported.size(), 4u);
   EXPECT_EQ(std::count(reported.begin(), reported.end(), RunStatus::kFailed), 2);
+}
+
+TEST(TaskPool, ATaskThatThrowsStopsThePoolAndTheErrorReachesTheCaller) {
+  std::atomic<int> ran{0};
+  std::vector<Task> tasks;
+  for (int i = 0; i < 20; ++i) {
+    tasks.push_back({"task " + std::to_string(i), [&, i]() -> std::optional<RunStatus> {
+                       ++ran;
+                       if (i == 3) throw std::runtime_error("the disk is full");
+                       std::this_thread::sleep_for(1ms);
+                       return RunStatus::kOk;
+                     }});
+  }
+  std::atomic<int> finished{0};
+  try {
+    run_tasks(tasks, 2, [&](const Task&, RunStatus, double) { ++finished; });
+    ADD_FAILURE() << "the exception was swallowed";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "the disk is full");
+  }
+  // Task 3 threw: the other worker stops at its next look, not after all 20
+  // (it may take a task or two while the error is being recorded).
+  EXPECT_LE(ran.load(), 8);
+  EXPECT_EQ(finished.load(), ran.load() - 1);
 }
 
 }  // namespace
