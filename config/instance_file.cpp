@@ -52,10 +52,13 @@ State<double> parse_state(YamlMap& parent, const std::string& key) {
   for (const char* name : {"alpha_M", "alpha_P", "dp_Pa", "omega_M_rad_s"}) {
     if (!x.has(name)) x.fail(name, "is required (a number)");
   }
-  // The displacements are fractions of their maxima; the pressure and speed
-  // bounds are far past what the rig can reach (1000 bar, about 9500 rpm).
+  // The displacements are fractions of their maxima. An estimate (the UKF's,
+  // in a harvested instance) may lie a little outside [0, 1], so only values
+  // more than half a displacement beyond it are refused; the pressure and
+  // speed bounds are far past what the rig can reach (1000 bar, 9500 rpm).
   State<double> state;
-  state << x.get_double_in("alpha_M", 0.0, 0.0, 1.0), x.get_double_in("alpha_P", 0.0, -1.0, 1.0),
+  state << x.get_double_in("alpha_M", 0.0, -kDisplacementMargin, 1.0 + kDisplacementMargin),
+      x.get_double_in("alpha_P", 0.0, -1.0 - kDisplacementMargin, 1.0 + kDisplacementMargin),
       x.get_double_in("dp_Pa", 0.0, -kMaxAbsPressurePa, kMaxAbsPressurePa),
       x.get_double_in("omega_M_rad_s", 0.0, -kMaxAbsSpeedRadS, kMaxAbsSpeedRadS);
   x.finish();

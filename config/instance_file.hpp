@@ -31,8 +31,10 @@ HstParameters parse_parameters(const YAML::Node& node, const std::string& path);
 
 // Pieces of the format that scenario and campaign files share.
 CostOptions parse_cost(YAML::Node node, const std::string& path, Objective objective);
-// A state: alpha_M in [0, 1], alpha_P in [-1, 1], |dp| and |omega_M| below
-// the bounds below. Required.
+// A state: alpha_M in [-0.5, 1.5], alpha_P in [-1.5, 1.5] (an estimate may
+// lie a little outside the physical box), |dp| and |omega_M| below the
+// bounds below. Required.
+inline constexpr double kDisplacementMargin = 0.5;
 inline constexpr double kMaxAbsPressurePa = 1e8;  // 1000 bar
 inline constexpr double kMaxAbsSpeedRadS = 1000.0;
 State<double> parse_state(YamlMap& parent, const std::string& key);

@@ -74,6 +74,17 @@ TEST(InstanceFile, ParameterOverridesAreMarkedAndValidated) {
   EXPECT_EQ(instance.definition.parameters.name, "rostock_like+overrides");
 }
 
+// A harvested instance starts from the UKF's estimate, which may lie a little
+// outside the physical box (1.00025 was seen in the default campaign).
+TEST(InstanceFile, EstimatedStatesSlightlyOutsideTheBoxAreAccepted) {
+  const TempDir dir;
+  const OcpInstance instance = load_instance_file(dir.write(
+      "i.yaml", replace(replace(kValidInstance, "alpha_M: 1.0", "alpha_M: 1.00025"),
+                        "alpha_P: 0.5", "alpha_P: -1.0007")));
+  EXPECT_EQ(instance.definition.x0[kAlphaM], 1.00025);
+  EXPECT_EQ(instance.definition.x0[kAlphaP], -1.0007);
+}
+
 struct BadInput {
   const char* name;
   std::string text;
@@ -112,10 +123,10 @@ INSTANTIATE_TEST_SUITE_P(
                  replace(kValidInstance, "sampling_time_s: 0.05", "sampling_time_s: 60"),
                  "sampling_time_s \\(line 4\\): must lie in \\(0, 1"},
         BadInput{"MotorDisplacementAboveOne", replace(kValidInstance, "alpha_M: 1.0", "alpha_M: 5"),
-                 "x0.alpha_M \\(line 7\\): must lie in \\[0, 1\\], got 5"},
+                 "x0.alpha_M \\(line 7\\): must lie in \\[-0.5, 1.5\\], got 5"},
         BadInput{"PumpDisplacementBelowMinusOne",
                  replace(kValidInstance, "alpha_P: 0.5", "alpha_P: -2"),
-                 "x0.alpha_P.*must lie in \\[-1, 1\\], got -2"},
+                 "x0.alpha_P.*must lie in \\[-1.5, 1.5\\], got -2"},
         BadInput{"PressureOfAMillionBar", replace(kValidInstance, "dp_Pa: 1.5e6", "dp_Pa: 1e11"),
                  "x0.dp_Pa.*must lie in \\[-1e\\+08, 1e\\+08\\]"},
         BadInput{"NegativePumpSpeed",

@@ -78,7 +78,7 @@ TEST(Scenario, ValuesThatCannotBeMeantAreRefused) {
       {", plant: {uncertainty: {kind: random, seed: -1}}}", "seed (line 1): must lie in [0, "},
       {", plant: {uncertainty: ['']}}", "uncertainty (line 1): expected a mapping"},
       {", plant: {x0: {alpha_M: 5, alpha_P: 0, dp_Pa: 0, omega_M_rad_s: 0}}}",
-       "plant.x0.alpha_M (line 1): must lie in [0, 1], got 5"},
+       "plant.x0.alpha_M (line 1): must lie in [-0.5, 1.5], got 5"},
       {", estimator: {alpha: 3}}", "estimator.alpha"},
       {"{name: '', reference: {initial: 1}}", "name (line 1): must not be empty"},
   };
