@@ -11,7 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev libnlopt-cxx-dev libsundials-dev
   gnuplot-nox chromium
-  clang
+  clang libclang-rt-14-dev
 )
 
 missing=()
