@@ -228,7 +228,7 @@ int shell(const TempDir& dir, const std::string& script) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-TEST(CommandLine, AFullDiskStopsTheRunWithExitCode3AndResumeFinishesIt) {
+TEST(CommandLine, AFullDiskStopsRunAndMergeWithExitCode3AndResumeFinishesTheRun) {
   const TempDir dir;
   const std::string campaign = six_runs_campaign(dir, 4.0);
   const std::string out = dir.path("results");
@@ -250,6 +250,16 @@ TEST(CommandLine, AFullDiskStopsTheRunWithExitCode3AndResumeFinishesIt) {
   const Outcome resumed = run("run " + campaign + " -o " + out + " --resume");
   EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(nlohmann::json::parse(std::ifstream(out + "/manifest.json"))["status"], "complete");
+
+  // The same for merge: exit 3, and neither the merged folder nor its staging folder is left.
+  const std::string merged = dir.path("merged");
+  EXPECT_EQ(shell(dir, "ulimit -f 20; trap \"\" XFSZ; exec " + std::string(HSTBENCH_EXECUTABLE) +
+                           " merge -o " + merged + " " + out),
+            3);
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path(""))) {
+    EXPECT_EQ(entry.path().filename().string().find("merged"), std::string::npos)
+        << entry.path();
+  }
 }
 
 TEST(CommandLine, UnusableOutputsAndLimitsAreRefusedWithExitCode2) {
