@@ -38,14 +38,14 @@ constexpr int kMaxJobs = 1024;
 // CLI11 checks: an empty name or path given on the command line is an error,
 // never "not given"; a target must be a positive finite number.
 const CLI::Validator kNonEmpty(
-    [](std::string& value) { return value.empty() ? std::string("must not be empty") : ""; },
-    "", "NonEmpty");
+    [](std::string& value) { return value.empty() ? std::string("must not be empty") : ""; }, "",
+    "NonEmpty");
 const CLI::Validator kPositiveFinite(
     [](std::string& value) {
       double number = 0.0;
       const bool parsed = CLI::detail::lexical_cast(value, number);
       return parsed && number > 0.0 && std::isfinite(number) ? std::string()
-                                                               : "must be a positive number";
+                                                             : "must be a positive number";
     },
     "", "PositiveFinite");
 
@@ -113,7 +113,7 @@ int run_solve(const std::string& file, const std::string& solver_name,
   out["solver_options"] = hst::to_json(options)["options"];
   out["instance"] = hst::describe(instance.definition);
   out["instance"]["file"] = file;
-  std::cout << out.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
+  std::cout << hst::json_file_text(out, 2);
   return hst::is_success(result.status) ? 0 : kExitSolveFailed;
 }
 
@@ -199,9 +199,10 @@ int main(int argc, char** argv) {
   solve->add_option("INSTANCE", file, "OCP instance file (YAML, see docs/instance-format.md)")
       ->required()
       ->check(kNonEmpty);
-  solve->add_option("--solver", solver_name,
-                    "solver name, overrides the file's solver.name; the file's solver.options then "
-                    "apply only if it names the same solver (see 'hstbench solvers')")
+  solve
+      ->add_option("--solver", solver_name,
+                   "solver name, overrides the file's solver.name; the file's solver.options then "
+                   "apply only if it names the same solver (see 'hstbench solvers')")
       ->check(kNonEmpty);
   solve
       ->add_option("--option", overrides,

@@ -216,12 +216,10 @@ std::size_t line_count(const fs::path& file) {
 std::string damage(const fs::path& record_file) {
   Json record;
   try {
-    record = read_json_file(record_file);
+    record = read_run_record(record_file);
   } catch (const ConfigError& e) {
     return e.what();
   }
-  const std::string problem = schema::run_record_problem(record, record_file.stem().string());
-  if (!problem.empty()) return record_file.string() + " " + problem;
   fs::path csv = record_file;
   csv.replace_extension(".csv");
   const bool has_csv = record_file.parent_path().filename() != schema::file::kProblemSets;
@@ -232,8 +230,9 @@ std::string damage(const fs::path& record_file) {
   const std::size_t rows = steps.is_number_unsigned() ? steps.get<std::size_t>()
                            : instances.is_array()     ? instances.size()
                                                       : 0;
-  if (rows > 0 && line_count(csv) != rows + 1) {  // (an empty table may have no header)
-    return csv.string() + " has " + std::to_string(line_count(csv)) + " lines, expected " +
+  const std::size_t lines = line_count(csv);
+  if (rows > 0 && lines != rows + 1) {  // (an empty table may have no header)
+    return csv.string() + " has " + std::to_string(lines) + " lines, expected " +
            std::to_string(rows + 1);
   }
   return "";
@@ -246,7 +245,7 @@ Json earlier_manifest(const fs::path& folder, const std::string& hash, const Run
   const fs::path manifest_file = folder / schema::file::kManifest;
   if (!fs::exists(manifest_file)) {
     for (const auto& entry : fs::directory_iterator(folder)) {
-      if (entry.path().filename() != ".lock") {
+      if (entry.path().filename() != FolderLock::kFileName) {
         throw ConfigError(folder.string(),
                           "is not empty and holds no results (no manifest.json); use a new or "
                           "empty folder");

@@ -3,7 +3,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 #include <map>
 #include <set>
 
@@ -72,7 +71,6 @@ std::string variant_text(const YAML::Node& value) {
   return value.IsScalar() ? value.Scalar() : yaml_to_json(value).dump();
 }
 
-constexpr int kMaxSeed = std::numeric_limits<int>::max();
 constexpr int kMaxRepeats = 1000;
 constexpr int kMaxRandomProblems = 100000;
 

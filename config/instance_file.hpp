@@ -35,6 +35,9 @@ CostOptions parse_cost(YAML::Node node, const std::string& path, Objective objec
 // lie a little outside the physical box), |dp| and |omega_M| below the
 // bounds below. Required.
 inline constexpr double kDisplacementMargin = 0.5;
+// Every seed a file gives: a non-negative int, so that it converts to the
+// generators' unsigned without wrapping.
+inline constexpr int kMaxSeed = 2147483647;
 inline constexpr double kMaxAbsPressurePa = 1e8;  // 1000 bar
 inline constexpr double kMaxAbsSpeedRadS = 1000.0;
 State<double> parse_state(YamlMap& parent, const std::string& key);

@@ -1,7 +1,5 @@
 #include "config/scenario_file.hpp"
 
-#include <limits>
-
 #include "config/instance_file.hpp"
 #include "config/yaml_map.hpp"
 #include "core/units.hpp"
@@ -59,7 +57,7 @@ ParameterUncertainty parse_uncertainty(YamlMap& plant) {
   } else {
     YamlMap map(node, path);
     u.kind = map.get_string("kind", "random");
-    u.seed = static_cast<unsigned>(map.get_int_in("seed", 1, 0, std::numeric_limits<int>::max()));
+    u.seed = static_cast<unsigned>(map.get_int_in("seed", 1, 0, kMaxSeed));
     if (map.has("spread")) {
       YamlMap spread(map.child("spread"), map.child_path("spread"));
       for (const auto& entry : map.child("spread")) {

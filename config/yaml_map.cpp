@@ -151,11 +151,7 @@ bool YamlMap::get_bool(const std::string& key, bool fallback) {
 
 std::string YamlMap::get_string(const std::string& key, const std::string& fallback) {
   const auto value = lookup(key);
-  if (!value) return fallback;
-  if (!value->IsScalar()) fail(key, "expected a name, got " + shown(*value));
-  if (value->Scalar().empty()) fail(key, "must not be empty");
-  if (!is_valid_utf8(value->Scalar())) fail(key, "is not UTF-8 text");
-  return value->Scalar();
+  return value ? yaml_to_name(*value, child_path(key)) : fallback;
 }
 
 std::string YamlMap::require_string(const std::string& key) {

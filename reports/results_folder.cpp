@@ -48,6 +48,14 @@ Json read_json(const fs::path& file) {
   }
 }
 
+// A run or open-loop record, checked (results/record_checks.hpp).
+Json read_record(const fs::path& file) {
+  Json record = read_json(file);
+  const std::string problem = schema::run_record_problem(record, file.stem().string());
+  if (!problem.empty()) throw std::runtime_error(file.string() + " " + problem);
+  return record;
+}
+
 std::vector<fs::path> json_files(const fs::path& dir) {
   std::vector<fs::path> files;
   if (!fs::is_directory(dir)) return files;
@@ -136,9 +144,7 @@ ResultsFolder read_results_folder(const fs::path& folder) {
   for (const fs::path& file : json_files(folder / schema::file::kRuns)) {
     ClosedLoopRecord run;
     try {
-      run.record = read_json(file);
-      const std::string problem = schema::run_record_problem(run.record, file.stem().string());
-      if (!problem.empty()) throw std::runtime_error(file.string() + " " + problem);
+      run.record = read_record(file);
     } catch (const std::exception& e) {
       r.notes.push_back(std::string("Skipped an unreadable run file: ") + e.what());
       continue;
@@ -173,10 +179,7 @@ ResultsFolder read_results_folder(const fs::path& folder) {
   }
   for (const fs::path& file : json_files(folder / schema::file::kOpenLoop)) {
     try {
-      Json record = read_json(file);
-      const std::string problem = schema::run_record_problem(record, file.stem().string());
-      if (!problem.empty()) throw std::runtime_error(file.string() + " " + problem);
-      r.open_loop_runs.push_back(std::move(record));
+      r.open_loop_runs.push_back(read_record(file));
     } catch (const std::exception& e) {
       r.notes.push_back(std::string("Skipped an unreadable open-loop file: ") + e.what());
     }

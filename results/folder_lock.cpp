@@ -14,7 +14,6 @@ namespace hst {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr const char* kLockFile = ".lock";
 
 // The pid the holder wrote into the lock file, for the message.
 std::string holder(int fd) {
@@ -26,7 +25,7 @@ std::string holder(int fd) {
 }  // namespace
 
 FolderLock::FolderLock(const fs::path& folder, Mode mode) {
-  const fs::path file = folder / kLockFile;
+  const fs::path file = folder / kFileName;
   if (mode == Mode::kShared) {
     fd_ = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd_ < 0) return;

@@ -12,6 +12,7 @@ namespace hst {
 class FolderLock {
  public:
   enum class Mode { kExclusive, kShared };
+  static constexpr const char* kFileName = ".lock";
 
   // Creates the folder (exclusive mode). Throws ConfigError when another
   // process holds the lock, and when the folder cannot be created or is not

@@ -10,8 +10,8 @@
 #include "core/config_error.hpp"
 #include "results/folder_lock.hpp"
 #include "results/provenance.hpp"
-#include "results/record_checks.hpp"
 #include "results/results_store.hpp"
+#include "results/schema.hpp"
 
 namespace hst {
 namespace {
@@ -46,14 +46,11 @@ void copy_records(const Shard& shard, const fs::path& out) {
       for (const fs::path& file : files_in(shard.folder / sub, extension)) {
         const std::string content = slurp(file);
         if (file.extension() == ".json") {
-          Json record;
           try {
-            record = Json::parse(content);
+            check_run_record(Json::parse(content), file);
           } catch (const Json::parse_error& e) {
             throw ConfigError(file.string(), std::string("JSON syntax error: ") + e.what());
           }
-          const std::string problem = schema::run_record_problem(record, file.stem().string());
-          if (!problem.empty()) throw ConfigError(file.string(), problem);
         }
         const fs::path target = out / sub / file.filename();
         // Every shard builds the problem sets it needs; they may differ in timing only.

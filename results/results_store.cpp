@@ -57,14 +57,6 @@ Json summary_row(const Json& run) {
   return row;
 }
 
-// A run file as the summaries read it: checked, or ConfigError naming it.
-Json read_record(const fs::path& file) {
-  Json record = read_json_file(file);
-  const std::string problem = schema::run_record_problem(record, file.stem().string());
-  if (!problem.empty()) throw ConfigError(file.string(), problem);
-  return record;
-}
-
 // What is wrong with an open-loop row for the summaries, or "": each field
 // they read, with its type.
 std::string open_loop_row_problem(const Json& row) {
@@ -95,7 +87,7 @@ void write_open_loop_summaries(const fs::path& dir) {
   std::map<std::pair<std::string, std::string>, std::map<std::string, std::map<int, Json>>> table;
   namespace col = schema::open_loop;
   for (const fs::path& file : files_in(dir / schema::file::kOpenLoop, ".json")) {
-    const Json run = read_record(file);
+    const Json run = read_run_record(file);
     const Json& definition = run[key::kDefinition];
     const Json& set = schema::at(definition, col::kProblemSet);
     const Json& controller = schema::at(schema::at(definition, col::kController), "name");
@@ -244,6 +236,17 @@ Json read_json_file(const fs::path& path) {
   }
 }
 
+void check_run_record(const Json& record, const fs::path& file) {
+  const std::string problem = schema::run_record_problem(record, file.stem().string());
+  if (!problem.empty()) throw ConfigError(file.string(), problem);
+}
+
+Json read_run_record(const fs::path& file) {
+  Json record = read_json_file(file);
+  check_run_record(record, file);
+  return record;
+}
+
 Json read_manifest(const fs::path& folder) {
   const fs::path file = folder / schema::file::kManifest;
   Json manifest = read_json_file(file);
@@ -256,7 +259,7 @@ Json read_manifest(const fs::path& folder) {
 void write_summaries(const fs::path& dir) {
   std::vector<Json> rows;
   for (const fs::path& file : files_in(dir / schema::file::kRuns, ".json")) {
-    rows.push_back(summary_row(read_record(file)));
+    rows.push_back(summary_row(read_run_record(file)));
   }
   write_file_atomically(dir / schema::file::kSummary, to_csv(rows));
   write_open_loop_summaries(dir);

@@ -39,6 +39,12 @@ void write_summaries(const std::filesystem::path& dir);
 // Throws ConfigError naming the file when it cannot be read or is not JSON.
 nlohmann::ordered_json read_json_file(const std::filesystem::path& path);
 
+// A run, problem-set or open-loop record stored as `file`, checked
+// (results/record_checks.hpp): throws ConfigError naming the file when it has
+// not the shape of one. check_run_record checks a record already parsed.
+void check_run_record(const nlohmann::ordered_json& record, const std::filesystem::path& file);
+nlohmann::ordered_json read_run_record(const std::filesystem::path& file);
+
 // The folder's manifest.json, checked (results/record_checks.hpp): throws
 // ConfigError when it is of the wrong shape or another schema version.
 nlohmann::ordered_json read_manifest(const std::filesystem::path& folder);
