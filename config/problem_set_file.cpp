@@ -55,8 +55,8 @@ ProblemSet load_problem_set_file(const std::string& filename) {
     const nlohmann::json json = nlohmann::json::parse(in);
     return problem_set_from_json(json.contains("problem_set") ? json["problem_set"] : json,
                                  filename);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError(filename, std::string("JSON syntax error: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number out of range
+    throw ConfigError(filename, std::string("not valid JSON: ") + e.what());
   }
 }
 

@@ -43,7 +43,7 @@ Json read_json(const fs::path& file) {
   if (!in) throw std::runtime_error(file.string() + ": cannot open");
   try {
     return Json::parse(in);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // a syntax error, or a number out of double's range
     throw std::runtime_error(file.string() + ": not valid JSON: " + e.what());
   }
 }

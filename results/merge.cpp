@@ -48,8 +48,8 @@ void copy_records(const Shard& shard, const fs::path& out) {
         if (file.extension() == ".json") {
           try {
             check_run_record(Json::parse(content), file);
-          } catch (const Json::parse_error& e) {
-            throw ConfigError(file.string(), std::string("JSON syntax error: ") + e.what());
+          } catch (const Json::exception& e) {
+            throw ConfigError(file.string(), std::string("not valid JSON: ") + e.what());
           }
         }
         const fs::path target = out / sub / file.filename();

@@ -231,8 +231,8 @@ Json read_json_file(const fs::path& path) {
   if (!in) throw ConfigError(path.string(), "cannot be read");
   try {
     return Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw ConfigError(path.string(), std::string("JSON syntax error: ") + e.what());
+  } catch (const Json::exception& e) {  // a syntax error, or a number out of double's range
+    throw ConfigError(path.string(), std::string("not valid JSON: ") + e.what());
   }
 }
 

@@ -177,6 +177,25 @@ TEST(ResultsFolder, WrongShapedManifestsAreNamedNotIndexed) {
   }
 }
 
+// Found by fuzz_results_folder: nlohmann reports a number beyond double's
+// range as out_of_range, not as a parse error.
+TEST(ResultsFolder, ANumberBeyondDoublesRangeIsInvalidJsonNotACrash) {
+  const TempDir dir;
+  const Campaign c = tiny_into(dir, "out");
+  run_campaign(c, {});
+  const fs::path run = fs::path(c.output_dir) / "runs" / (c.closed_loop[0].id + ".json");
+  write_text(run, "{\"id\": 1e400}");
+  EXPECT_THAT(error_of<ConfigError>([&] { merge_results({c.output_dir}, dir.path("m")); }),
+              HasSubstr("not valid JSON"));
+  EXPECT_THAT(error_of<ConfigError>([&] { read_run_record(run); }), HasSubstr("number overflow"));
+  std::ostringstream log;
+  EXPECT_EQ(run_campaign(c, {.resume = true, .log = &log}).finished, 1);
+  EXPECT_THAT(log.str(), HasSubstr("running again a damaged run"));
+  write_text(fs::path(c.output_dir) / "manifest.json", "{\"schema_version\": -1e999}");
+  EXPECT_THAT(error_of<ConfigError>([&] { run_campaign(c, {.resume = true}); }),
+              HasSubstr("not valid JSON"));
+}
+
 TEST(ResultsFolder, ResumeRunsDamagedRunsAgain) {
   const TempDir dir;
   const Campaign c = tiny_into(dir, "out");
