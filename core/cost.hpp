@@ -4,6 +4,9 @@
 // printed), in bar (default) or Pa; see docs/parameters.md for why.
 #pragma once
 
+#include <array>
+#include <cmath>
+
 #include "core/enum_names.hpp"
 #include "core/model.hpp"
 
@@ -42,23 +45,42 @@ struct CostOptions {
   PressureUnit pressure_unit = PressureUnit::kBar;
 };
 
-// V(x, r): one stage of J, a function of the state alone (the pressure rate
-// of eq. 9 row 3 needs no input).
+// The four errors that V weighs (eq. 10, 17, 29): tracking, pressure rate
+// (or level), motor angle away from full displacement, pump angle away from p.
 template <typename Scalar>
-Scalar stage_cost(const CostOptions& c, const ModelCoefficients& m, const Exogenous& e,
-                  const State<Scalar>& x, const Displacements<Scalar>& d, double reference) {
+std::array<Scalar, 4> stage_errors(const CostOptions& c, const ModelCoefficients& m,
+                                   const Exogenous& e, const State<Scalar>& x,
+                                   const Displacements<Scalar>& d, double reference) {
   const double pressure_scale = c.pressure_unit == PressureUnit::kBar ? 1e-5 : 1.0;
   const Scalar tracked =
       c.objective == Objective::kVelocity ? Scalar(x[kOmegaM]) : hydraulic_torque(m, x, d);
   const Scalar pressure = c.pressure_term == PressureTerm::kRate
                               ? pressure_rate(m, x, d, e.omega_P, e.q_U)
                               : Scalar(x[kPressure]);
-  const Scalar e1 = reference - tracked;
-  const Scalar e2 = pressure_scale * pressure;
-  const Scalar e3 = 1.0 - x[kAlphaM];
-  const Scalar e4 = c.weights.p - x[kAlphaP];
+  return {reference - tracked, pressure_scale * pressure, 1.0 - x[kAlphaM],
+          c.weights.p - x[kAlphaP]};
+}
+
+// V(x, r): one stage of J, a function of the state alone (the pressure rate
+// of eq. 9 row 3 needs no input).
+template <typename Scalar>
+Scalar stage_cost(const CostOptions& c, const ModelCoefficients& m, const Exogenous& e,
+                  const State<Scalar>& x, const Displacements<Scalar>& d, double reference) {
+  const std::array<Scalar, 4> r = stage_errors(c, m, e, x, d, reference);
   const CostWeights& w = c.weights;
-  return w.w1 * e1 * e1 + w.w2 * e2 * e2 + w.w3 * e3 * e3 + w.w4 * e4 * e4;
+  return w.w1 * r[0] * r[0] + w.w2 * r[1] * r[1] + w.w3 * r[2] * r[2] + w.w4 * r[3] * r[3];
+}
+
+// V as a sum of squares, V = |rho|^2 with rho_i = sqrt(w_i) e_i: the stage's
+// residuals for least-squares solvers (Gauss-Newton, Ceres).
+template <typename Scalar>
+Eigen::Matrix<Scalar, 4, 1> stage_residuals(const CostOptions& c, const ModelCoefficients& m,
+                                            const Exogenous& e, const State<Scalar>& x,
+                                            const Displacements<Scalar>& d, double reference) {
+  const std::array<Scalar, 4> r = stage_errors(c, m, e, x, d, reference);
+  const CostWeights& w = c.weights;
+  return {std::sqrt(w.w1) * r[0], std::sqrt(w.w2) * r[1], std::sqrt(w.w3) * r[2],
+          std::sqrt(w.w4) * r[3]};
 }
 
 }  // namespace hst

@@ -1,5 +1,7 @@
 // Exact gradient and Hessian of one stage cost V(x) (eq. 10, 17, 29-30) with
 // respect to the state, from the model derivatives of model_derivatives.hpp.
+// V is a weighted sum of squares of four residuals, so the Gauss-Newton
+// Hessian (each residual's own curvature left out) is available too.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,15 +11,24 @@
 
 namespace hst {
 
+// The exact Hessian, or the Gauss-Newton one (first derivatives only).
+enum class HessianKind { kExact, kGaussNewton };
+
+inline constexpr EnumNames<HessianKind, 2> kHessianKindNames{
+    {{HessianKind::kExact, "exact"}, {HessianKind::kGaussNewton, "gauss_newton"}}};
+
 struct StageDerivatives {
   double value;
   State<double> gradient;
   Eigen::Matrix4d hessian;
 };
 
-// `m` holds the model derivatives at x (model_derivatives()).
+// `m` holds the model derivatives at x (model_derivatives()). With
+// kGaussNewton the Hessian is 2 sum_i w_i grad r_i grad r_i^T: positive
+// semidefinite, the residuals' second derivatives left out.
 inline StageDerivatives stage_derivatives(const CostOptions& options, const State<double>& x,
-                                          const ModelDerivatives& m, double reference) {
+                                          const ModelDerivatives& m, double reference,
+                                          HessianKind kind = HessianKind::kExact) {
   const CostWeights& w = options.weights;
   StageDerivatives s;
   s.gradient.setZero();
@@ -27,7 +38,8 @@ inline StageDerivatives stage_derivatives(const CostOptions& options, const Stat
   const auto add_square = [&](double weight, double r, const State<double>& grad,
                               const Eigen::Matrix4d& hess) {
     s.gradient += 2.0 * weight * r * grad;
-    s.hessian += 2.0 * weight * (grad * grad.transpose() + r * hess);
+    s.hessian += 2.0 * weight * grad * grad.transpose();
+    if (kind == HessianKind::kExact) s.hessian += 2.0 * weight * r * hess;
     return weight * r * r;
   };
 

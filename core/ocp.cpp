@@ -72,7 +72,8 @@ HST_FLATTEN double Ocp::cost(ConstVectorRef u) const {
 }
 
 template <bool kSecondOrder>
-HST_FLATTEN double Ocp::differentiate_steps(ConstVectorRef u, OcpWorkspace& workspace) const {
+HST_FLATTEN double Ocp::differentiate_steps(ConstVectorRef u, OcpWorkspace& workspace,
+                                            HessianKind stage_hessian) const {
   const int N = horizon();
   if (workspace.horizon() != N) {
     throw std::invalid_argument("workspace is for horizon " + std::to_string(workspace.horizon()) +
@@ -103,7 +104,8 @@ HST_FLATTEN double Ocp::differentiate_steps(ConstVectorRef u, OcpWorkspace& work
     x = next.value;
     at_x = displacements(coefficients_, x);
     m = model_derivatives(coefficients_, x, at_x, e.omega_P, e.q_U);
-    const StageDerivatives stage = stage_derivatives(d.cost, x, m, d.reference[k - 1]);
+    const StageDerivatives stage =
+        stage_derivatives(d.cost, x, m, d.reference[k - 1], stage_hessian);
     J += stage.value;
     step.stage_gradient = stage.gradient;
     step.stage_hessian = stage.hessian;
@@ -121,7 +123,7 @@ HST_FLATTEN double Ocp::differentiate_steps(ConstVectorRef u, OcpWorkspace& work
 
 double Ocp::cost_gradient(ConstVectorRef u, VectorRef gradient, OcpWorkspace& workspace) const {
   require_size(gradient.size(), 2 * horizon(), "gradient");
-  const double J = differentiate_steps<false>(u, workspace);
+  const double J = differentiate_steps<false>(u, workspace, HessianKind::kExact);
   gradient_from_adjoints(workspace, gradient);
   return J;
 }
@@ -137,25 +139,54 @@ void Ocp::gradient_from_adjoints(const OcpWorkspace& workspace, VectorRef gradie
 
 double Ocp::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
                                   OcpWorkspace& workspace) const {
+  require_sizes(gradient, hessian);
+  const double J = differentiate_steps<true>(u, workspace, HessianKind::kExact);
+  assemble_hessian<true>(workspace, hessian);
+  gradient_from_adjoints(workspace, gradient);
+  return J;
+}
+
+double Ocp::cost_gradient_gauss_newton(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
+                                       OcpWorkspace& workspace) const {
+  require_sizes(gradient, hessian);
+  require(is_sum_of_squares(), "the Gauss-Newton Hessian needs weights that are not negative");
+  const double J = differentiate_steps<false>(u, workspace, HessianKind::kGaussNewton);
+  assemble_hessian<false>(workspace, hessian);
+  gradient_from_adjoints(workspace, gradient);
+  return J;
+}
+
+bool Ocp::is_sum_of_squares() const {
+  const CostWeights& w = definition_.cost.weights;
+  return w.w1 >= 0.0 && w.w2 >= 0.0 && w.w3 >= 0.0 && w.w4 >= 0.0;
+}
+
+void Ocp::require_sizes(VectorRef gradient, MatrixRef hessian) const {
   require_size(gradient.size(), 2 * horizon(), "gradient");
   require_size(hessian.rows(), 2 * horizon(), "hessian rows");
   require_size(hessian.cols(), 2 * horizon(), "hessian columns");
+}
+
+template <bool kStepCurvature>
+void Ocp::assemble_hessian(OcpWorkspace& workspace, MatrixRef hessian) const {
   // With S_k = dx_k/dU, Z_k = dz_k/dU = [S_k-1; E_k], G_k the stage Hessian
   // and H_k,i the Hessian of step output i, the exact Hessian is
   //   sum_k Z_k^T M_k Z_k,  M_k = A_k^T G_k A_k + sum_i mu_k,i H_k,i,  A_k = dF/dz.
   // Only the dp and omega outputs have a Hessian (rows alpha are linear).
+  // Gauss-Newton keeps M_k = A_k^T G_k A_k with G_k's own Gauss-Newton
+  // Hessian: then the sum is sum_k S_k^T G_k S_k, positive semidefinite.
   // Z_k has one 6 x 2 block per input step i <= k ([S_k-1,i; 0] for i < k,
   // [0; I] for i = k), so the sum is built from fixed-size 2 x 2 blocks.
-  const double J = differentiate_steps<true>(u, workspace);
   const int N = horizon();
   auto& S = workspace.sensitivities_;  // S[i] = d x_k / d u_i+1 (4 x 2)
   auto& W = workspace.weighted_;       // W[i] = M_k Z_k,i (6 x 2)
   hessian.setZero();
   for (int k = 1; k <= N; ++k) {
     const OcpWorkspace::Step& step = workspace.steps_[k - 1];
-    const Matrix6 M = step.jacobian.transpose() * step.stage_hessian * step.jacobian +
-                      step.adjoint[kPressure] * step.hessian_dp +
-                      step.adjoint[kOmegaM] * step.hessian_omega;
+    Matrix6 M = step.jacobian.transpose() * step.stage_hessian * step.jacobian;
+    if constexpr (kStepCurvature) {
+      M += step.adjoint[kPressure] * step.hessian_dp + step.adjoint[kOmegaM] * step.hessian_omega;
+    }
     for (int i = 0; i < k - 1; ++i) W[i].noalias() = M.leftCols<4>() * S[i];
     W[k - 1] = M.rightCols<2>();
     for (int j = 0; j < k; ++j) {
@@ -172,7 +203,6 @@ double Ocp::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRe
     for (int i = 0; i < k - 1; ++i) S[i] = step.jacobian.leftCols<4>() * S[i];
     S[k - 1] = step.jacobian.rightCols<2>();
   }
-  gradient_from_adjoints(workspace, gradient);
   // Blocks were added for i <= j only.
   for (int j = 0; j < N; ++j) {
     for (int i = 0; i < j; ++i) {
@@ -181,7 +211,6 @@ double Ocp::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRe
       }
     }
   }
-  return J;
 }
 
 double Ocp::cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const {
@@ -196,6 +225,14 @@ double Ocp::cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gra
   gradient.resize(2 * horizon());
   hessian.resize(2 * horizon(), 2 * horizon());
   return cost_gradient_hessian(u, gradient, hessian, workspace);
+}
+
+double Ocp::cost_gradient_gauss_newton(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
+                                       Eigen::MatrixXd& hessian) const {
+  OcpWorkspace workspace(horizon());
+  gradient.resize(2 * horizon());
+  hessian.resize(2 * horizon(), 2 * horizon());
+  return cost_gradient_gauss_newton(u, gradient, hessian, workspace);
 }
 
 double Ocp::stability_criterion(ConstVectorRef u, double reference_now) const {

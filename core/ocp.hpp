@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/cost.hpp"
+#include "core/cost_derivatives.hpp"
 #include "core/discretisation.hpp"
 #include "core/model.hpp"
 #include "core/step_jet.hpp"
@@ -103,6 +104,26 @@ class Ocp {
                            definition_.reference[k - 1]);
   }
 
+  // J = |rho|^2 holds when no weight is negative (files refuse negative
+  // weights; tests build negative curvature with them).
+  bool is_sum_of_squares() const;
+  template <typename Scalar>
+  Eigen::Matrix<Scalar, 4, 1> stage_residuals(const Point<Scalar>& at, int k) const {
+    return hst::stage_residuals(definition_.cost, coefficients_, definition_.exogenous, at.x, at.d,
+                                definition_.reference[k - 1]);
+  }
+  // rho(U): the 4N stage residuals with J = |rho|^2, rho[4 (k - 1) + i] the
+  // error i of stage k (cost.hpp). Any scalar: Ceres differentiates it.
+  template <typename Scalar>
+  void residuals(const Scalar* u, Scalar* rho) const {
+    const int N = horizon();
+    Point<Scalar> x = point(State<Scalar>(definition_.x0.template cast<Scalar>()));
+    for (int k = 1; k <= N; ++k) {
+      x = step(x, Input<Scalar>(u[k - 1], u[N + k - 1]));
+      Eigen::Map<Eigen::Matrix<Scalar, 4, 1>>(rho + 4 * (k - 1)) = stage_residuals(x, k);
+    }
+  }
+
   // x_1 .. x_N for the inputs U.
   std::vector<State<double>> predict(ConstVectorRef u) const;
 
@@ -117,6 +138,15 @@ class Ocp {
   double cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const;
   double cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
                                Eigen::MatrixXd& hessian) const;
+  // J is a weighted sum of squares of functions of x_1 .. x_N: its
+  // Gauss-Newton Hessian, 2 sum_k S_k^T (sum_i w_i grad r_i grad r_i^T) S_k
+  // with S_k = dx_k/dU, needs first derivatives only and is positive
+  // semidefinite. The gradient is exact. Throws std::invalid_argument
+  // unless is_sum_of_squares().
+  double cost_gradient_gauss_newton(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
+                                    OcpWorkspace& workspace) const;
+  double cost_gradient_gauss_newton(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
+                                    Eigen::MatrixXd& hessian) const;
 
   // Eq. 18 along the prediction for U: sum over i = 1..N of (V_i - V_0),
   // with V_0 the stage cost at x_0 against `reference_now` = r(t).
@@ -132,7 +162,12 @@ class Ocp {
  private:
   // Forward pass: fills the workspace's steps, returns J.
   template <bool kSecondOrder>
-  double differentiate_steps(ConstVectorRef u, OcpWorkspace& workspace) const;
+  double differentiate_steps(ConstVectorRef u, OcpWorkspace& workspace,
+                             HessianKind stage_hessian) const;
+  // sum_k Z_k^T M_k Z_k from the last forward pass (see ocp.cpp).
+  template <bool kStepCurvature>
+  void assemble_hessian(OcpWorkspace& workspace, MatrixRef hessian) const;
+  void require_sizes(VectorRef gradient, MatrixRef hessian) const;
   // dJ/dU from the adjoints of the last forward pass.
   void gradient_from_adjoints(const OcpWorkspace& workspace, VectorRef gradient) const;
 

@@ -1,8 +1,10 @@
 // Exact gradient and Hessian of J against central finite differences, at
 // random interior points, for both objectives, all three discretisations and
-// the cost variants; plus the OCP's own checks of its definition.
+// the cost variants; the Gauss-Newton Hessian against the residuals'
+// Jacobian; plus the OCP's own checks of its definition.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <random>
 
 #include "core/ocp.hpp"
@@ -183,6 +185,47 @@ TEST(Ocp, ProjectedGradientVanishesWhereTheGradientPushesOutward) {
   EXPECT_DOUBLE_EQ(ocp.projected_gradient_norm(u, Eigen::Vector2d(0.25, 0.0)), 0.25);
 }
 
+// The Gauss-Newton Hessian is 2 R^T R, R the Jacobian of the residuals rho
+// (J = |rho|^2), here by forward AD through the templated model; it is
+// positive semidefinite, and its gradient is the exact one.
+class GaussNewtonHessian : public testing::TestWithParam<DerivativeCase> {};
+
+TEST_P(GaussNewtonHessian, IsTwiceTheGramMatrixOfTheResidualJacobian) {
+  constexpr int n = 6;  // N = 3
+  using Scalar = Dual1<n>;
+  std::mt19937 rng(4242);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Ocp ocp = case_ocp(rng, GetParam(), n / 2);
+    const Eigen::VectorXd u = testing_support::random_interior_point(rng, ocp);
+    Eigen::VectorXd g, g_exact;
+    Eigen::MatrixXd H, H_exact;
+    const double J = ocp.cost_gradient_gauss_newton(u, g, H);
+    ocp.cost_gradient_hessian(u, g_exact, H_exact);
+
+    const Eigen::Matrix<Scalar, n, 1> U = seed_first_order<n>(Eigen::Matrix<double, n, 1>(u));
+    Eigen::Matrix<Scalar, 2 * n, 1> rho;
+    ocp.residuals(U.data(), rho.data());
+    Eigen::VectorXd r(2 * n);
+    Eigen::MatrixXd R(2 * n, n);
+    for (int i = 0; i < 2 * n; ++i) {
+      r[i] = rho[i].value();
+      R.row(i) = rho[i].derivatives().transpose();
+    }
+    EXPECT_NEAR(r.squaredNorm(), J, 1e-12 * J);
+    EXPECT_DOUBLE_EQ(J, ocp.cost(u));
+    EXPECT_LT((g - g_exact).norm(), 1e-12 * g.norm());
+    EXPECT_LT((g - 2.0 * R.transpose() * r).norm(), 1e-10 * g.norm()) << "trial " << trial;
+    const Eigen::MatrixXd gram = 2.0 * R.transpose() * R;
+    EXPECT_LT((H - gram).norm(), 1e-10 * gram.norm()) << "trial " << trial;
+    EXPECT_GT((H - H_exact).norm(), 1e-6 * H_exact.norm()) << "the residuals' curvature counts";
+    EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(H).eigenvalues().minCoeff(),
+              -1e-12 * H.norm());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllVariants, GaussNewtonHessian, testing::ValuesIn(all_cases()),
+                         case_name);
+
 TEST(Ocp, RejectsInconsistentDefinitions) {
   OcpDefinition d;
   d.horizon = 5;
@@ -194,6 +237,19 @@ TEST(Ocp, RejectsInconsistentDefinitions) {
   d.horizon = 1;
   d.reference = Eigen::VectorXd::Constant(1, std::nan(""));
   EXPECT_THROW(Ocp{d}, std::invalid_argument);
+}
+
+TEST(Ocp, GaussNewtonNeedsASumOfSquares) {
+  OcpDefinition d;
+  d.horizon = 1;
+  d.reference = Eigen::VectorXd::Constant(1, 50.0);
+  d.cost.weights.w3 = -1.0;  // negative curvature, as the safeguard tests build it
+  const Ocp ocp(d);
+  EXPECT_FALSE(ocp.is_sum_of_squares());
+  Eigen::VectorXd g;
+  Eigen::MatrixXd H;
+  EXPECT_THROW(ocp.cost_gradient_gauss_newton(Eigen::VectorXd::Constant(2, 0.5), g, H),
+               std::invalid_argument);
 }
 
 }  // namespace
