@@ -1,5 +1,6 @@
 #include "results/provenance.hpp"
 
+#include <ceres/version.h>
 #include <coin/IpoptConfig.h>
 #include <sundials/sundials_config.h>
 #include <unistd.h>
@@ -53,6 +54,7 @@ Json build_provenance() {
         {"nlopt",
          std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix)},
         {"sundials", SUNDIALS_VERSION},
+        {"ceres", CERES_VERSION_STRING},
         {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
                       "." + std::to_string(EIGEN_MINOR_VERSION)}}}};
 }

@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  coinor-libipopt-dev libnlopt-cxx-dev libsundials-dev
+  coinor-libipopt-dev libnlopt-cxx-dev libsundials-dev libceres-dev
   gnuplot-nox chromium
   clang libclang-rt-14-dev
 )

@@ -1,4 +1,5 @@
 add_library(hst_solvers
+  ceres_solver.cpp
   coordinate_newton.cpp
   convergence_check.cpp
   coordinate_sweep.cpp
@@ -8,4 +9,4 @@ add_library(hst_solvers
   registry.cpp
   solver.cpp
 )
-target_link_libraries(hst_solvers PUBLIC hst_core PRIVATE PkgConfig::Ipopt NLopt::nlopt)
+target_link_libraries(hst_solvers PUBLIC hst_core PRIVATE PkgConfig::Ipopt NLopt::nlopt Ceres::ceres)

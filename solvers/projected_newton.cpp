@@ -55,7 +55,7 @@ class Iteration {
     u_ = request.initial;
     double J = evaluate(u_, true, result);
     bool hessian_at_u = true;  // else H is from the previous point, a short step away
-    int stalled = 0;  // consecutive steps that decreased J only within rounding
+    int stalled = 0;           // consecutive steps that decreased J only within rounding
     double previous_step = std::numeric_limits<double>::infinity();
     // Where rounding stops the Newton iteration (a step too short to move u,
     // a line search that finds nothing, decreases within rounding) while the
@@ -68,8 +68,9 @@ class Iteration {
       result.cost_evaluations += check.cost_evaluations;
       if (check.verified()) {
         result.status = SolveStatus::kConverged;
-        result.message = "converged: no step along the gradient or Newton arc lowers J beyond "
-                         "1e-9 |J|";
+        result.message =
+            "converged: no step along the gradient or Newton arc lowers J beyond "
+            "1e-9 |J|";
         return true;
       }
       u_ = check.best_point;
@@ -192,7 +193,9 @@ class Iteration {
     ++result.gradient_evaluations;
     if (!with_hessian) return ocp_->cost_gradient(at, g_, workspace_);
     ++result.hessian_evaluations;
-    return ocp_->cost_gradient_hessian(at, g_, H_, workspace_);
+    return options_.hessian == HessianKind::kExact
+               ? ocp_->cost_gradient_hessian(at, g_, H_, workspace_)
+               : ocp_->cost_gradient_gauss_newton(at, g_, H_, workspace_);
   }
 
   // The step d minimising the quadratic model m(d) = g.d + d.(H + tau I)d / 2
@@ -400,8 +403,7 @@ Iteration& storage_for(std::unique_ptr<Iteration>& slot, int horizon,
   return *slot;
 }
 
-void ProjectedNewton::do_solve(const Ocp& ocp, const SolveRequest& request,
-                               SolveResult& result) {
+void ProjectedNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
   if (ocp.num_variables() <= kFixedCapacity) {
     storage_for(storage_->small, ocp.horizon(), options_).run(ocp, request, result);
   } else {

@@ -5,7 +5,8 @@
 //
 // Each iteration: the epsilon-active set (variables within eps of a bound with
 // the gradient pushing outward) as the first guess of the face, the Newton
-// step on the quadratic model with the exact Hessian over the box, found by
+// step on the quadratic model over the box (the exact Hessian, or the
+// Gauss-Newton one: J is a sum of squares, core/ocp.hpp), found by
 // a primal active-set loop from that face (variables the step would carry
 // past a bound are held there; held ones whose multiplier has the wrong sign
 // are released), a multiple of the identity added when the reduced Hessian
@@ -32,6 +33,7 @@ struct ProjectedNewtonOptions {
   double armijo = 1e-4;              // sufficient-decrease fraction
   double backtracking = 0.5;         // step shrink factor in (0, 1)
   double active_set_epsilon = 1e-4;  // Bertsekas' epsilon (upper limit)
+  HessianKind hessian = HessianKind::kExact;
   InitialGuess initial_guess = InitialGuess::kWarmStart;
 
   template <typename Visitor>
@@ -41,6 +43,7 @@ struct ProjectedNewtonOptions {
     v.field("armijo", armijo);
     v.field("backtracking", backtracking);
     v.field("active_set_epsilon", active_set_epsilon);
+    v.field("hessian", hessian, kHessianKindNames);
     v.field("initial_guess", initial_guess, kInitialGuessNames);
   }
   // Throws ConfigError naming the field.

@@ -11,15 +11,21 @@ std::span<const SolverEntry> registered_solvers() {
        {},
        CoordinateNewtonOptions{}},
       {"projected_newton",
-       "projected Newton with the exact Hessian and Armijo search (Bertsekas 1982)",
+       "projected Newton, exact or Gauss-Newton Hessian, Armijo search (Bertsekas 1982)",
        {},
        ProjectedNewtonOptions{}},
       {"ipopt",
        "Ipopt interior point, exact or limited-memory Hessian",
        {.reentrant = false},
        IpoptOptions{}},
-      {"nlopt", "NLopt, any bound-constrained algorithm by name (option algorithm)", {},
+      {"nlopt",
+       "NLopt, any bound-constrained algorithm by name (option algorithm)",
+       {},
        NloptOptions{}},
+      {"ceres",
+       "Ceres Solver on the stage residuals, bounded trust region (Levenberg-Marquardt, dogleg)",
+       {},
+       CeresOptions{}},
   };
   return entries;
 }

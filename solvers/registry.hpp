@@ -9,6 +9,7 @@
 #include <string_view>
 #include <variant>
 
+#include "solvers/ceres_solver.hpp"
 #include "solvers/coordinate_newton.hpp"
 #include "solvers/ipopt_solver.hpp"
 #include "solvers/nlopt_solver.hpp"
@@ -17,8 +18,8 @@
 
 namespace hst {
 
-using SolverOptions =
-    std::variant<CoordinateNewtonOptions, ProjectedNewtonOptions, IpoptOptions, NloptOptions>;
+using SolverOptions = std::variant<CoordinateNewtonOptions, ProjectedNewtonOptions, IpoptOptions,
+                                   NloptOptions, CeresOptions>;
 
 struct SolverCapabilities {
   // Two solvers of this kind may solve at the same time in different threads.

@@ -189,7 +189,7 @@ TEST(CampaignRunner, EveryFileParsesBackWithTheDocumentedFields) {
   EXPECT_EQ(manifest["schema_version"], schema::kVersion);
   EXPECT_EQ(manifest["campaign"], "small");
   EXPECT_EQ(manifest["status"], "complete");
-  for (const char* key : {"ipopt", "nlopt", "sundials", "eigen"}) {
+  for (const char* key : {"ipopt", "nlopt", "sundials", "ceres", "eigen"}) {
     EXPECT_TRUE(manifest["provenance"]["versions"][key].is_string()) << key;
   }
   for (const char* key : {"git_commit", "build_type", "compiler", "date"}) {

@@ -5,12 +5,13 @@
 #include <algorithm>
 #include <array>
 
-#include "tests/solvers/registry_coverage.hpp"
 #include "../core/random_instances.hpp"
 #include "config_errors.hpp"
+#include "solvers/ceres_solver.hpp"
 #include "solvers/ipopt_solver.hpp"
 #include "solvers/nlopt_solver.hpp"
 #include "solvers/projected_newton.hpp"
+#include "tests/solvers/registry_coverage.hpp"
 
 namespace hst {
 namespace {
@@ -26,16 +27,19 @@ TEST(IpoptOptions, AreValidatedAgainstIpopt) {
   expect_error("ipopt", "{tolerance: tight}", "solver.options.tolerance");
   expect_error("ipopt", "{max_iterations: 2.5}", "expected an integer");
   expect_error("ipopt", "{hessian: bfgs}", "expected exact or limited-memory");
-  expect_error("ipopt", "{mu_strategy: fastest}",
-               "solver.options.mu_strategy (line 1): Ipopt rejected the value for its option 'mu_strategy'");
+  expect_error(
+      "ipopt", "{mu_strategy: fastest}",
+      "solver.options.mu_strategy (line 1): Ipopt rejected the value for its option 'mu_strategy'");
   expect_error("ipopt", "{tolerance: -1}", "solver.options.tolerance (line 1): must be positive");
-  expect_error("ipopt", "{ipopt: {no_such_option: 3}}",
-               "solver.options.ipopt.no_such_option (line 1): Ipopt has no option 'no_such_option'");
+  expect_error(
+      "ipopt", "{ipopt: {no_such_option: 3}}",
+      "solver.options.ipopt.no_such_option (line 1): Ipopt has no option 'no_such_option'");
   expect_error("ipopt", "{ipopt: {bound_push: 'far'}}",
                "solver.options.ipopt.bound_push (line 1): Ipopt rejected");
   expect_error("ipopt", "{ipopt: {max_iter: 1.5}}",
                "solver.options.ipopt.max_iter (line 1): Ipopt rejected");
-  expect_error("ipopt", "{ipopt: [1]}", "solver.options.ipopt (line 1): expected a mapping of option: value");
+  expect_error("ipopt", "{ipopt: [1]}",
+               "solver.options.ipopt (line 1): expected a mapping of option: value");
   expect_error("ipopt", "{tolerence: 1e-8}", "did you mean 'tolerance'");
   // A nested option is reported at its own line.
   expect_error("ipopt", "tolerance: 1e-8\nipopt:\n  bound_push: far\n",
@@ -62,6 +66,24 @@ TEST(ProjectedNewtonOptions, AreValidated) {
   expect_error("projected_newton", "{armijo: 0.7}", "must lie in (0, 0.5)");
   expect_error("projected_newton", "{backtracking: 1}", "must lie in (0, 1)");
   expect_error("projected_newton", "{initial_guess: previous}", "expected zeros or warm_start");
+  expect_error("projected_newton", "{hessian: bfgs}", "expected exact or gauss_newton");
+}
+
+TEST(CeresOptions, AreValidated) {
+  expect_error("ceres", "{trust_region_strategy: line_search}",
+               "expected levenberg_marquardt or dogleg");
+  expect_error("ceres", "{dogleg_type: double}", "expected traditional or subspace");
+  expect_error("ceres", "{linear_solver: sparse_schur}",
+               "expected dense_qr or dense_normal_cholesky");
+  expect_error("ceres", "{max_num_iterations: 0}", "solver.options.max_num_iterations");
+  expect_error("ceres", "{gradient_tolerance: -1}", "must be finite and not negative");
+  expect_error("ceres", "{initial_trust_region_radius: 0}", "must be positive and finite");
+  expect_error("ceres", "{max_iterations: 5}", "did you mean 'max_num_iterations'");
+  for (const char* options : {"{}", "{trust_region_strategy: dogleg}",
+                              "{trust_region_strategy: dogleg, dogleg_type: subspace}",
+                              "{linear_solver: dense_normal_cholesky}"}) {
+    EXPECT_NO_THROW(make_solver("ceres", YAML::Load(options))) << options;
+  }
 }
 
 Ocp velocity_instance(int seed) {
@@ -81,6 +103,31 @@ TEST(IpoptOptions, PassThroughOptionsReachIpopt) {
   ASSERT_TRUE(is_success(exact.status) && is_success(quasi_newton.status));
   EXPECT_GT(exact.hessian_evaluations, 0);
   EXPECT_EQ(quasi_newton.hessian_evaluations, 0);
+}
+
+// Ceres' NO_CONVERGENCE is either limit; its own iteration limit is the
+// iteration-limit status, with Ceres' words kept.
+TEST(Ceres, OwnIterationLimitMapsToTheIterationLimitStatus) {
+  const Ocp ocp = velocity_instance(13);
+  const SolveResult result =
+      make_solver("ceres", YAML::Load("{max_num_iterations: 1}"))->solve(ocp);
+  EXPECT_EQ(result.status, SolveStatus::kIterationLimit) << result.message;
+  EXPECT_NE(result.message.find("NO_CONVERGENCE"), std::string::npos) << result.message;
+  EXPECT_LE(result.iterations, 1);
+}
+
+// Both least-squares methods refuse a J that is not a sum of squares.
+TEST(LeastSquares, NegativeWeightsAreASolverErrorThatSaysWhy) {
+  OcpDefinition d;
+  d.reference = Eigen::VectorXd::Constant(5, 50.0);
+  d.cost.weights.w3 = -1.0;
+  const Ocp ocp(d);
+  for (const auto& [solver, options] : {std::pair{"ceres", "{}"},
+                                        std::pair{"projected_newton", "{hessian: gauss_newton}"}}) {
+    const SolveResult r = make_solver(solver, YAML::Load(options))->solve(ocp);
+    EXPECT_EQ(r.status, SolveStatus::kSolverError) << solver;
+    EXPECT_NE(r.message.find("negative"), std::string::npos) << solver << ": " << r.message;
+  }
 }
 
 struct BudgetCase {
@@ -118,7 +165,10 @@ const BudgetCase kBudgetCases[] = {
     {"projected_newton", "projected_newton", "{}"},
     {"ipopt", "ipopt", "{}"},
     {"nlopt_slsqp", "nlopt", "{algorithm: LD_SLSQP}"},
-    {"nlopt_bobyqa", "nlopt", "{algorithm: LN_BOBYQA}"}};
+    {"nlopt_bobyqa", "nlopt", "{algorithm: LN_BOBYQA}"},
+    {"projected_newton_gauss_newton", "projected_newton", "{hessian: gauss_newton}"},
+    {"ceres_levenberg_marquardt", "ceres", "{}"},
+    {"ceres_dogleg", "ceres", "{trust_region_strategy: dogleg}"}};
 
 INSTANTIATE_TEST_SUITE_P(Registered, EverySolverBudget, testing::ValuesIn(kBudgetCases),
                          [](const auto& info) { return std::string(info.param.name); });
@@ -163,8 +213,8 @@ TEST(Ipopt, ReuseMultipliersStartsTheNextSolveFromTheLastMultipliers) {
     const Ocp next(d);
     std::array<SolveResult, 2> second;
     for (const bool reuse : {false, true}) {
-      const auto solver = make_solver(
-          "ipopt", YAML::Load(std::string("{reuse_multipliers: ") + (reuse ? "true" : "false") + "}"));
+      const auto solver = make_solver("ipopt", YAML::Load(std::string("{reuse_multipliers: ") +
+                                                          (reuse ? "true" : "false") + "}"));
       const SolveResult first = solver->solve(now);
       ASSERT_TRUE(is_success(first.status)) << first.message;
       second[reuse] = solver->solve(next, first.u);

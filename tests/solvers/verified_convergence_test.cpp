@@ -13,10 +13,10 @@
 #include <iostream>
 #include <random>
 
-#include "tests/solvers/registry_coverage.hpp"
 #include "config/solver_options_file.hpp"
 #include "experiments/best_known.hpp"
 #include "tests/core/random_instances.hpp"
+#include "tests/solvers/registry_coverage.hpp"
 
 namespace hst {
 namespace {
@@ -76,9 +76,8 @@ const std::vector<Instance>& instances() {
     std::mt19937 rng(seed ? static_cast<unsigned>(std::strtoul(seed, nullptr, 10)) : 4711u);
     for (const Family& f : kFamilies) {
       for (int draw = 0; draw < 2; ++draw) {
-        OcpDefinition d =
-            testing_support::operating_point_definition(rng, f.objective, f.discretisation,
-                                                        f.horizon);
+        OcpDefinition d = testing_support::operating_point_definition(rng, f.objective,
+                                                                      f.discretisation, f.horizon);
         f.modify(d);
         auto ocp = std::make_shared<const Ocp>(d);
         const BestKnown best = best_known.find(*ocp);
@@ -126,7 +125,10 @@ const SolverCase kCases[] = {
     {"coordinate_newton_warm", "coordinate_newton",
      "{sweeps: 200, initial_guess: warm_start, step_tolerance: 1e-12}"},
     {"projected_newton", "projected_newton", "{}"},
+    {"projected_newton_gauss_newton", "projected_newton", "{hessian: gauss_newton}"},
     {"ipopt", "ipopt", "{}"},
+    {"ceres_levenberg_marquardt", "ceres", "{}"},
+    {"ceres_dogleg", "ceres", "{trust_region_strategy: dogleg}"},
     {"nlopt_slsqp", "nlopt", "{algorithm: LD_SLSQP}"},
     {"nlopt_lbfgs", "nlopt", "{algorithm: LD_LBFGS}"},
 };
