@@ -5,8 +5,10 @@
 // (core/shift.hpp). Time is the framework's solve_time_s (around the whole
 // solve, without its re-evaluation of J and g afterwards). Counters: cost,
 // relative gap to an Ipopt reference at tol 1e-10, iterations, evaluations,
-// projected-gradient norm. After the run, the ratio of Ipopt's median time to
-// each solver's, from the same run, is printed per instance and start.
+// projected-gradient norm. After the run, each solver's median time over
+// projected_newton's (exact Hessian), from the same run, is printed per
+// instance and start. `horizon/...` solves the transition instance at
+// N = 5, 10, 20 and 40 with projected_newton, both Hessians.
 //
 //   hst_solver_benchmarks --benchmark_repetitions=5
 //       --benchmark_out=solvers.json --benchmark_out_format=json
@@ -16,8 +18,8 @@
 #include <iostream>
 #include <map>
 
-#include "core/shift.hpp"
 #include "config/solver_options_file.hpp"
+#include "core/shift.hpp"
 
 namespace hst {
 namespace {
@@ -34,14 +36,15 @@ struct Instance {
 // reference ramps by `rate` per step; the previous step's optimum, shifted,
 // and the state one step along it give the warm-start instance.
 Instance make_instance(const std::string& name, Objective objective, const State<double>& x0,
-                       double reference_start, double rate) {
+                       double reference_start, double rate, int horizon = 5) {
   OcpDefinition previous;
   previous.cost.objective = objective;
   previous.cost.weights = paper_simulation_weights(objective);
   previous.x0 = x0;
   previous.exogenous = {.omega_P = 73.3, .q_U = 1e-12 * x0[kPressure], .tau_U = 7.0};
-  previous.reference.resize(5);
-  for (int k = 0; k < 5; ++k) previous.reference[k] = reference_start + rate * (k + 1);
+  previous.horizon = horizon;
+  previous.reference.resize(horizon);
+  for (int k = 0; k < horizon; ++k) previous.reference[k] = reference_start + rate * (k + 1);
   const auto reference = make_solver("ipopt", YAML::Load("{tolerance: 1e-10}"));
   const Ocp previous_ocp(previous);
   const Eigen::VectorXd previous_u = reference->solve(previous_ocp).u;
@@ -67,6 +70,18 @@ const std::vector<Instance>& instances() {
   return set;
 }
 
+const std::vector<Instance>& horizon_instances() {
+  static const std::vector<Instance> set = [] {
+    std::vector<Instance> out;
+    for (int N : {5, 10, 20, 40}) {
+      out.push_back(make_instance("velocity_transition_N" + std::to_string(N), Objective::kVelocity,
+                                  State<double>(1.0, 0.95, 2.0e6, 70.0), 70.0, 0.3, N));
+    }
+    return out;
+  }();
+  return set;
+}
+
 struct SolverConfig {
   const char* label;
   const char* solver;
@@ -76,7 +91,10 @@ struct SolverConfig {
 constexpr SolverConfig kConfigs[] = {
     {"coordinate_newton_10", "coordinate_newton", "{sweeps: 10, initial_guess: warm_start}"},
     {"projected_newton", "projected_newton", "{tolerance: 1e-8}"},
+    {"projected_newton_gn", "projected_newton", "{tolerance: 1e-8, hessian: gauss_newton}"},
     {"ipopt", "ipopt", "{}"},
+    {"ceres_lm", "ceres", "{}"},
+    {"ceres_dogleg", "ceres", "{trust_region_strategy: dogleg}"},
     {"nlopt_slsqp", "nlopt", "{algorithm: LD_SLSQP}"},
     {"nlopt_lbfgs", "nlopt", "{algorithm: LD_LBFGS}"},
     {"nlopt_bobyqa", "nlopt", "{algorithm: LN_BOBYQA}"},
@@ -114,6 +132,8 @@ void solve(benchmark::State& state, const SolverConfig& config, const Instance& 
 // Prints the console report and keeps the medians for the ratio table.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
+  static constexpr const char* kBaseline = "projected_newton";
+
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
@@ -124,36 +144,66 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void Finalize() override {
     ConsoleReporter::Finalize();
     if (medians_.empty()) return;
-    std::cout << "\nIpopt median time / solver median time (same run):\n";
+    std::cout << "\nsolver median time / projected_newton median time (same run):\n";
     for (const auto& [name, time] : medians_) {
       const auto slash = name.find('/');
       const std::string case_name = name.substr(slash + 1);
-      const auto ipopt = medians_.find("ipopt/" + case_name);
-      if (ipopt == medians_.end() || name.rfind("ipopt/", 0) == 0) continue;
-      std::cout << "  " << std::left << std::setw(50) << name << std::right << std::setw(9)
-                << std::fixed << std::setprecision(1) << ipopt->second / time << "x\n";
+      const auto baseline = medians_.find(std::string(kBaseline) + "/" + case_name);
+      if (baseline == medians_.end() || name.substr(0, slash) == kBaseline) continue;
+      print_ratio(name, time / baseline->second);
+    }
+    std::cout << "\nmedian time at N / median time at N = 5 (same run):\n";
+    for (const auto& [name, time] : medians_) {
+      const auto at = name.find("_N");
+      if (name.rfind("horizon/", 0) != 0 || at == std::string::npos) continue;
+      const auto n5 = medians_.find(name.substr(0, at) + "_N5" + name.substr(name.find('/', at)));
+      if (n5 != medians_.end()) print_ratio(name, time / n5->second);
     }
   }
 
  private:
+  static void print_ratio(const std::string& name, double ratio) {
+    std::cout << "  " << std::left << std::setw(60) << name << std::right << std::setw(9)
+              << std::fixed << std::setprecision(2) << ratio << "\n";
+  }
+
   std::map<std::string, double> medians_;
 };
 
 }  // namespace
 }  // namespace hst
 
+namespace {
+
+void register_solve(const std::string& name, const hst::SolverConfig& config,
+                    const hst::Instance& instance, hst::Start start) {
+  benchmark::RegisterBenchmark(
+      name.c_str(),
+      [&config, &instance, start](benchmark::State& s) { hst::solve(s, config, instance, start); })
+      ->UseManualTime()
+      ->Unit(benchmark::kMicrosecond);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   for (const hst::SolverConfig& config : hst::kConfigs) {
     for (const hst::Instance& instance : hst::instances()) {
       for (const auto& [start, start_name] : hst::kStarts) {
-        const std::string name = std::string(config.label) + "/" + instance.name + "/" + start_name;
-        benchmark::RegisterBenchmark(name.c_str(),
-                                     [&config, &instance, start](benchmark::State& s) {
-                                       hst::solve(s, config, instance, start);
-                                     })
-            ->UseManualTime()
-            ->Unit(benchmark::kMicrosecond);
+        register_solve(std::string(config.label) + "/" + instance.name + "/" + start_name, config,
+                       instance, start);
+      }
+    }
+  }
+  for (const hst::SolverConfig& config : hst::kConfigs) {
+    if (std::string(config.solver) != "projected_newton") continue;
+    for (const hst::Instance& instance : hst::horizon_instances()) {
+      for (const auto& [start, start_name] : hst::kStarts) {
+        if (start == hst::Start::kWarmDropLast) continue;
+        register_solve(
+            std::string("horizon/") + config.label + "/" + instance.name + "/" + start_name, config,
+            instance, start);
       }
     }
   }
