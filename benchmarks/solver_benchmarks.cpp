@@ -6,7 +6,7 @@
 // solve, without its re-evaluation of J and g afterwards). Counters: cost,
 // relative gap to an Ipopt reference at tol 1e-10, iterations, evaluations,
 // projected-gradient norm. After the run, each solver's median time over
-// projected_newton's (exact Hessian), from the same run, is printed per
+// projected_newton's (its default Gauss-Newton Hessian), from the same run, is printed per
 // instance and start. `horizon/...` solves the transition instance at
 // N = 5, 10, 20 and 40 with projected_newton, both Hessians.
 //
@@ -90,8 +90,8 @@ struct SolverConfig {
 
 constexpr SolverConfig kConfigs[] = {
     {"coordinate_newton_10", "coordinate_newton", "{sweeps: 10, initial_guess: warm_start}"},
-    {"projected_newton", "projected_newton", "{tolerance: 1e-8}"},
-    {"projected_newton_gn", "projected_newton", "{tolerance: 1e-8, hessian: gauss_newton}"},
+    {"projected_newton", "projected_newton", "{}"},  // its default: the Gauss-Newton Hessian
+    {"projected_newton_exact", "projected_newton", "{hessian: exact}"},
     {"ipopt", "ipopt", "{}"},
     {"ceres_lm", "ceres", "{}"},
     {"ceres_dogleg", "ceres", "{trust_region_strategy: dogleg}"},

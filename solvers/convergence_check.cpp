@@ -1,9 +1,9 @@
 #include "solvers/convergence_check.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
-#include <Eigen/Eigenvalues>
 #include <optional>
 #include <vector>
 
@@ -78,8 +78,7 @@ double stationarity(const Ocp& ocp, const Eigen::VectorXd& u, const Eigen::Vecto
   double largest = 0.0;
   for (Eigen::Index i = 0; i < u.size(); ++i) {
     const double step =
-        std::clamp(u[i] - gradient[i] / scale, ocp.lower_bounds()[i], ocp.upper_bounds()[i]) -
-        u[i];
+        std::clamp(u[i] - gradient[i] / scale, ocp.lower_bounds()[i], ocp.upper_bounds()[i]) - u[i];
     largest = std::max(largest, std::abs(step));
   }
   return largest;
@@ -91,8 +90,7 @@ VerificationResult verify_stationarity(const Ocp& ocp, const Eigen::VectorXd& u,
   result.best_point = u;
   if (!std::isfinite(cost)) return result;
   const double largest_gradient = gradient.cwiseAbs().maxCoeff();
-  if (largest_gradient > 0.0 &&
-      search_arc(ocp, u, -gradient / largest_gradient, cost, result)) {
+  if (largest_gradient > 0.0 && search_arc(ocp, u, -gradient / largest_gradient, cost, result)) {
     return result;
   }
   if (const auto d = newton_direction(ocp, u)) search_arc(ocp, u, *d, cost, result);

@@ -26,11 +26,11 @@ inline constexpr EnumNames<IpoptHessian, 2> kIpoptHessianNames{
 struct IpoptOptions {
   using Solver = IpoptSolver;
 
-  double tolerance = 1e-8;               // tol
-  double acceptable_tolerance = 1e-6;    // acceptable_tol
-  int max_iterations = 3000;             // max_iter
-  double max_cpu_time_s = 1e6;           // max_cpu_time
-  std::string mu_strategy = "monotone";  // monotone | adaptive
+  double tolerance = 1e-8;                      // tol
+  double acceptable_tolerance = 1e-6;           // acceptable_tol
+  int max_iterations = 3000;                    // max_iter
+  double max_cpu_time_s = 1e6;                  // max_cpu_time
+  std::string mu_strategy = "monotone";         // monotone | adaptive
   IpoptHessian hessian = IpoptHessian::kExact;  // hessian_approximation
   // When it starts from the caller's guess, also start from the previous
   // solve's bound multipliers (Ipopt's warm_start_init_point).

@@ -58,8 +58,8 @@ struct SolveResult {
   std::string solver;
   Eigen::VectorXd u;  // [u_M,1..N, u_P,1..N]
   SolveStatus status = SolveStatus::kSolverError;
-  int native_status = 0;      // the back end's own return code
-  std::string message;        // the back end's own words, or the framework's
+  int native_status = 0;  // the back end's own return code
+  std::string message;    // the back end's own words, or the framework's
   InitialGuess initial_guess = InitialGuess::kZeros;  // the start actually used
 
   // Measured by the framework, at the start and at the returned point.

@@ -28,7 +28,7 @@ struct SolveRequest {
 
   Eigen::VectorXd initial;  // the start, projected onto the box (see ZeroStart)
   InitialGuess start = InitialGuess::kZeros;
-  int max_iterations = 1;  // the back end's own limit, clamped by the budget
+  int max_iterations = 1;          // the back end's own limit, clamped by the budget
   bool clamped_by_budget = false;  // the budget, not the option, set max_iterations
   Clock::time_point started;
   Clock::time_point deadline = Clock::time_point::max();  // none: max()

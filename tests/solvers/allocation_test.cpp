@@ -31,18 +31,24 @@ TEST(ProjectedNewton, AllocatesNothingPerIteration) {
   std::mt19937 rng(4);
   const Ocp ocp(testing_support::operating_point_definition(rng, Objective::kVelocity,
                                                             Discretisation::kHeun, 5));
-  const auto solver = make_solver("projected_newton", YAML::Node());
-  solver->solve(ocp);  // the first solve of a horizon sets up the storage
-  const auto count = [&](int max_iterations) {
-    const long before = allocations;
-    const SolveResult result = solver->solve(ocp, std::nullopt, {.max_iterations = max_iterations});
-    EXPECT_EQ(result.iterations, max_iterations);
-    return allocations - before;
-  };
-  const long one = count(1);
-  const long six = count(6);
-  EXPECT_GT(one, 0);  // the interposition works: the result vector at least
-  EXPECT_LE(six, one);
+  for (const char* options : {"{hessian: exact}", "{hessian: gauss_newton}"}) {
+    const auto solver = make_solver("projected_newton", YAML::Load(options));
+    // The first solve of a horizon sets up the storage; stopped one short of
+    // convergence, no solve reaches the framework's (allocating) check.
+    const int short_of_convergence = solver->solve(ocp).iterations - 1;
+    ASSERT_GE(short_of_convergence, 2) << options;
+    const auto count = [&](int max_iterations) {
+      const long before = allocations;
+      const SolveResult result =
+          solver->solve(ocp, std::nullopt, {.max_iterations = max_iterations});
+      EXPECT_EQ(result.iterations, max_iterations) << options;
+      return allocations - before;
+    };
+    const long one = count(1);
+    const long more = count(short_of_convergence);
+    EXPECT_GT(one, 0);  // the interposition works: the result vector at least
+    EXPECT_LE(more, one) << options;
+  }
 #endif
 }
 

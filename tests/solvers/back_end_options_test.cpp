@@ -122,8 +122,8 @@ TEST(LeastSquares, NegativeWeightsAreASolverErrorThatSaysWhy) {
   d.reference = Eigen::VectorXd::Constant(5, 50.0);
   d.cost.weights.w3 = -1.0;
   const Ocp ocp(d);
-  for (const auto& [solver, options] : {std::pair{"ceres", "{}"},
-                                        std::pair{"projected_newton", "{hessian: gauss_newton}"}}) {
+  for (const auto& [solver, options] :
+       {std::pair{"ceres", "{}"}, std::pair{"projected_newton", "{hessian: gauss_newton}"}}) {
     const SolveResult r = make_solver(solver, YAML::Load(options))->solve(ocp);
     EXPECT_EQ(r.status, SolveStatus::kSolverError) << solver;
     EXPECT_NE(r.message.find("negative"), std::string::npos) << solver << ": " << r.message;
@@ -166,7 +166,7 @@ const BudgetCase kBudgetCases[] = {
     {"ipopt", "ipopt", "{}"},
     {"nlopt_slsqp", "nlopt", "{algorithm: LD_SLSQP}"},
     {"nlopt_bobyqa", "nlopt", "{algorithm: LN_BOBYQA}"},
-    {"projected_newton_gauss_newton", "projected_newton", "{hessian: gauss_newton}"},
+    {"projected_newton_exact", "projected_newton", "{hessian: exact}"},
     {"ceres_levenberg_marquardt", "ceres", "{}"},
     {"ceres_dogleg", "ceres", "{trust_region_strategy: dogleg}"}};
 
@@ -243,7 +243,8 @@ TEST(ProjectedNewton, ModifiedCholeskyHandlesNegativeCurvature) {
   d.exogenous.omega_P = 73.3;
   d.cost.weights = {.w1 = 0.0, .w2 = 0.0, .w3 = 1e3, .w4 = -1e4, .p = 0.6};
   const Ocp ocp(d);
-  const SolveResult result = ProjectedNewton({}).solve(ocp, Eigen::VectorXd::Constant(10, 0.5));
+  const SolveResult result = ProjectedNewton({.hessian = HessianKind::kExact})
+                                 .solve(ocp, Eigen::VectorXd::Constant(10, 0.5));
   EXPECT_TRUE(is_success(result.status)) << result.message;
   EXPECT_GT(result.safeguarded_steps, 0);
   EXPECT_EQ(result.max_bound_violation, 0.0);

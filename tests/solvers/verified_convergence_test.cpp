@@ -125,7 +125,7 @@ const SolverCase kCases[] = {
     {"coordinate_newton_warm", "coordinate_newton",
      "{sweeps: 200, initial_guess: warm_start, step_tolerance: 1e-12}"},
     {"projected_newton", "projected_newton", "{}"},
-    {"projected_newton_gauss_newton", "projected_newton", "{hessian: gauss_newton}"},
+    {"projected_newton_exact", "projected_newton", "{hessian: exact}"},
     {"ipopt", "ipopt", "{}"},
     {"ceres_levenberg_marquardt", "ceres", "{}"},
     {"ceres_dogleg", "ceres", "{trust_region_strategy: dogleg}"},
@@ -167,14 +167,17 @@ TEST(VerifiedConvergence, CoversEveryRegisteredSolver) {
 }
 
 // projected_newton, the method the paper's problem was measured with, must
-// verify on every one of them.
+// verify on every one of them, with either Hessian.
 TEST(VerifiedConvergence, ProjectedNewtonVerifiesOnEveryHostileInstance) {
-  const auto solver = make_solver("projected_newton", YAML::Node());
-  for (const Instance& instance : instances()) {
-    const SolveResult r = solver->solve(*instance.ocp, instance.warm);
-    EXPECT_EQ(r.status, SolveStatus::kConverged) << instance.name << ": " << r.message;
-    EXPECT_LE((r.cost - instance.best_known) / std::abs(instance.best_known), 1e-8)
-        << instance.name;
+  for (const char* options : {"{hessian: gauss_newton}", "{hessian: exact}"}) {
+    const auto solver = make_solver("projected_newton", YAML::Load(options));
+    for (const Instance& instance : instances()) {
+      const SolveResult r = solver->solve(*instance.ocp, instance.warm);
+      EXPECT_EQ(r.status, SolveStatus::kConverged)
+          << options << " " << instance.name << ": " << r.message;
+      EXPECT_LE((r.cost - instance.best_known) / std::abs(instance.best_known), 1e-8)
+          << options << " " << instance.name;
+    }
   }
 }
 
