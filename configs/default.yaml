@@ -1,6 +1,6 @@
 # The default campaign (README's main command): the paper's four scenarios
 # (V.A) and its Table I study, for the paper's solver (as published and
-# warm-started) and four others, plus an open-loop problem set harvested
+# warm-started) and six others, plus an open-loop problem set harvested
 # from the same scenarios.
 # The format is documented in configs/README.md.
 campaign: default
@@ -19,8 +19,15 @@ controllers:
     solver: coordinate_newton
     options: {sweeps: 10, initial_guess: warm_start}
     shift: drop_last
+  # Projected Newton with its default Gauss-Newton Hessian, and with the exact one.
   - name: projected_newton
     solver: projected_newton
+  - name: projected_newton_exact
+    solver: projected_newton
+    options: {hessian: exact}
+  # Ceres' Levenberg-Marquardt on the stage residuals: "would Ceres do?"
+  - name: ceres
+    solver: ceres
   - name: ipopt
     solver: ipopt
   - name: nlopt_slsqp
