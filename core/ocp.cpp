@@ -149,7 +149,9 @@ double Ocp::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRe
 double Ocp::cost_gradient_gauss_newton(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
                                        OcpWorkspace& workspace) const {
   require_sizes(gradient, hessian);
-  require(is_sum_of_squares(), "the Gauss-Newton Hessian needs weights that are not negative");
+  if (!is_sum_of_squares()) {  // tested first: a hot path builds no message
+    throw std::invalid_argument("the Gauss-Newton Hessian needs weights that are not negative");
+  }
   const double J = differentiate_steps<false>(u, workspace, HessianKind::kGaussNewton);
   assemble_hessian<false>(workspace, hessian);
   gradient_from_adjoints(workspace, gradient);

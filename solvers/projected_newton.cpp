@@ -161,6 +161,8 @@ class Iteration {
         continue;
       }
       if (!accepted) {  // the Newton direction found nothing: the check decides
+        J = evaluate(u_, true, result);  // g and H were overwritten at the first trial point
+        hessian_at_u = true;
         if (stop_if_verified()) break;
         continue;
       }
