@@ -8,7 +8,7 @@
 // projected-gradient norm. After the run, each solver's median time over
 // projected_newton's (its default Gauss-Newton Hessian), from the same run, is printed per
 // instance and start. `horizon/...` solves the transition instance at
-// N = 5, 10, 20 and 40 with projected_newton, both Hessians.
+// N = 5, 10, 20 and 40 with projected_newton: both Hessians, both steps.
 //
 //   hst_solver_benchmarks --benchmark_repetitions=5
 //       --benchmark_out=solvers.json --benchmark_out_format=json
@@ -98,6 +98,14 @@ constexpr SolverConfig kConfigs[] = {
     {"nlopt_slsqp", "nlopt", "{algorithm: LD_SLSQP}"},
     {"nlopt_lbfgs", "nlopt", "{algorithm: LD_LBFGS}"},
     {"nlopt_bobyqa", "nlopt", "{algorithm: LN_BOBYQA}"},
+};
+
+// projected_newton's step on growing horizons: `auto` is dense up to N = 10.
+constexpr SolverConfig kHorizonConfigs[] = {
+    {"projected_newton", "projected_newton", "{}"},
+    {"projected_newton_dense", "projected_newton", "{step: dense}"},
+    {"projected_newton_riccati", "projected_newton", "{step: riccati}"},
+    {"projected_newton_exact", "projected_newton", "{hessian: exact}"},
 };
 
 enum class Start { kCold, kWarm, kWarmDropLast };
@@ -196,8 +204,7 @@ int main(int argc, char** argv) {
       }
     }
   }
-  for (const hst::SolverConfig& config : hst::kConfigs) {
-    if (std::string(config.solver) != "projected_newton") continue;
+  for (const hst::SolverConfig& config : hst::kHorizonConfigs) {
     for (const hst::Instance& instance : hst::horizon_instances()) {
       for (const auto& [start, start_name] : hst::kStarts) {
         if (start == hst::Start::kWarmDropLast) continue;

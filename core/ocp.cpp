@@ -140,8 +140,8 @@ void Ocp::gradient_from_adjoints(const OcpWorkspace& workspace, VectorRef gradie
 double Ocp::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
                                   OcpWorkspace& workspace) const {
   require_sizes(gradient, hessian);
-  const double J = differentiate_steps<true>(u, workspace, HessianKind::kExact);
-  assemble_hessian<true>(workspace, hessian);
+  const double J = differentiate_with_models(u, HessianKind::kExact, workspace);
+  assemble_hessian(workspace, hessian);
   gradient_from_adjoints(workspace, gradient);
   return J;
 }
@@ -149,12 +149,32 @@ double Ocp::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRe
 double Ocp::cost_gradient_gauss_newton(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
                                        OcpWorkspace& workspace) const {
   require_sizes(gradient, hessian);
+  const double J = differentiate_with_models(u, HessianKind::kGaussNewton, workspace);
+  assemble_hessian(workspace, hessian);
+  gradient_from_adjoints(workspace, gradient);
+  return J;
+}
+
+double Ocp::cost_gradient_stage_hessians(ConstVectorRef u, VectorRef gradient, HessianKind kind,
+                                         OcpWorkspace& workspace) const {
+  require_size(gradient.size(), 2 * horizon(), "gradient");
+  const double J = differentiate_with_models(u, kind, workspace);
+  gradient_from_adjoints(workspace, gradient);
+  return J;
+}
+
+double Ocp::differentiate_with_models(ConstVectorRef u, HessianKind kind,
+                                      OcpWorkspace& workspace) const {
+  if (kind == HessianKind::kExact) {
+    const double J = differentiate_steps<true>(u, workspace, kind);
+    compute_stage_models<true>(workspace);
+    return J;
+  }
   if (!is_sum_of_squares()) {  // tested first: a hot path builds no message
     throw std::invalid_argument("the Gauss-Newton Hessian needs weights that are not negative");
   }
-  const double J = differentiate_steps<false>(u, workspace, HessianKind::kGaussNewton);
-  assemble_hessian<false>(workspace, hessian);
-  gradient_from_adjoints(workspace, gradient);
+  const double J = differentiate_steps<false>(u, workspace, kind);
+  compute_stage_models<false>(workspace);
   return J;
 }
 
@@ -169,26 +189,33 @@ void Ocp::require_sizes(VectorRef gradient, MatrixRef hessian) const {
   require_size(hessian.cols(), 2 * horizon(), "hessian columns");
 }
 
+// With S_k = dx_k/dU, Z_k = dz_k/dU = [S_k-1; E_k], G_k the stage Hessian
+// and H_k,i the Hessian of step output i, the exact Hessian is
+//   sum_k Z_k^T M_k Z_k,  M_k = A_k^T G_k A_k + sum_i mu_k,i H_k,i,  A_k = dF/dz.
+// Only the dp and omega outputs have a Hessian (rows alpha are linear).
+// Gauss-Newton keeps M_k = A_k^T G_k A_k with G_k's own Gauss-Newton
+// Hessian: then the sum is sum_k S_k^T G_k S_k, positive semidefinite.
 template <bool kStepCurvature>
+void Ocp::compute_stage_models(OcpWorkspace& workspace) const {
+  for (OcpWorkspace::Step& step : workspace.steps_) {
+    step.model = step.jacobian.transpose() * step.stage_hessian * step.jacobian;
+    if constexpr (kStepCurvature) {
+      step.model += step.adjoint[kPressure] * step.hessian_dp;
+      step.model += step.adjoint[kOmegaM] * step.hessian_omega;
+    }
+  }
+}
+
+// Z_k has one 6 x 2 block per input step i <= k ([S_k-1,i; 0] for i < k,
+// [0; I] for i = k), so the sum is built from fixed-size 2 x 2 blocks.
 void Ocp::assemble_hessian(OcpWorkspace& workspace, MatrixRef hessian) const {
-  // With S_k = dx_k/dU, Z_k = dz_k/dU = [S_k-1; E_k], G_k the stage Hessian
-  // and H_k,i the Hessian of step output i, the exact Hessian is
-  //   sum_k Z_k^T M_k Z_k,  M_k = A_k^T G_k A_k + sum_i mu_k,i H_k,i,  A_k = dF/dz.
-  // Only the dp and omega outputs have a Hessian (rows alpha are linear).
-  // Gauss-Newton keeps M_k = A_k^T G_k A_k with G_k's own Gauss-Newton
-  // Hessian: then the sum is sum_k S_k^T G_k S_k, positive semidefinite.
-  // Z_k has one 6 x 2 block per input step i <= k ([S_k-1,i; 0] for i < k,
-  // [0; I] for i = k), so the sum is built from fixed-size 2 x 2 blocks.
   const int N = horizon();
   auto& S = workspace.sensitivities_;  // S[i] = d x_k / d u_i+1 (4 x 2)
   auto& W = workspace.weighted_;       // W[i] = M_k Z_k,i (6 x 2)
   hessian.setZero();
   for (int k = 1; k <= N; ++k) {
     const OcpWorkspace::Step& step = workspace.steps_[k - 1];
-    Matrix6 M = step.jacobian.transpose() * step.stage_hessian * step.jacobian;
-    if constexpr (kStepCurvature) {
-      M += step.adjoint[kPressure] * step.hessian_dp + step.adjoint[kOmegaM] * step.hessian_omega;
-    }
+    const Matrix6& M = step.model;
     for (int i = 0; i < k - 1; ++i) W[i].noalias() = M.leftCols<4>() * S[i];
     W[k - 1] = M.rightCols<2>();
     for (int j = 0; j < k; ++j) {

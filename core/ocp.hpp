@@ -47,6 +47,11 @@ class OcpWorkspace {
   explicit OcpWorkspace(int horizon);
   int horizon() const { return static_cast<int>(steps_.size()); }
 
+  // After Ocp::cost_gradient_stage_hessians: step k = 1..N's Jacobian
+  // dF/dz and the Hessian M_k of J's stage k in z = [x_k-1; u_k] (ocp.cpp).
+  const Matrix46& step_jacobian(int k) const { return steps_[k - 1].jacobian; }
+  const Matrix6& stage_model(int k) const { return steps_[k - 1].model; }
+
  private:
   friend class Ocp;
   struct Step {
@@ -55,6 +60,7 @@ class OcpWorkspace {
     State<double> stage_gradient;
     Eigen::Matrix4d stage_hessian;
     State<double> adjoint;  // dJ/dx_k
+    Matrix6 model;          // M_k
   };
   std::vector<Step> steps_;
   // Per input step: d x_k / d u_i (4 x 2), and M_k times its block of dz_k/dU.
@@ -147,6 +153,11 @@ class Ocp {
                                     OcpWorkspace& workspace) const;
   double cost_gradient_gauss_newton(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
                                     Eigen::MatrixXd& hessian) const;
+  // The Hessian in stage form, for solvers that exploit the horizon's
+  // structure: H = sum_k Z_k^T M_k Z_k with Z_k = dz_k/dU, M_k and dF/dz
+  // left in the workspace (OcpWorkspace::stage_model, step_jacobian). O(N).
+  double cost_gradient_stage_hessians(ConstVectorRef u, VectorRef gradient, HessianKind kind,
+                                      OcpWorkspace& workspace) const;
 
   // Eq. 18 along the prediction for U: sum over i = 1..N of (V_i - V_0),
   // with V_0 the stage cost at x_0 against `reference_now` = r(t).
@@ -164,8 +175,12 @@ class Ocp {
   template <bool kSecondOrder>
   double differentiate_steps(ConstVectorRef u, OcpWorkspace& workspace,
                              HessianKind stage_hessian) const;
-  // sum_k Z_k^T M_k Z_k from the last forward pass (see ocp.cpp).
+  // M_k of every stage, then the sum_k Z_k^T M_k Z_k, from the last forward
+  // pass (see ocp.cpp).
+  double differentiate_with_models(ConstVectorRef u, HessianKind kind,
+                                   OcpWorkspace& workspace) const;
   template <bool kStepCurvature>
+  void compute_stage_models(OcpWorkspace& workspace) const;
   void assemble_hessian(OcpWorkspace& workspace, MatrixRef hessian) const;
   void require_sizes(VectorRef gradient, MatrixRef hessian) const;
   // dJ/dU from the adjoints of the last forward pass.

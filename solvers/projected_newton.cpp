@@ -18,9 +18,22 @@ constexpr double kNegligibleDecrease = 1e-12;
 // A full step this short (largest change in u) leaves H for the next step.
 constexpr double kChordStep = 1e-3;
 
+// One stage of the Hessian's stage form, and its Riccati factors.
+struct Stage {
+  Matrix46 jacobian;              // dF/dz
+  Matrix6 model;                  // M_k
+  Eigen::Matrix<double, 6, 1> w;  // M_k z_k, in multiply()
+  Eigen::Matrix2d Quu_inverse;    // of Q_FF, zero rows and columns for held inputs
+  Eigen::Matrix<double, 4, 2> Qxu;
+  Eigen::Matrix<double, 2, 4> K;  // du = K dx + k
+  Eigen::Vector2d k;
+};
+
 // The iteration, on vectors and matrices of at most kMax entries per side:
 // fixed-capacity storage for small horizons (no heap at all), dynamic storage
-// allocated once before the loop otherwise.
+// allocated once before the loop otherwise. The quadratic model is the dense
+// Hessian, or its stage form with a Riccati recursion for the face's step
+// (`structured`: no 2N x 2N matrix is formed or stored).
 template <int kMax>
 class Iteration {
  public:
@@ -30,8 +43,9 @@ class Iteration {
 
   // Storage for OCPs of this horizon, kept by the solver from one solve to
   // the next (the closed loop solves the same size again and again).
-  Iteration(int horizon, const ProjectedNewtonOptions& options)
+  Iteration(int horizon, bool structured, const ProjectedNewtonOptions& options)
       : options_(options),
+        structured_(structured),
         n_(2 * horizon),
         workspace_(horizon),
         u_(n_),
@@ -41,12 +55,15 @@ class Iteration {
         trial_(n_),
         free_(n_),
         held_(n_),
-        factor_(n_, n_),
+        factor_(structured ? 0 : n_, structured ? 0 : n_),
         rhs_(n_),
         inverse_pivot_(n_),
-        H_(n_, n_) {}
+        H_(structured ? 0 : n_, structured ? 0 : n_),
+        stages_(structured ? horizon : 0),
+        full_(n_) {}
 
   int horizon() const { return workspace_.horizon(); }
+  bool structured() const { return structured_; }
 
   void run(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
     ocp_ = &ocp;
@@ -86,7 +103,7 @@ class Iteration {
         result.status = SolveStatus::kConverged;
         break;
       }
-      if (!std::isfinite(J) || !g_.allFinite() || !H_.allFinite()) {
+      if (!std::isfinite(J) || !g_.allFinite() || !model_is_finite()) {
         result.status = SolveStatus::kNumericalError;
         result.message = "non-finite cost or derivatives";
         break;
@@ -108,8 +125,8 @@ class Iteration {
         held_[i] = at_lower || at_upper;
       }
       const bool regularised = newton_direction(result) > 0.0;
-      // The decrease the exact quadratic model predicts for the full step.
-      Hd_.noalias() = H_ * d_;
+      // The decrease the quadratic model predicts for the full step.
+      multiply(d_, Hd_);
       const double predicted = -g_.dot(d_) - 0.5 * d_.dot(Hd_);
       const bool model_says_optimal =
           !regularised && predicted <= kNegligibleDecrease * std::abs(J);
@@ -160,8 +177,10 @@ class Iteration {
         hessian_at_u = true;
         continue;
       }
-      if (!accepted) {  // the Newton direction found nothing: the check decides
-        J = evaluate(u_, true, result);  // g and H were overwritten at the first trial point
+      if (!accepted) {
+        // The Newton direction found nothing: the check decides, with g and
+        // H at u again (the first trial point overwrote them).
+        J = evaluate(u_, true, result);
         hessian_at_u = true;
         if (stop_if_verified()) break;
         continue;
@@ -189,15 +208,57 @@ class Iteration {
   }
 
  private:
-  // J and g at `at`, with H when asked for.
+  // J and g at `at`, with the Hessian (dense, or its stage form) when asked for.
   double evaluate(const Vector& at, bool with_hessian, SolveResult& result) {
     ++result.cost_evaluations;
     ++result.gradient_evaluations;
     if (!with_hessian) return ocp_->cost_gradient(at, g_, workspace_);
     ++result.hessian_evaluations;
+    if (structured_) {
+      const double J = ocp_->cost_gradient_stage_hessians(at, g_, options_.hessian, workspace_);
+      for (int k = 1; k <= horizon(); ++k) {  // kept: a chord step's evaluation overwrites them
+        stages_[k - 1].jacobian = workspace_.step_jacobian(k);
+        stages_[k - 1].model = workspace_.stage_model(k);
+      }
+      return J;
+    }
     return options_.hessian == HessianKind::kExact
                ? ocp_->cost_gradient_hessian(at, g_, H_, workspace_)
                : ocp_->cost_gradient_gauss_newton(at, g_, H_, workspace_);
+  }
+
+  bool model_is_finite() const {
+    if (!structured_) return H_.allFinite();
+    for (const Stage& stage : stages_) {
+      if (!stage.model.allFinite() || !stage.jacobian.allFinite()) return false;
+    }
+    return true;
+  }
+
+  // out = H v; in stage form a forward sweep of z_k = Z_k v and w_k = M_k z_k,
+  // then an adjoint sweep of sum_k Z_k^T w_k.
+  void multiply(const Vector& v, Vector& out) {
+    if (!structured_) {
+      out.noalias() = H_ * v;
+      return;
+    }
+    const int N = horizon();
+    State<double> dx = State<double>::Zero();
+    Eigen::Matrix<double, 6, 1> z;
+    for (int k = 0; k < N; ++k) {
+      Stage& stage = stages_[k];
+      z << dx, v[k], v[N + k];
+      stage.w.noalias() = stage.model * z;
+      dx.noalias() = stage.jacobian * z;
+    }
+    State<double> mu = State<double>::Zero();  // d (sum_j>k w_j . z_j) / d dx_k
+    for (int k = N - 1; k >= 0; --k) {
+      const Stage& stage = stages_[k];
+      const Eigen::Vector2d r = stage.w.tail<2>() + stage.jacobian.rightCols<2>().transpose() * mu;
+      out[k] = r[0];
+      out[N + k] = r[1];
+      mu = stage.w.head<4>() + stage.jacobian.leftCols<4>().transpose() * mu;
+    }
   }
 
   // The step d minimising the quadratic model m(d) = g.d + d.(H + tau I)d / 2
@@ -233,7 +294,7 @@ class Iteration {
           break;  // a released face on which H + tau I is not convex: keep d
         }
         // Newton step on the face, towards its minimiser d_F + p_F.
-        Hd_.noalias() = H_ * d_;
+        multiply(d_, Hd_);
         for (int a = 0; a < free_count; ++a) {
           const int i = free_[a];
           rhs_[a] = -g_[i] - Hd_[i] - tau * d_[i];
@@ -257,7 +318,7 @@ class Iteration {
           continue;
         }
       }
-      Hd_.noalias() = H_ * d_;
+      multiply(d_, Hd_);
       const int release = wrong_sign_multiplier(tau);
       if (release < 0) break;
       held_[release] = 0;
@@ -282,11 +343,27 @@ class Iteration {
     return release;
   }
 
+  double regularise(int free_count) {
+    return structured_ ? riccati_regularise() : dense_regularise(free_count);
+  }
+  // -1 on success, else where the factorisation failed.
+  int factorise(int free_count, double tau) {
+    return structured_ ? riccati_factorise(tau) : dense_factorise(free_count, tau);
+  }
+  // rhs <- (H_FF + tau I)^-1 rhs on the first free_count entries (free order).
+  void solve_factorised(int free_count) {
+    if (structured_) {
+      riccati_solve(free_count);
+    } else {
+      dense_solve(free_count);
+    }
+  }
+
   // The smallest tau of the safeguard's sequence for which H_FF + tau I has a
   // Cholesky factor (Nocedal and Wright, Alg. 3.3: 0 or beta - the least
   // diagonal entry, then times 4, here also at least the shift a failed
   // factorisation proves necessary); leaves that factor in factor_.
-  double regularise(int free_count) {
+  double dense_regularise(int free_count) {
     double min_diagonal = std::numeric_limits<double>::infinity(), max_diagonal = 0.0;
     for (int a = 0; a < free_count; ++a) {
       const double h = H_(free_[a], free_[a]);
@@ -297,7 +374,7 @@ class Iteration {
     // 1e-3 of its largest entry would flatten the weakly curved directions.
     const double beta = std::max(1e-8 * max_diagonal, 1e-12);
     double tau = min_diagonal > 0.0 ? 0.0 : beta - min_diagonal;
-    for (int failed; (failed = factorise(free_count, tau)) >= 0;) {
+    for (int failed; (failed = dense_factorise(free_count, tau)) >= 0;) {
       tau = std::max({4.0 * tau, beta, tau + necessary_shift(failed)});
     }
     return tau;
@@ -307,7 +384,7 @@ class Iteration {
   // the column where it fails (-1 on success: the matrix is positive
   // definite). Written out, column by column with independent updates: at
   // these sizes a general library call costs more than the arithmetic.
-  int factorise(int free_count, double tau) {
+  int dense_factorise(int free_count, double tau) {
     for (int b = 0; b < free_count; ++b) {
       for (int a = b; a < free_count; ++a) factor_(a, b) = H_(free_[a], free_[b]);
       factor_(b, b) += tau;
@@ -342,7 +419,7 @@ class Iteration {
   }
 
   // rhs <- (L L^T)^-1 rhs on the first free_count entries.
-  void solve_factorised(int free_count) {
+  void dense_solve(int free_count) {
     for (int i = 0; i < free_count; ++i) {
       double sum = rhs_[i];
       for (int k = 0; k < i; ++k) sum -= factor_(i, k) * rhs_[k];
@@ -355,8 +432,93 @@ class Iteration {
     }
   }
 
+  // The Riccati recursion on the face: H_FF + tau I is positive definite
+  // exactly when every stage's Q_FF is (the recursion is a block LDL^T of
+  // the reduced Hessian, stage by stage from the last). Held inputs are
+  // fixed; each stage keeps its feedback K and what the linear sweep needs.
+  // Returns -1, or the stage whose Q_FF is not positive definite.
+  int riccati_factorise(double tau) {
+    const int N = horizon();
+    Eigen::Matrix4d P = Eigen::Matrix4d::Zero();  // V_k(dx) = dx.P dx / 2 + ...
+    largest_pivot_ = 0.0;
+    for (int k = N - 1; k >= 0; --k) {
+      Stage& stage = stages_[k];
+      Matrix6 Q = stage.model;
+      Q.noalias() += stage.jacobian.transpose() * P * stage.jacobian;
+      Eigen::Matrix2d Quu = Q.bottomRightCorner<2, 2>();
+      largest_pivot_ = std::max({largest_pivot_, std::abs(Quu(0, 0)), std::abs(Quu(1, 1))});
+      const bool free[2] = {held_[k] == 0, held_[N + k] == 0};
+      for (int a = 0; a < 2; ++a) {
+        if (free[a]) {
+          Quu(a, a) += tau;
+        } else {  // a held input: an identity row and column, zeroed in the inverse
+          Quu.row(a).setZero();
+          Quu.col(a).setZero();
+          Quu(a, a) = 1.0;
+        }
+      }
+      const double det = Quu(0, 0) * Quu(1, 1) - Quu(0, 1) * Quu(1, 0);
+      if (!(Quu(0, 0) > 0.0 && Quu(1, 1) > 0.0 && det > 0.0)) return k;
+      stage.Quu_inverse << Quu(1, 1), -Quu(0, 1), -Quu(1, 0), Quu(0, 0);
+      stage.Quu_inverse /= det;
+      for (int a = 0; a < 2; ++a) {
+        if (!free[a]) {
+          stage.Quu_inverse.row(a).setZero();
+          stage.Quu_inverse.col(a).setZero();
+        }
+      }
+      stage.Qxu = Q.topRightCorner<4, 2>();
+      stage.K.noalias() = -stage.Quu_inverse * Q.bottomLeftCorner<2, 4>();
+      P = Q.topLeftCorner<4, 4>();
+      P.noalias() += stage.Qxu * stage.K;
+      P = 0.5 * (P + P.transpose()).eval();
+    }
+    return -1;
+  }
+
+  // The safeguard's sequence for the stage form: 0, then from 1e-8 of the
+  // largest pivot seen, times 4 until every stage's Q_FF is positive definite.
+  double riccati_regularise() {
+    double tau = 0.0;
+    while (riccati_factorise(tau) >= 0) {
+      tau = std::max(4.0 * tau, std::max(1e-8 * largest_pivot_, 1e-12));
+    }
+    return tau;
+  }
+
+  // (H_FF + tau I) p = rhs as the LQ problem min p.H p / 2 - rhs.p with the
+  // held inputs at 0: a backward sweep of the linear terms, then a forward
+  // sweep of the dynamics with the feedback.
+  void riccati_solve(int free_count) {
+    const int N = horizon();
+    full_.setZero();
+    for (int a = 0; a < free_count; ++a) full_[free_[a]] = rhs_[a];
+    State<double> p = State<double>::Zero();
+    for (int k = N - 1; k >= 0; --k) {
+      Stage& stage = stages_[k];
+      Eigen::Matrix<double, 6, 1> q = stage.jacobian.transpose() * p;
+      q[4] -= full_[k];
+      q[5] -= full_[N + k];
+      stage.k.noalias() = -stage.Quu_inverse * q.tail<2>();
+      p = q.head<4>();
+      p.noalias() += stage.Qxu * stage.k;
+    }
+    State<double> dx = State<double>::Zero();
+    Eigen::Matrix<double, 6, 1> z;
+    for (int k = 0; k < N; ++k) {
+      const Stage& stage = stages_[k];
+      const Eigen::Vector2d du = stage.K * dx + stage.k;
+      full_[k] = du[0];
+      full_[N + k] = du[1];
+      z << dx, du;
+      dx.noalias() = stage.jacobian * z;
+    }
+    for (int a = 0; a < free_count; ++a) rhs_[a] = full_[free_[a]];
+  }
+
   const Ocp* ocp_ = nullptr;
   const ProjectedNewtonOptions& options_;
+  bool structured_;
   int n_;
   OcpWorkspace workspace_;
   Vector u_, g_, d_, Hd_, trial_;
@@ -365,6 +527,9 @@ class Iteration {
   Matrix factor_;
   Vector rhs_, inverse_pivot_;
   Matrix H_;
+  std::vector<Stage> stages_;
+  Vector full_;  // a vector over all 2N inputs, for the Riccati sweeps
+  double largest_pivot_ = 0.0;
 };
 
 // Fixed capacity up to N = 10 (20 variables), the horizons of interest.
@@ -399,17 +564,22 @@ ProjectedNewton::ProjectedNewton(const ProjectedNewtonOptions& options)
 ProjectedNewton::~ProjectedNewton() = default;
 
 template <typename Iteration>
-Iteration& storage_for(std::unique_ptr<Iteration>& slot, int horizon,
+Iteration& storage_for(std::unique_ptr<Iteration>& slot, int horizon, bool structured,
                        const ProjectedNewtonOptions& options) {
-  if (!slot || slot->horizon() != horizon) slot = std::make_unique<Iteration>(horizon, options);
+  if (!slot || slot->horizon() != horizon || slot->structured() != structured) {
+    slot = std::make_unique<Iteration>(horizon, structured, options);
+  }
   return *slot;
 }
 
 void ProjectedNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
-  if (ocp.num_variables() <= kFixedCapacity) {
-    storage_for(storage_->small, ocp.horizon(), options_).run(ocp, request, result);
+  const bool small = ocp.num_variables() <= kFixedCapacity;
+  const bool structured =
+      options_.step == NewtonStep::kRiccati || (options_.step == NewtonStep::kAuto && !small);
+  if (small) {
+    storage_for(storage_->small, ocp.horizon(), structured, options_).run(ocp, request, result);
   } else {
-    storage_for(storage_->large, ocp.horizon(), options_).run(ocp, request, result);
+    storage_for(storage_->large, ocp.horizon(), structured, options_).run(ocp, request, result);
   }
   if (result.message.empty()) {
     result.message = std::string(to_string(result.status)) + " after " +

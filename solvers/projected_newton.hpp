@@ -1,7 +1,9 @@
 // Beyond the paper: a projected Newton method for the box-constrained OCP
 // (Bertsekas, "Projected Newton methods for optimization problems with simple
 // constraints", SIAM J. Control Optim. 20(2), 1982). At N = 5 the full 2N x 2N
-// Hessian that the paper avoided is a 10 x 10 matrix, cheap to factorise.
+// Hessian that the paper avoided is a 10 x 10 matrix, cheap to factorise;
+// on long horizons the step on each face is a Riccati recursion over the
+// Hessian's stage form instead (as HPIPM does for SQP), O(N) per face.
 //
 // Each iteration: the epsilon-active set (variables within eps of a bound with
 // the gradient pushing outward) as the first guess of the face, the Newton
@@ -25,6 +27,16 @@ namespace hst {
 
 class ProjectedNewton;
 
+// How the Newton step on a face is solved: a Cholesky factorisation of the
+// dense 2N x 2N reduced Hessian (O(N^3)), or a Riccati recursion over the
+// stages of the Hessian's stage form (O(N), core/ocp.hpp). `auto`: dense up
+// to N = 10, Riccati beyond.
+enum class NewtonStep { kAuto, kDense, kRiccati };
+
+inline constexpr EnumNames<NewtonStep, 3> kNewtonStepNames{{{NewtonStep::kAuto, "auto"},
+                                                            {NewtonStep::kDense, "dense"},
+                                                            {NewtonStep::kRiccati, "riccati"}}};
+
 struct ProjectedNewtonOptions {
   using Solver = ProjectedNewton;
 
@@ -34,6 +46,7 @@ struct ProjectedNewtonOptions {
   double backtracking = 0.5;                        // step shrink factor in (0, 1)
   double active_set_epsilon = 1e-4;                 // Bertsekas' epsilon (upper limit)
   HessianKind hessian = HessianKind::kGaussNewton;  // faster, verified as often (README)
+  NewtonStep step = NewtonStep::kAuto;
   InitialGuess initial_guess = InitialGuess::kWarmStart;
 
   template <typename Visitor>
@@ -44,6 +57,7 @@ struct ProjectedNewtonOptions {
     v.field("backtracking", backtracking);
     v.field("active_set_epsilon", active_set_epsilon);
     v.field("hessian", hessian, kHessianKindNames);
+    v.field("step", step, kNewtonStepNames);
     v.field("initial_guess", initial_guess, kInitialGuessNames);
   }
   // Throws ConfigError naming the field.

@@ -31,7 +31,8 @@ TEST(ProjectedNewton, AllocatesNothingPerIteration) {
   std::mt19937 rng(4);
   const Ocp ocp(testing_support::operating_point_definition(rng, Objective::kVelocity,
                                                             Discretisation::kHeun, 5));
-  for (const char* options : {"{hessian: exact}", "{hessian: gauss_newton}"}) {
+  for (const char* options : {"{hessian: exact}", "{hessian: gauss_newton}", "{step: riccati}",
+                              "{step: riccati, hessian: exact}"}) {
     const auto solver = make_solver("projected_newton", YAML::Load(options));
     // The first solve of a horizon sets up the storage; stopped one short of
     // convergence, no solve reaches the framework's (allocating) check.

@@ -67,6 +67,7 @@ TEST(ProjectedNewtonOptions, AreValidated) {
   expect_error("projected_newton", "{backtracking: 1}", "must lie in (0, 1)");
   expect_error("projected_newton", "{initial_guess: previous}", "expected zeros or warm_start");
   expect_error("projected_newton", "{hessian: bfgs}", "expected exact or gauss_newton");
+  expect_error("projected_newton", "{step: sparse}", "expected auto, dense or riccati");
 }
 
 TEST(CeresOptions, AreValidated) {
@@ -167,6 +168,7 @@ const BudgetCase kBudgetCases[] = {
     {"nlopt_slsqp", "nlopt", "{algorithm: LD_SLSQP}"},
     {"nlopt_bobyqa", "nlopt", "{algorithm: LN_BOBYQA}"},
     {"projected_newton_exact", "projected_newton", "{hessian: exact}"},
+    {"projected_newton_riccati", "projected_newton", "{step: riccati}"},
     {"ceres_levenberg_marquardt", "ceres", "{}"},
     {"ceres_dogleg", "ceres", "{trust_region_strategy: dogleg}"}};
 
@@ -243,12 +245,14 @@ TEST(ProjectedNewton, ModifiedCholeskyHandlesNegativeCurvature) {
   d.exogenous.omega_P = 73.3;
   d.cost.weights = {.w1 = 0.0, .w2 = 0.0, .w3 = 1e3, .w4 = -1e4, .p = 0.6};
   const Ocp ocp(d);
-  const SolveResult result = ProjectedNewton({.hessian = HessianKind::kExact})
-                                 .solve(ocp, Eigen::VectorXd::Constant(10, 0.5));
-  EXPECT_TRUE(is_success(result.status)) << result.message;
-  EXPECT_GT(result.safeguarded_steps, 0);
-  EXPECT_EQ(result.max_bound_violation, 0.0);
-  EXPECT_TRUE(result.u.tail(5).isApprox(Eigen::VectorXd::Constant(5, -1.0)));
+  for (const NewtonStep step : {NewtonStep::kDense, NewtonStep::kRiccati}) {
+    const SolveResult result = ProjectedNewton({.hessian = HessianKind::kExact, .step = step})
+                                   .solve(ocp, Eigen::VectorXd::Constant(10, 0.5));
+    EXPECT_TRUE(is_success(result.status)) << result.message;
+    EXPECT_GT(result.safeguarded_steps, 0);
+    EXPECT_EQ(result.max_bound_violation, 0.0);
+    EXPECT_TRUE(result.u.tail(5).isApprox(Eigen::VectorXd::Constant(5, -1.0)));
+  }
 }
 
 }  // namespace

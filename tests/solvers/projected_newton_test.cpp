@@ -1,9 +1,11 @@
 // projected_newton on harvested closed-loop steps, warm-started as the loop
 // gave them, where it once ran into its 500-iteration limit. Each must now
 // converge within a few iterations, at a cost no worse than Ipopt's at tol
-// 1e-12, inside the bounds.
+// 1e-12, inside the bounds. And its two ways of solving the Newton step
+// (dense Cholesky, Riccati recursion) on horizons beyond the test set's.
 #include <gtest/gtest.h>
 
+#include "../core/random_instances.hpp"
 #include "config/instance_file.hpp"
 #include "config/solver_options_file.hpp"
 
@@ -38,6 +40,31 @@ TEST(ProjectedNewton, StopsWhereJNoLongerDecreasesNearABound) {
 // the Newton step was solved over the box (the face's active-set loop).
 TEST(ProjectedNewton, TakesNewtonStepsOnTheFaceNextToBounds) {
   expect_fast_and_optimal("bound_crawl_torque_step.json", 30);
+}
+
+// The Riccati step solves the same face problems as the dense one, so both
+// converge to the same point; at N = 20 and 40, for both Hessians and
+// objectives, from zeros (many bounds to find).
+TEST(ProjectedNewton, RiccatiAndDenseStepsAgreeOnLongHorizons) {
+  std::mt19937 rng(2026);
+  for (const int N : {20, 40}) {
+    for (const Objective objective : {Objective::kVelocity, Objective::kTorque}) {
+      const Ocp ocp(
+          testing_support::operating_point_definition(rng, objective, Discretisation::kHeun, N));
+      for (const char* hessian : {"gauss_newton", "exact"}) {
+        const std::string options = std::string("{hessian: ") + hessian + ", step: ";
+        const SolveResult dense =
+            make_solver("projected_newton", YAML::Load(options + "dense}"))->solve(ocp);
+        const SolveResult riccati =
+            make_solver("projected_newton", YAML::Load(options + "riccati}"))->solve(ocp);
+        const std::string what = "N = " + std::to_string(N) + " " + hessian;
+        EXPECT_EQ(dense.status, SolveStatus::kConverged) << what << ": " << dense.message;
+        EXPECT_EQ(riccati.status, SolveStatus::kConverged) << what << ": " << riccati.message;
+        EXPECT_NEAR(riccati.cost, dense.cost, 1e-10 * dense.cost) << what;
+        EXPECT_LE((riccati.u - dense.u).cwiseAbs().maxCoeff(), 1e-5) << what;
+      }
+    }
+  }
 }
 
 }  // namespace

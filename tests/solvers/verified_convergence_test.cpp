@@ -126,6 +126,8 @@ const SolverCase kCases[] = {
      "{sweeps: 200, initial_guess: warm_start, step_tolerance: 1e-12}"},
     {"projected_newton", "projected_newton", "{}"},
     {"projected_newton_exact", "projected_newton", "{hessian: exact}"},
+    {"projected_newton_riccati", "projected_newton", "{step: riccati}"},
+    {"projected_newton_riccati_exact", "projected_newton", "{step: riccati, hessian: exact}"},
     {"ipopt", "ipopt", "{}"},
     {"ceres_levenberg_marquardt", "ceres", "{}"},
     {"ceres_dogleg", "ceres", "{trust_region_strategy: dogleg}"},
@@ -169,7 +171,8 @@ TEST(VerifiedConvergence, CoversEveryRegisteredSolver) {
 // projected_newton, the method the paper's problem was measured with, must
 // verify on every one of them, with either Hessian.
 TEST(VerifiedConvergence, ProjectedNewtonVerifiesOnEveryHostileInstance) {
-  for (const char* options : {"{hessian: gauss_newton}", "{hessian: exact}"}) {
+  for (const char* options : {"{hessian: gauss_newton}", "{hessian: exact}", "{step: riccati}",
+                              "{step: riccati, hessian: exact}"}) {
     const auto solver = make_solver("projected_newton", YAML::Load(options));
     for (const Instance& instance : instances()) {
       const SolveResult r = solver->solve(*instance.ocp, instance.warm);
