@@ -139,17 +139,20 @@ void Ocp::gradient_from_adjoints(const OcpWorkspace& workspace, VectorRef gradie
 
 double Ocp::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
                                   OcpWorkspace& workspace) const {
-  require_sizes(gradient, hessian);
-  const double J = differentiate_with_models(u, HessianKind::kExact, workspace);
-  assemble_hessian(workspace, hessian);
-  gradient_from_adjoints(workspace, gradient);
-  return J;
+  return dense_derivatives(u, gradient, hessian, HessianKind::kExact, workspace);
 }
 
 double Ocp::cost_gradient_gauss_newton(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
                                        OcpWorkspace& workspace) const {
-  require_sizes(gradient, hessian);
-  const double J = differentiate_with_models(u, HessianKind::kGaussNewton, workspace);
+  return dense_derivatives(u, gradient, hessian, HessianKind::kGaussNewton, workspace);
+}
+
+double Ocp::dense_derivatives(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
+                              HessianKind kind, OcpWorkspace& workspace) const {
+  require_size(gradient.size(), 2 * horizon(), "gradient");
+  require_size(hessian.rows(), 2 * horizon(), "hessian rows");
+  require_size(hessian.cols(), 2 * horizon(), "hessian columns");
+  const double J = differentiate_with_models(u, kind, workspace);
   assemble_hessian(workspace, hessian);
   gradient_from_adjoints(workspace, gradient);
   return J;
@@ -181,12 +184,6 @@ double Ocp::differentiate_with_models(ConstVectorRef u, HessianKind kind,
 bool Ocp::is_sum_of_squares() const {
   const CostWeights& w = definition_.cost.weights;
   return w.w1 >= 0.0 && w.w2 >= 0.0 && w.w3 >= 0.0 && w.w4 >= 0.0;
-}
-
-void Ocp::require_sizes(VectorRef gradient, MatrixRef hessian) const {
-  require_size(gradient.size(), 2 * horizon(), "gradient");
-  require_size(hessian.rows(), 2 * horizon(), "hessian rows");
-  require_size(hessian.cols(), 2 * horizon(), "hessian columns");
 }
 
 // With S_k = dx_k/dU, Z_k = dz_k/dU = [S_k-1; E_k], G_k the stage Hessian

@@ -182,7 +182,8 @@ class Ocp {
   template <bool kStepCurvature>
   void compute_stage_models(OcpWorkspace& workspace) const;
   void assemble_hessian(OcpWorkspace& workspace, MatrixRef hessian) const;
-  void require_sizes(VectorRef gradient, MatrixRef hessian) const;
+  double dense_derivatives(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
+                           HessianKind kind, OcpWorkspace& workspace) const;
   // dJ/dU from the adjoints of the last forward pass.
   void gradient_from_adjoints(const OcpWorkspace& workspace, VectorRef gradient) const;
 
