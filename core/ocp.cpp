@@ -50,24 +50,14 @@ Ocp::Ocp(OcpDefinition definition)
 }
 
 std::vector<State<double>> Ocp::predict(ConstVectorRef u) const {
-  const int N = horizon();
-  std::vector<State<double>> x(N);
-  Point<double> current = point(definition_.x0);
-  for (int k = 1; k <= N; ++k) {
-    current = step(current, u[k - 1], u[N + k - 1]);
-    x[k - 1] = current.x;
-  }
+  std::vector<State<double>> x(horizon());
+  along_prediction(u.data(), [&](const Point<double>& at, int k) { x[k - 1] = at.x; });
   return x;
 }
 
 HST_FLATTEN double Ocp::cost(ConstVectorRef u) const {
-  const int N = horizon();
   double J = 0.0;
-  Point<double> x = point(definition_.x0);
-  for (int k = 1; k <= N; ++k) {
-    x = step(x, u[k - 1], u[N + k - 1]);
-    J += stage_cost(x, k);
-  }
+  along_prediction(u.data(), [&](const Point<double>& x, int k) { J += stage_cost(x, k); });
   return J;
 }
 
@@ -265,13 +255,8 @@ double Ocp::stability_criterion(ConstVectorRef u, double reference_now) const {
   const Point<double> x0 = point(definition_.x0);
   const double V_0 = hst::stage_cost(definition_.cost, coefficients_, definition_.exogenous, x0.x,
                                      x0.d, reference_now);
-  const int N = horizon();
   double S = 0.0;
-  Point<double> x = x0;
-  for (int k = 1; k <= N; ++k) {
-    x = step(x, u[k - 1], u[N + k - 1]);
-    S += stage_cost(x, k) - V_0;
-  }
+  along_prediction(u.data(), [&](const Point<double>& x, int k) { S += stage_cost(x, k) - V_0; });
   return S;
 }
 

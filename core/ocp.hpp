@@ -118,16 +118,24 @@ class Ocp {
     return hst::stage_residuals(definition_.cost, coefficients_, definition_.exogenous, at.x, at.d,
                                 definition_.reference[k - 1]);
   }
-  // rho(U): the 4N stage residuals with J = |rho|^2, rho[4 (k - 1) + i] the
-  // error i of stage k (cost.hpp). Any scalar: Ceres differentiates it.
-  template <typename Scalar>
-  void residuals(const Scalar* u, Scalar* rho) const {
+  // The prediction for the 2N inputs at `u`, in any scalar: at_stage(x_k, k)
+  // for k = 1 .. N, each state computed once (J, rho, eq. 18 and x_1..N).
+  template <typename Scalar, typename AtStage>
+  void along_prediction(const Scalar* u, AtStage&& at_stage) const {
     const int N = horizon();
     Point<Scalar> x = point(State<Scalar>(definition_.x0.template cast<Scalar>()));
     for (int k = 1; k <= N; ++k) {
       x = step(x, Input<Scalar>(u[k - 1], u[N + k - 1]));
-      Eigen::Map<Eigen::Matrix<Scalar, 4, 1>>(rho + 4 * (k - 1)) = stage_residuals(x, k);
+      at_stage(x, k);
     }
+  }
+  // rho(U): the 4N stage residuals with J = |rho|^2, rho[4 (k - 1) + i] the
+  // error i of stage k (cost.hpp). Any scalar: Ceres differentiates it.
+  template <typename Scalar>
+  void residuals(const Scalar* u, Scalar* rho) const {
+    along_prediction(u, [&](const Point<Scalar>& x, int k) {
+      Eigen::Map<Eigen::Matrix<Scalar, 4, 1>>(rho + 4 * (k - 1)) = stage_residuals(x, k);
+    });
   }
 
   // x_1 .. x_N for the inputs U.

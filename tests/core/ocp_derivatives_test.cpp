@@ -87,14 +87,9 @@ template <int n>
 double autodiff_cost_gradient_hessian(const Ocp& ocp, const Eigen::VectorXd& u,
                                       Eigen::VectorXd& gradient, Eigen::MatrixXd& hessian) {
   using Scalar = Dual2<n>;
-  const int N = ocp.horizon();
   const Eigen::Matrix<Scalar, n, 1> U = seed_second_order<n>(Eigen::Matrix<double, n, 1>(u));
-  auto x = ocp.point(State<Scalar>(ocp.definition().x0.cast<Scalar>()));
   Scalar J(0.0);
-  for (int k = 1; k <= N; ++k) {
-    x = ocp.step(x, Input<Scalar>(U[k - 1], U[N + k - 1]));
-    J += ocp.stage_cost(x, k);
-  }
+  ocp.along_prediction(U.data(), [&](const auto& x, int k) { J += ocp.stage_cost(x, k); });
   gradient = gradient_of<n>(J);
   hessian = hessian_of<n>(J);
   return J.value().value();
