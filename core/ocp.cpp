@@ -237,18 +237,20 @@ double Ocp::cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) c
 
 double Ocp::cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
                                   Eigen::MatrixXd& hessian) const {
-  OcpWorkspace workspace(horizon());
-  gradient.resize(2 * horizon());
-  hessian.resize(2 * horizon(), 2 * horizon());
-  return cost_gradient_hessian(u, gradient, hessian, workspace);
+  return allocating_dense_derivatives(u, gradient, hessian, HessianKind::kExact);
 }
 
 double Ocp::cost_gradient_gauss_newton(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
                                        Eigen::MatrixXd& hessian) const {
+  return allocating_dense_derivatives(u, gradient, hessian, HessianKind::kGaussNewton);
+}
+
+double Ocp::allocating_dense_derivatives(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
+                                         Eigen::MatrixXd& hessian, HessianKind kind) const {
   OcpWorkspace workspace(horizon());
   gradient.resize(2 * horizon());
   hessian.resize(2 * horizon(), 2 * horizon());
-  return cost_gradient_gauss_newton(u, gradient, hessian, workspace);
+  return dense_derivatives(u, gradient, hessian, kind, workspace);
 }
 
 double Ocp::stability_criterion(ConstVectorRef u, double reference_now) const {

@@ -192,6 +192,8 @@ class Ocp {
   void assemble_hessian(OcpWorkspace& workspace, MatrixRef hessian) const;
   double dense_derivatives(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
                            HessianKind kind, OcpWorkspace& workspace) const;
+  double allocating_dense_derivatives(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
+                                      Eigen::MatrixXd& hessian, HessianKind kind) const;
   // dJ/dU from the adjoints of the last forward pass.
   void gradient_from_adjoints(const OcpWorkspace& workspace, VectorRef gradient) const;
 
