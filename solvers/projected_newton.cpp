@@ -27,6 +27,7 @@ struct Stage {
   Eigen::Matrix<double, 4, 2> Qxu;
   Eigen::Matrix<double, 2, 4> K;  // du = K dx + k
   Eigen::Vector2d k;
+  Eigen::Matrix4d P;  // the cost-to-go's Hessian from this stage on
 };
 
 // The iteration, on vectors and matrices of at most kMax entries per side:
@@ -55,6 +56,7 @@ class Iteration {
         trial_(n_),
         free_(n_),
         held_(n_),
+        factorised_held_(n_),
         factor_(structured ? 0 : n_, structured ? 0 : n_),
         rhs_(n_),
         inverse_pivot_(n_),
@@ -126,7 +128,6 @@ class Iteration {
       }
       const bool regularised = newton_direction(result) > 0.0;
       // The decrease the quadratic model predicts for the full step.
-      multiply(d_, Hd_);
       const double predicted = -g_.dot(d_) - 0.5 * d_.dot(Hd_);
       const bool model_says_optimal =
           !regularised && predicted <= kNegligibleDecrease * std::abs(J);
@@ -216,6 +217,7 @@ class Iteration {
     ++result.hessian_evaluations;
     if (structured_) {
       const double J = ocp_->cost_gradient_stage_hessians(at, g_, options_.hessian, workspace_);
+      factorised_tau_ = -1.0;                 // a new stage form
       for (int k = 1; k <= horizon(); ++k) {  // kept: a chord step's evaluation overwrites them
         stages_[k - 1].jacobian = workspace_.step_jacobian(k);
         stages_[k - 1].model = workspace_.stage_model(k);
@@ -273,13 +275,15 @@ class Iteration {
   // every iteration while the others move as if it were free, and the method
   // crawls (250 iterations at the p99 of closed-loop torque steps, 6 of 2400
   // at the 500 limit; now 15 and none). tau is chosen on the first face
-  // (regularise) and kept, so that every face has the same model. Returns tau.
+  // (regularise) and kept, so that every face has the same model. Returns
+  // tau, with Hd_ = H d.
   double newton_direction(SolveResult& result) {
     const Eigen::VectorXd& lower = ocp_->lower_bounds();
     const Eigen::VectorXd& upper = ocp_->upper_bounds();
     for (int i = 0; i < n_; ++i) {
       d_[i] = held_[i] ? (g_[i] > 0.0 ? lower[i] : upper[i]) - u_[i] : 0.0;
     }
+    Hd_is_current_ = false;
     double tau = -1.0;  // not chosen yet
     for (int change = 0; change <= 2 * n_; ++change) {
       int free_count = 0;
@@ -294,7 +298,7 @@ class Iteration {
           break;  // a released face on which H + tau I is not convex: keep d
         }
         // Newton step on the face, towards its minimiser d_F + p_F.
-        multiply(d_, Hd_);
+        update_Hd();
         for (int a = 0; a < free_count; ++a) {
           const int i = free_[a];
           rhs_[a] = -g_[i] - Hd_[i] - tau * d_[i];
@@ -303,27 +307,57 @@ class Iteration {
         double beta = 1.0;
         int blocking = -1;
         for (int a = 0; a < free_count; ++a) {
-          const int i = free_[a];
-          const double room = rhs_[a] < 0.0 ? lower[i] - u_[i] - d_[i] : upper[i] - u_[i] - d_[i];
+          const double room = room_along_step(a);
           if (rhs_[a] != 0.0 && room / rhs_[a] < beta) {
             beta = std::max(room / rhs_[a], 0.0);
             blocking = a;
           }
         }
+        if (blocking >= 0 && beta == 0.0) {
+          // Free variables at a bound that the step would carry outward: all
+          // are held at once, as d stays where it is (one factorisation for
+          // all, not one each: 13 a warm iteration at N = 40).
+          for (int a = 0; a < free_count; ++a) {
+            if (rhs_[a] != 0.0 && room_along_step(a) / rhs_[a] <= 0.0) hold(a);
+          }
+          continue;
+        }
         for (int a = 0; a < free_count; ++a) d_[free_[a]] += beta * rhs_[a];
+        Hd_is_current_ = false;
         if (blocking >= 0) {
-          const int i = free_[blocking];
-          d_[i] = (rhs_[blocking] < 0.0 ? lower[i] : upper[i]) - u_[i];
-          held_[i] = 1;
+          hold(blocking);
           continue;
         }
       }
-      multiply(d_, Hd_);
+      update_Hd();
       const int release = wrong_sign_multiplier(tau);
       if (release < 0) break;
       held_[release] = 0;
     }
+    update_Hd();
     return tau;
+  }
+
+  // Hd_ = H d, unless it is already (a release leaves d where it was).
+  void update_Hd() {
+    if (Hd_is_current_) return;
+    multiply(d_, Hd_);
+    Hd_is_current_ = true;
+  }
+
+  // How far free variable a (in free order) can move in the direction of
+  // the face step rhs_[a] before it meets its bound.
+  double room_along_step(int a) const {
+    const int i = free_[a];
+    return rhs_[a] < 0.0 ? ocp_->lower_bounds()[i] - u_[i] - d_[i]
+                         : ocp_->upper_bounds()[i] - u_[i] - d_[i];
+  }
+  // Free variable a is held at the bound its face step points to.
+  void hold(int a) {
+    const int i = free_[a];
+    d_[i] = (rhs_[a] < 0.0 ? ocp_->lower_bounds()[i] : ocp_->upper_bounds()[i]) - u_[i];
+    held_[i] = 1;
+    Hd_is_current_ = false;
   }
 
   // The held variable whose model gradient points furthest into the box, or -1.
@@ -436,12 +470,26 @@ class Iteration {
   // exactly when every stage's Q_FF is (the recursion is a block LDL^T of
   // the reduced Hessian, stage by stage from the last). Held inputs are
   // fixed; each stage keeps its feedback K and what the linear sweep needs.
-  // Returns -1, or the stage whose Q_FF is not positive definite.
+  // With the same stage form and tau as the last factorisation, only the
+  // last stage whose held inputs changed and the stages before it are
+  // factorised again: the others' factors are as they were (a face change,
+  // or a chord step on the same face). Returns -1, or the stage whose Q_FF
+  // is not positive definite.
   int riccati_factorise(double tau) {
     const int N = horizon();
-    Eigen::Matrix4d P = Eigen::Matrix4d::Zero();  // V_k(dx) = dx.P dx / 2 + ...
-    largest_pivot_ = 0.0;
-    for (int k = N - 1; k >= 0; --k) {
+    int first = N - 1;
+    if (tau == factorised_tau_) {
+      while (first >= 0 && held_[first] == factorised_held_[first] &&
+             held_[N + first] == factorised_held_[N + first]) {
+        --first;
+      }
+    }
+    factorised_tau_ = -1.0;  // until this factorisation succeeds
+    factorised_held_ = held_;
+    if (first == N - 1) largest_pivot_ = 0.0;
+    // V_k(dx) = dx.P dx / 2 + ..., from the stage after `first`.
+    Eigen::Matrix4d P = first == N - 1 ? Eigen::Matrix4d::Zero() : stages_[first + 1].P;
+    for (int k = first; k >= 0; --k) {
       Stage& stage = stages_[k];
       Matrix6 Q = stage.model;
       Q.noalias() += stage.jacobian.transpose() * P * stage.jacobian;
@@ -472,7 +520,9 @@ class Iteration {
       P = Q.topLeftCorner<4, 4>();
       P.noalias() += stage.Qxu * stage.K;
       P = 0.5 * (P + P.transpose()).eval();
+      stage.P = P;
     }
+    factorised_tau_ = tau;
     return -1;
   }
 
@@ -522,14 +572,17 @@ class Iteration {
   int n_;
   OcpWorkspace workspace_;
   Vector u_, g_, d_, Hd_, trial_;
-  Indices free_;  // the free variables, in order
-  Indices held_;  // 1 where a variable is held at a bound (the face)
+  Indices free_;             // the free variables, in order
+  Indices held_;             // 1 where a variable is held at a bound (the face)
+  Indices factorised_held_;  // the face of the Riccati factors in stages_
   Matrix factor_;
   Vector rhs_, inverse_pivot_;
   Matrix H_;
   std::vector<Stage> stages_;
   Vector full_;  // a vector over all 2N inputs, for the Riccati sweeps
   double largest_pivot_ = 0.0;
+  bool Hd_is_current_ = false;
+  double factorised_tau_ = -1.0;  // and their tau; -1: there are none
 };
 
 // Fixed capacity up to N = 10 (20 variables), the horizons of interest.
