@@ -116,7 +116,10 @@ std::optional<RunStatus> run_closed_loop_task(const ClosedLoopRun& run, const fs
     const ClosedLoopResult result =
         run_closed_loop(run.scenario, run.controller, run.seed, *solver, hooks);
     if (result.status == RunStatus::kCancelled) return std::nullopt;
-    if (result.status == RunStatus::kOk && result.unusable_solutions > 0) {
+    // Held inputs come first: a loss of the reference may follow from them.
+    const bool finished =
+        result.status == RunStatus::kOk || result.status == RunStatus::kLostReference;
+    if (finished && result.unusable_solutions > 0) {
       status = set_status(out, RunStatus::kSolverFailure,
                           std::to_string(result.unusable_solutions) +
                               " steps returned no finite solution, the previous input was held "

@@ -1,5 +1,7 @@
 #include "config/scenario_file.hpp"
 
+#include <cmath>
+
 #include "config/instance_file.hpp"
 #include "config/yaml_map.hpp"
 #include "core/units.hpp"
@@ -165,6 +167,25 @@ void parse_estimator(YamlMap& parent, Scenario& s) {
   map.finish();
 }
 
+// When a run has lost the reference (experiments/tracking_loss.hpp).
+void parse_tracking_loss(YamlMap& map, Scenario& s) {
+  YamlMap loss(map.child("tracking_loss"), "tracking_loss");
+  TrackingLossCriterion& c = s.tracking_loss;
+  c.error_fraction = loss.get_double("error_fraction", c.error_fraction);
+  c.window_s = loss.get_double("window_s", c.window_s);
+  c.max_pressure_bar = loss.get_double("max_pressure_bar", c.max_pressure_bar);
+  if (!(c.error_fraction >= 0.0 && std::isfinite(c.error_fraction))) {
+    loss.fail("error_fraction", "must be a finite number, at least 0 (0: not checked)");
+  }
+  if (!(c.window_s > 0.0 && c.window_s <= kMaxDurationS)) {
+    loss.fail("window_s", "must lie in (0, " + std::to_string(int(kMaxDurationS)) + "] s");
+  }
+  if (!(c.max_pressure_bar >= 0.0 && std::isfinite(c.max_pressure_bar))) {
+    loss.fail("max_pressure_bar", "must be a finite number, at least 0 (0: not checked)");
+  }
+  loss.finish();
+}
+
 }  // namespace
 
 Scenario parse_scenario(const YAML::Node& node, const std::string& path) {
@@ -173,7 +194,7 @@ Scenario parse_scenario(const YAML::Node& node, const std::string& path) {
     YamlMap map(node, "");
     map.expect_keys({"name", "description", "objective", "reference", "duration_s",
                      "settling_time_s", "pump_speed_rpm", "pump_speed_rad_s", "load_torque_Nm",
-                     "plant", "sensor", "estimator"});
+                     "tracking_loss", "plant", "sensor", "estimator"});
     s.name = map.require_string("name");
     map.get_string("description", "");
     s.objective = map.get_enum("objective", kObjectiveNames, s.objective);
@@ -186,6 +207,7 @@ Scenario parse_scenario(const YAML::Node& node, const std::string& path) {
     if (s.settling_time_s < 0.0 || s.settling_time_s >= s.duration_s) {
       map.fail("settling_time_s", "must lie in [0, duration_s)");
     }
+    parse_tracking_loss(map, s);
     if (map.has("pump_speed_rpm") && map.has("pump_speed_rad_s")) {
       map.fail("pump_speed_rad_s", "give the pump speed once: pump_speed_rpm or pump_speed_rad_s");
     }

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "core/shift.hpp"
+#include "experiments/tracking_loss.hpp"
 
 namespace hst {
 namespace {
@@ -125,6 +126,16 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
     ukf.step(held, pump_speed, y);
     record.estimator_time_s = seconds_since(estimator_start);
     result.steps.push_back(record);
+  }
+  if (result.status == RunStatus::kOk) {  // a run cut short already says why
+    const std::optional<TrackingLoss> loss =
+        find_tracking_loss(result.steps, scenario.settling_time_s, scenario.tracking_loss,
+                           scenario.objective == Objective::kVelocity ? "rad/s" : "N m");
+    if (loss) {
+      result.status = RunStatus::kLostReference;
+      result.message = loss->reason;
+      result.lost_reference_at_s = loss->time_s;
+    }
   }
   return result;
 }

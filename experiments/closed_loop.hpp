@@ -38,11 +38,12 @@ struct StepRecord {
 
 struct ClosedLoopResult {
   std::vector<StepRecord> steps;
-  RunStatus status = RunStatus::kOk;  // or the estimator's or the plant's failure
+  RunStatus status = RunStatus::kOk;  // or a failure, or kLostReference
   std::string message;
   int solver_failures = 0;     // steps whose solve was not a success
   int unusable_solutions = 0;  // steps whose solution was not finite: the input was held
   std::string first_failure;   // status and message of the first unsuccessful solve
+  std::optional<double> lost_reference_at_s;  // the scenario's tracking-loss criterion met
 };
 
 struct ClosedLoopHooks {

@@ -10,22 +10,24 @@
 namespace hst {
 
 enum class RunStatus {
-  kOk,                  // finished as asked
-  kCancelled,           // stopped by a request (Ctrl-C): nothing is recorded
-  kSolverFailure,       // some steps returned no finite solution: the input was held
-  kEstimatorFailure,    // the UKF estimate stopped being finite
-  kTooMuchWork,         // the plant's integrator: see PlantStatus
+  kOk,                // finished as asked
+  kCancelled,         // stopped by a request (Ctrl-C): nothing is recorded
+  kSolverFailure,     // some steps returned no finite solution: the input was held
+  kEstimatorFailure,  // the UKF estimate stopped being finite
+  kLostReference,     // finished, but met the scenario's tracking-loss criterion
+  kTooMuchWork,       // the plant's integrator: see PlantStatus
   kConvergenceFailure,
   kNonFinite,
   kIntegratorError,
-  kFailed,              // an exception: `message` says which
+  kFailed,  // an exception: `message` says which
 };
 
-inline constexpr EnumNames<RunStatus, 9> kRunStatusNames{{
+inline constexpr EnumNames<RunStatus, 10> kRunStatusNames{{
     {RunStatus::kOk, "ok"},
     {RunStatus::kCancelled, "cancelled"},
     {RunStatus::kSolverFailure, "solver_failure"},
     {RunStatus::kEstimatorFailure, "estimator_failure"},
+    {RunStatus::kLostReference, "lost_reference"},
     {RunStatus::kTooMuchWork, "too_much_work"},
     {RunStatus::kConvergenceFailure, "convergence_failure"},
     {RunStatus::kNonFinite, "non_finite"},

@@ -12,6 +12,7 @@
 #include "core/cost.hpp"
 #include "core/reference.hpp"
 #include "core/ukf.hpp"
+#include "experiments/tracking_loss.hpp"
 #include "plant/cvode_plant.hpp"
 #include "plant/parameter_uncertainty.hpp"
 
@@ -23,6 +24,7 @@ struct Scenario {
   Reference reference{0.0, {}};
   double duration_s = 60.0;
   double settling_time_s = 2.0;                     // summary errors also after this
+  TrackingLossCriterion tracking_loss;              // a run that meets it is not ok
   HstParameters plant_parameters = rostock_like();  // after the uncertainty
   ParameterUncertainty uncertainty;
   PlantDisturbances disturbances;

@@ -62,7 +62,6 @@ std::string fmt_time(double seconds) {
 
 double number(const Json& value) { return value.is_number() ? value.get<double>() : std::nan(""); }
 
-
 double mean(const std::vector<double>& values) {
   double sum = 0.0;
   int n = 0;
@@ -192,20 +191,21 @@ void header(Context& c) {
   for (const std::string& s : parameter_sets) sets += (sets.empty() ? "" : ", ") + s;
   const Json& v = at(p, "versions");
   const Json& machine = at(p, "machine");
-  c.doc.table({"", ""},
-              {{"campaign", json_text(at(m, "campaign"))},
-               {"status", json_text(at(m, "status"))},
-               {"date", json_text(at(p, "date"))},
-               {"git commit", json_text(at(p, "git_commit"))},
-               {"build", json_text(at(p, "build_type")) + ", " + json_text(at(p, "compiler"))},
-               {"machine", json_text(at(machine, "cpu_model")) + ", " + json_text(at(machine, "cores")) +
-                               " cores, load average " + fmt(number(at(machine, "load_average_1min"))) +
-                               " at start, " + fmt(number(at(m, "load_average_at_end"))) + " at end"},
-               {"libraries", "Ipopt " + json_text(at(v, "ipopt")) + ", NLopt " + json_text(at(v, "nlopt")) +
-                                 ", SUNDIALS " + json_text(at(v, "sundials")) + ", Eigen " +
-                                 json_text(at(v, "eigen"))},
-               {"parameter sets", sets.empty() ? "n/a" : sets},
-               {"results", c.results.path.string()}});
+  c.doc.table(
+      {"", ""},
+      {{"campaign", json_text(at(m, "campaign"))},
+       {"status", json_text(at(m, "status"))},
+       {"date", json_text(at(p, "date"))},
+       {"git commit", json_text(at(p, "git_commit"))},
+       {"build", json_text(at(p, "build_type")) + ", " + json_text(at(p, "compiler"))},
+       {"machine", json_text(at(machine, "cpu_model")) + ", " + json_text(at(machine, "cores")) +
+                       " cores, load average " + fmt(number(at(machine, "load_average_1min"))) +
+                       " at start, " + fmt(number(at(m, "load_average_at_end"))) + " at end"},
+       {"libraries", "Ipopt " + json_text(at(v, "ipopt")) + ", NLopt " + json_text(at(v, "nlopt")) +
+                         ", SUNDIALS " + json_text(at(v, "sundials")) + ", Eigen " +
+                         json_text(at(v, "eigen"))},
+       {"parameter sets", sets.empty() ? "n/a" : sets},
+       {"results", c.results.path.string()}});
   c.doc.note(
       "rostock_like is an assumed parameter set: the test rig's values are not published, so the "
       "figures show the method on a plausible HST, not the rig (docs/parameters.md).");
@@ -218,7 +218,17 @@ struct Candidate {
   std::string label;
   double rms_settled, max_error, median_time, p99_time, deadline_s;
   int misses = 0, runs = 0, not_ok = 0;
+  std::map<std::string, int> not_ok_statuses{};  // e.g. lost_reference -> 1
   bool accurate() const { return std::isfinite(rms_settled); }
+  // "ok", or how many runs ended with which status other than ok.
+  std::string runs_text() const {
+    if (not_ok == 0) return "ok";
+    std::string text;
+    for (const auto& [status, count] : not_ok_statuses) {
+      text += (text.empty() ? "" : ", ") + std::to_string(count) + " " + status;
+    }
+    return text;
+  }
 };
 
 void recommendation(Context& c) {
@@ -230,7 +240,9 @@ void recommendation(Context& c) {
       " N m for torque) within the time budget (no solve slower "
       "than its deadline: the budget's wall time, else the sampling time), ranked by their "
       "error (to two significant digits), then by their 99th-percentile solve time. Means over "
-      "seeds.");
+      "seeds. A configuration with a run that did not end ok (a failure, or lost_reference: the "
+      "RMS error over a sliding window after settling above a fraction of the reference, see "
+      "Failures) does not meet them.");
   for (const std::string& scenario : scenarios_of(c.results)) {
     std::map<std::string, std::vector<const ClosedLoopRecord*>> by_label;
     std::string objective;
@@ -247,13 +259,16 @@ void recommendation(Context& c) {
       std::vector<double> rms, max_error, median, p99;
       for (const ClosedLoopRecord* run : runs) {
         ++k.runs;
-        k.not_ok += run->status != schema::status::kOk;
+        if (run->status != schema::status::kOk) {
+          ++k.not_ok;
+          ++k.not_ok_statuses[run->status];
+        }
         rms.push_back(summary_number(*run, schema::summary::kRmsErrorSettled));
         max_error.push_back(summary_number(*run, schema::summary::kMaxError));
         median.push_back(summary_number(*run, schema::summary::kSolveTimeMedian));
         p99.push_back(summary_number(*run, schema::summary::kSolveTimeP99));
-        k.misses += static_cast<int>(
-            std::max(0.0, summary_number(*run, schema::summary::kDeadlineMisses)));
+        k.misses +=
+            static_cast<int>(std::max(0.0, summary_number(*run, schema::summary::kDeadlineMisses)));
         k.deadline_s = resolved_number(*run, schema::resolved::kDeadline);
       }
       k.rms_settled = mean(rms);
@@ -289,10 +304,9 @@ void recommendation(Context& c) {
     Rows rows;
     int rank = 0;
     for (const Candidate& k : candidates) {
-      rows.push_back(
-          {meets(k) ? std::to_string(++rank) : "-", k.label, fmt(k.rms_settled), fmt(k.max_error),
-           fmt_time(k.median_time), fmt_time(k.p99_time), std::to_string(k.misses),
-           k.not_ok ? std::to_string(k.not_ok) + " not ok" : "ok", meets(k) ? "yes" : "no"});
+      rows.push_back({meets(k) ? std::to_string(++rank) : "-", k.label, fmt(k.rms_settled),
+                      fmt(k.max_error), fmt_time(k.median_time), fmt_time(k.p99_time),
+                      std::to_string(k.misses), k.runs_text(), meets(k) ? "yes" : "no"});
     }
     c.doc.table({"rank", "controller", "RMS error settled", "max error", "median solve",
                  "p99 solve", "deadline misses", "runs", "meets targets"},
@@ -360,11 +374,10 @@ void closed_loop_figures(Context& c) {
       const auto dp = t.numbers(col::kPressure);
       for (std::size_t i = 0; i < dp.size(); ++i) bar[i] = dp[i] * 1e-5;
       const std::string name = "run" + std::to_string(k);
-      script +=
-          data_block_text({name,
-                           {time, ref, y, e, t.numbers(col::kAlphaM), t.numbers(col::kAlphaP),
-                            t.numbers(col::kUM), t.numbers(col::kUP), magnitude, positive,
-                            t.numbers(col::kPumpSpeed), t.numbers(col::kLoadTorque), bar}});
+      script += data_block_text({name,
+                                 {time, ref, y, e, t.numbers(col::kAlphaM), t.numbers(col::kAlphaP),
+                                  t.numbers(col::kUM), t.numbers(col::kUP), magnitude, positive,
+                                  t.numbers(col::kPumpSpeed), t.numbers(col::kLoadTorque), bar}});
       const std::string label = title(runs[k]->label());
       const std::string style = " with lines lw 1.2 lc " + std::to_string(k + 1);
       output.push_back("$" + name + " using 1:3" + style + label);
@@ -427,7 +440,8 @@ void closed_loop_figures(Context& c) {
                     summary_text(run, k::kRmsError), summary_text(run, k::kRmsErrorSettled),
                     summary_text(run, k::kMaxError), summary_text(run, k::kIntegralAbsError),
                     summary_text(run, k::kNegativeCriterionFraction),
-                    fmt(number(at(e, k::kEstimatedStates[3]))), fmt(number(at(e, k::kEstimatedStates[5])))});
+                    fmt(number(at(e, k::kEstimatedStates[3]))),
+                    fmt(number(at(e, k::kEstimatedStates[5])))});
   }
   c.doc.subsection("Tracking, criterion and estimation, every run");
   c.doc.table({"scenario", "controller", "seed", "status", "RMS error", "RMS settled", "max error",
@@ -494,10 +508,8 @@ void timing(Context& c) {
   std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> points;
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (!run.record.contains("summary")) continue;
-    points[run.controller].first.push_back(
-        summary_number(run, schema::summary::kSolveTimeMedian));
-    points[run.controller].second.push_back(
-        summary_number(run, schema::summary::kRmsErrorSettled));
+    points[run.controller].first.push_back(summary_number(run, schema::summary::kSolveTimeMedian));
+    points[run.controller].second.push_back(summary_number(run, schema::summary::kRmsErrorSettled));
   }
   std::string pareto =
       "set termoption noenhanced\nset grid\nset key below\nset logscale xy\n"
@@ -581,8 +593,8 @@ void open_loop(Context& c) {
         "(docs/solvers.md); a refuted claim is the status not_converged. Results above the best "
         "known cost (by more than 1e-8) are local minima when a local solve from them finds "
         "nothing lower, else premature stops.");
-    c.doc.table({"problem set", "start", "controller", "instances", "claimed converged",
-                 "verified", "correct rate", "local minima", "premature stops"},
+    c.doc.table({"problem set", "start", "controller", "instances", "claimed converged", "verified",
+                 "correct rate", "local minima", "premature stops"},
                 claims);
   }
 
@@ -666,9 +678,9 @@ void table_one(Context& c) {
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (run.objective != "velocity" || methods_of[run.experiment].size() < 2) continue;
     const std::string rest = without_discretisation(run.variant);
-    const std::vector<std::string> key{run.experiment, run.scenario,
-                                       rest.empty() ? run.controller
-                                                    : run.controller + " [" + rest + "]"};
+    const std::vector<std::string> key{
+        run.experiment, run.scenario,
+        rest.empty() ? run.controller : run.controller + " [" + rest + "]"};
     whole[key][run.discretisation].push_back(summary_number(run, schema::summary::kRmsError));
     settled[key][run.discretisation].push_back(
         summary_number(run, schema::summary::kRmsErrorSettled));

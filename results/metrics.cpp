@@ -50,6 +50,7 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
   s.solve_time_p99_s = schema::quantile_of_sorted(times, 0.99);
   s.solve_time_max_s = schema::quantile_of_sorted(times, 1.0);
   s.negative_criterion_fraction = criteria > 0 ? static_cast<double>(negative) / criteria : 0.0;
+  s.lost_reference_at_s = result.lost_reference_at_s.value_or(std::nan(""));
   return s;
 }
 

@@ -17,6 +17,7 @@ struct ClosedLoopSummary {
   double solve_time_median_s, solve_time_p99_s, solve_time_max_s;
   int deadline_misses;  // solves slower than the controller's deadline_s()
   double negative_criterion_fraction;
+  double lost_reference_at_s;  // when the tracking-loss criterion was met; NaN: never
   // RMS of estimate - truth: alpha_M, alpha_P, dp (Pa), omega_M, q_U, tau_U.
   ExtendedState<double> estimation_rms_error;
 };

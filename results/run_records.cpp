@@ -47,6 +47,7 @@ nlohmann::ordered_json to_json(const ClosedLoopSummary& s) {
       {k::kSolveTimeMax, json_number(s.solve_time_max_s)},
       {k::kDeadlineMisses, s.deadline_misses},
       {k::kNegativeCriterionFraction, json_number(s.negative_criterion_fraction)},
+      {k::kLostReferenceAt, json_number(s.lost_reference_at_s)},
   };
   nlohmann::ordered_json& e = out[k::kEstimationRmsError];
   for (std::size_t i = 0; i < k::kEstimatedStates.size(); ++i) {

@@ -18,9 +18,9 @@ inline constexpr int kVersion = 1;
 
 namespace file {
 inline constexpr const char* kManifest = "manifest.json";
-inline constexpr const char* kRuns = "runs";                  // cl-<id>.json and .csv
-inline constexpr const char* kProblemSets = "problem_sets";   // ps-<id>.json
-inline constexpr const char* kOpenLoop = "open_loop";         // ol-<id>.json and .csv
+inline constexpr const char* kRuns = "runs";                 // cl-<id>.json and .csv
+inline constexpr const char* kProblemSets = "problem_sets";  // ps-<id>.json
+inline constexpr const char* kOpenLoop = "open_loop";        // ol-<id>.json and .csv
 inline constexpr const char* kSummary = "summary.csv";
 inline constexpr const char* kOpenLoopSummary = "open_loop_summary.csv";
 inline constexpr const char* kPerformanceRatios = "performance_ratios.csv";
@@ -78,8 +78,8 @@ inline constexpr const char* kRunning = "running";
 inline constexpr const char* kComplete = "complete";
 inline constexpr const char* kInterrupted = "interrupted";
 inline constexpr const char* kPartial = "partial";  // merged with shards missing or unfinished
-inline constexpr const char* kOk = "ok";          // a run or problem set that finished as asked
-inline constexpr const char* kFailed = "failed";  // an exception: no trajectory
+inline constexpr const char* kOk = "ok";            // a run or problem set that finished as asked
+inline constexpr const char* kFailed = "failed";    // an exception: no trajectory
 // Solve statuses that count as a success (SolveStatus names).
 inline constexpr const char* kConverged = "converged";
 inline constexpr const char* kCompleted = "completed";
@@ -98,11 +98,12 @@ inline constexpr const char* kSolveTimeP99 = "solve_time_p99_s";
 inline constexpr const char* kSolveTimeMax = "solve_time_max_s";
 inline constexpr const char* kDeadlineMisses = "deadline_misses";
 inline constexpr const char* kNegativeCriterionFraction = "negative_criterion_fraction";
+inline constexpr const char* kLostReferenceAt = "lost_reference_at_s";
 inline constexpr const char* kEstimationRmsError = "estimation_rms_error";
-inline constexpr std::array<const char*, 11> kMetrics{
-    kRmsError,       kMaxError,       kIntegralAbsError, kRmsErrorSettled,
-    kMaxErrorSettled, kMaxBoundViolation, kSolveTimeMedian, kSolveTimeP99,
-    kSolveTimeMax,   kDeadlineMisses, kNegativeCriterionFraction};
+inline constexpr std::array<const char*, 12> kMetrics{
+    kRmsError,        kMaxError,          kIntegralAbsError,          kRmsErrorSettled,
+    kMaxErrorSettled, kMaxBoundViolation, kSolveTimeMedian,           kSolveTimeP99,
+    kSolveTimeMax,    kDeadlineMisses,    kNegativeCriterionFraction, kLostReferenceAt};
 // The keys of estimation_rms_error, in the order of the extended state.
 inline constexpr std::array<const char*, 6> kEstimatedStates{
     "alpha_M", "alpha_P", "dp_Pa", "omega_M_rad_s", "q_U_m3_s", "tau_U_Nm"};
@@ -124,14 +125,34 @@ inline constexpr const char* kUP = "u_P";
 inline constexpr const char* kSolveStatus = "solve_status";
 inline constexpr const char* kSolveTime = "solve_time_s";
 inline constexpr const char* kStabilityCriterion = "stability_criterion";
-inline constexpr std::array<const char*, 28> kColumns{
-    kTime,           kReference,        kOutput,           kPumpSpeed,
-    kLoadTorque,     kAlphaM,           kAlphaP,           kPressure,
-    kOmegaM,         "est_alpha_M",     "est_alpha_P",     "est_dp_Pa",
-    "est_omega_M_rad_s", "est_q_U_m3_s", "est_tau_U_Nm",   "true_q_U_m3_s",
-    "true_tau_U_Nm", "y_dp_Pa",         "y_omega_M_rad_s", kUM,
-    kUP,             kSolveStatus,      "iterations",      "cost",
-    kSolveTime,      "plant_time_s",    "estimator_time_s", kStabilityCriterion};
+inline constexpr std::array<const char*, 28> kColumns{kTime,
+                                                      kReference,
+                                                      kOutput,
+                                                      kPumpSpeed,
+                                                      kLoadTorque,
+                                                      kAlphaM,
+                                                      kAlphaP,
+                                                      kPressure,
+                                                      kOmegaM,
+                                                      "est_alpha_M",
+                                                      "est_alpha_P",
+                                                      "est_dp_Pa",
+                                                      "est_omega_M_rad_s",
+                                                      "est_q_U_m3_s",
+                                                      "est_tau_U_Nm",
+                                                      "true_q_U_m3_s",
+                                                      "true_tau_U_Nm",
+                                                      "y_dp_Pa",
+                                                      "y_omega_M_rad_s",
+                                                      kUM,
+                                                      kUP,
+                                                      kSolveStatus,
+                                                      "iterations",
+                                                      "cost",
+                                                      kSolveTime,
+                                                      "plant_time_s",
+                                                      "estimator_time_s",
+                                                      kStabilityCriterion};
 }  // namespace trajectory
 
 // Open-loop rows (open_loop/ol-<id>.json) and their summaries.
@@ -150,10 +171,11 @@ inline constexpr const char* kShiftedGeometricMean = "shifted_geometric_mean_tim
 inline constexpr const char* kRatio = "ratio";
 inline constexpr const char* kSuccess = "success";
 inline constexpr const char* kClaimedConverged = "claimed_converged";
-inline constexpr const char* kOutcome = "outcome";  // optimal, local_minimum, premature_stop, no_point
-inline constexpr const char* kClaimed = "claimed";            // summary: claims of convergence
-inline constexpr const char* kVerified = "verified";          // summary: of them, verified
-inline constexpr const char* kCorrectRate = "correct_rate";   // verified / claimed
+inline constexpr const char* kOutcome =
+    "outcome";  // optimal, local_minimum, premature_stop, no_point
+inline constexpr const char* kClaimed = "claimed";           // summary: claims of convergence
+inline constexpr const char* kVerified = "verified";         // summary: of them, verified
+inline constexpr const char* kCorrectRate = "correct_rate";  // verified / claimed
 inline constexpr const char* kLocalMinima = "local_minima";
 inline constexpr const char* kPrematureStops = "premature_stops";
 inline constexpr const char* kSuboptimality = "suboptimality";

@@ -10,5 +10,12 @@ bash scripts/setup.sh
 cmake --preset release
 cmake --build --preset release
 hstbench=./build/release/benchmarks/hstbench
-"$hstbench" run configs/default.yaml -j "$(nproc)" --resume
+# Exit 1 means every run was recorded and some did not end `ok` (a solver
+# failure, a lost reference): the report is what shows them.
+status=0
+"$hstbench" run configs/default.yaml -j "$(nproc)" --resume || status=$?
+if [ "$status" -gt 1 ]; then exit "$status"; fi
 "$hstbench" report output/default -o output/default/report.html
+if [ "$status" -eq 1 ]; then
+  echo "main: some runs did not end ok; the report's Failures section lists them"
+fi

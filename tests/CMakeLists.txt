@@ -26,6 +26,7 @@ hst_test(test_plant
 hst_test(test_experiments
   experiments/closed_loop_test.cpp
   experiments/table_one_test.cpp
+  experiments/tracking_loss_test.cpp
 )
 target_compile_definitions(test_experiments PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hst_test(test_config

@@ -81,6 +81,11 @@ TEST(Scenario, ValuesThatCannotBeMeantAreRefused) {
        "plant.x0.alpha_M (line 1): must lie in [-0.5, 1.5], got 5"},
       {", estimator: {alpha: 3}}", "estimator.alpha"},
       {"{name: '', reference: {initial: 1}}", "name (line 1): must not be empty"},
+      {", tracking_loss: {error_fraction: -0.1}}", "tracking_loss.error_fraction (line 1)"},
+      {", tracking_loss: {window_s: 0}}", "tracking_loss.window_s (line 1): must lie in"},
+      {", tracking_loss: {max_pressure_bar: .nan}}", "tracking_loss.max_pressure_bar"},
+      {", tracking_loss: {window: 1}}", "did you mean 'window_s'"},
+      {", tracking_loss: off}", "tracking_loss"},
   };
   for (const auto& [text, expected] : cases) {
     const std::string file = text[0] == '{' ? std::string(text) : std::string(kMinimal) + text;

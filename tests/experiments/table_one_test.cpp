@@ -3,7 +3,9 @@
 // discretised by Euler, Euler-Heun and RK4, solved exactly (projected_newton)
 // so that the solver's own error does not hide the discretisation's. The
 // sensor is noise-free here: with the paper's noise the Heun and RK4 errors
-// lie within the noise's spread (see the README's Table I figures).
+// lie within the noise's spread (see the README's Table I figures). With
+// Euler the loop oscillates from the first seconds, and the run is marked as
+// having lost the reference (experiments/tracking_loss.hpp).
 #include <gtest/gtest.h>
 
 #include "config/scenario_file.hpp"
@@ -12,7 +14,7 @@
 namespace hst {
 namespace {
 
-double rms_error(Discretisation discretisation) {
+double rms_error(Discretisation discretisation, RunStatus expected = RunStatus::kOk) {
   Scenario scenario =
       load_scenario_file(std::string(HST_SOURCE_DIR) + "/configs/scenarios/velocity_constant.yaml");
   scenario.duration_s = 15.0;
@@ -25,12 +27,12 @@ double rms_error(Discretisation discretisation) {
   controller.ocp.discretisation = discretisation;
   const auto solver = controller.make_solver();
   const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
-  EXPECT_EQ(result.status, RunStatus::kOk) << result.message;
+  EXPECT_EQ(result.status, expected) << result.message;
   return summarise(result, scenario, controller).rms_error;
 }
 
 TEST(TableOne, EulerIsWorstRk4BestAndHeunCloseToRk4) {
-  const double euler = rms_error(Discretisation::kEuler);
+  const double euler = rms_error(Discretisation::kEuler, RunStatus::kLostReference);
   const double heun = rms_error(Discretisation::kHeun);
   const double rk4 = rms_error(Discretisation::kRk4);
   std::cout << "RMS tracking error (rad/s): Euler " << euler << ", Euler-Heun " << heun << ", RK4 "

@@ -154,6 +154,37 @@ TEST_F(Report, OpensInHeadlessChromiumWithoutConsoleErrors) {
   EXPECT_GT(fs::file_size(out.path("r.png")), 10000u);  // a page was drawn
 }
 
+// A run marked lost_reference (here by editing an ok record, as the runner
+// would have written it) keeps its configuration from the recommendation,
+// and the row and the failures section say why.
+TEST_F(Report, ARunThatLostTheReferenceDoesNotMeetTheTargetsAndSaysWhen) {
+  const fs::path folder = copy_of_results("lost");
+  bool edited = false;
+  for (const auto& entry : fs::directory_iterator(folder / "runs")) {
+    if (entry.path().extension() != ".json") continue;
+    nlohmann::ordered_json run = read_json_file(entry.path());
+    const auto& definition = run["definition"];
+    if (definition["controller"]["name"] != "newton" ||
+        definition["scenario"]["name"] != "torque_short" || definition["seed"] != 2) {
+      continue;
+    }
+    run["status"] = "lost_reference";
+    run["message"] = "lost the reference at t = 0.45 s: test";
+    run["summary"]["lost_reference_at_s"] = 0.45;
+    std::ofstream(entry.path()) << run.dump();
+    edited = true;
+  }
+  ASSERT_TRUE(edited);
+  const TempDir out;
+  const std::string markdown =
+      slurp(report::write_report(folder, {.html = out.path("r.html")}).markdown);
+  for (const char* expected : {"| - | newton |",  // not ranked in torque_short
+                               "| 1 lost_reference | no |",
+                               "| lost_reference | lost the reference at t = 0.45 s: test |"}) {
+    EXPECT_TRUE(has(markdown, expected)) << expected;
+  }
+}
+
 TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   const fs::path folder = copy_of_results("partial");
   // A run's trajectory is lost, the open-loop summary too, and the run was interrupted.
