@@ -86,6 +86,13 @@ RunStatus set_status(Json& out, RunStatus status, const std::string& message) {
   return status;
 }
 
+// Every numeric parameter by name: a random draw is recorded as numbers.
+Json parameter_values(const HstParameters& parameters) {
+  Json values = Json::object();
+  for_each_parameter(parameters, [&](const char* key, double value) { values[key] = value; });
+  return values;
+}
+
 Json resolved_closed_loop(const ClosedLoopRun& run) {
   namespace r = schema::resolved;
   const OcpDefinition& ocp = run.controller.ocp;
@@ -100,6 +107,8 @@ Json resolved_closed_loop(const ClosedLoopRun& run) {
           {r::kUPBounds, {-1.0, 1.0}},
           {r::kPlantParameters, run.scenario.plant_parameters.name},
           {r::kModelParameters, ocp.parameters.name},
+          {r::kPlantParameterValues, parameter_values(run.scenario.plant_parameters)},
+          {r::kModelParameterValues, parameter_values(ocp.parameters)},
           {r::kSolver, to_json(run.controller.solver)}};
 }
 

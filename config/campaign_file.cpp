@@ -1,5 +1,6 @@
 #include "config/campaign_file.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -72,6 +73,11 @@ std::string variant_text(const YAML::Node& value) {
 }
 
 constexpr int kMaxRepeats = 1000;
+constexpr int kMaxDraws = 100000;
+// Sweep fields beyond the controller's: `scenario.<path>` sets a scenario
+// field; `parameter_set` sets the plant's and the model's parameter set.
+constexpr std::string_view kScenarioPrefix = "scenario.";
+constexpr const char* kBothParameterSets = "parameter_set";
 constexpr int kMaxRandomProblems = 100000;
 
 std::vector<unsigned> seeds_list(YamlMap& map, const std::vector<unsigned>& fallback) {
@@ -227,73 +233,138 @@ class CampaignLoader {
     }
   }
 
+  // What a sweep value (or a draw) sets: a controller field, a scenario field
+  // (`scenario.` in the sweep), or the parameter set of both plant and model.
+  struct Assignment {
+    enum class Target { kController, kScenario } target;
+    std::string field;  // a dotted path in the controller's or the scenario's YAML
+    YAML::Node value;
+  };
+  struct Variant {
+    std::string label;
+    std::vector<Assignment> assignments;
+  };
+
+  // The sweep's fields, each value as its assignments.
+  static std::vector<std::pair<std::string, std::vector<std::vector<Assignment>>>> sweep_fields(
+      YamlMap& map) {
+    std::vector<std::pair<std::string, std::vector<std::vector<Assignment>>>> fields;
+    if (!map.has("sweep")) return fields;
+    const YAML::Node node = map.child("sweep");
+    if (!node.IsMap()) map.fail("sweep", "expected a mapping of field: [values]");
+    YamlMap checked_keys(node, map.child_path("sweep"));  // names, no duplicates
+    for (const auto& field : node) {
+      const std::string name = field.first.Scalar();
+      if (!field.second.IsSequence() || field.second.size() == 0) {
+        map.fail("sweep", "field '" + shortened(name) + "' needs a non-empty list of values");
+      }
+      std::vector<std::vector<Assignment>> values;
+      for (const YAML::Node& value : field.second) {
+        using Target = Assignment::Target;
+        if (name == kBothParameterSets) {
+          values.push_back({{Target::kScenario, "plant.parameters", value},
+                            {Target::kController, "model_parameters", value}});
+        } else if (name.rfind(kScenarioPrefix, 0) == 0 && name.size() > kScenarioPrefix.size()) {
+          values.push_back({{Target::kScenario, name.substr(kScenarioPrefix.size()), value}});
+        } else {
+          values.push_back({{Target::kController, name, value}});
+        }
+      }
+      fields.emplace_back(name, std::move(values));
+    }
+    return fields;
+  }
+
+  // K plant realisations: the scenario's uncertainty becomes random with
+  // seeds 1..K (its own spread, else the suggested one), labelled draw=i.
+  static std::vector<std::vector<Assignment>> draw_values(int draws) {
+    std::vector<std::vector<Assignment>> values;
+    for (int i = 1; i <= draws; ++i) {
+      values.push_back(
+          {{Assignment::Target::kScenario, "plant.uncertainty.kind", YAML::Node("random")},
+           {Assignment::Target::kScenario, "plant.uncertainty.seed", YAML::Node(i)}});
+    }
+    return values;
+  }
+
+  // Draws replace the uncertainty's kind: a named perturbation cannot also be drawn.
+  void check_drawable(const std::string& scenario_name, const std::string& path) const {
+    const YAML::Node plant = scenario_yaml_.at(scenario_name)["plant"];
+    const YAML::Node uncertainty = plant && plant.IsMap() ? plant["uncertainty"] : YAML::Node();
+    if (!uncertainty) return;
+    const YAML::Node kind = uncertainty.IsMap() ? uncertainty["kind"] : uncertainty;
+    const std::string text = kind && kind.IsScalar() ? kind.Scalar() : "random";
+    if (text != "none" && text != "random") {
+      throw ConfigError(path + ".draws", "scenario '" + scenario_name +
+                                             "' has the named "
+                                             "perturbation '" +
+                                             shortened(text) +
+                                             "'; draws need its uncertainty to be none or random");
+    }
+  }
+
   void add_experiment(const YAML::Node& node, const std::string& path, Campaign& c) {
     YamlMap map(node, path);
     const std::string experiment = map.require_string("name");
     const std::vector<std::string> scenarios = names_list(map, "scenarios", scenario_names_);
     const std::vector<std::string> controllers = names_list(map, "controllers", controller_names_);
     const std::vector<unsigned> seeds = seeds_list(map, seeds_);
-    // The sweep: the cartesian product over every listed controller field.
-    std::vector<std::pair<std::string, YAML::Node>> sweep;
-    if (map.has("sweep")) {
-      const YAML::Node fields = map.child("sweep");
-      if (!fields.IsMap()) map.fail("sweep", "expected a mapping of field: [values]");
-      YamlMap checked_keys(fields, map.child_path("sweep"));  // names, no duplicates
-      for (const auto& field : fields) {
-        const std::string name = field.first.Scalar();
-        if (!field.second.IsSequence() || field.second.size() == 0) {
-          map.fail("sweep", "field '" + shortened(name) + "' needs a non-empty list of values");
-        }
-        sweep.emplace_back(name, field.second);
-      }
-    }
+    // The variants: the cartesian product over every sweep field, then the draws.
+    auto fields = sweep_fields(map);
+    const int draws = map.get_int_in("draws", 0, 0, kMaxDraws);
+    if (draws > 0) fields.emplace_back("draw", draw_values(draws));
     map.finish();
+    if (draws > 0) {
+      for (const std::string& name : scenarios) check_drawable(name, path);
+    }
 
-    std::vector<std::pair<std::string, std::vector<std::pair<std::string, YAML::Node>>>> variants{
-        {"", {}}};
-    for (const auto& [field, values] : sweep) {
-      std::vector<std::pair<std::string, std::vector<std::pair<std::string, YAML::Node>>>> next;
-      for (const auto& [label, assignment] : variants) {
+    std::vector<Variant> variants{{"", {}}};
+    for (const auto& [field, values] : fields) {
+      std::vector<Variant> next;
+      for (const Variant& variant : variants) {
         for (std::size_t v = 0; v < values.size(); ++v) {
-          auto extended = assignment;
-          extended.emplace_back(field, values[v]);
-          const std::string part = field + "=" + variant_text(values[v]);
-          next.emplace_back(label.empty() ? part : label + "," + part, extended);
+          Variant extended = variant;
+          extended.assignments.insert(extended.assignments.end(), values[v].begin(),
+                                      values[v].end());
+          const std::string value_text =
+              field == "draw" ? std::to_string(v + 1) : variant_text(values[v].front().value);
+          const std::string part = field + "=" + value_text;
+          extended.label = variant.label.empty() ? part : variant.label + "," + part;
+          next.push_back(std::move(extended));
         }
       }
       variants = std::move(next);
     }
 
     for (const std::string& scenario_name : scenarios) {
-      const Scenario& scenario = scenarios_.at(scenario_name);
-      for (const std::string& controller_name : controllers) {
-        for (const auto& [label, assignment] : variants) {
-          const YAML::Node& base = controller_yaml_.at(controller_name).first;
-          YAML::Node yaml = assignment.empty() ? base : YAML::Clone(base);
-          for (const auto& [field, value] : assignment) set_path(yaml, field, value);
+      for (const Variant& variant : variants) {
+        const auto [scenario_yaml, scenario] = scenario_variant(scenario_name, variant, path);
+        for (const std::string& controller_name : controllers) {
+          const YAML::Node yaml = controller_variant(controller_name, variant);
           Controller controller;
           try {
             controller = controller_for(controller_name, scenario.objective, yaml);
           } catch (const ConfigError& e) {
-            throw ConfigError(path + ".sweep", std::string(e.what()) + " (variant " + label + ")");
+            throw ConfigError(path + ".sweep",
+                              std::string(e.what()) + " (variant " + variant.label + ")");
           }
           for (unsigned seed : seeds) {
             ClosedLoopRun run;
             run.experiment = experiment;
-            run.variant = label;
+            run.variant = variant.label;
             run.scenario = scenario;
             run.controller = controller;
             run.seed = seed;
             run.definition = {{"kind", "closed_loop"},
                               {"experiment", experiment},
-                              {"variant", label},
-                              {"scenario", yaml_to_json(scenario_yaml_.at(scenario_name))},
+                              {"variant", variant.label},
+                              {"scenario", yaml_to_json(scenario_yaml)},
                               {"controller", yaml_to_json(yaml)},
                               {"seed", seed}};
             run.id = "cl-" + definition_hash(run.definition);
             if (!run_ids_.insert(run.id).second) {
               throw ConfigError(path, "run " + scenario_name + " / " + controller_name + " " +
-                                          label + " seed " + std::to_string(seed) +
+                                          variant.label + " seed " + std::to_string(seed) +
                                           " appears twice in this experiment");
             }
             c.closed_loop.push_back(std::move(run));
@@ -301,6 +372,49 @@ class CampaignLoader {
         }
       }
     }
+  }
+
+  static bool sets_any(const Variant& variant, Assignment::Target target) {
+    return std::any_of(variant.assignments.begin(), variant.assignments.end(),
+                       [&](const Assignment& a) { return a.target == target; });
+  }
+
+  // `base` with the variant's fields of `target` set, on a copy. (Assigning
+  // to a YAML::Node that refers to `base` would overwrite `base` itself.)
+  static YAML::Node with_fields(const YAML::Node& base, const Variant& variant,
+                                Assignment::Target target) {
+    YAML::Node yaml = YAML::Clone(base);
+    for (const Assignment& a : variant.assignments) {
+      // The value itself, not a clone: a clone would lose the line numbers
+      // that a message about it points to.
+      if (a.target == target) set_path(yaml, a.field, a.value);
+    }
+    return yaml;
+  }
+
+  // The scenario with the variant's scenario fields set (parsed again), or as read.
+  std::pair<YAML::Node, Scenario> scenario_variant(const std::string& name, const Variant& variant,
+                                                   const std::string& path) {
+    if (!sets_any(variant, Assignment::Target::kScenario)) {
+      return {scenario_yaml_.at(name), scenarios_.at(name)};
+    }
+    YAML::Node yaml = with_fields(scenario_yaml_.at(name), variant, Assignment::Target::kScenario);
+    if (yaml["plant"]) substitute_parameter_set(yaml["plant"], "parameters");
+    try {
+      return {yaml, parse_scenario(yaml, "")};
+    } catch (const ConfigError& e) {
+      throw ConfigError(path + ".sweep", "scenario '" + name + "': " + std::string(e.what()) +
+                                             " (variant " + variant.label + ")");
+    }
+  }
+
+  // The controller's YAML with the variant's controller fields set.
+  YAML::Node controller_variant(const std::string& name, const Variant& variant) {
+    const YAML::Node& base = controller_yaml_.at(name).first;
+    if (!sets_any(variant, Assignment::Target::kController)) return base;
+    YAML::Node yaml = with_fields(base, variant, Assignment::Target::kController);
+    substitute_parameter_set(yaml, "model_parameters");
+    return yaml;
   }
 
   void parse_open_loop(YamlMap& root, Campaign& c) {

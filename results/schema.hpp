@@ -69,6 +69,8 @@ inline constexpr const char* kUMBounds = "u_M_bounds";
 inline constexpr const char* kUPBounds = "u_P_bounds";
 inline constexpr const char* kPlantParameters = "plant_parameters";
 inline constexpr const char* kModelParameters = "model_parameters";
+inline constexpr const char* kPlantParameterValues = "plant_parameter_values";
+inline constexpr const char* kModelParameterValues = "model_parameter_values";
 inline constexpr const char* kSolver = "solver";
 }  // namespace resolved
 

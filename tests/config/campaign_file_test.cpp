@@ -47,6 +47,98 @@ TEST(Campaign, ExpandsScenariosControllersSweepsAndSeeds) {
   EXPECT_EQ(c.open_loop.size(), 2u);  // every controller on the one set
 }
 
+// Sweeps reach scenario fields (`scenario.`) and parameter sets (the
+// plant's, the model's, or both with `parameter_set`); `draws: K` gives K
+// random plant realisations. Each variant is its own run, and no variant
+// leaks into the scenario or controller another experiment starts from.
+TEST(Campaign, SweepsOverScenarioFieldsParameterSetsAndDraws) {
+  const TempDir dir;
+  const std::string extra =
+      "  - name: noise\n"
+      "    scenarios: [velocity_constant]\n"
+      "    controllers: [newton]\n"
+      "    seeds: [1]\n"
+      "    sweep: {scenario.sensor.sigma_omega_rad_s: [0.0, 0.3]}\n"
+      "  - name: both\n"
+      "    scenarios: [velocity_constant]\n"
+      "    controllers: [newton]\n"
+      "    seeds: [1]\n"
+      "    sweep: {parameter_set: [soft]}\n"
+      "  - name: plant_only\n"
+      "    scenarios: [velocity_constant]\n"
+      "    controllers: [newton]\n"
+      "    seeds: [1]\n"
+      "    sweep: {scenario.plant.parameters: [soft]}\n"
+      "  - name: draws\n"
+      "    scenarios: [velocity_constant]\n"
+      "    controllers: [newton]\n"
+      "    seeds: [1, 2]\n"
+      "    draws: 3\n";
+  std::string text = small_campaign("out");
+  text.replace(text.find("experiments:\n"), 13,
+               "parameter_sets:\n  soft: {set: rostock_like, C_H: 3.0e-12}\nexperiments:\n");
+  text.insert(text.find("open_loop:"), extra);
+  const Campaign c = load_campaign(dir.write("c.yaml", text));
+  const HstParameters nominal = rostock_like();
+  std::set<double> drawn_C_H;
+  std::set<std::string> ids;
+  for (const ClosedLoopRun& run : c.closed_loop) {
+    ids.insert(run.id);
+    const double plant_C_H = run.scenario.plant_parameters.C_H;
+    const double model_C_H = run.controller.ocp.parameters.C_H;
+    if (run.experiment == "noise") {
+      EXPECT_EQ(run.scenario.sigma_omega_rad_s,
+                run.variant.find("0.3") != std::string::npos ? 0.3 : 0.0)
+          << run.variant;
+    } else if (run.experiment == "both") {
+      EXPECT_EQ(plant_C_H, 3.0e-12);
+      EXPECT_EQ(model_C_H, 3.0e-12);
+    } else if (run.experiment == "plant_only") {
+      EXPECT_EQ(plant_C_H, 3.0e-12);
+      EXPECT_EQ(model_C_H, nominal.C_H);
+    } else if (run.experiment == "draws") {
+      EXPECT_EQ(run.variant.rfind("draw=", 0), 0u) << run.variant;
+      EXPECT_EQ(model_C_H, nominal.C_H);
+      EXPECT_NE(plant_C_H, nominal.C_H);
+      drawn_C_H.insert(plant_C_H);  // the same per draw for both seeds
+    } else {                        // the small campaign's own experiments: untouched by the sweeps
+      EXPECT_EQ(plant_C_H, nominal.C_H) << run.experiment << " " << run.variant;
+      EXPECT_EQ(model_C_H, nominal.C_H) << run.experiment << " " << run.variant;
+      EXPECT_EQ(run.scenario.sigma_omega_rad_s, 0.1) << run.experiment << " " << run.variant;
+    }
+  }
+  EXPECT_EQ(drawn_C_H.size(), 3u);
+  EXPECT_EQ(ids.size(), c.closed_loop.size());
+  EXPECT_EQ(c.closed_loop.size(), 10u + 2u + 1u + 1u + 3u * 2u);
+}
+
+TEST(Campaign, DrawsOfANamedPerturbationAndBadScenarioSweepValuesAreRefused) {
+  const TempDir dir;
+  std::string named = small_campaign("out");
+  const std::string short_run = "set: {duration_s: 0.5, settling_time_s: 0.2}";
+  named.replace(named.find(short_run), short_run.size(),
+                "set: {duration_s: 0.5, settling_time_s: 0.2, plant: {uncertainty: soft_heavy}}");
+  named.insert(named.find("open_loop:"), "  - name: mc\n    draws: 2\n");
+  try {
+    load_campaign(dir.write("n.yaml", named));
+    ADD_FAILURE() << "draws of a named perturbation were accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("experiments[2].draws"));
+    EXPECT_THAT(e.what(), HasSubstr("named perturbation 'soft_heavy'"));
+  }
+  std::string bad = small_campaign("out");
+  bad.insert(bad.find("open_loop:"),
+             "  - name: bad\n    sweep: {scenario.sensor.sigma_dp_Pa: [1.0, -1.0]}\n");
+  try {
+    load_campaign(dir.write("b.yaml", bad));
+    ADD_FAILURE() << "a negative sensor sigma was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("experiments[2].sweep"));
+    EXPECT_THAT(e.what(), HasSubstr("sigma_dp_Pa"));
+    EXPECT_THAT(e.what(), HasSubstr("variant scenario.sensor.sigma_dp_Pa=-1.0"));
+  }
+}
+
 TEST(Campaign, IdsAreStableAndFollowTheDefinition) {
   const TempDir dir;
   const Campaign a = load_campaign(dir.write("a.yaml", small_campaign("out")));
