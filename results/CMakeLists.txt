@@ -4,6 +4,7 @@ add_library(hst_results
   merge.cpp
   metrics.cpp
   provenance.cpp
+  robustness.cpp
   results_store.cpp
   run_records.cpp
   solve_result_json.cpp

@@ -13,6 +13,7 @@
 #include "core/config_error.hpp"
 #include "results/metrics.hpp"
 #include "results/record_checks.hpp"
+#include "results/robustness.hpp"
 
 namespace hst {
 namespace {
@@ -256,12 +257,36 @@ Json read_manifest(const fs::path& folder) {
   return manifest;
 }
 
+// Written when there is a group of runs to summarise, else removed (a merge
+// or a resume may leave none where an earlier run had some).
+void write_or_remove(const fs::path& path, const std::string& content) {
+  if (content.empty()) {
+    fs::remove(path);
+  } else {
+    write_file_atomically(path, content);
+  }
+}
+
+void write_robustness_summaries(const fs::path& dir, const std::vector<Json>& records) {
+  const RobustnessTables tables = robustness_tables(records);
+  namespace file = schema::file;
+  write_or_remove(dir / file::kRobustnessSummary, to_csv(tables.summary));
+  write_or_remove(dir / file::kRobustnessPairs, to_csv(tables.pairs));
+  write_or_remove(dir / file::kRobustnessSensitivity, to_csv(tables.sensitivity));
+  const Json all = {
+      {"summary", tables.summary}, {"pairs", tables.pairs}, {"sensitivity", tables.sensitivity}};
+  write_or_remove(dir / file::kRobustnessJson,
+                  tables.summary.empty() ? "" : json_file_text(all, 1));
+}
+
 void write_summaries(const fs::path& dir) {
-  std::vector<Json> rows;
+  std::vector<Json> rows, records;
   for (const fs::path& file : files_in(dir / schema::file::kRuns, ".json")) {
-    rows.push_back(summary_row(read_run_record(file)));
+    records.push_back(read_run_record(file));
+    rows.push_back(summary_row(records.back()));
   }
   write_file_atomically(dir / schema::file::kSummary, to_csv(rows));
+  write_robustness_summaries(dir, records);
   write_open_loop_summaries(dir);
 }
 

@@ -24,6 +24,11 @@ inline constexpr const char* kOpenLoop = "open_loop";        // ol-<id>.json and
 inline constexpr const char* kSummary = "summary.csv";
 inline constexpr const char* kOpenLoopSummary = "open_loop_summary.csv";
 inline constexpr const char* kPerformanceRatios = "performance_ratios.csv";
+// Across draws and seeds (results/robustness.hpp); written when there are groups.
+inline constexpr const char* kRobustnessSummary = "robustness_summary.csv";
+inline constexpr const char* kRobustnessPairs = "robustness_pairs.csv";
+inline constexpr const char* kRobustnessSensitivity = "robustness_sensitivity.csv";
+inline constexpr const char* kRobustnessJson = "robustness_summary.json";
 }  // namespace file
 
 // Keys shared by the manifest and the run records.

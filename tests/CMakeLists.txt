@@ -39,6 +39,7 @@ target_compile_definitions(test_config PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_
 hst_test(test_campaign
   campaign/campaign_runner_test.cpp
   campaign/results_folder_faults_test.cpp
+  campaign/robustness_test.cpp
   campaign/task_pool_test.cpp
 )
 target_compile_definitions(test_campaign PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

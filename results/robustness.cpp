@@ -1,0 +1,223 @@
+#include "results/robustness.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <random>
+#include <regex>
+#include <set>
+
+#include "results/record_checks.hpp"
+#include "results/schema.hpp"
+#include "results/solve_result_json.hpp"
+
+namespace hst {
+namespace {
+
+using Json = nlohmann::ordered_json;
+using Statistic = std::function<double(const std::vector<double>&)>;
+
+struct Run {
+  std::string draw;  // "draw=3", or "" outside a draw experiment
+  unsigned seed = 0;
+  double rms = std::nan("");  // after settling
+  bool ok = false, missed_deadline = false;
+  std::map<std::string, double> ratios;  // plant / model, per parameter
+};
+
+double number(const Json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
+
+double mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return v.empty() ? std::nan("") : sum / static_cast<double>(v.size());
+}
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return schema::quantile_of_sorted(v, q);
+}
+
+// The percentile bootstrap's 95 % interval of `statistic` over `values`.
+std::pair<double, double> bootstrap(const std::vector<double>& values, const Statistic& statistic,
+                                    std::mt19937& rng) {
+  if (values.size() < 2) return {std::nan(""), std::nan("")};
+  std::uniform_int_distribution<std::size_t> pick(0, values.size() - 1);
+  std::vector<double> estimates(kBootstrapResamples), resample(values.size());
+  for (double& estimate : estimates) {
+    for (double& x : resample) x = values[pick(rng)];
+    estimate = statistic(resample);
+  }
+  std::sort(estimates.begin(), estimates.end());
+  return {schema::quantile_of_sorted(estimates, 0.025),
+          schema::quantile_of_sorted(estimates, 0.975)};
+}
+
+// "x=1,draw=3" -> ("x=1", "draw=3"): the draw is the label's last part.
+std::pair<std::string, std::string> split_draw(const std::string& variant) {
+  static const std::regex draw("(^|,)(draw=[0-9]+)$");
+  std::smatch m;
+  if (!std::regex_search(variant, m, draw)) return {variant, ""};
+  return {variant.substr(0, static_cast<std::size_t>(m.position(0))), m[2].str()};
+}
+
+// Average ranks (ties share theirs), then Pearson on them: Spearman's rho.
+std::vector<double> ranks(const std::vector<double>& v) {
+  std::vector<std::size_t> order(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return v[a] < v[b]; });
+  std::vector<double> r(v.size());
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+    for (std::size_t k = i; k <= j; ++k) r[order[k]] = 0.5 * static_cast<double>(i + j) + 1.0;
+    i = j + 1;
+  }
+  return r;
+}
+
+double spearman(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::vector<double> rx = ranks(x), ry = ranks(y);
+  const double mx = mean(rx), my = mean(ry);
+  double sxy = 0.0, sxx = 0.0, syy = 0.0;
+  for (std::size_t i = 0; i < rx.size(); ++i) {
+    sxy += (rx[i] - mx) * (ry[i] - my);
+    sxx += (rx[i] - mx) * (rx[i] - mx);
+    syy += (ry[i] - my) * (ry[i] - my);
+  }
+  return sxx > 0.0 && syy > 0.0 ? sxy / std::sqrt(sxx * syy) : std::nan("");
+}
+
+Json with_interval(Json row, const std::string& name, double value, std::pair<double, double> ci) {
+  row[name] = json_number(value);  // null where there is nothing to estimate
+  row[name + "_ci_low"] = json_number(ci.first);
+  row[name + "_ci_high"] = json_number(ci.second);
+  return row;
+}
+
+Run read_run(const Json& record, const std::string& draw) {
+  using schema::at;
+  Run run;
+  run.draw = draw;
+  run.seed = static_cast<unsigned>(number(at(at(record, schema::key::kDefinition), "seed")));
+  run.ok = at(record, schema::key::kStatus) == schema::status::kOk;
+  const Json& summary = at(record, schema::key::kSummary);
+  run.rms = number(at(summary, schema::summary::kRmsErrorSettled));
+  run.missed_deadline = number(at(summary, schema::summary::kDeadlineMisses)) > 0.0;
+  const Json& resolved = at(record, schema::key::kResolved);
+  const Json& plant = at(resolved, schema::resolved::kPlantParameterValues);
+  const Json& model = at(resolved, schema::resolved::kModelParameterValues);
+  if (plant.is_object() && model.is_object()) {
+    for (const auto& [key, value] : plant.items()) {
+      const double p = number(value), m = number(at(model, key.c_str()));
+      if (std::isfinite(p) && std::isfinite(m) && m != 0.0) run.ratios[key] = p / m;
+    }
+  }
+  return run;
+}
+
+}  // namespace
+
+RobustnessTables robustness_tables(const std::vector<Json>& records) {
+  using schema::at;
+  // (experiment, scenario) -> configuration -> runs
+  std::map<std::pair<std::string, std::string>, std::map<std::string, std::vector<Run>>> groups;
+  for (const Json& record : records) {
+    const Json& d = at(record, schema::key::kDefinition);
+    const Json& variant = at(d, "variant");
+    const auto [rest, draw] = split_draw(variant.is_string() ? variant.get<std::string>() : "");
+    const Json& controller = at(at(d, "controller"), "name");
+    const Json& scenario = at(at(d, "scenario"), "name");
+    const Json& experiment = at(d, "experiment");
+    if (!controller.is_string() || !scenario.is_string() || !experiment.is_string()) continue;
+    const std::string configuration =
+        controller.get<std::string>() + (rest.empty() ? "" : " [" + rest + "]");
+    groups[{experiment.get<std::string>(), scenario.get<std::string>()}][configuration].push_back(
+        read_run(record, draw));
+  }
+
+  RobustnessTables out;
+  std::mt19937 rng(kBootstrapSeed);
+  const Statistic mean_of = [](const std::vector<double>& v) { return mean(v); };
+  const Statistic median_of = [](const std::vector<double>& v) { return quantile(v, 0.5); };
+  const Statistic p95_of = [](const std::vector<double>& v) { return quantile(v, 0.95); };
+  for (const auto& [where, configurations] : groups) {
+    for (const auto& [configuration, runs] : configurations) {
+      if (runs.size() < 2) continue;
+      std::vector<double> rms, failed, missed;
+      std::set<std::string> draws;
+      std::set<unsigned> seeds;
+      for (const Run& r : runs) {
+        if (std::isfinite(r.rms)) rms.push_back(r.rms);
+        failed.push_back(r.ok ? 0.0 : 1.0);
+        missed.push_back(r.missed_deadline ? 1.0 : 0.0);
+        draws.insert(r.draw);
+        seeds.insert(r.seed);
+      }
+      Json row = {{"experiment", where.first},
+                  {"scenario", where.second},
+                  {"configuration", configuration},
+                  {"runs", runs.size()},
+                  {"draws", draws.count("") ? 0 : draws.size()},
+                  {"seeds", seeds.size()}};
+      row = with_interval(row, "rms_settled_mean", mean(rms), bootstrap(rms, mean_of, rng));
+      row = with_interval(row, "rms_settled_median", quantile(rms, 0.5),
+                          bootstrap(rms, median_of, rng));
+      row = with_interval(row, "rms_settled_p95", quantile(rms, 0.95), bootstrap(rms, p95_of, rng));
+      row["rms_settled_worst"] = json_number(quantile(rms, 1.0));
+      row = with_interval(row, "failure_rate", mean(failed), bootstrap(failed, mean_of, rng));
+      row = with_interval(row, "deadline_miss_rate", mean(missed), bootstrap(missed, mean_of, rng));
+      out.summary.push_back(row);
+
+      // Sensitivity: rank correlation of the error with each parameter that varies.
+      std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> by_parameter;
+      for (const Run& r : runs) {
+        if (!std::isfinite(r.rms)) continue;
+        for (const auto& [key, ratio] : r.ratios) {
+          by_parameter[key].first.push_back(ratio);
+          by_parameter[key].second.push_back(r.rms);
+        }
+      }
+      for (const auto& [key, xy] : by_parameter) {
+        const double rho = spearman(xy.first, xy.second);
+        if (!std::isfinite(rho)) continue;  // the parameter did not vary
+        out.sensitivity.push_back({{"experiment", where.first},
+                                   {"scenario", where.second},
+                                   {"configuration", configuration},
+                                   {"parameter", key},
+                                   {"runs", xy.first.size()},
+                                   {"spearman_rho", rho}});
+      }
+    }
+
+    // Paired comparisons: the same draw and seed under two configurations.
+    for (auto a = configurations.begin(); a != configurations.end(); ++a) {
+      for (auto b = std::next(a); b != configurations.end(); ++b) {
+        std::map<std::pair<std::string, unsigned>, double> of_b;
+        for (const Run& r : b->second) of_b[{r.draw, r.seed}] = r.rms;
+        std::vector<double> difference;
+        int a_better = 0;
+        for (const Run& r : a->second) {
+          const auto it = of_b.find({r.draw, r.seed});
+          if (it == of_b.end() || !std::isfinite(r.rms) || !std::isfinite(it->second)) continue;
+          difference.push_back(r.rms - it->second);
+          a_better += r.rms < it->second;
+        }
+        if (difference.size() < 2) continue;
+        const auto n = static_cast<double>(difference.size());
+        Json row = {{"experiment", where.first},   {"scenario", where.second},
+                    {"configuration_a", a->first}, {"configuration_b", b->first},
+                    {"pairs", difference.size()},  {"a_better_fraction", a_better / n}};
+        const auto ci = bootstrap(difference, mean_of, rng);
+        row = with_interval(row, "mean_difference", mean(difference), ci);
+        // Told apart at 95 %: the interval of the mean difference excludes 0.
+        row["distinguishable"] = ci.first > 0.0 || ci.second < 0.0;
+        out.pairs.push_back(row);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace hst

@@ -1,0 +1,28 @@
+// Statistics across plant draws and seeds (docs/results.md, "Robustness"):
+// per experiment, scenario and configuration (the controller with its sweep
+// values, the draw left out), the RMS error after settling (mean, median,
+// p95, worst), the failure rate (runs not `ok`, a lost reference included)
+// and the deadline-miss rate (runs with a solve slower than its deadline),
+// each with a seeded bootstrap 95 % interval; paired comparisons of two
+// configurations on the same draws and seeds; and the rank correlation of
+// the error with each drawn plant parameter (plant over model).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+namespace hst {
+
+struct RobustnessTables {
+  std::vector<nlohmann::ordered_json> summary, pairs, sensitivity;  // rows
+};
+
+// From the closed-loop run records (runs/cl-*.json), in any order. Groups of
+// one run have no spread and are left out.
+RobustnessTables robustness_tables(const std::vector<nlohmann::ordered_json>& runs);
+
+// The bootstrap's resamples and seed: fixed, so the intervals are reproducible.
+inline constexpr int kBootstrapResamples = 2000;
+inline constexpr unsigned kBootstrapSeed = 1;
+
+}  // namespace hst
