@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <regex>
 #include <stdexcept>
 
 #include "results/schema.hpp"
@@ -114,6 +115,24 @@ std::string ClosedLoopRecord::label() const {
   return variant.empty() ? controller : controller + " [" + variant + "]";
 }
 
+namespace {
+// "x=1,draw=3" -> ("x=1", "draw=3"): a draw is the variant's last part
+// (results/robustness.cpp groups the same way).
+std::pair<std::string, std::string> split_draw(const std::string& variant) {
+  static const std::regex draw("(^|,)(draw=[0-9]+)$");
+  std::smatch m;
+  if (!std::regex_search(variant, m, draw)) return {variant, ""};
+  return {variant.substr(0, static_cast<std::size_t>(m.position(0))), m[2].str()};
+}
+}  // namespace
+
+std::string ClosedLoopRecord::configuration() const {
+  const std::string rest = split_draw(variant).first;
+  return rest.empty() ? controller : controller + " [" + rest + "]";
+}
+
+std::string ClosedLoopRecord::draw() const { return split_draw(variant).second; }
+
 ResultsFolder read_results_folder(const fs::path& folder) {
   ResultsFolder r;
   r.path = folder;
@@ -195,6 +214,15 @@ ResultsFolder read_results_folder(const fs::path& folder) {
     }
   } else if (!r.open_loop_runs.empty()) {
     r.notes.push_back("open_loop_summary.csv is missing: the open-loop summaries are not shown.");
+  }
+  if (fs::is_regular_file(folder / schema::file::kRobustnessJson)) {
+    try {
+      r.robustness = read_json(folder / schema::file::kRobustnessJson);
+      if (!r.robustness.is_object()) throw std::runtime_error("not a JSON object");
+    } catch (const std::runtime_error& e) {
+      r.robustness = nullptr;
+      r.notes.push_back(std::string("The robustness statistics are not shown: ") + e.what());
+    }
   }
   if (r.runs.empty()) r.notes.push_back("The folder holds no closed-loop runs.");
   return r;

@@ -38,7 +38,9 @@ struct ClosedLoopRecord {
   std::string scenario, controller, variant, experiment, objective, status;
   std::string discretisation;  // of the controller's prediction model (resolved)
   unsigned seed;
-  std::string label() const;  // controller [variant]
+  std::string label() const;          // controller [variant]
+  std::string configuration() const;  // the label without the draw: what draws share
+  std::string draw() const;           // "draw=3", or ""
 };
 
 struct ResultsFolder {
@@ -47,6 +49,7 @@ struct ResultsFolder {
   std::vector<ClosedLoopRecord> runs;
   std::vector<Json> open_loop_runs;
   Table open_loop_summary, performance_ratios;
+  Json robustness;  // robustness_summary.json: {summary, pairs, sensitivity}, or null
   std::vector<std::string> notes;  // what is missing or odd
 };
 

@@ -91,16 +91,17 @@ TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
   const TempDir out;
   const auto written = report::write_report(results(), {.html = out.path("r.html")});
   const std::string html = slurp(written.html);
-  for (const char* id : {"header", "recommendation", "closed-loop", "timing", "open-loop",
-                         "table-i", "failures", "configuration"}) {
+  for (const char* id : {"header", "recommendation", "robustness", "closed-loop", "timing",
+                         "open-loop", "table-i", "failures", "configuration"}) {
     EXPECT_TRUE(has(html, std::string("<h2 id=\"") + id + "\""))
         << std::string("<h2 id=\"") + id + "\"";
   }
   EXPECT_TRUE(has(html, "Verified convergence"));
-  // Two scenarios, the solve-time distribution, error against time, performance profiles.
-  EXPECT_EQ(written.figures, 5);
-  EXPECT_EQ(count(html, "<svg"), 5u);
-  EXPECT_EQ(count(html, "</svg>"), 5u);
+  // Two scenarios, their spread over the two seeds, the solve-time distribution, error
+  // against time, performance profiles.
+  EXPECT_EQ(written.figures, 7);
+  EXPECT_EQ(count(html, "<svg"), 7u);
+  EXPECT_EQ(count(html, "</svg>"), 7u);
   for (const std::string tag : {"table", "figure", "p", "pre", "h2", "h3"}) {
     EXPECT_EQ(count(html, "<" + tag + ">") + count(html, "<" + tag + " "),
               count(html, "</" + tag + ">"))
@@ -152,6 +153,34 @@ TEST_F(Report, OpensInHeadlessChromiumWithoutConsoleErrors) {
   EXPECT_EQ(chromium_console(written.html, out.path("r.png")), "");
   ASSERT_TRUE(fs::exists(out.path("r.png")));
   EXPECT_GT(fs::file_size(out.path("r.png")), 10000u);  // a page was drawn
+}
+
+// A campaign with plant draws: the robustness section has its box plot and
+// tables, and the recommendation ranks the configuration over its draws
+// (one row, not one per draw).
+TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
+  const TempDir dir;
+  std::string text = small_campaign(dir.path("results"));
+  text.insert(text.find("open_loop:"),
+              "  - name: mc\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
+              "    draws: 3\n");
+  run_campaign(load_campaign(dir.write("c.yaml", text)), RunOptions{});
+  const TempDir out;
+  const auto written = report::write_report(dir.path("results"), {.html = out.path("r.html")});
+  const std::string markdown = slurp(written.markdown);
+  for (const char* expected :
+       {"## Robustness across plant draws and seeds", "### mc / velocity_constant",
+        "robustness_0.svg", "| newton | 6 | 3 | 2 |", "| a | b | pairs (same draw and seed) |",
+        "| configuration | worst draw | seed |", "Spearman rho of the error",
+        "Means over seeds and plant draws"}) {
+    EXPECT_TRUE(has(markdown, expected)) << expected;
+  }
+  // The recommendation's rows name configurations, never a single draw.
+  const std::string recommendation =
+      markdown.substr(markdown.find("## Recommendation"),
+                      markdown.find("## Robustness") - markdown.find("## Recommendation"));
+  EXPECT_FALSE(has(recommendation, "draw=")) << recommendation;
+  EXPECT_EQ(written.figures, 8);  // the small campaign's seven and mc's box plot
 }
 
 // A run marked lost_reference (here by editing an ok record, as the runner
