@@ -226,8 +226,8 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand(
       "run",
       "Run a campaign into its results folder (docs/results.md). Exit codes: 0 every run ok,\n"
-      "1 some runs failed (recorded in the folder), 2 bad input (or the folder is in use or\n"
-      "not writable), 3 a result could not be written mid-run (the finished runs are kept:\n"
+      "1 some runs did not end ok (recorded in the folder: a failure or a lost reference),\n"
+      "2 bad input (or the folder is in use or not writable), 3 a result could not be written mid-run (the finished runs are kept:\n"
       "free space, then --resume), 130 interrupted (--resume).");
   run->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")
       ->required()

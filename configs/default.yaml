@@ -1,7 +1,7 @@
 # The default campaign (README's main command): the paper's four scenarios
 # (V.A) and its Table I study, for the paper's solver (as published and
-# warm-started) and six others, plus an open-loop problem set harvested
-# from the same scenarios.
+# warm-started) and six others, a small robustness study over random
+# plants, plus an open-loop problem set harvested from the same scenarios.
 # The format is documented in configs/README.md.
 campaign: default
 output: output/default
@@ -57,6 +57,14 @@ experiments:
     controllers: [coordinate_newton_paper, coordinate_newton_warm, projected_newton]
     sweep:
       discretisation: [euler, heun, rk4]
+
+  # Robustness: 20 random plants (C_H and d_V within +-40 %, J_V, T_uP and
+  # T_uM within +-20 %) against the nominal model, the fast controllers; the
+  # full study is configs/robustness.yaml.
+  - name: robustness
+    scenarios: [velocity_constant, torque_constant]
+    controllers: [coordinate_newton_warm, projected_newton]
+    draws: 20
 
 open_loop:
   repeats: 5

@@ -220,12 +220,12 @@ struct Candidate {
   int misses = 0, runs = 0, not_ok = 0;
   std::map<std::string, int> not_ok_statuses{};  // e.g. lost_reference -> 1
   bool accurate() const { return std::isfinite(rms_settled); }
-  // "ok", or how many runs ended with which status other than ok.
+  // "3 ok", or how many of the runs ended with which status other than ok.
   std::string runs_text() const {
-    if (not_ok == 0) return "ok";
-    std::string text;
+    if (not_ok == 0) return std::to_string(runs) + " ok";
+    std::string text = std::to_string(runs) + ":";
     for (const auto& [status, count] : not_ok_statuses) {
-      text += (text.empty() ? "" : ", ") + std::to_string(count) + " " + status;
+      text += (text.back() == ':' ? " " : ", ") + std::to_string(count) + " " + status;
     }
     return text;
   }
@@ -262,7 +262,8 @@ void recommendation(Context& c) {
       " N m for torque) within the time budget (no solve slower "
       "than its deadline: the budget's wall time, else the sampling time), ranked by their "
       "error (to two significant digits), then by their 99th-percentile solve time. Means over "
-      "seeds and plant draws. A configuration with a run that did not end ok (a failure, or "
+      "seeds and plant draws (a configuration that a robustness experiment also ran is ranked "
+      "over all its runs, nominal and drawn). A configuration with a run that did not end ok (a failure, or "
       "lost_reference: the "
       "RMS error over a sliding window after settling above a fraction of the reference, see "
       "Failures) does not meet them.");

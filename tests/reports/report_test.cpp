@@ -208,7 +208,7 @@ TEST_F(Report, ARunThatLostTheReferenceDoesNotMeetTheTargetsAndSaysWhen) {
   const std::string markdown =
       slurp(report::write_report(folder, {.html = out.path("r.html")}).markdown);
   for (const char* expected : {"| - | newton |",  // not ranked in torque_short
-                               "| 1 lost_reference | no |",
+                               "| 2: 1 lost_reference | no |",
                                "| lost_reference | lost the reference at t = 0.45 s: test |"}) {
     EXPECT_TRUE(has(markdown, expected)) << expected;
   }

@@ -1,0 +1,50 @@
+# The full robustness study: 200 random plants (C_H and d_V within +-40 %,
+# J_V, T_uP and T_uM within +-20 %, against the nominal model in every
+# controller) x every controller of the default campaign x the paper's four
+# scenarios: 6400 runs, about 9700 CPU seconds (48 s per draw, of which
+# Ipopt takes 39), so about 80 minutes on 2 cores. The natural cluster job:
+# split it with `hstbench run --shard I/K` on K machines that share the
+# output's file system, and join the shards with `hstbench merge`.
+campaign: robustness
+output: output/robustness
+seeds: [1]
+
+controllers:
+  # The paper's NMPC: 10 coordinate-wise Newton-Raphson sweeps from u = 0.
+  - name: coordinate_newton_paper
+    solver: coordinate_newton
+    options: {sweeps: 10, initial_guess: zeros}
+    warm_start: false
+  # The same 10 sweeps, warm-started from the previous solution shifted
+  # without its weakly determined last input (core/shift.hpp).
+  - name: coordinate_newton_warm
+    solver: coordinate_newton
+    options: {sweeps: 10, initial_guess: warm_start}
+    shift: drop_last
+  # Projected Newton with its default Gauss-Newton Hessian, and with the exact one.
+  - name: projected_newton
+    solver: projected_newton
+  - name: projected_newton_exact
+    solver: projected_newton
+    options: {hessian: exact}
+  # Ceres' Levenberg-Marquardt on the stage residuals: "would Ceres do?"
+  - name: ceres
+    solver: ceres
+  - name: ipopt
+    solver: ipopt
+  - name: nlopt_slsqp
+    solver: nlopt
+    options: {algorithm: LD_SLSQP}
+  - name: nlopt_lbfgs
+    solver: nlopt
+    options: {algorithm: LD_LBFGS}
+
+scenarios:
+  - file: scenarios/velocity_constant.yaml
+  - file: scenarios/velocity_harmonic.yaml
+  - file: scenarios/torque_constant.yaml
+  - file: scenarios/torque_harmonic.yaml
+
+experiments:
+  - name: robustness
+    draws: 200
