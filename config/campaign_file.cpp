@@ -74,6 +74,8 @@ std::string variant_text(const YAML::Node& value) {
 
 constexpr int kMaxRepeats = 1000;
 constexpr int kMaxDraws = 100000;
+// A campaign's runs are held in memory (a few kB each) and listed in its manifest.
+constexpr std::size_t kMaxClosedLoopRuns = 100000;
 // Sweep fields beyond the controller's: `scenario.<path>` sets a scenario
 // field; `parameter_set` sets the plant's and the model's parameter set.
 constexpr std::string_view kScenarioPrefix = "scenario.";
@@ -336,6 +338,15 @@ class CampaignLoader {
       variants = std::move(next);
     }
 
+    const double runs =
+        static_cast<double>(scenarios.size()) * variants.size() * controllers.size() * seeds.size();
+    if (c.closed_loop.size() + runs > kMaxClosedLoopRuns) {
+      throw ConfigError(path,
+                        "the campaign would have " +
+                            std::to_string(static_cast<long long>(c.closed_loop.size() + runs)) +
+                            " closed-loop runs, more than " + std::to_string(kMaxClosedLoopRuns) +
+                            ": split the study into several campaigns");
+    }
     for (const std::string& scenario_name : scenarios) {
       for (const Variant& variant : variants) {
         const auto [scenario_yaml, scenario] = scenario_variant(scenario_name, variant, path);

@@ -126,6 +126,15 @@ TEST(Campaign, DrawsOfANamedPerturbationAndBadScenarioSweepValuesAreRefused) {
     EXPECT_THAT(e.what(), HasSubstr("experiments[2].draws"));
     EXPECT_THAT(e.what(), HasSubstr("named perturbation 'soft_heavy'"));
   }
+  std::string huge = small_campaign("out");
+  huge.insert(huge.find("open_loop:"), "  - name: huge\n    draws: 30000\n");
+  try {
+    load_campaign(dir.write("h.yaml", huge));
+    ADD_FAILURE() << "a campaign of 240010 runs was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("experiments[2]: the campaign would have 240010 closed-loop "
+                                    "runs, more than 100000"));
+  }
   std::string bad = small_campaign("out");
   bad.insert(bad.find("open_loop:"),
              "  - name: bad\n    sweep: {scenario.sensor.sigma_dp_Pa: [1.0, -1.0]}\n");
