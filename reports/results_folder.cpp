@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <regex>
 #include <stdexcept>
 
 #include "results/schema.hpp"
@@ -115,23 +114,12 @@ std::string ClosedLoopRecord::label() const {
   return variant.empty() ? controller : controller + " [" + variant + "]";
 }
 
-namespace {
-// "x=1,draw=3" -> ("x=1", "draw=3"): a draw is the variant's last part
-// (results/robustness.cpp groups the same way).
-std::pair<std::string, std::string> split_draw(const std::string& variant) {
-  static const std::regex draw("(^|,)(draw=[0-9]+)$");
-  std::smatch m;
-  if (!std::regex_search(variant, m, draw)) return {variant, ""};
-  return {variant.substr(0, static_cast<std::size_t>(m.position(0))), m[2].str()};
-}
-}  // namespace
-
 std::string ClosedLoopRecord::configuration() const {
-  const std::string rest = split_draw(variant).first;
+  const std::string rest = schema::split_draw(variant).first;
   return rest.empty() ? controller : controller + " [" + rest + "]";
 }
 
-std::string ClosedLoopRecord::draw() const { return split_draw(variant).second; }
+std::string ClosedLoopRecord::draw() const { return schema::split_draw(variant).second; }
 
 ResultsFolder read_results_folder(const fs::path& folder) {
   ResultsFolder r;

@@ -5,7 +5,6 @@
 #include <functional>
 #include <map>
 #include <random>
-#include <regex>
 #include <set>
 
 #include "results/record_checks.hpp"
@@ -52,14 +51,6 @@ std::pair<double, double> bootstrap(const std::vector<double>& values, const Sta
   std::sort(estimates.begin(), estimates.end());
   return {schema::quantile_of_sorted(estimates, 0.025),
           schema::quantile_of_sorted(estimates, 0.975)};
-}
-
-// "x=1,draw=3" -> ("x=1", "draw=3"): the draw is the label's last part.
-std::pair<std::string, std::string> split_draw(const std::string& variant) {
-  static const std::regex draw("(^|,)(draw=[0-9]+)$");
-  std::smatch m;
-  if (!std::regex_search(variant, m, draw)) return {variant, ""};
-  return {variant.substr(0, static_cast<std::size_t>(m.position(0))), m[2].str()};
 }
 
 // Average ranks (ties share theirs), then Pearson on them: Spearman's rho.
@@ -126,7 +117,8 @@ RobustnessTables robustness_tables(const std::vector<Json>& records) {
   for (const Json& record : records) {
     const Json& d = at(record, schema::key::kDefinition);
     const Json& variant = at(d, "variant");
-    const auto [rest, draw] = split_draw(variant.is_string() ? variant.get<std::string>() : "");
+    const auto [rest, draw] =
+        schema::split_draw(variant.is_string() ? variant.get<std::string>() : "");
     const Json& controller = at(at(d, "controller"), "name");
     const Json& scenario = at(at(d, "scenario"), "name");
     const Json& experiment = at(d, "experiment");

@@ -10,6 +10,9 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <regex>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace hst::schema {
@@ -208,6 +211,15 @@ inline constexpr double kGeometricMeanShiftPerSamplingTime = 1e-4;
 
 // The q-quantile of sorted values: the value at index floor(q (n - 1)), so
 // the median of an even count is the lower middle one. NaN when empty.
+// A variant label split into the rest and its draw: "x=1,draw=3" -> ("x=1",
+// "draw=3"); ("x=1", "") without one. A draw is always the label's last part.
+inline std::pair<std::string, std::string> split_draw(const std::string& variant) {
+  static const std::regex draw("(^|,)(draw=[0-9]+)$");
+  std::smatch m;
+  if (!std::regex_search(variant, m, draw)) return {variant, ""};
+  return {variant.substr(0, static_cast<std::size_t>(m.position(0))), m[2].str()};
+}
+
 inline double quantile_of_sorted(const std::vector<double>& sorted, double q) {
   if (sorted.empty()) return std::nan("");
   const auto index = static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1));
