@@ -168,7 +168,7 @@ int run_campaign_command(const std::string& file, int jobs, const std::string& s
     return kExitCannotWrite;
   }
   std::cerr << "hstbench: " << outcome.folder.string() << ": " << outcome.finished << " finished ("
-            << outcome.failed << " failed), " << outcome.skipped << " already done, of "
+            << outcome.failed << " not ok), " << outcome.skipped << " already done, of "
             << outcome.total << "\n";
   if (outcome.interrupted) {
     std::cerr << "hstbench: interrupted; rerun with --resume to finish\n";

@@ -45,7 +45,7 @@ class Progress {
     const double elapsed = seconds_since(start_);
     const double eta = elapsed / done_ * (total_ - done_);
     std::ostringstream line;
-    line << "[" << done_ << "/" << total_ << "] " << failed_ << " failed, ETA " << std::fixed
+    line << "[" << done_ << "/" << total_ << "] " << failed_ << " not ok, ETA " << std::fixed
          << std::setprecision(0) << eta << " s";
     if (options_.live_progress) {
       *options_.log << "\r" << line.str() << "   " << std::flush;
