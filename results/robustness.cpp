@@ -91,7 +91,9 @@ Run read_run(const Json& record, const std::string& draw) {
   using schema::at;
   Run run;
   run.draw = draw;
-  run.seed = static_cast<unsigned>(number(at(at(record, schema::key::kDefinition), "seed")));
+  const double seed = number(at(at(record, schema::key::kDefinition), "seed"));
+  // A seed out of range (a damaged record) is read as 0: the cast would be undefined.
+  run.seed = seed >= 0.0 && seed <= 4294967295.0 ? static_cast<unsigned>(seed) : 0u;
   run.ok = at(record, schema::key::kStatus) == schema::status::kOk;
   const Json& summary = at(record, schema::key::kSummary);
   run.rms = number(at(summary, schema::summary::kRmsErrorSettled));
