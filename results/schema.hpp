@@ -10,8 +10,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <regex>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -213,11 +213,16 @@ inline constexpr double kGeometricMeanShiftPerSamplingTime = 1e-4;
 // the median of an even count is the lower middle one. NaN when empty.
 // A variant label split into the rest and its draw: "x=1,draw=3" -> ("x=1",
 // "draw=3"); ("x=1", "") without one. A draw is always the label's last part.
+// (No std::regex: gcc 12 warns inside it under the sanitizers.)
 inline std::pair<std::string, std::string> split_draw(const std::string& variant) {
-  static const std::regex draw("(^|,)(draw=[0-9]+)$");
-  std::smatch m;
-  if (!std::regex_search(variant, m, draw)) return {variant, ""};
-  return {variant.substr(0, static_cast<std::size_t>(m.position(0))), m[2].str()};
+  const auto comma = variant.rfind(',');
+  const std::size_t start = comma == std::string::npos ? 0 : comma + 1;
+  const std::string last = variant.substr(start);
+  constexpr std::string_view kDraw = "draw=";
+  const bool is_draw = last.size() > kDraw.size() && last.compare(0, kDraw.size(), kDraw) == 0 &&
+                       last.find_first_not_of("0123456789", kDraw.size()) == std::string::npos;
+  if (!is_draw) return {variant, ""};
+  return {variant.substr(0, comma == std::string::npos ? 0 : comma), last};
 }
 
 inline double quantile_of_sorted(const std::vector<double>& sorted, double q) {

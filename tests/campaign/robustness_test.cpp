@@ -8,6 +8,8 @@
 
 #include <cmath>
 
+#include "results/schema.hpp"
+
 namespace hst {
 namespace {
 
@@ -107,6 +109,16 @@ TEST(Robustness, TwoConfigurationsThatCannotBeToldApartAreSaidToBe) {
   EXPECT_EQ(t.pairs.front()["distinguishable"], false);
   EXPECT_LT(t.pairs.front()["mean_difference_ci_low"].get<double>(), 0.0);
   EXPECT_GT(t.pairs.front()["mean_difference_ci_high"].get<double>(), 0.0);
+}
+
+TEST(Robustness, TheDrawIsTheVariantsLastPart) {
+  using Split = std::pair<std::string, std::string>;
+  EXPECT_EQ(schema::split_draw("draw=3"), Split("", "draw=3"));
+  EXPECT_EQ(schema::split_draw("h=[3,10],draw=12"), Split("h=[3,10]", "draw=12"));
+  EXPECT_EQ(schema::split_draw("x=1"), Split("x=1", ""));
+  EXPECT_EQ(schema::split_draw("draw=3,x=1"), Split("draw=3,x=1", ""));  // not last: a sweep value
+  EXPECT_EQ(schema::split_draw("x=draw=3a"), Split("x=draw=3a", ""));
+  EXPECT_EQ(schema::split_draw("draw="), Split("draw=", ""));
 }
 
 TEST(Robustness, TheIntervalsAreReproducible) {
