@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "campaign/campaign_runner.hpp"
+#include "campaign/slurm_jobs.hpp"
 #include "config/campaign_file.hpp"
 #include "config/instance_file.hpp"
 #include "config/solver_options_file.hpp"
@@ -143,16 +144,24 @@ std::pair<int, int> parse_shard(const std::string& text) {
                          "expected I/N with 1 <= I <= N, got '" + hst::shortened(text) + "'");
 }
 
-int run_campaign_command(const std::string& file, int jobs, const std::string& shard, bool resume,
-                         bool allow_mixed_builds, const std::string& output) {
+// What `run` was asked for beyond the campaign file.
+struct RunFlags {
+  int jobs = 1;
+  std::string shard, output, problem_sets_from;
+  bool resume = false, allow_mixed_builds = false, problem_sets_only = false;
+};
+
+int run_campaign_command(const std::string& file, const RunFlags& flags) {
   hst::Campaign campaign = hst::load_campaign(file);
-  if (!output.empty()) campaign.output_dir = output;
+  if (!flags.output.empty()) campaign.output_dir = flags.output;
   hst::RunOptions options;
-  options.jobs = jobs;
+  options.jobs = flags.jobs;
   std::tie(options.shard_index, options.shard_count) =
-      shard.empty() ? std::pair{1, 1} : parse_shard(shard);
-  options.resume = resume;
-  options.allow_mixed_builds = allow_mixed_builds;
+      flags.shard.empty() ? std::pair{1, 1} : parse_shard(flags.shard);
+  options.resume = flags.resume;
+  options.allow_mixed_builds = flags.allow_mixed_builds;
+  options.problem_sets_only = flags.problem_sets_only;
+  options.prepared_problem_sets = flags.problem_sets_from;
   options.live_progress = isatty(STDERR_FILENO);
   options.stop = &stop_requested;
   options.log = &std::cerr;
@@ -175,6 +184,32 @@ int run_campaign_command(const std::string& file, int jobs, const std::string& s
     return kExitInterrupted;
   }
   return outcome.failed > 0 ? kExitSolveFailed : 0;
+}
+
+int run_slurm_command(const hst::SlurmOptions& options, bool dry_run) {
+  hst::SlurmJobs jobs;
+  try {
+    jobs = hst::write_slurm_jobs(options);
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "hstbench: error: the job scripts cannot be written: " << e.what() << "\n";
+    return kExitCannotWrite;
+  } catch (const hst::ResultsWriteError& e) {
+    std::cerr << "hstbench: error: " << e.what() << "\n";
+    return kExitCannotWrite;
+  }
+  std::cerr << "hstbench: wrote prepare.sbatch, shards.sbatch (" << options.shards
+            << " tasks), merge.sbatch and submit.sh into " << jobs.folder.string() << "\n";
+  if (dry_run) {
+    std::cerr << "hstbench: --dry-run: submit with: bash " << jobs.submit.string() << "\n";
+    return 0;
+  }
+  const std::string command = "bash '" + jobs.submit.string() + "'";
+  if (std::system(command.c_str()) != 0) {
+    std::cerr << "hstbench: error: sbatch did not take the jobs (its message is above)\n";
+    return kExitSolveFailed;
+  }
+  std::cerr << "hstbench: the merged results will be in " << jobs.merged.string() << "\n";
+  return 0;
 }
 
 }  // namespace
@@ -219,36 +254,43 @@ int main(int argc, char** argv) {
       ->required()
       ->check(kNonEmpty);
 
-  int jobs = 1;
-  std::string shard;
-  bool resume = false;
-  std::string output;
+  RunFlags run_flags;
   CLI::App* run = app.add_subcommand(
       "run",
       "Run a campaign into its results folder (docs/results.md). Exit codes: 0 every run ok,\n"
       "1 some runs did not end ok (recorded in the folder: a failure or a lost reference),\n"
-      "2 bad input (or the folder is in use or not writable), 3 a result could not be written mid-run (the finished runs are kept:\n"
-      "free space, then --resume), 130 interrupted (--resume).");
+      "2 bad input (or the folder is in use or not writable), 3 a result could not be written\n"
+      "mid-run (the finished runs are kept: free space, then --resume), 130 interrupted\n"
+      "(--resume).");
   run->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")
       ->required()
       ->check(kNonEmpty);
-  run->add_option("-j,--jobs", jobs,
+  run->add_option("-j,--jobs", run_flags.jobs,
                   "runs in parallel (default 1; at most " + std::to_string(kMaxJobs) +
                       ", and never more than there are runs)")
       ->check(CLI::Range(1, kMaxJobs));
-  run->add_option("--shard", shard, "run only shard I of N (deterministic), e.g. 2/4")
+  run->add_option("--shard", run_flags.shard, "run only shard I of N (deterministic), e.g. 2/4")
       ->type_name("I/N")
       ->check(kNonEmpty);
-  run->add_flag("--resume", resume,
+  run->add_flag("--resume", run_flags.resume,
                 "continue an interrupted or failed run: skip the finished runs, run again the "
                 "damaged ones");
-  bool allow_mixed_builds = false;
-  run->add_flag("--allow-mixed-builds", allow_mixed_builds,
+  run->add_flag("--allow-mixed-builds", run_flags.allow_mixed_builds,
                 "with --resume: continue results made by another build of hstbench (the "
                 "manifest and the report then say that the folder mixes builds)");
-  run->add_option("-o,--output", output, "results folder, overrides the campaign's output")
+  run->add_option("-o,--output", run_flags.output,
+                  "results folder, overrides the campaign's output")
       ->check(kNonEmpty);
+  run->add_flag("--problem-sets-only", run_flags.problem_sets_only,
+                "build the campaign's open-loop problem sets (harvest and reference solves) and "
+                "run nothing else: the preparation step of a sharded study");
+  run->add_option("--problem-sets-from", run_flags.problem_sets_from,
+                  "take the problem sets from this results folder (made with "
+                  "--problem-sets-only) instead of building them again in every shard")
+      ->check(CLI::ExistingDirectory)
+      ->excludes("--problem-sets-only");
 
+  std::string output;
   std::vector<std::string> shard_folders;
   bool allow_partial = false;
   CLI::App* merge = app.add_subcommand(
@@ -263,6 +305,39 @@ int main(int argc, char** argv) {
   merge->add_flag("--allow-partial", allow_partial,
                   "merge even with shards missing or unfinished (the manifest's status is then "
                   "'partial' and the report says which shards are missing)");
+
+  hst::SlurmOptions slurm_options;
+  std::string slurm_output;
+  bool dry_run = false;
+  CLI::App* slurm = app.add_subcommand(
+      "slurm",
+      "Run a campaign on a Slurm cluster in K shards: write a preparation job (the open-loop\n"
+      "problem sets, built once), an array job of K tasks (run --shard I/K, reusing them) and a\n"
+      "merge job (after every task succeeded) into OUTPUT/slurm/, then submit them with sbatch\n"
+      "unless --dry-run. OUTPUT must be on a file system the nodes share; the merged results go\n"
+      "to OUTPUT/merged. Exit codes: 0 submitted (or written), 1 sbatch refused the jobs,\n"
+      "2 bad input, 3 the job scripts could not be written.");
+  slurm->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")
+      ->required()
+      ->check(kNonEmpty);
+  slurm->add_option("--shards", slurm_options.shards, "the number of shards, array tasks")
+      ->required()
+      ->check(CLI::Range(1, hst::kMaxShards));
+  slurm->add_option("--partition", slurm_options.partition, "the partition to submit to")
+      ->check(kNonEmpty);
+  slurm
+      ->add_option("--time", slurm_options.time_limit,
+                   "each job's time limit, as sbatch --time takes it (e.g. 2:00:00)")
+      ->check(kNonEmpty);
+  slurm
+      ->add_option("--cpus-per-task", slurm_options.cpus_per_task,
+                   "CPUs per job, and hstbench's -j (default 1)")
+      ->check(CLI::Range(1, 1024));
+  slurm->add_flag("--dry-run", dry_run, "write the job scripts and submit nothing");
+  slurm
+      ->add_option("-o,--output", slurm_output,
+                   "the study's folder (default: the campaign's output)")
+      ->check(kNonEmpty);
 
   std::string results_folder;
   hst::report::ReportOptions report_options;
@@ -334,8 +409,16 @@ int main(int argc, char** argv) {
       }
     }
     if (validate->parsed()) return run_validate(file);
+    if (slurm->parsed()) {
+      const hst::Campaign campaign =
+          hst::load_campaign(file);  // bad input fails here, not on a node
+      slurm_options.campaign_file = file;
+      slurm_options.output = slurm_output.empty() ? campaign.output_dir : slurm_output;
+      slurm_options.hstbench = std::filesystem::read_symlink("/proc/self/exe");
+      return run_slurm_command(slurm_options, dry_run);
+    }
     if (run->parsed()) {
-      return run_campaign_command(file, jobs, shard, resume, allow_mixed_builds, output);
+      return run_campaign_command(file, run_flags);
     }
     if (merge->parsed()) {
       std::vector<std::filesystem::path> folders(shard_folders.begin(), shard_folders.end());

@@ -297,6 +297,23 @@ std::string campaign_hash(const Campaign& campaign) {
   return definition_hash({r["closed_loop_runs"], r["problem_sets"], r["open_loop_runs"]});
 }
 
+// The prepared set, copied into `folder` unless it holds it already; the
+// copy is then found done like a set this run built.
+void copy_prepared_problem_set(const fs::path& prepared, const fs::path& folder,
+                               const ProblemSetSpec& spec) {
+  const fs::path source = problem_set_file(prepared, spec.id);
+  const fs::path target = problem_set_file(folder, spec.id);
+  if (fs::exists(target)) return;
+  fs::create_directories(target.parent_path());
+  std::ifstream in(source, std::ios::binary);
+  if (!in) {
+    throw ConfigError("--problem-sets-from", prepared.string() + " has no " + spec.id +
+                                                 ".json (problem set " + spec.name +
+                                                 "): prepare it with run --problem-sets-only");
+  }
+  write_file_atomically(target, std::string(std::istreambuf_iterator<char>(in), {}));
+}
+
 CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options) {
   if (options.shard_count < 1 || options.shard_index < 1 ||
       options.shard_index > options.shard_count) {
@@ -323,7 +340,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
     }
     std::sort(ids.begin(), ids.end());
     for (std::size_t k = 0; k < ids.size(); ++k) {
-      if (!in_shard(k, options)) continue;
+      if (options.problem_sets_only || !in_shard(k, options)) continue;
       const std::size_t i = ids[k].second;
       if (i < campaign.closed_loop.size()) {
         closed.push_back(&campaign.closed_loop[i]);
@@ -352,10 +369,14 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
                      solver_entry(run->controller.solver).capabilities.reentrant});
   }
   for (const ProblemSetSpec& spec : campaign.problem_sets) {
-    const bool needed = std::any_of(open.begin(), open.end(), [&](const OpenLoopRun* r) {
-      return r->problem_set_id == spec.id;
-    });
+    const bool needed = options.problem_sets_only ||
+                        std::any_of(open.begin(), open.end(), [&](const OpenLoopRun* r) {
+                          return r->problem_set_id == spec.id;
+                        });
     if (!needed) continue;
+    if (!options.prepared_problem_sets.empty()) {
+      copy_prepared_problem_set(options.prepared_problem_sets, folder, spec);
+    }
     ++outcome.total;
     if (done(problem_set_file(folder, spec.id))) continue;
     first.push_back({"problem set " + spec.name,

@@ -19,7 +19,11 @@ struct RunOptions {
   int shard_index = 1;  // this machine runs shard I of N (1-based)
   int shard_count = 1;
   bool resume = false;
-  bool allow_mixed_builds = false;          // resume results made by another build (marked as such)
+  bool allow_mixed_builds = false;  // resume results made by another build (marked as such)
+  bool problem_sets_only = false;   // build every problem set, run nothing else
+  // Take the problem sets from this folder's problem_sets/ (a run with
+  // problem_sets_only) instead of building them: every shard reuses one build.
+  std::filesystem::path prepared_problem_sets{};
   bool live_progress = false;               // one rewritten line (a terminal), else a line per run
   const std::atomic<bool>* stop = nullptr;  // raised by Ctrl-C: finish nothing new
   MakeSolver make_solver = [](const Controller& c) { return c.make_solver(); };

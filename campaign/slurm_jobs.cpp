@@ -68,8 +68,9 @@ SlurmJobs write_slurm_jobs(const SlurmOptions& o) {
   check_word(o.time_limit, "--time");
   const fs::path out = fs::absolute(o.output).lexically_normal();
   if (out.string().find_first_of(" \t\r\n") != std::string::npos) {
-    throw ConfigError("--output", "the study's folder must have no spaces in its path: "
-                                  "the job scripts' #SBATCH lines name it");
+    throw ConfigError("--output",
+                      "the study's folder must have no spaces in its path: "
+                      "the job scripts' #SBATCH lines name it");
   }
   const fs::path campaign = fs::absolute(o.campaign_file).lexically_normal();
   SlurmJobs jobs{out / "slurm", out / "slurm" / "submit.sh", out / "merged"};
@@ -86,10 +87,9 @@ SlurmJobs write_slurm_jobs(const SlurmOptions& o) {
   write_script(jobs.folder / "shards.sbatch",
                header(o, "hst-shard", (jobs.folder / "shard-%a-%A.out").string(),
                       "#SBATCH --array=1-" + k + "\n") +
-                   hstbench + " run " + quoted(campaign) +
-                   " --shard \"$SLURM_ARRAY_TASK_ID/" + k + "\" --problem-sets-from " + prepared +
-                   " --resume -j " + cpus + " -o " + quoted(out) + "/shard-\"$SLURM_ARRAY_TASK_ID\"\n" +
-                   kRunStatus);
+                   hstbench + " run " + quoted(campaign) + " --shard \"$SLURM_ARRAY_TASK_ID/" + k +
+                   "\" --problem-sets-from " + prepared + " --resume -j " + cpus + " -o " +
+                   quoted(out) + "/shard-\"$SLURM_ARRAY_TASK_ID\"\n" + kRunStatus);
   std::string shard_folders;
   for (int i = 1; i <= o.shards; ++i) {
     shard_folders.push_back(' ');  // (+ on a temporary trips gcc 12's -Wrestrict)
@@ -103,13 +103,17 @@ SlurmJobs write_slurm_jobs(const SlurmOptions& o) {
                "#!/bin/bash\n"
                "# Submits the study: preparation, then the shards, then the merge.\n"
                "set -euo pipefail\n"
-               "prepare=$(sbatch --parsable " + dir + "/prepare.sbatch)\n"
-               "shards=$(sbatch --parsable --dependency=afterok:${prepare%%;*} " + dir +
+               "prepare=$(sbatch --parsable " +
+                   dir +
+                   "/prepare.sbatch)\n"
+                   "shards=$(sbatch --parsable --dependency=afterok:${prepare%%;*} " +
+                   dir +
                    "/shards.sbatch)\n"
-                   "merge=$(sbatch --parsable --dependency=afterok:${shards%%;*} " + dir +
+                   "merge=$(sbatch --parsable --dependency=afterok:${shards%%;*} " +
+                   dir +
                    "/merge.sbatch)\n"
-                   "echo \"submitted: prepare ${prepare%%;*}, shards ${shards%%;*} (array of " + k +
-                   "), merge ${merge%%;*}\"\n");
+                   "echo \"submitted: prepare ${prepare%%;*}, shards ${shards%%;*} (array of " +
+                   k + "), merge ${merge%%;*}\"\n");
   return jobs;
 }
 

@@ -3,8 +3,8 @@
 # controller) x every controller of the default campaign x the paper's four
 # scenarios: 6400 runs, about 9700 CPU seconds (48 s per draw, of which
 # Ipopt takes 39), so about 80 minutes on 2 cores. The natural cluster job:
-# split it with `hstbench run --shard I/K` on K machines that share the
-# output's file system, and join the shards with `hstbench merge`.
+# hstbench slurm configs/robustness.yaml --shards 32 -o /shared/robustness
+# (README, "Running on a Slurm cluster").
 campaign: robustness
 output: output/robustness
 seeds: [1]

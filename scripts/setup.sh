@@ -12,6 +12,7 @@ packages=(
   coinor-libipopt-dev libnlopt-cxx-dev libsundials-dev libceres-dev
   gnuplot-nox chromium
   clang libclang-rt-14-dev
+  slurm-wlm munge
 )
 
 missing=()

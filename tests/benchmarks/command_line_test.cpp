@@ -257,8 +257,7 @@ TEST(CommandLine, AFullDiskStopsRunAndMergeWithExitCode3AndResumeFinishesTheRun)
                            " merge -o " + merged + " " + out),
             3);
   for (const auto& entry : std::filesystem::directory_iterator(dir.path(""))) {
-    EXPECT_EQ(entry.path().filename().string().find("merged"), std::string::npos)
-        << entry.path();
+    EXPECT_EQ(entry.path().filename().string().find("merged"), std::string::npos) << entry.path();
   }
 }
 
@@ -283,9 +282,12 @@ TEST(CommandLine, ReportRefusesBadTargetsAndAFolderForItsFile) {
   const TempDir dir;
   const std::string results = dir.path("results");
   ASSERT_EQ(run("run " + six_runs_campaign(dir, 4.0) + " -o " + results).exit_code, 0);
-  const std::vector<std::string> bad = {"--velocity-target -1", "--torque-target nan",
-                                        "--velocity-target 0",  "-o " + dir.path(""),
-                                        "-o ''",                "-o /proc/hstbench/report.html"};
+  const std::vector<std::string> bad = {"--velocity-target -1",
+                                        "--torque-target nan",
+                                        "--velocity-target 0",
+                                        "-o " + dir.path(""),
+                                        "-o ''",
+                                        "-o /proc/hstbench/report.html"};
   for (const std::string& arguments : bad) {
     const Outcome o = run("report " + results + " " + arguments);
     EXPECT_EQ(o.exit_code, 2) << arguments << ": " << o.err;
@@ -316,6 +318,76 @@ TEST(CommandLine, RunRejectsABadShard) {
   const Outcome o = run("run " + six_runs_campaign(dir, 3.0) + " --shard 3/2");
   EXPECT_EQ(o.exit_code, 2);
   EXPECT_THAT(o.err, HasSubstr("--shard"));
+}
+
+std::string slurp_file(const std::filesystem::path& file) {
+  std::ostringstream text;
+  text << std::ifstream(file).rdbuf();
+  return text.str();
+}
+
+// The job scripts of `hstbench slurm` (scripts/slurm_test.sh submits them
+// to a real cluster): the preparation, an array of K shards reusing the
+// prepared sets, a merge of all K, chained by afterok.
+TEST(CommandLine, SlurmWritesThePreparationTheArrayAndTheMergeJobs) {
+  const TempDir dir;
+  const std::string campaign = six_runs_campaign(dir, 3.0);
+  const Outcome o = run("slurm " + campaign + " --shards 4 --partition short --time 1:00:00 " +
+                        "--cpus-per-task 2 --dry-run -o " + dir.path("study"));
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(o.out, "");
+  EXPECT_THAT(o.err, HasSubstr("--dry-run: submit with: bash "));
+  const std::filesystem::path jobs = dir.path("study") + "/slurm";
+  const std::string prepare = slurp_file(jobs / "prepare.sbatch");
+  const std::string shards = slurp_file(jobs / "shards.sbatch");
+  const std::string merge = slurp_file(jobs / "merge.sbatch");
+  const std::string submit = slurp_file(jobs / "submit.sh");
+  EXPECT_THAT(prepare, HasSubstr("--problem-sets-only --resume -j 2"));
+  for (const std::string* script : {&prepare, &shards, &merge}) {
+    EXPECT_THAT(*script, HasSubstr("#SBATCH --partition=short\n#SBATCH --time=1:00:00\n"));
+    EXPECT_THAT(*script, HasSubstr("#SBATCH --cpus-per-task=2\n"));
+  }
+  // sbatch reads directives only above the first command.
+  EXPECT_LT(shards.find("#SBATCH --array=1-4\n"), shards.find("set -u"));
+  EXPECT_THAT(shards, HasSubstr("--shard \"$SLURM_ARRAY_TASK_ID/4\" --problem-sets-from '"));
+  EXPECT_THAT(shards, HasSubstr("if [ \"$status\" -gt 1 ]; then exit \"$status\"; fi"));
+  EXPECT_THAT(merge, HasSubstr("/study/shard-3' '"));
+  EXPECT_THAT(merge, HasSubstr("/study/shard-4'\n"));
+  EXPECT_THAT(submit, HasSubstr("--dependency=afterok:${prepare%%;*}"));
+  EXPECT_THAT(submit, HasSubstr("--dependency=afterok:${shards%%;*}"));
+
+  EXPECT_EQ(run("slurm " + campaign + " --shards 0 --dry-run").exit_code, 2);
+  const Outcome spaced = run("slurm " + campaign + " --shards 2 --partition 'a b' --dry-run");
+  EXPECT_EQ(spaced.exit_code, 2);
+  EXPECT_THAT(spaced.err, HasSubstr("--partition"));
+}
+
+// The preparation builds the problem sets and runs nothing else; a shard
+// given the prepared folder copies the set instead of building it, and a
+// folder without it is refused.
+TEST(CommandLine, ShardsReuseThePreparedProblemSets) {
+  const TempDir dir;
+  const std::string campaign =
+      dir.write("p.yaml", "campaign: prepared\nseeds: [1]\nscenarios:\n  - file: " HST_SOURCE_DIR
+                          "/configs/scenarios/velocity_constant.yaml\n    set: {duration_s: 0.2, "
+                          "settling_time_s: 0.1}\n"
+                          "controllers:\n  - {name: newton, solver: projected_newton}\n"
+                          "open_loop:\n  repeats: 1\n  problem_sets:\n    - {name: random, random: "
+                          "{count: 2, seed: 5}}\n");
+  const Outcome prepared = run("run " + campaign + " --problem-sets-only -o " + dir.path("p"));
+  ASSERT_EQ(prepared.exit_code, 0) << prepared.err;
+  EXPECT_THAT(prepared.err, HasSubstr("1 finished (0 not ok), 0 already done, of 1"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path("p") + "/runs"));
+  const Outcome shard =
+      run("run " + campaign + " --problem-sets-from " + dir.path("p") + " -o " + dir.path("s"));
+  ASSERT_EQ(shard.exit_code, 0) << shard.err;
+  EXPECT_THAT(shard.err, HasSubstr("2 finished (0 not ok), 1 already done, of 3"));
+  EXPECT_THAT(shard.err, testing::Not(HasSubstr("problem set random")));
+  const Outcome empty = run("run " + campaign + " --problem-sets-from " + dir.path("s") +
+                            "/runs -o " + dir.path("t"));
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_THAT(empty.err, HasSubstr("--problem-sets-from"));
+  EXPECT_THAT(empty.err, HasSubstr("prepare it with run --problem-sets-only"));
 }
 
 }  // namespace
