@@ -74,8 +74,6 @@ std::string variant_text(const YAML::Node& value) {
 
 constexpr int kMaxRepeats = 1000;
 constexpr int kMaxDraws = 100000;
-// A campaign's runs are held in memory (a few kB each) and listed in its manifest.
-constexpr std::size_t kMaxClosedLoopRuns = 100000;
 // Sweep fields beyond the controller's: `scenario.<path>` sets a scenario
 // field; `parameter_set` sets the plant's and the model's parameter set.
 constexpr std::string_view kScenarioPrefix = "scenario.";
@@ -97,7 +95,8 @@ std::vector<unsigned> seeds_list(YamlMap& map, const std::vector<unsigned>& fall
 
 class CampaignLoader {
  public:
-  explicit CampaignLoader(std::string file) : file_(std::move(file)) {}
+  CampaignLoader(std::string file, std::size_t max_runs)
+      : file_(std::move(file)), max_runs_(max_runs) {}
 
   Campaign load() {
     const YAML::Node root = read_yaml_file(file_);
@@ -314,12 +313,24 @@ class CampaignLoader {
     // The variants: the cartesian product over every sweep field, then the draws.
     auto fields = sweep_fields(map);
     const int draws = map.get_int_in("draws", 0, 0, kMaxDraws);
-    if (draws > 0) fields.emplace_back("draw", draw_values(draws));
     map.finish();
     if (draws > 0) {
       for (const std::string& name : scenarios) check_drawable(name, path);
     }
 
+    // Counted before the draws and variants are built: their product can be huge.
+    double runs = static_cast<double>(scenarios.size()) * controllers.size() * seeds.size() *
+                  std::max(draws, 1);
+    for (const auto& field : fields) runs *= static_cast<double>(field.second.size());
+    runs += static_cast<double>(c.closed_loop.size());
+    if (runs > static_cast<double>(max_runs_)) {
+      char count[32];
+      std::snprintf(count, sizeof count, "%.0f", std::min(runs, 1e18));  // no cast out of range
+      throw ConfigError(path, std::string("the campaign would have ") + count +
+                                  " closed-loop runs, more than " + std::to_string(max_runs_) +
+                                  ": split the study into several campaigns");
+    }
+    if (draws > 0) fields.emplace_back("draw", draw_values(draws));
     std::vector<Variant> variants{{"", {}}};
     for (const auto& [field, values] : fields) {
       std::vector<Variant> next;
@@ -338,15 +349,6 @@ class CampaignLoader {
       variants = std::move(next);
     }
 
-    const double runs =
-        static_cast<double>(scenarios.size()) * variants.size() * controllers.size() * seeds.size();
-    if (c.closed_loop.size() + runs > kMaxClosedLoopRuns) {
-      throw ConfigError(path,
-                        "the campaign would have " +
-                            std::to_string(static_cast<long long>(c.closed_loop.size() + runs)) +
-                            " closed-loop runs, more than " + std::to_string(kMaxClosedLoopRuns) +
-                            ": split the study into several campaigns");
-    }
     for (const std::string& scenario_name : scenarios) {
       for (const Variant& variant : variants) {
         const auto [scenario_yaml, scenario] = scenario_variant(scenario_name, variant, path);
@@ -512,6 +514,7 @@ class CampaignLoader {
   }
 
   std::string file_;
+  std::size_t max_runs_;
   std::vector<unsigned> seeds_;
   YAML::Node budget_;
   std::map<std::string, YAML::Node> parameter_sets_;
@@ -581,6 +584,8 @@ std::string definition_hash(const Json& definition) {
   return std::string(hex, 12);
 }
 
-Campaign load_campaign(const std::string& filename) { return CampaignLoader(filename).load(); }
+Campaign load_campaign(const std::string& filename, std::size_t max_closed_loop_runs) {
+  return CampaignLoader(filename, max_closed_loop_runs).load();
+}
 
 }  // namespace hst

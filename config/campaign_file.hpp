@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstddef>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -14,8 +15,15 @@
 
 namespace hst {
 
-// Throws ConfigError naming the file, the YAML path and the line.
-Campaign load_campaign(const std::string& filename);
+// A campaign's runs are held in memory (a few kB each) and listed in its
+// manifest; draws and sweeps multiply, and a typo must not fill the memory.
+inline constexpr std::size_t kMaxClosedLoopRuns = 100000;
+
+// Throws ConfigError naming the file, the YAML path and the line; also when
+// the campaign expands to more than `max_closed_loop_runs` runs (the fuzzer
+// sets a lower limit, so that one input stays within its time limit).
+Campaign load_campaign(const std::string& filename,
+                       std::size_t max_closed_loop_runs = kMaxClosedLoopRuns);
 
 // FNV-1a over the compact dump, as 12 hex digits: stable across machines.
 std::string definition_hash(const nlohmann::ordered_json& definition);

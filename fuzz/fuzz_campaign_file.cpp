@@ -19,6 +19,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }();
   const std::filesystem::path file = folder / "campaign.yaml";
   hst::fuzzing::write(file, hst::fuzzing::as_text(data, size));
-  hst::fuzzing::expect_only_config_errors([&] { hst::load_campaign(file.string()); });
+  // At most 1000 runs: expanding 100000 under the sanitizers outlasts the
+  // 10 s a single input is given (a timeout CI's 60 s found).
+  hst::fuzzing::expect_only_config_errors([&] { hst::load_campaign(file.string(), 1000); });
   return 0;
 }
