@@ -187,16 +187,8 @@ int run_campaign_command(const std::string& file, const RunFlags& flags) {
 }
 
 int run_slurm_command(const hst::SlurmOptions& options, bool dry_run) {
-  hst::SlurmJobs jobs;
-  try {
-    jobs = hst::write_slurm_jobs(options);
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::cerr << "hstbench: error: the job scripts cannot be written: " << e.what() << "\n";
-    return kExitCannotWrite;
-  } catch (const hst::ResultsWriteError& e) {
-    std::cerr << "hstbench: error: " << e.what() << "\n";
-    return kExitCannotWrite;
-  }
+  // A script that cannot be written is exit 3 through main's handlers.
+  const hst::SlurmJobs jobs = hst::write_slurm_jobs(options);
   std::cerr << "hstbench: wrote prepare.sbatch, shards.sbatch (" << options.shards
             << " tasks), merge.sbatch and submit.sh into " << jobs.folder.string() << "\n";
   if (dry_run) {

@@ -217,12 +217,12 @@ void header(Context& c) {
 struct Candidate {
   std::string label;
   double rms_settled, max_error, median_time, p99_time, deadline_s;
-  int misses = 0, runs = 0, not_ok = 0;
+  int misses = 0, runs = 0;
   std::map<std::string, int> not_ok_statuses{};  // e.g. lost_reference -> 1
   bool accurate() const { return std::isfinite(rms_settled); }
   // "3 ok", or how many of the runs ended with which status other than ok.
   std::string runs_text() const {
-    if (not_ok == 0) return std::to_string(runs) + " ok";
+    if (not_ok_statuses.empty()) return std::to_string(runs) + " ok";
     std::string text = std::to_string(runs) + ":";
     for (const auto& [status, count] : not_ok_statuses) {
       text += (text.back() == ':' ? " " : ", ") + std::to_string(count) + " " + status;
@@ -263,7 +263,8 @@ void recommendation(Context& c) {
       "than its deadline: the budget's wall time, else the sampling time), ranked by their "
       "error (to two significant digits), then by their 99th-percentile solve time. Means over "
       "seeds and plant draws (a configuration that a robustness experiment also ran is ranked "
-      "over all its runs, nominal and drawn). A configuration with a run that did not end ok (a failure, or "
+      "over all its runs, nominal and drawn). A configuration with a run that did not end ok (a "
+      "failure, or "
       "lost_reference: the "
       "RMS error over a sliding window after settling above a fraction of the reference, see "
       "Failures) does not meet them.");
@@ -283,10 +284,7 @@ void recommendation(Context& c) {
       std::vector<double> rms, max_error, median, p99;
       for (const ClosedLoopRecord* run : runs) {
         ++k.runs;
-        if (run->status != schema::status::kOk) {
-          ++k.not_ok;
-          ++k.not_ok_statuses[run->status];
-        }
+        if (run->status != schema::status::kOk) ++k.not_ok_statuses[run->status];
         rms.push_back(summary_number(*run, schema::summary::kRmsErrorSettled));
         max_error.push_back(summary_number(*run, schema::summary::kMaxError));
         median.push_back(summary_number(*run, schema::summary::kSolveTimeMedian));
@@ -302,7 +300,7 @@ void recommendation(Context& c) {
       candidates.push_back(k);
     }
     const auto meets = [&](const Candidate& k) {
-      return k.not_ok == 0 && k.rms_settled <= target && k.misses == 0;
+      return k.not_ok_statuses.empty() && k.rms_settled <= target && k.misses == 0;
     };
     std::sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
       if (meets(a) != meets(b)) return meets(a);
