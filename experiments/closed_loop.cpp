@@ -6,7 +6,6 @@
 #include <optional>
 #include <random>
 
-#include "core/shift.hpp"
 #include "experiments/tracking_loss.hpp"
 
 namespace hst {
@@ -66,9 +65,7 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
       break;
     }
     const Ocp ocp(d);
-    const std::optional<Eigen::VectorXd> warm =
-        controller.warm_start && previous ? std::optional(shifted(*previous, controller.shift))
-                                          : std::nullopt;
+    const std::optional<Eigen::VectorXd> warm = controller.guess_after(previous);
     if (hooks.on_ocp) hooks.on_ocp(k, ocp, warm);
     const SolveResult solved = solver.solve(ocp, warm, controller.budget);
     const bool usable = solved.has_usable_point();

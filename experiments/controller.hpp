@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -16,14 +17,19 @@ namespace hst {
 
 struct Controller {
   std::string name;
-  std::string path;  // where it was defined, for messages
+  std::string path;      // where it was defined, for messages
   SolverOptions solver;  // which back end, with every option resolved
-  OcpDefinition ocp;  // x0, exogenous inputs and reference are set per step
+  OcpDefinition ocp;     // x0, exogenous inputs and reference are set per step
   bool warm_start = true;
   Shift shift = Shift::kRepeatLast;  // how the previous solution becomes the warm start
   SolveBudget budget;
   // The real-time deadline for one solve: the budget's wall time, else Ts.
   double deadline_s() const;
+
+  // The solver's initial_guess option: kPrevious takes the previous solution unshifted.
+  InitialGuess start() const;
+  // The guess handed to the solver after `previous`, the last usable solution.
+  std::optional<Eigen::VectorXd> guess_after(const std::optional<Eigen::VectorXd>& previous) const;
 
   std::string_view solver_name() const { return solver_entry(solver).name; }
   std::unique_ptr<Solver> make_solver() const { return hst::make_solver(solver); }

@@ -287,7 +287,7 @@ IpoptSolver::~IpoptSolver() = default;
 void IpoptSolver::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
   const int n = ocp.num_variables();
   const OcpTnlp::Multipliers* multipliers = nullptr;
-  if (options_.reuse_multipliers && request.start == InitialGuess::kWarmStart && app_->previous &&
+  if (options_.reuse_multipliers && request.start != InitialGuess::kZeros && app_->previous &&
       app_->previous->lower.size() == n) {
     multipliers = &*app_->previous;
   }

@@ -37,13 +37,18 @@ inline constexpr EnumNames<SolveStatus, 8> kSolveStatusNames{{
 inline std::string_view to_string(SolveStatus s) { return enum_name(kSolveStatusNames, s); }
 
 // Where a solve starts. kZeros is the paper's u_opt = 0 (projected onto the
-// box, so u_M starts at eps_M); kWarmStart is the caller's guess (a
-// controller's previous solution, shifted), projected. A solver told to
-// start warm starts from zeros when it is given no guess.
-enum class InitialGuess { kZeros, kWarmStart };
+// box, so u_M starts at eps_M); kWarmStart is the caller's guess, projected:
+// in closed loop the previous solution shifted one step (core/shift.hpp).
+// kPrevious is the guess too, but the closed loop hands it the previous
+// solution unshifted: the other reading of the paper's listing, where u_opt
+// is kept from the previous sample. A solver told to start from a guess
+// starts from zeros when it is given none.
+enum class InitialGuess { kZeros, kWarmStart, kPrevious };
 
-inline constexpr EnumNames<InitialGuess, 2> kInitialGuessNames{
-    {{InitialGuess::kZeros, "zeros"}, {InitialGuess::kWarmStart, "warm_start"}}};
+inline constexpr EnumNames<InitialGuess, 3> kInitialGuessNames{
+    {{InitialGuess::kZeros, "zeros"},
+     {InitialGuess::kWarmStart, "warm_start"},
+     {InitialGuess::kPrevious, "previous"}}};
 
 inline std::string_view to_string(InitialGuess g) { return enum_name(kInitialGuessNames, g); }
 

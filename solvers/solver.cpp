@@ -38,8 +38,8 @@ SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& 
   }
   request.max_iterations = std::min(max_iterations_, budget.max_iterations);
   request.clamped_by_budget = budget.max_iterations < max_iterations_;
-  const bool warm = initial_guess_ == InitialGuess::kWarmStart && warm_start.has_value();
-  request.start = warm ? InitialGuess::kWarmStart : InitialGuess::kZeros;
+  const bool warm = initial_guess_ != InitialGuess::kZeros && warm_start.has_value();
+  request.start = warm ? initial_guess_ : InitialGuess::kZeros;
   if (warm) {
     request.initial = ocp.project(*warm_start);
   } else if (zero_start_ == ZeroStart::kLiteral) {

@@ -2,13 +2,12 @@
 // paper's solver and Ipopt against the CVODE plant through the UKF, with
 // sensor noise. Tracking errors after settling stay below the stated bounds,
 // inputs stay inside their bounds, and the same seed gives the same run.
-#include "results/metrics.hpp"
-
 #include <gtest/gtest.h>
 
 #include <sstream>
 
 #include "config/solver_options_file.hpp"
+#include "results/metrics.hpp"
 #include "results/run_records.hpp"
 
 namespace hst {
@@ -72,6 +71,8 @@ INSTANTIATE_TEST_SUITE_P(
     testing::Values(LoopCase{"velocity_ipopt", Objective::kVelocity, "ipopt", "{}", 0.08},
                     LoopCase{"velocity_coordinate_newton_warm", Objective::kVelocity,
                              "coordinate_newton", "{sweeps: 10, initial_guess: warm_start}", 0.15},
+                    LoopCase{"velocity_coordinate_newton_previous", Objective::kVelocity,
+                             "coordinate_newton", "{sweeps: 10, initial_guess: previous}", 0.15},
                     LoopCase{"velocity_coordinate_newton_paper", Objective::kVelocity,
                              "coordinate_newton", "{sweeps: 10}", 3.5},
                     LoopCase{"torque_ipopt", Objective::kTorque, "ipopt", "{}", 0.25},
@@ -80,6 +81,33 @@ INSTANTIATE_TEST_SUITE_P(
                     LoopCase{"torque_coordinate_newton_paper", Objective::kTorque,
                              "coordinate_newton", "{sweeps: 10}", 1.0}),
     [](const auto& info) { return std::string(info.param.name); });
+
+// The three starts: none, the previous solution shifted, the previous solution as it was.
+TEST(ClosedLoop, EachStartHandsTheSolverItsGuess) {
+  Eigen::VectorXd previous(6);
+  previous << 0.4, 0.5, 0.6, -0.1, 0.2, 0.3;
+  Controller c =
+      controller_for(Objective::kVelocity, "coordinate_newton", "{initial_guess: previous}");
+  EXPECT_EQ(c.start(), InitialGuess::kPrevious);
+  EXPECT_EQ(*c.guess_after(previous), previous);
+  EXPECT_FALSE(c.guess_after(std::nullopt));
+  c.solver = read_solver_options("coordinate_newton", YAML::Load("{initial_guess: warm_start}"));
+  EXPECT_EQ(*c.guess_after(previous), shifted(previous, c.shift));
+  c.warm_start = false;
+  EXPECT_FALSE(c.guess_after(previous));
+
+  // The solver starts from the guess and says which start it was.
+  OcpDefinition d = c.ocp;
+  d.x0 = State<double>(1.0, 0.4, 1.4e6, 29.0);
+  d.reference = Eigen::VectorXd::Constant(d.horizon, 30.0);
+  const Ocp ocp(d);
+  const auto solver =
+      make_solver(read_solver_options("projected_newton", YAML::Load("{initial_guess: previous}")));
+  const Eigen::VectorXd guess = ocp.project(Eigen::VectorXd::Constant(ocp.num_variables(), 0.5));
+  const SolveResult solved = solver->solve(ocp, guess);
+  EXPECT_EQ(solved.initial_guess, InitialGuess::kPrevious);
+  EXPECT_EQ(solved.initial_cost, ocp.cost(guess));
+}
 
 TEST(ClosedLoop, SameSeedGivesTheSameRunAndAnotherSeedAnother) {
   Scenario scenario = scenario_for(Objective::kVelocity);
