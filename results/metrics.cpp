@@ -7,6 +7,29 @@
 
 namespace hst {
 
+InputQuality input_quality(const std::vector<double>& u) {
+  InputQuality q{};
+  int previous_sign = 0, alternation = 0, previous_large_sign = 0;
+  for (std::size_t k = 1; k < u.size(); ++k) {
+    const double increment = u[k] - u[k - 1];
+    q.total_variation += std::abs(increment);
+    const int sign = increment > 0.0 ? 1 : -1;
+    if (std::abs(increment) >= schema::summary::kStillIncrement) {
+      q.sign_changes += previous_sign != 0 && sign != previous_sign;
+      previous_sign = sign;
+    }
+    if (std::abs(increment) < schema::summary::kChatterIncrement) {
+      alternation = 0;
+      previous_large_sign = 0;
+      continue;
+    }
+    alternation = sign == -previous_large_sign ? alternation + 1 : 1;
+    previous_large_sign = sign;
+    q.longest_alternation_steps = std::max(q.longest_alternation_steps, alternation);
+  }
+  return q;
+}
+
 ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scenario,
                             const Controller& controller) {
   const double eps_M = controller.ocp.parameters.eps_M;
@@ -17,6 +40,7 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
   int settled = 0;
   std::vector<double> times;
   int negative = 0, criteria = 0;
+  std::vector<double> settled_u_M, settled_u_P;
   const double Ts = result.steps.size() > 1 ? result.steps[1].t - result.steps[0].t : 0.0;
   for (const StepRecord& r : result.steps) {
     const double e = std::abs(r.reference - r.output);
@@ -27,6 +51,8 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
       sum_sq_settled += e * e;
       s.max_error_settled = std::max(s.max_error_settled, e);
       ++settled;
+      settled_u_M.push_back(r.input[kUM]);
+      settled_u_P.push_back(r.input[kUP]);
     }
     const double violation = std::max(
         {0.0, r.input[kUM] - 1.0, r.input[kUP] - 1.0, -1.0 - r.input[kUP], eps_M - r.input[kUM]});
@@ -51,6 +77,11 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
   s.solve_time_max_s = schema::quantile_of_sorted(times, 1.0);
   s.negative_criterion_fraction = criteria > 0 ? static_cast<double>(negative) / criteria : 0.0;
   s.lost_reference_at_s = result.lost_reference_at_s.value_or(std::nan(""));
+  s.u_M = input_quality(settled_u_M);
+  s.u_P = input_quality(settled_u_P);
+  s.longest_alternation_steps =
+      std::max(s.u_M.longest_alternation_steps, s.u_P.longest_alternation_steps);
+  s.chatter = s.longest_alternation_steps >= schema::summary::kChatterSteps;
   return s;
 }
 

@@ -10,6 +10,15 @@
 
 namespace hst {
 
+struct InputQuality {
+  double total_variation;
+  int sign_changes;
+  int longest_alternation_steps;
+};
+
+// One input's sequence, in order.
+InputQuality input_quality(const std::vector<double>& u);
+
 struct ClosedLoopSummary {
   double rms_error, max_error, integral_abs_error;  // whole run
   double rms_error_settled, max_error_settled;      // after the settling time
@@ -18,6 +27,10 @@ struct ClosedLoopSummary {
   int deadline_misses;  // solves slower than the controller's deadline_s()
   double negative_criterion_fraction;
   double lost_reference_at_s;  // when the tracking-loss criterion was met; NaN: never
+  // Input quality after the settling time (schema.hpp: the definitions).
+  InputQuality u_M, u_P;
+  int longest_alternation_steps;  // of either input
+  bool chatter;
   // RMS of estimate - truth: alpha_M, alpha_P, dp (Pa), omega_M, q_U, tau_U.
   ExtendedState<double> estimation_rms_error;
 };

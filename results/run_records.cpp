@@ -48,6 +48,12 @@ nlohmann::ordered_json to_json(const ClosedLoopSummary& s) {
       {k::kDeadlineMisses, s.deadline_misses},
       {k::kNegativeCriterionFraction, json_number(s.negative_criterion_fraction)},
       {k::kLostReferenceAt, json_number(s.lost_reference_at_s)},
+      {k::kTotalVariationUM, json_number(s.u_M.total_variation)},
+      {k::kTotalVariationUP, json_number(s.u_P.total_variation)},
+      {k::kSignChangesUM, s.u_M.sign_changes},
+      {k::kSignChangesUP, s.u_P.sign_changes},
+      {k::kLongestAlternation, s.longest_alternation_steps},
+      {k::kChatter, s.chatter ? 1 : 0},
   };
   nlohmann::ordered_json& e = out[k::kEstimationRmsError];
   for (std::size_t i = 0; i < k::kEstimatedStates.size(); ++i) {

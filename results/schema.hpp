@@ -17,7 +17,7 @@
 
 namespace hst::schema {
 
-inline constexpr int kVersion = 1;
+inline constexpr int kVersion = 2;
 
 namespace file {
 inline constexpr const char* kManifest = "manifest.json";
@@ -109,11 +109,40 @@ inline constexpr const char* kSolveTimeMax = "solve_time_max_s";
 inline constexpr const char* kDeadlineMisses = "deadline_misses";
 inline constexpr const char* kNegativeCriterionFraction = "negative_criterion_fraction";
 inline constexpr const char* kLostReferenceAt = "lost_reference_at_s";
+// The applied inputs after the settling time: total variation sum |u_k - u_k-1|,
+// sign changes of the increment (increments below kStillIncrement ignored),
+// and the longest alternation: consecutive increments of at least
+// kChatterIncrement (both inputs are dimensionless, u_M in [eps_M, 1], u_P
+// in [-1, 1]), each of the opposite sign to the one before. A run chatters
+// when that alternation lasts kChatterSteps steps or more.
+inline constexpr const char* kTotalVariationUM = "total_variation_u_M";
+inline constexpr const char* kTotalVariationUP = "total_variation_u_P";
+inline constexpr const char* kSignChangesUM = "sign_changes_u_M";
+inline constexpr const char* kSignChangesUP = "sign_changes_u_P";
+inline constexpr const char* kLongestAlternation = "longest_alternation_steps";
+inline constexpr const char* kChatter = "chatter";  // 1 or 0
+inline constexpr double kStillIncrement = 1e-6;
+inline constexpr double kChatterIncrement = 0.05;
+inline constexpr int kChatterSteps = 20;
 inline constexpr const char* kEstimationRmsError = "estimation_rms_error";
-inline constexpr std::array<const char*, 12> kMetrics{
-    kRmsError,        kMaxError,          kIntegralAbsError,          kRmsErrorSettled,
-    kMaxErrorSettled, kMaxBoundViolation, kSolveTimeMedian,           kSolveTimeP99,
-    kSolveTimeMax,    kDeadlineMisses,    kNegativeCriterionFraction, kLostReferenceAt};
+inline constexpr std::array<const char*, 18> kMetrics{kRmsError,
+                                                      kMaxError,
+                                                      kIntegralAbsError,
+                                                      kRmsErrorSettled,
+                                                      kMaxErrorSettled,
+                                                      kMaxBoundViolation,
+                                                      kSolveTimeMedian,
+                                                      kSolveTimeP99,
+                                                      kSolveTimeMax,
+                                                      kDeadlineMisses,
+                                                      kNegativeCriterionFraction,
+                                                      kLostReferenceAt,
+                                                      kTotalVariationUM,
+                                                      kTotalVariationUP,
+                                                      kSignChangesUM,
+                                                      kSignChangesUP,
+                                                      kLongestAlternation,
+                                                      kChatter};
 // The keys of estimation_rms_error, in the order of the extended state.
 inline constexpr std::array<const char*, 6> kEstimatedStates{
     "alpha_M", "alpha_P", "dp_Pa", "omega_M_rad_s", "q_U_m3_s", "tau_U_Nm"};

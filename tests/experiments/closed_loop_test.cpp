@@ -109,6 +109,21 @@ TEST(ClosedLoop, EachStartHandsTheSolverItsGuess) {
   EXPECT_EQ(solved.initial_cost, ocp.cost(guess));
 }
 
+TEST(InputQuality, CountsVariationSignChangesAndTheLongestLargeAlternation) {
+  // 0.5 still, a small wiggle, then 25 increments of 0.5 alternating, then still.
+  std::vector<double> u{0.5, 0.5, 0.51, 0.5, 0.51};
+  for (int k = 0; k < 25; ++k) u.push_back(k % 2 == 0 ? 0.9 : 0.4);
+  u.push_back(u.back());
+  const InputQuality q = input_quality(u);
+  // The first large increment 0.51 -> 0.9 is 0.39, then 24 of 0.5.
+  EXPECT_NEAR(q.total_variation, 0.03 + 0.39 + 24 * 0.5, 1e-12);
+  EXPECT_EQ(q.sign_changes, 2 + 1 + 23);
+  EXPECT_EQ(q.longest_alternation_steps, 25);
+  EXPECT_EQ(input_quality({0.1, 0.9, 0.1, 0.12, 0.9}).longest_alternation_steps, 2)
+      << "a small increment breaks the alternation";
+  EXPECT_EQ(input_quality({}).total_variation, 0.0);
+}
+
 TEST(ClosedLoop, SameSeedGivesTheSameRunAndAnotherSeedAnother) {
   Scenario scenario = scenario_for(Objective::kVelocity);
   scenario.duration_s = 2.0;

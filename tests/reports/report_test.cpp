@@ -13,6 +13,7 @@
 #include "campaign/campaign_runner.hpp"
 #include "config/campaign_file.hpp"
 #include "results/results_store.hpp"
+#include "results/schema.hpp"
 #include "tests/campaign/small_campaign.hpp"
 #include "tests/temp_file.hpp"
 
@@ -250,13 +251,14 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   EXPECT_TRUE(has(damaged, "more than one build of hstbench")) << "mixed builds";
   EXPECT_TRUE(has(damaged, "ol-000000000000.json is not a JSON object")) << "wrong shape";
 
-  manifest["schema_version"] = 2;
+  manifest["schema_version"] = schema::kVersion + 1;
   std::ofstream(folder / "manifest.json") << manifest.dump();
   try {
     report::write_report(folder, {.html = out.path("r2.html")});
     ADD_FAILURE() << "a newer schema was rendered";
   } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("schema version 2, newer"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("schema version " + std::to_string(schema::kVersion + 1) + ", newer"));
   }
   EXPECT_THROW(report::write_report(out.path("nowhere"), {.html = out.path("r3.html")}),
                std::runtime_error);
