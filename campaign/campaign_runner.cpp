@@ -109,6 +109,8 @@ Json resolved_closed_loop(const ClosedLoopRun& run) {
           {r::kModelParameters, ocp.parameters.name},
           {r::kPlantParameterValues, parameter_values(run.scenario.plant_parameters)},
           {r::kModelParameterValues, parameter_values(ocp.parameters)},
+          {r::kPlantNaturalFrequency, hydraulic_natural_frequency(run.scenario.plant_parameters)},
+          {r::kModelNaturalFrequency, hydraulic_natural_frequency(ocp.parameters)},
           {r::kSolver, to_json(run.controller.solver)}};
 }
 

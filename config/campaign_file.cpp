@@ -78,6 +78,8 @@ constexpr int kMaxDraws = 100000;
 // field; `parameter_set` sets the plant's and the model's parameter set.
 constexpr std::string_view kScenarioPrefix = "scenario.";
 constexpr const char* kBothParameterSets = "parameter_set";
+// The back end's own iteration limit, whatever its option is called.
+constexpr const char* kIterations = "iterations";
 constexpr int kMaxRandomProblems = 100000;
 
 std::vector<unsigned> seeds_list(YamlMap& map, const std::vector<unsigned>& fallback) {
@@ -236,6 +238,7 @@ class CampaignLoader {
 
   // What a sweep value (or a draw) sets: a controller field, a scenario field
   // (`scenario.` in the sweep), or the parameter set of both plant and model.
+  // An `iterations` value is a controller field named by its solver.
   struct Assignment {
     enum class Target { kController, kScenario } target;
     std::string field;  // a dotted path in the controller's or the scenario's YAML
@@ -265,6 +268,8 @@ class CampaignLoader {
         if (name == kBothParameterSets) {
           values.push_back({{Target::kScenario, "plant.parameters", value},
                             {Target::kController, "model_parameters", value}});
+        } else if (name == kIterations) {
+          values.push_back({{Target::kController, kIterations, value}});
         } else if (name.rfind(kScenarioPrefix, 0) == 0 && name.size() > kScenarioPrefix.size()) {
           values.push_back({{Target::kScenario, name.substr(kScenarioPrefix.size()), value}});
         } else {
@@ -387,6 +392,13 @@ class CampaignLoader {
     }
   }
 
+  // options.<the solver's iteration option>; an unknown solver is left to its own message.
+  static std::string iteration_option_path(const YAML::Node& controller) {
+    const YAML::Node solver = controller["solver"];
+    const SolverEntry* entry = solver && solver.IsScalar() ? find_solver(solver.Scalar()) : nullptr;
+    return entry ? "options." + std::string(entry->iteration_option) : "options.iterations";
+  }
+
   static bool sets_any(const Variant& variant, Assignment::Target target) {
     return std::any_of(variant.assignments.begin(), variant.assignments.end(),
                        [&](const Assignment& a) { return a.target == target; });
@@ -400,7 +412,8 @@ class CampaignLoader {
     for (const Assignment& a : variant.assignments) {
       // The value itself, not a clone: a clone would lose the line numbers
       // that a message about it points to.
-      if (a.target == target) set_path(yaml, a.field, a.value);
+      if (a.target != target) continue;
+      set_path(yaml, a.field == kIterations ? iteration_option_path(yaml) : a.field, a.value);
     }
     return yaml;
   }

@@ -1,7 +1,9 @@
 # The default campaign (README's main command): the paper's four scenarios
-# (V.A) and its Table I study, for the paper's solver (as published and
-# warm-started) and six others, a small robustness study over random
-# plants, plus an open-loop problem set harvested from the same scenarios.
+# (V.A) for the paper's solver (as published, warm-started and restarted
+# from the previous solution) and six others; the paper's method at several
+# iteration budgets; its Table I study with the estimator held fixed; a
+# stiffness study; a small robustness study over random plants; plus an
+# open-loop problem set harvested from the same scenarios.
 # The format is documented in configs/README.md.
 campaign: default
 output: output/default
@@ -19,6 +21,10 @@ controllers:
     solver: coordinate_newton
     options: {sweeps: 10, initial_guess: warm_start}
     shift: drop_last
+  # The other reading of the listing: u_opt kept from the previous sample, unshifted.
+  - name: coordinate_newton_previous
+    solver: coordinate_newton
+    options: {sweeps: 10, initial_guess: previous}
   # Projected Newton with its default Gauss-Newton Hessian, and with the exact one.
   - name: projected_newton
     solver: projected_newton
@@ -42,21 +48,58 @@ scenarios:
   - file: scenarios/velocity_harmonic.yaml
   - file: scenarios/torque_constant.yaml
   - file: scenarios/torque_harmonic.yaml
-  # Table I once more without sensor noise: the discretisation's own effect.
+  # Table I compares prediction models: the estimator keeps one model (RK4)
+  # whatever the controller's discretisation, with and without sensor noise.
   - file: scenarios/velocity_constant.yaml
-    set: {name: velocity_constant_noise_free, sensor: {sigma_dp_Pa: 0, sigma_omega_rad_s: 0}}
+    set: {name: velocity_constant_table_I, estimator: {discretisation: rk4}}
+  - file: scenarios/velocity_constant.yaml
+    set:
+      name: velocity_constant_noise_free
+      sensor: {sigma_dp_Pa: 0, sigma_omega_rad_s: 0}
+      estimator: {discretisation: rk4}
 
 experiments:
   - name: paper_scenarios
     scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
     controllers: all
-  # Table I: the prediction model discretised three ways (the estimator
-  # follows the controller's discretisation).
+  # The paper does not state i_max: its method (and the warm and previous
+  # starts) at four budgets, projected Newton at three, for the accuracy
+  # against compute figure. Budget 10 is paper_scenarios' own run.
+  - name: iteration_budgets
+    scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
+    controllers: [coordinate_newton_paper, coordinate_newton_warm, coordinate_newton_previous]
+    sweep:
+      iterations: [30, 100, 300]
+  - name: projected_newton_budgets
+    scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
+    controllers: [projected_newton]
+    sweep:
+      iterations: [1, 2, 4]
+
+  # Table I: the prediction model discretised three ways, the estimator's
+  # model fixed (RK4), five seeds for a confidence interval.
   - name: table_I
-    scenarios: [velocity_constant, velocity_constant_noise_free]
+    scenarios: [velocity_constant_table_I, velocity_constant_noise_free]
     controllers: [coordinate_newton_paper, coordinate_newton_warm, projected_newton]
+    seeds: [1, 2, 3, 4, 5]
     sweep:
       discretisation: [euler, heun, rk4]
+
+  # Stiffness: C_H and J_V of plant and model scaled together by k moves the
+  # pressure/speed mode to omega_n = 11.5 rad/s / k (omega_n Ts = 0.58 / k).
+  - name: stiffness
+    scenarios: [velocity_constant_table_I]
+    controllers: [projected_newton]
+    seeds: [1, 2, 3]
+    sweep:
+      discretisation: [euler, heun, rk4]
+      parameter_set:
+        - {set: rostock_like, C_H: 6.0e-12, J_V: 0.8}      # k = 4
+        - {set: rostock_like, C_H: 3.0e-12, J_V: 0.4}      # k = 2
+        - {set: rostock_like, C_H: 2.12e-12, J_V: 0.283}   # k = 1.41
+        - {set: rostock_like}                              # k = 1
+        - {set: rostock_like, C_H: 1.06e-12, J_V: 0.141}   # k = 0.71
+        - {set: rostock_like, C_H: 0.75e-12, J_V: 0.1}     # k = 0.5
 
   # Robustness: 20 random plants (C_H and d_V within +-40 %, J_V, T_uP and
   # T_uM within +-20 %) against the nominal model, the fast controllers; the

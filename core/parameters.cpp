@@ -29,6 +29,11 @@ HstParameters rostock_like() {
   };
 }
 
+double hydraulic_natural_frequency(const HstParameters& p, double alpha_M) {
+  const double motor = p.V_M * std::sin(p.alpha_M_max * alpha_M);
+  return motor * std::sqrt(2.0 / (p.C_H * p.J_V));
+}
+
 void validate(const HstParameters& parameters, std::string_view path_prefix) {
   for_each_parameter(parameters, [&](std::string_view key, double value) {
     const std::string path = std::string(path_prefix) + "." + std::string(key);

@@ -26,6 +26,13 @@ struct HstParameters {
 
 HstParameters rostock_like();
 
+// The undamped natural frequency (rad/s) of the pressure/speed pair of eq. 9
+// linearised at a motor setting alpha_M: d(dp)/dt = -2 V_M sin(.) omega / C_H
+// and d(omega)/dt = V_M sin(.) dp / J_V give omega_n^2 = 2 (V_M sin(.))^2 /
+// (C_H J_V). At the full motor setting it is the fastest mode the
+// discretisations of Table I must follow (near 11.5 rad/s for rostock_like).
+double hydraulic_natural_frequency(const HstParameters& parameters, double alpha_M = 1.0);
+
 // Throws ConfigError naming `path_prefix.key` for the first invalid value:
 // non-finite or non-positive physical values, eps_M outside (0, 1).
 void validate(const HstParameters& parameters, std::string_view path_prefix);

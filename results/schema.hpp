@@ -80,6 +80,9 @@ inline constexpr const char* kModelParameters = "model_parameters";
 inline constexpr const char* kPlantParameterValues = "plant_parameter_values";
 inline constexpr const char* kModelParameterValues = "model_parameter_values";
 inline constexpr const char* kSolver = "solver";
+// core/parameters.hpp: the pressure/speed mode at the full motor setting, rad/s.
+inline constexpr const char* kPlantNaturalFrequency = "plant_natural_frequency_rad_s";
+inline constexpr const char* kModelNaturalFrequency = "model_natural_frequency_rad_s";
 }  // namespace resolved
 
 // Values of `status` in manifest.json and in run records.

@@ -73,7 +73,12 @@ TEST(Campaign, SweepsOverScenarioFieldsParameterSetsAndDraws) {
       "    scenarios: [velocity_constant]\n"
       "    controllers: [newton]\n"
       "    seeds: [1, 2]\n"
-      "    draws: 3\n";
+      "    draws: 3\n"
+      "  - name: budgets\n"
+      "    scenarios: [velocity_constant]\n"
+      "    controllers: [newton, paper]\n"
+      "    seeds: [1]\n"
+      "    sweep: {iterations: [30, 300]}\n";
   std::string text = small_campaign("out");
   text.replace(text.find("experiments:\n"), 13,
                "parameter_sets:\n  soft: {set: rostock_like, C_H: 3.0e-12}\nexperiments:\n");
@@ -96,6 +101,13 @@ TEST(Campaign, SweepsOverScenarioFieldsParameterSetsAndDraws) {
     } else if (run.experiment == "plant_only") {
       EXPECT_EQ(plant_C_H, 3.0e-12);
       EXPECT_EQ(model_C_H, nominal.C_H);
+    } else if (run.experiment == "budgets") {  // each solver's own iteration option
+      const int budget = run.variant == "iterations=30" ? 30 : 300;
+      if (const auto* paper = std::get_if<CoordinateNewtonOptions>(&run.controller.solver)) {
+        EXPECT_EQ(paper->sweeps, budget) << run.variant;
+      } else {
+        EXPECT_EQ(std::get<ProjectedNewtonOptions>(run.controller.solver).max_iterations, budget);
+      }
     } else if (run.experiment == "draws") {
       EXPECT_EQ(run.variant.rfind("draw=", 0), 0u) << run.variant;
       EXPECT_EQ(model_C_H, nominal.C_H);
@@ -109,7 +121,7 @@ TEST(Campaign, SweepsOverScenarioFieldsParameterSetsAndDraws) {
   }
   EXPECT_EQ(drawn_C_H.size(), 3u);
   EXPECT_EQ(ids.size(), c.closed_loop.size());
-  EXPECT_EQ(c.closed_loop.size(), 10u + 2u + 1u + 1u + 3u * 2u);
+  EXPECT_EQ(c.closed_loop.size(), 10u + 2u + 1u + 1u + 3u * 2u + 4u);
 }
 
 TEST(Campaign, DrawsOfANamedPerturbationAndBadScenarioSweepValuesAreRefused) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <numbers>
 
@@ -107,6 +108,39 @@ TEST(Discretisation, OrdersOfAccuracyOnLinearDecay) {
   EXPECT_NEAR(integrate_step(Discretisation::kEuler, f, x0, h)[0], 1.0 - h, 1e-15);
   EXPECT_NEAR(integrate_step(Discretisation::kHeun, f, x0, h)[0], 1.0 - h + h * h / 2, 1e-15);
   EXPECT_NEAR(integrate_step(Discretisation::kRk4, f, x0, h)[0], exact, 1e-7);
+}
+
+}  // namespace
+}  // namespace hst
+
+namespace hst {
+namespace {
+
+// omega_n^2 is the determinant of eq. 9's (dp, omega) Jacobian block, here by
+// central differences at the full motor setting; stiffer or lighter rigs scale it.
+TEST(Model, HydraulicNaturalFrequencyIsThatOfThePressureSpeedPair) {
+  const HstParameters p = rostock_like();
+  const ModelCoefficients c(p);
+  const State<double> x(1.0, 0.5, 2e6, 60.0);
+  const Input<double> u(1.0, 0.5);
+  Eigen::Matrix2d jacobian;
+  for (int j = 0; j < 2; ++j) {
+    const int state = j == 0 ? kPressure : kOmegaM;
+    const double h = j == 0 ? 10.0 : 1e-4;
+    State<double> plus = x, minus = x;
+    plus[state] += h;
+    minus[state] -= h;
+    const State<double> d = (dynamics(c, plus, u, kPumpSpeed700Rpm, 0.0, 0.0) -
+                             dynamics(c, minus, u, kPumpSpeed700Rpm, 0.0, 0.0)) /
+                            (2 * h);
+    jacobian.col(j) << d[kPressure], d[kOmegaM];
+  }
+  const double omega_n = hydraulic_natural_frequency(p);
+  EXPECT_NEAR(omega_n * omega_n, jacobian.determinant(), 1e-6 * omega_n * omega_n);
+  EXPECT_NEAR(omega_n, 11.5, 0.05) << "docs/parameters.md";
+  HstParameters stiffer = p;
+  stiffer.C_H /= 4.0;
+  EXPECT_NEAR(hydraulic_natural_frequency(stiffer), 2.0 * omega_n, 1e-9 * omega_n);
 }
 
 }  // namespace
