@@ -79,9 +79,15 @@ experiments:
   # Table I: the prediction model discretised three ways, the estimator's
   # model fixed (RK4), five seeds for a confidence interval.
   - name: table_I
-    scenarios: [velocity_constant_table_I, velocity_constant_noise_free]
+    scenarios: [velocity_constant_table_I]
     controllers: [coordinate_newton_paper, coordinate_newton_warm, projected_newton]
     seeds: [1, 2, 3, 4, 5]
+    sweep:
+      discretisation: [euler, heun, rk4]
+  # Without sensor noise the seed changes nothing: one seed.
+  - name: table_I_noise_free
+    scenarios: [velocity_constant_noise_free]
+    controllers: [coordinate_newton_paper, coordinate_newton_warm, projected_newton]
     sweep:
       discretisation: [euler, heun, rk4]
 

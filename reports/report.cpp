@@ -164,6 +164,13 @@ double resolved_number(const ClosedLoopRecord& run, const char* key, std::size_t
   return number(value.is_array() && index < value.size() ? value[index] : value);
 }
 
+// The scenario's settling time as the run's definition has it (0 if none).
+double resolved_settling(const ClosedLoopRecord& run) {
+  const double t =
+      number(at(at(at(run.record, schema::key::kDefinition), "scenario"), "settling_time_s"));
+  return std::isfinite(t) ? t : 0.0;
+}
+
 std::vector<std::string> scenarios_of(const ResultsFolder& r) {
   std::vector<std::string> names;
   for (const ClosedLoopRecord& run : r.runs) {
@@ -212,12 +219,193 @@ void header(Context& c) {
   for (const std::string& note : c.results.notes) c.doc.note(note);
 }
 
+// ---- Plot helpers ---------------------------------------------------------
+
+// A key entry shown as written, also where enhanced text is on (the log
+// axes' 10^{n} labels): names hold underscores.
+std::string title(const std::string& text) {
+  return " title " + gnuplot_quote(text) + " noenhanced";
+}
+
+// Series k's line: 16 distinct colours (Okabe-Ito, then Tol's), and a dash
+// pattern that changes every four series, so that neighbours differ twice.
+std::string series_colour(std::size_t k) {
+  static constexpr const char* kColours[] = {
+      "#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00", "#000000", "#999933",
+      "#882255", "#44AA99", "#117733", "#AA4499", "#332288", "#DDCC77", "#661100", "#6699CC"};
+  return std::string(" lc rgb '") + kColours[k % 16] + "'";
+}
+std::string series_style(std::size_t k) {
+  return series_colour(k) + " dt " + std::to_string(1 + (k / 4) % 4);
+}
+
+std::string plot_list(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : ", \\\n     ") + item;
+  return out;
+}
+
+// ---- 2. Accuracy against compute ------------------------------------------
+
+// The run's iteration limit: its solver's own option (registry's
+// iteration_option), else the budget's; "" when neither is recorded.
+std::string iteration_limit(const ClosedLoopRecord& run) {
+  const Json& options =
+      at(at(at(run.record, schema::key::kResolved), schema::resolved::kSolver), "options");
+  for (const char* key : {"sweeps", "max_iterations", "maxeval", "max_num_iterations"}) {
+    if (options.is_object() && options.contains(key)) return json_text(options[key]);
+  }
+  return "";
+}
+
+// The variant label without `field=...`. Parts are split at the commas
+// outside the braces and brackets of a list or mapping value (compact JSON).
+std::string without_field(const std::string& variant, const std::string& field) {
+  std::string kept, part;
+  int depth = 0;
+  for (std::size_t i = 0; i <= variant.size(); ++i) {
+    const char ch = i < variant.size() ? variant[i] : ',';
+    if (ch == ',' && depth == 0) {
+      if (!part.empty() && part.rfind(field + "=", 0) != 0) {
+        kept += (kept.empty() ? "" : ",") + part;
+      }
+      part.clear();
+      continue;
+    }
+    depth += (ch == '{' || ch == '[') - (ch == '}' || ch == ']');
+    part += ch;
+  }
+  return kept;
+}
+
+struct ComputePoint {
+  std::string configuration, start, limit;
+  double rms = 0.0, median = 0.0, p99 = 0.0;
+  int runs = 0;
+  bool pareto = false;
+};
+
+// Per scenario: RMS error after settling against the median solve time (the
+// p99 as a bar to the right), one curve per solver family (the controller,
+// other sweep fields kept apart) through its iteration budgets, and the
+// Pareto front of all configurations. Plant draws are left out.
+void accuracy_against_compute(Context& c) {
+  c.doc.section("accuracy-compute", "Accuracy against compute");
+  c.doc.paragraph(
+      "Each point is one configuration (mean over its seeds); the points of a swept controller "
+      "are labelled by its start and iteration limit (i_max for the paper's method); a curve joins "
+      "one controller's iteration "
+      "budgets (an `iterations` sweep); the bar reaches its 99th-percentile solve time. The "
+      "black steps are the Pareto front: no other configuration is both faster (median) and "
+      "more accurate. Runs on random plant draws are left out.");
+  int figure = 0;
+  for (const std::string& scenario : scenarios_of(c.results)) {
+    std::map<std::string, std::map<std::string, std::vector<const ClosedLoopRecord*>>> families;
+    std::vector<std::string> family_order;
+    std::string objective;
+    for (const ClosedLoopRecord& run : c.results.runs) {
+      if (run.scenario != scenario || !run.draw().empty() ||
+          !run.record.contains(schema::key::kSummary)) {
+        continue;
+      }
+      const std::string rest = without_field(run.variant, "iterations");
+      const std::string family = rest.empty() ? run.controller : run.controller + " [" + rest + "]";
+      if (!families.count(family)) family_order.push_back(family);
+      families[family][iteration_limit(run)].push_back(&run);
+      objective = run.objective;
+    }
+    std::vector<std::vector<ComputePoint>> curves;
+    std::vector<ComputePoint*> all;
+    for (const std::string& family : family_order) {
+      std::vector<ComputePoint> points;
+      for (const auto& [limit, runs] : families.at(family)) {
+        ComputePoint p{family, "", limit};
+        std::vector<double> rms, median, p99;
+        for (const ClosedLoopRecord* run : runs) {
+          rms.push_back(summary_number(*run, schema::summary::kRmsErrorSettled));
+          median.push_back(summary_number(*run, schema::summary::kSolveTimeMedian));
+          p99.push_back(summary_number(*run, schema::summary::kSolveTimeP99));
+          p.start = json_text(at(
+              at(at(at(run->record, schema::key::kResolved), schema::resolved::kSolver), "options"),
+              "initial_guess"));
+        }
+        p.rms = mean(rms), p.median = mean(median), p.p99 = mean(p99);
+        p.runs = static_cast<int>(runs.size());
+        if (std::isfinite(p.rms) && p.median > 0.0) points.push_back(p);
+      }
+      std::sort(points.begin(), points.end(),
+                [](const auto& a, const auto& b) { return a.median < b.median; });
+      if (!points.empty()) curves.push_back(points);
+    }
+    for (auto& curve : curves) {
+      for (ComputePoint& p : curve) all.push_back(&p);
+    }
+    if (all.empty()) continue;
+    std::sort(all.begin(), all.end(), [](const auto* a, const auto* b) {
+      return a->median != b->median ? a->median < b->median : a->rms < b->rms;
+    });
+    double best = std::numeric_limits<double>::infinity();
+    std::vector<double> front_x, front_y;
+    for (ComputePoint* p : all) {
+      if (p->rms < best) {
+        best = p->rms;
+        p->pareto = true;
+        front_x.push_back(p->median);
+        front_y.push_back(p->rms);
+      }
+    }
+    const std::string unit = objective == "torque" ? "N m" : "rad/s";
+    std::string script =
+        "set termoption noenhanced\nset grid\nset key below\nset logscale xy\n"
+        "set xlabel 'solve time per step (median; bar to p99)'\nset format x '%.0s %cs'\n"
+        "set ylabel 'RMS error after settling (" +
+        unit + ")'\nset title " + gnuplot_quote(scenario) + "\n";
+    std::vector<std::string> series;
+    Rows rows;
+    for (std::size_t k = 0; k < curves.size(); ++k) {
+      std::vector<double> x, y, p99;
+      for (const ComputePoint& p : curves[k]) {
+        x.push_back(p.median);
+        y.push_back(p.rms);
+        p99.push_back(std::max(p.p99, p.median));
+        if (curves[k].size() > 1) {  // a lone point is named by the key
+          script += "set label " + gnuplot_quote(p.start + ", " + p.limit) + " at " +
+                    fmt(p.median, 6) + "," + fmt(p.rms, 6) +
+                    " offset 0.6,0.6 font ',8' noenhanced\n";
+        }
+        rows.push_back({p.configuration, p.start, p.limit, fmt(p.rms), fmt_time(p.median),
+                        fmt_time(p.p99), std::to_string(p.runs), p.pareto ? "yes" : ""});
+      }
+      const std::string name = "ac" + std::to_string(figure) + "_" + std::to_string(k);
+      script += data_block_text({name, {x, y, p99}});
+      series.push_back("$" + name + " using 1:2:1:3 with xerrorbars pt " +
+                       std::to_string(5 + k % 8) + " ps 1.1" + series_colour(k) + " notitle");
+      series.push_back("$" + name + " using 1:2 with linespoints lw 1.2 pt " +
+                       std::to_string(5 + k % 8) + " ps 1.1" + series_style(k) +
+                       title(curves[k].front().configuration));
+    }
+    const std::string front = "front" + std::to_string(figure);
+    script += data_block_text({front, {front_x, front_y}});
+    series.push_back("$" + front + " using 1:2 with steps lw 2 dt 2 lc rgb 'black'" +
+                     title("Pareto front"));
+    script += "plot " + plot_list(series) + "\n";
+    c.doc.subsection(scenario);
+    add_figure(c, "accuracy_compute_" + std::to_string(figure++), script, 1100, 620,
+               scenario +
+                   ": accuracy against compute per configuration; labels are start, "
+                   "iteration limit.");
+    c.doc.table({"configuration", "start", "iteration limit", "RMS settled (" + unit + ")",
+                 "median solve", "p99 solve", "runs", "Pareto front"},
+                rows);
+  }
+}
+
 // ---- 2. Recommendation -----------------------------------------------------
 
 struct Candidate {
   std::string label;
   double rms_settled, max_error, median_time, p99_time, deadline_s;
-  int misses = 0, runs = 0;
+  int misses = 0, runs = 0, chattering = 0;
   std::map<std::string, int> not_ok_statuses{};  // e.g. lost_reference -> 1
   bool accurate() const { return std::isfinite(rms_settled); }
   // "3 ok", or how many of the runs ended with which status other than ok.
@@ -261,9 +449,11 @@ void recommendation(Context& c) {
       fmt(c.options.velocity_target) + " rad/s for velocity, " + fmt(c.options.torque_target) +
       " N m for torque) within the time budget (no solve slower "
       "than its deadline: the budget's wall time, else the sampling time), ranked by their "
-      "error (to two significant digits), then by their 99th-percentile solve time. Means over "
-      "seeds and plant draws (a configuration that a robustness experiment also ran is ranked "
-      "over all its runs, nominal and drawn). A configuration with a run that did not end ok (a "
+      "error (to two significant digits), then by their 99th-percentile solve time. Each figure "
+      "is the mean over the configuration's runs, which the runs column counts (seeds and plant "
+      "draws: a configuration that a robustness experiment also ran is ranked over all its runs, "
+      "nominal and drawn). The max error is the largest after settling (before it, every "
+      "controller starts from the same error). A configuration with a run that did not end ok (a "
       "failure, or "
       "lost_reference: the "
       "RMS error over a sliding window after settling above a fraction of the reference, see "
@@ -286,7 +476,8 @@ void recommendation(Context& c) {
         ++k.runs;
         if (run->status != schema::status::kOk) ++k.not_ok_statuses[run->status];
         rms.push_back(summary_number(*run, schema::summary::kRmsErrorSettled));
-        max_error.push_back(summary_number(*run, schema::summary::kMaxError));
+        max_error.push_back(summary_number(*run, schema::summary::kMaxErrorSettled));
+        k.chattering += summary_number(*run, schema::summary::kChatter) == 1.0;
         median.push_back(summary_number(*run, schema::summary::kSolveTimeMedian));
         p99.push_back(summary_number(*run, schema::summary::kSolveTimeP99));
         k.misses +=
@@ -332,10 +523,13 @@ void recommendation(Context& c) {
     for (const Candidate& k : candidates) {
       rows.push_back({meets(k) ? std::to_string(++rank) : "-", k.label, fmt(k.rms_settled),
                       fmt(k.max_error), fmt_time(k.median_time), fmt_time(k.p99_time),
-                      std::to_string(k.misses), k.runs_text(), meets(k) ? "yes" : "no"});
+                      std::to_string(k.misses), k.runs_text(), std::to_string(k.chattering),
+                      meets(k) ? "yes" : "no"});
     }
-    c.doc.table({"rank", "controller", "RMS error settled", "max error", "median solve",
-                 "p99 solve", "deadline misses", "runs", "meets targets"},
+    const std::string unit = objective == "torque" ? " (N m)" : " (rad/s)";
+    c.doc.table({"rank", "controller", "RMS error settled" + unit, "max error settled" + unit,
+                 "median solve", "p99 solve", "deadline misses", "runs", "runs that chatter",
+                 "meets targets"},
                 rows);
   }
 }
@@ -361,16 +555,91 @@ std::vector<const ClosedLoopRecord*> figure_runs(const ResultsFolder& r,
   return chosen;
 }
 
-// A key entry shown as written, also where enhanced text is on (the log
-// axes' 10^{n} labels): names hold underscores.
-std::string title(const std::string& text) {
-  return " title " + gnuplot_quote(text) + " noenhanced";
+// A note for each series drawn under a later one that it follows within
+// 0.5 % of the panel's range everywhere: the later one hides it.
+std::vector<std::string> hidden_series(const std::vector<const ClosedLoopRecord*>& runs,
+                                       const std::vector<std::vector<double>>& outputs) {
+  double low = std::numeric_limits<double>::infinity(), high = -low;
+  for (const auto& y : outputs) {
+    for (double v : y) {
+      if (std::isfinite(v)) low = std::min(low, v), high = std::max(high, v);
+    }
+  }
+  std::vector<std::string> notes;
+  for (std::size_t j = 0; j < outputs.size(); ++j) {
+    for (std::size_t k = outputs.size(); k-- > j + 1;) {
+      if (outputs[j].size() != outputs[k].size() || outputs[j].empty()) continue;
+      double apart = 0.0;
+      for (std::size_t i = 0; i < outputs[j].size(); ++i) {
+        apart = std::max(apart, std::abs(outputs[j][i] - outputs[k][i]));
+      }
+      if (apart <= 0.005 * (high - low)) {
+        notes.push_back(runs[j]->label() + "'s output lies under " + runs[k]->label() +
+                        "'s (at most " + fmt(apart, 2) + " apart): it is drawn, but hidden.");
+        break;
+      }
+    }
+  }
+  return notes;
 }
 
-std::string plot_list(const std::vector<std::string>& items) {
-  std::string out;
-  for (const std::string& item : items) out += (out.empty() ? "" : ", \\\n     ") + item;
-  return out;
+// Where eq. 18 is positive, per scenario and configuration (seeds and draws
+// pooled): on holds (the reference still), on ramps, and within 1 s of a
+// change of operating range (alpha_M leaving or reaching full displacement).
+void criterion_locations(Context& c) {
+  struct Counts {
+    int steps[3] = {0, 0, 0}, positive[3] = {0, 0, 0};
+  };
+  std::map<std::pair<std::string, std::string>, Counts> counts;
+  std::vector<std::pair<std::string, std::string>> order;
+  for (const ClosedLoopRecord& run : c.results.runs) {
+    namespace col = schema::trajectory;
+    const Table& t = run.trajectory;
+    const auto time = t.numbers(col::kTime), ref = t.numbers(col::kReference),
+               S = t.numbers(col::kStabilityCriterion), alpha_M = t.numbers(col::kAlphaM);
+    if (S.empty() || time.size() != S.size()) continue;
+    std::vector<double> range_changes;
+    for (std::size_t i = 1; i < alpha_M.size(); ++i) {
+      if ((alpha_M[i] < 0.99) != (alpha_M[i - 1] < 0.99)) range_changes.push_back(time[i]);
+    }
+    const auto key = std::make_pair(run.scenario, run.configuration());
+    if (!counts.count(key)) order.push_back(key);
+    Counts& n = counts[key];
+    for (std::size_t i = 0; i + 1 < S.size(); ++i) {
+      if (!std::isfinite(S[i])) continue;
+      const bool near_change =
+          std::any_of(range_changes.begin(), range_changes.end(),
+                      [&](double at) { return std::abs(at - time[i]) <= 1.0; });
+      const int where = near_change ? 2 : ref[i + 1] != ref[i] ? 1 : 0;
+      ++n.steps[where];
+      n.positive[where] += S[i] > 0.0;
+    }
+  }
+  if (counts.empty()) return;
+  Rows rows;
+  for (const auto& key : order) {
+    const Counts& n = counts.at(key);
+    std::vector<std::string> row{key.first, key.second};
+    int steps = 0, positive = 0;
+    for (int where = 0; where < 3; ++where) {
+      row.push_back(n.steps[where] ? fmt(100.0 * n.positive[where] / n.steps[where], 2) + " % of " +
+                                         std::to_string(n.steps[where])
+                                   : "-");
+      steps += n.steps[where];
+      positive += n.positive[where];
+    }
+    row.push_back(steps ? fmt(100.0 * positive / steps, 2) + " %" : "-");
+    rows.push_back(row);
+  }
+  c.doc.subsection("Where the stability criterion (eq. 18) is positive");
+  c.doc.paragraph(
+      "The paper reports S < 0 at every step. The share of steps with S > 0 by where they fall: "
+      "holds (the reference still), ramps, and within 1 s of a change of operating range "
+      "(alpha_M crossing 0.99: the motor leaving or reaching full displacement); seeds and "
+      "plant draws pooled.");
+  c.doc.table({"scenario", "configuration", "S > 0 on holds", "on ramps", "near a range change",
+               "all steps"},
+              rows);
 }
 
 void closed_loop_figures(Context& c) {
@@ -385,6 +654,9 @@ void closed_loop_figures(Context& c) {
         pressure;
     double eps_M = 0.0;
     bool varying = false;
+    std::vector<std::vector<double>> outputs;
+    std::vector<double> settled_error(runs.size(), 0.0);
+    const double settling_s = resolved_settling(*runs.front());
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const Table& t = runs[k]->trajectory;
       namespace col = schema::trajectory;
@@ -405,14 +677,19 @@ void closed_loop_figures(Context& c) {
                                   t.numbers(col::kUM), t.numbers(col::kUP), magnitude, positive,
                                   t.numbers(col::kPumpSpeed), t.numbers(col::kLoadTorque), bar}});
       const std::string label = title(runs[k]->label());
-      const std::string style = " with lines lw 1.2 lc " + std::to_string(k + 1);
+      const std::string style = " with lines lw 1.2" + series_style(k);
       output.push_back("$" + name + " using 1:3" + style + label);
       error.push_back("$" + name + " using 1:4" + style + label);
       alpha_M.push_back("$" + name + " using 1:5" + style + label);
       alpha_P.push_back("$" + name + " using 1:6" + style + label);
       criterion.push_back("$" + name + " using 1:9" + style + label);
-      criterion_positive.push_back("$" + name + " using 1:10 with points pt 7 ps 0.4 lc rgb 'red'" +
-                                   (k == 0 ? title("S > 0 (criterion not met)") : " notitle"));
+      criterion_positive.push_back("$" + name + " using 1:10 with points pt " +
+                                   std::to_string(1 + k % 13) + " ps 0.6" + series_colour(k) +
+                                   title(runs[k]->label() + ": S > 0"));
+      outputs.push_back(y);
+      for (std::size_t i = 0; i < e.size(); ++i) {
+        if (time[i] >= settling_s) settled_error[k] = std::max(settled_error[k], std::abs(e[i]));
+      }
       pressure.push_back("$" + name + " using 1:13" + style + label);
       const auto pump = t.numbers(col::kPumpSpeed), load = t.numbers(col::kLoadTorque);
       for (std::size_t i = 1; i < pump.size(); ++i) {
@@ -428,8 +705,25 @@ void closed_loop_figures(Context& c) {
         std::string("set ylabel '") + (torque ? "hydraulic torque (N m)" : "omega_M (rad/s)") +
         "'\nplot $run0 using 1:2 with lines dt 2 lw 2 lc rgb 'black' title 'reference', \\\n     " +
         plot_list(output) + "\n";
-    script += std::string("set ylabel '") + (torque ? "error (N m)" : "error (rad/s)") +
-              "'\nplot " + plot_list(error) + "\n";
+    // The error panel is scaled for all but the worst series after settling,
+    // so that one diverging prediction model does not flatten the others.
+    std::vector<double> sorted_error = settled_error;
+    std::sort(sorted_error.begin(), sorted_error.end());
+    const double error_range =
+        1.2 *
+        (sorted_error.size() > 2 ? sorted_error[sorted_error.size() - 2] : sorted_error.back());
+    std::string clipped;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (settled_error[k] > error_range && error_range > 0.0) {
+        clipped += (clipped.empty() ? "" : ", ") + runs[k]->label() + " (up to " +
+                   fmt(settled_error[k]) + ")";
+      }
+    }
+    script += std::string("set ylabel '") + (torque ? "error (N m)" : "error (rad/s)") + "'\n" +
+              (error_range > 0.0
+                   ? "set yrange [" + fmt(-error_range, 4) + ":" + fmt(error_range, 4) + "]\n"
+                   : "") +
+              "plot " + plot_list(error) + "\nset autoscale y\n";
     script += "set ylabel 'alpha_M (-)'\nplot " + plot_list(alpha_M) + ", \\\n     " +
               fmt(eps_M, 6) + bound + " title 'bounds of u_M', 1" + bound + " notitle\n";
     script += "set ylabel 'alpha_P (-)'\nplot " + plot_list(alpha_P) + ", \\\n     -1" + bound +
@@ -442,19 +736,25 @@ void closed_loop_figures(Context& c) {
     if (varying) {
       script +=
           "set ylabel 'pump speed (rad/s)'\nset y2label 'load torque (N m)'\n"
-          "set y2tics\nplot $run0 using 1:11 with lines lw 1.5 title 'pump speed', "
-          "$run0 using 1:12 axes x1y2 with lines lw 1.5 title 'load torque'\n"
+          "set y2tics\nplot $run0 using 1:11 with lines lw 2 lc rgb 'gray30' title 'pump speed', "
+          "$run0 using 1:12 axes x1y2 with lines lw 2 dt 3 lc rgb 'gray60' title 'load torque'\n"
           "unset y2tics\nunset y2label\n";
     } else {
       script += "set ylabel 'dp (bar)'\nplot " + plot_list(pressure) + "\n";
     }
     script += "unset multiplot\n";
-    add_figure(c, "closed_loop_" + std::to_string(index++), script, 1100, 1150,
+    add_figure(c, "closed_loop_" + std::to_string(index++), script, 1100, 1250,
                scenario +
                    ": reference and output, tracking error, both displacements with the "
-                   "input bounds, the stability criterion of eq. 18 (magnitude; red where "
-                   "positive), " +
-                   (varying ? "pump speed and load." : "the pressure."));
+                   "input bounds, the stability criterion of eq. 18 (magnitude; a marker in the "
+                   "controller's colour where positive), " +
+                   (varying ? "pump speed and load (gray, the same for every controller)."
+                            : "the pressure."));
+    for (const std::string& note : hidden_series(runs, outputs)) c.doc.note(note);
+    if (!clipped.empty()) {
+      c.doc.note("The error panel is scaled for the other series after settling; " + clipped +
+                 " leaves it.");
+    }
   }
   // The numbers behind the figures, every run.
   Rows rows;
@@ -462,17 +762,31 @@ void closed_loop_figures(Context& c) {
     namespace k = schema::summary;
     if (!run.record.contains(schema::key::kSummary)) continue;
     const Json& e = at(at(run.record, schema::key::kSummary), k::kEstimationRmsError);
-    rows.push_back({run.scenario, run.label(), std::to_string(run.seed), run.status,
-                    summary_text(run, k::kRmsError), summary_text(run, k::kRmsErrorSettled),
-                    summary_text(run, k::kMaxError), summary_text(run, k::kIntegralAbsError),
-                    summary_text(run, k::kNegativeCriterionFraction),
-                    fmt(number(at(e, k::kEstimatedStates[3]))),
-                    fmt(number(at(e, k::kEstimatedStates[5])))});
+    const bool chatter = summary_number(run, k::kChatter) == 1.0;
+    rows.push_back(
+        {run.scenario, run.label(), std::to_string(run.seed), run.status,
+         run.objective == "torque" ? "N m" : "rad/s", summary_text(run, k::kRmsError),
+         summary_text(run, k::kRmsErrorSettled), summary_text(run, k::kMaxErrorSettled),
+         summary_text(run, k::kIntegralAbsError), summary_text(run, k::kNegativeCriterionFraction),
+         summary_text(run, k::kTotalVariationUM) + " / " + summary_text(run, k::kTotalVariationUP),
+         summary_text(run, k::kSignChangesUM) + " / " + summary_text(run, k::kSignChangesUP),
+         (chatter ? "yes, " : "no, ") + summary_text(run, k::kLongestAlternation),
+         fmt(number(at(e, k::kEstimatedStates[3]))), fmt(number(at(e, k::kEstimatedStates[5])))});
   }
-  c.doc.subsection("Tracking, criterion and estimation, every run");
-  c.doc.table({"scenario", "controller", "seed", "status", "RMS error", "RMS settled", "max error",
-               "IAE", "S < 0 fraction", "est. omega RMS (rad/s)", "est. tau_U RMS (N m)"},
-              rows);
+  c.doc.subsection("Tracking, criterion, inputs and estimation, every run");
+  c.doc.paragraph(
+      "Errors in the scenario's unit; IAE in that unit times s. After settling, the inputs' total "
+      "variation (sum of |u_k - u_k-1|) and the sign changes of their increments; a run chatters "
+      "when increments of at least " +
+      fmt(schema::summary::kChatterIncrement) + " alternate in sign for " +
+      std::to_string(schema::summary::kChatterSteps) +
+      " steps or more (the longest such run, in steps, follows the flag).");
+  c.doc.table(
+      {"scenario", "controller", "seed", "status", "unit", "RMS error", "RMS settled",
+       "max error settled", "IAE", "S < 0 fraction", "TV u_M / u_P (-)", "sign changes u_M / u_P",
+       "chatter, longest alternation (steps)", "est. omega RMS (rad/s)", "est. tau_U RMS (N m)"},
+      rows);
+  criterion_locations(c);
 }
 
 // ---- 4. Timing -------------------------------------------------------------
@@ -529,31 +843,6 @@ void timing(Context& c) {
              "(sweep variants left out); red: the deadlines (the budget's wall time, else the "
              "sampling time).");
   c.doc.table({"controller", "steps", "median", "p99", "max"}, rows);
-
-  // Tracking error against time: the lower left is better.
-  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> points;
-  for (const ClosedLoopRecord& run : c.results.runs) {
-    if (!run.record.contains("summary")) continue;
-    points[run.controller].first.push_back(summary_number(run, schema::summary::kSolveTimeMedian));
-    points[run.controller].second.push_back(summary_number(run, schema::summary::kRmsErrorSettled));
-  }
-  std::string pareto =
-      "set termoption noenhanced\nset grid\nset key below\nset logscale xy\n"
-      "set xlabel 'median solve time per step'\nset format x '%.0s %cs'\n"
-      "set ylabel 'RMS tracking error after settling'\n";
-  std::vector<std::string> series;
-  k = 0;
-  for (const auto& [controller, xy] : points) {
-    const std::string name = "p" + std::to_string(k);
-    pareto += data_block_text({name, {xy.first, xy.second}});
-    series.push_back("$" + name + " using 1:2 with points pt " + std::to_string(5 + k % 8) +
-                     " ps 1.3" + title(controller));
-    ++k;
-  }
-  pareto += "plot " + plot_list(series) + "\n";
-  add_figure(c, "error_vs_time", pareto, 1000, 520,
-             "Tracking error against solve time, one point per closed-loop run (the units of the "
-             "error are the scenario's: rad/s or N m); the lower left is better.");
 }
 
 // ---- Robustness: across plant draws and seeds ------------------------------
@@ -805,22 +1094,32 @@ void open_loop(Context& c) {
   }
   if (curves.empty()) return;
   std::string script =
-      "set termoption noenhanced\nset grid\nset key bottom right\n"
+      "set termoption noenhanced\nset grid\nset key below\n"
       "set logscale x 2\nset xlabel 'tau (time / best time)'\n"
       "set ylabel 'fraction of instances'\nset yrange [0:1.02]\n"
       "set multiplot layout 1," +
       std::to_string(curves.size()) + "\n";
+  // One x-range for every panel, starting left of tau = 1 so that the best
+  // solver's curve is not drawn on the frame.
+  double tau_max = 2.0;
+  for (const auto& [panel, by_controller] : curves) {
+    for (const auto& [controller, values] : by_controller) {
+      for (double v : values) {
+        if (std::isfinite(v)) tau_max = std::max(tau_max, v * 1.5);
+      }
+    }
+  }
+  script += "set xrange [0.9:" + fmt(tau_max, 6) + "]\n";
   int k = 0;
   for (const auto& [panel, by_controller] : curves) {
     std::vector<std::string> series;
-    double tau_max = 2.0;
+    std::size_t index = 0;
     for (const auto& [controller, values] : by_controller) {
       std::vector<double> solved;
       for (double v : values) {
         if (std::isfinite(v)) solved.push_back(v);
       }
       std::sort(solved.begin(), solved.end());
-      if (!solved.empty()) tau_max = std::max(tau_max, solved.back() * 1.5);
       std::vector<double> x{1.0}, y{0.0};
       for (std::size_t i = 0; i < solved.size(); ++i) {
         x.push_back(solved[i]);
@@ -828,9 +1127,10 @@ void open_loop(Context& c) {
       }
       const std::string name = "pp" + std::to_string(k++);
       script += data_block_text({name, {x, y}});
-      series.push_back("$" + name + " using 1:2 with steps lw 1.5" + title(controller));
+      series.push_back("$" + name + " using 1:2 with steps lw 1.5" + series_style(index++) +
+                       title(controller));
     }
-    script += "set xrange [1:" + fmt(tau_max, 6) + "]\nset title " + gnuplot_quote(panel) +
+    script += "set title " + gnuplot_quote(panel) +
               "\nplot " + plot_list(series) + "\n";
   }
   script += "unset multiplot\n";
@@ -842,43 +1142,179 @@ void open_loop(Context& c) {
 
 // ---- 6. Table I --------------------------------------------------------------
 
-// The variant label without its discretisation field: runs that differ only
-// in the prediction model share a row.
-std::string without_discretisation(const std::string& variant) {
-  std::string kept;
-  std::size_t begin = 0;
-  while (begin <= variant.size()) {
-    const std::size_t end = std::min(variant.find(',', begin), variant.size());
-    const std::string part = variant.substr(begin, end - begin);
-    if (!part.empty() && part.rfind("discretisation=", 0) != 0) {
-      kept += (kept.empty() ? "" : ",") + part;
-    }
-    begin = end + 1;
+// Mean and the half-width of its 95 % Student t interval ("n/a" for one value).
+std::string mean_and_interval(const std::vector<double>& values) {
+  std::vector<double> finite;
+  for (double v : values) {
+    if (std::isfinite(v)) finite.push_back(v);
   }
-  return kept;
+  if (finite.empty()) return "n/a";
+  const double m = mean(finite);
+  if (finite.size() < 2) return fmt(m, 4);
+  static constexpr double kT975[] = {12.71, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306,
+                                     2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120,
+                                     2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
+                                     2.060, 2.056, 2.052, 2.048, 2.045};
+  double squares = 0.0;
+  for (double v : finite) squares += (v - m) * (v - m);
+  const std::size_t dof = finite.size() - 1;
+  const double t = dof <= std::size(kT975) ? kT975[dof - 1] : 1.96;
+  const double half = t * std::sqrt(squares / dof / finite.size());
+  // Equal runs (no sensor noise: the seed changes nothing) differ by rounding only.
+  return fmt(m, 4) + " +- " + (half <= 1e-12 * std::abs(m) ? "0" : fmt(half, 2));
+}
+
+std::string ratio_text(const std::map<std::string, std::vector<double>>& by_method,
+                       const char* method) {
+  if (!by_method.count(method) || !by_method.count("heun")) return "n/a";
+  return fmt(mean(by_method.at(method)) / mean(by_method.at("heun")), 3);
+}
+
+// The Table I ratios against the stiffness of the pressure/speed mode:
+// experiments whose velocity runs vary both the model's natural frequency
+// (C_H, J_V) and the discretisation.
+void stiffness(Context& c) {
+  // (experiment, scenario, controller) -> omega_n Ts -> discretisation -> RMS errors
+  using ByMethod = std::map<std::string, std::vector<double>>;
+  std::map<std::vector<std::string>, std::map<double, ByMethod>> studies;
+  std::map<std::vector<std::string>, int> not_ok;
+  std::map<std::vector<std::string>, double> sampling_time;
+  for (const ClosedLoopRecord& run : c.results.runs) {
+    if (run.objective != "velocity" || run.discretisation.empty() || !run.draw().empty()) continue;
+    const double omega_n = resolved_number(run, schema::resolved::kModelNaturalFrequency);
+    const double Ts = resolved_number(run, schema::resolved::kSamplingTime);
+    if (!std::isfinite(omega_n * Ts)) continue;
+    const std::string rest =
+        without_field(without_field(run.variant, "discretisation"), "parameter_set");
+    const std::vector<std::string> key{
+        run.experiment, run.scenario,
+        rest.empty() ? run.controller : run.controller + " [" + rest + "]"};
+    studies[key][std::stod(fmt(omega_n * Ts, 3))][run.discretisation].push_back(
+        summary_number(run, schema::summary::kRmsError));
+    not_ok[key] += run.status != schema::status::kOk;
+    sampling_time[key] = Ts;
+  }
+  std::erase_if(studies, [](const auto& study) {
+    std::set<std::string> methods;
+    for (const auto& [x, by_method] : study.second) {
+      for (const auto& [m, values] : by_method) methods.insert(m);
+    }
+    return study.second.size() < 2 || methods.size() < 2;
+  });
+  if (studies.empty()) return;
+  const double paper_euler = kPaperTableOne.at("euler") / kPaperTableOne.at("heun");
+  const double paper_rk4 = kPaperTableOne.at("rk4") / kPaperTableOne.at("heun");
+  c.doc.subsection("Stiffness: the ratios against omega_n Ts");
+  c.doc.paragraph(
+      "The same study on rigs of different hydraulic stiffness: C_H and J_V of plant and model "
+      "scaled together move the natural frequency omega_n of the pressure/speed mode "
+      "(core/parameters.hpp). One explicit Euler step amplifies a lightly damped mode once "
+      "omega_n Ts is large enough, Euler-Heun and RK4 much later, so the ratios of Table I depend "
+      "on the rig. Whole-run RMS error (rad/s), mean +- 95 % interval over seeds; the dashed "
+      "lines are the paper's ratios (Euler / Heun " +
+      fmt(paper_euler, 3) + ", RK4 / Heun " + fmt(paper_rk4, 3) + ").");
+  int figure = 0;
+  for (const auto& [key, by_stiffness] : studies) {
+    std::vector<double> x, euler, heun, rk4, euler_ratio, rk4_ratio;
+    Rows rows;
+    std::string crossing;
+    double previous_x = std::nan(""), previous_ratio = std::nan("");
+    for (const auto& [omega_Ts, by_method] : by_stiffness) {
+      const auto mean_of = [&](const char* m) {
+        return by_method.count(m) ? mean(by_method.at(m)) : std::nan("");
+      };
+      x.push_back(omega_Ts);
+      euler.push_back(mean_of("euler"));
+      heun.push_back(mean_of("heun"));
+      rk4.push_back(mean_of("rk4"));
+      euler_ratio.push_back(euler.back() / heun.back());
+      rk4_ratio.push_back(rk4.back() / heun.back());
+      if (std::isfinite(previous_ratio) &&
+          (previous_ratio - paper_euler) * (euler_ratio.back() - paper_euler) <= 0.0) {
+        crossing += (crossing.empty() ? "" : "; ") + std::string("between ") + fmt(previous_x) +
+                    " and " + fmt(omega_Ts);
+      }
+      previous_x = omega_Ts;
+      previous_ratio = euler_ratio.back();
+      std::vector<std::string> row{fmt(omega_Ts), fmt(omega_Ts / sampling_time.at(key))};
+      for (const char* m : {"euler", "heun", "rk4"}) {
+        row.push_back(by_method.count(m) ? mean_and_interval(by_method.at(m)) : "n/a");
+      }
+      row.push_back(fmt(euler_ratio.back(), 3));
+      row.push_back(fmt(rk4_ratio.back(), 3));
+      rows.push_back(row);
+    }
+    const std::string name = "st" + std::to_string(figure);
+    std::string script = "set termoption noenhanced\nset grid\nset key below\n" +
+                         data_block_text({name, {x, euler, heun, rk4, euler_ratio, rk4_ratio}}) +
+                         "set multiplot layout 1,2 title " +
+                         gnuplot_quote(key[2] + ", " + key[1] + " (" + key[0] + ")") +
+                         "\nset xlabel 'omega_n Ts (-)'\nset logscale y\n"
+                         "set ylabel 'RMS error, whole run (rad/s)'\nplot ";
+    const char* names[] = {"Euler", "Euler-Heun", "RK4"};
+    std::vector<std::string> errors, ratios;
+    for (int m = 0; m < 3; ++m) {
+      errors.push_back("$" + name + " using 1:" + std::to_string(2 + m) +
+                       " with linespoints lw 1.5 pt " + std::to_string(5 + 2 * m) +
+                       series_style(static_cast<std::size_t>(m)) + title(names[m]));
+    }
+    ratios.push_back("$" + name + " using 1:5 with linespoints lw 1.5 pt 5" + series_style(0) +
+                     title("Euler / Euler-Heun"));
+    ratios.push_back("$" + name + " using 1:6 with linespoints lw 1.5 pt 9" + series_style(2) +
+                     title("RK4 / Euler-Heun"));
+    ratios.push_back(fmt(paper_euler, 4) + " with lines dt 2 lw 1.5" + series_colour(0) +
+                     title("paper: Euler / Euler-Heun"));
+    ratios.push_back(fmt(paper_rk4, 4) + " with lines dt 2 lw 1.5" + series_colour(2) +
+                     title("paper: RK4 / Euler-Heun"));
+    script += plot_list(errors) + "\nset ylabel 'ratio to Euler-Heun (-)'\nplot " +
+              plot_list(ratios) + "\nunset multiplot\n";
+    add_figure(c, "stiffness_" + std::to_string(figure++), script, 1100, 520,
+               key[2] + ": Table I's errors and ratios against omega_n Ts.");
+    c.doc.paragraph(
+        (crossing.empty() ? "The Euler / Euler-Heun ratio does not reach the paper's " +
+                                fmt(paper_euler, 3) + " in this range."
+                          : "The Euler / Euler-Heun ratio crosses the paper's " +
+                                fmt(paper_euler, 3) + " at omega_n Ts " + crossing + ".") +
+        (not_ok[key]
+             ? " " + std::to_string(not_ok[key]) + " of the runs did not end ok (see Failures)."
+             : ""));
+    c.doc.table({"omega_n Ts (-)", "omega_n (rad/s)", "Euler (rad/s)", "Euler-Heun (rad/s)",
+                 "RK4 (rad/s)", "Euler / Heun", "RK4 / Heun"},
+                rows);
+  }
 }
 
 void table_one(Context& c) {
   c.doc.section("table-i", "Table I: discretisation of the prediction model");
   // An experiment enters the table when its velocity runs use more than one
-  // discretisation (by a sweep, or by controllers that fix their own).
+  // discretisation (by a sweep, or by controllers that fix their own) on one
+  // plant (a stiffness study, over several, has its own section).
   std::map<std::string, std::set<std::string>> methods_of;
+  std::map<std::string, std::set<double>> frequencies_of;
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (run.objective == "velocity" && !run.discretisation.empty()) {
       methods_of[run.experiment].insert(run.discretisation);
+      frequencies_of[run.experiment].insert(
+          resolved_number(run, schema::resolved::kModelNaturalFrequency));
     }
   }
   // (experiment, scenario, controller [other sweep fields]) -> discretisation -> RMS errors
   std::map<std::vector<std::string>, std::map<std::string, std::vector<double>>> whole, settled;
+  std::map<std::vector<std::string>, std::set<std::string>> estimators;
   for (const ClosedLoopRecord& run : c.results.runs) {
-    if (run.objective != "velocity" || methods_of[run.experiment].size() < 2) continue;
-    const std::string rest = without_discretisation(run.variant);
+    if (run.objective != "velocity" || methods_of[run.experiment].size() < 2 ||
+        frequencies_of[run.experiment].size() > 1) {
+      continue;
+    }
+    const std::string rest = without_field(run.variant, "discretisation");
     const std::vector<std::string> key{
         run.experiment, run.scenario,
         rest.empty() ? run.controller : run.controller + " [" + rest + "]"};
     whole[key][run.discretisation].push_back(summary_number(run, schema::summary::kRmsError));
     settled[key][run.discretisation].push_back(
         summary_number(run, schema::summary::kRmsErrorSettled));
+    estimators[key].insert(json_text(
+        at(at(run.record, schema::key::kResolved), schema::resolved::kEstimatorDiscretisation)));
   }
   if (whole.empty()) {
     c.doc.paragraph(
@@ -887,25 +1323,41 @@ void table_one(Context& c) {
     return;
   }
   c.doc.paragraph(
-      "RMS velocity tracking error (rad/s) over the whole run and after settling, means over "
-      "seeds, with the controller's prediction model (and the estimator's) discretised by Euler, "
-      "Euler-Heun and RK4, beside the paper's Table I. The paper's values come from its own "
-      "parameters and reference, so compare the ordering, not the figures.");
-  Rows rows{{"paper (Dang and Aschemann, Table I)", "", "", fmt(kPaperTableOne.at("euler"), 4),
-             fmt(kPaperTableOne.at("heun"), 4), fmt(kPaperTableOne.at("rk4"), 4), "", "", ""}};
+      "RMS velocity tracking error (rad/s) over the whole run and after settling, with the "
+      "controller's prediction model discretised by Euler, Euler-Heun and RK4, beside the "
+      "paper's Table I: the mean over seeds +- the half-width of its 95 % Student t interval "
+      "(a mean alone for one seed), and the ratios of the whole-run means to Euler-Heun's. The "
+      "estimator column names the UKF's model: fixed, the table compares prediction models "
+      "alone; 'follows' means it changes with the controller's. The paper's values come from "
+      "its own parameters and reference, so compare the ordering and the ratios, not the "
+      "figures.");
+  Rows rows{{"paper (Dang and Aschemann, Table I)", "", "", "", "1",
+             fmt(kPaperTableOne.at("euler"), 4), fmt(kPaperTableOne.at("heun"), 4),
+             fmt(kPaperTableOne.at("rk4"), 4),
+             fmt(kPaperTableOne.at("euler") / kPaperTableOne.at("heun"), 3),
+             fmt(kPaperTableOne.at("rk4") / kPaperTableOne.at("heun"), 3), "", "", ""}};
   for (const auto& [key, by_method] : whole) {
-    std::vector<std::string> row{key[2], key[1], key[0]};
+    std::size_t seeds = 0;
+    for (const auto& [method, values] : by_method) seeds = std::max(seeds, values.size());
+    const std::set<std::string>& estimator = estimators[key];
+    std::vector<std::string> row{key[2], key[1], key[0],
+                                 estimator.size() == 1 ? *estimator.begin() : "follows",
+                                 std::to_string(seeds)};
     for (const char* m : {"euler", "heun", "rk4"}) {
-      row.push_back(by_method.count(m) ? fmt(mean(by_method.at(m)), 4) : "n/a");
+      row.push_back(by_method.count(m) ? mean_and_interval(by_method.at(m)) : "n/a");
     }
+    row.push_back(ratio_text(by_method, "euler"));
+    row.push_back(ratio_text(by_method, "rk4"));
     for (const char* m : {"euler", "heun", "rk4"}) {
-      row.push_back(settled[key].count(m) ? fmt(mean(settled[key].at(m)), 4) : "n/a");
+      row.push_back(settled[key].count(m) ? mean_and_interval(settled[key].at(m)) : "n/a");
     }
     rows.push_back(row);
   }
-  c.doc.table({"controller", "scenario", "experiment", "Euler", "Euler-Heun", "RK4",
-               "Euler settled", "Euler-Heun settled", "RK4 settled"},
+  c.doc.table({"controller", "scenario", "experiment", "estimator", "seeds", "Euler (rad/s)",
+               "Euler-Heun (rad/s)", "RK4 (rad/s)", "Euler / Heun", "RK4 / Heun",
+               "Euler settled (rad/s)", "Euler-Heun settled (rad/s)", "RK4 settled (rad/s)"},
               rows);
+  stiffness(c);
 }
 
 // ---- 7. Failures -------------------------------------------------------------
@@ -1028,6 +1480,7 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
             stem + "_files",
             {}};
   header(c);
+  accuracy_against_compute(c);
   recommendation(c);
   robustness(c);
   closed_loop_figures(c);
@@ -1042,14 +1495,15 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
       escape(title) + "</title>\n<style>\n" + kStyle + "\n</style>\n</head>\n<body>\n<h1>" +
       escape(title) + "</h1>\n<nav>";
-  for (const auto& [id, name] :
-       std::vector<std::pair<std::string, std::string>>{{"recommendation", "Recommendation"},
-                                                        {"closed-loop", "Closed loop"},
-                                                        {"timing", "Timing"},
-                                                        {"open-loop", "Open loop"},
-                                                        {"table-i", "Table I"},
-                                                        {"failures", "Failures"},
-                                                        {"configuration", "Configuration"}}) {
+  for (const auto& [id, name] : std::vector<std::pair<std::string, std::string>>{
+           {"accuracy-compute", "Accuracy and compute"},
+           {"recommendation", "Recommendation"},
+           {"closed-loop", "Closed loop"},
+           {"timing", "Timing"},
+           {"open-loop", "Open loop"},
+           {"table-i", "Table I"},
+           {"failures", "Failures"},
+           {"configuration", "Configuration"}}) {
     html += "<a href=\"#" + id + "\">" + name + "</a>";
   }
   html += "</nav>\n" + c.doc.html() + "</body>\n</html>\n";

@@ -184,6 +184,19 @@ ResultsFolder read_results_folder(const fs::path& folder) {
     }
     r.runs.push_back(std::move(run));
   }
+  // In the campaign's order (the manifest lists the runs as the file has
+  // them), so that scenarios and controllers appear as the user wrote them.
+  std::map<std::string, std::size_t> position;
+  const Json& listed = at(at(r.manifest, "config"), "closed_loop_runs");
+  for (std::size_t i = 0; listed.is_array() && i < listed.size(); ++i) {
+    position.emplace(json_text(at(listed[i], "id")), i);
+  }
+  const auto order = [&](const ClosedLoopRecord& run) {
+    const auto it = position.find(json_text(at(run.record, "id")));
+    return it == position.end() ? position.size() : it->second;
+  };
+  std::stable_sort(r.runs.begin(), r.runs.end(),
+                   [&](const auto& a, const auto& b) { return order(a) < order(b); });
   for (const fs::path& file : json_files(folder / schema::file::kOpenLoop)) {
     try {
       r.open_loop_runs.push_back(read_record(file));

@@ -80,6 +80,7 @@ inline constexpr const char* kModelParameters = "model_parameters";
 inline constexpr const char* kPlantParameterValues = "plant_parameter_values";
 inline constexpr const char* kModelParameterValues = "model_parameter_values";
 inline constexpr const char* kSolver = "solver";
+inline constexpr const char* kCost = "cost";  // weights w1..w4, p, pressure term and unit
 // core/parameters.hpp: the pressure/speed mode at the full motor setting, rad/s.
 inline constexpr const char* kPlantNaturalFrequency = "plant_natural_frequency_rad_s";
 inline constexpr const char* kModelNaturalFrequency = "model_natural_frequency_rad_s";

@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <tuple>
 
 #include "campaign/campaign_runner.hpp"
 #include "config/campaign_file.hpp"
@@ -92,17 +94,18 @@ TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
   const TempDir out;
   const auto written = report::write_report(results(), {.html = out.path("r.html")});
   const std::string html = slurp(written.html);
-  for (const char* id : {"header", "recommendation", "robustness", "closed-loop", "timing",
-                         "open-loop", "table-i", "failures", "configuration"}) {
+  for (const char* id :
+       {"header", "accuracy-compute", "recommendation", "robustness", "closed-loop", "timing",
+        "open-loop", "table-i", "failures", "configuration"}) {
     EXPECT_TRUE(has(html, std::string("<h2 id=\"") + id + "\""))
         << std::string("<h2 id=\"") + id + "\"";
   }
   EXPECT_TRUE(has(html, "Verified convergence"));
-  // Two scenarios, their spread over the two seeds, the solve-time distribution, error
-  // against time, performance profiles.
-  EXPECT_EQ(written.figures, 7);
-  EXPECT_EQ(count(html, "<svg"), 7u);
-  EXPECT_EQ(count(html, "</svg>"), 7u);
+  // Per scenario (two) accuracy against compute, the closed loop and the spread over
+  // the two seeds; the solve-time distribution and the performance profiles.
+  EXPECT_EQ(written.figures, 8);
+  EXPECT_EQ(count(html, "<svg"), 8u);
+  EXPECT_EQ(count(html, "</svg>"), 8u);
   for (const std::string tag : {"table", "figure", "p", "pre", "h2", "h3"}) {
     EXPECT_EQ(count(html, "<" + tag + ">") + count(html, "<" + tag + " "),
               count(html, "</" + tag + ">"))
@@ -173,7 +176,7 @@ TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
        {"## Robustness across plant draws and seeds", "### mc / velocity_constant",
         "robustness_0.svg", "| newton | 6 | 3 | 2 |", "| a | b | pairs (same draw and seed) |",
         "| configuration | worst draw | seed |", "Spearman rho of the error",
-        "Means over seeds and plant draws"}) {
+        "(seeds and plant draws: a configuration that a robustness experiment also ran"}) {
     EXPECT_TRUE(has(markdown, expected)) << expected;
   }
   // The recommendation's rows name configurations, never a single draw.
@@ -181,7 +184,7 @@ TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
       markdown.substr(markdown.find("## Recommendation"),
                       markdown.find("## Robustness") - markdown.find("## Recommendation"));
   EXPECT_FALSE(has(recommendation, "draw=")) << recommendation;
-  EXPECT_EQ(written.figures, 8);  // the small campaign's seven and mc's box plot
+  EXPECT_EQ(written.figures, 9);  // the small campaign's eight and mc's box plot
 }
 
 // A run marked lost_reference (here by editing an ok record, as the runner
@@ -209,10 +212,87 @@ TEST_F(Report, ARunThatLostTheReferenceDoesNotMeetTheTargetsAndSaysWhen) {
   const std::string markdown =
       slurp(report::write_report(folder, {.html = out.path("r.html")}).markdown);
   for (const char* expected : {"| - | newton |",  // not ranked in torque_short
-                               "| 2: 1 lost_reference | no |",
+                               "| 2: 1 lost_reference | 0 | no |",
                                "| lost_reference | lost the reference at t = 0.45 s: test |"}) {
     EXPECT_TRUE(has(markdown, expected)) << expected;
   }
+}
+
+// Known numbers written into the runs of velocity_constant: the ranking, the
+// tie broken by the p99 time, the configuration that misses the target, and
+// the Pareto front of the accuracy-against-compute figure follow from them.
+TEST_F(Report, RanksKnownNumbersAndDrawsTheParetoFront) {
+  const fs::path folder = copy_of_results("known");
+  struct Known {
+    double rms, median_s, p99_s;
+  };
+  // (controller, variant, seed) -> numbers; `paper` misses the 0.5 rad/s target.
+  const std::map<std::tuple<std::string, std::string, int>, Known> known{
+      {{"newton", "", 1}, {0.05, 1e-5, 2e-5}},
+      {{"newton", "", 2}, {0.07, 1e-5, 2e-5}},  // mean 0.06
+      {{"newton", "horizon=3", 1}, {0.06, 4e-6, 8e-6}},
+      {{"newton", "horizon=10", 1}, {0.04, 1e-4, 2e-4}},
+      {{"paper", "", 1}, {0.9, 5e-6, 1e-5}},
+      {{"paper", "", 2}, {0.7, 5e-6, 1e-5}}};
+  int edited = 0;
+  for (const auto& entry : fs::directory_iterator(folder / "runs")) {
+    if (entry.path().extension() != ".json") continue;
+    nlohmann::ordered_json run = read_json_file(entry.path());
+    const auto& d = run["definition"];
+    if (d["scenario"]["name"] != "velocity_constant") continue;
+    const auto it = known.find({d["controller"]["name"].get<std::string>(),
+                                d["variant"].get<std::string>(), d["seed"].get<int>()});
+    ASSERT_NE(it, known.end()) << d.dump();
+    run["status"] = "ok";
+    auto& summary = run["summary"];
+    summary["rms_error_settled"] = it->second.rms;
+    summary["solve_time_median_s"] = it->second.median_s;
+    summary["solve_time_p99_s"] = it->second.p99_s;
+    summary["deadline_misses"] = 0;
+    std::ofstream(entry.path()) << run.dump();
+    ++edited;
+  }
+  ASSERT_EQ(edited, 6);
+  const TempDir out;
+  const auto written = report::write_report(folder, {.html = out.path("r.html")});
+  const std::string markdown = slurp(written.markdown);
+  const auto section = [&](const std::string& from, const std::string& to) {
+    const std::size_t begin = markdown.find(from);
+    return markdown.substr(begin, markdown.find(to, begin) - begin);
+  };
+  const std::string recommendation = section("## Recommendation", "## Closed loop");
+  const std::string ranking = recommendation.substr(
+      recommendation.find("### velocity_constant"),
+      recommendation.find("### torque_short") - recommendation.find("### velocity_constant"));
+  EXPECT_TRUE(has(ranking, "Recommended: newton [horizon=10] (RMS error after settling 0.04"))
+      << ranking;
+  const std::size_t first = ranking.find("| 1 | newton [horizon=10] | 0.04 |"),
+                    second = ranking.find("| 2 | newton [horizon=3] | 0.06 |"),
+                    third = ranking.find("| 3 | newton | 0.06 |"),
+                    missed = ranking.find("| - | paper | 0.8 |");
+  ASSERT_NE(first, std::string::npos) << ranking;
+  ASSERT_NE(second, std::string::npos) << ranking;
+  ASSERT_NE(third, std::string::npos) << ranking;
+  ASSERT_NE(missed, std::string::npos) << ranking;
+  EXPECT_LT(first, second);
+  EXPECT_LT(second, third) << "equal to two digits, the faster p99 ranks higher";
+  EXPECT_LT(third, missed);
+
+  // The front: horizon=3 (fastest) and horizon=10 (most accurate); newton is
+  // as accurate as horizon=3 but slower, paper slower and less accurate.
+  const std::string compute = section("## Accuracy against compute", "## Recommendation").substr(0);
+  const std::string scenario = compute.substr(compute.find("### velocity_constant"));
+  for (const char* row :
+       {"| newton [horizon=3] | warm_start | 500 | 0.06 | 4 us | 8 us | 1 | yes |",
+        "| newton [horizon=10] | warm_start | 500 | 0.04 | 100 us | 200 us | 1 | yes |",
+        "| newton | warm_start | 500 | 0.06 | 10 us | 20 us | 2 |  |",
+        "| paper | zeros | 10 | 0.8 | 5 us | 10 us | 2 |  |"}) {
+    EXPECT_TRUE(has(scenario, row)) << row << "\n" << scenario;
+  }
+  EXPECT_TRUE(fs::exists(out.path("r_files/accuracy_compute_0.svg")));
+  const std::string script = slurp(out.path("r_files/accuracy_compute_0.gp"));
+  EXPECT_TRUE(has(script, "Pareto front"));
+  EXPECT_TRUE(has(script, "with xerrorbars")) << "the p99 bar";
 }
 
 TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {

@@ -82,16 +82,20 @@ TEST(TableOneReport, ReadsTheResolvedDiscretisation) {
   std::ifstream in(dir.path("report.md"));
   const std::string markdown{std::istreambuf_iterator<char>(in), {}};
 
-  // Columns: controller, scenario, experiment, Euler, Euler-Heun, RK4, then settled.
+  // Columns: controller, scenario, experiment, estimator (not recorded here), seeds, Euler,
+  // Euler-Heun, RK4, the two ratios to Euler-Heun, then settled.
   EXPECT_EQ(table_one_row(markdown, "pn [horizon=5]"),
-            "| pn [horizon=5] | velocity_constant | sweep | 0.4 | n/a | 0.2 | 0.2 | n/a | 0.1 |");
-  EXPECT_EQ(
-      table_one_row(markdown, "pn [horizon=10]"),
-      "| pn [horizon=10] | velocity_constant | sweep | 0.3 | n/a | 0.1 | 0.15 | n/a | 0.05 |");
+            "| pn [horizon=5] | velocity_constant | sweep |  | 1 | 0.4 | n/a | 0.2 | n/a | n/a | "
+            "0.2 | n/a | 0.1 |");
+  EXPECT_EQ(table_one_row(markdown, "pn [horizon=10]"),
+            "| pn [horizon=10] | velocity_constant | sweep |  | 1 | 0.3 | n/a | 0.1 | n/a | n/a | "
+            "0.15 | n/a | 0.05 |");
   EXPECT_EQ(table_one_row(markdown, "pn_heun"),
-            "| pn_heun | velocity_constant | fixed | n/a | 0.25 | n/a | n/a | 0.125 | n/a |");
+            "| pn_heun | velocity_constant | fixed |  | 1 | n/a | 0.25 | n/a | n/a | n/a | n/a | "
+            "0.125 | n/a |");
   EXPECT_EQ(table_one_row(markdown, "pn_rk4"),
-            "| pn_rk4 | velocity_constant | fixed | n/a | n/a | 0.15 | n/a | n/a | 0.075 |");
+            "| pn_rk4 | velocity_constant | fixed |  | 1 | n/a | n/a | 0.15 | n/a | n/a | n/a | "
+            "n/a | 0.075 |");
   EXPECT_EQ(table_one_row(markdown, "other"), "no row other");
 }
 
