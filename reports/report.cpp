@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "reports/gnuplot.hpp"
 #include "reports/results_folder.hpp"
@@ -1016,6 +1018,18 @@ void robustness(Context& c) {
 
 // ---- 5. Open loop ----------------------------------------------------------
 
+// A shifted geometric mean that counts failures at the penalty (a whole
+// sampling time) is not a time alone: say how many entered it so.
+std::string time_with_penalties(const std::pair<double, double>& rate_and_mean,
+                                const std::string& instances) {
+  const auto [rate, time] = rate_and_mean;
+  const double n = std::strtod(instances.c_str(), nullptr);
+  const double failed = std::round(n * (1.0 - rate));
+  if (!(n > 0.0) || !(failed > 0.0)) return fmt_time(time);
+  if (failed >= n) return "none solved (all at the penalty)";
+  return fmt_time(time) + " (" + fmt(failed) + " of " + fmt(n) + " at the penalty)";
+}
+
 void open_loop(Context& c) {
   c.doc.section("open-loop", "Open loop");
   const Table& s = c.results.open_loop_summary;
@@ -1045,7 +1059,7 @@ void open_loop(Context& c) {
     for (const schema::ToleranceProfile& p : schema::kToleranceProfiles) {
       const auto it = by_profile.find(p.name);
       a.push_back(it == by_profile.end() ? "n/a" : fmt(100.0 * it->second.first) + " %");
-      b.push_back(it == by_profile.end() ? "n/a" : fmt_time(it->second.second));
+      b.push_back(it == by_profile.end() ? "n/a" : time_with_penalties(it->second, key[3]));
     }
     success.push_back(a);
     speed.push_back(b);
@@ -1130,8 +1144,7 @@ void open_loop(Context& c) {
       series.push_back("$" + name + " using 1:2 with steps lw 1.5" + series_style(index++) +
                        title(controller));
     }
-    script += "set title " + gnuplot_quote(panel) +
-              "\nplot " + plot_list(series) + "\n";
+    script += "set title " + gnuplot_quote(panel) + "\nplot " + plot_list(series) + "\n";
   }
   script += "unset multiplot\n";
   add_figure(c, "performance_profiles", script, 1100, 520,
@@ -1428,6 +1441,67 @@ void failures(Context& c) {
 
 void configuration(Context& c) {
   c.doc.section("configuration", "Configuration");
+  namespace r = schema::resolved;
+  // What each configuration solved, as the runs resolved it (plant draws left out).
+  Rows controllers, scenarios, parameters;
+  std::set<std::string> seen_controllers, seen_scenarios, seen_sets;
+  for (const ClosedLoopRecord& run : c.results.runs) {
+    const Json& resolved = at(run.record, schema::key::kResolved);
+    if (resolved.is_null() || !run.draw().empty()) continue;
+    const Json& cost = at(resolved, r::kCost);
+    if (seen_controllers.insert(run.configuration() + " " + run.objective).second) {
+      const Json& solver = at(resolved, r::kSolver);
+      controllers.push_back(
+          {run.configuration() + " (" + run.objective + ")", json_text(at(resolved, r::kHorizon)),
+           fmt_time(number(at(resolved, r::kSamplingTime))),
+           json_text(at(resolved, r::kDiscretisation)),
+           json_text(at(resolved, r::kEstimatorDiscretisation)),
+           cost.is_object()
+               ? "w1 " + json_text(at(cost, "w1")) + ", w2 " + json_text(at(cost, "w2")) + ", w3 " +
+                     json_text(at(cost, "w3")) + ", w4 " + json_text(at(cost, "w4")) + ", p " +
+                     json_text(at(cost, "p")) + " (pressure " +
+                     json_text(at(cost, "pressure_term")) + " in " +
+                     json_text(at(cost, "pressure_unit")) + ")"
+               : "n/a",
+           json_text(at(solver, "name")) + " " + json_text(at(solver, "options")),
+           fmt_time(number(at(resolved, r::kDeadline))),
+           json_text(at(resolved, r::kModelParameters))});
+    }
+    const Json& scenario = at(at(run.record, schema::key::kDefinition), "scenario");
+    if (seen_scenarios.insert(run.scenario + " " + json_text(at(resolved, r::kPlantParameters)))
+            .second) {
+      scenarios.push_back(
+          {run.scenario, json_text(at(scenario, "duration_s")) + " s",
+           json_text(at(scenario, "reference")),
+           json_text(at(scenario, "pump_speed_rpm")) + json_text(at(scenario, "pump_speed")),
+           json_text(at(scenario, "load_torque")), json_text(at(scenario, "sensor")),
+           json_text(at(resolved, r::kPlantParameters))});
+    }
+    for (const auto& [which, name_key, values_key] :
+         {std::tuple{"plant", r::kPlantParameters, r::kPlantParameterValues},
+          std::tuple{"model", r::kModelParameters, r::kModelParameterValues}}) {
+      const Json& values = at(resolved, values_key);
+      const std::string name = json_text(at(resolved, name_key));
+      if (!values.is_object() || !seen_sets.insert(name + " " + values.dump()).second) continue;
+      std::string text;
+      for (const auto& [key, value] : values.items()) {
+        text += (text.empty() ? "" : ", ") + key + " " + fmt(number(value), 4);
+      }
+      parameters.push_back({name, text});
+    }
+  }
+  if (!controllers.empty()) {
+    c.doc.subsection("Controllers as they ran");
+    c.doc.table({"configuration", "N", "Ts", "prediction model", "estimator model", "cost weights",
+                 "solver and options", "deadline", "model parameters"},
+                controllers);
+    c.doc.subsection("Scenarios");
+    c.doc.table({"scenario", "duration", "reference", "pump speed", "load torque", "sensor noise",
+                 "plant parameters"},
+                scenarios);
+    c.doc.subsection("Parameter values");
+    c.doc.table({"set", "values (SI units, docs/parameters.md)"}, parameters);
+  }
   c.doc.paragraph(
       "The campaign file as it was read, and the run definitions that the run ids "
       "hash, are in the manifest; the file:");
