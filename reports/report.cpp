@@ -538,36 +538,49 @@ void recommendation(Context& c) {
 
 // ---- 3. Closed-loop figures ------------------------------------------------
 
-// One run per controller for the figures: the lowest seed, no sweep variant
-// unless the scenario has only variants.
+// The most series a figure draws: the distinct line styles.
+constexpr std::size_t kMaxSeries = 16;
+
+// One run per configuration for the figures, in the campaign's order: the
+// lowest seed, no sweep variant unless the scenario has only variants, and
+// then those of its first experiment only; at most kMaxSeries.
 std::vector<const ClosedLoopRecord*> figure_runs(const ResultsFolder& r,
                                                  const std::string& scenario) {
   std::vector<const ClosedLoopRecord*> chosen;
   for (bool variants : {false, true}) {
-    std::map<std::string, const ClosedLoopRecord*> best;
+    std::string experiment;
     for (const ClosedLoopRecord& run : r.runs) {
       if (run.scenario != scenario || run.trajectory.size() == 0) continue;
       if (!variants && !run.variant.empty()) continue;
-      auto [it, inserted] = best.emplace(run.label(), &run);
-      if (!inserted && run.seed < it->second->seed) it->second = &run;
+      if (variants && !run.draw().empty()) continue;
+      if (experiment.empty()) experiment = run.experiment;
+      if (variants && run.experiment != experiment) continue;
+      const auto same = std::find_if(chosen.begin(), chosen.end(), [&](const auto* other) {
+        return other->label() == run.label();
+      });
+      if (same == chosen.end()) {
+        chosen.push_back(&run);
+      } else if (run.seed < (*same)->seed) {
+        *same = &run;
+      }
     }
-    for (const auto& [label, run] : best) chosen.push_back(run);
     if (!chosen.empty()) break;
   }
+  if (chosen.size() > kMaxSeries) chosen.resize(kMaxSeries);
   return chosen;
 }
 
-// A note for each series drawn under a later one that it follows within
-// 0.5 % of the panel's range everywhere: the later one hides it.
-std::vector<std::string> hidden_series(const std::vector<const ClosedLoopRecord*>& runs,
-                                       const std::vector<std::vector<double>>& outputs) {
+// One note naming the series drawn under a later one that they follow
+// within 0.5 % of the output panel's range everywhere: the later one hides them.
+std::string hidden_series(const std::vector<const ClosedLoopRecord*>& runs,
+                          const std::vector<std::vector<double>>& outputs) {
   double low = std::numeric_limits<double>::infinity(), high = -low;
   for (const auto& y : outputs) {
     for (double v : y) {
       if (std::isfinite(v)) low = std::min(low, v), high = std::max(high, v);
     }
   }
-  std::vector<std::string> notes;
+  std::map<std::size_t, std::string> under;  // the covering series -> the hidden ones
   for (std::size_t j = 0; j < outputs.size(); ++j) {
     for (std::size_t k = outputs.size(); k-- > j + 1;) {
       if (outputs[j].size() != outputs[k].size() || outputs[j].empty()) continue;
@@ -576,13 +589,18 @@ std::vector<std::string> hidden_series(const std::vector<const ClosedLoopRecord*
         apart = std::max(apart, std::abs(outputs[j][i] - outputs[k][i]));
       }
       if (apart <= 0.005 * (high - low)) {
-        notes.push_back(runs[j]->label() + "'s output lies under " + runs[k]->label() +
-                        "'s (at most " + fmt(apart, 2) + " apart): it is drawn, but hidden.");
+        std::string& names = under[k];
+        names += (names.empty() ? "" : ", ") + runs[j]->label() + " (" + fmt(apart, 2) + ")";
         break;
       }
     }
   }
-  return notes;
+  std::string note;
+  for (const auto& [k, names] : under) {
+    note += (note.empty() ? "" : " ") + std::string("Drawn but hidden under ") + runs[k]->label() +
+            "'s output (largest difference in brackets): " + names + ".";
+  }
+  return note;
 }
 
 // Where eq. 18 is positive, per scenario and configuration (seeds and draws
@@ -651,12 +669,13 @@ void closed_loop_figures(Context& c) {
     const auto runs = figure_runs(c.results, scenario);
     if (runs.empty()) continue;
     const bool torque = runs.front()->objective == "torque";
-    std::string script = "set termoption noenhanced\nset grid\nset key below\n";
+    std::string script = "set termoption noenhanced\nset grid\n";
     std::vector<std::string> output, error, alpha_M, alpha_P, criterion, criterion_positive,
         pressure;
     double eps_M = 0.0;
     bool varying = false;
     std::vector<std::vector<double>> outputs;
+    std::vector<std::string> key;
     std::vector<double> settled_error(runs.size(), 0.0);
     const double settling_s = resolved_settling(*runs.front());
     for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -678,8 +697,9 @@ void closed_loop_figures(Context& c) {
                                  {time, ref, y, e, t.numbers(col::kAlphaM), t.numbers(col::kAlphaP),
                                   t.numbers(col::kUM), t.numbers(col::kUP), magnitude, positive,
                                   t.numbers(col::kPumpSpeed), t.numbers(col::kLoadTorque), bar}});
-      const std::string label = title(runs[k]->label());
+      const std::string label = " notitle";  // the key has a panel of its own
       const std::string style = " with lines lw 1.2" + series_style(k);
+      key.push_back("NaN" + style + title(runs[k]->label()));
       output.push_back("$" + name + " using 1:3" + style + label);
       error.push_back("$" + name + " using 1:4" + style + label);
       alpha_M.push_back("$" + name + " using 1:5" + style + label);
@@ -687,7 +707,7 @@ void closed_loop_figures(Context& c) {
       criterion.push_back("$" + name + " using 1:9" + style + label);
       criterion_positive.push_back("$" + name + " using 1:10 with points pt " +
                                    std::to_string(1 + k % 13) + " ps 0.6" + series_colour(k) +
-                                   title(runs[k]->label() + ": S > 0"));
+                                   " notitle");
       outputs.push_back(y);
       for (std::size_t i = 0; i < e.size(); ++i) {
         if (time[i] >= settling_s) settled_error[k] = std::max(settled_error[k], std::abs(e[i]));
@@ -701,8 +721,8 @@ void closed_loop_figures(Context& c) {
       if (std::isfinite(lower_u_M)) eps_M = lower_u_M;
     }
     const std::string bound = " with lines dt 2 lc rgb 'gray40'";
-    script += "set multiplot layout 3,2 title " + gnuplot_quote(scenario) + "\n";
-    script += "set xlabel 't (s)'\n";
+    script += "set multiplot layout 4,2 title " + gnuplot_quote(scenario) + "\n";
+    script += "set xlabel 't (s)'\nset key top right\n";
     script +=
         std::string("set ylabel '") + (torque ? "hydraulic torque (N m)" : "omega_M (rad/s)") +
         "'\nplot $run0 using 1:2 with lines dt 2 lw 2 lc rgb 'black' title 'reference', \\\n     " +
@@ -744,15 +764,23 @@ void closed_loop_figures(Context& c) {
     } else {
       script += "set ylabel 'dp (bar)'\nplot " + plot_list(pressure) + "\n";
     }
-    script += "unset multiplot\n";
-    add_figure(c, "closed_loop_" + std::to_string(index++), script, 1100, 1250,
+    // The key panel: every series once, and what the eq. 18 markers mean.
+    key.push_back(
+        "NaN with points pt 7 ps 0.6 lc rgb 'gray40' title 'S > 0 (eq. 18 panel): a "
+        "marker in the series colour'");
+    script +=
+        "unset border\nunset tics\nunset xlabel\nunset ylabel\nunset y2tics\nunset y2label\n"
+        "set key center center maxrows " +
+        std::to_string(std::max<std::size_t>(4, (key.size() + 1) / 2)) +
+        " width 2\nset yrange [0:1]\nplot " + plot_list(key) + "\nunset multiplot\n";
+    add_figure(c, "closed_loop_" + std::to_string(index++), script, 1100, 1500,
                scenario +
                    ": reference and output, tracking error, both displacements with the "
                    "input bounds, the stability criterion of eq. 18 (magnitude; a marker in the "
                    "controller's colour where positive), " +
                    (varying ? "pump speed and load (gray, the same for every controller)."
                             : "the pressure."));
-    for (const std::string& note : hidden_series(runs, outputs)) c.doc.note(note);
+    if (const std::string note = hidden_series(runs, outputs); !note.empty()) c.doc.note(note);
     if (!clipped.empty()) {
       c.doc.note("The error panel is scaled for the other series after settling; " + clipped +
                  " leaves it.");
@@ -1332,7 +1360,8 @@ void table_one(Context& c) {
   if (whole.empty()) {
     c.doc.paragraph(
         "This campaign has no experiment that runs a velocity scenario with more than one "
-        "discretisation of the prediction model.");
+        "discretisation of the prediction model on one rig.");
+    stiffness(c);
     return;
   }
   c.doc.paragraph(

@@ -100,7 +100,12 @@ TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
     EXPECT_TRUE(has(html, std::string("<h2 id=\"") + id + "\""))
         << std::string("<h2 id=\"") + id + "\"";
   }
-  EXPECT_TRUE(has(html, "Verified convergence"));
+  for (const char* part :
+       {"Verified convergence", "Where the stability criterion (eq. 18) is positive",
+        "chatter, longest alternation (steps)", "Controllers as they ran", "Parameter values",
+        "Pareto front"}) {
+    EXPECT_TRUE(has(html, part)) << part;
+  }
   // Per scenario (two) accuracy against compute, the closed loop and the spread over
   // the two seeds; the solve-time distribution and the performance profiles.
   EXPECT_EQ(written.figures, 8);

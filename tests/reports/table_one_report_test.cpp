@@ -24,7 +24,8 @@ void write(const fs::path& file, const Json& json) {
 
 void write_run(const fs::path& folder, const std::string& id, const std::string& experiment,
                const std::string& controller, const std::string& variant,
-               const std::string& discretisation, double rms_error) {
+               const std::string& discretisation, double rms_error,
+               double natural_frequency = 11.5) {
   write(folder / schema::file::kRuns / (id + ".json"),
         {{schema::key::kSchemaVersion, schema::kVersion},
          {schema::key::kId, id},
@@ -37,6 +38,8 @@ void write_run(const fs::path& folder, const std::string& id, const std::string&
          {schema::key::kResolved,
           {{schema::resolved::kObjective, "velocity"},
            {schema::resolved::kDiscretisation, discretisation},
+           {schema::resolved::kSamplingTime, 0.05},
+           {schema::resolved::kModelNaturalFrequency, natural_frequency},
            {schema::resolved::kDeadline, 0.05},
            {schema::resolved::kUMBounds, {0.3, 1.0}}}},
          {schema::key::kStatus, schema::status::kOk},
@@ -97,6 +100,42 @@ TEST(TableOneReport, ReadsTheResolvedDiscretisation) {
             "| pn_rk4 | velocity_constant | fixed |  | 1 | n/a | n/a | 0.15 | n/a | n/a | n/a | "
             "n/a | 0.075 |");
   EXPECT_EQ(table_one_row(markdown, "other"), "no row other");
+}
+
+// A stiffness study (the model's natural frequency varies with the
+// parameter set): its own table of errors and ratios against omega_n Ts, and
+// where the Euler / Euler-Heun ratio crosses the paper's 1.66; not Table I.
+TEST(TableOneReport, AStiffnessStudyGivesRatiosAgainstOmegaNTs) {
+  const testing_support::TempDir dir;
+  const fs::path folder = dir.path("results");
+  write(folder / schema::file::kManifest,
+        {{schema::key::kSchemaVersion, schema::kVersion},
+         {schema::key::kCampaign, "stiffness"},
+         {schema::key::kConfigHash, "0123456789ab"},
+         {schema::key::kStatus, schema::status::kComplete},
+         {schema::key::kProvenance, {{"versions", Json::object()}, {"machine", Json::object()}}},
+         {schema::key::kConfig, Json::object()}});
+  const std::string soft = ",parameter_set={\"C_H\":4e-12,\"J_V\":0.5}";
+  const std::string stiff = ",parameter_set={\"C_H\":1e-12,\"J_V\":0.5}";
+  write_run(folder, "cl-1", "stiff", "pn", "discretisation=euler" + soft, "euler", 0.3, 4.0);
+  write_run(folder, "cl-2", "stiff", "pn", "discretisation=heun" + soft, "heun", 0.2, 4.0);
+  write_run(folder, "cl-3", "stiff", "pn", "discretisation=euler" + stiff, "euler", 0.8, 8.0);
+  write_run(folder, "cl-4", "stiff", "pn", "discretisation=heun" + stiff, "heun", 0.4, 8.0);
+  report::ReportOptions options;
+  options.html = dir.path("report.html");
+  report::write_report(folder, options);
+  std::ifstream in(dir.path("report.md"));
+  const std::string markdown{std::istreambuf_iterator<char>(in), {}};
+  const std::string study = markdown.substr(markdown.find("### Stiffness"));
+  // omega_n Ts, omega_n, Euler, Euler-Heun, RK4, Euler / Heun, RK4 / Heun.
+  EXPECT_NE(study.find("| 0.2 | 4 | 0.3 | 0.2 | n/a | 1.5 | n/a |"), std::string::npos) << study;
+  EXPECT_NE(study.find("| 0.4 | 8 | 0.8 | 0.4 | n/a | 2 | n/a |"), std::string::npos) << study;
+  EXPECT_NE(study.find("crosses the paper's 1.66 at omega_n Ts between 0.2 and 0.4"),
+            std::string::npos)
+      << study;
+  EXPECT_NE(markdown.find("no experiment that runs a velocity scenario with more than one"),
+            std::string::npos)
+      << "a study over several rigs is not Table I";
 }
 
 }  // namespace
