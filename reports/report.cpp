@@ -287,119 +287,107 @@ struct ComputePoint {
   bool pareto = false;
 };
 
-// Per scenario: RMS error after settling against the median solve time (the
-// p99 as a bar to the right), one curve per solver family (the controller,
-// other sweep fields kept apart) through its iteration budgets, and the
-// Pareto front of all configurations. Plant draws are left out.
-void accuracy_against_compute(Context& c) {
-  c.doc.section("accuracy-compute", "Accuracy against compute");
-  c.doc.paragraph(
-      "Each point is one configuration (mean over its seeds); the points of a swept controller "
-      "are labelled by its start and iteration limit (i_max for the paper's method); a curve joins "
-      "one controller's iteration "
-      "budgets (an `iterations` sweep); the bar reaches its 99th-percentile solve time. The "
-      "black steps are the Pareto front: no other configuration is both faster (median) and "
-      "more accurate. Runs on random plant draws are left out.");
-  int figure = 0;
-  for (const std::string& scenario : scenarios_of(c.results)) {
-    std::map<std::string, std::map<std::string, std::vector<const ClosedLoopRecord*>>> families;
-    std::vector<std::string> family_order;
-    std::string objective;
-    for (const ClosedLoopRecord& run : c.results.runs) {
-      if (run.scenario != scenario || !run.draw().empty() ||
-          !run.record.contains(schema::key::kSummary)) {
-        continue;
-      }
-      const std::string rest = without_field(run.variant, "iterations");
-      const std::string family = rest.empty() ? run.controller : run.controller + " [" + rest + "]";
-      if (!families.count(family)) family_order.push_back(family);
-      families[family][iteration_limit(run)].push_back(&run);
-      objective = run.objective;
+// The scenario's RMS error after settling against the median solve time
+// (the p99 as a bar to the right), one curve per solver family (the
+// controller, other sweep fields kept apart) through its iteration budgets,
+// and the Pareto front of all configurations; then its points as a table.
+// Plant draws are left out.
+void accuracy_figure(Context& c, const std::string& scenario, int figure) {
+  std::map<std::string, std::map<std::string, std::vector<const ClosedLoopRecord*>>> families;
+  std::vector<std::string> family_order;
+  std::string objective;
+  for (const ClosedLoopRecord& run : c.results.runs) {
+    if (run.scenario != scenario || !run.draw().empty() ||
+        !run.record.contains(schema::key::kSummary)) {
+      continue;
     }
-    std::vector<std::vector<ComputePoint>> curves;
-    std::vector<ComputePoint*> all;
-    for (const std::string& family : family_order) {
-      std::vector<ComputePoint> points;
-      for (const auto& [limit, runs] : families.at(family)) {
-        ComputePoint p{family, "", limit};
-        std::vector<double> rms, median, p99;
-        for (const ClosedLoopRecord* run : runs) {
-          rms.push_back(summary_number(*run, schema::summary::kRmsErrorSettled));
-          median.push_back(summary_number(*run, schema::summary::kSolveTimeMedian));
-          p99.push_back(summary_number(*run, schema::summary::kSolveTimeP99));
-          p.start = json_text(at(
-              at(at(at(run->record, schema::key::kResolved), schema::resolved::kSolver), "options"),
-              "initial_guess"));
-        }
-        p.rms = mean(rms), p.median = mean(median), p.p99 = mean(p99);
-        p.runs = static_cast<int>(runs.size());
-        if (std::isfinite(p.rms) && p.median > 0.0) points.push_back(p);
-      }
-      std::sort(points.begin(), points.end(),
-                [](const auto& a, const auto& b) { return a.median < b.median; });
-      if (!points.empty()) curves.push_back(points);
-    }
-    for (auto& curve : curves) {
-      for (ComputePoint& p : curve) all.push_back(&p);
-    }
-    if (all.empty()) continue;
-    std::sort(all.begin(), all.end(), [](const auto* a, const auto* b) {
-      return a->median != b->median ? a->median < b->median : a->rms < b->rms;
-    });
-    double best = std::numeric_limits<double>::infinity();
-    std::vector<double> front_x, front_y;
-    for (ComputePoint* p : all) {
-      if (p->rms < best) {
-        best = p->rms;
-        p->pareto = true;
-        front_x.push_back(p->median);
-        front_y.push_back(p->rms);
-      }
-    }
-    const std::string unit = objective == "torque" ? "N m" : "rad/s";
-    std::string script =
-        "set termoption noenhanced\nset grid\nset key below\nset logscale xy\n"
-        "set xlabel 'solve time per step (median; bar to p99)'\nset format x '%.0s %cs'\n"
-        "set ylabel 'RMS error after settling (" +
-        unit + ")'\nset title " + gnuplot_quote(scenario) + "\n";
-    std::vector<std::string> series;
-    Rows rows;
-    for (std::size_t k = 0; k < curves.size(); ++k) {
-      std::vector<double> x, y, p99;
-      for (const ComputePoint& p : curves[k]) {
-        x.push_back(p.median);
-        y.push_back(p.rms);
-        p99.push_back(std::max(p.p99, p.median));
-        if (curves[k].size() > 1) {  // a lone point is named by the key
-          script += "set label " + gnuplot_quote(p.start + ", " + p.limit) + " at " +
-                    fmt(p.median, 6) + "," + fmt(p.rms, 6) +
-                    " offset 0.6,0.6 font ',8' noenhanced\n";
-        }
-        rows.push_back({p.configuration, p.start, p.limit, fmt(p.rms), fmt_time(p.median),
-                        fmt_time(p.p99), std::to_string(p.runs), p.pareto ? "yes" : ""});
-      }
-      const std::string name = "ac" + std::to_string(figure) + "_" + std::to_string(k);
-      script += data_block_text({name, {x, y, p99}});
-      series.push_back("$" + name + " using 1:2:1:3 with xerrorbars pt " +
-                       std::to_string(5 + k % 8) + " ps 1.1" + series_colour(k) + " notitle");
-      series.push_back("$" + name + " using 1:2 with linespoints lw 1.2 pt " +
-                       std::to_string(5 + k % 8) + " ps 1.1" + series_style(k) +
-                       title(curves[k].front().configuration));
-    }
-    const std::string front = "front" + std::to_string(figure);
-    script += data_block_text({front, {front_x, front_y}});
-    series.push_back("$" + front + " using 1:2 with steps lw 2 dt 2 lc rgb 'black'" +
-                     title("Pareto front"));
-    script += "plot " + plot_list(series) + "\n";
-    c.doc.subsection(scenario);
-    add_figure(c, "accuracy_compute_" + std::to_string(figure++), script, 1100, 620,
-               scenario +
-                   ": accuracy against compute per configuration; labels are start, "
-                   "iteration limit.");
-    c.doc.table({"configuration", "start", "iteration limit", "RMS settled (" + unit + ")",
-                 "median solve", "p99 solve", "runs", "Pareto front"},
-                rows);
+    const std::string rest = without_field(run.variant, "iterations");
+    const std::string family = rest.empty() ? run.controller : run.controller + " [" + rest + "]";
+    if (!families.count(family)) family_order.push_back(family);
+    families[family][iteration_limit(run)].push_back(&run);
+    objective = run.objective;
   }
+  std::vector<std::vector<ComputePoint>> curves;
+  std::vector<ComputePoint*> all;
+  for (const std::string& family : family_order) {
+    std::vector<ComputePoint> points;
+    for (const auto& [limit, runs] : families.at(family)) {
+      ComputePoint p{family, "", limit};
+      std::vector<double> rms, median, p99;
+      for (const ClosedLoopRecord* run : runs) {
+        rms.push_back(summary_number(*run, schema::summary::kRmsErrorSettled));
+        median.push_back(summary_number(*run, schema::summary::kSolveTimeMedian));
+        p99.push_back(summary_number(*run, schema::summary::kSolveTimeP99));
+        p.start = json_text(at(
+            at(at(at(run->record, schema::key::kResolved), schema::resolved::kSolver), "options"),
+            "initial_guess"));
+      }
+      p.rms = mean(rms), p.median = mean(median), p.p99 = mean(p99);
+      p.runs = static_cast<int>(runs.size());
+      if (std::isfinite(p.rms) && p.median > 0.0) points.push_back(p);
+    }
+    std::sort(points.begin(), points.end(),
+              [](const auto& a, const auto& b) { return a.median < b.median; });
+    if (!points.empty()) curves.push_back(points);
+  }
+  for (auto& curve : curves) {
+    for (ComputePoint& p : curve) all.push_back(&p);
+  }
+  if (all.empty()) return;
+  std::sort(all.begin(), all.end(), [](const auto* a, const auto* b) {
+    return a->median != b->median ? a->median < b->median : a->rms < b->rms;
+  });
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> front_x, front_y;
+  for (ComputePoint* p : all) {
+    if (p->rms < best) {
+      best = p->rms;
+      p->pareto = true;
+      front_x.push_back(p->median);
+      front_y.push_back(p->rms);
+    }
+  }
+  const std::string unit = objective == "torque" ? "N m" : "rad/s";
+  std::string script =
+      "set termoption noenhanced\nset grid\nset key below\nset logscale xy\n"
+      "set xlabel 'solve time per step (median; bar to p99)'\nset format x '%.0s %cs'\n"
+      "set ylabel 'RMS error after settling (" +
+      unit + ")'\nset title " + gnuplot_quote(scenario) + "\n";
+  std::vector<std::string> series;
+  Rows rows;
+  for (std::size_t k = 0; k < curves.size(); ++k) {
+    std::vector<double> x, y, p99;
+    for (const ComputePoint& p : curves[k]) {
+      x.push_back(p.median);
+      y.push_back(p.rms);
+      p99.push_back(std::max(p.p99, p.median));
+      if (curves[k].size() > 1) {  // a lone point is named by the key
+        script += "set label " + gnuplot_quote(p.start + ", " + p.limit) + " at " +
+                  fmt(p.median, 6) + "," + fmt(p.rms, 6) + " offset 0.6,0.6 font ',8' noenhanced\n";
+      }
+      rows.push_back({p.configuration, p.start, p.limit, fmt(p.rms), fmt_time(p.median),
+                      fmt_time(p.p99), std::to_string(p.runs), p.pareto ? "yes" : ""});
+    }
+    const std::string name = "ac" + std::to_string(figure) + "_" + std::to_string(k);
+    script += data_block_text({name, {x, y, p99}});
+    series.push_back("$" + name + " using 1:2:1:3 with xerrorbars pt " + std::to_string(5 + k % 8) +
+                     " ps 1.1" + series_colour(k) + " notitle");
+    series.push_back("$" + name + " using 1:2 with linespoints lw 1.2 pt " +
+                     std::to_string(5 + k % 8) + " ps 1.1" + series_style(k) +
+                     title(curves[k].front().configuration));
+  }
+  const std::string front = "front" + std::to_string(figure);
+  script += data_block_text({front, {front_x, front_y}});
+  series.push_back("$" + front + " using 1:2 with steps lw 2 dt 2 lc rgb 'black'" +
+                   title("Pareto front"));
+  script += "plot " + plot_list(series) + "\n";
+  add_figure(c, "accuracy_compute_" + std::to_string(figure), script, 1100, 620,
+             scenario +
+                 ": accuracy against compute per configuration; labels are start, "
+                 "iteration limit.");
+  c.doc.table({"configuration", "start", "iteration limit", "RMS settled (" + unit + ")",
+               "median solve", "p99 solve", "runs", "Pareto front"},
+              rows);
 }
 
 // ---- 2. Recommendation -----------------------------------------------------
@@ -444,7 +432,14 @@ std::string tied_at_95(const Json& robustness, const std::string& scenario, cons
 }
 
 void recommendation(Context& c) {
-  c.doc.section("recommendation", "Recommendation");
+  c.doc.section("recommendation", "Accuracy against compute, and the recommendation");
+  c.doc.paragraph(
+      "Per scenario, first the figure: each point is one configuration (mean over its seeds); "
+      "the points of a swept controller are labelled by its start and iteration limit (i_max "
+      "for the paper's method); a curve joins one controller's iteration budgets (an "
+      "`iterations` sweep); the bar reaches its 99th-percentile solve time. The black steps are "
+      "the Pareto front: no other configuration is both faster (median) and more accurate. Runs "
+      "on random plant draws are left out of the figure and its table.");
   c.doc.paragraph(
       "Per scenario, the solver configurations that meet the accuracy target (RMS tracking error "
       "after settling at most " +
@@ -460,6 +455,7 @@ void recommendation(Context& c) {
       "lost_reference: the "
       "RMS error over a sliding window after settling above a fraction of the reference, see "
       "Failures) does not meet them.");
+  int figure = 0;
   for (const std::string& scenario : scenarios_of(c.results)) {
     std::map<std::string, std::vector<const ClosedLoopRecord*>> by_label;
     std::string objective;
@@ -508,6 +504,7 @@ void recommendation(Context& c) {
       return a.p99_time < b.p99_time;
     });
     c.doc.subsection(scenario);
+    accuracy_figure(c, scenario, figure++);
     if (candidates.empty() || !meets(candidates.front())) {
       c.doc.paragraph("No configuration meets both targets in this scenario.");
     } else {
@@ -1583,7 +1580,6 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
             stem + "_files",
             {}};
   header(c);
-  accuracy_against_compute(c);
   recommendation(c);
   robustness(c);
   closed_loop_figures(c);
@@ -1599,8 +1595,7 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
       escape(title) + "</title>\n<style>\n" + kStyle + "\n</style>\n</head>\n<body>\n<h1>" +
       escape(title) + "</h1>\n<nav>";
   for (const auto& [id, name] : std::vector<std::pair<std::string, std::string>>{
-           {"accuracy-compute", "Accuracy and compute"},
-           {"recommendation", "Recommendation"},
+           {"recommendation", "Accuracy and recommendation"},
            {"closed-loop", "Closed loop"},
            {"timing", "Timing"},
            {"open-loop", "Open loop"},

@@ -94,9 +94,8 @@ TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
   const TempDir out;
   const auto written = report::write_report(results(), {.html = out.path("r.html")});
   const std::string html = slurp(written.html);
-  for (const char* id :
-       {"header", "accuracy-compute", "recommendation", "robustness", "closed-loop", "timing",
-        "open-loop", "table-i", "failures", "configuration"}) {
+  for (const char* id : {"header", "recommendation", "robustness", "closed-loop", "timing",
+                         "open-loop", "table-i", "failures", "configuration"}) {
     EXPECT_TRUE(has(html, std::string("<h2 id=\"") + id + "\""))
         << std::string("<h2 id=\"") + id + "\"";
   }
@@ -127,7 +126,7 @@ TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
     EXPECT_FALSE(has(html, fetch)) << "the page fetches a resource: " << fetch;  // self-contained
   }
   const std::string markdown = slurp(written.markdown);
-  EXPECT_THAT(markdown, HasSubstr("## Recommendation"));
+  EXPECT_THAT(markdown, HasSubstr("## Accuracy against compute, and the recommendation"));
   EXPECT_THAT(markdown, HasSubstr("| rank | controller |"));
   EXPECT_TRUE(fs::exists(out.path("r_files/solve_time_cdf.gp")));  // the scripts are kept
 }
@@ -186,8 +185,9 @@ TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
   }
   // The recommendation's rows name configurations, never a single draw.
   const std::string recommendation =
-      markdown.substr(markdown.find("## Recommendation"),
-                      markdown.find("## Robustness") - markdown.find("## Recommendation"));
+      markdown.substr(markdown.find("## Accuracy against compute, and the recommendation"),
+                      markdown.find("## Robustness") -
+                          markdown.find("## Accuracy against compute, and the recommendation"));
   EXPECT_FALSE(has(recommendation, "draw=")) << recommendation;
   EXPECT_EQ(written.figures, 9);  // the small campaign's eight and mc's box plot
 }
@@ -265,7 +265,8 @@ TEST_F(Report, RanksKnownNumbersAndDrawsTheParetoFront) {
     const std::size_t begin = markdown.find(from);
     return markdown.substr(begin, markdown.find(to, begin) - begin);
   };
-  const std::string recommendation = section("## Recommendation", "## Closed loop");
+  const std::string recommendation =
+      section("## Accuracy against compute, and the recommendation", "## Closed loop");
   const std::string ranking = recommendation.substr(
       recommendation.find("### velocity_constant"),
       recommendation.find("### torque_short") - recommendation.find("### velocity_constant"));
@@ -285,8 +286,7 @@ TEST_F(Report, RanksKnownNumbersAndDrawsTheParetoFront) {
 
   // The front: horizon=3 (fastest) and horizon=10 (most accurate); newton is
   // as accurate as horizon=3 but slower, paper slower and less accurate.
-  const std::string compute = section("## Accuracy against compute", "## Recommendation").substr(0);
-  const std::string scenario = compute.substr(compute.find("### velocity_constant"));
+  const std::string& scenario = ranking;  // the figure's table opens the scenario
   for (const char* row :
        {"| newton [horizon=3] | warm_start | 500 | 0.06 | 4 us | 8 us | 1 | yes |",
         "| newton [horizon=10] | warm_start | 500 | 0.04 | 100 us | 200 us | 1 | yes |",
