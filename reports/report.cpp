@@ -221,6 +221,14 @@ void header(Context& c) {
   for (const std::string& note : c.results.notes) c.doc.note(note);
 }
 
+// The tracked output's unit in a scenario: rad/s, or N m for torque.
+std::string unit_of(const ResultsFolder& r, const std::string& scenario) {
+  for (const ClosedLoopRecord& run : r.runs) {
+    if (run.scenario == scenario) return run.objective == "torque" ? "N m" : "rad/s";
+  }
+  return "rad/s";
+}
+
 // ---- Plot helpers ---------------------------------------------------------
 
 // A key entry shown as written, also where enhanced text is on (the log
@@ -600,6 +608,116 @@ std::string hidden_series(const std::vector<const ClosedLoopRecord*>& runs,
   return note;
 }
 
+// `item` in a ", "-separated list.
+bool has_item(const std::string& list, const std::string& item) {
+  std::size_t begin = 0;
+  while (begin <= list.size()) {
+    const std::size_t end = std::min(list.find(", ", begin), list.size());
+    if (list.compare(begin, end - begin, item) == 0) return true;
+    begin = end + 2;
+  }
+  return false;
+}
+
+// Where an input's longest alternation (schema.hpp's chatter rule) starts
+// after `from_s`, and its length in steps.
+std::pair<double, int> longest_alternation(const std::vector<double>& time,
+                                           const std::vector<double>& u, double from_s) {
+  double start = std::nan(""), run_start = std::nan("");
+  int longest = 0, length = 0, previous_sign = 0;
+  for (std::size_t k = 1; k < u.size() && k < time.size(); ++k) {
+    if (time[k - 1] < from_s) continue;
+    const double increment = u[k] - u[k - 1];
+    if (std::abs(increment) < schema::summary::kChatterIncrement) {
+      length = previous_sign = 0;
+      continue;
+    }
+    const int sign = increment > 0.0 ? 1 : -1;
+    if (sign == -previous_sign) {
+      ++length;
+    } else {
+      length = 1;
+      run_start = time[k - 1];
+    }
+    previous_sign = sign;
+    if (length > longest) longest = length, start = run_start;
+  }
+  return {start, longest};
+}
+
+// The chatter itself: both inputs over 3 s from just before the longest
+// alternation, for up to six chattering configurations (nominal runs, the
+// lowest seed, in the campaign's order).
+void chatter_figure(Context& c) {
+  struct Shown {
+    const ClosedLoopRecord* run;
+    std::pair<double, int> alternation;  // its start and steps
+    std::string same;                    // configurations with the very same chatter
+  };
+  std::vector<Shown> shown;
+  for (const ClosedLoopRecord& run : c.results.runs) {
+    if (!run.draw().empty() || run.trajectory.size() == 0 ||
+        summary_number(run, schema::summary::kChatter) != 1.0) {
+      continue;
+    }
+    namespace col = schema::trajectory;
+    const auto time = run.trajectory.numbers(col::kTime);
+    const double settling = resolved_settling(run);
+    const auto m = longest_alternation(time, run.trajectory.numbers(col::kUM), settling);
+    const auto p = longest_alternation(time, run.trajectory.numbers(col::kUP), settling);
+    const auto alternation = m.second >= p.second ? m : p;
+    const auto same = std::find_if(shown.begin(), shown.end(), [&](const Shown& other) {
+      return other.run->scenario == run.scenario &&
+             (other.run->label() == run.label() || other.alternation == alternation);
+    });
+    if (same == shown.end()) {
+      if (shown.size() < 6) shown.push_back({&run, alternation, ""});
+    } else if (same->run->label() != run.label() && !has_item(same->same, run.label())) {
+      same->same += (same->same.empty() ? "" : ", ") + run.label();
+    }
+  }
+  if (shown.empty()) return;
+  std::string script =
+      "set termoption noenhanced\nset grid\nset key bottom right\n"
+      "set xlabel 't (s)'\nset ylabel 'input (-)'\nset yrange [-1.05:1.05]\n"
+      "set multiplot layout " +
+      std::to_string((shown.size() + 1) / 2) + ",2\n";
+  std::string alike;
+  for (std::size_t k = 0; k < shown.size(); ++k) {
+    namespace col = schema::trajectory;
+    const ClosedLoopRecord& run = *shown[k].run;
+    const Table& t = run.trajectory;
+    const auto time = t.numbers(col::kTime), u_M = t.numbers(col::kUM), u_P = t.numbers(col::kUP);
+    const auto [start, steps] = shown[k].alternation;
+    const double from = std::isfinite(start) ? start - 0.5 : resolved_settling(run);
+    std::vector<double> x, a, b;
+    for (std::size_t i = 0; i < time.size(); ++i) {
+      if (time[i] >= from && time[i] <= from + 3.0) {
+        x.push_back(time[i]);
+        a.push_back(u_M[i]);
+        b.push_back(u_P[i]);
+      }
+    }
+    if (!shown[k].same.empty()) {
+      alike += " On " + run.scenario + ", " + shown[k].same + " chatter as " + run.label() +
+               " does, step for step.";
+    }
+    const std::string name = "ch" + std::to_string(k);
+    script +=
+        data_block_text({name, {x, a, b}}) + "set title " +
+        gnuplot_quote(run.scenario + " / " + run.label() + " seed " + std::to_string(run.seed) +
+                      ": " + std::to_string(steps) + " steps alternating") +
+        "\nplot $" + name + " using 1:2 with linespoints pt 7 ps 0.4 lw 1.2" + series_style(0) +
+        title("u_M") + ", $" + name + " using 1:3 with linespoints pt 5 ps 0.4 lw 1.2" +
+        series_style(5) + title("u_P") + "\n";
+  }
+  script += "unset multiplot\n";
+  add_figure(c, "chatter", script, 1100, 330 * static_cast<int>((shown.size() + 1) / 2),
+             "Input chatter: both inputs over 3 s from just before the longest alternation, for "
+             "the first chattering configurations (u_M in [eps_M, 1], u_P in [-1, 1])." +
+                 alike);
+}
+
 // Where eq. 18 is positive, per scenario and configuration (seeds and draws
 // pooled): on holds (the reference still), on ramps, and within 1 s of a
 // change of operating range (alpha_M leaving or reaching full displacement).
@@ -813,6 +931,7 @@ void closed_loop_figures(Context& c) {
        "max error settled", "IAE", "S < 0 fraction", "TV u_M / u_P (-)", "sign changes u_M / u_P",
        "chatter, longest alternation (steps)", "est. omega RMS (rad/s)", "est. tau_U RMS (N m)"},
       rows);
+  chatter_figure(c);
   criterion_locations(c);
 }
 
@@ -990,8 +1109,10 @@ void robustness(Context& c) {
                      "points).");
     }
     ++index;
-    c.doc.table({"configuration", "runs", "draws", "seeds", "mean [95 % CI]", "median [95 % CI]",
-                 "p95 [95 % CI]", "worst", "not ok [95 % CI]", "deadline misses [95 % CI]"},
+    const std::string unit = " (" + unit_of(c.results, scenario) + ")";
+    c.doc.table({"configuration", "runs", "draws", "seeds", "mean" + unit + " [95 % CI]",
+                 "median" + unit + " [95 % CI]", "p95" + unit + " [95 % CI]", "worst" + unit,
+                 "not ok [95 % CI]", "deadline misses [95 % CI]"},
                 table);
 
     Rows pairs;
@@ -1007,11 +1128,11 @@ void robustness(Context& c) {
                        at(row, "distinguishable") == true ? "yes" : "no"});
     }
     if (!pairs.empty()) {
-      c.doc.table({"a", "b", "pairs (same draw and seed)", "a better", "mean of a - b [95 % CI]",
-                   "told apart at 95 %"},
+      c.doc.table({"a", "b", "pairs (same draw and seed)", "a better",
+                   "mean of a - b" + unit + " [95 % CI]", "told apart at 95 %"},
                   pairs);
     }
-    c.doc.table({"configuration", "worst draw", "seed", "RMS settled", "status", "run",
+    c.doc.table({"configuration", "worst draw", "seed", "RMS settled" + unit, "status", "run",
                  "plant / model parameters"},
                 worst);
 

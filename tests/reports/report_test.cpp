@@ -254,6 +254,7 @@ TEST_F(Report, RanksKnownNumbersAndDrawsTheParetoFront) {
     summary["solve_time_median_s"] = it->second.median_s;
     summary["solve_time_p99_s"] = it->second.p99_s;
     summary["deadline_misses"] = 0;
+    summary["chatter"] = d["variant"] == "horizon=3" ? 1 : 0;  // drawn in the chatter figure
     std::ofstream(entry.path()) << run.dump();
     ++edited;
   }
@@ -298,6 +299,9 @@ TEST_F(Report, RanksKnownNumbersAndDrawsTheParetoFront) {
   const std::string script = slurp(out.path("r_files/accuracy_compute_0.gp"));
   EXPECT_TRUE(has(script, "Pareto front"));
   EXPECT_TRUE(has(script, "with xerrorbars")) << "the p99 bar";
+  const std::string chatter = slurp(out.path("r_files/chatter.gp"));
+  EXPECT_TRUE(has(chatter, "velocity_constant / newton [horizon=3] seed 1")) << chatter;
+  EXPECT_EQ(count(chatter, "set title"), 1u) << "only the run flagged";
 }
 
 TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
