@@ -93,6 +93,7 @@ experiments:
 
   # Stiffness: C_H and J_V of plant and model scaled together by k moves the
   # pressure/speed mode to omega_n = 11.5 rad/s / k (omega_n Ts = 0.58 / k).
+  # The nominal rig (k = 1) is table_I's projected_newton, not run again.
   - name: stiffness
     scenarios: [velocity_constant_table_I]
     controllers: [projected_newton]
@@ -103,7 +104,6 @@ experiments:
         - {set: rostock_like, C_H: 6.0e-12, J_V: 0.8}      # k = 4
         - {set: rostock_like, C_H: 3.0e-12, J_V: 0.4}      # k = 2
         - {set: rostock_like, C_H: 2.12e-12, J_V: 0.283}   # k = 1.41
-        - {set: rostock_like}                              # k = 1
         - {set: rostock_like, C_H: 1.06e-12, J_V: 0.141}   # k = 0.71
         - {set: rostock_like, C_H: 0.75e-12, J_V: 0.1}     # k = 0.5
 

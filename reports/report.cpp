@@ -1288,7 +1288,7 @@ void open_loop(Context& c) {
       const std::string name = "pp" + std::to_string(k++);
       script += data_block_text({name, {x, y}});
       series.push_back("$" + name + " using 1:2 with steps lw 1.5" + series_style(index++) +
-                       title(controller));
+                       title(solved.empty() ? controller + " (solved none)" : controller));
     }
     script += "set title " + gnuplot_quote(panel) + "\nplot " + plot_list(series) + "\n";
   }
@@ -1329,11 +1329,12 @@ std::string ratio_text(const std::map<std::string, std::vector<double>>& by_meth
   return fmt(mean(by_method.at(method)) / mean(by_method.at("heun")), 3);
 }
 
-// The Table I ratios against the stiffness of the pressure/speed mode:
-// experiments whose velocity runs vary both the model's natural frequency
-// (C_H, J_V) and the discretisation.
+// The Table I ratios against the stiffness of the pressure/speed mode: a
+// scenario's velocity runs of one controller that vary both the model's
+// natural frequency (C_H, J_V) and the discretisation.
 void stiffness(Context& c) {
-  // (experiment, scenario, controller) -> omega_n Ts -> discretisation -> RMS errors
+  // (scenario, controller) -> omega_n Ts -> discretisation -> RMS errors, over
+  // experiments: a stiffness sweep takes its nominal rig from Table I's runs.
   using ByMethod = std::map<std::string, std::vector<double>>;
   std::map<std::vector<std::string>, std::map<double, ByMethod>> studies;
   std::map<std::vector<std::string>, int> not_ok;
@@ -1346,8 +1347,7 @@ void stiffness(Context& c) {
     const std::string rest =
         without_field(without_field(run.variant, "discretisation"), "parameter_set");
     const std::vector<std::string> key{
-        run.experiment, run.scenario,
-        rest.empty() ? run.controller : run.controller + " [" + rest + "]"};
+        run.scenario, rest.empty() ? run.controller : run.controller + " [" + rest + "]"};
     studies[key][std::stod(fmt(omega_n * Ts, 3))][run.discretisation].push_back(
         summary_number(run, schema::summary::kRmsError));
     not_ok[key] += run.status != schema::status::kOk;
@@ -1406,8 +1406,7 @@ void stiffness(Context& c) {
     const std::string name = "st" + std::to_string(figure);
     std::string script = "set termoption noenhanced\nset grid\nset key below\n" +
                          data_block_text({name, {x, euler, heun, rk4, euler_ratio, rk4_ratio}}) +
-                         "set multiplot layout 1,2 title " +
-                         gnuplot_quote(key[2] + ", " + key[1] + " (" + key[0] + ")") +
+                         "set multiplot layout 1,2 title " + gnuplot_quote(key[1] + ", " + key[0]) +
                          "\nset xlabel 'omega_n Ts (-)'\nset logscale y\n"
                          "set ylabel 'RMS error, whole run (rad/s)'\nplot ";
     const char* names[] = {"Euler", "Euler-Heun", "RK4"};
@@ -1428,7 +1427,7 @@ void stiffness(Context& c) {
     script += plot_list(errors) + "\nset ylabel 'ratio to Euler-Heun (-)'\nplot " +
               plot_list(ratios) + "\nunset multiplot\n";
     add_figure(c, "stiffness_" + std::to_string(figure++), script, 1100, 520,
-               key[2] + ": Table I's errors and ratios against omega_n Ts.");
+               key[1] + ": Table I's errors and ratios against omega_n Ts.");
     c.doc.paragraph(
         (crossing.empty() ? "The Euler / Euler-Heun ratio does not reach the paper's " +
                                 fmt(paper_euler, 3) + " in this range."

@@ -103,8 +103,9 @@ TEST(TableOneReport, ReadsTheResolvedDiscretisation) {
 }
 
 // A stiffness study (the model's natural frequency varies with the
-// parameter set): its own table of errors and ratios against omega_n Ts, and
-// where the Euler / Euler-Heun ratio crosses the paper's 1.66; not Table I.
+// parameter set, the nominal rig from Table I's experiment): its own table of
+// errors and ratios against omega_n Ts, and where the Euler / Euler-Heun
+// ratio crosses the paper's 1.66.
 TEST(TableOneReport, AStiffnessStudyGivesRatiosAgainstOmegaNTs) {
   const testing_support::TempDir dir;
   const fs::path folder = dir.path("results");
@@ -116,11 +117,11 @@ TEST(TableOneReport, AStiffnessStudyGivesRatiosAgainstOmegaNTs) {
          {schema::key::kProvenance, {{"versions", Json::object()}, {"machine", Json::object()}}},
          {schema::key::kConfig, Json::object()}});
   const std::string soft = ",parameter_set={\"C_H\":4e-12,\"J_V\":0.5}";
-  const std::string stiff = ",parameter_set={\"C_H\":1e-12,\"J_V\":0.5}";
   write_run(folder, "cl-1", "stiff", "pn", "discretisation=euler" + soft, "euler", 0.3, 4.0);
   write_run(folder, "cl-2", "stiff", "pn", "discretisation=heun" + soft, "heun", 0.2, 4.0);
-  write_run(folder, "cl-3", "stiff", "pn", "discretisation=euler" + stiff, "euler", 0.8, 8.0);
-  write_run(folder, "cl-4", "stiff", "pn", "discretisation=heun" + stiff, "heun", 0.4, 8.0);
+  // The nominal rig from another experiment (Table I's) joins the study.
+  write_run(folder, "cl-3", "table", "pn", "discretisation=euler", "euler", 0.8, 8.0);
+  write_run(folder, "cl-4", "table", "pn", "discretisation=heun", "heun", 0.4, 8.0);
   report::ReportOptions options;
   options.html = dir.path("report.html");
   report::write_report(folder, options);
@@ -133,9 +134,10 @@ TEST(TableOneReport, AStiffnessStudyGivesRatiosAgainstOmegaNTs) {
   EXPECT_NE(study.find("crosses the paper's 1.66 at omega_n Ts between 0.2 and 0.4"),
             std::string::npos)
       << study;
-  EXPECT_NE(markdown.find("no experiment that runs a velocity scenario with more than one"),
-            std::string::npos)
-      << "a study over several rigs is not Table I";
+  EXPECT_EQ(
+      table_one_row(markdown, "pn"),
+      "| pn | velocity_constant | table |  | 1 | 0.8 | 0.4 | n/a | 2 | n/a | 0.4 | 0.2 | n/a |")
+      << "the one-rig experiment is Table I; the study over several rigs is not";
 }
 
 }  // namespace
