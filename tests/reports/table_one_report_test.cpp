@@ -49,6 +49,17 @@ void write_run(const fs::path& folder, const std::string& id, const std::string&
            {schema::summary::kRmsErrorSettled, rms_error / 2.0}}}});
 }
 
+// A complete campaign's manifest, without provenance figures.
+void write_manifest(const fs::path& folder, const std::string& campaign) {
+  write(folder / schema::file::kManifest,
+        {{schema::key::kSchemaVersion, schema::kVersion},
+         {schema::key::kCampaign, campaign},
+         {schema::key::kConfigHash, "0123456789ab"},
+         {schema::key::kStatus, schema::status::kComplete},
+         {schema::key::kProvenance, {{"versions", Json::object()}, {"machine", Json::object()}}},
+         {schema::key::kConfig, Json::object()}});
+}
+
 // The Markdown line of the Table I row that starts with `label`.
 std::string table_one_row(const std::string& markdown, const std::string& label) {
   const auto section = markdown.find("Table I: discretisation");
@@ -61,13 +72,7 @@ std::string table_one_row(const std::string& markdown, const std::string& label)
 TEST(TableOneReport, ReadsTheResolvedDiscretisation) {
   const testing_support::TempDir dir;
   const fs::path folder = dir.path("results");
-  write(folder / schema::file::kManifest,
-        {{schema::key::kSchemaVersion, schema::kVersion},
-         {schema::key::kCampaign, "table_one"},
-         {schema::key::kConfigHash, "0123456789ab"},
-         {schema::key::kStatus, schema::status::kComplete},
-         {schema::key::kProvenance, {{"versions", Json::object()}, {"machine", Json::object()}}},
-         {schema::key::kConfig, Json::object()}});
+  write_manifest(folder, "table_one");
   // A sweep over two fields: the horizon keeps its rows apart.
   write_run(folder, "cl-1", "sweep", "pn", "discretisation=euler,horizon=5", "euler", 0.4);
   write_run(folder, "cl-2", "sweep", "pn", "discretisation=rk4,horizon=5", "rk4", 0.2);
@@ -109,13 +114,7 @@ TEST(TableOneReport, ReadsTheResolvedDiscretisation) {
 TEST(TableOneReport, AStiffnessStudyGivesRatiosAgainstOmegaNTs) {
   const testing_support::TempDir dir;
   const fs::path folder = dir.path("results");
-  write(folder / schema::file::kManifest,
-        {{schema::key::kSchemaVersion, schema::kVersion},
-         {schema::key::kCampaign, "stiffness"},
-         {schema::key::kConfigHash, "0123456789ab"},
-         {schema::key::kStatus, schema::status::kComplete},
-         {schema::key::kProvenance, {{"versions", Json::object()}, {"machine", Json::object()}}},
-         {schema::key::kConfig, Json::object()}});
+  write_manifest(folder, "stiffness");
   const std::string soft = ",parameter_set={\"C_H\":4e-12,\"J_V\":0.5}";
   write_run(folder, "cl-1", "stiff", "pn", "discretisation=euler" + soft, "euler", 0.3, 4.0);
   write_run(folder, "cl-2", "stiff", "pn", "discretisation=heun" + soft, "heun", 0.2, 4.0);
