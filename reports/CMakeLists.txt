@@ -1,8 +1,12 @@
 # Reports read result files only: this library links no solver or plant code.
 add_library(hst_reports
+  closed_loop_section.cpp
   gnuplot.cpp
+  recommendation.cpp
   report.cpp
+  report_page.cpp
   results_folder.cpp
+  table_one.cpp
 )
 target_include_directories(hst_reports PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hst_reports PUBLIC nlohmann_json::nlohmann_json)

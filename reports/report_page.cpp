@@ -1,0 +1,154 @@
+#include "reports/report_page.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "reports/gnuplot.hpp"
+#include "results/schema.hpp"
+
+namespace hst::report::detail {
+
+std::string escape(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    switch (ch) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += ch;
+    }
+  }
+  return out;
+}
+
+std::string fmt(double value, int digits) {
+  if (!std::isfinite(value)) return "n/a";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*g", digits, value);
+  return text;
+}
+
+std::string fmt_time(double seconds) {
+  if (!std::isfinite(seconds)) return "n/a";
+  if (seconds < 1e-3) return fmt(seconds * 1e6) + " us";
+  if (seconds < 1.0) return fmt(seconds * 1e3) + " ms";
+  return fmt(seconds) + " s";
+}
+
+double number(const Json& value) { return value.is_number() ? value.get<double>() : std::nan(""); }
+
+double mean(const std::vector<double>& values) {
+  double sum = 0.0;
+  int n = 0;
+  for (double v : values) {
+    if (std::isfinite(v)) {
+      sum += v;
+      ++n;
+    }
+  }
+  return n ? sum / n : std::nan("");
+}
+
+void add_figure(Context& c, const std::string& name, const std::string& script, int width,
+                int height, const std::string& caption) {
+  const std::string svg = render_svg(c.figure_folder, name, script, width, height);
+  c.doc.figure(svg, c.figure_link + "/" + name + ".svg", caption);
+}
+
+double summary_number(const ClosedLoopRecord& run, const char* key) {
+  return number(at(at(run.record, schema::key::kSummary), key));
+}
+
+std::string summary_text(const ClosedLoopRecord& run, const char* key) {
+  return fmt(summary_number(run, key));
+}
+
+// A number of the run's resolved block (NaN for a run file without one).
+double resolved_number(const ClosedLoopRecord& run, const char* key, std::size_t index) {
+  const Json& value = at(at(run.record, schema::key::kResolved), key);
+  return number(value.is_array() && index < value.size() ? value[index] : value);
+}
+
+// The scenario's settling time as the run's definition has it (0 if none).
+double resolved_settling(const ClosedLoopRecord& run) {
+  const double t =
+      number(at(at(at(run.record, schema::key::kDefinition), "scenario"), "settling_time_s"));
+  return std::isfinite(t) ? t : 0.0;
+}
+
+std::vector<std::string> scenarios_of(const ResultsFolder& r) {
+  std::vector<std::string> names;
+  for (const ClosedLoopRecord& run : r.runs) {
+    if (std::find(names.begin(), names.end(), run.scenario) == names.end()) {
+      names.push_back(run.scenario);
+    }
+  }
+  return names;
+}
+
+// The tracked output's unit in a scenario: rad/s, or N m for torque.
+std::string unit_of(const ResultsFolder& r, const std::string& scenario) {
+  for (const ClosedLoopRecord& run : r.runs) {
+    if (run.scenario == scenario) return run.objective == "torque" ? "N m" : "rad/s";
+  }
+  return "rad/s";
+}
+
+// ---- Plot helpers ---------------------------------------------------------
+
+// A key entry shown as written, also where enhanced text is on (the log
+// axes' 10^{n} labels): names hold underscores.
+std::string title(const std::string& text) {
+  return " title " + gnuplot_quote(text) + " noenhanced";
+}
+
+// Series k's line: 16 distinct colours (Okabe-Ito, then Tol's), and a dash
+// pattern that changes every four series, so that neighbours differ twice.
+std::string series_colour(std::size_t k) {
+  static constexpr const char* kColours[] = {
+      "#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00", "#000000", "#999933",
+      "#882255", "#44AA99", "#117733", "#AA4499", "#332288", "#DDCC77", "#661100", "#6699CC"};
+  return std::string(" lc rgb '") + kColours[k % 16] + "'";
+}
+std::string series_style(std::size_t k) {
+  return series_colour(k) + " dt " + std::to_string(1 + (k / 4) % 4);
+}
+
+std::string plot_list(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : ", \\\n     ") + item;
+  return out;
+}
+
+// The variant label without `field=...`. Parts are split at the commas
+// outside the braces and brackets of a list or mapping value (compact JSON).
+std::string without_field(const std::string& variant, const std::string& field) {
+  std::string kept, part;
+  int depth = 0;
+  for (std::size_t i = 0; i <= variant.size(); ++i) {
+    const char ch = i < variant.size() ? variant[i] : ',';
+    if (ch == ',' && depth == 0) {
+      if (!part.empty() && part.rfind(field + "=", 0) != 0) {
+        kept += (kept.empty() ? "" : ",") + part;
+      }
+      part.clear();
+      continue;
+    }
+    depth += (ch == '{' || ch == '[') - (ch == '}' || ch == ']');
+    part += ch;
+  }
+  return kept;
+}
+
+}  // namespace hst::report::detail
