@@ -124,7 +124,7 @@ TEST(Campaign, SweepsOverScenarioFieldsParameterSetsAndDraws) {
   EXPECT_EQ(c.closed_loop.size(), 10u + 2u + 1u + 1u + 3u * 2u + 4u);
 }
 
-TEST(Campaign, DrawsOfANamedPerturbationAndBadScenarioSweepValuesAreRefused) {
+TEST(Campaign, DrawsOfANamedPerturbationAndBadSweepValuesAreRefused) {
   const TempDir dir;
   std::string named = small_campaign("out");
   const std::string short_run = "set: {duration_s: 0.5, settling_time_s: 0.2}";
@@ -157,6 +157,17 @@ TEST(Campaign, DrawsOfANamedPerturbationAndBadScenarioSweepValuesAreRefused) {
     EXPECT_THAT(e.what(), HasSubstr("experiments[2].sweep"));
     EXPECT_THAT(e.what(), HasSubstr("sigma_dp_Pa"));
     EXPECT_THAT(e.what(), HasSubstr("variant scenario.sensor.sigma_dp_Pa=-1.0"));
+  }
+  // An iteration budget is checked as the option it sets, by its solver's name for it.
+  std::string budget = small_campaign("out");
+  budget.insert(budget.find("open_loop:"),
+                "  - name: budget\n    controllers: [paper]\n    sweep: {iterations: [10, 0]}\n");
+  try {
+    load_campaign(dir.write("i.yaml", budget));
+    ADD_FAILURE() << "zero sweeps were accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("options.sweeps"));
+    EXPECT_THAT(e.what(), HasSubstr("variant iterations=0"));
   }
 }
 
