@@ -98,8 +98,9 @@ void stiffness(Context& c) {
     std::string crossing;
     double previous_x = std::nan(""), previous_ratio = std::nan("");
     for (const auto& [omega_Ts, by_method] : by_stiffness) {
-      const auto mean_of = [&](const char* m) {
-        return by_method.count(m) ? mean(by_method.at(m)) : std::nan("");
+      const ByMethod& methods = by_method;  // a lambda may not capture a structured binding
+      const auto mean_of = [&methods](const char* m) {
+        return methods.count(m) ? mean(methods.at(m)) : std::nan("");
       };
       x.push_back(omega_Ts);
       euler.push_back(mean_of("euler"));
