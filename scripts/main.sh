@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds the release preset, runs the
-# default campaign (configs/default.yaml: the paper's four scenarios, its
-# Table I study and an open-loop problem set) into output/default and renders
+# default campaign (configs/default.yaml: the paper's four scenarios, the
+# iteration budgets, Table I, the stiffness and robustness studies and an
+# open-loop problem set) into output/default and renders
 # the report, output/default/report.html. Rerun after an interruption, it
 # resumes the campaign where it stopped.
 set -euo pipefail
