@@ -118,8 +118,16 @@ int run_solve(const std::string& file, const std::string& solver_name,
   return hst::is_success(result.status) ? 0 : kExitSolveFailed;
 }
 
+// A run computed twice is not an error, but the user wants to know.
+void warn_repeated_runs(const hst::Campaign& campaign) {
+  for (const std::string& message : hst::repeated_runs(campaign)) {
+    std::cerr << "hstbench: note: " << message << "\n";
+  }
+}
+
 int run_validate(const std::string& file) {
   const hst::Campaign campaign = hst::load_campaign(file);
+  warn_repeated_runs(campaign);
   std::cout << file << ": campaign '" << campaign.name
             << "' is valid: " << campaign.closed_loop.size() << " closed-loop runs, "
             << campaign.problem_sets.size() << " problem sets, " << campaign.open_loop.size()
@@ -154,6 +162,7 @@ struct RunFlags {
 int run_campaign_command(const std::string& file, const RunFlags& flags) {
   hst::Campaign campaign = hst::load_campaign(file);
   if (!flags.output.empty()) campaign.output_dir = flags.output;
+  warn_repeated_runs(campaign);
   hst::RunOptions options;
   options.jobs = flags.jobs;
   std::tie(options.shard_index, options.shard_count) =

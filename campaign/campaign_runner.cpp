@@ -122,6 +122,21 @@ Json resolved_closed_loop(const ClosedLoopRun& run) {
           {r::kSolver, to_json(run.controller.solver)}};
 }
 
+// What a closed-loop run computes, in one form: the resolved numbers, and
+// of the definition what they do not already say.
+std::string run_content(const ClosedLoopRun& run) {
+  Json scenario = run.definition.at("scenario");
+  if (scenario.contains("plant") && scenario["plant"].is_object()) {
+    scenario["plant"].erase("parameters");
+  }
+  Json controller = run.definition.at("controller");
+  for (const char* resolved :
+       {"model_parameters", "discretisation", "horizon", "sampling_time_s", "options", "cost"}) {
+    controller.erase(resolved);
+  }
+  return Json{resolved_closed_loop(run), scenario, controller, run.seed}.dump();
+}
+
 std::optional<RunStatus> run_closed_loop_task(const ClosedLoopRun& run, const fs::path& folder,
                                               const RunOptions& options) {
   Json out = record_header(run.id, run.definition);
@@ -301,6 +316,24 @@ Json earlier_manifest(const fs::path& folder, const std::string& hash, const Run
 }
 
 }  // namespace
+
+std::vector<std::string> repeated_runs(const Campaign& campaign) {
+  std::vector<std::string> messages;
+  std::map<std::string, const ClosedLoopRun*> first;
+  const auto name = [](const ClosedLoopRun& run) {
+    return run.id + " (" + run.experiment + (run.variant.empty() ? "" : " [" + run.variant + "]") +
+           ": " + run.scenario.name + " / " + run.controller.name + ", seed " +
+           std::to_string(run.seed) + ")";
+  };
+  for (const ClosedLoopRun& run : campaign.closed_loop) {
+    const auto [it, inserted] = first.emplace(run_content(run), &run);
+    if (!inserted) {
+      messages.push_back("run " + name(run) + " repeats run " + name(*it->second) +
+                         ": the same scenario, controller and seed, computed twice");
+    }
+  }
+  return messages;
+}
 
 std::string campaign_hash(const Campaign& campaign) {
   const Json& r = campaign.resolved;

@@ -8,6 +8,8 @@
 #include <atomic>
 #include <filesystem>
 #include <ostream>
+#include <string>
+#include <vector>
 
 #include "experiments/open_loop.hpp"
 #include "experiments/runs.hpp"
@@ -50,5 +52,11 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
 
 // The hash of what the campaign runs (not of its comments or file name).
 std::string campaign_hash(const Campaign& campaign);
+
+// One message per closed-loop run that repeats an earlier one of another
+// experiment or variant: the same scenario, seed and controller as they
+// resolve (a sweep value equal to a default, a parameter set restated), so
+// it would be computed twice and listed as two configurations.
+std::vector<std::string> repeated_runs(const Campaign& campaign);
 
 }  // namespace hst

@@ -64,6 +64,24 @@ void expect_same_results(const fs::path& a, const fs::path& b) {
   }
 }
 
+// A sweep value equal to the default (heun), or a parameter set restated,
+// repeats another experiment's run: it is named, once per repeat; a sweep
+// that changes something is not.
+TEST(CampaignRunner, RunsThatRepeatAnotherExperimentsAreNamed) {
+  const TempDir dir;
+  EXPECT_TRUE(repeated_runs(load_campaign(dir.write("a.yaml", small_campaign("out")))).empty());
+  std::string text = small_campaign("out");
+  text.insert(text.find("open_loop:"),
+              "  - name: again\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
+              "    seeds: [1]\n    sweep:\n      discretisation: [heun, rk4]\n"
+              "      parameter_set: [rostock_like]\n");
+  const auto messages = repeated_runs(load_campaign(dir.write("b.yaml", text)));
+  ASSERT_EQ(messages.size(), 1u);
+  EXPECT_THAT(messages[0], HasSubstr("again [discretisation=heun,parameter_set=rostock_like]: "
+                                     "velocity_constant / newton, seed 1) repeats run"));
+  EXPECT_THAT(messages[0], HasSubstr("(main: velocity_constant / newton, seed 1)"));
+}
+
 TEST(CampaignRunner, InterruptedAndResumedEndsWithTheSameResults) {
   const TempDir dir;
   const Campaign whole = campaign_into(dir, "whole");
