@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iterator>
 #include <map>
@@ -319,16 +320,24 @@ Json earlier_manifest(const fs::path& folder, const std::string& hash, const Run
 
 std::vector<std::string> repeated_runs(const Campaign& campaign) {
   std::vector<std::string> messages;
-  std::map<std::string, const ClosedLoopRun*> first;
+  // By the content's hash, so that 100000 runs do not keep 100000 texts;
+  // runs with equal hashes are compared in full.
+  std::map<std::size_t, std::vector<const ClosedLoopRun*>> by_hash;
   const auto name = [](const ClosedLoopRun& run) {
     return run.id + " (" + run.experiment + (run.variant.empty() ? "" : " [" + run.variant + "]") +
            ": " + run.scenario.name + " / " + run.controller.name + ", seed " +
            std::to_string(run.seed) + ")";
   };
   for (const ClosedLoopRun& run : campaign.closed_loop) {
-    const auto [it, inserted] = first.emplace(run_content(run), &run);
-    if (!inserted) {
-      messages.push_back("run " + name(run) + " repeats run " + name(*it->second) +
+    const std::string content = run_content(run);
+    std::vector<const ClosedLoopRun*>& same_hash = by_hash[std::hash<std::string>{}(content)];
+    const auto earlier = std::find_if(same_hash.begin(), same_hash.end(), [&](const auto* other) {
+      return run_content(*other) == content;
+    });
+    if (earlier == same_hash.end()) {
+      same_hash.push_back(&run);
+    } else {
+      messages.push_back("run " + name(run) + " repeats run " + name(**earlier) +
                          ": the same scenario, controller and seed, computed twice");
     }
   }

@@ -31,8 +31,8 @@ struct SolverEntry {
   std::string_view name;
   std::string_view summary;
   SolverCapabilities capabilities;
-  std::string_view
-      iteration_option;    // the option that limits its iterations (an `iterations` sweep)
+  // The option that limits its iterations, which an `iterations` sweep sets.
+  std::string_view iteration_option;
   SolverOptions defaults;  // the alternative this entry builds, with its defaults
 };
 
