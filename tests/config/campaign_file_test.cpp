@@ -124,51 +124,47 @@ TEST(Campaign, SweepsOverScenarioFieldsParameterSetsAndDraws) {
   EXPECT_EQ(c.closed_loop.size(), 10u + 2u + 1u + 1u + 3u * 2u + 4u);
 }
 
-TEST(Campaign, DrawsOfANamedPerturbationAndBadSweepValuesAreRefused) {
+std::string error_of(const std::string& campaign_text) {
   const TempDir dir;
+  try {
+    load_campaign(dir.write("c.yaml", campaign_text));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// The small campaign with one more experiment.
+std::string with_experiment(const std::string& experiment) {
+  std::string text = small_campaign("out");
+  return text.insert(text.find("open_loop:"), experiment);
+}
+
+TEST(Campaign, DrawsOfANamedPerturbationAndBadSweepValuesAreRefused) {
   std::string named = small_campaign("out");
   const std::string short_run = "set: {duration_s: 0.5, settling_time_s: 0.2}";
   named.replace(named.find(short_run), short_run.size(),
                 "set: {duration_s: 0.5, settling_time_s: 0.2, plant: {uncertainty: soft_heavy}}");
   named.insert(named.find("open_loop:"), "  - name: mc\n    draws: 2\n");
-  try {
-    load_campaign(dir.write("n.yaml", named));
-    ADD_FAILURE() << "draws of a named perturbation were accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("experiments[2].draws"));
-    EXPECT_THAT(e.what(), HasSubstr("named perturbation 'soft_heavy'"));
-  }
-  std::string huge = small_campaign("out");
-  huge.insert(huge.find("open_loop:"), "  - name: huge\n    draws: 30000\n");
-  try {
-    load_campaign(dir.write("h.yaml", huge));
-    ADD_FAILURE() << "a campaign of 240010 runs was accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("experiments[2]: the campaign would have 240010 closed-loop "
-                                    "runs, more than 100000"));
-  }
-  std::string bad = small_campaign("out");
-  bad.insert(bad.find("open_loop:"),
-             "  - name: bad\n    sweep: {scenario.sensor.sigma_dp_Pa: [1.0, -1.0]}\n");
-  try {
-    load_campaign(dir.write("b.yaml", bad));
-    ADD_FAILURE() << "a negative sensor sigma was accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("experiments[2].sweep"));
-    EXPECT_THAT(e.what(), HasSubstr("sigma_dp_Pa"));
-    EXPECT_THAT(e.what(), HasSubstr("variant scenario.sensor.sigma_dp_Pa=-1.0"));
-  }
+  const std::string drawn = error_of(named);
+  EXPECT_THAT(drawn, HasSubstr("experiments[2].draws"));
+  EXPECT_THAT(drawn, HasSubstr("named perturbation 'soft_heavy'"));
+
+  EXPECT_THAT(error_of(with_experiment("  - name: huge\n    draws: 30000\n")),
+              HasSubstr("experiments[2]: the campaign would have 240010 closed-loop "
+                        "runs, more than 100000"));
+
+  const std::string sigma = error_of(
+      with_experiment("  - name: bad\n    sweep: {scenario.sensor.sigma_dp_Pa: [1.0, -1.0]}\n"));
+  EXPECT_THAT(sigma, HasSubstr("experiments[2].sweep"));
+  EXPECT_THAT(sigma, HasSubstr("sigma_dp_Pa"));
+  EXPECT_THAT(sigma, HasSubstr("variant scenario.sensor.sigma_dp_Pa=-1.0"));
+
   // An iteration budget is checked as the option it sets, by its solver's name for it.
-  std::string budget = small_campaign("out");
-  budget.insert(budget.find("open_loop:"),
-                "  - name: budget\n    controllers: [paper]\n    sweep: {iterations: [10, 0]}\n");
-  try {
-    load_campaign(dir.write("i.yaml", budget));
-    ADD_FAILURE() << "zero sweeps were accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("options.sweeps"));
-    EXPECT_THAT(e.what(), HasSubstr("variant iterations=0"));
-  }
+  const std::string budget = error_of(with_experiment(
+      "  - name: budget\n    controllers: [paper]\n    sweep: {iterations: [10, 0]}\n"));
+  EXPECT_THAT(budget, HasSubstr("options.sweeps"));
+  EXPECT_THAT(budget, HasSubstr("variant iterations=0"));
 }
 
 TEST(Campaign, IdsAreStableAndFollowTheDefinition) {
@@ -184,16 +180,6 @@ TEST(Campaign, IdsAreStableAndFollowTheDefinition) {
     same += a.closed_loop[i].id == c.closed_loop[i].id;
   }
   EXPECT_EQ(same, 6);  // only the four runs of the edited controller changed
-}
-
-std::string error_of(const std::string& campaign_text) {
-  const TempDir dir;
-  try {
-    load_campaign(dir.write("c.yaml", campaign_text));
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 std::string edited(const std::string& from, const std::string& to) {
