@@ -94,6 +94,16 @@ Json parameter_values(const HstParameters& parameters) {
   return values;
 }
 
+// The solver's own iteration option (the registry names it), capped by the budget.
+Json iteration_limit(const Controller& controller) {
+  const Json options = to_json(controller.solver)["options"];
+  const std::string name(solver_entry(controller.solver).iteration_option);
+  const Json& option = schema::at(options, name.c_str());
+  if (!option.is_number_integer()) return nullptr;
+  return std::min(option.get<long long>(),
+                  static_cast<long long>(controller.budget.max_iterations));
+}
+
 Json resolved_closed_loop(const ClosedLoopRun& run) {
   namespace r = schema::resolved;
   const OcpDefinition& ocp = run.controller.ocp;
@@ -120,6 +130,7 @@ Json resolved_closed_loop(const ClosedLoopRun& run) {
             {"pressure_unit", to_string(ocp.cost.pressure_unit)}}},
           {r::kPlantNaturalFrequency, hydraulic_natural_frequency(run.scenario.plant_parameters)},
           {r::kModelNaturalFrequency, hydraulic_natural_frequency(ocp.parameters)},
+          {r::kIterationLimit, iteration_limit(run.controller)},
           {r::kSolver, to_json(run.controller.solver)}};
 }
 

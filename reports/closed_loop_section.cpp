@@ -386,10 +386,10 @@ void closed_loop_figures(Context& c) {
     const Json& e = at(at(run.record, schema::key::kSummary), k::kEstimationRmsError);
     const bool chatter = summary_number(run, k::kChatter) == 1.0;
     rows.push_back(
-        {run.scenario, run.label(), std::to_string(run.seed), run.status,
-         run.objective == "torque" ? "N m" : "rad/s", summary_text(run, k::kRmsError),
-         summary_text(run, k::kRmsErrorSettled), summary_text(run, k::kMaxErrorSettled),
-         summary_text(run, k::kIntegralAbsError), summary_text(run, k::kNegativeCriterionFraction),
+        {run.scenario, run.label(), std::to_string(run.seed), run.status, unit_of(run),
+         summary_text(run, k::kRmsError), summary_text(run, k::kRmsErrorSettled),
+         summary_text(run, k::kMaxErrorSettled), summary_text(run, k::kIntegralAbsError),
+         summary_text(run, k::kNegativeCriterionFraction),
          summary_text(run, k::kTotalVariationUM) + " / " + summary_text(run, k::kTotalVariationUP),
          summary_text(run, k::kSignChangesUM) + " / " + summary_text(run, k::kSignChangesUP),
          (chatter ? "yes, " : "no, ") + summary_text(run, k::kLongestAlternation),

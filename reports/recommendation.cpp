@@ -14,16 +14,9 @@ namespace {
 
 // ---- 2. Accuracy against compute ------------------------------------------
 
-// The run's iteration limit: its solver's own option as it ran (the names
-// of the registry's iteration_option, which reports/ may not include); ""
-// when none is recorded.
+// The run's iteration limit as the runner resolved it; "" when not recorded.
 std::string iteration_limit(const ClosedLoopRecord& run) {
-  const Json& options =
-      at(at(at(run.record, schema::key::kResolved), schema::resolved::kSolver), "options");
-  for (const char* key : {"sweeps", "max_iterations", "maxeval", "max_num_iterations"}) {
-    if (options.is_object() && options.contains(key)) return json_text(options[key]);
-  }
-  return "";
+  return json_text(at(at(run.record, schema::key::kResolved), schema::resolved::kIterationLimit));
 }
 
 struct ComputePoint {
@@ -41,7 +34,6 @@ struct ComputePoint {
 void accuracy_figure(Context& c, const std::string& scenario, int figure) {
   std::map<std::string, std::map<std::string, std::vector<const ClosedLoopRecord*>>> families;
   std::vector<std::string> family_order;
-  std::string objective;
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (run.scenario != scenario || !run.draw().empty() ||
         !run.record.contains(schema::key::kSummary)) {
@@ -51,7 +43,6 @@ void accuracy_figure(Context& c, const std::string& scenario, int figure) {
     const std::string family = rest.empty() ? run.controller : run.controller + " [" + rest + "]";
     if (!families.count(family)) family_order.push_back(family);
     families[family][iteration_limit(run)].push_back(&run);
-    objective = run.objective;
   }
   std::vector<std::vector<ComputePoint>> curves;
   std::vector<ComputePoint*> all;
@@ -93,7 +84,7 @@ void accuracy_figure(Context& c, const std::string& scenario, int figure) {
       front_y.push_back(p->rms);
     }
   }
-  const std::string unit = objective == "torque" ? "N m" : "rad/s";
+  const std::string unit = unit_of(c.results, scenario);
   std::string script =
       "set termoption noenhanced\nset grid\nset key below\nset logscale xy\n"
       "set xlabel 'solve time per step (median; bar to p99)'\nset format x '%.0s %cs'\n"
@@ -273,7 +264,7 @@ void recommendation(Context& c) {
                       std::to_string(k.misses), k.runs_text(), std::to_string(k.chattering),
                       meets(k) ? "yes" : "no"});
     }
-    const std::string unit = objective == "torque" ? " (N m)" : " (rad/s)";
+    const std::string unit = " (" + unit_of(c.results, scenario) + ")";
     c.doc.table({"rank", "controller", "RMS error settled" + unit, "max error settled" + unit,
                  "median solve", "p99 solve", "deadline misses", "runs", "runs that chatter",
                  "meets targets"},

@@ -98,9 +98,13 @@ std::vector<std::string> scenarios_of(const ResultsFolder& r) {
 }
 
 // The tracked output's unit in a scenario: rad/s, or N m for torque.
+std::string unit_of(const ClosedLoopRecord& run) {
+  return run.objective == "torque" ? "N m" : "rad/s";
+}
+
 std::string unit_of(const ResultsFolder& r, const std::string& scenario) {
   for (const ClosedLoopRecord& run : r.runs) {
-    if (run.scenario == scenario) return run.objective == "torque" ? "N m" : "rad/s";
+    if (run.scenario == scenario) return unit_of(run);
   }
   return "rad/s";
 }

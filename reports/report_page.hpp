@@ -102,7 +102,8 @@ double resolved_number(const ClosedLoopRecord& run, const char* key, std::size_t
 double resolved_settling(const ClosedLoopRecord& run);
 // The scenarios in the campaign's order.
 std::vector<std::string> scenarios_of(const ResultsFolder& r);
-// The tracked output's unit in a scenario: rad/s, or N m for torque.
+// The tracked output's unit in a run or a scenario: rad/s, or N m for torque.
+std::string unit_of(const ClosedLoopRecord& run);
 std::string unit_of(const ResultsFolder& r, const std::string& scenario);
 // The variant label without `field=...` (commas inside a list or mapping value kept).
 std::string without_field(const std::string& variant, const std::string& field);

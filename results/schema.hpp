@@ -80,6 +80,8 @@ inline constexpr const char* kModelParameters = "model_parameters";
 inline constexpr const char* kPlantParameterValues = "plant_parameter_values";
 inline constexpr const char* kModelParameterValues = "model_parameter_values";
 inline constexpr const char* kSolver = "solver";
+// The back end's own iteration option (sweeps, max_iterations, ...), capped by the budget.
+inline constexpr const char* kIterationLimit = "iteration_limit";
 inline constexpr const char* kCost = "cost";  // weights w1..w4, p, pressure term and unit
 // core/parameters.hpp: the pressure/speed mode at the full motor setting, rad/s.
 inline constexpr const char* kPlantNaturalFrequency = "plant_natural_frequency_rad_s";

@@ -198,6 +198,19 @@ TEST(CampaignRunner, AThrowingOrNanSolverFailsOnlyItsOwnRuns) {
   }
 }
 
+// A budget below the solver's own limit is the limit the run records.
+TEST(CampaignRunner, TheIterationLimitIsTheBudgetsWhenLower) {
+  const TempDir dir;
+  const Campaign c =
+      load_campaign(dir.write("c.yaml", testing_support::tiny_campaign(dir.path("out")) +
+                                            "    budget: {max_iterations: 3}\n"));
+  run_campaign(c, {});
+  const Json record =
+      read_json_file(fs::path(c.output_dir) / "runs" / (c.closed_loop[0].id + ".json"));
+  EXPECT_EQ(record["resolved"]["iteration_limit"], 3);
+  EXPECT_EQ(record["resolved"]["solver"]["options"]["max_iterations"], 500);
+}
+
 TEST(CampaignRunner, EveryFileParsesBackWithTheDocumentedFields) {
   const TempDir dir;
   const Campaign c = campaign_into(dir, "out");
@@ -226,6 +239,9 @@ TEST(CampaignRunner, EveryFileParsesBackWithTheDocumentedFields) {
                             "solve_time_median_s", "deadline_misses", "estimation_rms_error"}) {
       EXPECT_TRUE(record["summary"].contains(key)) << key;
     }
+    // The solver's own limit by its own name: sweeps 10 (paper), max_iterations 500.
+    EXPECT_EQ(record["resolved"]["iteration_limit"], run.controller.name == "paper" ? 10 : 500);
+    EXPECT_NEAR(record["resolved"]["model_natural_frequency_rad_s"].get<double>(), 11.5, 0.05);
     const auto rows = untimed(out / "runs" / (run.id + ".csv"));
     EXPECT_EQ(rows.size(), 11u);  // header and 10 steps
   }
