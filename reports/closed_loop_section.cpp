@@ -94,32 +94,6 @@ bool has_item(const std::string& list, const std::string& item) {
   return false;
 }
 
-// Where an input's longest alternation (schema.hpp's chatter rule) starts
-// after `from_s`, and its length in steps.
-std::pair<double, int> longest_alternation(const std::vector<double>& time,
-                                           const std::vector<double>& u, double from_s) {
-  double start = std::nan(""), run_start = std::nan("");
-  int longest = 0, length = 0, previous_sign = 0;
-  for (std::size_t k = 1; k < u.size() && k < time.size(); ++k) {
-    if (time[k - 1] < from_s) continue;
-    const double increment = u[k] - u[k - 1];
-    if (std::abs(increment) < schema::summary::kChatterIncrement) {
-      length = previous_sign = 0;
-      continue;
-    }
-    const int sign = increment > 0.0 ? 1 : -1;
-    if (sign == -previous_sign) {
-      ++length;
-    } else {
-      length = 1;
-      run_start = time[k - 1];
-    }
-    previous_sign = sign;
-    if (length > longest) longest = length, start = run_start;
-  }
-  return {start, longest};
-}
-
 // The chatter itself: both inputs over 3 s from just before the longest
 // alternation, for up to six chattering configurations (nominal runs, the
 // lowest seed, in the campaign's order).
@@ -135,12 +109,10 @@ void chatter_figure(Context& c) {
         summary_number(run, schema::summary::kChatter) != 1.0) {
       continue;
     }
-    namespace col = schema::trajectory;
-    const auto time = run.trajectory.numbers(col::kTime);
-    const double settling = resolved_settling(run);
-    const auto m = longest_alternation(time, run.trajectory.numbers(col::kUM), settling);
-    const auto p = longest_alternation(time, run.trajectory.numbers(col::kUP), settling);
-    const auto alternation = m.second >= p.second ? m : p;
+    // As the summary has it; a damaged count is no count (no cast out of range).
+    const double steps = summary_number(run, schema::summary::kLongestAlternation);
+    const std::pair alternation{summary_number(run, schema::summary::kLongestAlternationStart),
+                                steps >= 0.0 && steps <= 1e9 ? static_cast<int>(steps) : 0};
     const auto same = std::find_if(shown.begin(), shown.end(), [&](const Shown& other) {
       return other.run->scenario == run.scenario &&
              (other.run->label() == run.label() || other.alternation == alternation);

@@ -9,7 +9,8 @@ namespace hst {
 
 InputQuality input_quality(const std::vector<double>& u) {
   InputQuality q{};
-  int previous_sign = 0, alternation = 0, previous_large_sign = 0;
+  q.longest_alternation_start = -1;
+  int previous_sign = 0, alternation = 0, previous_large_sign = 0, alternation_start = -1;
   for (std::size_t k = 1; k < u.size(); ++k) {
     const double increment = u[k] - u[k - 1];
     q.total_variation += std::abs(increment);
@@ -23,9 +24,17 @@ InputQuality input_quality(const std::vector<double>& u) {
       previous_large_sign = 0;
       continue;
     }
-    alternation = sign == -previous_large_sign ? alternation + 1 : 1;
+    if (sign == -previous_large_sign) {
+      ++alternation;
+    } else {
+      alternation = 1;
+      alternation_start = static_cast<int>(k - 1);
+    }
     previous_large_sign = sign;
-    q.longest_alternation_steps = std::max(q.longest_alternation_steps, alternation);
+    if (alternation > q.longest_alternation_steps) {
+      q.longest_alternation_steps = alternation;
+      q.longest_alternation_start = alternation_start;
+    }
   }
   return q;
 }
@@ -40,7 +49,7 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
   int settled = 0;
   std::vector<double> times;
   int negative = 0, criteria = 0;
-  std::vector<double> settled_u_M, settled_u_P;
+  std::vector<double> settled_u_M, settled_u_P, settled_t;
   const double Ts = result.steps.size() > 1 ? result.steps[1].t - result.steps[0].t : 0.0;
   for (const StepRecord& r : result.steps) {
     const double e = std::abs(r.reference - r.output);
@@ -51,6 +60,7 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
       sum_sq_settled += e * e;
       s.max_error_settled = std::max(s.max_error_settled, e);
       ++settled;
+      settled_t.push_back(r.t);
       settled_u_M.push_back(r.input[kUM]);
       settled_u_P.push_back(r.input[kUP]);
     }
@@ -79,8 +89,12 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
   s.lost_reference_at_s = result.lost_reference_at_s.value_or(std::nan(""));
   s.u_M = input_quality(settled_u_M);
   s.u_P = input_quality(settled_u_P);
-  s.longest_alternation_steps =
-      std::max(s.u_M.longest_alternation_steps, s.u_P.longest_alternation_steps);
+  const InputQuality& longer =
+      s.u_M.longest_alternation_steps >= s.u_P.longest_alternation_steps ? s.u_M : s.u_P;
+  s.longest_alternation_steps = longer.longest_alternation_steps;
+  s.longest_alternation_start_s = longer.longest_alternation_start >= 0
+                                      ? settled_t[longer.longest_alternation_start]
+                                      : std::nan("");
   s.chatter = s.longest_alternation_steps >= schema::summary::kChatterSteps;
   return s;
 }

@@ -14,6 +14,7 @@ struct InputQuality {
   double total_variation;
   int sign_changes;
   int longest_alternation_steps;
+  int longest_alternation_start;  // the index its first increment starts from; -1: none
 };
 
 // One input's sequence, in order.
@@ -29,7 +30,8 @@ struct ClosedLoopSummary {
   double lost_reference_at_s;  // when the tracking-loss criterion was met; NaN: never
   // Input quality after the settling time (schema.hpp: the definitions).
   InputQuality u_M, u_P;
-  int longest_alternation_steps;  // of either input
+  int longest_alternation_steps;       // of either input
+  double longest_alternation_start_s;  // when it starts; NaN: no large increment
   bool chatter;
   // RMS of estimate - truth: alpha_M, alpha_P, dp (Pa), omega_M, q_U, tau_U.
   ExtendedState<double> estimation_rms_error;

@@ -53,6 +53,7 @@ nlohmann::ordered_json to_json(const ClosedLoopSummary& s) {
       {k::kSignChangesUM, s.u_M.sign_changes},
       {k::kSignChangesUP, s.u_P.sign_changes},
       {k::kLongestAlternation, s.longest_alternation_steps},
+      {k::kLongestAlternationStart, json_number(s.longest_alternation_start_s)},
       {k::kChatter, s.chatter ? 1 : 0},
   };
   nlohmann::ordered_json& e = out[k::kEstimationRmsError];

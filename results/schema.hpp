@@ -126,12 +126,13 @@ inline constexpr const char* kTotalVariationUP = "total_variation_u_P";
 inline constexpr const char* kSignChangesUM = "sign_changes_u_M";
 inline constexpr const char* kSignChangesUP = "sign_changes_u_P";
 inline constexpr const char* kLongestAlternation = "longest_alternation_steps";
+inline constexpr const char* kLongestAlternationStart = "longest_alternation_start_s";
 inline constexpr const char* kChatter = "chatter";  // 1 or 0
 inline constexpr double kStillIncrement = 1e-6;
 inline constexpr double kChatterIncrement = 0.05;
 inline constexpr int kChatterSteps = 20;
 inline constexpr const char* kEstimationRmsError = "estimation_rms_error";
-inline constexpr std::array<const char*, 18> kMetrics{kRmsError,
+inline constexpr std::array<const char*, 19> kMetrics{kRmsError,
                                                       kMaxError,
                                                       kIntegralAbsError,
                                                       kRmsErrorSettled,
@@ -148,6 +149,7 @@ inline constexpr std::array<const char*, 18> kMetrics{kRmsError,
                                                       kSignChangesUM,
                                                       kSignChangesUP,
                                                       kLongestAlternation,
+                                                      kLongestAlternationStart,
                                                       kChatter};
 // The keys of estimation_rms_error, in the order of the extended state.
 inline constexpr std::array<const char*, 6> kEstimatedStates{

@@ -119,9 +119,11 @@ TEST(InputQuality, CountsVariationSignChangesAndTheLongestLargeAlternation) {
   EXPECT_NEAR(q.total_variation, 0.03 + 0.39 + 24 * 0.5, 1e-12);
   EXPECT_EQ(q.sign_changes, 2 + 1 + 23);
   EXPECT_EQ(q.longest_alternation_steps, 25);
+  EXPECT_EQ(q.longest_alternation_start, 4) << "from u[4] = 0.51, the first large increment";
   EXPECT_EQ(input_quality({0.1, 0.9, 0.1, 0.12, 0.9}).longest_alternation_steps, 2)
       << "a small increment breaks the alternation";
   EXPECT_EQ(input_quality({}).total_variation, 0.0);
+  EXPECT_EQ(input_quality({0.5, 0.5, 0.51}).longest_alternation_start, -1) << "none large";
 }
 
 TEST(ClosedLoop, SameSeedGivesTheSameRunAndAnotherSeedAnother) {
@@ -158,6 +160,22 @@ TEST(ClosedLoop, SummaryCountsDeadlineMissesAndEstimationErrors) {
   EXPECT_TRUE(relaxed.estimation_rms_error.allFinite());
   EXPECT_LT(relaxed.estimation_rms_error[kOmegaM], 1.0);
   EXPECT_LT(relaxed.estimation_rms_error[kPressure], 2e5);
+
+  // 40 steps from t = 1.5 s; after settling (t >= 2 s) u_P holds 0.2, then from
+  // step 15 alternates 0.8 / 0.2: 25 large increments, the first from step 14.
+  ClosedLoopResult chattering = result;
+  chattering.steps.resize(40, result.steps.back());
+  for (std::size_t k = 0; k < chattering.steps.size(); ++k) {
+    chattering.steps[k].t = 1.5 + 0.05 * static_cast<double>(k);
+    chattering.steps[k].input = Input<double>(1.0, k >= 15 && (k - 15) % 2 == 0 ? 0.8 : 0.2);
+  }
+  const ClosedLoopSummary flagged = summarise(chattering, scenario, controller);
+  EXPECT_EQ(flagged.u_M.longest_alternation_steps, 0);
+  EXPECT_EQ(flagged.longest_alternation_steps, 25);
+  EXPECT_TRUE(flagged.chatter);
+  EXPECT_DOUBLE_EQ(flagged.longest_alternation_start_s, chattering.steps[14].t);
+  EXPECT_EQ(std::isnan(relaxed.longest_alternation_start_s), relaxed.longest_alternation_steps == 0)
+      << "a start exactly when there is an alternation";
 }
 
 TEST(ClosedLoop, TrajectoryCsvHasOneRowPerStepAndEveryColumn) {
