@@ -83,17 +83,6 @@ std::string hidden_series(const std::vector<const ClosedLoopRecord*>& runs,
   return note;
 }
 
-// `item` in a ", "-separated list.
-bool has_item(const std::string& list, const std::string& item) {
-  std::size_t begin = 0;
-  while (begin <= list.size()) {
-    const std::size_t end = std::min(list.find(", ", begin), list.size());
-    if (list.compare(begin, end - begin, item) == 0) return true;
-    begin = end + 2;
-  }
-  return false;
-}
-
 // The chatter itself: both inputs over 3 s from just before the longest
 // alternation, for up to six chattering configurations (nominal runs, the
 // lowest seed, in the campaign's order).
@@ -101,7 +90,7 @@ void chatter_figure(Context& c) {
   struct Shown {
     const ClosedLoopRecord* run;
     std::pair<double, int> alternation;  // its start and steps
-    std::string same;                    // configurations with the very same chatter
+    std::vector<std::string> same;       // configurations with the very same chatter
   };
   std::vector<Shown> shown;
   for (const ClosedLoopRecord& run : c.results.runs) {
@@ -118,9 +107,10 @@ void chatter_figure(Context& c) {
              (other.run->label() == run.label() || other.alternation == alternation);
     });
     if (same == shown.end()) {
-      if (shown.size() < 6) shown.push_back({&run, alternation, ""});
-    } else if (same->run->label() != run.label() && !has_item(same->same, run.label())) {
-      same->same += (same->same.empty() ? "" : ", ") + run.label();
+      if (shown.size() < 6) shown.push_back({&run, alternation, {}});
+    } else if (same->run->label() != run.label() &&
+               std::find(same->same.begin(), same->same.end(), run.label()) == same->same.end()) {
+      same->same.push_back(run.label());
     }
   }
   if (shown.empty()) return;
@@ -146,7 +136,9 @@ void chatter_figure(Context& c) {
       }
     }
     if (!shown[k].same.empty()) {
-      alike += " On " + run.scenario + ", " + shown[k].same + " chatter as " + run.label() +
+      std::string names;
+      for (const std::string& label : shown[k].same) names += (names.empty() ? "" : ", ") + label;
+      alike += " On " + run.scenario + ", " + names + " chatter as " + run.label() +
                " does, step for step.";
     }
     const std::string name = "ch" + std::to_string(k);
