@@ -24,6 +24,7 @@ TEST(TaskPool, DefersNonReentrantTasksWithoutBlockingAWorker) {
   std::condition_variable changed;
   int reentrant_done = 0;
   std::atomic<int> exclusive_now{0}, most_exclusive{0};
+  std::atomic<bool> others_ran_meanwhile{false};
   std::vector<std::string> started;
 
   const auto note_start = [&](const std::string& label) {
@@ -37,7 +38,8 @@ TEST(TaskPool, DefersNonReentrantTasksWithoutBlockingAWorker) {
                   most_exclusive = std::max(most_exclusive.load(), ++exclusive_now);
                   if (wait_for_others) {  // the other worker must get the reentrant ones done
                     std::unique_lock lock(mutex);
-                    changed.wait_for(lock, 10s, [&] { return reentrant_done == 2; });
+                    others_ran_meanwhile =
+                        changed.wait_for(lock, 10s, [&] { return reentrant_done == 2; });
                   }
                   --exclusive_now;
                   return RunStatus::kOk;
@@ -56,16 +58,16 @@ TEST(TaskPool, DefersNonReentrantTasksWithoutBlockingAWorker) {
   const std::vector<Task> tasks{exclusive("ipopt 1", true), exclusive("ipopt 2", false),
                                 reentrant("fast 1"), reentrant("fast 2")};
   std::atomic<int> finished{0};
-  const int interrupted =
-      run_tasks(tasks, 2, [&](const Task&, RunStatus, double) { ++finished; });
+  const int interrupted = run_tasks(tasks, 2, [&](const Task&, RunStatus, double) { ++finished; });
 
   EXPECT_EQ(interrupted, 0);
   EXPECT_EQ(finished, 4);
   EXPECT_EQ(most_exclusive, 1);
   EXPECT_EQ(reentrant_done, 2);
   ASSERT_EQ(started.size(), 4u);
-  // "ipopt 2" waited for "ipopt 1"; the fast tasks ran meanwhile.
-  EXPECT_EQ(started.front(), "ipopt 1");
+  // The fast tasks ran while "ipopt 1" ran, and "ipopt 2" waited for it. Which
+  // of "ipopt 1" and "fast 1" notes its start first is the scheduler's choice.
+  EXPECT_TRUE(others_ran_meanwhile);
   EXPECT_EQ(started.back(), "ipopt 2");
 }
 
@@ -95,7 +97,7 @@ TEST(TaskPool, ATaskThatThrowsStopsThePoolAndTheErrorReachesTheCaller) {
     tasks.push_back({"task " + std::to_string(i), [&, i]() -> std::optional<RunStatus> {
                        ++ran;
                        if (i == 3) throw std::runtime_error("the disk is full");
-                       std::this_thread::sleep_for(1ms);
+                       std::this_thread::sleep_for(10ms);  // long beside recording an error
                        return RunStatus::kOk;
                      }});
   }
