@@ -20,6 +20,7 @@
 #include "results/provenance.hpp"
 #include "results/record_checks.hpp"
 #include "results/results_store.hpp"
+#include "results/run_identity.hpp"
 #include "results/run_records.hpp"
 
 namespace hst {
@@ -134,19 +135,8 @@ Json resolved_closed_loop(const ClosedLoopRun& run) {
           {r::kSolver, to_json(run.controller.solver)}};
 }
 
-// What a closed-loop run computes, in one form: the resolved numbers, and
-// of the definition what they do not already say.
 std::string run_content(const ClosedLoopRun& run) {
-  Json scenario = run.definition.at("scenario");
-  if (scenario.contains("plant") && scenario["plant"].is_object()) {
-    scenario["plant"].erase("parameters");
-  }
-  Json controller = run.definition.at("controller");
-  for (const char* resolved :
-       {"model_parameters", "discretisation", "horizon", "sampling_time_s", "options", "cost"}) {
-    controller.erase(resolved);
-  }
-  return Json{resolved_closed_loop(run), scenario, controller, run.seed}.dump();
+  return schema::closed_loop_content(run.definition, resolved_closed_loop(run));
 }
 
 std::optional<RunStatus> run_closed_loop_task(const ClosedLoopRun& run, const fs::path& folder,

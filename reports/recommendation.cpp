@@ -4,13 +4,39 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 
 #include "reports/gnuplot.hpp"
 #include "reports/report_page.hpp"
+#include "results/run_identity.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report::detail {
 namespace {
+
+// The configurations of `scenario` whose every run repeats a run of one
+// other, earlier configuration (a sweep value equal to a default, a
+// parameter set restated; `hstbench run` names them too): each maps to the
+// one it repeats, so that it is listed once.
+std::map<std::string, std::string> repeated_configurations(const ResultsFolder& results,
+                                                           const std::string& scenario) {
+  std::map<std::string, std::string> first_with;         // content -> configuration
+  std::map<std::string, std::set<std::string>> repeats;  // configuration -> first ones
+  for (const ClosedLoopRecord& run : results.runs) {     // in the campaign's order
+    if (run.scenario != scenario) continue;
+    const std::string content = schema::closed_loop_content(
+        at(run.record, schema::key::kDefinition), at(run.record, schema::key::kResolved));
+    const std::string first = first_with.emplace(content, run.configuration()).first->second;
+    repeats[run.configuration()].insert(first);
+  }
+  std::map<std::string, std::string> same_as;
+  for (const auto& [configuration, firsts] : repeats) {
+    if (firsts.size() == 1 && *firsts.begin() != configuration) {
+      same_as.emplace(configuration, *firsts.begin());
+    }
+  }
+  return same_as;
+}
 
 // ---- 2. Accuracy against compute ------------------------------------------
 
@@ -34,9 +60,10 @@ struct ComputePoint {
 void accuracy_figure(Context& c, const std::string& scenario, int figure) {
   std::map<std::string, std::map<std::string, std::vector<const ClosedLoopRecord*>>> families;
   std::vector<std::string> family_order;
+  const auto same_as = repeated_configurations(c.results, scenario);
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (run.scenario != scenario || !run.draw().empty() ||
-        !run.record.contains(schema::key::kSummary)) {
+        !run.record.contains(schema::key::kSummary) || same_as.count(run.configuration())) {
       continue;
     }
     const std::string rest = without_field(run.variant, "iterations");
@@ -198,8 +225,9 @@ void recommendation(Context& c) {
   for (const std::string& scenario : scenarios_of(c.results)) {
     std::map<std::string, std::vector<const ClosedLoopRecord*>> by_label;
     std::string objective;
+    const auto same_as = repeated_configurations(c.results, scenario);
     for (const ClosedLoopRecord& run : c.results.runs) {
-      if (run.scenario != scenario) continue;
+      if (run.scenario != scenario || same_as.count(run.configuration())) continue;
       by_label[run.configuration()].push_back(&run);
       objective = run.objective;
     }
@@ -269,6 +297,18 @@ void recommendation(Context& c) {
                  "median solve", "p99 solve", "deadline misses", "runs", "runs that chatter",
                  "meets targets"},
                 rows);
+    if (!same_as.empty()) {
+      std::string listed;
+      for (const auto& [repeat, first] : same_as) {
+        if (!listed.empty()) listed += "; ";
+        listed += repeat;
+        listed += " (as " + first + ")";
+      }
+      c.doc.paragraph(
+          "Listed once, under the configuration they repeat (the same scenario, controller and "
+          "seeds as resolved, computed again under another experiment or variant): " +
+          listed + ".");
+    }
   }
 }
 

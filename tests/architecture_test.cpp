@@ -26,7 +26,7 @@ const std::map<std::string, std::set<std::string>> kMayUse = {
     {"config", {"core", "solvers", "plant", "experiments", "config"}},
     {"results", {"core", "solvers", "plant", "experiments", "results"}},
     {"campaign", {"core", "solvers", "plant", "experiments", "config", "results", "campaign"}},
-    {"reports", {"reports"}},  // and results/schema.hpp and record_checks.hpp, below
+    {"reports", {"reports"}},  // and results' header-only schema files, below
     {"benchmarks",
      {"core", "solvers", "plant", "experiments", "config", "results", "campaign", "reports"}},
     {"fuzz",
@@ -80,7 +80,8 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
       if (folder == "generated") continue;  // written by the build (results/CMakeLists.txt)
       const bool allowed = kMayUse.at(s.folder).count(folder) > 0 ||
                            (s.folder == "reports" && (header == "results/schema.hpp" ||
-                                                      header == "results/record_checks.hpp"));
+                                                      header == "results/record_checks.hpp" ||
+                                                      header == "results/run_identity.hpp"));
       EXPECT_TRUE(allowed) << s.path.string() << " includes " << header;
     }
   }

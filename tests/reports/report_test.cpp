@@ -192,6 +192,38 @@ TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
   EXPECT_EQ(written.figures, 9);  // the small campaign's eight and mc's box plot
 }
 
+// A sweep value equal to the default (heun) with the parameter set restated
+// repeats the main experiment's run: the recommendation and its figure list
+// that configuration once and say so; a sweep value that changes the run
+// (rk4) keeps its own row.
+TEST(ReportRepeats, AConfigurationThatRepeatsAnotherIsListedOnce) {
+  const TempDir dir;
+  std::string text = small_campaign(dir.path("results"));
+  text.insert(text.find("open_loop:"),
+              "  - name: again\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
+              "    seeds: [1]\n    sweep:\n      discretisation: [heun, rk4]\n"
+              "      parameter_set: [rostock_like]\n");
+  run_campaign(load_campaign(dir.write("c.yaml", text)), RunOptions{});
+  const TempDir out;
+  const auto written = report::write_report(dir.path("results"), {.html = out.path("r.html")});
+  const std::string markdown = slurp(written.markdown);
+  const std::size_t begin = markdown.find("### velocity_constant");
+  const std::string scenario = markdown.substr(begin, markdown.find("### torque_short") - begin);
+  EXPECT_TRUE(has(scenario, "| newton [discretisation=rk4,parameter_set=rostock_like] |"))
+      << scenario;
+  EXPECT_FALSE(has(scenario, "| newton [discretisation=heun,parameter_set=rostock_like] |"))
+      << scenario;
+  EXPECT_TRUE(has(scenario,
+                  "under the configuration they repeat (the same scenario, controller and seeds "
+                  "as resolved, computed again under another experiment or variant): newton "
+                  "[discretisation=heun,parameter_set=rostock_like] (as newton)."))
+      << scenario;
+  const std::string script = slurp(out.path("r_files/accuracy_compute_0.gp"));
+  EXPECT_FALSE(has(script, "discretisation=heun")) << script;
+  EXPECT_TRUE(has(script, "discretisation=rk4")) << script;
+  EXPECT_FALSE(has(markdown.substr(markdown.find("### torque_short")), "(as ")) << "none there";
+}
+
 // A run marked lost_reference (here by editing an ok record, as the runner
 // would have written it) keeps its configuration from the recommendation,
 // and the row and the failures section say why.
