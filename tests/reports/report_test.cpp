@@ -163,18 +163,25 @@ TEST_F(Report, OpensInHeadlessChromiumWithoutConsoleErrors) {
   EXPECT_GT(fs::file_size(out.path("r.png")), 10000u);  // a page was drawn
 }
 
+// The small campaign with one more experiment, run into `dir` and reported
+// into `out`.
+report::ReportOutcome report_with_experiment(const TempDir& dir, const TempDir& out,
+                                             const std::string& experiment) {
+  std::string text = small_campaign(dir.path("results"));
+  text.insert(text.find("open_loop:"), experiment);
+  run_campaign(load_campaign(dir.write("c.yaml", text)), RunOptions{});
+  return report::write_report(dir.path("results"), {.html = out.path("r.html")});
+}
+
 // A campaign with plant draws: the robustness section has its box plot and
 // tables, and the recommendation ranks the configuration over its draws
 // (one row, not one per draw).
 TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
-  const TempDir dir;
-  std::string text = small_campaign(dir.path("results"));
-  text.insert(text.find("open_loop:"),
-              "  - name: mc\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
-              "    draws: 3\n");
-  run_campaign(load_campaign(dir.write("c.yaml", text)), RunOptions{});
-  const TempDir out;
-  const auto written = report::write_report(dir.path("results"), {.html = out.path("r.html")});
+  const TempDir dir, out;
+  const auto written = report_with_experiment(
+      dir, out,
+      "  - name: mc\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
+      "    draws: 3\n");
   const std::string markdown = slurp(written.markdown);
   for (const char* expected :
        {"## Robustness across plant draws and seeds", "### mc / velocity_constant",
@@ -197,15 +204,12 @@ TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
 // that configuration once and say so; a sweep value that changes the run
 // (rk4) keeps its own row.
 TEST(ReportRepeats, AConfigurationThatRepeatsAnotherIsListedOnce) {
-  const TempDir dir;
-  std::string text = small_campaign(dir.path("results"));
-  text.insert(text.find("open_loop:"),
-              "  - name: again\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
-              "    seeds: [1]\n    sweep:\n      discretisation: [heun, rk4]\n"
-              "      parameter_set: [rostock_like]\n");
-  run_campaign(load_campaign(dir.write("c.yaml", text)), RunOptions{});
-  const TempDir out;
-  const auto written = report::write_report(dir.path("results"), {.html = out.path("r.html")});
+  const TempDir dir, out;
+  const auto written = report_with_experiment(
+      dir, out,
+      "  - name: again\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
+      "    seeds: [1]\n    sweep:\n      discretisation: [heun, rk4]\n"
+      "      parameter_set: [rostock_like]\n");
   const std::string markdown = slurp(written.markdown);
   const std::size_t begin = markdown.find("### velocity_constant");
   const std::string scenario = markdown.substr(begin, markdown.find("### torque_short") - begin);
