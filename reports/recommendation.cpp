@@ -56,11 +56,12 @@ struct ComputePoint {
 // (the p99 as a bar to the right), one curve per solver family (the
 // controller, other sweep fields kept apart) through its iteration budgets,
 // and the Pareto front of all configurations; then its points as a table.
-// Plant draws are left out.
-void accuracy_figure(Context& c, const std::string& scenario, int figure) {
+// Plant draws are left out, and so are the configurations in `same_as`
+// (repeated_configurations).
+void accuracy_figure(Context& c, const std::string& scenario,
+                     const std::map<std::string, std::string>& same_as, int figure) {
   std::map<std::string, std::map<std::string, std::vector<const ClosedLoopRecord*>>> families;
   std::vector<std::string> family_order;
-  const auto same_as = repeated_configurations(c.results, scenario);
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (run.scenario != scenario || !run.draw().empty() ||
         !run.record.contains(schema::key::kSummary) || same_as.count(run.configuration())) {
@@ -271,7 +272,7 @@ void recommendation(Context& c) {
       return a.p99_time < b.p99_time;
     });
     c.doc.subsection(scenario);
-    accuracy_figure(c, scenario, figure++);
+    accuracy_figure(c, scenario, same_as, figure++);
     if (candidates.empty() || !meets(candidates.front())) {
       c.doc.paragraph("No configuration meets both targets in this scenario.");
     } else {
