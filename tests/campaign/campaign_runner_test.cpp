@@ -26,6 +26,7 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 using testing::HasSubstr;
 using testing_support::small_campaign;
+using testing_support::small_campaign_with;
 using testing_support::TempDir;
 
 Campaign campaign_into(const TempDir& dir, const std::string& output) {
@@ -70,12 +71,8 @@ void expect_same_results(const fs::path& a, const fs::path& b) {
 TEST(CampaignRunner, RunsThatRepeatAnotherExperimentsAreNamed) {
   const TempDir dir;
   EXPECT_TRUE(repeated_runs(load_campaign(dir.write("a.yaml", small_campaign("out")))).empty());
-  std::string text = small_campaign("out");
-  text.insert(text.find("open_loop:"),
-              "  - name: again\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
-              "    seeds: [1]\n    sweep:\n      discretisation: [heun, rk4]\n"
-              "      parameter_set: [rostock_like]\n");
-  const auto messages = repeated_runs(load_campaign(dir.write("b.yaml", text)));
+  const auto messages = repeated_runs(load_campaign(
+      dir.write("b.yaml", small_campaign_with("out", testing_support::kRepeatingExperiment))));
   ASSERT_EQ(messages.size(), 1u);
   EXPECT_THAT(messages[0], HasSubstr("again [discretisation=heun,parameter_set=rostock_like]: "
                                      "velocity_constant / newton, seed 1) repeats run"));

@@ -45,6 +45,20 @@ inline std::string small_campaign(const std::string& output, const std::string& 
          extra;
 }
 
+// The small campaign with one more experiment after its own two.
+inline std::string small_campaign_with(const std::string& output, const std::string& experiment) {
+  std::string text = small_campaign(output);
+  return text.insert(text.find("open_loop:"), experiment);
+}
+
+// An experiment whose heun variant repeats the main experiment's newton run
+// of seed 1 (heun is the default, rostock_like the set it restates); its rk4
+// variant is a run of its own.
+inline constexpr const char* kRepeatingExperiment =
+    "  - name: again\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
+    "    seeds: [1]\n    sweep:\n      discretisation: [heun, rk4]\n"
+    "      parameter_set: [rostock_like]\n";
+
 // The smallest campaign that runs: one short scenario, one fast controller,
 // one closed-loop run per seed (three seeds: three shards of one run each).
 inline std::string tiny_campaign(const std::string& output) {

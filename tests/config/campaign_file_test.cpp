@@ -16,6 +16,7 @@ namespace {
 
 using testing::HasSubstr;
 using testing_support::small_campaign;
+using testing_support::small_campaign_with;
 using testing_support::TempDir;
 
 TEST(Campaign, ExpandsScenariosControllersSweepsAndSeeds) {
@@ -134,12 +135,6 @@ std::string error_of(const std::string& campaign_text) {
   return "no error";
 }
 
-// The small campaign with one more experiment.
-std::string with_experiment(const std::string& experiment) {
-  std::string text = small_campaign("out");
-  return text.insert(text.find("open_loop:"), experiment);
-}
-
 TEST(Campaign, DrawsOfANamedPerturbationAndBadSweepValuesAreRefused) {
   std::string named = small_campaign("out");
   const std::string short_run = "set: {duration_s: 0.5, settling_time_s: 0.2}";
@@ -150,19 +145,19 @@ TEST(Campaign, DrawsOfANamedPerturbationAndBadSweepValuesAreRefused) {
   EXPECT_THAT(drawn, HasSubstr("experiments[2].draws"));
   EXPECT_THAT(drawn, HasSubstr("named perturbation 'soft_heavy'"));
 
-  EXPECT_THAT(error_of(with_experiment("  - name: huge\n    draws: 30000\n")),
+  EXPECT_THAT(error_of(small_campaign_with("out", "  - name: huge\n    draws: 30000\n")),
               HasSubstr("experiments[2]: the campaign would have 240010 closed-loop "
                         "runs, more than 100000"));
 
-  const std::string sigma = error_of(
-      with_experiment("  - name: bad\n    sweep: {scenario.sensor.sigma_dp_Pa: [1.0, -1.0]}\n"));
+  const std::string sigma = error_of(small_campaign_with(
+      "out", "  - name: bad\n    sweep: {scenario.sensor.sigma_dp_Pa: [1.0, -1.0]}\n"));
   EXPECT_THAT(sigma, HasSubstr("experiments[2].sweep"));
   EXPECT_THAT(sigma, HasSubstr("sigma_dp_Pa"));
   EXPECT_THAT(sigma, HasSubstr("variant scenario.sensor.sigma_dp_Pa=-1.0"));
 
   // An iteration budget is checked as the option it sets, by its solver's name for it.
-  const std::string budget = error_of(with_experiment(
-      "  - name: budget\n    controllers: [paper]\n    sweep: {iterations: [10, 0]}\n"));
+  const std::string budget = error_of(small_campaign_with(
+      "out", "  - name: budget\n    controllers: [paper]\n    sweep: {iterations: [10, 0]}\n"));
   EXPECT_THAT(budget, HasSubstr("options.sweeps"));
   EXPECT_THAT(budget, HasSubstr("variant iterations=0"));
 }

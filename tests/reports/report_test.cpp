@@ -25,6 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::HasSubstr;
 using testing_support::small_campaign;
+using testing_support::small_campaign_with;
 using testing_support::TempDir;
 
 std::string slurp(const fs::path& file) {
@@ -167,9 +168,9 @@ TEST_F(Report, OpensInHeadlessChromiumWithoutConsoleErrors) {
 // into `out`.
 report::ReportOutcome report_with_experiment(const TempDir& dir, const TempDir& out,
                                              const std::string& experiment) {
-  std::string text = small_campaign(dir.path("results"));
-  text.insert(text.find("open_loop:"), experiment);
-  run_campaign(load_campaign(dir.write("c.yaml", text)), RunOptions{});
+  run_campaign(
+      load_campaign(dir.write("c.yaml", small_campaign_with(dir.path("results"), experiment))),
+      RunOptions{});
   return report::write_report(dir.path("results"), {.html = out.path("r.html")});
 }
 
@@ -205,11 +206,7 @@ TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
 // (rk4) keeps its own row.
 TEST(ReportRepeats, AConfigurationThatRepeatsAnotherIsListedOnce) {
   const TempDir dir, out;
-  const auto written = report_with_experiment(
-      dir, out,
-      "  - name: again\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
-      "    seeds: [1]\n    sweep:\n      discretisation: [heun, rk4]\n"
-      "      parameter_set: [rostock_like]\n");
+  const auto written = report_with_experiment(dir, out, testing_support::kRepeatingExperiment);
   const std::string markdown = slurp(written.markdown);
   const std::size_t begin = markdown.find("### velocity_constant");
   const std::string scenario = markdown.substr(begin, markdown.find("### torque_short") - begin);
