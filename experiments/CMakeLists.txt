@@ -6,6 +6,7 @@ add_library(hst_experiments
   controller.cpp
   open_loop.cpp
   problem_set.cpp
+  step_optimum.cpp
   tracking_loss.cpp
 )
 target_link_libraries(hst_experiments PUBLIC hst_solvers hst_plant nlohmann_json::nlohmann_json)

@@ -42,6 +42,7 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
   std::normal_distribution<double> unit_noise(0.0, 1.0);
   std::optional<Eigen::VectorXd> previous;
   Input<double> held(1.0, 0.0);
+  StepOptimumSearch optimum_search;  // outside the timed solve
 
   const int steps = static_cast<int>(std::lround(scenario.duration_s / Ts));
   result.steps.reserve(steps);
@@ -68,6 +69,7 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
     const std::optional<Eigen::VectorXd> warm = controller.guess_after(previous);
     if (hooks.on_ocp) hooks.on_ocp(k, ocp, warm);
     const SolveResult solved = solver.solve(ocp, warm, controller.budget);
+    const StepOptimum optimum = optimum_search.find(ocp, solved, warm);
     const bool usable = solved.has_usable_point();
     if (!is_success(solved.status) && result.solver_failures++ == 0) {
       result.first_failure = "step " + std::to_string(k) + ": " +
@@ -104,6 +106,8 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
         .estimator_time_s = 0.0,
         .stability_criterion =
             usable ? ocp.stability_criterion(solved.u, scenario.reference.at(t)) : std::nan(""),
+        .optimal_cost = optimum.cost,
+        .suboptimality = optimum.suboptimality,
     };
 
     const auto plant_start = Clock::now();

@@ -14,6 +14,7 @@
 #include "experiments/controller.hpp"
 #include "experiments/run_status.hpp"
 #include "experiments/scenario.hpp"
+#include "experiments/step_optimum.hpp"
 
 namespace hst {
 
@@ -34,6 +35,8 @@ struct StepRecord {
   double plant_time_s;         // CVODE over the interval
   double estimator_time_s;     // the UKF update after it
   double stability_criterion;  // eq. 18 along the optimal prediction
+  double optimal_cost;         // J* of this step's OCP (step_optimum.hpp), NaN if none verified
+  double suboptimality;        // (cost - J*) / max(|J*|, 1e-12)
 };
 
 struct ClosedLoopResult {

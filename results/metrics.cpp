@@ -49,7 +49,7 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
   int settled = 0;
   std::vector<double> times;
   int negative = 0, criteria = 0;
-  std::vector<double> settled_u_M, settled_u_P, settled_t;
+  std::vector<double> settled_u_M, settled_u_P, settled_t, suboptimality;
   const double Ts = result.steps.size() > 1 ? result.steps[1].t - result.steps[0].t : 0.0;
   for (const StepRecord& r : result.steps) {
     const double e = std::abs(r.reference - r.output);
@@ -63,6 +63,7 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
       settled_t.push_back(r.t);
       settled_u_M.push_back(r.input[kUM]);
       settled_u_P.push_back(r.input[kUP]);
+      if (std::isfinite(r.suboptimality)) suboptimality.push_back(r.suboptimality);
     }
     const double violation = std::max(
         {0.0, r.input[kUM] - 1.0, r.input[kUP] - 1.0, -1.0 - r.input[kUP], eps_M - r.input[kUM]});
@@ -85,6 +86,10 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
   s.solve_time_median_s = schema::quantile_of_sorted(times, 0.5);
   s.solve_time_p99_s = schema::quantile_of_sorted(times, 0.99);
   s.solve_time_max_s = schema::quantile_of_sorted(times, 1.0);
+  std::sort(suboptimality.begin(), suboptimality.end());
+  s.suboptimality_median = schema::quantile_of_sorted(suboptimality, 0.5);
+  s.suboptimality_p95 = schema::quantile_of_sorted(suboptimality, 0.95);
+  s.suboptimality_max = schema::quantile_of_sorted(suboptimality, 1.0);
   s.negative_criterion_fraction = criteria > 0 ? static_cast<double>(negative) / criteria : 0.0;
   s.lost_reference_at_s = result.lost_reference_at_s.value_or(std::nan(""));
   s.u_M = input_quality(settled_u_M);

@@ -33,6 +33,8 @@ struct ClosedLoopSummary {
   int longest_alternation_steps;       // of either input
   double longest_alternation_start_s;  // when it starts; NaN: no large increment
   bool chatter;
+  // Of the steps after the settling time whose suboptimality is known.
+  double suboptimality_median, suboptimality_p95, suboptimality_max;
   // RMS of estimate - truth: alpha_M, alpha_P, dp (Pa), omega_M, q_U, tau_U.
   ExtendedState<double> estimation_rms_error;
 };

@@ -28,7 +28,8 @@ void write_trajectory_csv(std::ostream& out, const ClosedLoopResult& result) {
     }
     out << to_string(r.solve_status) << ',' << r.iterations << ',';
     for (double v : {r.cost, r.solve_time_s, r.plant_time_s, r.estimator_time_s}) field(v);
-    if (std::isfinite(r.stability_criterion)) out << r.stability_criterion;
+    for (double v : {r.stability_criterion, r.optimal_cost}) field(v);
+    if (std::isfinite(r.suboptimality)) out << r.suboptimality;
     out << '\n';
   }
 }
@@ -55,6 +56,9 @@ nlohmann::ordered_json to_json(const ClosedLoopSummary& s) {
       {k::kLongestAlternation, s.longest_alternation_steps},
       {k::kLongestAlternationStart, json_number(s.longest_alternation_start_s)},
       {k::kChatter, s.chatter ? 1 : 0},
+      {k::kSuboptimalityMedian, json_number(s.suboptimality_median)},
+      {k::kSuboptimalityP95, json_number(s.suboptimality_p95)},
+      {k::kSuboptimalityMax, json_number(s.suboptimality_max)},
   };
   nlohmann::ordered_json& e = out[k::kEstimationRmsError];
   for (std::size_t i = 0; i < k::kEstimatedStates.size(); ++i) {

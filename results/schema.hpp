@@ -17,7 +17,7 @@
 
 namespace hst::schema {
 
-inline constexpr int kVersion = 2;
+inline constexpr int kVersion = 3;
 
 namespace file {
 inline constexpr const char* kManifest = "manifest.json";
@@ -131,8 +131,13 @@ inline constexpr const char* kChatter = "chatter";  // 1 or 0
 inline constexpr double kStillIncrement = 1e-6;
 inline constexpr double kChatterIncrement = 0.05;
 inline constexpr int kChatterSteps = 20;
+// The closed-loop solves' distance from each step's verified optimum
+// (experiments/step_optimum.hpp), over the steps after the settling time.
+inline constexpr const char* kSuboptimalityMedian = "suboptimality_median";
+inline constexpr const char* kSuboptimalityP95 = "suboptimality_p95";
+inline constexpr const char* kSuboptimalityMax = "suboptimality_max";
 inline constexpr const char* kEstimationRmsError = "estimation_rms_error";
-inline constexpr std::array<const char*, 19> kMetrics{kRmsError,
+inline constexpr std::array<const char*, 22> kMetrics{kRmsError,
                                                       kMaxError,
                                                       kIntegralAbsError,
                                                       kRmsErrorSettled,
@@ -150,7 +155,10 @@ inline constexpr std::array<const char*, 19> kMetrics{kRmsError,
                                                       kSignChangesUP,
                                                       kLongestAlternation,
                                                       kLongestAlternationStart,
-                                                      kChatter};
+                                                      kChatter,
+                                                      kSuboptimalityMedian,
+                                                      kSuboptimalityP95,
+                                                      kSuboptimalityMax};
 // The keys of estimation_rms_error, in the order of the extended state.
 inline constexpr std::array<const char*, 6> kEstimatedStates{
     "alpha_M", "alpha_P", "dp_Pa", "omega_M_rad_s", "q_U_m3_s", "tau_U_Nm"};
@@ -172,7 +180,9 @@ inline constexpr const char* kUP = "u_P";
 inline constexpr const char* kSolveStatus = "solve_status";
 inline constexpr const char* kSolveTime = "solve_time_s";
 inline constexpr const char* kStabilityCriterion = "stability_criterion";
-inline constexpr std::array<const char*, 28> kColumns{kTime,
+inline constexpr const char* kOptimalCost = "optimal_cost";
+inline constexpr const char* kSuboptimality = "suboptimality";
+inline constexpr std::array<const char*, 30> kColumns{kTime,
                                                       kReference,
                                                       kOutput,
                                                       kPumpSpeed,
@@ -199,7 +209,9 @@ inline constexpr std::array<const char*, 28> kColumns{kTime,
                                                       kSolveTime,
                                                       "plant_time_s",
                                                       "estimator_time_s",
-                                                      kStabilityCriterion};
+                                                      kStabilityCriterion,
+                                                      kOptimalCost,
+                                                      kSuboptimality};
 }  // namespace trajectory
 
 // Open-loop rows (open_loop/ol-<id>.json) and their summaries.

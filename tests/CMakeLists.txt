@@ -25,6 +25,7 @@ hst_test(test_plant
 )
 hst_test(test_experiments
   experiments/closed_loop_test.cpp
+  experiments/step_optimum_test.cpp
   experiments/table_one_test.cpp
   experiments/tracking_loss_test.cpp
 )
@@ -54,5 +55,6 @@ hst_test(test_allocations solvers/allocation_test.cpp)
 hst_test(test_reports reports/report_test.cpp reports/table_one_report_test.cpp)
 target_link_libraries(test_reports PRIVATE hst_reports)
 target_compile_definitions(test_reports PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hst_test(test_results results/verdict_test.cpp)
 hst_test(test_architecture architecture_test.cpp)
 target_compile_definitions(test_architecture PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -81,7 +81,8 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
       const bool allowed = kMayUse.at(s.folder).count(folder) > 0 ||
                            (s.folder == "reports" && (header == "results/schema.hpp" ||
                                                       header == "results/record_checks.hpp" ||
-                                                      header == "results/run_identity.hpp"));
+                                                      header == "results/run_identity.hpp" ||
+                                                      header == "results/verdict.hpp"));
       EXPECT_TRUE(allowed) << s.path.string() << " includes " << header;
     }
   }

@@ -190,7 +190,7 @@ TEST(ClosedLoop, TrajectoryCsvHasOneRowPerStepAndEveryColumn) {
   std::string header, line;
   std::getline(lines, header);
   const auto columns = std::count(header.begin(), header.end(), ',') + 1;
-  EXPECT_EQ(columns, 28);
+  EXPECT_EQ(columns, 30);
   int rows = 0;
   while (std::getline(lines, line)) {
     EXPECT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns) << line;

@@ -368,7 +368,7 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   std::ofstream(open_loop.parent_path() / "ol-000000000000.json") << "[\"not a record\"]";
   const std::string damaged =
       slurp(report::write_report(folder, {.html = out.path("damaged.html")}).html);
-  EXPECT_TRUE(has(damaged, "has 3 fields, the header 28")) << "the damaged row is named";
+  EXPECT_TRUE(has(damaged, "has 3 fields, the header " + std::to_string(schema::trajectory::kColumns.size()))) << "the damaged row is named";
   EXPECT_TRUE(has(damaged, "A partial merge: shards [2] are missing")) << "partial";
   EXPECT_TRUE(has(damaged, "more than one build of hstbench")) << "mixed builds";
   EXPECT_TRUE(has(damaged, "ol-000000000000.json is not a JSON object")) << "wrong shape";
