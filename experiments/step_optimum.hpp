@@ -2,8 +2,8 @@
 // timed path so that a run can say how far its solver's answer u stood from
 // it: suboptimality = (J(u) - J*) / max(|J*|, 1e-12), the open loop's
 // definition (docs/results.md). J* is the lowest verified cost of
-// projected_newton at a tight tolerance started from u and from the step's
-// warm start, and of u itself when the framework verified it.
+// projected_newton at a tight tolerance started from u, from the step's
+// warm start when u is not verified, and of u itself when it is.
 #pragma once
 
 #include <optional>
