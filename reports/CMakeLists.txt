@@ -7,6 +7,7 @@ add_library(hst_reports
   report_page.cpp
   results_folder.cpp
   table_one.cpp
+  verdict_section.cpp
 )
 target_include_directories(hst_reports PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hst_reports PUBLIC nlohmann_json::nlohmann_json)

@@ -1,5 +1,5 @@
 // The report's opening, per scenario: accuracy against compute (the
-// figure, its Pareto front and its table) beside the recommendation.
+// figure, its Pareto front and its table) beside the verdicts.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,7 +12,6 @@
 #include "results/schema.hpp"
 
 namespace hst::report::detail {
-namespace {
 
 // The configurations of `scenario` whose every run repeats a run of one
 // other, earlier configuration (a sweep value equal to a default, a
@@ -37,6 +36,8 @@ std::map<std::string, std::string> repeated_configurations(const ResultsFolder& 
   }
   return same_as;
 }
+
+namespace {
 
 // ---- 2. Accuracy against compute ------------------------------------------
 
@@ -118,9 +119,22 @@ void accuracy_figure(Context& c, const std::string& scenario,
       "set xlabel 'solve time per step (median; bar to p99)'\nset format x '%.0s %cs'\n"
       "set ylabel 'RMS error after settling (" +
       unit + ")'\nset title " + gnuplot_quote(scenario) + "\n";
+  std::vector<std::string> families_shown;
+  for (const auto& curve : curves) families_shown.push_back(curve.front().configuration);
+  const std::vector<std::string> labels = short_labels(c.results, families_shown);
+  // Beyond kKeyedSeries the key would squeeze the plot: the curves are
+  // numbered at their first point instead, and the table keys the numbers.
+  constexpr std::size_t kKeyedSeries = 8;
+  const bool keyed = curves.size() <= kKeyedSeries;
+  if (!keyed) script += "unset key\n";
   std::vector<std::string> series;
   Rows rows;
   for (std::size_t k = 0; k < curves.size(); ++k) {
+    if (!keyed) {
+      script += "set label " + gnuplot_quote(std::to_string(k + 1)) + " at " +
+                fmt(curves[k].front().median, 6) + "," + fmt(curves[k].front().rms, 6) +
+                " offset -1.2,0 font ',9' noenhanced\n";
+    }
     std::vector<double> x, y, p99;
     for (const ComputePoint& p : curves[k]) {
       x.push_back(p.median);
@@ -130,7 +144,7 @@ void accuracy_figure(Context& c, const std::string& scenario,
         script += "set label " + gnuplot_quote(p.start + ", " + p.limit) + " at " +
                   fmt(p.median, 6) + "," + fmt(p.rms, 6) + " offset 0.6,0.6 font ',8' noenhanced\n";
       }
-      rows.push_back({p.configuration, p.start, p.limit, fmt(p.rms), fmt_time(p.median),
+      rows.push_back({std::to_string(k + 1), p.configuration, p.start, p.limit, fmt(p.rms), fmt_time(p.median),
                       fmt_time(p.p99), std::to_string(p.runs), p.pareto ? "yes" : ""});
     }
     const std::string name = "ac" + std::to_string(figure) + "_" + std::to_string(k);
@@ -139,7 +153,7 @@ void accuracy_figure(Context& c, const std::string& scenario,
                      " ps 1.1" + series_colour(k) + " notitle");
     series.push_back("$" + name + " using 1:2 with linespoints lw 1.2 pt " +
                      std::to_string(5 + k % 8) + " ps 1.1" + series_style(k) +
-                     title(curves[k].front().configuration));
+                     (keyed ? title(labels[k]) : std::string(" notitle")));
   }
   const std::string front = "front" + std::to_string(figure);
   script += data_block_text({front, {front_x, front_y}});
@@ -150,56 +164,15 @@ void accuracy_figure(Context& c, const std::string& scenario,
              scenario +
                  ": accuracy against compute per configuration; labels are start, "
                  "iteration limit.");
-  c.doc.table({"configuration", "start", "iteration limit", "RMS settled (" + unit + ")",
+  c.doc.table({"#", "configuration", "start", "iteration limit", "RMS settled (" + unit + ")",
                "median solve", "p99 solve", "runs", "Pareto front"},
               rows);
-}
-
-// ---- 2. Recommendation -----------------------------------------------------
-
-struct Candidate {
-  std::string label;
-  double rms_settled, max_error, median_time, p99_time, deadline_s;
-  int misses = 0, runs = 0, chattering = 0;
-  std::map<std::string, int> not_ok_statuses{};  // e.g. lost_reference -> 1
-  bool accurate() const { return std::isfinite(rms_settled); }
-  // "3 ok", or how many of the runs ended with which status other than ok.
-  std::string runs_text() const {
-    if (not_ok_statuses.empty()) return std::to_string(runs) + " ok";
-    std::string text = std::to_string(runs) + ":";
-    for (const auto& [status, count] : not_ok_statuses) {
-      text += (text.back() == ':' ? " " : ", ") + std::to_string(count) + " " + status;
-    }
-    return text;
-  }
-};
-
-// " It cannot be told apart from B ..." when the paired comparison of the
-// two configurations on the same draws and seeds says so, else "".
-std::string tied_at_95(const Json& robustness, const std::string& scenario, const std::string& a,
-                       const std::string& b) {
-  const Json& pairs = at(robustness, "pairs");
-  if (!pairs.is_array()) return "";
-  for (const Json& row : pairs) {
-    const std::string first = json_text(at(row, "configuration_a"));
-    const std::string second = json_text(at(row, "configuration_b"));
-    if (json_text(at(row, "scenario")) != scenario ||
-        !((first == a && second == b) || (first == b && second == a))) {
-      continue;
-    }
-    if (at(row, "distinguishable") != false) return "";
-    return " It cannot be told apart at 95 % from " + b + ": the mean paired difference over " +
-           json_text(at(row, "pairs")) + " draws and seeds has the interval [" +
-           fmt(number(at(row, "mean_difference_ci_low"))) + ", " +
-           fmt(number(at(row, "mean_difference_ci_high"))) + "] (Robustness).";
-  }
-  return "";
 }
 
 }  // namespace
 
 void recommendation(Context& c) {
-  c.doc.section("recommendation", "Accuracy against compute, and the recommendation");
+  c.doc.section("recommendation", "Accuracy against compute, and the verdicts");
   c.doc.paragraph(
       "Per scenario, first the figure: each point is one configuration (mean over its seeds); "
       "the points of a swept controller are labelled by its start and iteration limit (i_max "
@@ -208,102 +181,27 @@ void recommendation(Context& c) {
       "the Pareto front: no other configuration is both faster (median) and more accurate. Runs "
       "on random plant draws are left out of the figure and its table.");
   c.doc.paragraph(
-      "Per scenario, the solver configurations that meet the accuracy target (RMS tracking error "
-      "after settling at most " +
+      "Then the verdicts, on the nominal plant and over the random plants apart, each computed "
+      "only on the runs its configurations share (the same plant and sensor seed). A "
+      "configuration meets the targets when every one of those runs ended ok (no failure, the "
+      "reference kept), none missed its deadline and its mean RMS tracking error after settling "
+      "is at most " +
       fmt(c.options.velocity_target) + " rad/s for velocity, " + fmt(c.options.torque_target) +
-      " N m for torque) within the time budget (no solve slower "
-      "than its deadline: the budget's wall time, else the sampling time), ranked by their "
-      "error (to two significant digits), then by their 99th-percentile solve time. Each figure "
-      "is the mean over the configuration's runs, which the runs column counts (seeds and plant "
-      "draws: a configuration that a robustness experiment also ran is ranked over all its runs, "
-      "nominal and drawn). The max error is the largest after settling (before it, every "
-      "controller starts from the same error). A configuration with a run that did not end ok (a "
-      "failure, or "
-      "lost_reference: the "
-      "RMS error over a sliding window after settling above a fraction of the reference, see "
-      "Failures) does not meet them.");
+      " N m for torque. Of those, the top group cannot be told apart from the most accurate at "
+      "95 % (the paired t interval of the difference holds 0), and the recommendation is the "
+      "cheapest member by median solve time (the most accurate of those whose median interval "
+      "overlaps the cheapest's). Intervals: Student t over the runs for errors, order statistics "
+      "over the steps for times. Suboptimality is (J - J*)/|J*| of each closed-loop solve "
+      "against the verified optimum J* of the same step's OCP (docs/results.md).");
   int figure = 0;
-  for (const std::string& scenario : scenarios_of(c.results)) {
-    std::map<std::string, std::vector<const ClosedLoopRecord*>> by_label;
-    std::string objective;
-    const auto same_as = repeated_configurations(c.results, scenario);
-    for (const ClosedLoopRecord& run : c.results.runs) {
-      if (run.scenario != scenario || same_as.count(run.configuration())) continue;
-      by_label[run.configuration()].push_back(&run);
-      objective = run.objective;
-    }
-    const double target =
-        objective == "torque" ? c.options.torque_target : c.options.velocity_target;
-    std::vector<Candidate> candidates;
-    for (const auto& [label, runs] : by_label) {
-      Candidate k{label, 0, 0, 0, 0, 0};
-      std::vector<double> rms, max_error, median, p99;
-      for (const ClosedLoopRecord* run : runs) {
-        ++k.runs;
-        if (run->status != schema::status::kOk) ++k.not_ok_statuses[run->status];
-        rms.push_back(summary_number(*run, schema::summary::kRmsErrorSettled));
-        max_error.push_back(summary_number(*run, schema::summary::kMaxErrorSettled));
-        k.chattering += summary_number(*run, schema::summary::kChatter) == 1.0;
-        median.push_back(summary_number(*run, schema::summary::kSolveTimeMedian));
-        p99.push_back(summary_number(*run, schema::summary::kSolveTimeP99));
-        k.misses +=
-            static_cast<int>(std::max(0.0, summary_number(*run, schema::summary::kDeadlineMisses)));
-        k.deadline_s = resolved_number(*run, schema::resolved::kDeadline);
-      }
-      k.rms_settled = mean(rms);
-      k.max_error = mean(max_error);
-      k.median_time = mean(median);
-      k.p99_time = mean(p99);
-      candidates.push_back(k);
-    }
-    const auto meets = [&](const Candidate& k) {
-      return k.not_ok_statuses.empty() && k.rms_settled <= target && k.misses == 0;
-    };
-    std::sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
-      if (meets(a) != meets(b)) return meets(a);
-      // Within the budget every configuration is fast enough: the more
-      // accurate one is better (errors equal to two digits are a tie: the
-      // exact solvers find the same optimum), the faster one breaks ties.
-      const auto two_digits = [](double v) {
-        return std::isfinite(v) ? std::stod(fmt(v, 2)) : std::numeric_limits<double>::infinity();
-      };
-      const double ea = two_digits(a.rms_settled), eb = two_digits(b.rms_settled);
-      if (ea != eb) return ea < eb;
-      return a.p99_time < b.p99_time;
-    });
-    c.doc.subsection(scenario);
-    accuracy_figure(c, scenario, same_as, figure++);
-    if (candidates.empty() || !meets(candidates.front())) {
-      c.doc.paragraph("No configuration meets both targets in this scenario.");
-    } else {
-      const Candidate& best = candidates.front();
-      c.doc.paragraph(
-          "Recommended: " + best.label + " (RMS error after settling " + fmt(best.rms_settled) +
-          ", 99th-percentile solve " + fmt_time(best.p99_time) + " against a deadline of " +
-          fmt_time(best.deadline_s) + ")." +
-          (candidates.size() > 1 && meets(candidates[1])
-               ? tied_at_95(c.results.robustness, scenario, best.label, candidates[1].label)
-               : ""));
-    }
-    Rows rows;
-    int rank = 0;
-    for (const Candidate& k : candidates) {
-      rows.push_back({meets(k) ? std::to_string(++rank) : "-", k.label, fmt(k.rms_settled),
-                      fmt(k.max_error), fmt_time(k.median_time), fmt_time(k.p99_time),
-                      std::to_string(k.misses), k.runs_text(), std::to_string(k.chattering),
-                      meets(k) ? "yes" : "no"});
-    }
-    const std::string unit = " (" + unit_of(c.results, scenario) + ")";
-    c.doc.table({"rank", "controller", "RMS error settled" + unit, "max error settled" + unit,
-                 "median solve", "p99 solve", "deadline misses", "runs", "runs that chatter",
-                 "meets targets"},
-                rows);
-    if (!same_as.empty()) {
+  for (const ScenarioVerdict& v : c.verdicts) {
+    c.doc.subsection(v.scenario, v.anchor);
+    accuracy_figure(c, v.scenario, v.same_as, figure++);
+    verdict_tables(c, v);
+    if (!v.same_as.empty()) {
       std::string listed;
-      for (const auto& [repeat, first] : same_as) {
-        if (!listed.empty()) listed += "; ";
-        listed += repeat;
-        listed += " (as " + first + ")";
+      for (const auto& [repeat, first] : v.same_as) {
+        listed += (listed.empty() ? "" : "; ") + repeat + " (as " + first + ")";
       }
       c.doc.paragraph(
           "Listed once, under the configuration they repeat (the same scenario, controller and "

@@ -125,7 +125,7 @@ void robustness(Context& c) {
     std::string script =
         "set termoption noenhanced\nset grid ytics\nset style fill solid 0.25 border -1\n"
         "set style boxplot outliers pointtype 7\nset style data boxplot\nset boxwidth 0.5\n"
-        "set xtics rotate by -20 nomirror\n";
+        "set xtics nomirror\n";
     const bool torque = !runs_of.empty() && !runs_of.begin()->second.empty() &&
                         runs_of.begin()->second.front()->objective == "torque";
     script +=
@@ -135,8 +135,9 @@ void robustness(Context& c) {
     int x = 0;
     for (const Json* row : rows) {
       const std::string configuration = json_text(at(*row, "configuration"));
+      const std::string box = std::to_string(table.size() + 1);  // the box's tic
       table.push_back(
-          {configuration, json_text(at(*row, "runs")), json_text(at(*row, "draws")),
+          {box, configuration, json_text(at(*row, "runs")), json_text(at(*row, "draws")),
            json_text(at(*row, "seeds")), with_interval(*row, "rms_settled_mean"),
            with_interval(*row, "rms_settled_median"), with_interval(*row, "rms_settled_p95"),
            fmt(number(at(*row, "rms_settled_worst"))), percent_with_interval(*row, "failure_rate"),
@@ -162,8 +163,7 @@ void robustness(Context& c) {
       ++x;
       const std::string name = "box" + std::to_string(index) + "_" + std::to_string(x);
       script += data_block_text({name, {values}});
-      xtics +=
-          (xtics.empty() ? "" : ", ") + std::string("'") + configuration + "' " + std::to_string(x);
+      xtics += (xtics.empty() ? "" : ", ") + std::string("'") + box + "' " + std::to_string(x);
       plots += (plots.empty() ? "" : ", ") + std::string("$") + name + " using (" +
                std::to_string(x) + "):1 notitle";
     }
@@ -173,12 +173,12 @@ void robustness(Context& c) {
       add_figure(c, "robustness_" + std::to_string(index), script, 1000, 480,
                  experiment + " / " + scenario +
                      ": RMS tracking error after settling across plant draws and seeds, one box "
-                     "per configuration (median, quartiles, whiskers at 1.5 IQR, outliers as "
-                     "points).");
+                     "per configuration, numbered as in the table below (median, quartiles, "
+                     "whiskers at 1.5 IQR, outliers as points).");
     }
     ++index;
     const std::string unit = " (" + unit_of(c.results, scenario) + ")";
-    c.doc.table({"configuration", "runs", "draws", "seeds", "mean" + unit + " [95 % CI]",
+    c.doc.table({"#", "configuration", "runs", "draws", "seeds", "mean" + unit + " [95 % CI]",
                  "median" + unit + " [95 % CI]", "p95" + unit + " [95 % CI]", "worst" + unit,
                  "not ok [95 % CI]", "deadline misses [95 % CI]"},
                 table);
@@ -196,9 +196,11 @@ void robustness(Context& c) {
                        at(row, "distinguishable") == true ? "yes" : "no"});
     }
     if (!pairs.empty()) {
+      c.doc.begin_details("Paired comparisons (" + std::to_string(pairs.size()) + " pairs)");
       c.doc.table({"a", "b", "pairs (same draw and seed)", "a better",
                    "mean of a - b" + unit + " [95 % CI]", "told apart at 95 %"},
                   pairs);
+      c.doc.end_details();
     }
     c.doc.table({"configuration", "worst draw", "seed", "RMS settled" + unit, "status", "run",
                  "plant / model parameters"},
@@ -507,7 +509,10 @@ const char* kStyle =
     R"(body { font-family: Helvetica, Arial, sans-serif; margin: 2em auto; max-width: 1160px; color: #222; }
 h1 { border-bottom: 2px solid #444; }
 h2 { border-bottom: 1px solid #aaa; margin-top: 2em; }
-table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; }
+table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; display: block; max-width: 100%; overflow-x: auto; }
+td { overflow-wrap: anywhere; }
+p, li { overflow-wrap: anywhere; }
+details { margin: 0.5em 0 1.5em; }
 th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; }
 th { background: #eee; }
 figure { margin: 1em 0; }
@@ -547,6 +552,8 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
             fs::absolute(options.html).parent_path() / (stem + "_files"),
             stem + "_files",
             {}};
+  c.verdicts = verdicts_of(folder, options);
+  first_screen(c);
   header(c);
   recommendation(c);
   robustness(c);
@@ -563,7 +570,8 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
       escape(title) + "</title>\n<style>\n" + kStyle + "\n</style>\n</head>\n<body>\n<h1>" +
       escape(title) + "</h1>\n<nav>";
   for (const auto& [id, name] : std::vector<std::pair<std::string, std::string>>{
-           {"recommendation", "Accuracy and recommendation"},
+           {"verdict", "Verdict"},
+           {"recommendation", "Accuracy and verdicts"},
            {"closed-loop", "Closed loop"},
            {"timing", "Timing"},
            {"open-loop", "Open loop"},

@@ -5,11 +5,13 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "reports/report.hpp"
 #include "reports/results_folder.hpp"
+#include "results/verdict.hpp"
 
 namespace hst::report::detail {
 
@@ -28,10 +30,25 @@ class Document {
     html_ += "<h2 id=\"" + id + "\">" + escape(title) + "</h2>\n";
     md_ += "\n## " + title + "\n\n";
   }
-  void subsection(const std::string& title) {
-    html_ += "<h3>" + escape(title) + "</h3>\n";
+  void subsection(const std::string& title, const std::string& id = "") {
+    html_ += (id.empty() ? "<h3>" : "<h3 id=\"" + id + "\">") + escape(title) + "</h3>\n";
     md_ += "\n### " + title + "\n\n";
   }
+  // Lines that each link to a section of the page.
+  void linked_list(const std::vector<std::pair<std::string, std::string>>& text_and_id) {
+    html_ += "<ul>\n";
+    for (const auto& [text, id] : text_and_id) {
+      html_ += "<li><a href=\"#" + id + "\">" + escape(text) + "</a></li>\n";
+      md_ += "- " + text + "\n";
+    }
+    html_ += "</ul>\n";
+    md_ += "\n";
+  }
+  // A part collapsed in the page (open in Markdown).
+  void begin_details(const std::string& summary) {
+    html_ += "<details><summary>" + escape(summary) + "</summary>\n";
+  }
+  void end_details() { html_ += "</details>\n"; }
   void paragraph(const std::string& text) {
     html_ += "<p>" + escape(text) + "</p>\n";
     md_ += text + "\n\n";
@@ -83,12 +100,21 @@ class Document {
   int figures_ = 0;
 };
 
+// One scenario's verdicts (verdict_section.cpp): on the nominal plant, and
+// over the random plant draws (empty without draws).
+struct ScenarioVerdict {
+  std::string scenario, unit, anchor;
+  verdict::Verdict nominal, robust;
+  std::map<std::string, std::string> same_as;  // repeated_configurations
+};
+
 struct Context {
   const ResultsFolder& results;
   const ReportOptions& options;
   std::filesystem::path figure_folder;
   std::string figure_link;  // the folder as the Markdown links it
   Document doc;
+  std::vector<ScenarioVerdict> verdicts{};
 };
 
 void add_figure(Context& c, const std::string& name, const std::string& script, int width,
@@ -115,8 +141,21 @@ std::string series_colour(std::size_t k);
 std::string series_style(std::size_t k);
 std::string plot_list(const std::vector<std::string>& items);
 
+// The configurations of `scenario` whose every run repeats a run of one
+// earlier configuration, each mapped to the one it repeats.
+std::map<std::string, std::string> repeated_configurations(const ResultsFolder& results,
+                                                           const std::string& scenario);
+// A short label per series: the fields of `controller [a=1,b=2]` that are
+// the same in every label are left out, and a parameter set reads as the
+// ratios of the values it changes to its base set's (`C_H x0.5`).
+std::vector<std::string> short_labels(const ResultsFolder& results,
+                                      const std::vector<std::string>& labels);
+
 // The sections written outside report.cpp.
-void recommendation(Context& c);       // recommendation.cpp: accuracy against compute, ranking
+std::vector<ScenarioVerdict> verdicts_of(const ResultsFolder& results, const ReportOptions& options);
+void first_screen(Context& c);         // verdict_section.cpp: the summary that opens the page
+void verdict_tables(Context& c, const ScenarioVerdict& v);  // verdict_section.cpp
+void recommendation(Context& c);       // recommendation.cpp: accuracy against compute, verdicts
 void closed_loop_figures(Context& c);  // closed_loop_section.cpp
 void timing(Context& c);               // closed_loop_section.cpp
 void table_one(Context& c);            // table_one.cpp: Table I and the stiffness study

@@ -10,6 +10,7 @@
 #include "results/record_checks.hpp"
 #include "results/schema.hpp"
 #include "results/solve_result_json.hpp"
+#include "results/verdict.hpp"
 
 namespace hst {
 namespace {
@@ -203,10 +204,11 @@ RobustnessTables robustness_tables(const std::vector<Json>& records) {
         Json row = {{"experiment", where.first},   {"scenario", where.second},
                     {"configuration_a", a->first}, {"configuration_b", b->first},
                     {"pairs", difference.size()},  {"a_better_fraction", a_better / n}};
-        const auto ci = bootstrap(difference, mean_of, rng);
-        row = with_interval(row, "mean_difference", mean(difference), ci);
-        // Told apart at 95 %: the interval of the mean difference excludes 0.
-        row["distinguishable"] = ci.first > 0.0 || ci.second < 0.0;
+        // The verdict's rule (verdict.hpp): a paired t interval, told apart
+        // at 95 % when it excludes 0.
+        const verdict::Interval ci = verdict::mean_interval(difference);
+        row = with_interval(row, "mean_difference", ci.mean, {ci.low, ci.high});
+        row["distinguishable"] = ci.excludes_zero();
         out.pairs.push_back(row);
       }
     }

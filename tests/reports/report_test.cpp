@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -127,8 +128,9 @@ TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
     EXPECT_FALSE(has(html, fetch)) << "the page fetches a resource: " << fetch;  // self-contained
   }
   const std::string markdown = slurp(written.markdown);
-  EXPECT_THAT(markdown, HasSubstr("## Accuracy against compute, and the recommendation"));
-  EXPECT_THAT(markdown, HasSubstr("| rank | controller |"));
+  EXPECT_THAT(markdown, HasSubstr("## Verdict"));
+  EXPECT_THAT(markdown, HasSubstr("## Accuracy against compute, and the verdicts"));
+  EXPECT_THAT(markdown, HasSubstr("| # | configuration | RMS error settled"));
   EXPECT_TRUE(fs::exists(out.path("r_files/solve_time_cdf.gp")));  // the scripts are kept
 }
 
@@ -175,8 +177,8 @@ report::ReportOutcome report_with_experiment(const TempDir& dir, const TempDir& 
 }
 
 // A campaign with plant draws: the robustness section has its box plot and
-// tables, and the recommendation ranks the configuration over its draws
-// (one row, not one per draw).
+// tables, and the verdict over the random plants is apart from the nominal
+// one, computed on the 3 draws x 2 seeds (one row, not one per draw).
 TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
   const TempDir dir, out;
   const auto written = report_with_experiment(
@@ -188,16 +190,19 @@ TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
        {"## Robustness across plant draws and seeds", "### mc / velocity_constant",
         "robustness_0.svg", "| newton | 6 | 3 | 2 |", "| a | b | pairs (same draw and seed) |",
         "| configuration | worst draw | seed |", "Spearman rho of the error",
-        "(seeds and plant draws: a configuration that a robustness experiment also ran"}) {
+        "Over the random plants: computed on 6 shared runs (3 random plants, 2 sensor seeds)",
+        "On the nominal plant: computed on 2 shared runs (the nominal plant, 2 sensor seeds)",
+        "velocity_constant, random plants: newton ("}) {
     EXPECT_TRUE(has(markdown, expected)) << expected;
   }
   // The recommendation's rows name configurations, never a single draw.
   const std::string recommendation =
-      markdown.substr(markdown.find("## Accuracy against compute, and the recommendation"),
+      markdown.substr(markdown.find("## Accuracy against compute, and the verdicts"),
                       markdown.find("## Robustness") -
-                          markdown.find("## Accuracy against compute, and the recommendation"));
+                          markdown.find("## Accuracy against compute, and the verdicts"));
   EXPECT_FALSE(has(recommendation, "draw=")) << recommendation;
-  EXPECT_EQ(written.figures, 9);  // the small campaign's eight and mc's box plot
+  // The small campaign's eight, its two suboptimality figures and mc's box plot.
+  EXPECT_EQ(written.figures, 11);
 }
 
 // A sweep value equal to the default (heun) with the parameter set restated
@@ -249,86 +254,121 @@ TEST_F(Report, ARunThatLostTheReferenceDoesNotMeetTheTargetsAndSaysWhen) {
   const TempDir out;
   const std::string markdown =
       slurp(report::write_report(folder, {.html = out.path("r.html")}).markdown);
-  for (const char* expected : {"| - | newton |",  // not ranked in torque_short
-                               "| 2: 1 lost_reference | 0 | no |",
+  for (const char* expected : {"| 1 | 0 | no |",  // newton: one run not ok, no chatter
+                               "runs not ok (nominal): newton 1/2",  // on the first screen
                                "| lost_reference | lost the reference at t = 0.45 s: test |"}) {
     EXPECT_TRUE(has(markdown, expected)) << expected;
   }
 }
 
-// Known numbers written into the runs of velocity_constant: the ranking, the
-// tie broken by the p99 time, the configuration that misses the target, and
-// the Pareto front of the accuracy-against-compute figure follow from them.
-TEST_F(Report, RanksKnownNumbersAndDrawsTheParetoFront) {
+// Every solve time of a run's CSV set to `seconds`, so that the verdict's
+// timing comparison is known.
+void set_solve_times(const fs::path& csv, double seconds) {
+  std::istringstream in(slurp(csv));
+  std::string header, line, out;
+  std::getline(in, header);
+  out = header + "\n";
+  std::vector<std::string> names;
+  std::stringstream cells(header);
+  for (std::string cell; std::getline(cells, cell, ',');) names.push_back(cell);
+  const auto column = std::find(names.begin(), names.end(), "solve_time_s") - names.begin();
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) fields.push_back(cell);
+    fields.resize(names.size());
+    fields[static_cast<std::size_t>(column)] = std::to_string(seconds);
+    for (std::size_t k = 0; k < fields.size(); ++k) out += (k ? "," : "") + fields[k];
+    out += "\n";
+  }
+  std::ofstream(csv) << out;
+}
+
+// Known numbers written into the runs (docs/results.md, "The verdict"):
+// on velocity_constant newton and paper differ by 0.01 rad/s with paired
+// differences +0.03 and -0.01 (t(1) = 12.7: a tie), so the cheaper paper is
+// recommended and the horizon variants, one seed each, are not ranked; on
+// torque_short paper stays 20 % above the optimum and tracks 0.04 N m better
+// on both seeds: the formulation sentence.
+TEST_F(Report, RanksKnownNumbersOnSharedRunsAndDrawsTheParetoFront) {
   const fs::path folder = copy_of_results("known");
   struct Known {
-    double rms, median_s, p99_s;
+    double rms, median_s, p99_s, suboptimality;
   };
-  // (controller, variant, seed) -> numbers; `paper` misses the 0.5 rad/s target.
-  const std::map<std::tuple<std::string, std::string, int>, Known> known{
-      {{"newton", "", 1}, {0.05, 1e-5, 2e-5}},
-      {{"newton", "", 2}, {0.07, 1e-5, 2e-5}},  // mean 0.06
-      {{"newton", "horizon=3", 1}, {0.06, 4e-6, 8e-6}},
-      {{"newton", "horizon=10", 1}, {0.04, 1e-4, 2e-4}},
-      {{"paper", "", 1}, {0.9, 5e-6, 1e-5}},
-      {{"paper", "", 2}, {0.7, 5e-6, 1e-5}}};
+  // (scenario, controller, variant, seed) -> numbers
+  const std::map<std::tuple<std::string, std::string, std::string, int>, Known> known{
+      {{"velocity_constant", "newton", "", 1}, {0.05, 1e-5, 2e-5, 0.0}},
+      {{"velocity_constant", "newton", "", 2}, {0.07, 1e-5, 2e-5, 0.0}},  // mean 0.06
+      {{"velocity_constant", "newton", "horizon=3", 1}, {0.06, 4e-6, 8e-6, 0.0}},
+      {{"velocity_constant", "newton", "horizon=10", 1}, {0.04, 1e-4, 2e-4, 0.0}},
+      {{"velocity_constant", "paper", "", 1}, {0.08, 5e-6, 1e-5, 0.1}},
+      {{"velocity_constant", "paper", "", 2}, {0.06, 5e-6, 1e-5, 0.1}},  // mean 0.07
+      {{"torque_short", "newton", "", 1}, {0.13, 1e-5, 2e-5, 0.0}},
+      {{"torque_short", "newton", "", 2}, {0.14, 1e-5, 2e-5, 0.0}},
+      {{"torque_short", "paper", "", 1}, {0.09, 5e-6, 1e-5, 0.2}},
+      {{"torque_short", "paper", "", 2}, {0.10, 5e-6, 1e-5, 0.2}}};
   int edited = 0;
   for (const auto& entry : fs::directory_iterator(folder / "runs")) {
     if (entry.path().extension() != ".json") continue;
     nlohmann::ordered_json run = read_json_file(entry.path());
     const auto& d = run["definition"];
-    if (d["scenario"]["name"] != "velocity_constant") continue;
-    const auto it = known.find({d["controller"]["name"].get<std::string>(),
-                                d["variant"].get<std::string>(), d["seed"].get<int>()});
+    const auto it =
+        known.find({d["scenario"]["name"].get<std::string>(), d["controller"]["name"].get<std::string>(),
+                    d["variant"].get<std::string>(), d["seed"].get<int>()});
     ASSERT_NE(it, known.end()) << d.dump();
     run["status"] = "ok";
     auto& summary = run["summary"];
     summary["rms_error_settled"] = it->second.rms;
     summary["solve_time_median_s"] = it->second.median_s;
     summary["solve_time_p99_s"] = it->second.p99_s;
+    summary["suboptimality_median"] = it->second.suboptimality;
     summary["deadline_misses"] = 0;
     summary["chatter"] = d["variant"] == "horizon=3" ? 1 : 0;  // drawn in the chatter figure
     std::ofstream(entry.path()) << run.dump();
+    set_solve_times(fs::path(entry.path()).replace_extension(".csv"), it->second.median_s);
     ++edited;
   }
-  ASSERT_EQ(edited, 6);
+  ASSERT_EQ(edited, 10);
   const TempDir out;
   const auto written = report::write_report(folder, {.html = out.path("r.html")});
   const std::string markdown = slurp(written.markdown);
   const auto section = [&](const std::string& from, const std::string& to) {
     const std::size_t begin = markdown.find(from);
-    return markdown.substr(begin, markdown.find(to, begin) - begin);
+    EXPECT_NE(begin, std::string::npos) << from;
+    return begin == std::string::npos ? "" : markdown.substr(begin, markdown.find(to, begin) - begin);
   };
-  const std::string recommendation =
-      section("## Accuracy against compute, and the recommendation", "## Closed loop");
-  const std::string ranking = recommendation.substr(
-      recommendation.find("### velocity_constant"),
-      recommendation.find("### torque_short") - recommendation.find("### velocity_constant"));
-  EXPECT_TRUE(has(ranking, "Recommended: newton [horizon=10] (RMS error after settling 0.04"))
-      << ranking;
-  const std::size_t first = ranking.find("| 1 | newton [horizon=10] | 0.04 |"),
-                    second = ranking.find("| 2 | newton [horizon=3] | 0.06 |"),
-                    third = ranking.find("| 3 | newton | 0.06 |"),
-                    missed = ranking.find("| - | paper | 0.8 |");
-  ASSERT_NE(first, std::string::npos) << ranking;
-  ASSERT_NE(second, std::string::npos) << ranking;
-  ASSERT_NE(third, std::string::npos) << ranking;
-  ASSERT_NE(missed, std::string::npos) << ranking;
-  EXPECT_LT(first, second);
-  EXPECT_LT(second, third) << "equal to two digits, the faster p99 ranks higher";
-  EXPECT_LT(third, missed);
+  const std::string velocity = section("### velocity_constant", "### torque_short");
+  EXPECT_TRUE(has(velocity, "computed on 2 shared runs (the nominal plant, 2 sensor seeds)"))
+      << velocity;
+  EXPECT_TRUE(has(velocity, "Recommended: paper (RMS error after settling 0.07 [")) << velocity;
+  EXPECT_TRUE(has(velocity, "The most accurate is newton. It cannot be told apart at 95 % from "
+                            "newton (the top group); it is the cheapest of them."))
+      << velocity;
+  // t(1) = 12.706, s = sqrt(0.0008), s / sqrt(2) = 0.02: 0.01 -+ 0.254.
+  EXPECT_TRUE(has(velocity, "| 2 | paper | 0.07 [") && has(velocity, "| 0.01 [-0.244, 0.264] |"))
+      << velocity;
+  EXPECT_TRUE(has(velocity, "newton [horizon=3] (1); newton [horizon=10] (1).")) << velocity;
+  EXPECT_FALSE(has(velocity, "is not the best controller")) << "paper tracks worse here";
+
+  const std::string torque = section("### torque_short", "## Robustness");
+  EXPECT_TRUE(has(torque, "paper's solves stay above the optimum of each step's OCP (median 0.2 "
+                          "relative), yet it tracks better than newton, which reaches it: paired "
+                          "difference -0.04"))
+      << torque;
+  EXPECT_TRUE(has(torque, "property of the formulation, not of the solvers")) << torque;
+  EXPECT_TRUE(has(section("## Verdict", "## Campaign"),
+                  "better than the verified optimum (nominal): paper"));
 
   // The front: horizon=3 (fastest) and horizon=10 (most accurate); newton is
-  // as accurate as horizon=3 but slower, paper slower and less accurate.
-  const std::string& scenario = ranking;  // the figure's table opens the scenario
+  // slower than horizon=3 and no more accurate, paper slower and less accurate.
   for (const char* row :
        {"| newton [horizon=3] | warm_start | 500 | 0.06 | 4 us | 8 us | 1 | yes |",
         "| newton [horizon=10] | warm_start | 500 | 0.04 | 100 us | 200 us | 1 | yes |",
-        "| newton | warm_start | 500 | 0.06 | 10 us | 20 us | 2 |  |",
-        "| paper | zeros | 10 | 0.8 | 5 us | 10 us | 2 |  |"}) {
-    EXPECT_TRUE(has(scenario, row)) << row << "\n" << scenario;
+        "| newton | warm_start | 500 | 0.06 | 10 us | 20 us | 2 |  |"}) {
+    EXPECT_TRUE(has(velocity, row)) << row << "\n" << velocity;
   }
   EXPECT_TRUE(fs::exists(out.path("r_files/accuracy_compute_0.svg")));
+  EXPECT_TRUE(fs::exists(out.path("r_files/suboptimality_verdict-0.svg")));
   const std::string script = slurp(out.path("r_files/accuracy_compute_0.gp"));
   EXPECT_TRUE(has(script, "Pareto front"));
   EXPECT_TRUE(has(script, "with xerrorbars")) << "the p99 bar";
