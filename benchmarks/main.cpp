@@ -350,7 +350,7 @@ int main(int argc, char** argv) {
       "SVG files go to NAME_files/. Reads only the folder; run files of the wrong shape and\n"
       "damaged CSV files are left out with a note. Exit codes: 0 written, 2 the folder cannot be\n"
       "read (no manifest, a manifest of the wrong shape or of another schema version), a file\n"
-      "cannot be written, or gnuplot failed.");
+      "cannot be written, gnuplot failed or Chromium could not print the PDF.");
   report->add_option("RESULTS", results_folder, "results folder of 'hstbench run'")
       ->required()
       ->check(kNonEmpty);
@@ -362,6 +362,10 @@ int main(int argc, char** argv) {
                    "rad/s")
       ->check(kPositiveFinite)
       ->capture_default_str();
+  bool report_pdf = false;
+  report->add_flag("--pdf", report_pdf,
+                   "also print the page to NAME.pdf beside NAME.html (headless Chromium), its "
+                   "collapsed tables open");
   report
       ->add_option("--torque-target", report_options.torque_target,
                    "accuracy target of the recommendation: RMS torque error after settling, N m")
@@ -399,10 +403,14 @@ int main(int argc, char** argv) {
     }
     if (report->parsed()) {
       report_options.html = report_output;
+      if (report_pdf) {
+        report_options.pdf = std::filesystem::path(report_output).replace_extension(".pdf");
+      }
       try {
         const auto written = hst::report::write_report(results_folder, report_options);
         std::cerr << "hstbench: wrote " << written.html.string() << " (" << written.figures
-                  << " figures) and " << written.markdown.string() << "\n";
+                  << " figures), " << written.markdown.string()
+                  << (written.pdf.empty() ? "" : " and " + written.pdf.string()) << "\n";
         return 0;
       } catch (const std::runtime_error& e) {
         std::cerr << "hstbench: error: " << e.what() << "\n";

@@ -105,7 +105,8 @@ void robustness(Context& c) {
       "RMS tracking error after settling (rad/s for velocity, N m for torque) with seeded "
       "bootstrap 95 % intervals, the rate of runs that did not end ok (a lost reference "
       "included) and of runs with a deadline miss; the paired comparison of two configurations "
-      "on the same draws and seeds; the worst run of each; and the rank correlation (Spearman) "
+      "on the same draws and seeds (a Student t interval, the verdict's rule); the worst run of "
+      "each; and the rank correlation (Spearman) "
       "of the error with each drawn parameter's plant/model ratio (docs/results.md).");
   std::map<std::pair<std::string, std::string>, std::vector<const Json*>> groups;
   for (const Json& row : summary) {
@@ -513,6 +514,7 @@ table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; disp
 td { overflow-wrap: anywhere; }
 p, li { overflow-wrap: anywhere; }
 details { margin: 0.5em 0 1.5em; }
+@media print { table { display: table; font-size: 0.7em; } body { max-width: none; } }
 th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; }
 th { background: #eee; }
 figure { margin: 1em 0; }
@@ -524,13 +526,16 @@ nav a { margin-right: 1em; })";
 
 }  // namespace
 
-// Throws std::runtime_error when the file cannot be written whole.
+namespace detail {
+
 void write_text_file(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   out << text;
   out.close();
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
+
+}  // namespace detail
 
 ReportOutcome write_report(const fs::path& results, const ReportOptions& options) {
   if (options.html.empty()) throw std::runtime_error("no HTML file named");
@@ -584,6 +589,10 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
   write_text_file(outcome.html, html);
   write_text_file(outcome.markdown, "# " + title + "\n" + c.doc.markdown());
   outcome.figures = c.doc.figures();
+  if (!options.pdf.empty()) {
+    print_pdf(outcome.html, c.figure_folder / "print.html", options.pdf);
+    outcome.pdf = options.pdf;
+  }
   return outcome;
 }
 

@@ -15,15 +15,16 @@ struct ReportOptions {
   // settling, per objective (rad/s and N m).
   double velocity_target = 0.5;
   double torque_target = 0.5;
+  std::filesystem::path pdf;  // when set, the page is also printed there (headless Chromium)
 };
 
 struct ReportOutcome {
-  std::filesystem::path html, markdown;
+  std::filesystem::path html, markdown, pdf;  // pdf empty unless asked for
   int figures = 0;
 };
 
 // Throws std::runtime_error for a folder it cannot read (no manifest, a
-// newer schema) or when gnuplot fails.
+// newer schema), when gnuplot fails or when Chromium cannot print the PDF.
 ReportOutcome write_report(const std::filesystem::path& results, const ReportOptions& options);
 
 }  // namespace hst::report

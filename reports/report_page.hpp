@@ -34,12 +34,20 @@ class Document {
     html_ += (id.empty() ? "<h3>" : "<h3 id=\"" + id + "\">") + escape(title) + "</h3>\n";
     md_ += "\n### " + title + "\n\n";
   }
-  // Lines that each link to a section of the page.
-  void linked_list(const std::vector<std::pair<std::string, std::string>>& text_and_id) {
+  // Lines that each link to a section of the page; a nested line sits
+  // under the line before it.
+  struct LinkedLine {
+    std::string text, id;
+    bool nested = false;
+  };
+  void linked_list(const std::vector<LinkedLine>& lines) {
     html_ += "<ul>\n";
-    for (const auto& [text, id] : text_and_id) {
-      html_ += "<li><a href=\"#" + id + "\">" + escape(text) + "</a></li>\n";
-      md_ += "- " + text + "\n";
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const LinkedLine& line = lines[i];
+      if (line.nested && (i == 0 || !lines[i - 1].nested)) html_ += "<ul>\n";
+      html_ += "<li><a href=\"#" + line.id + "\">" + escape(line.text) + "</a></li>\n";
+      if (line.nested && (i + 1 == lines.size() || !lines[i + 1].nested)) html_ += "</ul>\n";
+      md_ += (line.nested ? "  - " : "- ") + line.text + "\n";
     }
     html_ += "</ul>\n";
     md_ += "\n";
@@ -150,6 +158,14 @@ std::map<std::string, std::string> repeated_configurations(const ResultsFolder& 
 // ratios of the values it changes to its base set's (`C_H x0.5`).
 std::vector<std::string> short_labels(const ResultsFolder& results,
                                       const std::vector<std::string>& labels);
+
+// Throws std::runtime_error when the file cannot be written whole.
+void write_text_file(const std::filesystem::path& file, const std::string& text);
+// `html` printed to `pdf` by headless Chromium, from `print_copy` (the page
+// with its collapsed parts open). Throws std::runtime_error with
+// Chromium's output when it fails.
+void print_pdf(const std::filesystem::path& html, const std::filesystem::path& print_copy,
+               const std::filesystem::path& pdf);
 
 // The sections written outside report.cpp.
 std::vector<ScenarioVerdict> verdicts_of(const ResultsFolder& results, const ReportOptions& options);

@@ -247,11 +247,11 @@ void first_screen(Context& c) {
       "Per scenario: the recommendation (the cheapest configuration that cannot be told apart at "
       "95 % from the most accurate, on the runs all share), then what changes a decision. Each "
       "line links to its section; docs/results.md gives the rule.");
-  std::vector<std::pair<std::string, std::string>> lines;
+  std::vector<Document::LinkedLine> lines;
   for (const ScenarioVerdict& s : c.verdicts) {
-    if (!s.nominal.ranked.empty()) lines.emplace_back(verdict_line(s, s.nominal, false), s.anchor);
-    if (!s.robust.ranked.empty()) lines.emplace_back(verdict_line(s, s.robust, true), s.anchor);
-    for (const std::string& finding : findings(s)) lines.emplace_back("  " + finding, s.anchor);
+    if (!s.nominal.ranked.empty()) lines.push_back({verdict_line(s, s.nominal, false), s.anchor});
+    if (!s.robust.ranked.empty()) lines.push_back({verdict_line(s, s.robust, true), s.anchor});
+    for (const std::string& finding : findings(s)) lines.push_back({finding, s.anchor, true});
   }
   c.doc.linked_list(lines);
 }

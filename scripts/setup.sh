@@ -10,7 +10,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev libnlopt-cxx-dev libsundials-dev libceres-dev
-  gnuplot-nox chromium
+  gnuplot-nox chromium poppler-utils
   clang libclang-rt-14-dev
   slurm-wlm munge
 )

@@ -15,6 +15,7 @@
 
 #include "campaign/campaign_runner.hpp"
 #include "config/campaign_file.hpp"
+#include "reports/report_page.hpp"
 #include "results/results_store.hpp"
 #include "results/schema.hpp"
 #include "tests/campaign/small_campaign.hpp"
@@ -22,6 +23,13 @@
 
 namespace hst {
 namespace {
+
+// Report options that write the page to `html`, every other option at its default.
+report::ReportOptions html_at(const std::filesystem::path& html) {
+  report::ReportOptions options;
+  options.html = html;
+  return options;
+}
 
 namespace fs = std::filesystem;
 using testing::HasSubstr;
@@ -94,7 +102,7 @@ TempDir* Report::dir_ = nullptr;
 
 TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
   const TempDir out;
-  const auto written = report::write_report(results(), {.html = out.path("r.html")});
+  const auto written = report::write_report(results(), html_at(out.path("r.html")));
   const std::string html = slurp(written.html);
   for (const char* id : {"header", "recommendation", "robustness", "closed-loop", "timing",
                          "open-loop", "table-i", "failures", "configuration"}) {
@@ -160,10 +168,32 @@ TEST_F(Report, OpensInHeadlessChromiumWithoutConsoleErrors) {
                                     "console.error('boom');</script></body></html>");
   EXPECT_THAT(chromium_console(bad, out.path("bad.png")), HasSubstr("boom"));
 
-  const auto written = report::write_report(results(), {.html = out.path("r.html")});
+  const auto written = report::write_report(results(), html_at(out.path("r.html")));
   EXPECT_EQ(chromium_console(written.html, out.path("r.png")), "");
   ASSERT_TRUE(fs::exists(out.path("r.png")));
   EXPECT_GT(fs::file_size(out.path("r.png")), 10000u);  // a page was drawn
+}
+
+// The page as a reviewer prints it: more than one page, the section titles
+// in its text, and the collapsed paired comparisons opened.
+TEST_F(Report, PrintsToAPdfWithEverySection) {
+  const TempDir out;
+  report::ReportOptions options = html_at(out.path("r.html"));
+  options.pdf = out.path("r.pdf");
+  const auto written = report::write_report(results(), options);
+  ASSERT_EQ(written.pdf, options.pdf);
+  ASSERT_EQ(std::system(("pdfinfo " + out.path("r.pdf") + " >" + out.path("info.txt")).c_str()), 0);
+  const std::string info = slurp(out.path("info.txt"));
+  const auto pages = std::stoi(info.substr(info.find("Pages:") + 6));
+  EXPECT_GE(pages, 5) << info;
+  ASSERT_EQ(std::system(("pdftotext -layout " + out.path("r.pdf") + " " + out.path("r.txt")).c_str()), 0);
+  const std::string text = slurp(out.path("r.txt"));
+  for (const char* title : {"Verdict", "Accuracy against compute, and the verdicts", "Campaign",
+                            "Robustness across plant draws and seeds", "Closed loop", "Timing",
+                            "Open loop", "Failures", "Configuration",
+                            "told apart"}) {  // inside the collapsed paired comparisons
+    EXPECT_TRUE(has(text, title)) << title;
+  }
 }
 
 // The small campaign with one more experiment, run into `dir` and reported
@@ -173,7 +203,7 @@ report::ReportOutcome report_with_experiment(const TempDir& dir, const TempDir& 
   run_campaign(
       load_campaign(dir.write("c.yaml", small_campaign_with(dir.path("results"), experiment))),
       RunOptions{});
-  return report::write_report(dir.path("results"), {.html = out.path("r.html")});
+  return report::write_report(dir.path("results"), html_at(out.path("r.html")));
 }
 
 // A campaign with plant draws: the robustness section has its box plot and
@@ -203,6 +233,52 @@ TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
   EXPECT_FALSE(has(recommendation, "draw=")) << recommendation;
   // The small campaign's eight, its two suboptimality figures and mc's box plot.
   EXPECT_EQ(written.figures, 11);
+}
+
+// The page's document width in headless Chromium at `window_px`.
+int page_width(const fs::path& page, int window_px) {
+  const fs::path probe = page.string() + ".width.html";
+  std::ofstream(probe) << slurp(page)
+                       << "<script>document.title = "
+                          "String(document.documentElement.scrollWidth);</script>\n";
+  const std::string dom = probe.string() + ".dom";
+  const std::string command =
+      "timeout 120 chromium --headless --no-sandbox --disable-gpu --window-size=" +
+      std::to_string(window_px) + ",900 --dump-dom file://" + fs::absolute(probe).string() + " >" +
+      dom + " 2>/dev/null";
+  EXPECT_EQ(std::system(command.c_str()), 0);
+  const std::string text = slurp(dom);
+  const auto begin = text.find("<title>") + 7;
+  return std::stoi(text.substr(begin, text.find("</title>", begin) - begin));
+}
+
+// Twenty parameter sets: no element wider than a 1400 px window, no raw JSON
+// in the figures, the key of the accuracy figure numbered in its table.
+TEST(ReportLayout, TwentyParameterSetsFitTheWindow) {
+  std::string sets;
+  for (int k = 0; k < 20; ++k) {
+    sets += "        - {set: rostock_like, C_H: " + std::to_string(1.0 + 0.05 * k) +
+            "e-12, J_V: " + std::to_string(0.15 + 0.01 * k) + "}\n";
+  }
+  const TempDir dir, out;
+  const auto written = report_with_experiment(
+      dir, out,
+      "  - name: sets\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
+      "    seeds: [1]\n    sweep:\n      parameter_set:\n" + sets);
+  EXPECT_LE(page_width(written.html, 1400), 1400);
+  const std::string script = slurp(out.path("r_files/accuracy_compute_0.gp"));
+  EXPECT_TRUE(has(script, "unset key")) << "24 series: numbered, not keyed";
+  EXPECT_FALSE(has(script, "{\"set\"")) << "no raw parameter set in the figure";
+}
+
+TEST_F(Report, ShortLabelsNameOnlyWhatVaries) {
+  const report::ResultsFolder folder = report::read_results_folder(results());
+  const std::vector<std::string> labels = report::detail::short_labels(
+      folder, {R"(newton [discretisation=rk4,parameter_set={"set":"rostock_like","C_H":7.5e-13,"J_V":0.1}])",
+               R"(newton [discretisation=rk4,parameter_set={"set":"rostock_like","C_H":3e-12,"J_V":0.4}])",
+               "paper [discretisation=rk4]"});
+  EXPECT_EQ(labels, (std::vector<std::string>{"newton [C_H x0.5, J_V x0.5]",
+                                              "newton [C_H x2, J_V x2]", "paper"}));
 }
 
 // A sweep value equal to the default (heun) with the parameter set restated
@@ -253,7 +329,7 @@ TEST_F(Report, ARunThatLostTheReferenceDoesNotMeetTheTargetsAndSaysWhen) {
   ASSERT_TRUE(edited);
   const TempDir out;
   const std::string markdown =
-      slurp(report::write_report(folder, {.html = out.path("r.html")}).markdown);
+      slurp(report::write_report(folder, html_at(out.path("r.html"))).markdown);
   for (const char* expected : {"| 1 | 0 | no |",  // newton: one run not ok, no chatter
                                "runs not ok (nominal): newton 1/2",  // on the first screen
                                "| lost_reference | lost the reference at t = 0.45 s: test |"}) {
@@ -330,7 +406,7 @@ TEST_F(Report, RanksKnownNumbersOnSharedRunsAndDrawsTheParetoFront) {
   }
   ASSERT_EQ(edited, 10);
   const TempDir out;
-  const auto written = report::write_report(folder, {.html = out.path("r.html")});
+  const auto written = report::write_report(folder, html_at(out.path("r.html")));
   const std::string markdown = slurp(written.markdown);
   const auto section = [&](const std::string& from, const std::string& to) {
     const std::size_t begin = markdown.find(from);
@@ -389,7 +465,7 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   manifest["status"] = "interrupted";
   std::ofstream(folder / "manifest.json") << manifest.dump();
   const TempDir out;
-  const std::string html = slurp(report::write_report(folder, {.html = out.path("r.html")}).html);
+  const std::string html = slurp(report::write_report(folder, html_at(out.path("r.html"))).html);
   EXPECT_TRUE(has(html, "has no trajectory file")) << "has no trajectory file";
   EXPECT_TRUE(has(html, "open_loop_summary.csv is missing")) << "open_loop_summary.csv is missing";
   EXPECT_TRUE(has(html, "did not finish")) << "did not finish";
@@ -407,7 +483,7 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   const fs::path open_loop = *fs::directory_iterator(folder / "open_loop");
   std::ofstream(open_loop.parent_path() / "ol-000000000000.json") << "[\"not a record\"]";
   const std::string damaged =
-      slurp(report::write_report(folder, {.html = out.path("damaged.html")}).html);
+      slurp(report::write_report(folder, html_at(out.path("damaged.html"))).html);
   EXPECT_TRUE(has(damaged, "has 3 fields, the header " + std::to_string(schema::trajectory::kColumns.size()))) << "the damaged row is named";
   EXPECT_TRUE(has(damaged, "A partial merge: shards [2] are missing")) << "partial";
   EXPECT_TRUE(has(damaged, "more than one build of hstbench")) << "mixed builds";
@@ -416,13 +492,13 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   manifest["schema_version"] = schema::kVersion + 1;
   std::ofstream(folder / "manifest.json") << manifest.dump();
   try {
-    report::write_report(folder, {.html = out.path("r2.html")});
+    report::write_report(folder, html_at(out.path("r2.html")));
     ADD_FAILURE() << "a newer schema was rendered";
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(),
                 HasSubstr("schema version " + std::to_string(schema::kVersion + 1) + ", newer"));
   }
-  EXPECT_THROW(report::write_report(out.path("nowhere"), {.html = out.path("r3.html")}),
+  EXPECT_THROW(report::write_report(out.path("nowhere"), html_at(out.path("r3.html"))),
                std::runtime_error);
 }
 
