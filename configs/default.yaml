@@ -7,7 +7,9 @@
 # The format is documented in configs/README.md.
 campaign: default
 output: output/default
-seeds: [1]
+# Five sensor-noise seeds for every nominal experiment, so that the
+# verdicts' intervals mean something (docs/results.md, "The verdict").
+seeds: [1, 2, 3, 4, 5]
 
 controllers:
   # The paper's NMPC: 10 coordinate-wise Newton-Raphson sweeps from u = 0.
@@ -61,7 +63,17 @@ scenarios:
 experiments:
   - name: paper_scenarios
     scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
-    controllers: all
+    controllers: [coordinate_newton_paper, coordinate_newton_warm, coordinate_newton_previous,
+                  projected_newton, projected_newton_exact, ceres, nlopt_slsqp, nlopt_lbfgs]
+  # Ipopt reaches the same verified optimum as projected_newton at every step
+  # (the same tracking to the last digit) at 6 to 12 ms a solve, and MUMPS
+  # runs one Ipopt at a time: five seeds of it would take the campaign past
+  # three minutes. One seed shows its closed-loop timing; the verdicts list
+  # it as not ranked (1 of the 5 shared runs). Ipopt is in the open loop.
+  - name: ipopt_closed_loop
+    scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
+    controllers: [ipopt]
+    seeds: [1]
   # The paper does not state i_max: its method (and the warm and previous
   # starts) at four budgets, projected Newton at three, for the accuracy
   # against compute figure. Budget 10 is paper_scenarios' own run.
@@ -88,6 +100,7 @@ experiments:
   - name: table_I_noise_free
     scenarios: [velocity_constant_noise_free]
     controllers: [coordinate_newton_paper, coordinate_newton_warm, projected_newton]
+    seeds: [1]
     sweep:
       discretisation: [euler, heun, rk4]
 
@@ -114,6 +127,7 @@ experiments:
     scenarios: [velocity_constant, torque_constant]
     controllers: [coordinate_newton_warm, projected_newton]
     draws: 20
+    seeds: [1]
 
 open_loop:
   repeats: 5

@@ -367,11 +367,13 @@ void closed_loop_figures(Context& c) {
       fmt(schema::summary::kChatterIncrement) + " alternate in sign for " +
       std::to_string(schema::summary::kChatterSteps) +
       " steps or more (the longest such run, in steps, follows the flag).");
+  c.doc.begin_details("Every run (" + std::to_string(rows.size()) + " rows)");
   c.doc.table(
       {"scenario", "controller", "seed", "status", "unit", "RMS error", "RMS settled",
        "max error settled", "IAE", "S < 0 fraction", "TV u_M / u_P (-)", "sign changes u_M / u_P",
        "chatter, longest alternation (steps)", "est. omega RMS (rad/s)", "est. tau_U RMS (N m)"},
       rows);
+  c.doc.end_details();
   chatter_figure(c);
   criterion_locations(c);
 }

@@ -203,9 +203,11 @@ void robustness(Context& c) {
                   pairs);
       c.doc.end_details();
     }
+    c.doc.begin_details("The worst run of each configuration");
     c.doc.table({"configuration", "worst draw", "seed", "RMS settled" + unit, "status", "run",
                  "plant / model parameters"},
                 worst);
+    c.doc.end_details();
 
     std::map<std::string, std::vector<std::pair<double, std::string>>> ranking;
     for (const Json& row : at(c.results.robustness, "sensitivity")) {
@@ -406,14 +408,18 @@ void failures(Context& c) {
     c.doc.paragraph("Every run finished with status ok.");
   } else {
     c.doc.subsection("Runs that did not finish ok");
+    c.doc.begin_details(std::to_string(runs.size()) + " runs");
     c.doc.table({"id", "scenario", "controller", "seed", "status", "message"}, runs);
+    c.doc.end_details();
   }
   if (!steps.empty()) {
     c.doc.subsection("Closed-loop steps whose solve was not a success");
     c.doc.paragraph(
         "The controller applied the solver's returned point where it was finite, "
         "otherwise it held the previous input.");
+    c.doc.begin_details(std::to_string(steps.size()) + " runs");
     c.doc.table({"scenario", "controller", "seed", "steps", "statuses", "first failure"}, steps);
+    c.doc.end_details();
   }
   std::map<std::pair<std::string, std::string>, int> instance_failures;
   for (const Json& ol : c.results.open_loop_runs) {
@@ -489,9 +495,11 @@ void configuration(Context& c) {
   }
   if (!controllers.empty()) {
     c.doc.subsection("Controllers as they ran");
+    c.doc.begin_details(std::to_string(controllers.size()) + " configurations");
     c.doc.table({"configuration", "N", "Ts", "prediction model", "estimator model", "cost weights",
                  "solver and options", "deadline", "model parameters"},
                 controllers);
+    c.doc.end_details();
     c.doc.subsection("Scenarios");
     c.doc.table({"scenario", "duration", "reference", "pump speed", "load torque", "sensor noise",
                  "plant parameters"},
@@ -511,8 +519,8 @@ const char* kStyle =
 h1 { border-bottom: 2px solid #444; }
 h2 { border-bottom: 1px solid #aaa; margin-top: 2em; }
 table { border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; display: block; max-width: 100%; overflow-x: auto; }
-td { overflow-wrap: anywhere; }
-p, li { overflow-wrap: anywhere; }
+td { overflow-wrap: break-word; }
+p, li { overflow-wrap: break-word; }
 details { margin: 0.5em 0 1.5em; }
 @media print { table { display: table; font-size: 0.7em; } body { max-width: none; } }
 th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; }

@@ -189,25 +189,30 @@ void one_verdict(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v
   if (!drawn) suboptimality_figure(c, s, v);
 }
 
-// The first screen's findings: who loses the reference, chatters, or beats the optimum.
-std::vector<std::string> findings(const ScenarioVerdict& s) {
+// At most four names, then how many more: the first screen stays one screen.
+std::string first_names(const std::vector<std::string>& list) {
+  constexpr std::size_t kShown = 4;
+  if (list.size() <= kShown) return names(list);
+  return names({list.begin(), list.begin() + kShown}) + " and " +
+         std::to_string(list.size() - kShown) + " more";
+}
+
+// The first screen's findings of one verdict: who loses the reference,
+// chatters, or beats the optimum.
+std::vector<std::string> findings(const verdict::Verdict& v) {
   std::vector<std::string> out;
-  for (const auto* v : {&s.nominal, &s.robust}) {
-    const std::string where = v == &s.nominal ? "nominal" : "random plants";
-    const std::string n = std::to_string(v->shared.size());
-    std::vector<std::string> lost, chatter;
-    for (const verdict::Ranked& r : v->ranked) {
-      if (r.not_ok > 0) lost.push_back(r.name + " " + std::to_string(r.not_ok) + "/" + n);
-      if (r.chattering > 0) chatter.push_back(r.name + " " + std::to_string(r.chattering) + "/" + n);
-    }
-    if (!lost.empty()) out.push_back("runs not ok (" + where + "): " + names(lost));
-    if (!chatter.empty()) out.push_back("chatter (" + where + "): " + names(chatter));
-    std::vector<std::string> beat;
-    for (const verdict::BeatsOptimum& b : verdict::beats_optimum(*v)) beat.push_back(b.above);
-    if (!beat.empty()) {
-      out.push_back("better than the verified optimum (" + where + "): " + names(beat) +
-                    ", a property of the formulation");
-    }
+  const std::string n = std::to_string(v.shared.size());
+  std::vector<std::string> lost, chatter, beat;
+  for (const verdict::Ranked& r : v.ranked) {
+    if (r.not_ok > 0) lost.push_back(r.name + " " + std::to_string(r.not_ok) + "/" + n);
+    if (r.chattering > 0) chatter.push_back(r.name + " " + std::to_string(r.chattering) + "/" + n);
+  }
+  for (const verdict::BeatsOptimum& b : verdict::beats_optimum(v)) beat.push_back(b.above);
+  if (!lost.empty()) out.push_back("runs not ok: " + first_names(lost));
+  if (!chatter.empty()) out.push_back("chatter: " + first_names(chatter));
+  if (!beat.empty()) {
+    out.push_back("better than the verified optimum, a property of the formulation: " +
+                  first_names(beat));
   }
   return out;
 }
@@ -220,7 +225,8 @@ std::string verdict_line(const ScenarioVerdict& s, const verdict::Verdict& v, bo
   text += pick.name + " (" + with_interval(pick.error) + " " + s.unit + ", " +
           fmt_time(pick.median_time.mean) + " median)";
   if (top.size() > 1) text += "; top group of " + std::to_string(top.size());
-  return text + "; " + std::to_string(v.shared.size()) + " shared runs";
+  return text + "; " + std::to_string(v.shared.size()) + " shared run" +
+         (v.shared.size() == 1 ? "" : "s");
 }
 
 }  // namespace
@@ -249,9 +255,11 @@ void first_screen(Context& c) {
       "line links to its section; docs/results.md gives the rule.");
   std::vector<Document::LinkedLine> lines;
   for (const ScenarioVerdict& s : c.verdicts) {
-    if (!s.nominal.ranked.empty()) lines.push_back({verdict_line(s, s.nominal, false), s.anchor});
-    if (!s.robust.ranked.empty()) lines.push_back({verdict_line(s, s.robust, true), s.anchor});
-    for (const std::string& finding : findings(s)) lines.push_back({finding, s.anchor, true});
+    for (const auto* v : {&s.nominal, &s.robust}) {
+      if (v->ranked.empty()) continue;
+      lines.push_back({verdict_line(s, *v, v == &s.robust), s.anchor});
+      for (const std::string& finding : findings(*v)) lines.push_back({finding, s.anchor, true});
+    }
   }
   c.doc.linked_list(lines);
 }

@@ -331,7 +331,7 @@ TEST_F(Report, ARunThatLostTheReferenceDoesNotMeetTheTargetsAndSaysWhen) {
   const std::string markdown =
       slurp(report::write_report(folder, html_at(out.path("r.html"))).markdown);
   for (const char* expected : {"| 1 | 0 | no |",  // newton: one run not ok, no chatter
-                               "runs not ok (nominal): newton 1/2",  // on the first screen
+                               "  - runs not ok: newton 1/2",  // on the first screen
                                "| lost_reference | lost the reference at t = 0.45 s: test |"}) {
     EXPECT_TRUE(has(markdown, expected)) << expected;
   }
@@ -433,7 +433,7 @@ TEST_F(Report, RanksKnownNumbersOnSharedRunsAndDrawsTheParetoFront) {
       << torque;
   EXPECT_TRUE(has(torque, "property of the formulation, not of the solvers")) << torque;
   EXPECT_TRUE(has(section("## Verdict", "## Campaign"),
-                  "better than the verified optimum (nominal): paper"));
+                  "better than the verified optimum, a property of the formulation: paper"));
 
   // The front: horizon=3 (fastest) and horizon=10 (most accurate); newton is
   // slower than horizon=3 and no more accurate, paper slower and less accurate.
