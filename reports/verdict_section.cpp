@@ -80,10 +80,19 @@ std::string runs_phrase(const verdict::Verdict& v, bool drawn) {
          std::to_string(seeds.size()) + " sensor seed" + (seeds.size() == 1 ? "" : "s") + ")";
 }
 
-std::string formulation_sentence(const verdict::BeatsOptimum& b, const std::string& unit,
-                                 const verdict::Ranked& above) {
+// The first configuration that beats the optimum in full, the others in a
+// list, the conclusion once.
+std::string formulation_text(const std::vector<verdict::BeatsOptimum>& beats,
+                             const verdict::Verdict& v, const std::string& unit) {
+  const auto suboptimality = [&](const std::string& name) {
+    for (const verdict::Ranked& r : v.ranked) {
+      if (r.name == name) return r.suboptimality;
+    }
+    return std::nan("");
+  };
+  const verdict::BeatsOptimum& b = beats.front();
   std::string text = b.above + "'s solves stay above the optimum of each step's OCP (median " +
-                     fmt(above.suboptimality) + " relative), yet it ";
+                     fmt(suboptimality(b.above)) + " relative), yet it ";
   if (b.tracks_better) {
     text += "tracks better than " + b.optimum + ", which reaches it: paired difference " +
             with_interval(b.difference) + " " + unit + " over " + std::to_string(b.difference.n) +
@@ -94,8 +103,18 @@ std::string formulation_sentence(const verdict::BeatsOptimum& b, const std::stri
             std::to_string(b.above_not_ok) + " not ok against " + std::to_string(b.optimum_not_ok) +
             " for " + b.optimum + ")";
   }
+  text += ".";
+  if (beats.size() > 1) {
+    std::string others;
+    for (std::size_t i = 1; i < beats.size(); ++i) {
+      others += (others.empty() ? "" : "; ") + beats[i].above + " (median " +
+                fmt(suboptimality(beats[i].above)) + ", " + with_interval(beats[i].difference) +
+                (beats[i].keeps_more ? ", fewer runs not ok" : "") + ")";
+    }
+    text += " So do, by the same test: " + others + ".";
+  }
   return text +
-         ". On this cost function and horizon the optimum is not the best controller: this is a "
+         " On this cost function and horizon the optimum is not the best controller: this is a "
          "property of the formulation, not of the solvers.";
 }
 
@@ -157,11 +176,8 @@ void one_verdict(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v
     }
     c.doc.paragraph(text);
   }
-  for (const verdict::BeatsOptimum& b : verdict::beats_optimum(v)) {
-    const auto above = std::find_if(v.ranked.begin(), v.ranked.end(),
-                                    [&](const verdict::Ranked& r) { return r.name == b.above; });
-    c.doc.paragraph(formulation_sentence(b, s.unit, *above));
-  }
+  const std::vector<verdict::BeatsOptimum> beats = verdict::beats_optimum(v);
+  if (!beats.empty()) c.doc.paragraph(formulation_text(beats, v, s.unit));
   Rows rows;
   int rank = 0;
   for (const verdict::Ranked& r : v.ranked) {

@@ -2,9 +2,9 @@
 # The main job: installs what is missing, builds the release preset, runs the
 # default campaign (configs/default.yaml: the paper's four scenarios, the
 # iteration budgets, Table I, the stiffness and robustness studies and an
-# open-loop problem set) into output/default and renders
-# the report, output/default/report.html. Rerun after an interruption, it
-# resumes the campaign where it stopped.
+# open-loop problem set) into output/default and renders the report,
+# output/default/report.html (and report.md, report.pdf). Rerun after an
+# interruption, it resumes the campaign where it stopped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -16,7 +16,7 @@ hstbench=./build/release/benchmarks/hstbench
 status=0
 "$hstbench" run configs/default.yaml -j "$(nproc)" --resume || status=$?
 if [ "$status" -gt 1 ]; then exit "$status"; fi
-"$hstbench" report output/default -o output/default/report.html
+"$hstbench" report output/default -o output/default/report.html --pdf
 if [ "$status" -eq 1 ]; then
   echo "main: some runs did not end ok; the report's Failures section lists them"
 fi
