@@ -178,6 +178,36 @@ TEST(ClosedLoop, SummaryCountsDeadlineMissesAndEstimationErrors) {
       << "a start exactly when there is an alternation";
 }
 
+// The summary's suboptimality by hand: of the steps after settling (t >= 2 s)
+// with a value, 0.0, 0.1, ..., 0.9 (the one before settling, 5.0, and the
+// NaN left out): median the 5th smallest (index floor(0.5 * 9) = 4), 0.4;
+// p95 index floor(0.95 * 9) = 8, 0.8; max 0.9. A run through the loop has
+// them too: one sweep of the paper's method stops above the optimum.
+TEST(ClosedLoop, SummarySuboptimalityIsOverTheSettledSteps) {
+  Scenario scenario = scenario_for(Objective::kVelocity);
+  scenario.duration_s = 0.5;
+  const Controller controller =
+      controller_for(Objective::kVelocity, "coordinate_newton", "{sweeps: 1}");
+  const auto solver = controller.make_solver();
+  const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
+  int measured = 0;
+  for (const StepRecord& r : result.steps) measured += r.suboptimality > 1e-6;
+  EXPECT_EQ(measured, static_cast<int>(result.steps.size()));
+
+  ClosedLoopResult by_hand = result;
+  by_hand.steps.resize(12, result.steps.back());
+  for (std::size_t k = 0; k < by_hand.steps.size(); ++k) {
+    by_hand.steps[k].t = k == 0 ? 1.9 : 2.0 + 0.05 * static_cast<double>(k - 1);
+    by_hand.steps[k].suboptimality = 0.1 * static_cast<double>(k - 1);
+  }
+  by_hand.steps[0].suboptimality = 5.0;            // before settling
+  by_hand.steps[11].suboptimality = std::nan("");  // no verified optimum
+  const ClosedLoopSummary s = summarise(by_hand, scenario, controller);
+  EXPECT_NEAR(s.suboptimality_median, 0.4, 1e-12);
+  EXPECT_NEAR(s.suboptimality_p95, 0.8, 1e-12);
+  EXPECT_NEAR(s.suboptimality_max, 0.9, 1e-12);
+}
+
 TEST(ClosedLoop, TrajectoryCsvHasOneRowPerStepAndEveryColumn) {
   Scenario scenario = scenario_for(Objective::kVelocity);
   scenario.duration_s = 0.5;
