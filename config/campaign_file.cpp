@@ -243,7 +243,24 @@ class CampaignLoader {
     enum class Target { kController, kScenario } target;
     std::string field;  // a dotted path in the controller's or the scenario's YAML
     YAML::Node value;
+    std::string label = "";  // how the variant names the value; "" for the value itself
   };
+
+  // A sweep value as written, or the value of `{label: NAME, value: VALUE}`
+  // with its label: the variant then reads `field=NAME`.
+  static std::pair<YAML::Node, std::string> labelled_value(const YAML::Node& value,
+                                                           const std::string& path) {
+    if (!value.IsMap() || !value["label"]) return {value, ""};
+    YamlMap map(value, path);
+    const std::string label = map.require_string("label");
+    if (!map.has("value")) map.fail("value", "a labelled sweep value is {label: NAME, value: VALUE}");
+    const YAML::Node inner = map.child("value");
+    map.finish();
+    if (label.empty() || label.find_first_of(",=[]{}") != std::string::npos) {
+      throw ConfigError(path + ".label", "expected a non-empty name without , = [ ] { }");
+    }
+    return {inner, label};
+  }
   struct Variant {
     std::string label;
     std::vector<Assignment> assignments;
@@ -263,17 +280,25 @@ class CampaignLoader {
         map.fail("sweep", "field '" + shortened(name) + "' needs a non-empty list of values");
       }
       std::vector<std::vector<Assignment>> values;
-      for (const YAML::Node& value : field.second) {
+      for (std::size_t i = 0; i < field.second.size(); ++i) {
         using Target = Assignment::Target;
+        const auto [value, label] = labelled_value(
+            field.second[i], map.child_path("sweep") + "." + name + "[" + std::to_string(i) + "]");
         if (name == kBothParameterSets) {
-          values.push_back({{Target::kScenario, "plant.parameters", value},
-                            {Target::kController, "model_parameters", value}});
+          values.push_back({{Target::kScenario, "plant.parameters", value, label},
+                            {Target::kController, "model_parameters", value, label}});
         } else if (name == kIterations) {
-          values.push_back({{Target::kController, kIterations, value}});
+          values.push_back({{Target::kController, kIterations, value, label}});
         } else if (name.rfind(kScenarioPrefix, 0) == 0 && name.size() > kScenarioPrefix.size()) {
-          values.push_back({{Target::kScenario, name.substr(kScenarioPrefix.size()), value}});
+          values.push_back(
+              {{Target::kScenario, name.substr(kScenarioPrefix.size()), value, label}});
         } else {
-          values.push_back({{Target::kController, name, value}});
+          values.push_back({{Target::kController, name, value, label}});
+        }
+        for (std::size_t j = 0; j + 1 < values.size() && !label.empty(); ++j) {
+          if (values[j].front().label == label) {
+            map.fail("sweep", "field '" + shortened(name) + "' has the label '" + label + "' twice");
+          }
         }
       }
       fields.emplace_back(name, std::move(values));
@@ -287,8 +312,8 @@ class CampaignLoader {
     std::vector<std::vector<Assignment>> values;
     for (int i = 1; i <= draws; ++i) {
       values.push_back(
-          {{Assignment::Target::kScenario, "plant.uncertainty.kind", YAML::Node("random")},
-           {Assignment::Target::kScenario, "plant.uncertainty.seed", YAML::Node(i)}});
+          {{Assignment::Target::kScenario, "plant.uncertainty.kind", YAML::Node("random"), ""},
+           {Assignment::Target::kScenario, "plant.uncertainty.seed", YAML::Node(i), ""}});
     }
     return values;
   }
@@ -344,8 +369,10 @@ class CampaignLoader {
           Variant extended = variant;
           extended.assignments.insert(extended.assignments.end(), values[v].begin(),
                                       values[v].end());
-          const std::string value_text =
-              field == "draw" ? std::to_string(v + 1) : variant_text(values[v].front().value);
+          const Assignment& first = values[v].front();
+          const std::string value_text = field == "draw"          ? std::to_string(v + 1)
+                                         : !first.label.empty() ? first.label
+                                                                : variant_text(first.value);
           const std::string part = field + "=" + value_text;
           extended.label = variant.label.empty() ? part : variant.label + "," + part;
           next.push_back(std::move(extended));

@@ -162,6 +162,42 @@ TEST(Campaign, DrawsOfANamedPerturbationAndBadSweepValuesAreRefused) {
   EXPECT_THAT(budget, HasSubstr("variant iterations=0"));
 }
 
+// A sweep value may carry a label: the variant names it instead of the value,
+// and the value is what the run uses.
+TEST(Campaign, ALabelledSweepValueNamesItsVariant) {
+  const TempDir dir;
+  const Campaign c = load_campaign(dir.write(
+      "c.yaml", small_campaign_with(
+                    "out",
+                    "  - name: rigs\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
+                    "    seeds: [1]\n    sweep:\n      parameter_set:\n"
+                    "        - {label: stiff, value: {set: rostock_like, C_H: 0.75e-12}}\n"
+                    "        - rostock_like\n")));
+  std::vector<std::string> variants;
+  for (const ClosedLoopRun& run : c.closed_loop) {
+    if (run.experiment != "rigs") continue;
+    variants.push_back(run.variant);
+    if (run.variant == "parameter_set=stiff") {
+      EXPECT_DOUBLE_EQ(run.scenario.plant_parameters.C_H, 0.75e-12);
+      EXPECT_DOUBLE_EQ(run.controller.ocp.parameters.C_H, 0.75e-12);
+    }
+  }
+  EXPECT_EQ(variants, (std::vector<std::string>{"parameter_set=stiff", "parameter_set=rostock_like"}));
+
+  const auto rigs = [](const std::string& values) {
+    return small_campaign_with("out", "  - name: rigs\n    sweep:\n      parameter_set:\n" + values);
+  };
+  EXPECT_THAT(error_of(rigs("        - {label: a, value: rostock_like}\n"
+                            "        - {label: a, value: rostock_like}\n")),
+              HasSubstr("has the label 'a' twice"));
+  EXPECT_THAT(error_of(rigs("        - {label: 'a,b', value: rostock_like}\n")),
+              HasSubstr("sweep.parameter_set[0].label"));
+  EXPECT_THAT(error_of(rigs("        - {label: a}\n")),
+              HasSubstr("a labelled sweep value is {label: NAME, value: VALUE}"));
+  EXPECT_THAT(error_of(rigs("        - {label: a, value: rostock_like, extra: 1}\n")),
+              HasSubstr("extra"));
+}
+
 TEST(Campaign, IdsAreStableAndFollowTheDefinition) {
   const TempDir dir;
   const Campaign a = load_campaign(dir.write("a.yaml", small_campaign("out")));
