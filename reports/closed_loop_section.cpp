@@ -234,6 +234,9 @@ void closed_loop_figures(Context& c) {
     std::vector<std::string> key;
     std::vector<double> settled_error(runs.size(), 0.0);
     const double settling_s = resolved_settling(*runs.front());
+    std::vector<std::string> full_labels;
+    for (const ClosedLoopRecord* run : runs) full_labels.push_back(run->label());
+    const std::vector<std::string> labels = short_labels(c.results, full_labels);
     for (std::size_t k = 0; k < runs.size(); ++k) {
       const Table& t = runs[k]->trajectory;
       namespace col = schema::trajectory;
@@ -255,7 +258,7 @@ void closed_loop_figures(Context& c) {
                                   t.numbers(col::kPumpSpeed), t.numbers(col::kLoadTorque), bar}});
       const std::string label = " notitle";  // the key has a panel of its own
       const std::string style = " with lines lw 1.2" + series_style(k);
-      key.push_back("NaN" + style + title(runs[k]->label()));
+      key.push_back("NaN" + style + title(labels[k]));
       output.push_back("$" + name + " using 1:3" + style + label);
       error.push_back("$" + name + " using 1:4" + style + label);
       alpha_M.push_back("$" + name + " using 1:5" + style + label);
