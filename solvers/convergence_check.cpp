@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -35,12 +36,15 @@ bool search_arc(const Ocp& ocp, const Eigen::VectorXd& u, const Eigen::VectorXd&
 // to 1e-10 of the box, with the gradient pushing outward), on the reduced
 // Hessian with its eigenvalues made positive (each at least 1e-12 of the
 // largest), so that the step is a descent direction wherever H is not
-// positive definite. Nothing without free variables or finite derivatives.
-std::optional<Eigen::VectorXd> newton_direction(const Ocp& ocp, const Eigen::VectorXd& u) {
+// positive definite. Nothing without free variables; `non_finite` set when
+// the derivatives at u are not finite (nothing can then be verified).
+std::optional<Eigen::VectorXd> newton_direction(const Ocp& ocp, const Eigen::VectorXd& u,
+                                                bool& non_finite) {
   Eigen::VectorXd g;
   Eigen::MatrixXd H;
   ocp.cost_gradient_hessian(u, g, H);
-  if (!H.allFinite() || !g.allFinite()) return std::nullopt;
+  non_finite = !H.allFinite() || !g.allFinite();
+  if (non_finite) return std::nullopt;
   std::vector<Eigen::Index> free;
   for (Eigen::Index i = 0; i < u.size(); ++i) {
     const double margin = 1e-10 * (ocp.upper_bounds()[i] - ocp.lower_bounds()[i]);
@@ -88,12 +92,23 @@ VerificationResult verify_stationarity(const Ocp& ocp, const Eigen::VectorXd& u,
                                        const Eigen::VectorXd& gradient, double cost) {
   VerificationResult result;
   result.best_point = u;
-  if (!std::isfinite(cost)) return result;
+  // Fail closed: a claim at a point where J or its derivatives are not
+  // finite is never verified.
+  const auto refuted = [&]() {
+    result.relative_decrease = std::numeric_limits<double>::infinity();
+    return result;
+  };
+  if (!std::isfinite(cost) || !u.allFinite() || !gradient.allFinite() ||
+      gradient.size() != u.size()) {
+    return refuted();
+  }
   const double largest_gradient = gradient.cwiseAbs().maxCoeff();
   if (largest_gradient > 0.0 && search_arc(ocp, u, -gradient / largest_gradient, cost, result)) {
     return result;
   }
-  if (const auto d = newton_direction(ocp, u)) search_arc(ocp, u, *d, cost, result);
+  bool non_finite = false;
+  if (const auto d = newton_direction(ocp, u, non_finite)) search_arc(ocp, u, *d, cost, result);
+  if (non_finite) return refuted();
   return result;
 }
 

@@ -1,0 +1,57 @@
+// The verification of a `converged` claim fails closed: a point where J or
+// its derivatives are not finite is never verified, and a claim that the
+// arcs refute is refuted; a true minimum stands.
+#include "solvers/convergence_check.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <random>
+
+#include "experiments/best_known.hpp"
+#include "tests/core/random_instances.hpp"
+
+namespace hst {
+namespace {
+
+Ocp instance() {
+  std::mt19937 rng(11);
+  return Ocp(testing_support::operating_point_definition(rng, Objective::kVelocity,
+                                                         Discretisation::kHeun, 5));
+}
+
+TEST(ConvergenceCheck, ANonFiniteCostGradientOrPointIsNeverVerified) {
+  const Ocp ocp = instance();
+  BestKnownSearch search;
+  const BestKnown best = search.find(ocp);
+  ASSERT_TRUE(best.result.has_value());
+  const Eigen::VectorXd& u = best.result->u;
+  Eigen::VectorXd g;
+  const double J = ocp.cost_gradient(u, g);
+  EXPECT_TRUE(verify_stationarity(ocp, u, g, J).verified()) << "the optimum stands";
+
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Eigen::VectorXd bad_gradient = g;
+  bad_gradient[3] = nan;
+  EXPECT_FALSE(verify_stationarity(ocp, u, bad_gradient, J).verified()) << "a NaN gradient";
+  bad_gradient[3] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(verify_stationarity(ocp, u, bad_gradient, J).verified()) << "an infinite one";
+  EXPECT_FALSE(verify_stationarity(ocp, u, g, nan).verified()) << "a NaN cost";
+  Eigen::VectorXd bad_point = u;
+  bad_point[0] = nan;
+  EXPECT_FALSE(verify_stationarity(ocp, bad_point, g, J).verified()) << "a NaN point";
+  EXPECT_FALSE(verify_stationarity(ocp, u, g.head(3), J).verified()) << "a gradient of 3";
+}
+
+TEST(ConvergenceCheck, AClaimAwayFromTheOptimumIsRefuted) {
+  const Ocp ocp = instance();
+  const Eigen::VectorXd u = ocp.project(Eigen::VectorXd::Constant(ocp.num_variables(), 0.5));
+  Eigen::VectorXd g;
+  const double J = ocp.cost_gradient(u, g);
+  const VerificationResult check = verify_stationarity(ocp, u, g, J);
+  EXPECT_FALSE(check.verified());
+  EXPECT_LT(ocp.cost(check.best_point), J);
+}
+
+}  // namespace
+}  // namespace hst
