@@ -49,13 +49,17 @@ Ocp::Ocp(OcpDefinition definition)
   upper_.tail(N).setConstant(1.0);
 }
 
+void Ocp::require_inputs(ConstVectorRef u) const { require_size(u.size(), 2 * horizon(), "u"); }
+
 std::vector<State<double>> Ocp::predict(ConstVectorRef u) const {
+  require_inputs(u);
   std::vector<State<double>> x(horizon());
   along_prediction(u.data(), [&](const Point<double>& at, int k) { x[k - 1] = at.x; });
   return x;
 }
 
 HST_FLATTEN double Ocp::cost(ConstVectorRef u) const {
+  require_inputs(u);
   double J = 0.0;
   along_prediction(u.data(), [&](const Point<double>& x, int k) { J += stage_cost(x, k); });
   return J;
@@ -64,6 +68,7 @@ HST_FLATTEN double Ocp::cost(ConstVectorRef u) const {
 template <bool kSecondOrder>
 HST_FLATTEN double Ocp::differentiate_steps(ConstVectorRef u, OcpWorkspace& workspace,
                                             HessianKind stage_hessian) const {
+  require_inputs(u);
   const int N = horizon();
   if (workspace.horizon() != N) {
     throw std::invalid_argument("workspace is for horizon " + std::to_string(workspace.horizon()) +
@@ -254,6 +259,7 @@ double Ocp::allocating_dense_derivatives(const Eigen::VectorXd& u, Eigen::Vector
 }
 
 double Ocp::stability_criterion(ConstVectorRef u, double reference_now) const {
+  require_inputs(u);
   const Point<double> x0 = point(definition_.x0);
   const double V_0 = hst::stage_cost(definition_.cost, coefficients_, definition_.exogenous, x0.x,
                                      x0.d, reference_now);
@@ -262,9 +268,14 @@ double Ocp::stability_criterion(ConstVectorRef u, double reference_now) const {
   return S;
 }
 
-Eigen::VectorXd Ocp::project(ConstVectorRef u) const { return u.cwiseMax(lower_).cwiseMin(upper_); }
+Eigen::VectorXd Ocp::project(ConstVectorRef u) const {
+  require_inputs(u);
+  return u.cwiseMax(lower_).cwiseMin(upper_);
+}
 
 double Ocp::projected_gradient_norm(ConstVectorRef u, ConstVectorRef gradient) const {
+  require_inputs(u);
+  require_size(gradient.size(), 2 * horizon(), "gradient");
   double sum = 0.0;  // written out: solvers call this in their loops, without allocating
   for (Eigen::Index i = 0; i < u.size(); ++i) {
     const double step = std::clamp(u[i] - gradient[i], lower_[i], upper_[i]) - u[i];
@@ -274,6 +285,7 @@ double Ocp::projected_gradient_norm(ConstVectorRef u, ConstVectorRef gradient) c
 }
 
 double Ocp::max_bound_violation(ConstVectorRef u) const {
+  require_inputs(u);
   const double below = (lower_ - u).cwiseMax(0.0).maxCoeff();
   const double above = (u - upper_).cwiseMax(0.0).maxCoeff();
   return std::max(below, above);

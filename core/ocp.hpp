@@ -71,7 +71,8 @@ class OcpWorkspace {
 class Ocp {
  public:
   // Throws std::invalid_argument on an inconsistent definition (N < 1,
-  // reference length != N, a non-finite value).
+  // reference length != N, a non-finite value). Every entry point that takes
+  // the inputs U throws std::invalid_argument unless U has 2N entries.
   explicit Ocp(OcpDefinition definition);
 
   const OcpDefinition& definition() const { return definition_; }
@@ -179,6 +180,7 @@ class Ocp {
   Eigen::VectorXd project(ConstVectorRef u) const;
 
  private:
+  void require_inputs(ConstVectorRef u) const;  // throws unless u has 2N entries
   // Forward pass: fills the workspace's steps, returns J.
   template <bool kSecondOrder>
   double differentiate_steps(ConstVectorRef u, OcpWorkspace& workspace,

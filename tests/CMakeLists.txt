@@ -10,6 +10,7 @@ hst_test(test_core
   core/model_test.cpp
   core/ocp_derivatives_test.cpp
   core/shift_test.cpp
+  core/ocp_sizes_test.cpp
   core/ukf_test.cpp
 )
 hst_test(test_solvers
