@@ -17,6 +17,10 @@ constexpr double kRoundingStep = 8.0 * std::numeric_limits<double>::epsilon();
 constexpr double kNegligibleDecrease = 1e-12;
 // A full step this short (largest change in u) leaves H for the next step.
 constexpr double kChordStep = 1e-3;
+// Growths of the regularisation tau (times 4 each) before giving up: from
+// 1e-8 of the largest pivot, 64 reach 3e30 of it, past any finite H's need
+// (its order times 2N); only an overflowing H exhausts them.
+constexpr int kMaxRegularisations = 64;
 
 // One stage of the Hessian's stage form, and its Riccati factors.
 struct Stage {
@@ -126,7 +130,13 @@ class Iteration {
         const bool at_upper = u_[i] >= upper[i] - epsilon && g_[i] < 0.0;
         held_[i] = at_lower || at_upper;
       }
-      const bool regularised = newton_direction(result) > 0.0;
+      const double tau = newton_direction(result);
+      if (std::isnan(tau)) {
+        result.status = SolveStatus::kNumericalError;
+        result.message = "the Hessian could not be made positive definite (overflow)";
+        break;
+      }
+      const bool regularised = tau > 0.0;
       // The decrease the quadratic model predicts for the full step.
       const double predicted = -g_.dot(d_) - 0.5 * d_.dot(Hd_);
       const bool model_says_optimal =
@@ -276,7 +286,8 @@ class Iteration {
   // crawls (250 iterations at the p99 of closed-loop torque steps, 6 of 2400
   // at the 500 limit; now 15 and none). tau is chosen on the first face
   // (regularise) and kept, so that every face has the same model. Returns
-  // tau, with Hd_ = H d.
+  // tau, with Hd_ = H d; NaN when no tau of the safeguard makes H_FF + tau I
+  // positive definite.
   double newton_direction(SolveResult& result) {
     const Eigen::VectorXd& lower = ocp_->lower_bounds();
     const Eigen::VectorXd& upper = ocp_->upper_bounds();
@@ -293,6 +304,7 @@ class Iteration {
       if (free_count > 0) {
         if (tau < 0.0) {
           tau = regularise(free_count);
+          if (std::isnan(tau)) return tau;  // no positive definite H_FF + tau I
           if (tau > 0.0) ++result.safeguarded_steps;
         } else if (factorise(free_count, tau) >= 0) {
           break;  // a released face on which H + tau I is not convex: keep d
@@ -396,7 +408,8 @@ class Iteration {
   // The smallest tau of the safeguard's sequence for which H_FF + tau I has a
   // Cholesky factor (Nocedal and Wright, Alg. 3.3: 0 or beta - the least
   // diagonal entry, then times 4, here also at least the shift a failed
-  // factorisation proves necessary); leaves that factor in factor_.
+  // factorisation proves necessary); leaves that factor in factor_. NaN
+  // after kMaxRegularisations growths.
   double dense_regularise(int free_count) {
     double min_diagonal = std::numeric_limits<double>::infinity(), max_diagonal = 0.0;
     for (int a = 0; a < free_count; ++a) {
@@ -408,7 +421,8 @@ class Iteration {
     // 1e-3 of its largest entry would flatten the weakly curved directions.
     const double beta = std::max(1e-8 * max_diagonal, 1e-12);
     double tau = min_diagonal > 0.0 ? 0.0 : beta - min_diagonal;
-    for (int failed; (failed = dense_factorise(free_count, tau)) >= 0;) {
+    for (int tries = 0, failed; (failed = dense_factorise(free_count, tau)) >= 0; ++tries) {
+      if (tries == kMaxRegularisations || !std::isfinite(tau)) return std::nan("");
       tau = std::max({4.0 * tau, beta, tau + necessary_shift(failed)});
     }
     return tau;
@@ -530,7 +544,8 @@ class Iteration {
   // largest pivot seen, times 4 until every stage's Q_FF is positive definite.
   double riccati_regularise() {
     double tau = 0.0;
-    while (riccati_factorise(tau) >= 0) {
+    for (int tries = 0; riccati_factorise(tau) >= 0; ++tries) {
+      if (tries == kMaxRegularisations || !std::isfinite(tau)) return std::nan("");
       tau = std::max(4.0 * tau, std::max(1e-8 * largest_pivot_, 1e-12));
     }
     return tau;
