@@ -231,6 +231,10 @@ class CampaignLoader {
       return;
     }
     if (!list.IsSequence()) map.fail("experiments", "expected a list of experiments");
+    if (list.size() == 0) {
+      map.fail("experiments", "is empty: list at least one, or leave the key out to run every "
+                              "scenario with every controller");
+    }
     for (std::size_t i = 0; i < list.size(); ++i) {
       add_experiment(list[i], "experiments[" + std::to_string(i) + "]", c);
     }

@@ -256,6 +256,14 @@ TEST(Campaign, EveryKindOfBadInputIsNamed) {
   EXPECT_THAT(error_of("campaign: [unclosed"), HasSubstr("YAML syntax error at line"));
 }
 
+// A campaign that would run nothing is refused, not run.
+TEST(Campaign, AnEmptyListOfExperimentsIsRefused) {
+  std::string text = small_campaign("out");
+  const auto begin = text.find("experiments:\n"), end = text.find("open_loop:");
+  text.replace(begin, end - begin, "experiments: []\n");
+  EXPECT_THAT(error_of(text), HasSubstr("experiments (line 20): is empty"));
+}
+
 // Wherever a name stands, a list, a mapping or an empty name is a ConfigError
 // naming the place, never an uncaught exception (error_of catches only
 // ConfigError, so anything else fails the test).
