@@ -77,6 +77,7 @@ class StdoutToStderr {
 // The file's options with the command line's on top. Not cloned: a clone
 // loses the line numbers that error messages point to.
 YAML::Node with_overrides(YAML::Node options, const std::vector<std::string>& overrides) {
+  // The loader refused any other shape; null (no options) starts empty.
   YAML::Node merged = options.IsMap() ? options : YAML::Node(YAML::NodeType::Map);
   for (const std::string& entry : overrides) {
     const auto equals = entry.find('=');

@@ -119,7 +119,7 @@ class CampaignLoader {
     c.name = map.require_string("campaign");
     c.output_dir = map.get_string("output", "output/" + c.name);
     seeds_ = seeds_list(map, {1});
-    budget_ = map.child("budget");
+    budget_ = map.child_mapping("budget");
     parse_budget(budget_, "budget");  // checked here, applied per controller
 
     YamlMap sets(map.child("parameter_sets"), "parameter_sets");
@@ -171,7 +171,7 @@ class CampaignLoader {
         YamlMap entry(list[i], path);
         const std::string file =
             (fs::path(file_).parent_path() / entry.require_string("file")).lexically_normal();
-        yaml = merged(read_yaml_file(file), entry.child("set"), entry.child_path("set"));
+        yaml = merged(read_yaml_file(file), entry.child_mapping("set"), entry.child_path("set"));
         entry.finish();
         context = file;
       } else {

@@ -12,7 +12,7 @@ Controller parse_controller(const YAML::Node& node, const std::string& path, Obj
   YamlMap map(node, path);
   c.name = map.require_string("name");
   const std::string solver = map.require_string("solver");
-  const YAML::Node options = map.child("options");
+  const YAML::Node options = map.child_mapping("options");
   OcpDefinition& d = c.ocp;
   d.parameters =
       parse_parameters(map.child("model_parameters"), map.child_path("model_parameters"));

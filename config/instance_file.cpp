@@ -146,7 +146,7 @@ OcpInstance parse_instance(const YAML::Node& root) {
 
   YamlMap solver(map.child("solver"), "solver");
   instance.solver_name = solver.get_string("name", instance.solver_name);
-  instance.solver_options = solver.child("options");
+  instance.solver_options = solver.child_mapping("options");
   solver.finish();
 
   instance.budget = parse_budget(map.child("budget"), "budget");

@@ -175,6 +175,15 @@ YAML::Node YamlMap::child(const std::string& key) {
   return value ? *value : YAML::Node();
 }
 
+YAML::Node YamlMap::child_mapping(const std::string& key) {
+  const YAML::Node node = child(key);
+  if (node.IsDefined() && !node.IsNull() && !node.IsMap()) {
+    throw ConfigError(where(node, child_path(key)),
+                      "expected a mapping of key: value, got " + shown(node));
+  }
+  return node;
+}
+
 void YamlMap::expect_keys(const std::vector<std::string>& known) {
   const std::set<std::string> asked = asked_;
   asked_.insert(known.begin(), known.end());

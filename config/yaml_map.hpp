@@ -44,6 +44,9 @@ class YamlMap {
   }
   // The raw child (marked as read): for nested mappings and free-form options.
   YAML::Node child(const std::string& key);
+  // The child, which must be a mapping when given (absent or null: none);
+  // anything else fails here, with its path and line, not where it is used.
+  YAML::Node child_mapping(const std::string& key);
   std::string child_path(const std::string& key) const;
 
   // Checks on values that have been read.

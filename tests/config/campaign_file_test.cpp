@@ -310,6 +310,13 @@ TEST(Campaign, AListAMappingOrNothingWhereANameBelongsIsNamed) {
       {{"random: {count: 3, seed: 5}", "random: [3]"},
        "open_loop.problem_sets[0].random (line 31): expected a mapping of key: value, got a list"},
       {{"repeats: 2", "repeats: 100000000"}, "open_loop.repeats (line 28): must lie in [1, 1000]"},
+      // A scalar where a mapping belongs, at load (it was ignored or failed later).
+      {{"set: {duration_s: 0.5, settling_time_s: 0.2}", "set: 5"},
+       "scenarios[0].set (line 6): expected a mapping of key: value, got '5'"},
+      {{"options: {sweeps: 10}", "options: 10"},
+       "controllers[1].options (line 18): expected a mapping of key: value, got '10'"},
+      {{"seeds: [1, 2]", "seeds: [1, 2]\nbudget: 5"},
+       "budget (line 4): expected a mapping of key: value, got '5'"},
   };
   for (const auto& [edit, expected] : cases) {
     EXPECT_THAT(error_of(edited(edit.first, edit.second)), HasSubstr(expected)) << edit.second;

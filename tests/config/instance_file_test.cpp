@@ -173,7 +173,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"BothPumpSpeeds", std::string(kValidInstance) + "pump_speed_rad_s: 73\n",
                  "give the pump speed once"},
         BadInput{"BadBudget", std::string(kValidInstance) + "budget: {max_iterations: 0}\n",
-                 "budget.max_iterations.*at least 1"}),
+                 "budget.max_iterations.*at least 1"},
+        // A scalar or a list where a mapping belongs, found at load (it was ignored).
+        BadInput{"ScalarSolverOptions",
+                 std::string(kValidInstance) + "solver: {name: coordinate_newton, options: 5}\n",
+                 "solver.options \\(line 10\\): expected a mapping of key: value, got '5'"},
+        BadInput{"ListSolverOptions",
+                 std::string(kValidInstance) + "solver: {name: ipopt, options: [1, 2]}\n",
+                 "solver.options \\(line 10\\): expected a mapping of key: value, got a list"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(InstanceFile, MissingFileIsNamed) {
