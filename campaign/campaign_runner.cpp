@@ -173,7 +173,7 @@ std::optional<RunStatus> run_closed_loop_task(const ClosedLoopRun& run, const fs
     write_file_atomically(folder / schema::file::kRuns / (run.id + ".csv"), csv.str());
   } catch (const ResultsWriteError&) {
     throw;  // not the run's failure: the campaign stops
-  } catch (const std::exception& e) {
+  } catch (const std::runtime_error& e) {  // a logic_error or bad_alloc is a bug: exit 4
     status = set_status(out, RunStatus::kFailed, e.what());
   }
   out[key::kWallTime] = seconds_since(start);
@@ -197,7 +197,7 @@ std::optional<RunStatus> problem_set_task(const ProblemSetSpec& spec, const fs::
     out[key::kProblemSet] = to_json(*set);
   } catch (const ResultsWriteError&) {
     throw;  // not the run's failure: the campaign stops
-  } catch (const std::exception& e) {
+  } catch (const std::runtime_error& e) {  // a logic_error or bad_alloc is a bug: exit 4
     status = set_status(out, RunStatus::kFailed, e.what());
   }
   write_file_atomically(problem_set_file(folder, spec.id), json_file_text(out, 1));
@@ -228,7 +228,7 @@ std::optional<RunStatus> open_loop_task(const OpenLoopRun& run, const fs::path& 
     write_file_atomically(folder / schema::file::kOpenLoop / (run.id + ".csv"), to_csv(instances));
   } catch (const ResultsWriteError&) {
     throw;  // not the run's failure: the campaign stops
-  } catch (const std::exception& e) {
+  } catch (const std::runtime_error& e) {  // a logic_error or bad_alloc is a bug: exit 4
     status = set_status(out, RunStatus::kFailed, e.what());
     out[key::kInstances] = Json::array();
   }

@@ -89,7 +89,8 @@ CeresSolver::CeresSolver(const CeresOptions& options)
 
 void CeresSolver::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
   if (!ocp.is_sum_of_squares()) {
-    throw std::invalid_argument("Ceres needs J as a sum of squares: no weight may be negative");
+    // The problem, not the program, is at fault: a status (Solver::solve).
+    throw std::runtime_error("Ceres needs J as a sum of squares: no weight may be negative");
   }
   const int n = ocp.num_variables();
   Eigen::VectorXd u = request.initial;

@@ -232,7 +232,9 @@ IpoptSolver::IpoptSolver(const IpoptOptions& options)
   options_.validate();
   // No console journal unless output is asked for: Ipopt prints nothing else.
   app_->ipopt = new Ipopt::IpoptApplication(options_.print_level > 0);
-  app_->ipopt->RethrowNonIpoptException(false);
+  // An exception in a callback keeps its type and message (Solver::solve
+  // makes a runtime_error a status); Ipopt would reduce it to a code.
+  app_->ipopt->RethrowNonIpoptException(true);
   Ipopt::OptionsList& list = *app_->ipopt->Options();
   // `key` is the option's name in hstbench.
   const auto set = [&](const std::string& name, const PassThroughValue& value,

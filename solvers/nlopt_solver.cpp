@@ -149,9 +149,9 @@ void NloptSolver::do_solve(const Ocp& ocp, const SolveRequest& request, SolveRes
   double value = 0.0;
   try {
     opt.optimize(x, value);
-  } catch (const std::exception& e) {
+  } catch (const std::runtime_error& e) {  // NLopt's failures (roundoff, forced stop, ...)
     result.message = e.what();
-  }
+  }  // std::invalid_argument (bad arguments: a bug) and bad_alloc go on
   const nlopt::result outcome = opt.last_optimize_result();
   result.native_status = static_cast<int>(outcome);
   result.status = map_status(outcome);

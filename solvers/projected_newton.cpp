@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "core/config_error.hpp"
 #include "solvers/convergence_check.hpp"
@@ -641,6 +642,11 @@ Iteration& storage_for(std::unique_ptr<Iteration>& slot, int horizon, bool struc
 }
 
 void ProjectedNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
+  if (options_.hessian == HessianKind::kGaussNewton && !ocp.is_sum_of_squares()) {
+    // The problem, not the program, is at fault: a status (Solver::solve).
+    throw std::runtime_error(
+        "the Gauss-Newton Hessian needs weights that are not negative (hessian: exact does not)");
+  }
   const bool small = ocp.num_variables() <= kFixedCapacity;
   const bool structured =
       options_.step == NewtonStep::kRiccati || (options_.step == NewtonStep::kAuto && !small);

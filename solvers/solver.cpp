@@ -48,9 +48,11 @@ SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& 
     request.initial = ocp.project(Eigen::VectorXd::Zero(n));
   }
   result.initial_guess = request.start;
+  // A back end's own failure is a status; a logic_error or bad_alloc is a
+  // bug (or the machine's), and goes on to the program's exit code 4.
   try {
     do_solve(ocp, request, result);
-  } catch (const std::exception& e) {
+  } catch (const std::runtime_error& e) {
     result.status = SolveStatus::kSolverError;
     result.message = e.what();
   }

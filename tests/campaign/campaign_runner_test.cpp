@@ -195,6 +195,36 @@ TEST(CampaignRunner, AThrowingOrNanSolverFailsOnlyItsOwnRuns) {
   }
 }
 
+class BuggySolver final : public Solver {
+ public:
+  BuggySolver() : Solver("buggy", InitialGuess::kWarmStart, 1) {}
+  void do_solve(const Ocp&, const SolveRequest&, SolveResult&) override {
+    throw std::logic_error("an index past the end");
+  }
+};
+
+// A logic_error is a bug, not a run's outcome: it stops the campaign (the
+// command line's exit 4) instead of becoming a failed run, and the manifest
+// says why.
+TEST(CampaignRunner, ABugStopsTheCampaignInsteadOfBecomingRunData) {
+  const TempDir dir;
+  const Campaign c = campaign_into(dir, "out");
+  RunOptions options;
+  options.make_solver = [](const Controller& controller) -> std::unique_ptr<Solver> {
+    if (controller.name == "paper") return std::make_unique<BuggySolver>();
+    return controller.make_solver();
+  };
+  EXPECT_THROW(run_campaign(c, options), std::logic_error);
+  const Json manifest = read_json_file(fs::path(c.output_dir) / "manifest.json");
+  EXPECT_EQ(manifest["status"], "failed");
+  EXPECT_THAT(manifest["message"].get<std::string>(), HasSubstr("an index past the end"));
+  for (const ClosedLoopRun& run : c.closed_loop) {
+    if (run.controller.name != "paper") continue;
+    EXPECT_FALSE(fs::exists(fs::path(c.output_dir) / "runs" / (run.id + ".json")))
+        << "no record of a run that met a bug";
+  }
+}
+
 // A budget below the solver's own limit is the limit the run records.
 TEST(CampaignRunner, TheIterationLimitIsTheBudgetsWhenLower) {
   const TempDir dir;
