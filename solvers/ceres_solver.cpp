@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -49,13 +50,21 @@ ceres::Solver::Options native_options(const CeresOptions& o) {
 }
 
 // NO_CONVERGENCE is either limit; Ceres says which only in its message.
-SolveStatus map_status(const ceres::Solver::Summary& s) {
+// Ceres' iterations, its start ([0]) not counted; none when its
+// preprocessing failed.
+int iterations_of(const ceres::Solver::Summary& s) {
+  return std::max(0, static_cast<int>(s.iterations.size()) - 1);
+}
+
+// NO_CONVERGENCE is either limit: the iterations Ceres made tell which (its
+// message is for people, not for parsing).
+SolveStatus map_status(const ceres::Solver::Summary& s, int max_iterations) {
   switch (s.termination_type) {
     case ceres::CONVERGENCE:
       return SolveStatus::kConverged;
     case ceres::NO_CONVERGENCE:
-      return s.message.find("time") != std::string::npos ? SolveStatus::kTimeLimit
-                                                         : SolveStatus::kIterationLimit;
+      return iterations_of(s) >= max_iterations ? SolveStatus::kIterationLimit
+                                                : SolveStatus::kTimeLimit;
     case ceres::FAILURE:
       return std::isfinite(s.final_cost) ? SolveStatus::kSolverError : SolveStatus::kNumericalError;
     default:  // USER_SUCCESS, USER_FAILURE: no callback is installed
@@ -118,11 +127,11 @@ void CeresSolver::do_solve(const Ocp& ocp, const SolveRequest& request, SolveRes
   ceres::Solve(native, &problem, &summary);
 
   result.u = u;
-  result.status = map_status(summary);
+  result.status = map_status(summary, native.max_num_iterations);
   result.native_status = static_cast<int>(summary.termination_type);
   result.message = std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +
                    summary.message;
-  result.iterations = static_cast<int>(summary.iterations.size()) - 1;  // [0] is the start
+  result.iterations = iterations_of(summary);
   result.cost_evaluations = summary.num_residual_evaluations;
   result.gradient_evaluations = summary.num_jacobian_evaluations;
   result.setup_time_s = summary.preprocessor_time_in_seconds;
