@@ -140,10 +140,11 @@ class VerifiedConvergence : public testing::TestWithParam<SolverCase> {};
 TEST_P(VerifiedConvergence, NoClaimFarFromTheOptimum) {
   const auto solver = make_solver(GetParam().solver, YAML::Load(GetParam().options));
   const auto local = make_solver("projected_newton", YAML::Node());
-  int verified = 0;
+  int verified = 0, solved = 0;
   for (const Instance& instance : instances()) {
     const Ocp& ocp = *instance.ocp;
     const SolveResult r = solver->solve(ocp, instance.warm);
+    ++solved;
     EXPECT_LE(r.max_bound_violation, 1e-12) << instance.name;
     if (r.status != SolveStatus::kConverged) continue;
     ++verified;
@@ -156,6 +157,10 @@ TEST_P(VerifiedConvergence, NoClaimFarFromTheOptimum) {
           << "lowers J from " << r.cost << " to " << from_there.cost;
     }
   }
+  EXPECT_EQ(solved, static_cast<int>(instances().size()));
+  // At least one claim checked: a solver that never claims convergence
+  // would pass the loop above without a single check.
+  EXPECT_GE(verified, 1) << GetParam().name << " claimed convergence on no instance";
   RecordProperty("verified", verified);
   std::cout << GetParam().name << ": " << verified << " of " << instances().size()
             << " verified converged\n";
@@ -171,6 +176,7 @@ TEST(VerifiedConvergence, CoversEveryRegisteredSolver) {
 // projected_newton, the method the paper's problem was measured with, must
 // verify on every one of them, with either Hessian.
 TEST(VerifiedConvergence, ProjectedNewtonVerifiesOnEveryHostileInstance) {
+  ASSERT_GE(instances().size(), 20u) << "the families above, cold and warm";
   for (const char* options : {"{hessian: gauss_newton}", "{hessian: exact}", "{step: riccati}",
                               "{step: riccati, hessian: exact}"}) {
     const auto solver = make_solver("projected_newton", YAML::Load(options));
