@@ -1,5 +1,7 @@
 // The fixed set of OCP instances every solver is checked on, with the best
-// known solution as reference (experiments/best_known.hpp): both objectives, the three discretisations, N in
+// known solution as reference (experiments/best_known.hpp), and for Ipopt
+// and projected_newton, which that search uses, a multi-start of the other
+// alone: both objectives, the three discretisations, N in
 // {3, 5, 10}, at closed-loop-like operating points (most optima have some
 // inputs on a bound), plus instances with a weak motor-angle weight whose
 // optima are interior.
@@ -12,6 +14,8 @@
 #include "../core/random_instances.hpp"
 #include "config/solver_options_file.hpp"
 #include "experiments/best_known.hpp"
+#include "solvers/ipopt_solver.hpp"
+#include "solvers/projected_newton.hpp"
 
 namespace hst::testing_support {
 
@@ -20,7 +24,29 @@ struct ReferencedInstance {
   std::shared_ptr<const Ocp> ocp;
   SolveResult reference;  // the best known solution (experiments/best_known.hpp)
   int active_bounds;      // at the reference
+  // One method alone, from zeros and kRandomStarts points drawn in the box:
+  // the reference for the other method, so that neither checks itself.
+  double ipopt_only = std::nan(""), newton_only = std::nan("");
 };
+
+inline constexpr int kRandomStarts = 4;
+
+// The lowest verified cost of `solver` from zeros and from random points.
+inline double multi_start(Solver& solver, const Ocp& ocp, std::mt19937& rng) {
+  double best = std::nan("");
+  const auto consider = [&](const SolveResult& r) {
+    if (r.status == SolveStatus::kConverged && !(r.cost >= best)) best = r.cost;
+  };
+  consider(solver.solve(ocp));
+  for (int start = 0; start < kRandomStarts; ++start) {
+    Eigen::VectorXd u(ocp.num_variables());
+    for (Eigen::Index i = 0; i < u.size(); ++i) {
+      u[i] = between(rng, ocp.lower_bounds()[i], ocp.upper_bounds()[i]);
+    }
+    consider(solver.solve(ocp, u));
+  }
+  return best;
+}
 
 inline int count_active_bounds(const Ocp& ocp, const Eigen::VectorXd& u) {
   int active = 0;
@@ -36,12 +62,17 @@ inline const std::vector<ReferencedInstance>& instance_set() {
     std::vector<ReferencedInstance> out;
     std::mt19937 rng(20240521);
     BestKnownSearch best_known;
+    IpoptSolver ipopt({.tolerance = 1e-10, .max_iterations = 3000});
+    ProjectedNewton newton({});
+    std::mt19937 starts(7);
     const auto add = [&](const std::string& name, const OcpDefinition& d) {
       auto ocp = std::make_shared<const Ocp>(d);
       const BestKnown best = best_known.find(*ocp);
       SolveResult r = best.result.value_or(SolveResult{});  // a failure the set's test reports
       const int active = count_active_bounds(*ocp, r.u);
-      out.push_back({name, std::move(ocp), std::move(r), active});
+      const double ipopt_only = multi_start(ipopt, *ocp, starts);
+      const double newton_only = multi_start(newton, *ocp, starts);
+      out.push_back({name, std::move(ocp), std::move(r), active, ipopt_only, newton_only});
     };
     for (Objective o : {Objective::kVelocity, Objective::kTorque}) {
       for (Discretisation d :

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "instance_set.hpp"
@@ -39,15 +40,26 @@ Eigen::VectorXd near_start(const Ocp& ocp, const Eigen::VectorXd& optimum) {
 
 class EverySolver : public testing::TestWithParam<SolverCase> {};
 
-TEST_P(EverySolver, MatchesTheIpoptReferenceWithinItsTolerance) {
+// The reference a solver is held to, never built from its own results: the
+// best known solution for every back end but the two that search builds it
+// from, which meet the other's multi-start instead.
+double reference_for(const std::string& solver, const testing_support::ReferencedInstance& i) {
+  if (solver == "projected_newton") return i.ipopt_only;
+  if (solver == "ipopt") return i.newton_only;
+  return i.reference.cost;
+}
+
+TEST_P(EverySolver, MatchesAnIndependentReferenceWithinItsTolerance) {
   const SolverCase& c = GetParam();
   const auto solver = make_solver(c.solver, YAML::Load(c.options));
   const auto local_solver = make_solver("projected_newton", YAML::Node());
   double worst = 0.0;
-  int failures = 0;
+  int failures = 0, checked = 0;
   for (const auto& instance : instance_set()) {
     const Ocp& ocp = *instance.ocp;
-    const double reference = instance.reference.cost;
+    const double reference = reference_for(c.solver, instance);
+    ASSERT_TRUE(std::isfinite(reference)) << instance.name << ": no verified reference";
+    ++checked;
     const std::optional<Eigen::VectorXd> start =
         c.warm ? std::optional(near_start(ocp, instance.reference.u)) : std::nullopt;
     const SolveResult result = solver->solve(ocp, start);
@@ -66,6 +78,7 @@ TEST_P(EverySolver, MatchesTheIpoptReferenceWithinItsTolerance) {
     }
   }
   EXPECT_LE(failures, c.max_failures);
+  EXPECT_EQ(checked, static_cast<int>(instance_set().size()));
   RecordProperty("worst_relative_gap", std::to_string(worst));
   std::cout << c.name << ": worst relative gap " << worst << ", " << failures << " unsuccessful of "
             << instance_set().size() << "\n";
@@ -117,6 +130,21 @@ INSTANTIATE_TEST_SUITE_P(Registered, EverySolver, testing::ValuesIn(kSolverCases
 // has at least one case above.
 TEST(EverySolver, CoversEveryRegisteredSolver) {
   testing_support::expect_every_registered_solver_in(kSolverCases);
+}
+
+// The agreement the shared body relies on, stated on its own: Ipopt's and
+// projected_newton's multi-starts reach the same optimum on every instance,
+// and the best known solution is the lower of them.
+TEST(InstanceSet, IpoptAndProjectedNewtonReachTheSameOptimaAlone) {
+  int compared = 0;
+  for (const auto& instance : instance_set()) {
+    const double a = instance.ipopt_only, b = instance.newton_only;
+    ASSERT_TRUE(std::isfinite(a) && std::isfinite(b)) << instance.name;
+    EXPECT_LE(std::abs(a - b) / std::abs(instance.reference.cost), 1e-9) << instance.name;
+    EXPECT_LE(instance.reference.cost, std::min(a, b) * (1.0 + 1e-9)) << instance.name;
+    ++compared;
+  }
+  EXPECT_EQ(compared, static_cast<int>(instance_set().size()));
 }
 
 TEST(InstanceSet, CoversTheIssueMatrix) {
