@@ -1,6 +1,7 @@
 // The UKF of eq. 19-27: with no noise and constant disturbances it finds the
-// true q_U and tau_U; over a long noisy run the covariance stays symmetric
-// positive definite.
+// true q_U and tau_U; over a long noisy run the covariance stays positive
+// definite without repairs, and the measured states' variances below their
+// sensors'.
 #include "core/ukf.hpp"
 
 #include <gtest/gtest.h>
@@ -70,7 +71,11 @@ INSTANTIATE_TEST_SUITE_P(Truth, UkfWithoutNoise,
                            return std::string(info.param.fine_truth ? "FineRk4" : "FilterModel");
                          });
 
-TEST(Ukf, CovarianceStaysSymmetricPositiveDefiniteOverALongNoisyRun) {
+// For a state measured directly with noise variance R, the Kalman update
+// leaves the variance (1/P_prior + 1/R)^-1 < R: dp and omega_M must end each
+// step below their sensors' variances. (Symmetry is not checked: the filter
+// symmetrises P itself.)
+TEST(Ukf, CovarianceStaysPositiveDefiniteAndBelowTheSensorNoise) {
   const HstParameters p = rostock_like();
   const ModelCoefficients c(p);
   std::mt19937 rng(42);
@@ -80,6 +85,7 @@ TEST(Ukf, CovarianceStaysSymmetricPositiveDefiniteOverALongNoisyRun) {
   guess << 1.0, 0.5, 1.8e6, 45.0, 1.8e-6, 7.0;
   const UkfOptions options;
   Ukf ukf(p, options, kTs, guess);
+  int checked = 0;
   for (int k = 0; k < 3000; ++k) {
     const Input<double> u = input_at(k);
     x = simulate(c, x, u, 1.8e-6, 7.0 + std::sin(0.01 * k));
@@ -93,10 +99,15 @@ TEST(Ukf, CovarianceStaysSymmetricPositiveDefiniteOverALongNoisyRun) {
     const Matrix6 P =
         unit.cwiseInverse().asDiagonal() * ukf.covariance() * unit.cwiseInverse().asDiagonal();
     ASSERT_TRUE(P.allFinite()) << "step " << k;
-    EXPECT_LT((P - P.transpose()).norm(), 1e-12 * P.norm()) << "step " << k;
     const Eigen::SelfAdjointEigenSolver<Matrix6> eigen(P);
     EXPECT_GT(eigen.eigenvalues().minCoeff(), 0.0) << "step " << k;
+    const Matrix6 P_si = ukf.covariance();
+    EXPECT_LT(P_si(kPressure, kPressure), options.sigma_dp_Pa * options.sigma_dp_Pa) << k;
+    EXPECT_LT(P_si(kOmegaM, kOmegaM), options.sigma_omega_rad_s * options.sigma_omega_rad_s) << k;
+    ++checked;
   }
+  EXPECT_EQ(checked, 30);
+  EXPECT_EQ(ukf.covariance_repairs(), 0) << "a repair would hide a covariance gone indefinite";
   EXPECT_TRUE(ukf.estimate().allFinite());
   EXPECT_NEAR(ukf.estimate()[kOmegaM], x[kOmegaM], 1.0);
 }
