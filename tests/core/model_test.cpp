@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <Eigen/LU>
 #include <cmath>
 #include <numbers>
@@ -23,9 +25,9 @@ struct HandComputed {
   double torque;
 };
 
-TEST(Model, MatchesHandComputedValues) {
-  const ModelCoefficients p(rostock_like());
-  const HandComputed cases[] = {
+// Eq. 9 evaluated by hand at two points.
+std::vector<HandComputed> hand_computed() {
+  return {
       {State<double>(0.5, 0.5, 1e6, 50.0),
        Input<double>(0.8, 0.2),
        {73.3, 1e-6, 2.0},
@@ -35,8 +37,12 @@ TEST(Model, MatchesHandComputedValues) {
        Input<double>(0.3, 1.0),
        {73.3, 0.0, 0.0},
        State<double>(-4.666666666666667, 14.0, -228753805.75512898, -5.956338406573069),
-       -0.8912676813146139},
-  };
+       -0.8912676813146139}};
+}
+
+TEST(Model, MatchesHandComputedValues) {
+  const ModelCoefficients p(rostock_like());
+  const std::vector<HandComputed> cases = hand_computed();
   for (const HandComputed& c : cases) {
     const State<double> dx = dynamics(p, c.x, c.u, c.exogenous);
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(dx[i], c.dx[i], 1e-9 * std::abs(c.dx[i])) << i;
@@ -44,16 +50,22 @@ TEST(Model, MatchesHandComputedValues) {
   }
 }
 
+// Eq. 19: the disturbances are states of their own, constant, and enter
+// eq. 9 as q_U and tau_U: checked against the hand-computed values, not
+// against dynamics(), which extended_dynamics calls.
 TEST(Model, ExtendedDynamicsAddsConstantDisturbances) {
   const ModelCoefficients p(rostock_like());
-  ExtendedState<double> xe;
-  xe << 0.5, 0.5, 1e6, 50.0, 1e-6, 2.0;
-  const ExtendedState<double> dxe = extended_dynamics(p, xe, Input<double>(0.8, 0.2), 73.3);
-  const State<double> dx =
-      dynamics(p, State<double>(xe.head<4>()), Input<double>(0.8, 0.2), Exogenous{73.3, 1e-6, 2.0});
-  EXPECT_EQ(dxe.head<4>(), dx);
-  EXPECT_EQ(dxe[kLeakage], 0.0);
-  EXPECT_EQ(dxe[kTorqueDisturbance], 0.0);
+  int checked = 0;
+  for (const HandComputed& c : hand_computed()) {
+    ExtendedState<double> xe;
+    xe << c.x, c.exogenous.q_U, c.exogenous.tau_U;
+    const ExtendedState<double> dxe = extended_dynamics(p, xe, c.u, c.exogenous.omega_P);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(dxe[i], c.dx[i], 1e-9 * std::abs(c.dx[i])) << i;
+    EXPECT_EQ(dxe[kLeakage], 0.0);
+    EXPECT_EQ(dxe[kTorqueDisturbance], 0.0);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);
 }
 
 // The plant's disturbances of eq. 28 at steady state (d omega/dt = 0, so the
