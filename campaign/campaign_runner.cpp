@@ -172,7 +172,7 @@ std::optional<RunStatus> run_closed_loop_task(const ClosedLoopRun& run, const fs
     write_trajectory_csv(csv, result);
     write_file_atomically(folder / schema::file::kRuns / (run.id + ".csv"), csv.str());
   } catch (const ResultsWriteError&) {
-    throw;  // not the run's failure: the campaign stops
+    throw;                                 // not the run's failure: the campaign stops
   } catch (const std::runtime_error& e) {  // a logic_error or bad_alloc is a bug: exit 4
     status = set_status(out, RunStatus::kFailed, e.what());
   }
@@ -196,7 +196,7 @@ std::optional<RunStatus> problem_set_task(const ProblemSetSpec& spec, const fs::
     status = set_status(out, RunStatus::kOk, "");
     out[key::kProblemSet] = to_json(*set);
   } catch (const ResultsWriteError&) {
-    throw;  // not the run's failure: the campaign stops
+    throw;                                 // not the run's failure: the campaign stops
   } catch (const std::runtime_error& e) {  // a logic_error or bad_alloc is a bug: exit 4
     status = set_status(out, RunStatus::kFailed, e.what());
   }
@@ -227,7 +227,7 @@ std::optional<RunStatus> open_loop_task(const OpenLoopRun& run, const fs::path& 
     out[key::kInstances] = instances;
     write_file_atomically(folder / schema::file::kOpenLoop / (run.id + ".csv"), to_csv(instances));
   } catch (const ResultsWriteError&) {
-    throw;  // not the run's failure: the campaign stops
+    throw;                                 // not the run's failure: the campaign stops
   } catch (const std::runtime_error& e) {  // a logic_error or bad_alloc is a bug: exit 4
     status = set_status(out, RunStatus::kFailed, e.what());
     out[key::kInstances] = Json::array();

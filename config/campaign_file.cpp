@@ -232,8 +232,9 @@ class CampaignLoader {
     }
     if (!list.IsSequence()) map.fail("experiments", "expected a list of experiments");
     if (list.size() == 0) {
-      map.fail("experiments", "is empty: list at least one, or leave the key out to run every "
-                              "scenario with every controller");
+      map.fail("experiments",
+               "is empty: list at least one, or leave the key out to run every "
+               "scenario with every controller");
     }
     for (std::size_t i = 0; i < list.size(); ++i) {
       add_experiment(list[i], "experiments[" + std::to_string(i) + "]", c);
@@ -257,7 +258,8 @@ class CampaignLoader {
     if (!value.IsMap() || !value["label"]) return {value, ""};
     YamlMap map(value, path);
     const std::string label = map.require_string("label");
-    if (!map.has("value")) map.fail("value", "a labelled sweep value is {label: NAME, value: VALUE}");
+    if (!map.has("value"))
+      map.fail("value", "a labelled sweep value is {label: NAME, value: VALUE}");
     const YAML::Node inner = map.child("value");
     map.finish();
     if (label.empty() || label.find_first_of(",=[]{}") != std::string::npos) {
@@ -301,7 +303,8 @@ class CampaignLoader {
         }
         for (std::size_t j = 0; j + 1 < values.size() && !label.empty(); ++j) {
           if (values[j].front().label == label) {
-            map.fail("sweep", "field '" + shortened(name) + "' has the label '" + label + "' twice");
+            map.fail("sweep",
+                     "field '" + shortened(name) + "' has the label '" + label + "' twice");
           }
         }
       }
@@ -374,7 +377,7 @@ class CampaignLoader {
           extended.assignments.insert(extended.assignments.end(), values[v].begin(),
                                       values[v].end());
           const Assignment& first = values[v].front();
-          const std::string value_text = field == "draw"          ? std::to_string(v + 1)
+          const std::string value_text = field == "draw"        ? std::to_string(v + 1)
                                          : !first.label.empty() ? first.label
                                                                 : variant_text(first.value);
           const std::string part = field + "=" + value_text;

@@ -12,8 +12,7 @@ double relative_suboptimality(double cost, double optimal_cost) {
 
 // Tighter than the solvers' defaults: the reference must sit below any
 // answer it judges. The framework's check still decides `converged`.
-StepOptimumSearch::StepOptimumSearch()
-    : newton_({.tolerance = 1e-10, .max_iterations = 200}) {}
+StepOptimumSearch::StepOptimumSearch() : newton_({.tolerance = 1e-10, .max_iterations = 200}) {}
 
 StepOptimum StepOptimumSearch::find(const Ocp& ocp, const SolveResult& answer,
                                     const std::optional<Eigen::VectorXd>& warm) {
@@ -27,7 +26,8 @@ StepOptimum StepOptimumSearch::find(const Ocp& ocp, const SolveResult& answer,
   // A verified answer is a local minimum already; the warm start is searched
   // only for answers that are not (halving the cost for exact solvers).
   if (warm && answer.status != SolveStatus::kConverged) consider(newton_.solve(ocp, *warm));
-  if (answer.has_usable_point()) best.suboptimality = relative_suboptimality(answer.cost, best.cost);
+  if (answer.has_usable_point())
+    best.suboptimality = relative_suboptimality(answer.cost, best.cost);
   return best;
 }
 

@@ -144,8 +144,9 @@ void accuracy_figure(Context& c, const std::string& scenario,
         script += "set label " + gnuplot_quote(p.start + ", " + p.limit) + " at " +
                   fmt(p.median, 6) + "," + fmt(p.rms, 6) + " offset 0.6,0.6 font ',8' noenhanced\n";
       }
-      rows.push_back({std::to_string(k + 1), p.configuration, p.start, p.limit, fmt(p.rms), fmt_time(p.median),
-                      fmt_time(p.p99), std::to_string(p.runs), p.pareto ? "yes" : ""});
+      rows.push_back({std::to_string(k + 1), p.configuration, p.start, p.limit, fmt(p.rms),
+                      fmt_time(p.median), fmt_time(p.p99), std::to_string(p.runs),
+                      p.pareto ? "yes" : ""});
     }
     const std::string name = "ac" + std::to_string(figure) + "_" + std::to_string(k);
     script += data_block_text({name, {x, y, p99}});

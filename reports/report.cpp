@@ -582,15 +582,15 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
       escape(title) + "</title>\n<style>\n" + kStyle + "\n</style>\n</head>\n<body>\n<h1>" +
       escape(title) + "</h1>\n<nav>";
-  for (const auto& [id, name] : std::vector<std::pair<std::string, std::string>>{
-           {"verdict", "Verdict"},
-           {"recommendation", "Accuracy and verdicts"},
-           {"closed-loop", "Closed loop"},
-           {"timing", "Timing"},
-           {"open-loop", "Open loop"},
-           {"table-i", "Table I"},
-           {"failures", "Failures"},
-           {"configuration", "Configuration"}}) {
+  for (const auto& [id, name] :
+       std::vector<std::pair<std::string, std::string>>{{"verdict", "Verdict"},
+                                                        {"recommendation", "Accuracy and verdicts"},
+                                                        {"closed-loop", "Closed loop"},
+                                                        {"timing", "Timing"},
+                                                        {"open-loop", "Open loop"},
+                                                        {"table-i", "Table I"},
+                                                        {"failures", "Failures"},
+                                                        {"configuration", "Configuration"}}) {
     html += "<a href=\"#" + id + "\">" + name + "</a>";
   }
   html += "</nav>\n" + c.doc.html() + "</body>\n</html>\n";

@@ -1,10 +1,10 @@
 #include "reports/report_page.hpp"
 
 #include <algorithm>
-#include <map>
-#include <set>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <set>
 
 #include "reports/gnuplot.hpp"
 #include "results/schema.hpp"
@@ -165,8 +165,8 @@ std::map<std::string, Json> base_sets(const ResultsFolder& results) {
   for (const ClosedLoopRecord& run : results.runs) {
     const Json& resolved = at(run.record, schema::key::kResolved);
     const Json& name = at(resolved, schema::resolved::kPlantParameters);
-    if (name.is_string()) out.emplace(name.get<std::string>(),
-                                      at(resolved, schema::resolved::kPlantParameterValues));
+    if (name.is_string())
+      out.emplace(name.get<std::string>(), at(resolved, schema::resolved::kPlantParameterValues));
   }
   return out;
 }
@@ -213,9 +213,9 @@ std::vector<std::string> short_labels(const ResultsFolder& results,
     const auto open = label.find(" [");
     const bool has = open != std::string::npos && label.back() == ']';
     std::map<std::string, std::string> fields;
-    const std::string variant = has ? std::string(label.begin() + static_cast<long>(open) + 2,
-                                                  label.end() - 1)
-                                    : std::string();
+    const std::string variant =
+        has ? std::string(label.begin() + static_cast<long>(open) + 2, label.end() - 1)
+            : std::string();
     for (const std::string& part : variant_parts(variant)) {
       const auto eq = part.find('=');
       fields[part.substr(0, eq)] = eq == std::string::npos ? "" : part.substr(eq + 1);

@@ -168,8 +168,9 @@ void print_pdf(const std::filesystem::path& html, const std::filesystem::path& p
                const std::filesystem::path& pdf);
 
 // The sections written outside report.cpp.
-std::vector<ScenarioVerdict> verdicts_of(const ResultsFolder& results, const ReportOptions& options);
-void first_screen(Context& c);         // verdict_section.cpp: the summary that opens the page
+std::vector<ScenarioVerdict> verdicts_of(const ResultsFolder& results,
+                                         const ReportOptions& options);
+void first_screen(Context& c);  // verdict_section.cpp: the summary that opens the page
 void verdict_tables(Context& c, const ScenarioVerdict& v);  // verdict_section.cpp
 void recommendation(Context& c);       // recommendation.cpp: accuracy against compute, verdicts
 void closed_loop_figures(Context& c);  // closed_loop_section.cpp

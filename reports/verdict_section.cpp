@@ -16,13 +16,13 @@ namespace {
 
 verdict::Run run_of(const ClosedLoopRecord& run) {
   namespace k = schema::summary;
-  return {.error = summary_number(run, k::kRmsErrorSettled),
-          .ok = run.status == schema::status::kOk,
-          .deadline_misses =
-              static_cast<int>(std::max(0.0, summary_number(run, k::kDeadlineMisses))),
-          .chatter = summary_number(run, k::kChatter) == 1.0,
-          .suboptimality = summary_number(run, k::kSuboptimalityMedian),
-          .solve_times = run.trajectory.numbers(schema::trajectory::kSolveTime)};
+  return {
+      .error = summary_number(run, k::kRmsErrorSettled),
+      .ok = run.status == schema::status::kOk,
+      .deadline_misses = static_cast<int>(std::max(0.0, summary_number(run, k::kDeadlineMisses))),
+      .chatter = summary_number(run, k::kChatter) == 1.0,
+      .suboptimality = summary_number(run, k::kSuboptimalityMedian),
+      .solve_times = run.trajectory.numbers(schema::trajectory::kSolveTime)};
 }
 
 // The same plant is the same parameter values, whatever draw or experiment
@@ -76,7 +76,8 @@ std::string runs_phrase(const verdict::Verdict& v, bool drawn) {
   std::set<unsigned> seeds;
   for (const verdict::RunKey& key : v.shared) plants.insert(key.plant), seeds.insert(key.seed);
   return std::to_string(v.shared.size()) + " shared run" + (v.shared.size() == 1 ? "" : "s") +
-         " (" + (drawn ? std::to_string(plants.size()) + " random plants, " : "the nominal plant, ") +
+         " (" +
+         (drawn ? std::to_string(plants.size()) + " random plants, " : "the nominal plant, ") +
          std::to_string(seeds.size()) + " sensor seed" + (seeds.size() == 1 ? "" : "s") + ")";
 }
 
@@ -134,13 +135,14 @@ void suboptimality_figure(Context& c, const ScenarioVerdict& s, const verdict::V
   if (x.size() < 2) return;
   std::string block = "so_" + s.anchor;
   std::replace(block.begin(), block.end(), '-', '_');  // a gnuplot name
-  std::string script = "set termoption noenhanced\nset grid\nset logscale x\nunset key\n"
-                       "set xlabel 'median suboptimality of the closed-loop solves, (J - J*)/|J*| "
-                       "(1e-12 and below at 1e-12)'\nset ylabel 'RMS error after settling (" +
-                       s.unit + ")'\nset title " + gnuplot_quote(s.scenario) + "\n" +
-                       data_block_text({block, {x, y, low, high, number}}) + "plot $" + block +
-                       " using 1:2:3:4 with yerrorbars pt 7 ps 1.1 lc rgb '#1f77b4', $" + block +
-                       " using 1:2:(sprintf('%d', $5)) with labels offset 1,0.6 font ',9'\n";
+  std::string script =
+      "set termoption noenhanced\nset grid\nset logscale x\nunset key\n"
+      "set xlabel 'median suboptimality of the closed-loop solves, (J - J*)/|J*| "
+      "(1e-12 and below at 1e-12)'\nset ylabel 'RMS error after settling (" +
+      s.unit + ")'\nset title " + gnuplot_quote(s.scenario) + "\n" +
+      data_block_text({block, {x, y, low, high, number}}) + "plot $" + block +
+      " using 1:2:3:4 with yerrorbars pt 7 ps 1.1 lc rgb '#1f77b4', $" + block +
+      " using 1:2:(sprintf('%d', $5)) with labels offset 1,0.6 font ',9'\n";
   add_figure(c, "suboptimality_" + s.anchor, script, 900, 480,
              s.scenario +
                  ": tracking error (mean, 95 % interval) against how far each configuration's "
@@ -188,11 +190,11 @@ void one_verdict(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v
                     r.meets ? "yes" : "no", r.top ? "yes" : ""});
   }
   const std::string unit = " (" + s.unit + ")";
-  c.doc.table({"#", "configuration", "RMS error settled" + unit + " [95 %]",
-               "minus the most accurate [95 %]", "median solve [95 %]", "p99 solve [95 %]",
-               "median suboptimality", "runs not ok", "runs that chatter", "meets targets",
-               "top group"},
-              rows);
+  c.doc.table(
+      {"#", "configuration", "RMS error settled" + unit + " [95 %]",
+       "minus the most accurate [95 %]", "median solve [95 %]", "p99 solve [95 %]",
+       "median suboptimality", "runs not ok", "runs that chatter", "meets targets", "top group"},
+      rows);
   if (!v.unranked.empty()) {
     std::string listed;
     for (const auto& [name, held] : v.unranked) {
@@ -247,7 +249,8 @@ std::string verdict_line(const ScenarioVerdict& s, const verdict::Verdict& v, bo
 
 }  // namespace
 
-std::vector<ScenarioVerdict> verdicts_of(const ResultsFolder& results, const ReportOptions& options) {
+std::vector<ScenarioVerdict> verdicts_of(const ResultsFolder& results,
+                                         const ReportOptions& options) {
   std::vector<ScenarioVerdict> out;
   for (const std::string& scenario : scenarios_of(results)) {
     ScenarioVerdict s;

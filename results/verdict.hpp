@@ -123,10 +123,10 @@ struct Ranked {
   Interval error, median_time, p99_time;
   double suboptimality = std::nan("");  // median of the runs' medians
   int not_ok = 0, deadline_misses = 0, chattering = 0;
-  bool meets = false;      // every run ok, no deadline miss, mean error within the target
-  bool top = false;        // cannot be told apart from the most accurate at 95 %
-  Interval versus_best;    // error minus the most accurate one's, paired
-  bool time_tie = false;   // in the top group, median-time interval overlaps the cheapest's
+  bool meets = false;     // every run ok, no deadline miss, mean error within the target
+  bool top = false;       // cannot be told apart from the most accurate at 95 %
+  Interval versus_best;   // error minus the most accurate one's, paired
+  bool time_tie = false;  // in the top group, median-time interval overlaps the cheapest's
   bool at_optimum() const { return suboptimality <= kAtOptimum; }
 };
 
@@ -237,7 +237,7 @@ inline Verdict decide(const std::vector<Candidate>& candidates, double target) {
 // loses fewer of them: the formulation, not the solver, sets the result.
 struct BeatsOptimum {
   std::string above, optimum;  // names
-  Interval difference;  // above's error minus the optimum's
+  Interval difference;         // above's error minus the optimum's
   int above_not_ok = 0, optimum_not_ok = 0;
   bool tracks_better = false, keeps_more = false;
 };

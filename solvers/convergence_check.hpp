@@ -31,7 +31,7 @@ struct VerificationResult {
   // (J(u) - min J along the arc) / |J(u)|, >= 0; infinite when J, u, the
   // gradient or the Hessian at u is not finite (never verified).
   double relative_decrease = 0.0;
-  Eigen::VectorXd best_point;      // the point of that decrease (u if none)
+  Eigen::VectorXd best_point;  // the point of that decrease (u if none)
   int cost_evaluations = 0;
   bool verified() const { return relative_decrease <= kVerifiedDecrease; }
 };

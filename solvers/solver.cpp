@@ -83,11 +83,11 @@ SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& 
       result.status = SolveStatus::kNotConverged;
       char decrease[32];
       std::snprintf(decrease, sizeof decrease, "%.2g", check.relative_decrease);
-      result.message = "claimed converged (" + result.message + "), but " +
-                       (std::isinf(check.relative_decrease)
-                            ? std::string("J's derivatives are not finite there")
-                            : "a projected-gradient step lowers J by " + std::string(decrease) +
-                                  " |J|");
+      result.message =
+          "claimed converged (" + result.message + "), but " +
+          (std::isinf(check.relative_decrease)
+               ? std::string("J's derivatives are not finite there")
+               : "a projected-gradient step lowers J by " + std::string(decrease) + " |J|");
     }
   }
   return result;

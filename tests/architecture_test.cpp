@@ -78,11 +78,11 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
       if (header.empty()) continue;
       const std::string folder = header.substr(0, header.find('/'));
       if (folder == "generated") continue;  // written by the build (results/CMakeLists.txt)
-      const bool allowed = kMayUse.at(s.folder).count(folder) > 0 ||
-                           (s.folder == "reports" && (header == "results/schema.hpp" ||
-                                                      header == "results/record_checks.hpp" ||
-                                                      header == "results/run_identity.hpp" ||
-                                                      header == "results/verdict.hpp"));
+      const bool allowed =
+          kMayUse.at(s.folder).count(folder) > 0 ||
+          (s.folder == "reports" &&
+           (header == "results/schema.hpp" || header == "results/record_checks.hpp" ||
+            header == "results/run_identity.hpp" || header == "results/verdict.hpp"));
       EXPECT_TRUE(allowed) << s.path.string() << " includes " << header;
     }
   }

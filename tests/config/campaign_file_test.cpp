@@ -167,12 +167,13 @@ TEST(Campaign, DrawsOfANamedPerturbationAndBadSweepValuesAreRefused) {
 TEST(Campaign, ALabelledSweepValueNamesItsVariant) {
   const TempDir dir;
   const Campaign c = load_campaign(dir.write(
-      "c.yaml", small_campaign_with(
-                    "out",
-                    "  - name: rigs\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
-                    "    seeds: [1]\n    sweep:\n      parameter_set:\n"
-                    "        - {label: stiff, value: {set: rostock_like, C_H: 0.75e-12}}\n"
-                    "        - rostock_like\n")));
+      "c.yaml",
+      small_campaign_with(
+          "out",
+          "  - name: rigs\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
+          "    seeds: [1]\n    sweep:\n      parameter_set:\n"
+          "        - {label: stiff, value: {set: rostock_like, C_H: 0.75e-12}}\n"
+          "        - rostock_like\n")));
   std::vector<std::string> variants;
   for (const ClosedLoopRun& run : c.closed_loop) {
     if (run.experiment != "rigs") continue;
@@ -182,10 +183,12 @@ TEST(Campaign, ALabelledSweepValueNamesItsVariant) {
       EXPECT_DOUBLE_EQ(run.controller.ocp.parameters.C_H, 0.75e-12);
     }
   }
-  EXPECT_EQ(variants, (std::vector<std::string>{"parameter_set=stiff", "parameter_set=rostock_like"}));
+  EXPECT_EQ(variants,
+            (std::vector<std::string>{"parameter_set=stiff", "parameter_set=rostock_like"}));
 
   const auto rigs = [](const std::string& values) {
-    return small_campaign_with("out", "  - name: rigs\n    sweep:\n      parameter_set:\n" + values);
+    return small_campaign_with("out",
+                               "  - name: rigs\n    sweep:\n      parameter_set:\n" + values);
   };
   EXPECT_THAT(error_of(rigs("        - {label: a, value: rostock_like}\n"
                             "        - {label: a, value: rostock_like}\n")),

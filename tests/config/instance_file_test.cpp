@@ -78,9 +78,9 @@ TEST(InstanceFile, ParameterOverridesAreMarkedAndValidated) {
 // outside the physical box (1.00025 was seen in the default campaign).
 TEST(InstanceFile, EstimatedStatesSlightlyOutsideTheBoxAreAccepted) {
   const TempDir dir;
-  const OcpInstance instance = load_instance_file(dir.write(
-      "i.yaml", replace(replace(kValidInstance, "alpha_M: 1.0", "alpha_M: 1.00025"),
-                        "alpha_P: 0.5", "alpha_P: -1.0007")));
+  const OcpInstance instance = load_instance_file(
+      dir.write("i.yaml", replace(replace(kValidInstance, "alpha_M: 1.0", "alpha_M: 1.00025"),
+                                  "alpha_P: 0.5", "alpha_P: -1.0007")));
   EXPECT_EQ(instance.definition.x0[kAlphaM], 1.00025);
   EXPECT_EQ(instance.definition.x0[kAlphaP], -1.0007);
 }

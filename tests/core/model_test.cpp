@@ -4,11 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include <vector>
-
 #include <Eigen/LU>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "core/discretisation.hpp"
 
@@ -27,17 +26,16 @@ struct HandComputed {
 
 // Eq. 9 evaluated by hand at two points.
 std::vector<HandComputed> hand_computed() {
-  return {
-      {State<double>(0.5, 0.5, 1e6, 50.0),
-       Input<double>(0.8, 0.2),
-       {73.3, 1e-6, 2.0},
-       State<double>(2.0, -3.0, 59485724.54982405, -6.088659653235606),
-       2.2822680693528787},
-      {State<double>(1.0, -0.4, -2e5, 10.0),
-       Input<double>(0.3, 1.0),
-       {73.3, 0.0, 0.0},
-       State<double>(-4.666666666666667, 14.0, -228753805.75512898, -5.956338406573069),
-       -0.8912676813146139}};
+  return {{State<double>(0.5, 0.5, 1e6, 50.0),
+           Input<double>(0.8, 0.2),
+           {73.3, 1e-6, 2.0},
+           State<double>(2.0, -3.0, 59485724.54982405, -6.088659653235606),
+           2.2822680693528787},
+          {State<double>(1.0, -0.4, -2e5, 10.0),
+           Input<double>(0.3, 1.0),
+           {73.3, 0.0, 0.0},
+           State<double>(-4.666666666666667, 14.0, -228753805.75512898, -5.956338406573069),
+           -0.8912676813146139}};
 }
 
 TEST(Model, MatchesHandComputedValues) {

@@ -13,8 +13,8 @@ namespace {
 
 TEST(OcpSizes, EveryEntryPointRefusesInputsOfTheWrongSize) {
   std::mt19937 rng(2);
-  const Ocp ocp(testing_support::random_definition(rng, Objective::kVelocity,
-                                                   Discretisation::kHeun, 5));
+  const Ocp ocp(
+      testing_support::random_definition(rng, Objective::kVelocity, Discretisation::kHeun, 5));
   OcpWorkspace workspace(5);
   int checked = 0;
   for (const int size : {0, 9, 11}) {

@@ -16,8 +16,8 @@ namespace {
 
 TEST(StepOptimum, RelativeSuboptimalityIsTheOpenLoopDefinition) {
   EXPECT_DOUBLE_EQ(relative_suboptimality(3.0, 2.0), 0.5);
-  EXPECT_DOUBLE_EQ(relative_suboptimality(-1.0, -2.0), 0.5);    // |J*| in the denominator
-  EXPECT_DOUBLE_EQ(relative_suboptimality(1e-12, 0.0), 1.0);    // floored at 1e-12
+  EXPECT_DOUBLE_EQ(relative_suboptimality(-1.0, -2.0), 0.5);  // |J*| in the denominator
+  EXPECT_DOUBLE_EQ(relative_suboptimality(1e-12, 0.0), 1.0);  // floored at 1e-12
   EXPECT_TRUE(std::isnan(relative_suboptimality(1.0, std::nan(""))));
 }
 
@@ -29,8 +29,8 @@ TEST(StepOptimum, MatchesTheBestKnownCostAndMeasuresAnEarlyStop) {
   int compared = 0;
   for (const Objective objective : {Objective::kVelocity, Objective::kTorque}) {
     for (int i = 0; i < 6; ++i) {
-      const Ocp ocp(testing_support::operating_point_definition(rng, objective,
-                                                                Discretisation::kHeun, 5));
+      const Ocp ocp(
+          testing_support::operating_point_definition(rng, objective, Discretisation::kHeun, 5));
       const SolveResult answer = one_sweep.solve(ocp);
       const StepOptimum optimum = search.find(ocp, answer, std::nullopt);
       const BestKnown reference = best_known.find(ocp);

@@ -186,12 +186,13 @@ TEST_F(Report, PrintsToAPdfWithEverySection) {
   const std::string info = slurp(out.path("info.txt"));
   const auto pages = std::stoi(info.substr(info.find("Pages:") + 6));
   EXPECT_GE(pages, 5) << info;
-  ASSERT_EQ(std::system(("pdftotext -layout " + out.path("r.pdf") + " " + out.path("r.txt")).c_str()), 0);
+  ASSERT_EQ(
+      std::system(("pdftotext -layout " + out.path("r.pdf") + " " + out.path("r.txt")).c_str()), 0);
   const std::string text = slurp(out.path("r.txt"));
-  for (const char* title : {"Verdict", "Accuracy against compute, and the verdicts", "Campaign",
-                            "Robustness across plant draws and seeds", "Closed loop", "Timing",
-                            "Open loop", "Failures", "Configuration",
-                            "told apart"}) {  // inside the collapsed paired comparisons
+  for (const char* title :
+       {"Verdict", "Accuracy against compute, and the verdicts", "Campaign",
+        "Robustness across plant draws and seeds", "Closed loop", "Timing", "Open loop", "Failures",
+        "Configuration", "told apart"}) {  // inside the collapsed paired comparisons
     EXPECT_TRUE(has(text, title)) << title;
   }
 }
@@ -264,7 +265,8 @@ TEST(ReportLayout, TwentyParameterSetsFitTheWindow) {
   const auto written = report_with_experiment(
       dir, out,
       "  - name: sets\n    scenarios: [velocity_constant]\n    controllers: [newton]\n"
-      "    seeds: [1]\n    sweep:\n      parameter_set:\n" + sets);
+      "    seeds: [1]\n    sweep:\n      parameter_set:\n" +
+          sets);
   EXPECT_LE(page_width(written.html, 1400), 1400);
   const std::string script = slurp(out.path("r_files/accuracy_compute_0.gp"));
   EXPECT_TRUE(has(script, "unset key")) << "24 series: numbered, not keyed";
@@ -274,9 +276,10 @@ TEST(ReportLayout, TwentyParameterSetsFitTheWindow) {
 TEST_F(Report, ShortLabelsNameOnlyWhatVaries) {
   const report::ResultsFolder folder = report::read_results_folder(results());
   const std::vector<std::string> labels = report::detail::short_labels(
-      folder, {R"(newton [discretisation=rk4,parameter_set={"set":"rostock_like","C_H":7.5e-13,"J_V":0.1}])",
-               R"(newton [discretisation=rk4,parameter_set={"set":"rostock_like","C_H":3e-12,"J_V":0.4}])",
-               "paper [discretisation=rk4]"});
+      folder,
+      {R"(newton [discretisation=rk4,parameter_set={"set":"rostock_like","C_H":7.5e-13,"J_V":0.1}])",
+       R"(newton [discretisation=rk4,parameter_set={"set":"rostock_like","C_H":3e-12,"J_V":0.4}])",
+       "paper [discretisation=rk4]"});
   EXPECT_EQ(labels, (std::vector<std::string>{"newton [C_H x0.5, J_V x0.5]",
                                               "newton [C_H x2, J_V x2]", "paper"}));
 }
@@ -330,7 +333,7 @@ TEST_F(Report, ARunThatLostTheReferenceDoesNotMeetTheTargetsAndSaysWhen) {
   const TempDir out;
   const std::string markdown =
       slurp(report::write_report(folder, html_at(out.path("r.html"))).markdown);
-  for (const char* expected : {"| 1 | 0 | no |",  // newton: one run not ok, no chatter
+  for (const char* expected : {"| 1 | 0 | no |",               // newton: one run not ok, no chatter
                                "  - runs not ok: newton 1/2",  // on the first screen
                                "| lost_reference | lost the reference at t = 0.45 s: test |"}) {
     EXPECT_TRUE(has(markdown, expected)) << expected;
@@ -388,9 +391,9 @@ TEST_F(Report, RanksKnownNumbersOnSharedRunsAndDrawsTheParetoFront) {
     if (entry.path().extension() != ".json") continue;
     nlohmann::ordered_json run = read_json_file(entry.path());
     const auto& d = run["definition"];
-    const auto it =
-        known.find({d["scenario"]["name"].get<std::string>(), d["controller"]["name"].get<std::string>(),
-                    d["variant"].get<std::string>(), d["seed"].get<int>()});
+    const auto it = known.find({d["scenario"]["name"].get<std::string>(),
+                                d["controller"]["name"].get<std::string>(),
+                                d["variant"].get<std::string>(), d["seed"].get<int>()});
     ASSERT_NE(it, known.end()) << d.dump();
     run["status"] = "ok";
     auto& summary = run["summary"];
@@ -411,14 +414,16 @@ TEST_F(Report, RanksKnownNumbersOnSharedRunsAndDrawsTheParetoFront) {
   const auto section = [&](const std::string& from, const std::string& to) {
     const std::size_t begin = markdown.find(from);
     EXPECT_NE(begin, std::string::npos) << from;
-    return begin == std::string::npos ? "" : markdown.substr(begin, markdown.find(to, begin) - begin);
+    return begin == std::string::npos ? ""
+                                      : markdown.substr(begin, markdown.find(to, begin) - begin);
   };
   const std::string velocity = section("### velocity_constant", "### torque_short");
   EXPECT_TRUE(has(velocity, "computed on 2 shared runs (the nominal plant, 2 sensor seeds)"))
       << velocity;
   EXPECT_TRUE(has(velocity, "Recommended: paper (RMS error after settling 0.07 [")) << velocity;
-  EXPECT_TRUE(has(velocity, "The most accurate is newton. It cannot be told apart at 95 % from "
-                            "newton (the top group); it is the cheapest of them."))
+  EXPECT_TRUE(has(velocity,
+                  "The most accurate is newton. It cannot be told apart at 95 % from "
+                  "newton (the top group); it is the cheapest of them."))
       << velocity;
   // t(1) = 12.706, s = sqrt(0.0008), s / sqrt(2) = 0.02: 0.01 -+ 0.254.
   EXPECT_TRUE(has(velocity, "| 2 | paper | 0.07 [") && has(velocity, "| 0.01 [-0.244, 0.264] |"))
@@ -427,9 +432,10 @@ TEST_F(Report, RanksKnownNumbersOnSharedRunsAndDrawsTheParetoFront) {
   EXPECT_FALSE(has(velocity, "is not the best controller")) << "paper tracks worse here";
 
   const std::string torque = section("### torque_short", "## Robustness");
-  EXPECT_TRUE(has(torque, "paper's solves stay above the optimum of each step's OCP (median 0.2 "
-                          "relative), yet it tracks better than newton, which reaches it: paired "
-                          "difference -0.04"))
+  EXPECT_TRUE(has(torque,
+                  "paper's solves stay above the optimum of each step's OCP (median 0.2 "
+                  "relative), yet it tracks better than newton, which reaches it: paired "
+                  "difference -0.04"))
       << torque;
   EXPECT_TRUE(has(torque, "property of the formulation, not of the solvers")) << torque;
   EXPECT_TRUE(has(section("## Verdict", "## Campaign"),
@@ -484,7 +490,9 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   std::ofstream(open_loop.parent_path() / "ol-000000000000.json") << "[\"not a record\"]";
   const std::string damaged =
       slurp(report::write_report(folder, html_at(out.path("damaged.html"))).html);
-  EXPECT_TRUE(has(damaged, "has 3 fields, the header " + std::to_string(schema::trajectory::kColumns.size()))) << "the damaged row is named";
+  EXPECT_TRUE(has(
+      damaged, "has 3 fields, the header " + std::to_string(schema::trajectory::kColumns.size())))
+      << "the damaged row is named";
   EXPECT_TRUE(has(damaged, "A partial merge: shards [2] are missing")) << "partial";
   EXPECT_TRUE(has(damaged, "more than one build of hstbench")) << "mixed builds";
   EXPECT_TRUE(has(damaged, "ol-000000000000.json is not a JSON object")) << "wrong shape";

@@ -26,7 +26,7 @@ Candidate on_seeds(const std::string& name, const std::vector<double>& errors,
 
 TEST(Verdict, StudentQuantilesAreTheTabulatedOnes) {
   EXPECT_DOUBLE_EQ(t_quantile_975(4), 2.776);
-  EXPECT_NEAR(t_quantile_975(31), 2.0395, 1e-4);   // the expansion, beside the table's end
+  EXPECT_NEAR(t_quantile_975(31), 2.0395, 1e-4);  // the expansion, beside the table's end
   EXPECT_NEAR(t_quantile_975(120), 1.9799, 1e-4);
   EXPECT_TRUE(std::isnan(t_quantile_975(0)));
 }
