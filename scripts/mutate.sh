@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Mutation check (not in CI): applies deliberate bugs one at a time to the
+# sources, rebuilds the release preset and runs the test suite, which must
+# fail on each. Every mutant is an exact text edit that must match once: a
+# mutant that no longer applies is an error, never a survivor by accident.
+# The files are restored from a copy (not from git, so uncommitted work is
+# safe) and the build is brought back at the end. Prints one line per
+# mutant and exits 1 when one survives. A test that runs past 120 s counts
+# as failed (a mutant can make a solver grind to its iteration limit).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh >/dev/null
+cmake --preset release >/dev/null
+cmake --build --preset release >/dev/null
+
+backup=$(mktemp -d /tmp/hstbench-mutate.XXXXXX)
+current=""
+restore() {
+  if [ -n "$current" ] && [ -f "$backup/file" ]; then cp "$backup/file" "$current"; fi
+  current=""
+}
+trap 'restore; rm -rf "$backup"' EXIT
+
+# name | file | text | replacement
+mutants=(
+  "gradient sign flipped|core/ocp.cpp|gradient[k - 1] = step.jacobian.col(4).dot(step.adjoint);|gradient[k - 1] = -step.jacobian.col(4).dot(step.adjoint);"
+  "bound projection dropped|core/ocp.cpp|return u.cwiseMax(lower_).cwiseMin(upper_);|return Eigen::VectorXd(u);"
+  "verification skipped|solvers/solver.cpp|if (!check.verified()) {|if (false && !check.verified()) {"
+  "warm start shifted the wrong way|core/shift.hpp|to[k] = from[std::min(k + 1, last_kept)];|to[k] = from[std::max<Eigen::Index>(k - 1, 0)];"
+  "u_M and u_P swapped in the CSV|results/run_records.cpp|r.input[kUM], r.input[kUP]}|r.input[kUP], r.input[kUM]}"
+  "merge accepts a missing shard|results/merge.cpp|if (!outcome.missing.empty()) {|if (false && !outcome.missing.empty()) {"
+)
+
+survivors=0
+for entry in "${mutants[@]}"; do
+  IFS='|' read -r name file text replacement <<<"$entry"
+  current=$file
+  cp "$file" "$backup/file"
+  python3 - "$file" "$text" "$replacement" <<'PY'
+import sys
+path, text, replacement = sys.argv[1:4]
+source = open(path).read()
+if source.count(text) != 1:
+    sys.exit(f"mutate: '{text}' occurs {source.count(text)} times in {path}, expected once")
+open(path, "w").write(source.replace(text, replacement))
+PY
+  if ! cmake --build --preset release >"$backup/build.log" 2>&1; then
+    echo "mutant '$name': killed by the compiler"
+  elif ctest --preset release -j2 --stop-on-failure --timeout 120 >"$backup/test.log" 2>&1; then
+    echo "mutant '$name': SURVIVED (the suite passed)"
+    survivors=$((survivors + 1))
+  else
+    failed=$(grep -m1 -E '\*\*\*Failed|\*\*\*Timeout|\*\*\*Exception|SEGFAULT' "$backup/test.log" |
+             sed -E 's/.*Test +#[0-9]+: //; s/ \.\.\..*//')
+    echo "mutant '$name': killed (first failing test: ${failed:-see ctest})"
+  fi
+  restore
+done
+cmake --build --preset release >/dev/null
+echo "mutate: $(( ${#mutants[@]} - survivors )) of ${#mutants[@]} mutants killed"
+[ "$survivors" -eq 0 ]
