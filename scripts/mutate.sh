@@ -5,7 +5,8 @@
 # mutant that no longer applies is an error, never a survivor by accident.
 # The files are restored from a copy (not from git, so uncommitted work is
 # safe) and the build is brought back at the end. Prints one line per
-# mutant and exits 1 when one survives. A test that runs past 120 s counts
+# mutant and exits 1 when one survives. `mutate.sh WORD` runs only the
+# mutants whose name holds WORD. A test that runs past 120 s counts
 # as failed (a mutant can make a solver grind to its iteration limit).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,14 +27,17 @@ mutants=(
   "gradient sign flipped|core/ocp.cpp|gradient[k - 1] = step.jacobian.col(4).dot(step.adjoint);|gradient[k - 1] = -step.jacobian.col(4).dot(step.adjoint);"
   "bound projection dropped|core/ocp.cpp|return u.cwiseMax(lower_).cwiseMin(upper_);|return Eigen::VectorXd(u);"
   "verification skipped|solvers/solver.cpp|if (!check.verified()) {|if (false && !check.verified()) {"
-  "warm start shifted the wrong way|core/shift.hpp|to[k] = from[std::min(k + 1, last_kept)];|to[k] = from[std::max<Eigen::Index>(k - 1, 0)];"
+  "warm start shifted the wrong way|core/shift.hpp|to[k] = from[std::min(k + 1, last_kept)];|to[k] = from[k > 0 ? k - 1 : 0];"
   "u_M and u_P swapped in the CSV|results/run_records.cpp|r.input[kUM], r.input[kUP]}|r.input[kUP], r.input[kUM]}"
   "merge accepts a missing shard|results/merge.cpp|if (!outcome.missing.empty()) {|if (false && !outcome.missing.empty()) {"
 )
 
-survivors=0
+only="${1:-}"
+survivors=0 tried=0
 for entry in "${mutants[@]}"; do
   IFS='|' read -r name file text replacement <<<"$entry"
+  [[ -z "$only" || "$name" == *"$only"* ]] || continue
+  tried=$((tried + 1))
   current=$file
   cp "$file" "$backup/file"
   python3 - "$file" "$text" "$replacement" <<'PY'
@@ -57,5 +61,5 @@ PY
   restore
 done
 cmake --build --preset release >/dev/null
-echo "mutate: $(( ${#mutants[@]} - survivors )) of ${#mutants[@]} mutants killed"
-[ "$survivors" -eq 0 ]
+echo "mutate: $((tried - survivors)) of $tried mutants killed"
+[ "$tried" -gt 0 ] && [ "$survivors" -eq 0 ]

@@ -221,9 +221,27 @@ TEST(ClosedLoop, TrajectoryCsvHasOneRowPerStepAndEveryColumn) {
   std::getline(lines, header);
   const auto columns = std::count(header.begin(), header.end(), ',') + 1;
   EXPECT_EQ(columns, 30);
+  std::vector<std::string> names;
+  std::stringstream header_cells(header);
+  for (std::string cell; std::getline(header_cells, cell, ',');) names.push_back(cell);
+  const auto column = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
   int rows = 0;
   while (std::getline(lines, line)) {
     EXPECT_EQ(std::count(line.begin(), line.end(), ',') + 1, columns) << line;
+    // Each column holds what its name says (u_M and u_P differ on every
+    // step here: u_M in [eps_M, 1], u_P the pump's smaller setting).
+    std::vector<std::string> fields;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) fields.push_back(cell);
+    fields.resize(names.size());
+    const StepRecord& r = result.steps[static_cast<std::size_t>(rows)];
+    EXPECT_DOUBLE_EQ(std::stod(fields[column("u_M")]), r.input[kUM]) << rows;
+    EXPECT_DOUBLE_EQ(std::stod(fields[column("u_P")]), r.input[kUP]) << rows;
+    EXPECT_DOUBLE_EQ(std::stod(fields[column("omega_M_rad_s")]), r.state[kOmegaM]) << rows;
+    EXPECT_DOUBLE_EQ(std::stod(fields[column("dp_Pa")]), r.state[kPressure]) << rows;
+    EXPECT_NE(r.input[kUM], r.input[kUP]) << "the swap would not show";
     ++rows;
   }
   EXPECT_EQ(rows, 10);
