@@ -27,7 +27,7 @@ mutants=(
   "gradient sign flipped|core/ocp.cpp|gradient[k - 1] = step.jacobian.col(4).dot(step.adjoint);|gradient[k - 1] = -step.jacobian.col(4).dot(step.adjoint);"
   "bound projection dropped|core/ocp.cpp|return u.cwiseMax(lower_).cwiseMin(upper_);|return Eigen::VectorXd(u);"
   "verification skipped|solvers/solver.cpp|if (!check.verified()) {|if (false && !check.verified()) {"
-  "warm start shifted the wrong way|core/shift.hpp|to[k] = from[std::min(k + 1, last_kept)];|to[k] = from[k > 0 ? k - 1 : 0];"
+  "warm start shifted the wrong way|core/shift.hpp|to[k] = from[std::min(k + 1, last_kept)];|to[k] = from[std::min(k > 0 ? k - 1 : k, last_kept)];"
   "u_M and u_P swapped in the CSV|results/run_records.cpp|r.input[kUM], r.input[kUP]}|r.input[kUP], r.input[kUM]}"
   "merge accepts a missing shard|results/merge.cpp|if (!outcome.missing.empty()) {|if (false && !outcome.missing.empty()) {"
 )
