@@ -24,9 +24,6 @@ struct ReferencedInstance {
   std::shared_ptr<const Ocp> ocp;
   SolveResult reference;  // the best known solution (experiments/best_known.hpp)
   int active_bounds;      // at the reference
-  // One method alone, from zeros and kRandomStarts points drawn in the box:
-  // the reference for the other method, so that neither checks itself.
-  double ipopt_only = std::nan(""), newton_only = std::nan("");
 };
 
 inline constexpr int kRandomStarts = 4;
@@ -62,17 +59,12 @@ inline const std::vector<ReferencedInstance>& instance_set() {
     std::vector<ReferencedInstance> out;
     std::mt19937 rng(20240521);
     BestKnownSearch best_known;
-    IpoptSolver ipopt({.tolerance = 1e-10, .max_iterations = 3000});
-    ProjectedNewton newton({});
-    std::mt19937 starts(7);
     const auto add = [&](const std::string& name, const OcpDefinition& d) {
       auto ocp = std::make_shared<const Ocp>(d);
       const BestKnown best = best_known.find(*ocp);
       SolveResult r = best.result.value_or(SolveResult{});  // a failure the set's test reports
       const int active = count_active_bounds(*ocp, r.u);
-      const double ipopt_only = multi_start(ipopt, *ocp, starts);
-      const double newton_only = multi_start(newton, *ocp, starts);
-      out.push_back({name, std::move(ocp), std::move(r), active, ipopt_only, newton_only});
+      out.push_back({name, std::move(ocp), std::move(r), active});
     };
     for (Objective o : {Objective::kVelocity, Objective::kTorque}) {
       for (Discretisation d :
@@ -102,6 +94,34 @@ inline const std::vector<ReferencedInstance>& instance_set() {
     return out;
   }();
   return set;
+}
+
+// One method alone on every instance of the set, from zeros and
+// kRandomStarts points drawn in the box: the reference for the other method,
+// so that neither checks itself. Built on first use, so that only the tests
+// of those two back ends pay for the multi-starts.
+inline const std::vector<double>& ipopt_only_costs() {
+  static const std::vector<double> costs = [] {
+    IpoptSolver ipopt({.tolerance = 1e-10, .max_iterations = 3000});
+    std::mt19937 starts(7);
+    std::vector<double> out;
+    for (const ReferencedInstance& i : instance_set())
+      out.push_back(multi_start(ipopt, *i.ocp, starts));
+    return out;
+  }();
+  return costs;
+}
+
+inline const std::vector<double>& newton_only_costs() {
+  static const std::vector<double> costs = [] {
+    ProjectedNewton newton({});
+    std::mt19937 starts(7);
+    std::vector<double> out;
+    for (const ReferencedInstance& i : instance_set())
+      out.push_back(multi_start(newton, *i.ocp, starts));
+    return out;
+  }();
+  return costs;
 }
 
 }  // namespace hst::testing_support

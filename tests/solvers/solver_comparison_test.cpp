@@ -43,10 +43,10 @@ class EverySolver : public testing::TestWithParam<SolverCase> {};
 // The reference a solver is held to, never built from its own results: the
 // best known solution for every back end but the two that search builds it
 // from, which meet the other's multi-start instead.
-double reference_for(const std::string& solver, const testing_support::ReferencedInstance& i) {
-  if (solver == "projected_newton") return i.ipopt_only;
-  if (solver == "ipopt") return i.newton_only;
-  return i.reference.cost;
+double reference_for(const std::string& solver, std::size_t instance) {
+  if (solver == "projected_newton") return testing_support::ipopt_only_costs()[instance];
+  if (solver == "ipopt") return testing_support::newton_only_costs()[instance];
+  return instance_set()[instance].reference.cost;
 }
 
 TEST_P(EverySolver, MatchesAnIndependentReferenceWithinItsTolerance) {
@@ -55,9 +55,10 @@ TEST_P(EverySolver, MatchesAnIndependentReferenceWithinItsTolerance) {
   const auto local_solver = make_solver("projected_newton", YAML::Node());
   double worst = 0.0;
   int failures = 0, checked = 0;
-  for (const auto& instance : instance_set()) {
+  for (std::size_t index = 0; index < instance_set().size(); ++index) {
+    const auto& instance = instance_set()[index];
     const Ocp& ocp = *instance.ocp;
-    const double reference = reference_for(c.solver, instance);
+    const double reference = reference_for(c.solver, index);
     ASSERT_TRUE(std::isfinite(reference)) << instance.name << ": no verified reference";
     ++checked;
     const std::optional<Eigen::VectorXd> start =
@@ -137,8 +138,10 @@ TEST(EverySolver, CoversEveryRegisteredSolver) {
 // and the best known solution is the lower of them.
 TEST(InstanceSet, IpoptAndProjectedNewtonReachTheSameOptimaAlone) {
   int compared = 0;
-  for (const auto& instance : instance_set()) {
-    const double a = instance.ipopt_only, b = instance.newton_only;
+  for (std::size_t index = 0; index < instance_set().size(); ++index) {
+    const auto& instance = instance_set()[index];
+    const double a = testing_support::ipopt_only_costs()[index];
+    const double b = testing_support::newton_only_costs()[index];
     ASSERT_TRUE(std::isfinite(a) && std::isfinite(b)) << instance.name;
     EXPECT_LE(std::abs(a - b) / std::abs(instance.reference.cost), 1e-9) << instance.name;
     EXPECT_LE(instance.reference.cost, std::min(a, b) * (1.0 + 1e-9)) << instance.name;
