@@ -100,14 +100,20 @@ inline const std::vector<ReferencedInstance>& instance_set() {
 // kRandomStarts points drawn in the box: the reference for the other method,
 // so that neither checks itself. Built on first use, so that only the tests
 // of those two back ends pay for the multi-starts.
+// multi_start of `solver` on every instance of the set, in its order.
+inline std::vector<double> multi_start_costs(Solver& solver) {
+  std::mt19937 starts(7);
+  std::vector<double> out;
+  for (const ReferencedInstance& i : instance_set()) {
+    out.push_back(multi_start(solver, *i.ocp, starts));
+  }
+  return out;
+}
+
 inline const std::vector<double>& ipopt_only_costs() {
   static const std::vector<double> costs = [] {
     IpoptSolver ipopt({.tolerance = 1e-10, .max_iterations = 3000});
-    std::mt19937 starts(7);
-    std::vector<double> out;
-    for (const ReferencedInstance& i : instance_set())
-      out.push_back(multi_start(ipopt, *i.ocp, starts));
-    return out;
+    return multi_start_costs(ipopt);
   }();
   return costs;
 }
@@ -115,11 +121,7 @@ inline const std::vector<double>& ipopt_only_costs() {
 inline const std::vector<double>& newton_only_costs() {
   static const std::vector<double> costs = [] {
     ProjectedNewton newton({});
-    std::mt19937 starts(7);
-    std::vector<double> out;
-    for (const ReferencedInstance& i : instance_set())
-      out.push_back(multi_start(newton, *i.ocp, starts));
-    return out;
+    return multi_start_costs(newton);
   }();
   return costs;
 }
