@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "experiments/step_optimum.hpp"
 #include "solvers/projected_newton.hpp"
 
 
@@ -31,7 +32,7 @@ OpenLoopRow solve_repeatedly(const ProblemInstance& p, int index, const std::str
   }
   std::sort(times.begin(), times.end());
   const double J_star = p.best_known_cost;
-  const double suboptimality = (r.cost - J_star) / std::max(std::abs(J_star), 1e-12);
+  const double suboptimality = relative_suboptimality(r.cost, J_star);
   return {
       .instance = index,
       .source = p.source,

@@ -6,8 +6,7 @@
 namespace hst {
 
 double relative_suboptimality(double cost, double optimal_cost) {
-  if (!std::isfinite(cost) || !std::isfinite(optimal_cost)) return std::nan("");
-  return (cost - optimal_cost) / std::max(std::abs(optimal_cost), 1e-12);
+  return (cost - optimal_cost) / std::max(std::abs(optimal_cost), 1e-12);  // NaN stays NaN
 }
 
 // Tighter than the solvers' defaults: the reference must sit below any

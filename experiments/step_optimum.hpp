@@ -18,7 +18,7 @@ struct StepOptimum {
   double suboptimality = std::nan("");  // of the solver's answer; NaN without J* or answer
 };
 
-// (J - J*) / max(|J*|, 1e-12): NaN when either is not finite.
+// (J - J*) / max(|J*|, 1e-12), the open loop's too: NaN when either is NaN.
 double relative_suboptimality(double cost, double optimal_cost);
 
 class StepOptimumSearch {
