@@ -143,12 +143,18 @@ TEST(CampaignRunner, TwoShardsMergedEqualTheUnshardedRun) {
   EXPECT_THROW(merge_results({shards[0], other.output_dir}, dir.path("bad")), ConfigError);
 }
 
+// A back end that throws `Exception` with `message` on every solve.
+template <typename Exception>
 class ThrowingSolver final : public Solver {
  public:
-  ThrowingSolver() : Solver("throwing", InitialGuess::kWarmStart, 1) {}
+  explicit ThrowingSolver(const char* message)
+      : Solver("throwing", InitialGuess::kWarmStart, 1), message_(message) {}
   void do_solve(const Ocp&, const SolveRequest&, SolveResult&) override {
-    throw std::runtime_error("the back end fell over");
+    throw Exception(message_);
   }
+
+ private:
+  const char* message_;
 };
 
 class NanSolver final : public Solver {
@@ -165,7 +171,9 @@ TEST(CampaignRunner, AThrowingOrNanSolverFailsOnlyItsOwnRuns) {
   const Campaign c = campaign_into(dir, "out");
   RunOptions options;
   options.make_solver = [](const Controller& controller) -> std::unique_ptr<Solver> {
-    if (controller.name == "paper") return std::make_unique<ThrowingSolver>();
+    if (controller.name == "paper") {
+      return std::make_unique<ThrowingSolver<std::runtime_error>>("the back end fell over");
+    }
     if (controller.ocp.horizon == 3) return std::make_unique<NanSolver>();
     return controller.make_solver();
   };
@@ -195,14 +203,6 @@ TEST(CampaignRunner, AThrowingOrNanSolverFailsOnlyItsOwnRuns) {
   }
 }
 
-class BuggySolver final : public Solver {
- public:
-  BuggySolver() : Solver("buggy", InitialGuess::kWarmStart, 1) {}
-  void do_solve(const Ocp&, const SolveRequest&, SolveResult&) override {
-    throw std::logic_error("an index past the end");
-  }
-};
-
 // A logic_error is a bug, not a run's outcome: it stops the campaign (the
 // command line's exit 4) instead of becoming a failed run, and the manifest
 // says why.
@@ -211,7 +211,9 @@ TEST(CampaignRunner, ABugStopsTheCampaignInsteadOfBecomingRunData) {
   const Campaign c = campaign_into(dir, "out");
   RunOptions options;
   options.make_solver = [](const Controller& controller) -> std::unique_ptr<Solver> {
-    if (controller.name == "paper") return std::make_unique<BuggySolver>();
+    if (controller.name == "paper") {
+      return std::make_unique<ThrowingSolver<std::logic_error>>("an index past the end");
+    }
     return controller.make_solver();
   };
   EXPECT_THROW(run_campaign(c, options), std::logic_error);
