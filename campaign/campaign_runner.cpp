@@ -127,6 +127,8 @@ Json resolved_closed_loop(const ClosedLoopRun& run) {
             {"w3", ocp.cost.weights.w3},
             {"w4", ocp.cost.weights.w4},
             {"p", ocp.cost.weights.p},
+            {"w_du_M", ocp.cost.weights.w_du_M},
+            {"w_du_P", ocp.cost.weights.w_du_P},
             {"pressure_term", to_string(ocp.cost.pressure_term)},
             {"pressure_unit", to_string(ocp.cost.pressure_unit)}}},
           {r::kPlantNaturalFrequency, hydraulic_natural_frequency(run.scenario.plant_parameters)},

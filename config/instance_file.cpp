@@ -24,8 +24,9 @@ CostOptions parse_cost(YAML::Node node, const std::string& path, Objective objec
   YamlMap map(node, path);
   YamlMap weights(map.child("weights"), map.child_path("weights"));
   CostWeights& w = cost.weights;
-  for (const auto& [key, value] : {std::pair{"w1", &w.w1}, std::pair{"w2", &w.w2},
-                                   std::pair{"w3", &w.w3}, std::pair{"w4", &w.w4}}) {
+  for (const auto& [key, value] :
+       {std::pair{"w1", &w.w1}, std::pair{"w2", &w.w2}, std::pair{"w3", &w.w3},
+        std::pair{"w4", &w.w4}, std::pair{"w_du_M", &w.w_du_M}, std::pair{"w_du_P", &w.w_du_P}}) {
     *value = weights.get_double(key, *value);
     if (*value < 0.0) weights.fail(key, "must not be negative");
   }
@@ -110,6 +111,12 @@ OcpInstance parse_instance(const YAML::Node& root) {
   d.discretisation = map.get_enum("discretisation", kDiscretisationNames, d.discretisation);
 
   d.x0 = parse_state(map, "x0");
+  if (map.has("previous_input")) {
+    YamlMap u(map.child("previous_input"), "previous_input");
+    d.previous_input << u.get_double_in("u_M", d.previous_input[0], d.parameters.eps_M, 1.0),
+        u.get_double_in("u_P", d.previous_input[1], -1.0, 1.0);
+    u.finish();
+  }
 
   YamlMap disturbances(map.child("disturbances"), "disturbances");
   d.exogenous.q_U = disturbances.get_double("q_U_m3_s", 0.0);
@@ -190,7 +197,14 @@ nlohmann::ordered_json describe(const OcpDefinition& d) {
       {"parameters", parameters},
       {"objective", to_string(d.cost.objective)},
       {"cost",
-       {{"weights", {{"w1", w.w1}, {"w2", w.w2}, {"w3", w.w3}, {"w4", w.w4}, {"p", w.p}}},
+       {{"weights",
+         {{"w1", w.w1},
+          {"w2", w.w2},
+          {"w3", w.w3},
+          {"w4", w.w4},
+          {"p", w.p},
+          {"w_du_M", w.w_du_M},
+          {"w_du_P", w.w_du_P}}},
         {"pressure_term", to_string(d.cost.pressure_term)},
         {"pressure_unit", to_string(d.cost.pressure_unit)}}},
       {"horizon", d.horizon},
@@ -203,6 +217,7 @@ nlohmann::ordered_json describe(const OcpDefinition& d) {
         {"alpha_P", d.x0[kAlphaP]},
         {"dp_Pa", d.x0[kPressure]},
         {"omega_M_rad_s", d.x0[kOmegaM]}}},
+      {"previous_input", {{"u_M", d.previous_input[0]}, {"u_P", d.previous_input[1]}}},
       {"reference", to_vector(d.reference)},
   };
 }

@@ -33,6 +33,12 @@ struct CostWeights {
   double w3;  // motor angle away from full displacement
   double w4;  // pump angle away from p
   double p;   // pump angle set point in [0, 1]
+  // Beyond the paper: the input-rate term sum_k w_du_M (u_M,k - u_M,k-1)^2 +
+  // w_du_P (u_P,k - u_P,k-1)^2 over the horizon, u_0 the input applied at the
+  // previous sample (OcpDefinition::previous_input). The standard penalty on
+  // input moves; 0 (off) reproduces the paper's J.
+  double w_du_M = 0.0;
+  double w_du_P = 0.0;
 };
 
 // The paper's simulation weights: V.A.1 (velocity), V.A.2 (torque).

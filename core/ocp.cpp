@@ -37,6 +37,9 @@ Ocp::Ocp(OcpDefinition definition)
           "sampling time must be positive and finite");
   require(d.x0.allFinite(), "x0 must be finite");
   require(d.reference.allFinite(), "reference must be finite");
+  require(d.previous_input.allFinite(), "previous input must be finite");
+  require(std::isfinite(d.cost.weights.w_du_M) && std::isfinite(d.cost.weights.w_du_P),
+          "input-rate weights must be finite");
   require(std::isfinite(d.exogenous.omega_P) && std::isfinite(d.exogenous.q_U) &&
               std::isfinite(d.exogenous.tau_U),
           "pump speed and disturbances must be finite");
@@ -62,7 +65,49 @@ HST_FLATTEN double Ocp::cost(ConstVectorRef u) const {
   require_inputs(u);
   double J = 0.0;
   along_prediction(u.data(), [&](const Point<double>& x, int k) { J += stage_cost(x, k); });
+  return has_input_rate() ? J + input_rate_cost(u) : J;
+}
+
+double Ocp::input_rate_cost(ConstVectorRef u) const {
+  require_inputs(u);
+  double J = 0.0;
+  along_increments(u.data(), [&](int a, int, double increment) {
+    J += input_rate_weight(a) * increment * increment;
+  });
   return J;
+}
+
+// d/du_a,k of w_a (u_a,k - u_a,k-1)^2 is 2 w_a times the increment; u_a,k-1
+// gets its negative (none for u_a,0, which is data).
+double Ocp::add_input_rate_gradient(ConstVectorRef u, VectorRef gradient) const {
+  if (!has_input_rate()) return 0.0;
+  const int N = horizon();
+  double J = 0.0;
+  along_increments(u.data(), [&](int a, int k, double increment) {
+    const double w = input_rate_weight(a);
+    J += w * increment * increment;
+    gradient[a * N + k - 1] += 2.0 * w * increment;
+    if (k > 1) gradient[a * N + k - 2] -= 2.0 * w * increment;
+  });
+  return J;
+}
+
+// 2 w_a D^T D with D the first-difference matrix from u_a,0: tridiagonal,
+// 4 w_a on the diagonal (2 w_a at the last step), -2 w_a beside it.
+void Ocp::add_input_rate_hessian(MatrixRef hessian) const {
+  if (!has_input_rate()) return;
+  const int N = horizon();
+  for (int a = 0; a < 2; ++a) {
+    const double w = input_rate_weight(a);
+    for (int k = 0; k < N; ++k) {
+      const int i = a * N + k;
+      hessian(i, i) += k + 1 < N ? 4.0 * w : 2.0 * w;
+      if (k + 1 < N) {
+        hessian(i, i + 1) -= 2.0 * w;
+        hessian(i + 1, i) -= 2.0 * w;
+      }
+    }
+  }
 }
 
 template <bool kSecondOrder>
@@ -120,7 +165,7 @@ double Ocp::cost_gradient(ConstVectorRef u, VectorRef gradient, OcpWorkspace& wo
   require_size(gradient.size(), 2 * horizon(), "gradient");
   const double J = differentiate_steps<false>(u, workspace, HessianKind::kExact);
   gradient_from_adjoints(workspace, gradient);
-  return J;
+  return J + add_input_rate_gradient(u, gradient);
 }
 
 void Ocp::gradient_from_adjoints(const OcpWorkspace& workspace, VectorRef gradient) const {
@@ -149,8 +194,9 @@ double Ocp::dense_derivatives(ConstVectorRef u, VectorRef gradient, MatrixRef he
   require_size(hessian.cols(), 2 * horizon(), "hessian columns");
   const double J = differentiate_with_models(u, kind, workspace);
   assemble_hessian(workspace, hessian);
+  add_input_rate_hessian(hessian);
   gradient_from_adjoints(workspace, gradient);
-  return J;
+  return J + add_input_rate_gradient(u, gradient);
 }
 
 double Ocp::cost_gradient_stage_hessians(ConstVectorRef u, VectorRef gradient, HessianKind kind,
@@ -158,7 +204,7 @@ double Ocp::cost_gradient_stage_hessians(ConstVectorRef u, VectorRef gradient, H
   require_size(gradient.size(), 2 * horizon(), "gradient");
   const double J = differentiate_with_models(u, kind, workspace);
   gradient_from_adjoints(workspace, gradient);
-  return J;
+  return J + add_input_rate_gradient(u, gradient);
 }
 
 double Ocp::differentiate_with_models(ConstVectorRef u, HessianKind kind,
@@ -178,7 +224,8 @@ double Ocp::differentiate_with_models(ConstVectorRef u, HessianKind kind,
 
 bool Ocp::is_sum_of_squares() const {
   const CostWeights& w = definition_.cost.weights;
-  return w.w1 >= 0.0 && w.w2 >= 0.0 && w.w3 >= 0.0 && w.w4 >= 0.0;
+  return w.w1 >= 0.0 && w.w2 >= 0.0 && w.w3 >= 0.0 && w.w4 >= 0.0 && w.w_du_M >= 0.0 &&
+         w.w_du_P >= 0.0;
 }
 
 // With S_k = dx_k/dU, Z_k = dz_k/dU = [S_k-1; E_k], G_k the stage Hessian

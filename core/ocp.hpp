@@ -1,7 +1,8 @@
 // The NMPC optimal control problem on the 2N stacked inputs
 // U = [u_M,1 .. u_M,N, u_P,1 .. u_P,N] (eq. 14): prediction x_k = F(x_k-1, u_k)
 // from the current estimate x_0 with the chosen discretisation (eq. 12-13 for
-// Euler-Heun), J(U) = sum_k V(x_k, r_k) (eq. 10, 29), box bounds
+// Euler-Heun), J(U) = sum_k V(x_k, r_k) (eq. 10, 29) plus the input-rate
+// term when its weights are on (cost.hpp), box bounds
 // u_M in [eps_M, 1], u_P in [-1, 1]. Exogenous signals are held constant over
 // the horizon (eq. 20).
 #pragma once
@@ -38,6 +39,10 @@ struct OcpDefinition {
   State<double> x0 = State<double>::Zero();
   Exogenous exogenous;
   Eigen::VectorXd reference;  // r_1 .. r_N
+  // u_0 of the input-rate term: the input applied at the previous sample
+  // (the closed loop's held input; the rig's start, full motor displacement
+  // and the pump at zero, by default).
+  Input<double> previous_input = Input<double>(1.0, 0.0);
 };
 
 // Scratch space for derivative evaluations, sized once for a horizon so that
@@ -130,12 +135,41 @@ class Ocp {
       at_stage(x, k);
     }
   }
-  // rho(U): the 4N stage residuals with J = |rho|^2, rho[4 (k - 1) + i] the
-  // error i of stage k (cost.hpp). Any scalar: Ceres differentiates it.
+  // The input-rate term: w_a for input a (0: u_M, 1: u_P), and
+  // at(a, k, u_a,k - u_a,k-1) for every input and step k = 1..N, with
+  // u_a,0 = previous_input[a].
+  bool has_input_rate() const { return input_rate_weight(0) != 0.0 || input_rate_weight(1) != 0.0; }
+  double input_rate_weight(int a) const {
+    return a == 0 ? definition_.cost.weights.w_du_M : definition_.cost.weights.w_du_P;
+  }
+  template <typename Scalar, typename AtIncrement>
+  void along_increments(const Scalar* u, AtIncrement&& at) const {
+    const int N = horizon();
+    for (int a = 0; a < 2; ++a) {
+      Scalar before = Scalar(definition_.previous_input[a]);
+      for (int k = 1; k <= N; ++k) {
+        const Scalar& now = u[a * N + k - 1];
+        at(a, k, now - before);
+        before = now;
+      }
+    }
+  }
+  double input_rate_cost(ConstVectorRef u) const;
+
+  // rho(U): num_residuals() residuals with J = |rho|^2. rho[4 (k - 1) + i] is
+  // the error i of stage k (cost.hpp); with the input-rate term on, the 2N
+  // increments sqrt(w_a) (u_a,k - u_a,k-1) follow, u_M's first. Any scalar:
+  // Ceres differentiates it.
+  int num_residuals() const { return (has_input_rate() ? 6 : 4) * horizon(); }
   template <typename Scalar>
   void residuals(const Scalar* u, Scalar* rho) const {
     along_prediction(u, [&](const Point<Scalar>& x, int k) {
       Eigen::Map<Eigen::Matrix<Scalar, 4, 1>>(rho + 4 * (k - 1)) = stage_residuals(x, k);
+    });
+    if (!has_input_rate()) return;
+    const int N = horizon();
+    along_increments(u, [&](int a, int k, const Scalar& increment) {
+      rho[4 * N + a * N + k - 1] = std::sqrt(input_rate_weight(a)) * increment;
     });
   }
 
@@ -165,6 +199,9 @@ class Ocp {
   // The Hessian in stage form, for solvers that exploit the horizon's
   // structure: H = sum_k Z_k^T M_k Z_k with Z_k = dz_k/dU, M_k and dF/dz
   // left in the workspace (OcpWorkspace::stage_model, step_jacobian). O(N).
+  // The gradient and J include the input-rate term; the stage form does
+  // not: that term's Hessian is the constant 2 w_a D^T D on each input's
+  // increments (input_rate_weight).
   double cost_gradient_stage_hessians(ConstVectorRef u, VectorRef gradient, HessianKind kind,
                                       OcpWorkspace& workspace) const;
 
@@ -196,6 +233,10 @@ class Ocp {
                            HessianKind kind, OcpWorkspace& workspace) const;
   double allocating_dense_derivatives(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
                                       Eigen::MatrixXd& hessian, HessianKind kind) const;
+  // Adds the input-rate term's gradient to `gradient` (its Hessian to
+  // `hessian`); returns the term.
+  double add_input_rate_gradient(ConstVectorRef u, VectorRef gradient) const;
+  void add_input_rate_hessian(MatrixRef hessian) const;
   // dJ/dU from the adjoints of the last forward pass.
   void gradient_from_adjoints(const OcpWorkspace& workspace, VectorRef gradient) const;
 

@@ -57,6 +57,7 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
     const double pump_speed = disturbances.pump_speed_rad_s.at(t);
     OcpDefinition d = controller.ocp;
     d.x0 = estimate.head<4>();
+    d.previous_input = held;
     d.exogenous = {pump_speed, estimate[kLeakage], estimate[kTorqueDisturbance]};
     d.reference.resize(N);
     for (int i = 0; i < N; ++i) d.reference[i] = scenario.reference.at(t + (i + 1) * Ts);

@@ -62,6 +62,20 @@ void header(Context& c) {
 // ---- Robustness: across plant draws and seeds ------------------------------
 
 // "C_H 0.71, J_V 1.12": the plant/model ratio of each parameter that differs.
+// ", w_du_M 1e5, w_du_P 1e5" when the input-rate term is on; files of
+// schema 3 and before have no such weights.
+std::string input_rate_weights(const Json& cost) {
+  const auto weight = [&](const char* key) {
+    return cost.contains(key) ? number(at(cost, key)) : 0.0;
+  };
+  if (weight("w_du_M") == 0.0 && weight("w_du_P") == 0.0) return "";
+  std::string text = ", w_du_M ";
+  text += json_text(at(cost, "w_du_M"));
+  text += ", w_du_P ";
+  text += json_text(at(cost, "w_du_P"));
+  return text;
+}
+
 std::string parameter_ratios(const ClosedLoopRecord& run) {
   const Json& resolved = at(run.record, schema::key::kResolved);
   const Json& plant = at(resolved, schema::resolved::kPlantParameterValues);
@@ -462,7 +476,7 @@ void configuration(Context& c) {
            cost.is_object()
                ? "w1 " + json_text(at(cost, "w1")) + ", w2 " + json_text(at(cost, "w2")) + ", w3 " +
                      json_text(at(cost, "w3")) + ", w4 " + json_text(at(cost, "w4")) + ", p " +
-                     json_text(at(cost, "p")) + " (pressure " +
+                     json_text(at(cost, "p")) + input_rate_weights(cost) + " (pressure " +
                      json_text(at(cost, "pressure_term")) + " in " +
                      json_text(at(cost, "pressure_unit")) + ")"
                : "n/a",

@@ -20,7 +20,7 @@ struct ScaledResiduals {
   template <typename T>
   bool operator()(T const* const* parameters, T* f) const {
     ocp.residuals(parameters[0], f);
-    for (int i = 0; i < 4 * ocp.horizon(); ++i) f[i] *= factor;
+    for (int i = 0; i < ocp.num_residuals(); ++i) f[i] *= factor;
     return true;
   }
 };
@@ -110,7 +110,7 @@ void CeresSolver::do_solve(const Ocp& ocp, const SolveRequest& request, SolveRes
   auto* cost = new ceres::DynamicAutoDiffCostFunction<ScaledResiduals, 4>(
       new ScaledResiduals{ocp, std::sqrt(2.0 / scale)});
   cost->AddParameterBlock(n);
-  cost->SetNumResiduals(4 * ocp.horizon());
+  cost->SetNumResiduals(ocp.num_residuals());
   ceres::Problem problem;  // owns `cost`
   problem.AddResidualBlock(cost, nullptr, u.data());
   for (int i = 0; i < n; ++i) {

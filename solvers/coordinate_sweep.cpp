@@ -30,7 +30,22 @@ HST_FLATTEN void CoordinateSweep::recompute_from(int k) {
     x_[i] = ocp_.step(x_[i - 1], u_[i - 1], u_[N_ + i - 1]);
     prefix_cost_[i] = prefix_cost_[i - 1] + ocp_.stage_cost(x_[i], i);
   }
+  if (ocp_.has_input_rate()) input_rate_cost_ = ocp_.input_rate_cost(u_);
   ++counts_.cost_evaluations;
+}
+
+double CoordinateSweep::input_rate_terms_of(int j, double value) const {
+  const int k = step_of(j);
+  const int a = j < N_ ? 0 : 1;
+  const double before = k == 1 ? ocp_.definition().previous_input[a] : u_[j - 1];
+  double terms = (value - before) * (value - before);
+  if (k < N_) terms += (u_[j + 1] - value) * (u_[j + 1] - value);
+  return ocp_.input_rate_weight(a) * terms;
+}
+
+double CoordinateSweep::input_rate_cost_with(int j, double value) const {
+  if (!ocp_.has_input_rate()) return 0.0;
+  return input_rate_cost_ - input_rate_terms_of(j, u_[j]) + input_rate_terms_of(j, value);
 }
 
 HST_FLATTEN std::array<double, 2> CoordinateSweep::costs_with(int j, double first,
@@ -53,7 +68,7 @@ HST_FLATTEN std::array<double, 2> CoordinateSweep::costs_with(int j, double firs
     J_a += ocp_.stage_cost(a, i);
     J_b += ocp_.stage_cost(b, i);
   }
-  return {J_a, J_b};
+  return {J_a + input_rate_cost_with(j, first), J_b + input_rate_cost_with(j, second)};
 }
 
 double CoordinateSweep::run(const std::function<bool()>& stop) {

@@ -51,7 +51,7 @@ class CoordinateSweep {
   bool stopped() const { return stopped_; }
   static constexpr int kCoordinatesBetweenStopChecks = 16;
 
-  double cost() const { return prefix_cost_[N_]; }
+  double cost() const { return prefix_cost_[N_] + input_rate_cost_; }
   const SweepCounts& counts() const { return counts_; }
 
  private:
@@ -59,6 +59,10 @@ class CoordinateSweep {
   // J with element j of U set to `first`, and to `second`; the rest as is.
   std::array<double, 2> costs_with(int j, double first, double second) const;
   int step_of(int j) const { return j < N_ ? j + 1 : j - N_ + 1; }
+  // The input-rate term with element j of U set to `value` (ocp.hpp): only
+  // the increments into and out of step k change.
+  double input_rate_cost_with(int j, double value) const;
+  double input_rate_terms_of(int j, double value) const;
   // The horizon the exact-derivative storage is sized for (0: not needed).
   int exact_size() const { return derivatives_ == DerivativeSource::kExact ? N_ : 0; }
 
@@ -70,6 +74,7 @@ class CoordinateSweep {
   int N_;
   std::vector<Ocp::Point<double>> x_;  // x_0 .. x_N for the current u
   std::vector<double> prefix_cost_;    // sum of the first k stage costs
+  double input_rate_cost_ = 0.0;       // the input-rate term for the current u
   // For exact derivatives, sized once (empty with central differences).
   OcpWorkspace workspace_;
   Eigen::VectorXd gradient_;

@@ -7,6 +7,7 @@
 
 #include "core/config_error.hpp"
 #include "solvers/convergence_check.hpp"
+#include "solvers/stage_form.hpp"
 
 namespace hst {
 namespace {
@@ -22,18 +23,6 @@ constexpr double kChordStep = 1e-3;
 // 1e-8 of the largest pivot, 64 reach 3e30 of it, past any finite H's need
 // (its order times 2N); only an overflowing H exhausts them.
 constexpr int kMaxRegularisations = 64;
-
-// One stage of the Hessian's stage form, and its Riccati factors.
-struct Stage {
-  Matrix46 jacobian;              // dF/dz
-  Matrix6 model;                  // M_k
-  Eigen::Matrix<double, 6, 1> w;  // M_k z_k, in multiply()
-  Eigen::Matrix2d Quu_inverse;    // of Q_FF, zero rows and columns for held inputs
-  Eigen::Matrix<double, 4, 2> Qxu;
-  Eigen::Matrix<double, 2, 4> K;  // du = K dx + k
-  Eigen::Vector2d k;
-  Eigen::Matrix4d P;  // the cost-to-go's Hessian from this stage on
-};
 
 // The iteration, on vectors and matrices of at most kMax entries per side:
 // fixed-capacity storage for small horizons (no heap at all), dynamic storage
@@ -67,6 +56,7 @@ class Iteration {
         inverse_pivot_(n_),
         H_(structured ? 0 : n_, structured ? 0 : n_),
         stages_(structured ? horizon : 0),
+        rate_stages_(structured ? horizon : 0),
         full_(n_) {}
 
   int horizon() const { return workspace_.horizon(); }
@@ -74,6 +64,7 @@ class Iteration {
 
   void run(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
     ocp_ = &ocp;
+    rate_ = ocp.has_input_rate();
     const Eigen::VectorXd& lower = ocp_->lower_bounds();
     const Eigen::VectorXd& upper = ocp_->upper_bounds();
     u_ = request.initial;
@@ -228,11 +219,8 @@ class Iteration {
     ++result.hessian_evaluations;
     if (structured_) {
       const double J = ocp_->cost_gradient_stage_hessians(at, g_, options_.hessian, workspace_);
-      factorised_tau_ = -1.0;                 // a new stage form
-      for (int k = 1; k <= horizon(); ++k) {  // kept: a chord step's evaluation overwrites them
-        stages_[k - 1].jacobian = workspace_.step_jacobian(k);
-        stages_[k - 1].model = workspace_.stage_model(k);
-      }
+      factorised_tau_ = -1.0;  // a new stage form
+      on_stages([&](auto& stages) { stages.load(*ocp_, workspace_); });
       return J;
     }
     return options_.hessian == HessianKind::kExact
@@ -240,38 +228,25 @@ class Iteration {
                : ocp_->cost_gradient_gauss_newton(at, g_, H_, workspace_);
   }
 
-  bool model_is_finite() const {
-    if (!structured_) return H_.allFinite();
-    for (const Stage& stage : stages_) {
-      if (!stage.model.allFinite() || !stage.jacobian.allFinite()) return false;
-    }
-    return true;
+  // The stage form in use: with the previous input in the stage state when
+  // the input-rate term is on (stage_form.hpp).
+  template <typename F>
+  decltype(auto) on_stages(F&& f) {
+    return rate_ ? f(rate_stages_) : f(stages_);
   }
 
-  // out = H v; in stage form a forward sweep of z_k = Z_k v and w_k = M_k z_k,
-  // then an adjoint sweep of sum_k Z_k^T w_k.
+  bool model_is_finite() {
+    if (!structured_) return H_.allFinite();
+    return on_stages([](const auto& stages) { return stages.is_finite(); });
+  }
+
+  // out = H v.
   void multiply(const Vector& v, Vector& out) {
     if (!structured_) {
       out.noalias() = H_ * v;
       return;
     }
-    const int N = horizon();
-    State<double> dx = State<double>::Zero();
-    Eigen::Matrix<double, 6, 1> z;
-    for (int k = 0; k < N; ++k) {
-      Stage& stage = stages_[k];
-      z << dx, v[k], v[N + k];
-      stage.w.noalias() = stage.model * z;
-      dx.noalias() = stage.jacobian * z;
-    }
-    State<double> mu = State<double>::Zero();  // d (sum_j>k w_j . z_j) / d dx_k
-    for (int k = N - 1; k >= 0; --k) {
-      const Stage& stage = stages_[k];
-      const Eigen::Vector2d r = stage.w.tail<2>() + stage.jacobian.rightCols<2>().transpose() * mu;
-      out[k] = r[0];
-      out[N + k] = r[1];
-      mu = stage.w.head<4>() + stage.jacobian.leftCols<4>().transpose() * mu;
-    }
+    on_stages([&](auto& stages) { stages.multiply(v, out); });
   }
 
   // The step d minimising the quadratic model m(d) = g.d + d.(H + tau I)d / 2
@@ -481,15 +456,11 @@ class Iteration {
     }
   }
 
-  // The Riccati recursion on the face: H_FF + tau I is positive definite
-  // exactly when every stage's Q_FF is (the recursion is a block LDL^T of
-  // the reduced Hessian, stage by stage from the last). Held inputs are
-  // fixed; each stage keeps its feedback K and what the linear sweep needs.
-  // With the same stage form and tau as the last factorisation, only the
-  // last stage whose held inputs changed and the stages before it are
-  // factorised again: the others' factors are as they were (a face change,
-  // or a chord step on the same face). Returns -1, or the stage whose Q_FF
-  // is not positive definite.
+  // The Riccati recursion on the face (stage_form.hpp). With the same stage
+  // form and tau as the last factorisation, only the last stage whose held
+  // inputs changed and the stages before it are factorised again: the
+  // others' factors are as they were (a face change, or a chord step on the
+  // same face). Returns -1, or the stage whose Q_FF is not positive definite.
   int riccati_factorise(double tau) {
     const int N = horizon();
     int first = N - 1;
@@ -502,43 +473,10 @@ class Iteration {
     factorised_tau_ = -1.0;  // until this factorisation succeeds
     factorised_held_ = held_;
     if (first == N - 1) largest_pivot_ = 0.0;
-    // V_k(dx) = dx.P dx / 2 + ..., from the stage after `first`.
-    Eigen::Matrix4d P = first == N - 1 ? Eigen::Matrix4d::Zero() : stages_[first + 1].P;
-    for (int k = first; k >= 0; --k) {
-      Stage& stage = stages_[k];
-      Matrix6 Q = stage.model;
-      Q.noalias() += stage.jacobian.transpose() * P * stage.jacobian;
-      Eigen::Matrix2d Quu = Q.bottomRightCorner<2, 2>();
-      largest_pivot_ = std::max({largest_pivot_, std::abs(Quu(0, 0)), std::abs(Quu(1, 1))});
-      const bool free[2] = {held_[k] == 0, held_[N + k] == 0};
-      for (int a = 0; a < 2; ++a) {
-        if (free[a]) {
-          Quu(a, a) += tau;
-        } else {  // a held input: an identity row and column, zeroed in the inverse
-          Quu.row(a).setZero();
-          Quu.col(a).setZero();
-          Quu(a, a) = 1.0;
-        }
-      }
-      const double det = Quu(0, 0) * Quu(1, 1) - Quu(0, 1) * Quu(1, 0);
-      if (!(Quu(0, 0) > 0.0 && Quu(1, 1) > 0.0 && det > 0.0)) return k;
-      stage.Quu_inverse << Quu(1, 1), -Quu(0, 1), -Quu(1, 0), Quu(0, 0);
-      stage.Quu_inverse /= det;
-      for (int a = 0; a < 2; ++a) {
-        if (!free[a]) {
-          stage.Quu_inverse.row(a).setZero();
-          stage.Quu_inverse.col(a).setZero();
-        }
-      }
-      stage.Qxu = Q.topRightCorner<4, 2>();
-      stage.K.noalias() = -stage.Quu_inverse * Q.bottomLeftCorner<2, 4>();
-      P = Q.topLeftCorner<4, 4>();
-      P.noalias() += stage.Qxu * stage.K;
-      P = 0.5 * (P + P.transpose()).eval();
-      stage.P = P;
-    }
-    factorised_tau_ = tau;
-    return -1;
+    const int failed = on_stages(
+        [&](auto& stages) { return stages.factorise(first, held_, tau, largest_pivot_); });
+    if (failed < 0) factorised_tau_ = tau;
+    return failed;
   }
 
   // The safeguard's sequence for the stage form: 0, then from 1e-8 of the
@@ -552,33 +490,11 @@ class Iteration {
     return tau;
   }
 
-  // (H_FF + tau I) p = rhs as the LQ problem min p.H p / 2 - rhs.p with the
-  // held inputs at 0: a backward sweep of the linear terms, then a forward
-  // sweep of the dynamics with the feedback.
+  // (H_FF + tau I) p = rhs on the face, by the Riccati factors.
   void riccati_solve(int free_count) {
-    const int N = horizon();
     full_.setZero();
     for (int a = 0; a < free_count; ++a) full_[free_[a]] = rhs_[a];
-    State<double> p = State<double>::Zero();
-    for (int k = N - 1; k >= 0; --k) {
-      Stage& stage = stages_[k];
-      Eigen::Matrix<double, 6, 1> q = stage.jacobian.transpose() * p;
-      q[4] -= full_[k];
-      q[5] -= full_[N + k];
-      stage.k.noalias() = -stage.Quu_inverse * q.tail<2>();
-      p = q.head<4>();
-      p.noalias() += stage.Qxu * stage.k;
-    }
-    State<double> dx = State<double>::Zero();
-    Eigen::Matrix<double, 6, 1> z;
-    for (int k = 0; k < N; ++k) {
-      const Stage& stage = stages_[k];
-      const Eigen::Vector2d du = stage.K * dx + stage.k;
-      full_[k] = du[0];
-      full_[N + k] = du[1];
-      z << dx, du;
-      dx.noalias() = stage.jacobian * z;
-    }
+    on_stages([&](auto& stages) { stages.solve(full_); });
     for (int a = 0; a < free_count; ++a) rhs_[a] = full_[free_[a]];
   }
 
@@ -594,7 +510,9 @@ class Iteration {
   Matrix factor_;
   Vector rhs_, inverse_pivot_;
   Matrix H_;
-  std::vector<Stage> stages_;
+  StageForm<4> stages_;
+  StageForm<6> rate_stages_;  // in use when the input-rate term is on
+  bool rate_ = false;
   Vector full_;  // a vector over all 2N inputs, for the Riccati sweeps
   double largest_pivot_ = 0.0;
   bool Hd_is_current_ = false;

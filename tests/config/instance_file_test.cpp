@@ -36,7 +36,9 @@ TEST(InstanceFile, ReadsEveryField) {
   const TempDir dir;
   const OcpInstance instance = load_instance_file(dir.write(
       "i.yaml", std::string(kValidInstance) +
-                    "cost: {weights: {w1: 2.3e4}, pressure_term: level, pressure_unit: Pa}\n"
+                    "cost: {weights: {w1: 2.3e4, w_du_P: 7e4}, pressure_term: level, "
+                    "pressure_unit: Pa}\n"
+                    "previous_input: {u_M: 0.8, u_P: -0.25}\n"
                     "initial_guess: [1, 1, 1, 0.5, 0.5, 0.5]\n"
                     "solver: {name: coordinate_newton, options: {sweeps: 4}}\n"
                     "budget: {max_wall_time_s: 0.01, max_iterations: 3}\n"));
@@ -50,6 +52,9 @@ TEST(InstanceFile, ReadsEveryField) {
   EXPECT_EQ(d.reference, Eigen::Vector3d(41, 42, 43));
   EXPECT_EQ(d.cost.weights.w1, 2.3e4);
   EXPECT_EQ(d.cost.weights.w3, 1e6);  // the paper's, not overridden
+  EXPECT_EQ(d.cost.weights.w_du_M, 0.0);  // off unless given
+  EXPECT_EQ(d.cost.weights.w_du_P, 7e4);
+  EXPECT_EQ(d.previous_input, Input<double>(0.8, -0.25));
   EXPECT_EQ(d.cost.pressure_term, PressureTerm::kLevel);
   EXPECT_EQ(d.cost.pressure_unit, PressureUnit::kPa);
   ASSERT_TRUE(instance.initial_guess.has_value());
@@ -168,6 +173,12 @@ INSTANTIATE_TEST_SUITE_P(
                  "parameters.eps_M: must lie in \\(0, 1\\)"},
         BadInput{"NegativeWeight", std::string(kValidInstance) + "cost: {weights: {w3: -1}}\n",
                  "cost.weights.w3.*must not be negative"},
+        BadInput{"NegativeInputRateWeight",
+                 std::string(kValidInstance) + "cost: {weights: {w_du_M: -1}}\n",
+                 "cost.weights.w_du_M.*must not be negative"},
+        BadInput{"PreviousInputOutsideItsBounds",
+                 std::string(kValidInstance) + "previous_input: {u_M: 0.1}\n",
+                 "previous_input.u_M.*must lie in"},
         BadInput{"InitialGuessWrongLength", std::string(kValidInstance) + "initial_guess: [1, 1]\n",
                  "initial_guess.*expected 2N = 6"},
         BadInput{"BothPumpSpeeds", std::string(kValidInstance) + "pump_speed_rad_s: 73\n",

@@ -1,7 +1,7 @@
 // Exact gradient and Hessian of J against central finite differences, at
 // random interior points, for both objectives, all three discretisations and
-// the cost variants; the Gauss-Newton Hessian against the residuals'
-// Jacobian; plus the OCP's own checks of its definition.
+// the cost variants (the input-rate term among them); the Gauss-Newton Hessian against the
+// residuals' Jacobian; plus the OCP's own checks of its definition.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -19,18 +19,20 @@ struct DerivativeCase {
   Discretisation discretisation;
   PressureTerm pressure_term;
   PressureUnit pressure_unit;
+  bool input_rate = false;
 };
 
 void PrintTo(const DerivativeCase& value, std::ostream* out) {
   *out << to_string(value.objective) << "/" << to_string(value.discretisation) << "/"
-       << to_string(value.pressure_term) << "/" << to_string(value.pressure_unit);
+       << to_string(value.pressure_term) << "/" << to_string(value.pressure_unit)
+       << (value.input_rate ? "/input_rate" : "");
 }
 
 std::string case_name(const testing::TestParamInfo<DerivativeCase>& info) {
   const DerivativeCase& c = info.param;
   return std::string(to_string(c.objective)) + "_" + std::string(to_string(c.discretisation)) +
          "_" + std::string(to_string(c.pressure_term)) + "_" +
-         std::string(to_string(c.pressure_unit));
+         std::string(to_string(c.pressure_unit)) + (c.input_rate ? "_input_rate" : "");
 }
 
 // A random instance of the case's variant.
@@ -38,6 +40,12 @@ Ocp case_ocp(std::mt19937& rng, const DerivativeCase& c, int horizon) {
   OcpDefinition d = testing_support::random_definition(rng, c.objective, c.discretisation, horizon);
   d.cost.pressure_term = c.pressure_term;
   d.cost.pressure_unit = c.pressure_unit;
+  if (c.input_rate) {  // as strong as the tracking term, from a previous input in the box
+    d.cost.weights.w_du_M = testing_support::between(rng, 0.1, 10.0) * d.cost.weights.w1;
+    d.cost.weights.w_du_P = testing_support::between(rng, 0.1, 10.0) * d.cost.weights.w1;
+    d.previous_input << testing_support::between(rng, d.parameters.eps_M, 1.0),
+        testing_support::between(rng, -1.0, 1.0);
+  }
   return Ocp(d);
 }
 
@@ -74,6 +82,8 @@ std::vector<DerivativeCase> all_cases() {
     }
     cases.push_back({o, Discretisation::kHeun, PressureTerm::kLevel, PressureUnit::kBar});
     cases.push_back({o, Discretisation::kHeun, PressureTerm::kRate, PressureUnit::kPa});
+    cases.push_back({o, Discretisation::kHeun, PressureTerm::kRate, PressureUnit::kBar, true});
+    cases.push_back({o, Discretisation::kEuler, PressureTerm::kRate, PressureUnit::kBar, true});
   }
   return cases;
 }
@@ -90,6 +100,9 @@ double autodiff_cost_gradient_hessian(const Ocp& ocp, const Eigen::VectorXd& u,
   const Eigen::Matrix<Scalar, n, 1> U = seed_second_order<n>(Eigen::Matrix<double, n, 1>(u));
   Scalar J(0.0);
   ocp.along_prediction(U.data(), [&](const auto& x, int k) { J += ocp.stage_cost(x, k); });
+  ocp.along_increments(U.data(), [&](int a, int, const Scalar& increment) {
+    J += ocp.input_rate_weight(a) * increment * increment;
+  });
   gradient = gradient_of<n>(J);
   hessian = hessian_of<n>(J);
   return J.value().value();
@@ -143,15 +156,68 @@ TEST(Ocp, WorkspaceOfAnotherHorizonIsRejected) {
                std::invalid_argument);
 }
 
-TEST(Ocp, CostIsTheSumOfStageCostsAlongThePrediction) {
+// The input-rate term by hand: N = 2, the state weights off, so J is the
+// term alone; its gradient and (constant) Hessian written out.
+TEST(Ocp, InputRateTermIsTheWeightedSquaredIncrementsFromThePreviousInput) {
+  OcpDefinition d;
+  d.horizon = 2;
+  d.reference = Eigen::VectorXd::Constant(2, 50.0);
+  d.cost.weights = {
+      .w1 = 0.0, .w2 = 0.0, .w3 = 0.0, .w4 = 0.0, .p = 0.6, .w_du_M = 3.0, .w_du_P = 5.0};
+  d.previous_input << 0.9, 0.2;
+  const Ocp ocp(d);
+  Eigen::VectorXd u(4);
+  u << 0.5, 0.7, 0.1, -0.3;
+  // 3 ((0.5 - 0.9)^2 + (0.7 - 0.5)^2) + 5 ((0.1 - 0.2)^2 + (-0.3 - 0.1)^2)
+  EXPECT_NEAR(ocp.cost(u), 0.6 + 0.85, 1e-15);
+  EXPECT_NEAR(ocp.input_rate_cost(u), 1.45, 1e-15);
+  Eigen::VectorXd g;
+  Eigen::MatrixXd H, H_gauss_newton;
+  EXPECT_NEAR(ocp.cost_gradient_hessian(u, g, H), 1.45, 1e-15);
+  Eigen::Vector4d g_hand(6 * -0.4 - 6 * 0.2, 6 * 0.2, 10 * -0.1 - 10 * -0.4, 10 * -0.4);
+  Eigen::Matrix4d H_hand;
+  H_hand << 12, -6, 0, 0, -6, 6, 0, 0, 0, 0, 20, -10, 0, 0, -10, 10;
+  EXPECT_LT((g - g_hand).norm(), 1e-14);
+  EXPECT_LT((H - H_hand).norm(), 1e-14);
+  ocp.cost_gradient_gauss_newton(u, g, H_gauss_newton);
+  EXPECT_LT((H_gauss_newton - H_hand).norm(), 1e-14) << "a quadratic: Gauss-Newton is exact";
+  Eigen::Matrix<double, 12, 1> rho;  // 4N stage residuals, all zero, then 2N increments
+  ASSERT_EQ(ocp.num_residuals(), 12);
+  ocp.residuals(u.data(), rho.data());
+  EXPECT_EQ(rho.head<8>().norm(), 0.0);
+  EXPECT_NEAR(rho[8], std::sqrt(3.0) * -0.4, 1e-15);
+  EXPECT_NEAR(rho[11], std::sqrt(5.0) * -0.4, 1e-15);
+}
+
+// With the state weights on too, J is V summed over an independent
+// prediction (the integrator of core/discretisation.hpp stepped here by
+// hand, RK4) plus the term.
+TEST(Ocp, CostIsTheStageCostsOfAnIndependentPredictionPlusTheInputRateTerm) {
   std::mt19937 rng(7);
-  const Ocp ocp(
-      testing_support::random_definition(rng, Objective::kTorque, Discretisation::kRk4, 4));
+  OcpDefinition d =
+      testing_support::random_definition(rng, Objective::kTorque, Discretisation::kRk4, 4);
+  d.cost.weights.w_du_M = 2e7;
+  d.cost.weights.w_du_P = 4e7;
+  d.previous_input << 0.8, -0.1;
+  const Ocp ocp(d);
   const Eigen::VectorXd u = testing_support::random_interior_point(rng, ocp);
-  const std::vector<State<double>> x = ocp.predict(u);
+  const ModelCoefficients m(d.parameters);
+  const double Ts = d.sampling_time_s;
+  State<double> x = d.x0;
+  Input<double> before = d.previous_input;
   double J = 0.0;
-  for (int k = 1; k <= 4; ++k) J += ocp.stage_cost(ocp.point(x[k - 1]), k);
-  EXPECT_DOUBLE_EQ(J, ocp.cost(u));
+  for (int k = 0; k < 4; ++k) {
+    const Input<double> input(u[k], u[4 + k]);
+    const auto f = [&](const State<double>& s) { return dynamics(m, s, input, d.exogenous); };
+    const State<double> k1 = f(x), k2 = f(x + 0.5 * Ts * k1), k3 = f(x + 0.5 * Ts * k2),
+                        k4 = f(x + Ts * k3);
+    x += Ts / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    J += hst::stage_cost(d.cost, m, d.exogenous, x, displacements(m, x), d.reference[k]);
+    const Input<double> increment = input - before;
+    J += 2e7 * increment[0] * increment[0] + 4e7 * increment[1] * increment[1];
+    before = input;
+  }
+  EXPECT_NEAR(ocp.cost(u), J, 1e-12 * J);
 }
 
 TEST(Ocp, BoundsFollowEq14Order) {
@@ -198,11 +264,13 @@ TEST_P(GaussNewtonHessian, IsTwiceTheGramMatrixOfTheResidualJacobian) {
     ocp.cost_gradient_hessian(u, g_exact, H_exact);
 
     const Eigen::Matrix<Scalar, n, 1> U = seed_first_order<n>(Eigen::Matrix<double, n, 1>(u));
-    Eigen::Matrix<Scalar, 2 * n, 1> rho;
+    const int m = ocp.num_residuals();
+    EXPECT_EQ(m, (GetParam().input_rate ? 3 : 2) * n);
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> rho(m);
     ocp.residuals(U.data(), rho.data());
-    Eigen::VectorXd r(2 * n);
-    Eigen::MatrixXd R(2 * n, n);
-    for (int i = 0; i < 2 * n; ++i) {
+    Eigen::VectorXd r(m);
+    Eigen::MatrixXd R(m, n);
+    for (int i = 0; i < m; ++i) {
       r[i] = rho[i].value();
       R.row(i) = rho[i].derivatives().transpose();
     }

@@ -4,7 +4,7 @@
 // alone: both objectives, the three discretisations, N in
 // {3, 5, 10}, at closed-loop-like operating points (most optima have some
 // inputs on a bound), plus instances with a weak motor-angle weight whose
-// optima are interior.
+// optima are interior, and instances with the input-rate term on.
 #pragma once
 
 #include <memory>
@@ -75,6 +75,21 @@ inline const std::vector<ReferencedInstance>& instance_set() {
                     std::to_string(N) + "_" + std::to_string(i),
                 operating_point_definition(rng, o, d, N));
           }
+        }
+      }
+    }
+    // The input-rate term on (core/cost.hpp), weighted like the tracking
+    // term and from a previous input drawn in the box.
+    for (Objective o : {Objective::kVelocity, Objective::kTorque}) {
+      for (int N : {5, 10}) {
+        for (int i = 0; i < 2; ++i) {
+          OcpDefinition d = operating_point_definition(rng, o, Discretisation::kHeun, N);
+          d.cost.weights.w_du_M = between(rng, 0.1, 10.0) * d.cost.weights.w1;
+          d.cost.weights.w_du_P = between(rng, 0.1, 10.0) * d.cost.weights.w1;
+          d.previous_input << between(rng, d.parameters.eps_M, 1.0), between(rng, -1.0, 1.0);
+          add("input_rate_" + std::string(to_string(o)) + "_N" + std::to_string(N) + "_" +
+                  std::to_string(i),
+              d);
         }
       }
     }

@@ -44,27 +44,39 @@ TEST(ProjectedNewton, TakesNewtonStepsOnTheFaceNextToBounds) {
 
 // The Riccati step solves the same face problems as the dense one, so both
 // converge to the same point; at N = 20 and 40, for both Hessians and
-// objectives, from zeros (many bounds to find).
+// objectives, with and without the input-rate term (whose stage form
+// carries the previous input in the state), from zeros (many bounds to find).
 TEST(ProjectedNewton, RiccatiAndDenseStepsAgreeOnLongHorizons) {
   std::mt19937 rng(2026);
+  int compared = 0;
   for (const int N : {20, 40}) {
     for (const Objective objective : {Objective::kVelocity, Objective::kTorque}) {
-      const Ocp ocp(
-          testing_support::operating_point_definition(rng, objective, Discretisation::kHeun, N));
-      for (const char* hessian : {"gauss_newton", "exact"}) {
-        const std::string options = std::string("{hessian: ") + hessian + ", step: ";
-        const SolveResult dense =
-            make_solver("projected_newton", YAML::Load(options + "dense}"))->solve(ocp);
-        const SolveResult riccati =
-            make_solver("projected_newton", YAML::Load(options + "riccati}"))->solve(ocp);
-        const std::string what = "N = " + std::to_string(N) + " " + hessian;
-        EXPECT_EQ(dense.status, SolveStatus::kConverged) << what << ": " << dense.message;
-        EXPECT_EQ(riccati.status, SolveStatus::kConverged) << what << ": " << riccati.message;
-        EXPECT_NEAR(riccati.cost, dense.cost, 1e-10 * dense.cost) << what;
-        EXPECT_LE((riccati.u - dense.u).cwiseAbs().maxCoeff(), 1e-5) << what;
+      for (const bool input_rate : {false, true}) {
+        OcpDefinition d =
+            testing_support::operating_point_definition(rng, objective, Discretisation::kHeun, N);
+        if (input_rate) {
+          d.cost.weights.w_du_M = d.cost.weights.w_du_P = d.cost.weights.w1;
+          d.previous_input << 0.6, 0.3;
+        }
+        const Ocp ocp(d);
+        for (const char* hessian : {"gauss_newton", "exact"}) {
+          const std::string options = std::string("{hessian: ") + hessian + ", step: ";
+          const SolveResult dense =
+              make_solver("projected_newton", YAML::Load(options + "dense}"))->solve(ocp);
+          const SolveResult riccati =
+              make_solver("projected_newton", YAML::Load(options + "riccati}"))->solve(ocp);
+          const std::string what =
+              "N = " + std::to_string(N) + " " + hessian + (input_rate ? " input rate" : "");
+          EXPECT_EQ(dense.status, SolveStatus::kConverged) << what << ": " << dense.message;
+          EXPECT_EQ(riccati.status, SolveStatus::kConverged) << what << ": " << riccati.message;
+          EXPECT_NEAR(riccati.cost, dense.cost, 1e-10 * dense.cost) << what;
+          EXPECT_LE((riccati.u - dense.u).cwiseAbs().maxCoeff(), 1e-5) << what;
+          ++compared;
+        }
       }
     }
   }
+  EXPECT_EQ(compared, 16);
 }
 
 }  // namespace

@@ -106,9 +106,9 @@ const SolverCase kSolverCases[] = {
                "{step: riccati, hessian: exact}", false, 1e-9, 0},
     // Ceres projects its trust-region step onto the box, so wherever a
     // bound is active its radius collapses: only the interior instances succeed.
-    SolverCase{"ceres_levenberg_marquardt_cold", "ceres", "{}", false, 2.0, 54},
-    SolverCase{"ceres_levenberg_marquardt_warm", "ceres", "{}", true, 0.5, 54},
-    SolverCase{"ceres_dogleg_warm", "ceres", "{trust_region_strategy: dogleg}", true, 50.0, 54},
+    SolverCase{"ceres_levenberg_marquardt_cold", "ceres", "{}", false, 2.0, 59},
+    SolverCase{"ceres_levenberg_marquardt_warm", "ceres", "{}", true, 0.5, 59},
+    SolverCase{"ceres_dogleg_warm", "ceres", "{trust_region_strategy: dogleg}", true, 50.0, 59},
     SolverCase{"coordinate_newton_paper_cold", "coordinate_newton", "{sweeps: 10}", false, 5e4, 0},
     SolverCase{"coordinate_newton_paper_warm", "coordinate_newton",
                "{sweeps: 10, initial_guess: warm_start}", true, 3e3, 0},
@@ -118,11 +118,11 @@ const SolverCase kSolverCases[] = {
     SolverCase{"nlopt_slsqp_warm", "nlopt", "{algorithm: LD_SLSQP}", true, 1e-9, 0},
     SolverCase{"nlopt_lbfgs_cold", "nlopt", "{algorithm: LD_LBFGS}", false, 0.2, 13},
     SolverCase{"nlopt_lbfgs_warm", "nlopt", "{algorithm: LD_LBFGS}", true, 2e-5, 6},
-    SolverCase{"nlopt_mma_warm", "nlopt", "{algorithm: LD_MMA}", true, 1.0, 46},
-    SolverCase{"nlopt_ccsaq_warm", "nlopt", "{algorithm: LD_CCSAQ}", true, 1.0, 46},
-    SolverCase{"nlopt_bobyqa_warm", "nlopt", "{algorithm: LN_BOBYQA}", true, 10.0, 41},
-    SolverCase{"nlopt_cobyla_warm", "nlopt", "{algorithm: LN_COBYLA}", true, 600.0, 58},
-    SolverCase{"nlopt_sbplx_warm", "nlopt", "{algorithm: LN_SBPLX}", true, 100.0, 55}};
+    SolverCase{"nlopt_mma_warm", "nlopt", "{algorithm: LD_MMA}", true, 1.0, 51},
+    SolverCase{"nlopt_ccsaq_warm", "nlopt", "{algorithm: LD_CCSAQ}", true, 1.0, 51},
+    SolverCase{"nlopt_bobyqa_warm", "nlopt", "{algorithm: LN_BOBYQA}", true, 10.0, 48},
+    SolverCase{"nlopt_cobyla_warm", "nlopt", "{algorithm: LN_COBYLA}", true, 600.0, 67},
+    SolverCase{"nlopt_sbplx_warm", "nlopt", "{algorithm: LN_SBPLX}", true, 100.0, 62}};
 
 INSTANTIATE_TEST_SUITE_P(Registered, EverySolver, testing::ValuesIn(kSolverCases),
                          [](const auto& info) { return std::string(info.param.name); });

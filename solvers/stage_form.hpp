@@ -1,0 +1,190 @@
+// The Hessian of J in stage form, H = sum_k Z_k^T M_k Z_k (core/ocp.hpp), and
+// the Riccati recursion that solves a face's Newton system on it in O(N), as
+// HPIPM does for SQP. The stage state s_k is x_k (NS = 4), or [x_k; u_k]
+// (NS = 6) when the input-rate term couples neighbouring inputs: its Hessian
+// 2 w_a D^T D is then a constant block on (u_k-1, u_k) of each stage model,
+// and the recursion stays block-diagonal in the stages.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/ocp.hpp"
+
+namespace hst {
+
+template <int NS>
+class StageForm {
+  static_assert(NS == 4 || NS == 6, "the stage state is x, or x with the last input");
+
+ public:
+  static constexpr int NZ = NS + 2;  // z_k = [s_k-1; u_k]
+  using StateVector = Eigen::Matrix<double, NS, 1>;
+  using ZVector = Eigen::Matrix<double, NZ, 1>;
+
+  explicit StageForm(int horizon) : stages_(horizon) {}
+  int horizon() const { return static_cast<int>(stages_.size()); }
+
+  // Copies the stage form of the workspace's last evaluation (a chord step's
+  // evaluation overwrites the workspace), with the input-rate block for NS = 6.
+  void load(const Ocp& ocp, const OcpWorkspace& workspace) {
+    for (int k = 1; k <= horizon(); ++k) {
+      Stage& stage = stages_[k - 1];
+      if constexpr (NS == 4) {
+        stage.jacobian = workspace.step_jacobian(k);
+        stage.model = workspace.stage_model(k);
+      } else {
+        load_with_previous_input(ocp, workspace.step_jacobian(k), workspace.stage_model(k), stage);
+      }
+    }
+  }
+
+  bool is_finite() const {
+    return std::all_of(stages_.begin(), stages_.end(), [](const Stage& stage) {
+      return stage.model.allFinite() && stage.jacobian.allFinite();
+    });
+  }
+
+  // out = H v: a forward sweep of z_k = Z_k v and w_k = M_k z_k, then an
+  // adjoint sweep of sum_k Z_k^T w_k. v and out are over the 2N inputs.
+  template <typename Vector>
+  void multiply(const Vector& v, Vector& out) {
+    const int N = horizon();
+    StateVector ds = StateVector::Zero();  // s_0 is data
+    ZVector z;
+    for (int k = 0; k < N; ++k) {
+      Stage& stage = stages_[k];
+      z << ds, v[k], v[N + k];
+      stage.w.noalias() = stage.model * z;
+      ds.noalias() = stage.jacobian * z;
+    }
+    StateVector mu = StateVector::Zero();  // d (sum_j>k w_j . z_j) / d ds_k
+    for (int k = N - 1; k >= 0; --k) {
+      const Stage& stage = stages_[k];
+      const Eigen::Vector2d r =
+          stage.w.template tail<2>() + stage.jacobian.template rightCols<2>().transpose() * mu;
+      out[k] = r[0];
+      out[N + k] = r[1];
+      mu = stage.w.template head<NS>() + stage.jacobian.template leftCols<NS>().transpose() * mu;
+    }
+  }
+
+  // Factorises stages first, first - 1, .., 0 of H_FF + tau I, the held
+  // inputs (held[k], held[N + k] nonzero) fixed: a block LDL^T of the reduced
+  // Hessian from the last stage, positive definite exactly when every
+  // stage's Q_FF is. Stages after `first` keep their factors. Returns -1, or
+  // the stage whose Q_FF is not positive definite; largest_pivot grows to
+  // the largest |Q_uu| diagonal seen.
+  template <typename Held>
+  int factorise(int first, const Held& held, double tau, double& largest_pivot) {
+    const int N = horizon();
+    // V_k(ds) = ds.P ds / 2 + ..., from the stage after `first`.
+    StateMatrix P = first == N - 1 ? StateMatrix::Zero() : stages_[first + 1].P;
+    for (int k = first; k >= 0; --k) {
+      Stage& stage = stages_[k];
+      ZMatrix Q = stage.model;
+      Q.noalias() += stage.jacobian.transpose() * P * stage.jacobian;
+      Eigen::Matrix2d Quu = Q.template bottomRightCorner<2, 2>();
+      largest_pivot = std::max({largest_pivot, std::abs(Quu(0, 0)), std::abs(Quu(1, 1))});
+      const bool free[2] = {held[k] == 0, held[N + k] == 0};
+      for (int a = 0; a < 2; ++a) {
+        if (free[a]) {
+          Quu(a, a) += tau;
+        } else {  // a held input: an identity row and column, zeroed in the inverse
+          Quu.row(a).setZero();
+          Quu.col(a).setZero();
+          Quu(a, a) = 1.0;
+        }
+      }
+      const double det = Quu(0, 0) * Quu(1, 1) - Quu(0, 1) * Quu(1, 0);
+      if (!(Quu(0, 0) > 0.0 && Quu(1, 1) > 0.0 && det > 0.0)) return k;
+      stage.Quu_inverse << Quu(1, 1), -Quu(0, 1), -Quu(1, 0), Quu(0, 0);
+      stage.Quu_inverse /= det;
+      for (int a = 0; a < 2; ++a) {
+        if (!free[a]) {
+          stage.Quu_inverse.row(a).setZero();
+          stage.Quu_inverse.col(a).setZero();
+        }
+      }
+      stage.Qsu = Q.template topRightCorner<NS, 2>();
+      stage.K.noalias() = -stage.Quu_inverse * Q.template bottomLeftCorner<2, NS>();
+      P = Q.template topLeftCorner<NS, NS>();
+      P.noalias() += stage.Qsu * stage.K;
+      P = 0.5 * (P + P.transpose()).eval();
+      stage.P = P;
+    }
+    return -1;
+  }
+
+  // With the factors: (H_FF + tau I) p = rhs as the LQ problem
+  // min p.H p / 2 - rhs.p with the held inputs at 0. `full` holds rhs over
+  // the 2N inputs (0 at held ones) and is overwritten with p: a backward
+  // sweep of the linear terms, then a forward sweep with the feedback.
+  template <typename Vector>
+  void solve(Vector& full) {
+    const int N = horizon();
+    StateVector p = StateVector::Zero();
+    for (int k = N - 1; k >= 0; --k) {
+      Stage& stage = stages_[k];
+      ZVector q = stage.jacobian.transpose() * p;
+      q[NS] -= full[k];
+      q[NS + 1] -= full[N + k];
+      stage.k.noalias() = -stage.Quu_inverse * q.template tail<2>();
+      p = q.template head<NS>();
+      p.noalias() += stage.Qsu * stage.k;
+    }
+    StateVector ds = StateVector::Zero();
+    ZVector z;
+    for (int k = 0; k < N; ++k) {
+      const Stage& stage = stages_[k];
+      const Eigen::Vector2d du = stage.K * ds + stage.k;
+      full[k] = du[0];
+      full[N + k] = du[1];
+      z << ds, du;
+      ds.noalias() = stage.jacobian * z;
+    }
+  }
+
+ private:
+  using StateMatrix = Eigen::Matrix<double, NS, NS>;
+  using ZMatrix = Eigen::Matrix<double, NZ, NZ>;
+  struct Stage {
+    Eigen::Matrix<double, NS, NZ> jacobian;  // ds_k / dz_k
+    ZMatrix model;                           // M_k
+    ZVector w;                               // M_k z_k, in multiply()
+    Eigen::Matrix2d Quu_inverse;             // of Q_FF, zero rows and columns for held inputs
+    Eigen::Matrix<double, NS, 2> Qsu;
+    Eigen::Matrix<double, 2, NS> K;  // du = K ds + k
+    Eigen::Vector2d k;
+    StateMatrix P;  // the cost-to-go's Hessian from this stage on
+  };
+
+  // z_k = [x_k-1; u_k-1; u_k], s_k = [x_k; u_k]: the step's Jacobian
+  // [[A, 0, B], [0, 0, I]], and M_k on (x_k-1, u_k) plus the input-rate term
+  // w_a (u_a,k - u_a,k-1)^2 of both inputs (Hessian 2 w_a [1 -1; -1 1]).
+  static void load_with_previous_input(const Ocp& ocp, const Matrix46& jacobian,
+                                       const Matrix6& model, Stage& stage) {
+    stage.jacobian.setZero();
+    stage.jacobian.template topLeftCorner<4, 4>() = jacobian.leftCols<4>();
+    stage.jacobian.template topRightCorner<4, 2>() = jacobian.rightCols<2>();
+    stage.jacobian.template bottomRightCorner<2, 2>().setIdentity();
+    const int x[6] = {0, 1, 2, 3, 6, 7};  // where z's entries of M_k go
+    stage.model.setZero();
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 6; ++j) stage.model(x[i], x[j]) = model(i, j);
+    }
+    for (int a = 0; a < 2; ++a) {
+      const double curvature = 2.0 * ocp.input_rate_weight(a);
+      stage.model(4 + a, 4 + a) += curvature;
+      stage.model(6 + a, 6 + a) += curvature;
+      stage.model(4 + a, 6 + a) -= curvature;
+      stage.model(6 + a, 4 + a) -= curvature;
+    }
+  }
+
+  std::vector<Stage> stages_;
+};
+
+}  // namespace hst
