@@ -8,7 +8,10 @@
 // projected-gradient norm. After the run, each solver's median time over
 // projected_newton's (its default Gauss-Newton Hessian), from the same run, is printed per
 // instance and start. `horizon/...` solves the transition instance at
-// N = 5, 10, 20 and 40 with projected_newton: both Hessians, both steps.
+// N = 5, 10, 20 and 40 with projected_newton: both Hessians, both steps;
+// `..._rate_N...` the same with the input-rate term on (w_du_M = w_du_P =
+// w1, u_0 the previous step's first input), whose time over the one without
+// is printed too.
 //
 //   hst_solver_benchmarks --benchmark_repetitions=5
 //       --benchmark_out=solvers.json --benchmark_out_format=json
@@ -36,10 +39,13 @@ struct Instance {
 // reference ramps by `rate` per step; the previous step's optimum, shifted,
 // and the state one step along it give the warm-start instance.
 Instance make_instance(const std::string& name, Objective objective, const State<double>& x0,
-                       double reference_start, double rate, int horizon = 5) {
+                       double reference_start, double rate, int horizon = 5,
+                       bool input_rate = false) {
   OcpDefinition previous;
   previous.cost.objective = objective;
   previous.cost.weights = paper_simulation_weights(objective);
+  if (input_rate)
+    previous.cost.weights.w_du_M = previous.cost.weights.w_du_P = previous.cost.weights.w1;
   previous.x0 = x0;
   previous.exogenous = {.omega_P = 73.3, .q_U = 1e-12 * x0[kPressure], .tau_U = 7.0};
   previous.horizon = horizon;
@@ -52,6 +58,7 @@ Instance make_instance(const std::string& name, Objective objective, const State
   OcpDefinition current = previous;
   current.x0 = previous_ocp.predict(previous_u).front();
   current.reference.array() += rate;
+  current.previous_input << previous_u[0], previous_u[horizon];
   Ocp ocp(current);
   const double cost = reference->solve(ocp).cost;
   return {name, std::move(ocp), shifted(previous_u), shifted(previous_u, Shift::kDropLast), cost};
@@ -76,6 +83,11 @@ const std::vector<Instance>& horizon_instances() {
     for (int N : {5, 10, 20, 40}) {
       out.push_back(make_instance("velocity_transition_N" + std::to_string(N), Objective::kVelocity,
                                   State<double>(1.0, 0.95, 2.0e6, 70.0), 70.0, 0.3, N));
+    }
+    for (int N : {5, 40}) {
+      out.push_back(make_instance("velocity_transition_rate_N" + std::to_string(N),
+                                  Objective::kVelocity, State<double>(1.0, 0.95, 2.0e6, 70.0), 70.0,
+                                  0.3, N, true));
     }
     return out;
   }();
@@ -166,6 +178,13 @@ class RatioReporter : public benchmark::ConsoleReporter {
       if (name.rfind("horizon/", 0) != 0 || at == std::string::npos) continue;
       const auto n5 = medians_.find(name.substr(0, at) + "_N5" + name.substr(name.find('/', at)));
       if (n5 != medians_.end()) print_ratio(name, time / n5->second);
+    }
+    std::cout << "\nmedian time with the input-rate term / without (same run):\n";
+    for (const auto& [name, time] : medians_) {
+      const auto at = name.find("_rate_N");
+      if (at == std::string::npos) continue;
+      const auto without = medians_.find(name.substr(0, at) + name.substr(at + 5));
+      if (without != medians_.end()) print_ratio(name, time / without->second);
     }
   }
 
