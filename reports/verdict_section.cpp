@@ -119,6 +119,39 @@ std::string formulation_text(const std::vector<verdict::BeatsOptimum>& beats,
          "property of the formulation, not of the solvers.";
 }
 
+// At most four names, then how many more: the first screen stays one screen.
+std::string first_names(const std::vector<std::string>& list) {
+  constexpr std::size_t kShown = 4;
+  if (list.size() <= kShown) return names(list);
+  return names({list.begin(), list.begin() + kShown}) + " and " +
+         std::to_string(list.size() - kShown) + " more";
+}
+
+// Several formulations at the optimum (configs/formulation.yaml): the best
+// of them, the calmest and safest, and the best against the most accurate
+// configuration above the optimum, paired.
+std::string formulations_text(const verdict::Formulations& f, const verdict::Verdict& v,
+                              const std::string& unit) {
+  const std::string n = std::to_string(v.shared.size());
+  const verdict::Ranked& best = *f.best;
+  std::string text =
+      "Formulations at the optimum (" + std::to_string(f.count) + " configurations): " + best.name +
+      " tracks best, " + with_interval(best.error) + " " + unit + ", " +
+      std::to_string(best.chattering) + " of " + n + " runs chattering, " +
+      std::to_string(best.not_ok) + " not ok, median solve " + fmt_time(best.median_time.mean) +
+      ". Fewest chattering (" + std::to_string(f.fewest_chattering) + " of " + n +
+      "): " + first_names(f.calmest) + "; fewest not ok (" + std::to_string(f.fewest_not_ok) +
+      "): " + first_names(f.safest) + ".";
+  if (!f.above) return text;
+  const verdict::Interval& d = f.above_minus_best;
+  text += " The most accurate configuration above the optimum, " + f.above->name + " (median " +
+          "suboptimality " + fmt(f.above->suboptimality) + ", median solve " +
+          fmt_time(f.above->median_time.mean) + "), minus " + best.name + ": " + with_interval(d) +
+          " " + unit + " over " + std::to_string(d.n) + " runs: ";
+  if (!d.excludes_zero()) return text + "they cannot be told apart at 95 %.";
+  return text + (d.high < 0.0 ? f.above->name : best.name) + " tracks better.";
+}
+
 // Tracking error against median suboptimality, one numbered point per
 // configuration (the numbers are keyed in the table below it).
 void suboptimality_figure(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v) {
@@ -180,6 +213,8 @@ void one_verdict(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v
   }
   const std::vector<verdict::BeatsOptimum> beats = verdict::beats_optimum(v);
   if (!beats.empty()) c.doc.paragraph(formulation_text(beats, v, s.unit));
+  const verdict::Formulations f = verdict::formulations(v);
+  if (f.count >= 2) c.doc.paragraph(formulations_text(f, v, s.unit));
   Rows rows;
   int rank = 0;
   for (const verdict::Ranked& r : v.ranked) {
@@ -205,14 +240,6 @@ void one_verdict(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v
                     ".");
   }
   if (!drawn) suboptimality_figure(c, s, v);
-}
-
-// At most four names, then how many more: the first screen stays one screen.
-std::string first_names(const std::vector<std::string>& list) {
-  constexpr std::size_t kShown = 4;
-  if (list.size() <= kShown) return names(list);
-  return names({list.begin(), list.begin() + kShown}) + " and " +
-         std::to_string(list.size() - kShown) + " more";
 }
 
 // The first screen's findings of one verdict: who loses the reference,

@@ -13,6 +13,7 @@
 #include <compare>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -242,12 +243,20 @@ struct BeatsOptimum {
   bool tracks_better = false, keeps_more = false;
 };
 
+// The most accurate configuration at the optimum (nullptr when none is), or
+// above it.
+inline const Ranked* most_accurate(const Verdict& v, bool at_optimum) {
+  const Ranked* best = nullptr;
+  for (const Ranked& r : v.ranked) {
+    const bool here = at_optimum ? r.at_optimum() : r.suboptimality > kAtOptimum;
+    if (here && (!best || r.error.mean < best->error.mean)) best = &r;
+  }
+  return best;
+}
+
 inline std::vector<BeatsOptimum> beats_optimum(const Verdict& v) {
   std::vector<BeatsOptimum> out;
-  const Ranked* optimum = nullptr;  // the most accurate configuration at the optimum
-  for (const Ranked& r : v.ranked) {
-    if (r.at_optimum() && (!optimum || r.error.mean < optimum->error.mean)) optimum = &r;
-  }
+  const Ranked* optimum = most_accurate(v, true);
   if (!optimum) return out;
   for (const Ranked& r : v.ranked) {
     if (!(r.suboptimality > kAtOptimum)) continue;
@@ -258,6 +267,39 @@ inline std::vector<BeatsOptimum> beats_optimum(const Verdict& v) {
     if (b.tracks_better || b.keeps_more) out.push_back(b);
   }
   return out;
+}
+
+// Several formulations solved to the optimum (configs/formulation.yaml):
+// which tracks best, which chatter least and lose fewest runs, and the best
+// of them against the most accurate configuration above the optimum.
+struct Formulations {
+  int count = 0;                     // configurations at the optimum
+  std::optional<Ranked> best;        // the most accurate of them
+  std::optional<Ranked> above;       // the most accurate above the optimum, if any
+  Interval above_minus_best;         // paired, on the shared runs
+  std::vector<std::string> calmest;  // fewest chattering runs (all tied)
+  std::vector<std::string> safest;   // fewest runs not ok (all tied)
+  int fewest_chattering = 0, fewest_not_ok = 0;
+};
+
+inline Formulations formulations(const Verdict& v) {
+  Formulations f;
+  if (const Ranked* best = most_accurate(v, true)) f.best = *best;
+  if (const Ranked* above = most_accurate(v, false)) f.above = *above;
+  if (f.best && f.above) f.above_minus_best = paired_difference(f.above->errors, f.best->errors);
+  f.fewest_chattering = f.fewest_not_ok = std::numeric_limits<int>::max();
+  for (const Ranked& r : v.ranked) {
+    if (!r.at_optimum()) continue;
+    ++f.count;
+    f.fewest_chattering = std::min(f.fewest_chattering, r.chattering);
+    f.fewest_not_ok = std::min(f.fewest_not_ok, r.not_ok);
+  }
+  for (const Ranked& r : v.ranked) {
+    if (!r.at_optimum()) continue;
+    if (r.chattering == f.fewest_chattering) f.calmest.push_back(r.name);
+    if (r.not_ok == f.fewest_not_ok) f.safest.push_back(r.name);
+  }
+  return f;
 }
 
 }  // namespace hst::verdict

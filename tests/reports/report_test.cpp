@@ -255,6 +255,36 @@ int page_width(const fs::path& page, int window_px) {
 
 // Twenty parameter sets: no element wider than a 1400 px window, no raw JSON
 // in the figures, the key of the accuracy figure numbered in its table.
+// Two formulations solved to the optimum on torque_short (projected_newton
+// with and without an input-rate weight), and the paper's cold sweeps above
+// it: the formulations paragraph names the more accurate of the two and
+// compares the sweeps with it, paired over the two seeds.
+TEST(ReportFormulations, NameTheBestAtTheOptimumAndCompareTheConfigurationAbove) {
+  const TempDir dir, out;
+  const auto written = report_with_experiment(
+      dir, out,
+      "  - name: rate\n    scenarios: [torque_short]\n    controllers: [newton]\n"
+      "    sweep: {cost.weights.w_du_M: [1e7]}\n");
+  const std::string markdown = slurp(written.markdown);
+  const std::size_t begin = markdown.find("### torque_short");
+  ASSERT_NE(begin, std::string::npos);
+  const std::string torque = markdown.substr(begin, markdown.find("\n## ", begin) - begin);
+  const std::string intro = "Formulations at the optimum (2 configurations): ";
+  const std::size_t at = torque.find(intro);
+  ASSERT_NE(at, std::string::npos) << torque;
+  const std::string best =
+      torque.substr(at + intro.size(), torque.find(" tracks best", at) - at - intro.size());
+  EXPECT_TRUE(best == "newton" || best == "newton [cost.weights.w_du_M=1e7]") << best;
+  EXPECT_TRUE(has(torque,
+                  "The most accurate configuration above the optimum, paper (median "
+                  "suboptimality "))
+      << torque;
+  EXPECT_TRUE(has(torque, "minus " + best + ": ")) << torque;
+  EXPECT_TRUE(has(torque, " over 2 runs: ")) << torque;
+  // The velocity scenario has one configuration at the optimum on its shared runs.
+  EXPECT_FALSE(has(markdown.substr(0, begin), intro));
+}
+
 TEST(ReportLayout, TwentyParameterSetsFitTheWindow) {
   std::string sets;
   for (int k = 0; k < 20; ++k) {

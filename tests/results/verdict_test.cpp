@@ -105,5 +105,34 @@ TEST(Verdict, AConfigurationAboveTheOptimumThatTracksBetterIsNamed) {
   EXPECT_TRUE(beats_optimum(decide({optimum, bad_early}, 10.0)).empty());
 }
 
+// Three formulations at the optimum, one configuration above it: the best
+// at the optimum, the fewest chattering and lost runs (ties listed), and
+// the paired difference of the one above against the best, by hand.
+TEST(Verdict, FormulationsNameTheBestAtTheOptimumAndCompareItWithTheOneAbove) {
+  Candidate plain = on_seeds("plain", {0.14, 0.15, 0.14, 0.13});
+  Candidate rate = on_seeds("rate", {0.11, 0.12, 0.11, 0.10});
+  Candidate long_rate = on_seeds("long_rate", {0.12, 0.12, 0.12, 0.12});
+  const Candidate early = on_seeds("early_stop", {0.09, 0.10, 0.08, 0.09}, 1e-5, 0.2);
+  for (auto& [key, r] : plain.runs) r.chatter = true;
+  plain.runs.begin()->second.ok = false;
+  rate.runs.begin()->second.chatter = true;
+  const Formulations f = formulations(decide({plain, rate, long_rate, early}, 10.0));
+  EXPECT_EQ(f.count, 3);
+  ASSERT_TRUE(f.best.has_value());
+  EXPECT_EQ(f.best->name, "rate");
+  ASSERT_TRUE(f.above.has_value());
+  EXPECT_EQ(f.above->name, "early_stop");
+  // early - rate per run: -0.02, -0.02, -0.03, -0.01
+  EXPECT_NEAR(f.above_minus_best.mean, -0.02, 1e-12);
+  EXPECT_EQ(f.above_minus_best.n, 4);
+  EXPECT_TRUE(f.above_minus_best.high < 0.0);
+  EXPECT_EQ(f.fewest_chattering, 0);
+  EXPECT_EQ(f.calmest, std::vector<std::string>{"long_rate"});
+  EXPECT_EQ(f.fewest_not_ok, 0);
+  EXPECT_EQ(f.safest, (std::vector<std::string>{"rate", "long_rate"}));
+  // Nothing above the optimum: no comparison.
+  EXPECT_FALSE(formulations(decide({plain, rate}, 10.0)).above.has_value());
+}
+
 }  // namespace
 }  // namespace hst::verdict
