@@ -2,7 +2,8 @@
 # (V.A) for the paper's solver (as published, warm-started and restarted
 # from the previous solution) and six others; the paper's method at several
 # iteration budgets; its Table I study with the estimator held fixed; a
-# stiffness study; a small robustness study over random plants; plus an
+# stiffness study; an input-rate penalty for the exact solver on torque; a
+# small robustness study over random plants; plus an
 # open-loop problem set harvested from the same scenarios.
 # The format is documented in configs/README.md.
 campaign: default
@@ -119,6 +120,21 @@ experiments:
         - {set: rostock_like, C_H: 2.12e-12, J_V: 0.283}   # k = 1.41
         - {set: rostock_like, C_H: 1.06e-12, J_V: 0.141}   # k = 0.71
         - {set: rostock_like, C_H: 0.75e-12, J_V: 0.1}     # k = 0.5
+
+  # The formulation as a lever (configs/formulation.yaml is the full grid):
+  # projected_newton with an input-rate penalty on both inputs, on the
+  # nominal plant and the robustness study's 20 random plants.
+  - name: input_rate
+    scenarios: [torque_constant]
+    controllers: [projected_newton]
+    sweep: &input_rate
+      cost.weights: [{label: rate_1e8, value: {w_du_M: 1e8, w_du_P: 1e8}}]
+  - name: input_rate_random_plants
+    scenarios: [torque_constant]
+    controllers: [projected_newton]
+    draws: 20
+    seeds: [1]
+    sweep: *input_rate
 
   # Robustness: 20 random plants (C_H and d_V within +-40 %, J_V, T_uP and
   # T_uM within +-20 %) against the nominal model, the fast controllers; the

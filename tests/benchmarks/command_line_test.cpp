@@ -180,10 +180,13 @@ std::string six_runs_campaign(const TempDir& dir, double duration_s = 20.0) {
                        "controllers:\n  - {name: paper, solver: coordinate_newton}\n");
 }
 
-TEST(CommandLine, ValidateAcceptsTheDefaultCampaignAndRejectsATypo) {
-  const Outcome good = run(std::string("validate ") + HST_SOURCE_DIR + "/configs/default.yaml");
-  EXPECT_EQ(good.exit_code, 0) << good.err;
-  EXPECT_THAT(good.out, HasSubstr("is valid"));
+TEST(CommandLine, ValidateAcceptsTheShippedCampaignsAndRejectsATypo) {
+  for (const char* campaign : {"default", "formulation", "robustness"}) {
+    const Outcome good =
+        run(std::string("validate ") + HST_SOURCE_DIR + "/configs/" + campaign + ".yaml");
+    EXPECT_EQ(good.exit_code, 0) << campaign << ": " << good.err;
+    EXPECT_THAT(good.out, HasSubstr("is valid"));
+  }
   const TempDir dir;
   std::string text = "campaign: x\nscenarios:\n  - file: " HST_SOURCE_DIR
                      "/configs/scenarios/velocity_constant.yaml\n"
