@@ -133,6 +133,8 @@ Json resolved_closed_loop(const ClosedLoopRun& run) {
             {"pressure_unit", to_string(ocp.cost.pressure_unit)}}},
           {r::kPlantNaturalFrequency, hydraulic_natural_frequency(run.scenario.plant_parameters)},
           {r::kModelNaturalFrequency, hydraulic_natural_frequency(ocp.parameters)},
+          {r::kPlantDampingRatio, hydraulic_damping_ratio(run.scenario.plant_parameters)},
+          {r::kModelDampingRatio, hydraulic_damping_ratio(ocp.parameters)},
           {r::kIterationLimit, iteration_limit(run.controller)},
           {r::kSolver, to_json(run.controller.solver)}};
 }

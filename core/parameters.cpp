@@ -34,6 +34,10 @@ double hydraulic_natural_frequency(const HstParameters& p, double alpha_M) {
   return motor * std::sqrt(2.0 / (p.C_H * p.J_V));
 }
 
+double hydraulic_damping_ratio(const HstParameters& p, double alpha_M) {
+  return p.d_V / (2.0 * p.J_V * hydraulic_natural_frequency(p, alpha_M));
+}
+
 void validate(const HstParameters& parameters, std::string_view path_prefix) {
   for_each_parameter(parameters, [&](std::string_view key, double value) {
     const std::string path = std::string(path_prefix) + "." + std::string(key);

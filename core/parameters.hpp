@@ -33,6 +33,13 @@ HstParameters rostock_like();
 // discretisations of Table I must follow (near 11.5 rad/s for rostock_like).
 double hydraulic_natural_frequency(const HstParameters& parameters, double alpha_M = 1.0);
 
+// The damping ratio of that mode. Eq. 9's pair has no pressure-proportional
+// leakage, so its characteristic polynomial is s^2 + (d_V / J_V) s +
+// omega_n^2 and zeta = d_V / (2 J_V omega_n) (about 0.0065 for
+// rostock_like: nearly undamped). Euler's one-step amplification
+// |1 + lambda Ts| of that mode exceeds 1 whenever zeta < omega_n Ts / 2.
+double hydraulic_damping_ratio(const HstParameters& parameters, double alpha_M = 1.0);
+
 // Throws ConfigError naming `path_prefix.key` for the first invalid value:
 // non-finite or non-positive physical values, eps_M outside (0, 1).
 void validate(const HstParameters& parameters, std::string_view path_prefix);

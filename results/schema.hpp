@@ -86,6 +86,8 @@ inline constexpr const char* kCost = "cost";  // weights w1..w4, p, pressure ter
 // core/parameters.hpp: the pressure/speed mode at the full motor setting, rad/s.
 inline constexpr const char* kPlantNaturalFrequency = "plant_natural_frequency_rad_s";
 inline constexpr const char* kModelNaturalFrequency = "model_natural_frequency_rad_s";
+inline constexpr const char* kPlantDampingRatio = "plant_damping_ratio";
+inline constexpr const char* kModelDampingRatio = "model_damping_ratio";
 }  // namespace resolved
 
 // Values of `status` in manifest.json and in run records.

@@ -271,6 +271,7 @@ TEST(CampaignRunner, EveryFileParsesBackWithTheDocumentedFields) {
     // The solver's own limit by its own name: sweeps 10 (paper), max_iterations 500.
     EXPECT_EQ(record["resolved"]["iteration_limit"], run.controller.name == "paper" ? 10 : 500);
     EXPECT_NEAR(record["resolved"]["model_natural_frequency_rad_s"].get<double>(), 11.5, 0.05);
+    EXPECT_NEAR(record["resolved"]["model_damping_ratio"].get<double>(), 0.0065, 0.0001);
     const auto rows = untimed(out / "runs" / (run.id + ".csv"));
     EXPECT_EQ(rows.size(), 11u);  // header and 10 steps
   }

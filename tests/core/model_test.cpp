@@ -126,9 +126,9 @@ TEST(Discretisation, OrdersOfAccuracyOnLinearDecay) {
 namespace hst {
 namespace {
 
-// omega_n^2 is the determinant of eq. 9's (dp, omega) Jacobian block, here by
-// central differences at the full motor setting; stiffer or lighter rigs scale it.
-TEST(Model, HydraulicNaturalFrequencyIsThatOfThePressureSpeedPair) {
+// omega_n^2 is the determinant of eq. 9's (dp, omega) Jacobian block, -2 zeta omega_n its trace,
+// here by central differences at the full motor setting; stiffer or lighter rigs scale it.
+TEST(Model, HydraulicNaturalFrequencyAndDampingRatioAreThoseOfThePressureSpeedPair) {
   const HstParameters p = rostock_like();
   const ModelCoefficients c(p);
   const State<double> x(1.0, 0.5, 2e6, 60.0);
@@ -151,6 +151,15 @@ TEST(Model, HydraulicNaturalFrequencyIsThatOfThePressureSpeedPair) {
   HstParameters stiffer = p;
   stiffer.C_H /= 4.0;
   EXPECT_NEAR(hydraulic_natural_frequency(stiffer), 2.0 * omega_n, 1e-9 * omega_n);
+  // The damping ratio from the same Jacobian: its eigenvalues are
+  // -zeta omega_n +- i omega_n sqrt(1 - zeta^2), so the trace is
+  // -2 zeta omega_n.
+  const double zeta = hydraulic_damping_ratio(p);
+  EXPECT_NEAR(-jacobian.trace() / (2.0 * omega_n), zeta, 1e-6 * zeta);
+  EXPECT_NEAR(zeta, 0.0065, 0.0001) << "docs/parameters.md";
+  HstParameters damped = p;
+  damped.d_V *= 10.0;
+  EXPECT_NEAR(hydraulic_damping_ratio(damped), 10.0 * zeta, 1e-9 * zeta);
 }
 
 }  // namespace
