@@ -48,6 +48,73 @@ std::string ratio_text(const std::map<std::string, std::vector<double>>& by_meth
   return fmt(mean(by_method.at(method)) / mean(by_method.at("heun")), 3);
 }
 
+std::string study_title(const std::vector<std::string>& key) {
+  return key[1] + ", " + key[0] + (key.size() == 3 ? ", " + key[2] : "");
+}
+
+// One cell of the map over omega_n Ts and zeta: Table I's ratios there.
+struct MapCell {
+  double omega_Ts, zeta, euler_ratio, rk4_ratio, heun_rms;
+};
+
+// The ratios over omega_n Ts and the damping ratio zeta, each cell labelled
+// with its Euler / Heun ratio, and the cell closest to the paper's pair of
+// ratios (relative distance, both ratios alike). Drawn when the study has
+// two or more values of each.
+void damping_map(Context& c, const std::string& title, const std::vector<MapCell>& cells,
+                 int index) {
+  std::set<double> frequencies, dampings;
+  for (const MapCell& m : cells) frequencies.insert(m.omega_Ts), dampings.insert(m.zeta);
+  if (frequencies.size() < 2 || dampings.size() < 2) return;
+  const double paper_euler = kPaperTableOne.at("euler") / kPaperTableOne.at("heun");
+  const double paper_rk4 = kPaperTableOne.at("rk4") / kPaperTableOne.at("heun");
+  const auto distance = [&](const MapCell& m) {
+    return std::hypot(m.euler_ratio / paper_euler - 1.0, m.rk4_ratio / paper_rk4 - 1.0);
+  };
+  const MapCell* closest = nullptr;
+  std::vector<double> x, y, euler, rk4;
+  Rows rows;
+  for (const MapCell& m : cells) {
+    if (!std::isfinite(distance(m))) continue;
+    // A cell where Euler-Heun itself loses the reference says nothing of Table I.
+    const bool tracks = m.heun_rms <= 2.0 * kPaperTableOne.at("heun");
+    if (tracks && (!closest || distance(m) < distance(*closest))) closest = &m;
+    x.push_back(m.omega_Ts), y.push_back(m.zeta), euler.push_back(m.euler_ratio);
+    rk4.push_back(m.rk4_ratio);
+    rows.push_back({fmt(m.omega_Ts), fmt(m.zeta), fmt(m.euler_ratio, 3), fmt(m.rk4_ratio, 3),
+                    fmt(m.heun_rms, 3)});
+  }
+  if (x.empty()) return;
+  const std::string name = "dm" + std::to_string(index);
+  const std::string script =
+      "set termoption noenhanced\nset grid\nunset key\nset logscale y\nset logscale cb\n"
+      "set xlabel 'omega_n Ts (-)'\nset ylabel 'damping ratio zeta (-)'\n"
+      "set cblabel 'Euler / Euler-Heun'\nset offsets 0.05, 0.05, 0, 0\nset title " +
+      gnuplot_quote(title + ": Euler / Euler-Heun (colour) and RK4 / Euler-Heun; the paper: " +
+                    fmt(paper_euler, 3) + " and " + fmt(paper_rk4, 3)) +
+      "\n" + data_block_text({name, {x, y, euler, rk4}}) + "plot $" + name +
+      " using 1:2:3 with points pt 5 ps 4 palette, $" + name +
+      " using 1:2:(sprintf('%.2f / %.2f', $3, $4)) with labels offset 0,1.6 font ',9'\n";
+  add_figure(c, "damping_map_" + std::to_string(index), script, 900, 560,
+             title + ": Table I's ratios over omega_n Ts and zeta.");
+  const std::string paper_heun = fmt(kPaperTableOne.at("heun"), 4);
+  if (!closest) {
+    c.doc.paragraph("In no cell does Euler-Heun track within twice the paper's " + paper_heun +
+                    " rad/s.");
+  } else {
+    const bool within = closest->heun_rms >= 0.5 * kPaperTableOne.at("heun");
+    c.doc.paragraph("Of the cells where Euler-Heun tracks within twice the paper's " + paper_heun +
+                    " rad/s, the closest to the paper's ratios (" + fmt(paper_euler, 3) + " and " +
+                    fmt(paper_rk4, 3) + ") is omega_n Ts " + fmt(closest->omega_Ts) + ", zeta " +
+                    fmt(closest->zeta) + ": Euler / Heun " + fmt(closest->euler_ratio, 3) +
+                    ", RK4 / Heun " + fmt(closest->rk4_ratio, 3) + ", Euler-Heun RMS " +
+                    fmt(closest->heun_rms, 3) + " rad/s" +
+                    (within ? "." : ", below half the paper's."));
+  }
+  c.doc.table({"omega_n Ts (-)", "zeta (-)", "Euler / Heun", "RK4 / Heun", "Euler-Heun (rad/s)"},
+              rows);
+}
+
 // The Table I ratios against the stiffness of the pressure/speed mode: a
 // scenario's velocity runs of one controller that vary both the model's
 // natural frequency (C_H, J_V) and the discretisation.
@@ -65,8 +132,11 @@ void stiffness(Context& c) {
     if (!std::isfinite(omega_n * Ts)) continue;
     const std::string rest =
         without_field(without_field(run.variant, "discretisation"), "parameter_set");
-    const std::vector<std::string> key{
+    std::vector<std::string> key{
         run.scenario, rest.empty() ? run.controller : run.controller + " [" + rest + "]"};
+    // One curve per damping ratio (older results folders do not record it).
+    const double zeta = resolved_number(run, schema::resolved::kModelDampingRatio);
+    if (std::isfinite(zeta)) key.push_back("zeta " + fmt(zeta, 2));
     studies[key][std::stod(fmt(omega_n * Ts, 3))][run.discretisation].push_back(
         summary_number(run, schema::summary::kRmsError));
     not_ok[key] += run.status != schema::status::kOk;
@@ -92,6 +162,7 @@ void stiffness(Context& c) {
       "lines are the paper's ratios (Euler / Heun " +
       fmt(paper_euler, 3) + ", RK4 / Heun " + fmt(paper_rk4, 3) + ").");
   int figure = 0;
+  std::map<std::pair<std::string, std::string>, std::vector<MapCell>> maps;
   for (const auto& [key, by_stiffness] : studies) {
     std::vector<double> x, euler, heun, rk4, euler_ratio, rk4_ratio;
     Rows rows;
@@ -122,11 +193,15 @@ void stiffness(Context& c) {
       row.push_back(fmt(euler_ratio.back(), 3));
       row.push_back(fmt(rk4_ratio.back(), 3));
       rows.push_back(row);
+      if (key.size() == 3) {
+        maps[{key[0], key[1]}].push_back({omega_Ts, std::stod(key[2].substr(5)), euler_ratio.back(),
+                                          rk4_ratio.back(), heun.back()});
+      }
     }
     const std::string name = "st" + std::to_string(figure);
     std::string script = "set termoption noenhanced\nset grid\nset key below\n" +
                          data_block_text({name, {x, euler, heun, rk4, euler_ratio, rk4_ratio}}) +
-                         "set multiplot layout 1,2 title " + gnuplot_quote(key[1] + ", " + key[0]) +
+                         "set multiplot layout 1,2 title " + gnuplot_quote(study_title(key)) +
                          "\nset xlabel 'omega_n Ts (-)'\nset logscale y\n"
                          "set ylabel 'RMS error, whole run (rad/s)'\nplot ";
     const char* names[] = {"Euler", "Euler-Heun", "RK4"};
@@ -147,7 +222,7 @@ void stiffness(Context& c) {
     script += plot_list(errors) + "\nset ylabel 'ratio to Euler-Heun (-)'\nplot " +
               plot_list(ratios) + "\nunset multiplot\n";
     add_figure(c, "stiffness_" + std::to_string(figure++), script, 1100, 520,
-               key[1] + ": Table I's errors and ratios against omega_n Ts.");
+               study_title(key) + ": Table I's errors and ratios against omega_n Ts.");
     c.doc.paragraph(
         (crossing.empty() ? "The Euler / Euler-Heun ratio does not reach the paper's " +
                                 fmt(paper_euler, 3) + " in this range."
@@ -160,6 +235,8 @@ void stiffness(Context& c) {
                  "RK4 (rad/s)", "Euler / Heun", "RK4 / Heun"},
                 rows);
   }
+  int map = 0;
+  for (const auto& [key, cells] : maps) damping_map(c, key.second + ", " + key.first, cells, map++);
 }
 
 }  // namespace

@@ -4,8 +4,10 @@
 // written by hand with known numbers.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "reports/report.hpp"
 #include "results/schema.hpp"
@@ -24,8 +26,15 @@ void write(const fs::path& file, const Json& json) {
 
 void write_run(const fs::path& folder, const std::string& id, const std::string& experiment,
                const std::string& controller, const std::string& variant,
-               const std::string& discretisation, double rms_error,
-               double natural_frequency = 11.5) {
+               const std::string& discretisation, double rms_error, double natural_frequency = 11.5,
+               double damping_ratio = std::nan("")) {
+  Json resolved = {{schema::resolved::kObjective, "velocity"},
+                   {schema::resolved::kDiscretisation, discretisation},
+                   {schema::resolved::kSamplingTime, 0.05},
+                   {schema::resolved::kModelNaturalFrequency, natural_frequency},
+                   {schema::resolved::kDeadline, 0.05},
+                   {schema::resolved::kUMBounds, {0.3, 1.0}}};
+  if (std::isfinite(damping_ratio)) resolved[schema::resolved::kModelDampingRatio] = damping_ratio;
   write(folder / schema::file::kRuns / (id + ".json"),
         {{schema::key::kSchemaVersion, schema::kVersion},
          {schema::key::kId, id},
@@ -35,13 +44,7 @@ void write_run(const fs::path& folder, const std::string& id, const std::string&
            {"scenario", {{"name", "velocity_constant"}}},
            {"controller", {{"name", controller}}},
            {"seed", 1}}},
-         {schema::key::kResolved,
-          {{schema::resolved::kObjective, "velocity"},
-           {schema::resolved::kDiscretisation, discretisation},
-           {schema::resolved::kSamplingTime, 0.05},
-           {schema::resolved::kModelNaturalFrequency, natural_frequency},
-           {schema::resolved::kDeadline, 0.05},
-           {schema::resolved::kUMBounds, {0.3, 1.0}}}},
+         {schema::key::kResolved, resolved},
          {schema::key::kStatus, schema::status::kOk},
          {schema::key::kMessage, ""},
          {schema::key::kSummary,
@@ -58,6 +61,13 @@ void write_manifest(const fs::path& folder, const std::string& campaign) {
          {schema::key::kStatus, schema::status::kComplete},
          {schema::key::kProvenance, {{"versions", Json::object()}, {"machine", Json::object()}}},
          {schema::key::kConfig, Json::object()}});
+}
+
+// A number as a label (no trailing zeros).
+std::string fmt_for_test(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
 }
 
 // The Markdown line of the Table I row that starts with `label`.
@@ -137,6 +147,53 @@ TEST(TableOneReport, AStiffnessStudyGivesRatiosAgainstOmegaNTs) {
       table_one_row(markdown, "pn"),
       "| pn | velocity_constant | table |  | 1 | 0.8 | 0.4 | n/a | 2 | n/a | 0.4 | 0.2 | n/a |")
       << "the one-rig experiment is Table I; the study over several rigs is not";
+}
+
+// Two stiffnesses times two damping ratios: one curve per damping ratio
+// (never averaged together), the map's table, and the cell closest to the
+// paper's ratios among those where Euler-Heun tracks within twice the
+// paper's 0.2571 rad/s (not the one whose ratios are nearest but whose
+// Euler-Heun loses the reference).
+TEST(TableOneReport, ADampingStudyGivesOneCurvePerZetaAndAMap) {
+  const testing_support::TempDir dir;
+  const fs::path folder = dir.path("results");
+  write_manifest(folder, "damping");
+  struct Cell {
+    double omega_n, zeta, euler, heun, rk4;
+  };
+  const Cell cells[] = {{4.0, 0.01, 0.6, 0.2, 0.18},
+                        {8.0, 0.01, 1.2, 0.2, 0.2},
+                        {4.0, 0.1, 0.33, 0.2, 0.17},    // closest: 1.65 and 0.85
+                        {8.0, 0.1, 50.0, 30.0, 26.0}};  // 1.67 and 0.87, but Heun lost
+  int id = 0;
+  for (const Cell& cell : cells) {
+    const std::string set =
+        ",parameter_set=w" + fmt_for_test(cell.omega_n) + "z" + fmt_for_test(cell.zeta);
+    for (const auto& [method, rms] : {std::pair{"euler", cell.euler}, std::pair{"heun", cell.heun},
+                                      std::pair{"rk4", cell.rk4}}) {
+      write_run(folder, "cl-" + std::to_string(++id), "map", "pn",
+                std::string("discretisation=") + method + set, method, rms, cell.omega_n,
+                cell.zeta);
+    }
+  }
+  report::ReportOptions options;
+  options.html = dir.path("report.html");
+  report::write_report(folder, options);
+  std::ifstream in(dir.path("report.md"));
+  const std::string markdown{std::istreambuf_iterator<char>(in), {}};
+  const std::string study = markdown.substr(markdown.find("### Stiffness"));
+  EXPECT_NE(study.find("pn, velocity_constant, zeta 0.01: Table I's errors"), std::string::npos)
+      << study;
+  EXPECT_NE(study.find("pn, velocity_constant, zeta 0.1: Table I's errors"), std::string::npos);
+  // omega_n Ts, omega_n, Euler, Euler-Heun, RK4, ratios: zeta 0.01 alone at 0.4.
+  EXPECT_NE(study.find("| 0.4 | 8 | 1.2 | 0.2 | 0.2 | 6 | 1 |"), std::string::npos) << study;
+  // The map: omega_n Ts, zeta, Euler / Heun, RK4 / Heun, Euler-Heun.
+  EXPECT_NE(study.find("| 0.2 | 0.1 | 1.65 | 0.85 | 0.2 |"), std::string::npos) << study;
+  EXPECT_NE(study.find("| 0.4 | 0.1 | 1.67 | 0.867 | 30 |"), std::string::npos) << study;
+  EXPECT_NE(study.find("is omega_n Ts 0.2, zeta 0.1: Euler / Heun 1.65, RK4 / Heun 0.85, "
+                       "Euler-Heun RMS 0.2 rad/s."),
+            std::string::npos)
+      << study;
 }
 
 }  // namespace
