@@ -181,7 +181,7 @@ std::string six_runs_campaign(const TempDir& dir, double duration_s = 20.0) {
 }
 
 TEST(CommandLine, ValidateAcceptsTheShippedCampaignsAndRejectsATypo) {
-  for (const char* campaign : {"default", "formulation", "robustness"}) {
+  for (const char* campaign : {"default", "formulation", "euler", "robustness"}) {
     const Outcome good =
         run(std::string("validate ") + HST_SOURCE_DIR + "/configs/" + campaign + ".yaml");
     EXPECT_EQ(good.exit_code, 0) << campaign << ": " << good.err;
