@@ -32,6 +32,19 @@ verdict::RunKey key_of(const ClosedLoopRecord& run) {
   return {at(resolved, schema::resolved::kPlantParameterValues).dump(), run.seed};
 }
 
+// What the controller optimises: two solvers of the same OCP share it.
+std::string formulation_of(const ClosedLoopRecord& run) {
+  namespace r = schema::resolved;
+  const Json& resolved = at(run.record, schema::key::kResolved);
+  std::string text;
+  for (const char* key :
+       {r::kHorizon, r::kSamplingTime, r::kDiscretisation, r::kCost, r::kModelParameterValues}) {
+    text += at(resolved, key).dump();
+    text += ";";
+  }
+  return text;
+}
+
 std::vector<verdict::Candidate> candidates_of(const ResultsFolder& results,
                                               const std::string& scenario,
                                               const std::map<std::string, std::string>& same_as,
@@ -44,7 +57,7 @@ std::vector<verdict::Candidate> candidates_of(const ResultsFolder& results,
       continue;
     }
     const auto [it, added] = index.emplace(run.configuration(), out.size());
-    if (added) out.push_back({run.configuration(), {}});
+    if (added) out.push_back({run.configuration(), {}, formulation_of(run)});
     out[it->second].runs.emplace(key_of(run), run_of(run));  // a repeat keeps the first
   }
   return out;
@@ -135,19 +148,19 @@ std::string formulations_text(const verdict::Formulations& f, const verdict::Ver
   const std::string n = std::to_string(v.shared.size());
   const verdict::Ranked& best = *f.best;
   std::string text =
-      "Formulations at the optimum (" + std::to_string(f.count) + " configurations): " + best.name +
-      " tracks best, " + with_interval(best.error) + " " + unit + ", " +
-      std::to_string(best.chattering) + " of " + n + " runs chattering, " +
-      std::to_string(best.not_ok) + " not ok, median solve " + fmt_time(best.median_time.mean) +
-      ". Fewest chattering (" + std::to_string(f.fewest_chattering) + " of " + n +
-      "): " + first_names(f.calmest) + "; fewest not ok (" + std::to_string(f.fewest_not_ok) +
-      "): " + first_names(f.safest) + ".";
+      "Formulations at the optimum (" + std::to_string(f.formulations) + " formulations, " +
+      std::to_string(f.count) + " configurations): " + best.name + " tracks best, " +
+      with_interval(best.error) + " " + unit + ", " + std::to_string(best.chattering) + " of " + n +
+      " runs chattering, " + std::to_string(best.not_ok) + " not ok, median solve " +
+      fmt_time(best.median_time.mean) + ". Fewest chattering (" +
+      std::to_string(f.fewest_chattering) + " of " + n + "): " + first_names(f.calmest) +
+      "; fewest not ok (" + std::to_string(f.fewest_not_ok) + "): " + first_names(f.safest) + ".";
   if (!f.above) return text;
   const verdict::Interval& d = f.above_minus_best;
   text += " The most accurate configuration above the optimum, " + f.above->name + " (median " +
           "suboptimality " + fmt(f.above->suboptimality) + ", median solve " +
           fmt_time(f.above->median_time.mean) + "), minus " + best.name + ": " + with_interval(d) +
-          " " + unit + " over " + std::to_string(d.n) + " runs: ";
+          " " + unit + " over " + std::to_string(d.n) + (d.n == 1 ? " run: " : " runs: ");
   if (!d.excludes_zero()) return text + "they cannot be told apart at 95 %.";
   return text + (d.high < 0.0 ? f.above->name : best.name) + " tracks better.";
 }
@@ -214,7 +227,7 @@ void one_verdict(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v
   const std::vector<verdict::BeatsOptimum> beats = verdict::beats_optimum(v);
   if (!beats.empty()) c.doc.paragraph(formulation_text(beats, v, s.unit));
   const verdict::Formulations f = verdict::formulations(v);
-  if (f.count >= 2) c.doc.paragraph(formulations_text(f, v, s.unit));
+  if (f.formulations >= 2) c.doc.paragraph(formulations_text(f, v, s.unit));
   Rows rows;
   int rank = 0;
   for (const verdict::Ranked& r : v.ranked) {

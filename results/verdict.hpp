@@ -14,6 +14,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,9 @@ struct Run {
 struct Candidate {
   std::string name;
   std::map<RunKey, Run> runs;
+  // What the controller optimises (horizon, sampling time, discretisation,
+  // cost, model): equal for two solvers of one OCP. Empty: its own.
+  std::string formulation{};
 };
 
 struct Interval {
@@ -119,7 +123,7 @@ inline Interval paired_difference(const Errors& a, const Errors& b) {
 inline constexpr double kAtOptimum = 1e-6;
 
 struct Ranked {
-  std::string name;
+  std::string name, formulation;
   Errors errors;  // on the shared runs
   Interval error, median_time, p99_time;
   double suboptimality = std::nan("");  // median of the runs' medians
@@ -144,6 +148,7 @@ namespace detail {
 inline Ranked rank_on(const Candidate& c, const std::vector<RunKey>& keys, double target) {
   Ranked r;
   r.name = c.name;
+  r.formulation = c.formulation.empty() ? "own:" + c.name : c.formulation;
   std::vector<double> errors, suboptimality, times;
   for (const RunKey& key : keys) {
     const Run& run = c.runs.at(key);
@@ -274,6 +279,7 @@ inline std::vector<BeatsOptimum> beats_optimum(const Verdict& v) {
 // of them against the most accurate configuration above the optimum.
 struct Formulations {
   int count = 0;                     // configurations at the optimum
+  int formulations = 0;              // distinct formulations among them
   std::optional<Ranked> best;        // the most accurate of them
   std::optional<Ranked> above;       // the most accurate above the optimum, if any
   Interval above_minus_best;         // paired, on the shared runs
@@ -288,12 +294,15 @@ inline Formulations formulations(const Verdict& v) {
   if (const Ranked* above = most_accurate(v, false)) f.above = *above;
   if (f.best && f.above) f.above_minus_best = paired_difference(f.above->errors, f.best->errors);
   f.fewest_chattering = f.fewest_not_ok = std::numeric_limits<int>::max();
+  std::set<std::string> distinct;
   for (const Ranked& r : v.ranked) {
     if (!r.at_optimum()) continue;
     ++f.count;
+    distinct.insert(r.formulation);
     f.fewest_chattering = std::min(f.fewest_chattering, r.chattering);
     f.fewest_not_ok = std::min(f.fewest_not_ok, r.not_ok);
   }
+  f.formulations = static_cast<int>(distinct.size());
   for (const Ranked& r : v.ranked) {
     if (!r.at_optimum()) continue;
     if (r.chattering == f.fewest_chattering) f.calmest.push_back(r.name);

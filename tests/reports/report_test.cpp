@@ -269,7 +269,7 @@ TEST(ReportFormulations, NameTheBestAtTheOptimumAndCompareTheConfigurationAbove)
   const std::size_t begin = markdown.find("### torque_short");
   ASSERT_NE(begin, std::string::npos);
   const std::string torque = markdown.substr(begin, markdown.find("\n## ", begin) - begin);
-  const std::string intro = "Formulations at the optimum (2 configurations): ";
+  const std::string intro = "Formulations at the optimum (2 formulations, 2 configurations): ";
   const std::size_t at = torque.find(intro);
   ASSERT_NE(at, std::string::npos) << torque;
   const std::string best =

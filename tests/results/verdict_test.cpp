@@ -116,8 +116,12 @@ TEST(Verdict, FormulationsNameTheBestAtTheOptimumAndCompareItWithTheOneAbove) {
   for (auto& [key, r] : plain.runs) r.chatter = true;
   plain.runs.begin()->second.ok = false;
   rate.runs.begin()->second.chatter = true;
+  plain.formulation = "N 5";
+  rate.formulation = "N 5, rate";
+  long_rate.formulation = "N 10, rate";
   const Formulations f = formulations(decide({plain, rate, long_rate, early}, 10.0));
   EXPECT_EQ(f.count, 3);
+  EXPECT_EQ(f.formulations, 3);
   ASSERT_TRUE(f.best.has_value());
   EXPECT_EQ(f.best->name, "rate");
   ASSERT_TRUE(f.above.has_value());
@@ -130,6 +134,10 @@ TEST(Verdict, FormulationsNameTheBestAtTheOptimumAndCompareItWithTheOneAbove) {
   EXPECT_EQ(f.calmest, std::vector<std::string>{"long_rate"});
   EXPECT_EQ(f.fewest_not_ok, 0);
   EXPECT_EQ(f.safest, (std::vector<std::string>{"rate", "long_rate"}));
+  // Two solvers of one formulation are one formulation.
+  Candidate other_solver = rate;
+  other_solver.name = "rate_by_another_solver";
+  EXPECT_EQ(formulations(decide({plain, rate, other_solver}, 10.0)).formulations, 2);
   // Nothing above the optimum: no comparison.
   EXPECT_FALSE(formulations(decide({plain, rate}, 10.0)).above.has_value());
 }
