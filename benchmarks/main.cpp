@@ -20,6 +20,7 @@
 #include "core/text.hpp"
 #include "reports/report.hpp"
 #include "results/merge.hpp"
+#include "results/output_path.hpp"
 #include "results/results_store.hpp"
 #include "results/solve_result_json.hpp"
 
@@ -163,6 +164,7 @@ struct RunFlags {
 int run_campaign_command(const std::string& file, const RunFlags& flags) {
   hst::Campaign campaign = hst::load_campaign(file);
   if (!flags.output.empty()) campaign.output_dir = flags.output;
+  hst::check_output_path(campaign.output_dir, hst::OutputKind::kFolder);
   warn_repeated_runs(campaign);
   hst::RunOptions options;
   options.jobs = flags.jobs;

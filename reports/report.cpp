@@ -13,6 +13,7 @@
 
 #include "reports/gnuplot.hpp"
 #include "reports/report_page.hpp"
+#include "results/output_path.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report {
@@ -561,14 +562,13 @@ void write_text_file(const fs::path& file, const std::string& text) {
 
 ReportOutcome write_report(const fs::path& results, const ReportOptions& options) {
   if (options.html.empty()) throw std::runtime_error("no HTML file named");
-  if (fs::is_directory(options.html)) {
-    throw std::runtime_error(options.html.string() + ": is a folder; name the HTML file");
-  }
   for (const double target : {options.velocity_target, options.torque_target}) {
     if (!(target > 0.0 && std::isfinite(target))) {
       throw std::runtime_error("the accuracy targets must be positive and finite");
     }
   }
+  check_output_path(options.html, OutputKind::kFile);
+  if (!options.pdf.empty()) check_output_path(options.pdf, OutputKind::kFile);
   const ResultsFolder folder = read_results_folder(results);
   ReportOutcome outcome;
   outcome.html = options.html;

@@ -3,6 +3,7 @@ add_library(hst_results
   folder_lock.cpp
   merge.cpp
   metrics.cpp
+  output_path.cpp
   provenance.cpp
   robustness.cpp
   results_store.cpp

@@ -9,6 +9,7 @@
 
 #include "core/config_error.hpp"
 #include "results/folder_lock.hpp"
+#include "results/output_path.hpp"
 #include "results/provenance.hpp"
 #include "results/results_store.hpp"
 #include "results/schema.hpp"
@@ -71,6 +72,7 @@ void copy_records(const Shard& shard, const fs::path& out) {
 MergeOutcome merge_results(const std::vector<fs::path>& folders, const fs::path& out,
                            const MergeOptions& options) {
   if (folders.empty()) throw ConfigError("merge", "no shard folders given");
+  check_output_path(out, OutputKind::kFolder);
   std::vector<Shard> shards;
   std::vector<std::unique_ptr<FolderLock>> locks;  // no shard changes while it is merged
   std::set<fs::path> seen;

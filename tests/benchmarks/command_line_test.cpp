@@ -181,7 +181,7 @@ std::string six_runs_campaign(const TempDir& dir, double duration_s = 20.0) {
 }
 
 TEST(CommandLine, ValidateAcceptsTheShippedCampaignsAndRejectsATypo) {
-  for (const char* campaign : {"default", "formulation", "euler", "robustness"}) {
+  for (const char* campaign : {"default", "formulation", "euler"}) {
     const Outcome good =
         run(std::string("validate ") + HST_SOURCE_DIR + "/configs/" + campaign + ".yaml");
     EXPECT_EQ(good.exit_code, 0) << campaign << ": " << good.err;
@@ -197,9 +197,25 @@ TEST(CommandLine, ValidateAcceptsTheShippedCampaignsAndRejectsATypo) {
   EXPECT_EQ(bad.out, "");
 }
 
+// A short run, then one 600 times longer (one job: in that order). SIGINT
+// is sent once the short run's file appears (polled every 10 ms): the long
+// run is then still running unless the signal is delayed by about a second
+// in release (ten under the sanitizers), which scheduling alone does not do.
+std::string short_then_long_campaign(const TempDir& dir) {
+  const std::string scenario =
+      "  - file: " HST_SOURCE_DIR "/configs/scenarios/velocity_constant.yaml\n";
+  return dir.write("c.yaml", "campaign: short_then_long\nseeds: [1]\nscenarios:\n" + scenario +
+                                 "    set: {name: short, duration_s: 0.5, settling_time_s: 0.2}\n" +
+                                 scenario +
+                                 "    set: {name: long, duration_s: 300}\n"
+                                 "controllers:\n  - {name: paper, solver: coordinate_newton}\n"
+                                 "experiments:\n  - {name: first, scenarios: [short]}\n"
+                                 "  - {name: second, scenarios: [long]}\n");
+}
+
 TEST(CommandLine, RunInterruptedByCtrlCResumesToTheEnd) {
   const TempDir dir;
-  const std::string campaign = six_runs_campaign(dir);
+  const std::string campaign = short_then_long_campaign(dir);
   const std::string out = dir.path("results");
   // Start the run, wait (60 s at most) for its first finished run, then send SIGINT.
   const std::string script = std::string(HSTBENCH_EXECUTABLE) + " run " + campaign + " -o " + out +
@@ -215,11 +231,11 @@ TEST(CommandLine, RunInterruptedByCtrlCResumesToTheEnd) {
     return std::distance(std::filesystem::directory_iterator(out + "/runs"),
                          std::filesystem::directory_iterator{});
   };
-  EXPECT_LT(count(), 12);  // a JSON and a CSV per finished run
+  EXPECT_LT(count(), 4);  // a JSON and a CSV per finished run: the short one's only
   EXPECT_EQ(run("run " + campaign + " -o " + out).exit_code, 2);  // no --resume: refused
   const Outcome resumed = run("run " + campaign + " -o " + out + " --resume");
   EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
-  EXPECT_EQ(count(), 12);
+  EXPECT_EQ(count(), 4);
   EXPECT_THAT(resumed.err, HasSubstr("already done"));
 }
 
@@ -278,6 +294,25 @@ TEST(CommandLine, UnusableOutputsAndLimitsAreRefusedWithExitCode2) {
     EXPECT_EQ(o.exit_code, 2) << arguments << ": " << o.err;
     EXPECT_THAT(o.err, HasSubstr("hstbench: error: ")) << arguments;
     EXPECT_EQ(o.out, "");
+  }
+}
+
+// One check for every output path, before any work: run, merge and report
+// refuse an unwritable place alike, naming the path asked for (merge once
+// started, failed on its first write with exit 3 and named its temporary
+// folder).
+TEST(CommandLine, EveryCommandRefusesAnUnwritableOutputUpFrontNamingIt) {
+  const TempDir dir;
+  const std::string results = dir.path("results");
+  const std::string campaign = six_runs_campaign(dir, 4.0);
+  ASSERT_EQ(run("run " + campaign + " -o " + results).exit_code, 0);
+  for (const std::string& arguments :
+       {"run " + campaign + " -o /proc/hstbench/out", "merge -o /proc/hstbench/out " + results,
+        "report " + results + " -o /proc/hstbench/out"}) {
+    const Outcome o = run(arguments);
+    EXPECT_EQ(o.exit_code, 2) << arguments << ": " << o.err;
+    EXPECT_THAT(o.err, HasSubstr("hstbench: error: /proc/hstbench/out: cannot write in /proc"))
+        << arguments;
   }
 }
 

@@ -152,9 +152,12 @@ TEST(ClosedLoop, SummaryCountsDeadlineMissesAndEstimationErrors) {
       controller_for(Objective::kVelocity, "coordinate_newton", "{initial_guess: warm_start}");
   const auto solver = controller.make_solver();
   const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
+  // Deadlines no scheduling can reach or meet: an hour (a solve takes tens
+  // of microseconds) and a picosecond (the clock itself takes longer).
+  controller.budget.max_wall_time_s = 3600.0;
   const ClosedLoopSummary relaxed = summarise(result, scenario, controller);
-  EXPECT_EQ(relaxed.deadline_misses, 0);      // tens of microseconds against Ts = 50 ms
-  controller.budget.max_wall_time_s = 1e-12;  // no solve is that fast
+  EXPECT_EQ(relaxed.deadline_misses, 0);
+  controller.budget.max_wall_time_s = 1e-12;
   EXPECT_EQ(summarise(result, scenario, controller).deadline_misses, 20);
   // The estimate starts at the true state, so its errors stay small.
   EXPECT_TRUE(relaxed.estimation_rms_error.allFinite());

@@ -1,9 +1,11 @@
 // projected_newton allocates nothing in its iteration loop: the allocations
 // of a solve (the result, the framework's checks) do not grow with the
-// number of iterations. Counted by interposing malloc (glibc), so this file
-// is its own test program; sanitizer builds, which own malloc, skip it.
+// number of iterations. Counted by interposing malloc, calloc, realloc and
+// the aligned allocations (glibc; operator new calls them), so this file is
+// its own test program; sanitizer builds, which own malloc, skip it.
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <cstdlib>
 #include <random>
 
@@ -14,10 +16,37 @@
 namespace {
 long allocations = 0;
 }
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+
+void* malloc(std::size_t size) {
   ++allocations;
   return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  ++allocations;
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  ++allocations;
+  return __libc_realloc(pointer, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  ++allocations;
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  ++allocations;
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  ++allocations;
+  *out = __libc_memalign(alignment, size);
+  return *out || size == 0 ? 0 : ENOMEM;
+}
 }
 #endif
 
@@ -29,27 +58,48 @@ TEST(ProjectedNewton, AllocatesNothingPerIteration) {
   GTEST_SKIP() << "malloc belongs to the sanitizer here";
 #else
   std::mt19937 rng(4);
-  const Ocp ocp(testing_support::operating_point_definition(rng, Objective::kVelocity,
-                                                            Discretisation::kHeun, 5));
-  for (const char* options : {"{hessian: exact}", "{hessian: gauss_newton}", "{step: riccati}",
-                              "{step: riccati, hessian: exact}"}) {
-    const auto solver = make_solver("projected_newton", YAML::Load(options));
-    // The first solve of a horizon sets up the storage; stopped one short of
-    // convergence, no solve reaches the framework's (allocating) check.
-    const int short_of_convergence = solver->solve(ocp).iterations - 1;
-    ASSERT_GE(short_of_convergence, 2) << options;
-    const auto count = [&](int max_iterations) {
-      const long before = allocations;
-      const SolveResult result =
-          solver->solve(ocp, std::nullopt, {.max_iterations = max_iterations});
-      EXPECT_EQ(result.iterations, max_iterations) << options;
-      return allocations - before;
-    };
-    const long one = count(1);
-    const long more = count(short_of_convergence);
-    EXPECT_GT(one, 0);  // the interposition works: the result vector at least
-    EXPECT_LE(more, one) << options;
+  OcpDefinition d = testing_support::operating_point_definition(rng, Objective::kVelocity,
+                                                                Discretisation::kHeun, 5);
+  const Ocp plain(d);
+  d.cost.weights.w_du_M = d.cost.weights.w_du_P = d.cost.weights.w1;  // 6-state Riccati stages
+  const Ocp with_rate(d);
+  int checked = 0;
+  for (const Ocp* ocp_of_case : {&plain, &with_rate}) {
+    const Ocp& ocp = *ocp_of_case;
+    for (const char* options : {"{hessian: exact}", "{hessian: gauss_newton}", "{step: riccati}",
+                                "{step: riccati, hessian: exact}"}) {
+      const auto solver = make_solver("projected_newton", YAML::Load(options));
+      // The first solve of a horizon sets up the storage; stopped one short of
+      // convergence, no solve reaches the framework's (allocating) check.
+      const int short_of_convergence = solver->solve(ocp).iterations - 1;
+      ASSERT_GE(short_of_convergence, 2) << options;
+      const auto count = [&](int max_iterations) {
+        const long before = allocations;
+        const SolveResult result =
+            solver->solve(ocp, std::nullopt, {.max_iterations = max_iterations});
+        EXPECT_EQ(result.iterations, max_iterations) << options;
+        return allocations - before;
+      };
+      const long one = count(1);
+      const long more = count(short_of_convergence);
+      EXPECT_GT(one, 0);  // the interposition works: the result vector at least
+      EXPECT_LE(more, one) << options;
+      ++checked;
+    }
   }
+  EXPECT_EQ(checked, 8);
+  // Each interposed function counts (calloc and realloc do not go through
+  // malloc in glibc).
+  const long before = allocations;
+  static void* volatile kept[3];  // escapes: the compiler may not elide the calls
+  kept[0] = std::calloc(4, 8);
+  kept[0] = std::realloc(kept[0], 4096);
+  kept[1] = std::aligned_alloc(64, 128);
+  void* c = nullptr;
+  ASSERT_EQ(posix_memalign(&c, 64, 128), 0);
+  kept[2] = c;
+  for (void* p : kept) std::free(p);
+  EXPECT_EQ(allocations - before, 4);
 #endif
 }
 
