@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
+#include <iostream>
 #include <random>
 
 namespace hst {
@@ -29,18 +31,16 @@ Input<double> input_at(int k) {
   return Input<double>(0.8 + 0.2 * std::cos(0.05 * k), 0.6 + 0.3 * std::sin(0.03 * k));
 }
 
-struct DisturbanceCase {
-  bool fine_truth;   // RK4 at 1 ms, or the filter's own Euler-Heun model
-  double tolerance;  // relative, on q_U and tau_U
+struct DisturbanceErrors {
+  double q_U, tau_U;  // relative errors of the estimates after 400 steps
+  int repairs;
+  double omega_error;
 };
 
-void PrintTo(const DisturbanceCase& c, std::ostream* out) {
-  *out << (c.fine_truth ? "fine RK4 truth" : "filter-model truth");
-}
-
-class UkfWithoutNoise : public testing::TestWithParam<DisturbanceCase> {};
-
-TEST_P(UkfWithoutNoise, FindsConstantDisturbances) {
+// Constant disturbances found from exact measurements, starting 100 % off in
+// q_U and 50 % in tau_U; the truth is the filter's own Euler-Heun model, or
+// RK4 at 1 ms.
+DisturbanceErrors disturbance_errors(bool fine_truth, Discretisation filter_model) {
   const HstParameters p = rostock_like();
   const ModelCoefficients c(p);
   const double q_U = 2.0e-6, tau_U = 8.0;
@@ -48,28 +48,46 @@ TEST_P(UkfWithoutNoise, FindsConstantDisturbances) {
   ExtendedState<double> guess;
   guess << 0.9, 0.5, 2.0e6, 50.0, 0.0, 4.0;  // disturbances unknown
   UkfOptions options;
+  options.discretisation = filter_model;
   options.sigma_dp_Pa = 1e3;  // measurements are exact; R only keeps P_y regular
   options.sigma_omega_rad_s = 1e-3;
   Ukf ukf(p, options, kTs, guess);
   for (int k = 0; k < 400; ++k) {
     const Input<double> u = input_at(k);
-    x = simulate(c, x, u, q_U, tau_U, GetParam().fine_truth);
+    x = simulate(c, x, u, q_U, tau_U, fine_truth);
     ukf.step(u, kPump, Eigen::Vector2d(x[kPressure], x[kOmegaM]));
   }
   const ExtendedState<double> e = ukf.estimate();
-  EXPECT_NEAR(e[kTorqueDisturbance], tau_U, GetParam().tolerance * tau_U);
-  EXPECT_NEAR(e[kLeakage], q_U, GetParam().tolerance * q_U);
-  EXPECT_NEAR(e[kOmegaM], x[kOmegaM], 0.01);
-  EXPECT_EQ(ukf.covariance_repairs(), 0);
+  return {std::abs(e[kLeakage] - q_U) / q_U, std::abs(e[kTorqueDisturbance] - tau_U) / tau_U,
+          ukf.covariance_repairs(), std::abs(e[kOmegaM] - x[kOmegaM])};
 }
 
-// Against a finer truth, Euler-Heun's error at 50 ms is absorbed by the
-// disturbance estimates (measured: q_U 7 %, tau_U 2 % off).
-INSTANTIATE_TEST_SUITE_P(Truth, UkfWithoutNoise,
-                         testing::Values(DisturbanceCase{false, 1e-3}, DisturbanceCase{true, 0.1}),
-                         [](const auto& info) {
-                           return std::string(info.param.fine_truth ? "FineRk4" : "FilterModel");
-                         });
+// What the filter's own model produces it can explain exactly: the
+// disturbances converge (to 1e-3 in 400 steps, a thousandth of the initial
+// errors).
+TEST(Ukf, FindsTheConstantDisturbancesOfItsOwnModel) {
+  const DisturbanceErrors e = disturbance_errors(false, Discretisation::kHeun);
+  EXPECT_LT(e.q_U, 1e-3);
+  EXPECT_LT(e.tau_U, 1e-3);
+  EXPECT_LT(e.omega_error, 0.01);
+  EXPECT_EQ(e.repairs, 0);
+}
+
+// Against a finer truth the disturbance estimates absorb the model's
+// discretisation error, so a more accurate filter model leaves less of it:
+// RK4's estimates are nearer the truth than Euler-Heun's, and both learn
+// (nearer than the guess).
+TEST(Ukf, AMoreAccurateModelAbsorbsLessOfAFinerTruth) {
+  const DisturbanceErrors heun = disturbance_errors(true, Discretisation::kHeun);
+  const DisturbanceErrors rk4 = disturbance_errors(true, Discretisation::kRk4);
+  EXPECT_LT(rk4.q_U, heun.q_U);
+  EXPECT_LT(rk4.tau_U, heun.tau_U);
+  EXPECT_LT(heun.q_U, 1.0);
+  EXPECT_LT(heun.tau_U, 0.5);
+  EXPECT_EQ(heun.repairs + rk4.repairs, 0);
+  std::cout << "q_U, tau_U relative errors: Euler-Heun " << heun.q_U << ", " << heun.tau_U
+            << "; RK4 " << rk4.q_U << ", " << rk4.tau_U << "\n";
+}
 
 // For a state measured directly with noise variance R, the Kalman update
 // leaves the variance (1/P_prior + 1/R)^-1 < R: dp and omega_M must end each

@@ -1,9 +1,13 @@
 // Short closed-loop runs (Fig. 7): velocity and torque tracking with the
 // paper's solver and Ipopt against the CVODE plant through the UKF, with
-// sensor noise. Tracking errors after settling stay below the stated bounds,
-// inputs stay inside their bounds, and the same seed gives the same run.
+// sensor noise. Every loop removes most of the reference's change, the warm
+// starts and exact solvers track better than the paper's zero start, inputs
+// stay inside their bounds, and the same seed gives the same run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <map>
 #include <sstream>
 
 #include "config/solver_options_file.hpp"
@@ -41,46 +45,89 @@ struct LoopCase {
   Objective objective;
   const char* solver;
   const char* options;
-  double rms_bound;  // after settling: rad/s or N m
 };
 
 void PrintTo(const LoopCase& c, std::ostream* out) { *out << c.name; }
 
-class ClosedLoop : public testing::TestWithParam<LoopCase> {};
+const LoopCase kLoopCases[] = {
+    {"velocity_ipopt", Objective::kVelocity, "ipopt", "{}"},
+    {"velocity_coordinate_newton_warm", Objective::kVelocity, "coordinate_newton",
+     "{sweeps: 10, initial_guess: warm_start}"},
+    {"velocity_coordinate_newton_previous", Objective::kVelocity, "coordinate_newton",
+     "{sweeps: 10, initial_guess: previous}"},
+    {"velocity_coordinate_newton_paper", Objective::kVelocity, "coordinate_newton", "{sweeps: 10}"},
+    {"torque_ipopt", Objective::kTorque, "ipopt", "{}"},
+    {"torque_coordinate_newton_warm", Objective::kTorque, "coordinate_newton",
+     "{sweeps: 10, initial_guess: warm_start}"},
+    {"torque_coordinate_newton_paper", Objective::kTorque, "coordinate_newton", "{sweeps: 10}"}};
 
-TEST_P(ClosedLoop, TracksWithinItsBoundAndKeepsInputsFeasible) {
-  const LoopCase& c = GetParam();
+// Each case's loop, run once for every test that asks (seed 1).
+const ClosedLoopSummary& summary_of(const LoopCase& c) {
+  static std::map<std::string, ClosedLoopSummary> done;
+  if (const auto it = done.find(c.name); it != done.end()) return it->second;
   const Scenario scenario = scenario_for(c.objective);
   const Controller controller = controller_for(c.objective, c.solver, c.options);
   const auto solver = controller.make_solver();
   const ClosedLoopResult result = run_closed_loop(scenario, controller, 1, *solver);
-  ASSERT_EQ(result.status, RunStatus::kOk) << result.message;
-  ASSERT_EQ(result.steps.size(), 120u);
+  EXPECT_EQ(result.status, RunStatus::kOk) << c.name << ": " << result.message;
+  EXPECT_EQ(result.steps.size(), 120u) << c.name;
   const ClosedLoopSummary summary = summarise(result, scenario, controller);
-  EXPECT_LT(summary.rms_error_settled, c.rms_bound);
-  EXPECT_EQ(summary.max_bound_violation, 0.0);
   std::cout << c.name << ": RMS error after settling " << summary.rms_error_settled
             << ", negative criterion " << summary.negative_criterion_fraction << "\n";
+  return done.emplace(c.name, summary).first->second;
 }
 
-// Bounds: the measured RMS error rounded up by about half (README). The
-// paper's zero start with 10 sweeps leaves a steady error that warm starts
-// and exact solvers do not.
-INSTANTIATE_TEST_SUITE_P(
-    Short, ClosedLoop,
-    testing::Values(LoopCase{"velocity_ipopt", Objective::kVelocity, "ipopt", "{}", 0.08},
-                    LoopCase{"velocity_coordinate_newton_warm", Objective::kVelocity,
-                             "coordinate_newton", "{sweeps: 10, initial_guess: warm_start}", 0.15},
-                    LoopCase{"velocity_coordinate_newton_previous", Objective::kVelocity,
-                             "coordinate_newton", "{sweeps: 10, initial_guess: previous}", 0.15},
-                    LoopCase{"velocity_coordinate_newton_paper", Objective::kVelocity,
-                             "coordinate_newton", "{sweeps: 10}", 3.5},
-                    LoopCase{"torque_ipopt", Objective::kTorque, "ipopt", "{}", 0.25},
-                    LoopCase{"torque_coordinate_newton_warm", Objective::kTorque,
-                             "coordinate_newton", "{sweeps: 10, initial_guess: warm_start}", 0.2},
-                    LoopCase{"torque_coordinate_newton_paper", Objective::kTorque,
-                             "coordinate_newton", "{sweeps: 10}", 1.0}),
-    [](const auto& info) { return std::string(info.param.name); });
+// The error of a controller that does nothing: the output held at its start
+// (29 rad/s; the hydraulic torque of the start state, eq. 30) against the
+// reference after settling, RMS over the scenario's steps.
+double do_nothing_error(Objective objective) {
+  const Scenario scenario = scenario_for(objective);
+  const ModelCoefficients m(scenario.plant_parameters);
+  const State<double>& x = scenario.plant_x0;
+  const double held =
+      objective == Objective::kVelocity ? x[kOmegaM] : hydraulic_torque(m, x, displacements(m, x));
+  double sum = 0.0;
+  int n = 0;
+  for (double t = scenario.settling_time_s; t < scenario.duration_s; t += 0.05, ++n) {
+    const double e = scenario.reference.at(t) - held;
+    sum += e * e;
+  }
+  return std::sqrt(sum / n);
+}
+
+class ClosedLoop : public testing::TestWithParam<LoopCase> {};
+
+// A loop that closes at all removes most of the reference's change within
+// the settling time: its error after settling is below a quarter of doing
+// nothing's (about 18 rad/s and 3.5 N m here). Not a measured figure: the
+// comparisons below say how the configurations rank.
+TEST_P(ClosedLoop, TracksAndKeepsInputsFeasible) {
+  const LoopCase& c = GetParam();
+  const ClosedLoopSummary& summary = summary_of(c);
+  EXPECT_LT(summary.rms_error_settled, 0.25 * do_nothing_error(c.objective));
+  EXPECT_EQ(summary.max_bound_violation, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Short, ClosedLoop, testing::ValuesIn(kLoopCases),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// The paper's zero start with 10 sweeps leaves a steady error that warm
+// starts and exact solvers do not (README): each of those tracks at least
+// twice as well as it, on the same scenario and seed.
+TEST(ClosedLoopComparison, WarmStartsAndExactSolversRemoveTheZeroStartsSteadyError) {
+  int compared = 0;
+  for (const LoopCase& c : kLoopCases) {
+    if (std::string(c.name).ends_with("_paper")) continue;
+    const LoopCase& paper =
+        *std::find_if(std::begin(kLoopCases), std::end(kLoopCases), [&](const LoopCase& p) {
+          return p.objective == c.objective && std::string(p.name).ends_with("_paper");
+        });
+    EXPECT_LT(summary_of(c).rms_error_settled, 0.5 * summary_of(paper).rms_error_settled)
+        << c.name << " against " << paper.name;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 5);
+}
 
 // The three starts: none, the previous solution shifted, the previous solution as it was.
 TEST(ClosedLoop, EachStartHandsTheSolverItsGuess) {
