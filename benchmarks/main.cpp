@@ -410,6 +410,10 @@ int main(int argc, char** argv) {
         report_options.pdf = std::filesystem::path(report_output).replace_extension(".pdf");
       }
       try {
+        hst::check_output_path(report_options.html, hst::OutputKind::kFile);
+        if (!report_options.pdf.empty()) {
+          hst::check_output_path(report_options.pdf, hst::OutputKind::kFile);
+        }
         const auto written = hst::report::write_report(results_folder, report_options);
         std::cerr << "hstbench: wrote " << written.html.string() << " (" << written.figures
                   << " figures), " << written.markdown.string()

@@ -13,7 +13,6 @@
 
 #include "reports/gnuplot.hpp"
 #include "reports/report_page.hpp"
-#include "results/output_path.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report {
@@ -567,8 +566,9 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
       throw std::runtime_error("the accuracy targets must be positive and finite");
     }
   }
-  check_output_path(options.html, OutputKind::kFile);
-  if (!options.pdf.empty()) check_output_path(options.pdf, OutputKind::kFile);
+  if (fs::is_directory(options.html)) {
+    throw std::runtime_error(options.html.string() + ": is a folder; name the HTML file");
+  }
   const ResultsFolder folder = read_results_folder(results);
   ReportOutcome outcome;
   outcome.html = options.html;

@@ -1,6 +1,7 @@
 // Every output path is checked before any work, by this one function, for
-// run and merge (a results folder) and report (the HTML file, with its
-// Markdown, PDF and figure folder beside it): a failure to write is then
+// run and merge (a results folder) and report (the HTML file and the PDF,
+// checked by the command: the report library does not depend on results/;
+// the Markdown and figure folder go beside the HTML): a failure to write is then
 // bad input named up front (exit 2), not a half-done job that blames a
 // temporary path (exit 3).
 #pragma once
