@@ -30,6 +30,8 @@ mutants=(
   "warm start shifted the wrong way|core/shift.hpp|to[k] = from[std::min(k + 1, last_kept)];|to[k] = from[std::min(k > 0 ? k - 1 : k, last_kept)];"
   "u_M and u_P swapped in the CSV|results/run_records.cpp|r.input[kUM], r.input[kUP]}|r.input[kUP], r.input[kUM]}"
   "merge accepts a missing shard|results/merge.cpp|if (!outcome.missing.empty()) {|if (false && !outcome.missing.empty()) {"
+  "input-rate gradient misses the earlier input|core/ocp.cpp|if (k > 1) gradient[a * N + k - 2] -= 2.0 * w * increment;|"
+  "Riccati stages drop the input-rate coupling|solvers/stage_form.hpp|stage.model(4 + a, 6 + a) -= curvature;|"
 )
 
 only="${1:-}"
