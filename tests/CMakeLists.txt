@@ -20,6 +20,7 @@ hst_test(test_solvers
   solvers/projected_newton_test.cpp
   solvers/verified_convergence_test.cpp
   solvers/convergence_check_test.cpp
+  solvers/stage_form_test.cpp
 )
 target_compile_definitions(test_solvers PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hst_test(test_plant

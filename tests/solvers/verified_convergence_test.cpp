@@ -43,6 +43,13 @@ void stiff_light(OcpDefinition& d) {
   d.parameters.d_V *= 2.0;
 }
 
+// The input-rate term on, as strong as the tracking term (stage_form.hpp's
+// 6-state Riccati stages at N = 20).
+void input_rate(OcpDefinition& d) {
+  d.cost.weights.w_du_M = d.cost.weights.w_du_P = d.cost.weights.w1;
+  d.previous_input << 0.8, 0.3;
+}
+
 const Family kFamilies[] = {
     {"torque_paper_N5", Objective::kTorque, Discretisation::kHeun, 5, none},
     {"torque_N8", Objective::kTorque, Discretisation::kHeun, 8, none},
@@ -56,6 +63,8 @@ const Family kFamilies[] = {
     {"velocity_ts_0.1", Objective::kVelocity, Discretisation::kHeun, 5, long_sample},
     {"torque_ts_0.02", Objective::kTorque, Discretisation::kRk4, 5, short_sample},
     {"velocity_overrides", Objective::kVelocity, Discretisation::kHeun, 8, stiff_light},
+    {"torque_input_rate_N5", Objective::kTorque, Discretisation::kHeun, 5, input_rate},
+    {"velocity_input_rate_N20", Objective::kVelocity, Discretisation::kHeun, 20, input_rate},
 };
 
 struct Instance {
