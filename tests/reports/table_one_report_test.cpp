@@ -63,6 +63,15 @@ void write_manifest(const fs::path& folder, const std::string& campaign) {
          {schema::key::kConfig, Json::object()}});
 }
 
+// The report of `folder`, as the Markdown written beside report.html.
+std::string report_markdown(const testing_support::TempDir& dir, const fs::path& folder) {
+  report::ReportOptions options;
+  options.html = dir.path("report.html");
+  report::write_report(folder, options);
+  std::ifstream in(dir.path("report.md"));
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
 // A number as a label (no trailing zeros).
 std::string fmt_for_test(double v) {
   std::ostringstream out;
@@ -94,11 +103,7 @@ TEST(TableOneReport, ReadsTheResolvedDiscretisation) {
   // One discretisation only: not a Table I experiment.
   write_run(folder, "cl-7", "plain", "other", "", "heun", 9.0);
 
-  report::ReportOptions options;
-  options.html = dir.path("report.html");
-  report::write_report(folder, options);
-  std::ifstream in(dir.path("report.md"));
-  const std::string markdown{std::istreambuf_iterator<char>(in), {}};
+  const std::string markdown = report_markdown(dir, folder);
 
   // Columns: controller, scenario, experiment, estimator (not recorded here), seeds, Euler,
   // Euler-Heun, RK4, the two ratios to Euler-Heun, then settled.
@@ -131,11 +136,7 @@ TEST(TableOneReport, AStiffnessStudyGivesRatiosAgainstOmegaNTs) {
   // The nominal rig from another experiment (Table I's) joins the study.
   write_run(folder, "cl-3", "table", "pn", "discretisation=euler", "euler", 0.8, 8.0);
   write_run(folder, "cl-4", "table", "pn", "discretisation=heun", "heun", 0.4, 8.0);
-  report::ReportOptions options;
-  options.html = dir.path("report.html");
-  report::write_report(folder, options);
-  std::ifstream in(dir.path("report.md"));
-  const std::string markdown{std::istreambuf_iterator<char>(in), {}};
+  const std::string markdown = report_markdown(dir, folder);
   const std::string study = markdown.substr(markdown.find("### Stiffness"));
   // omega_n Ts, omega_n, Euler, Euler-Heun, RK4, Euler / Heun, RK4 / Heun.
   EXPECT_NE(study.find("| 0.2 | 4 | 0.3 | 0.2 | n/a | 1.5 | n/a |"), std::string::npos) << study;
@@ -176,11 +177,7 @@ TEST(TableOneReport, ADampingStudyGivesOneCurvePerZetaAndAMap) {
                 cell.zeta);
     }
   }
-  report::ReportOptions options;
-  options.html = dir.path("report.html");
-  report::write_report(folder, options);
-  std::ifstream in(dir.path("report.md"));
-  const std::string markdown{std::istreambuf_iterator<char>(in), {}};
+  const std::string markdown = report_markdown(dir, folder);
   const std::string study = markdown.substr(markdown.find("### Stiffness"));
   EXPECT_NE(study.find("pn, velocity_constant, zeta 0.01: Table I's errors"), std::string::npos)
       << study;
