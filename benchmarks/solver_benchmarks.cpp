@@ -8,7 +8,7 @@
 // projected-gradient norm. After the run, each solver's median time over
 // projected_newton's (its default Gauss-Newton Hessian), from the same run, is printed per
 // instance and start. `horizon/...` solves the transition instance at
-// N = 5, 10, 20 and 40 with projected_newton: both Hessians, both steps;
+// N = 5 to 160 with projected_newton: both Hessians, both steps;
 // `..._rate_N...` the same with the input-rate term on (w_du_M = w_du_P =
 // w1, u_0 the previous step's first input), whose time over the one without
 // is printed too.
@@ -80,7 +80,7 @@ const std::vector<Instance>& instances() {
 const std::vector<Instance>& horizon_instances() {
   static const std::vector<Instance> set = [] {
     std::vector<Instance> out;
-    for (int N : {5, 10, 20, 40}) {
+    for (int N : {5, 10, 20, 40, 80, 160}) {
       out.push_back(make_instance("velocity_transition_N" + std::to_string(N), Objective::kVelocity,
                                   State<double>(1.0, 0.95, 2.0e6, 70.0), 70.0, 0.3, N));
     }
