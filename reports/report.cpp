@@ -62,20 +62,6 @@ void header(Context& c) {
 // ---- Robustness: across plant draws and seeds ------------------------------
 
 // "C_H 0.71, J_V 1.12": the plant/model ratio of each parameter that differs.
-// ", w_du_M 1e5, w_du_P 1e5" when the input-rate term is on; files of
-// schema 3 and before have no such weights.
-std::string input_rate_weights(const Json& cost) {
-  const auto weight = [&](const char* key) {
-    return cost.contains(key) ? number(at(cost, key)) : 0.0;
-  };
-  if (weight("w_du_M") == 0.0 && weight("w_du_P") == 0.0) return "";
-  std::string text = ", w_du_M ";
-  text += json_text(at(cost, "w_du_M"));
-  text += ", w_du_P ";
-  text += json_text(at(cost, "w_du_P"));
-  return text;
-}
-
 std::string parameter_ratios(const ClosedLoopRecord& run) {
   const Json& resolved = at(run.record, schema::key::kResolved);
   const Json& plant = at(resolved, schema::resolved::kPlantParameterValues);
@@ -456,6 +442,20 @@ void failures(Context& c) {
 
 // ---- 8. Configuration --------------------------------------------------------
 
+// ", w_du_M 1e5, w_du_P 1e5" when the input-rate term is on; results
+// written before the term existed have no such weights.
+std::string input_rate_weights(const Json& cost) {
+  const auto weight = [&](const char* key) {
+    return cost.contains(key) ? number(at(cost, key)) : 0.0;
+  };
+  if (weight("w_du_M") == 0.0 && weight("w_du_P") == 0.0) return "";
+  std::string text = ", w_du_M ";
+  text += json_text(at(cost, "w_du_M"));
+  text += ", w_du_P ";
+  text += json_text(at(cost, "w_du_P"));
+  return text;
+}
+
 void configuration(Context& c) {
   c.doc.section("configuration", "Configuration");
   namespace r = schema::resolved;
@@ -561,13 +561,13 @@ void write_text_file(const fs::path& file, const std::string& text) {
 
 ReportOutcome write_report(const fs::path& results, const ReportOptions& options) {
   if (options.html.empty()) throw std::runtime_error("no HTML file named");
+  if (fs::is_directory(options.html)) {
+    throw std::runtime_error(options.html.string() + ": is a folder; name the HTML file");
+  }
   for (const double target : {options.velocity_target, options.torque_target}) {
     if (!(target > 0.0 && std::isfinite(target))) {
       throw std::runtime_error("the accuracy targets must be positive and finite");
     }
-  }
-  if (fs::is_directory(options.html)) {
-    throw std::runtime_error(options.html.string() + ": is a folder; name the HTML file");
   }
   const ResultsFolder folder = read_results_folder(results);
   ReportOutcome outcome;

@@ -124,7 +124,7 @@ void stiffness(Context& c) {
   using ByMethod = std::map<std::string, std::vector<double>>;
   std::map<std::vector<std::string>, std::map<double, ByMethod>> studies;
   std::map<std::vector<std::string>, int> not_ok;
-  std::map<std::vector<std::string>, double> sampling_time;
+  std::map<std::vector<std::string>, double> sampling_time, damping;
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (run.objective != "velocity" || run.discretisation.empty() || !run.draw().empty()) continue;
     const double omega_n = resolved_number(run, schema::resolved::kModelNaturalFrequency);
@@ -136,7 +136,10 @@ void stiffness(Context& c) {
         run.scenario, rest.empty() ? run.controller : run.controller + " [" + rest + "]"};
     // One curve per damping ratio (older results folders do not record it).
     const double zeta = resolved_number(run, schema::resolved::kModelDampingRatio);
-    if (std::isfinite(zeta)) key.push_back("zeta " + fmt(zeta, 2));
+    if (std::isfinite(zeta)) {
+      key.push_back("zeta " + fmt(zeta, 2));
+      damping[key] = std::stod(fmt(zeta, 2));  // the curve's zeta, as its label rounds it
+    }
     studies[key][std::stod(fmt(omega_n * Ts, 3))][run.discretisation].push_back(
         summary_number(run, schema::summary::kRmsError));
     not_ok[key] += run.status != schema::status::kOk;
@@ -193,9 +196,9 @@ void stiffness(Context& c) {
       row.push_back(fmt(euler_ratio.back(), 3));
       row.push_back(fmt(rk4_ratio.back(), 3));
       rows.push_back(row);
-      if (key.size() == 3) {
-        maps[{key[0], key[1]}].push_back({omega_Ts, std::stod(key[2].substr(5)), euler_ratio.back(),
-                                          rk4_ratio.back(), heun.back()});
+      if (damping.count(key)) {
+        maps[{key[0], key[1]}].push_back(
+            {omega_Ts, damping.at(key), euler_ratio.back(), rk4_ratio.back(), heun.back()});
       }
     }
     const std::string name = "st" + std::to_string(figure);

@@ -88,8 +88,15 @@ TEST(ProjectedNewton, AllocatesNothingPerIteration) {
     }
   }
   EXPECT_EQ(checked, 8);
-  // Each interposed function counts (calloc and realloc do not go through
-  // malloc in glibc).
+#endif
+}
+
+// Each interposed function counts (calloc and realloc do not go through
+// malloc in glibc).
+TEST(Interposition, CountsEveryAllocationFunction) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "malloc belongs to the sanitizer here";
+#else
   const long before = allocations;
   static void* volatile kept[3];  // escapes: the compiler may not elide the calls
   kept[0] = std::calloc(4, 8);
