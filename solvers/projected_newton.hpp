@@ -13,10 +13,20 @@
 // past a bound are held there; held ones whose multiplier has the wrong sign
 // are released), a multiple of the identity added when the reduced Hessian
 // is not positive definite (counted in safeguarded_steps), and an Armijo
-// backtracking search along the step. Converged when the projected-gradient
-// norm is at most `tolerance`, when the Newton model predicts a decrease
-// below 1e-12 |J|, or, where rounding stops the iteration, when the
-// framework's check (convergence_check.hpp) finds no lower point.
+// backtracking search along the projection arc P(u + alpha d). Converged
+// when the projected-gradient norm is at most `tolerance`, when the Newton
+// model predicts a decrease below 1e-12 |J|, or, where rounding stops the
+// iteration, when the framework's check (convergence_check.hpp) finds no
+// lower point.
+//
+// The search phase, for starts far from the optimum's active set (a cold
+// start on a long horizon): when the active-set loop needs more than a few
+// face changes, each one a refactorisation, the step is instead the Newton
+// step on the epsilon-active face, projected onto the box by the search,
+// which finds many active bounds at once (Bertsekas' projected Newton step).
+// The phase ends after a step that changes few bounds (docs/solvers.md).
+// Files: face_step.hpp (the model and its face steps), active_set.hpp (the
+// step over the box), arc_search.hpp (the globalisation).
 #pragma once
 
 #include <memory>
@@ -37,6 +47,14 @@ inline constexpr EnumNames<NewtonStep, 3> kNewtonStepNames{{{NewtonStep::kAuto, 
                                                             {NewtonStep::kDense, "dense"},
                                                             {NewtonStep::kRiccati, "riccati"}}};
 
+// When the search phase runs (docs/solvers.md): `auto` on the Riccati step
+// only, where a face change costs an O(N) refactorisation.
+enum class SearchPhase { kAuto, kAlways, kNever };
+
+inline constexpr EnumNames<SearchPhase, 3> kSearchPhaseNames{{{SearchPhase::kAuto, "auto"},
+                                                              {SearchPhase::kAlways, "always"},
+                                                              {SearchPhase::kNever, "never"}}};
+
 struct ProjectedNewtonOptions {
   using Solver = ProjectedNewton;
 
@@ -47,6 +65,7 @@ struct ProjectedNewtonOptions {
   double active_set_epsilon = 1e-4;                 // Bertsekas' epsilon (upper limit)
   HessianKind hessian = HessianKind::kGaussNewton;  // faster, verified as often (README)
   NewtonStep step = NewtonStep::kAuto;
+  SearchPhase search_phase = SearchPhase::kAuto;
   InitialGuess initial_guess = InitialGuess::kWarmStart;
 
   template <typename Visitor>
@@ -58,6 +77,7 @@ struct ProjectedNewtonOptions {
     v.field("active_set_epsilon", active_set_epsilon);
     v.field("hessian", hessian, kHessianKindNames);
     v.field("step", step, kNewtonStepNames);
+    v.field("search_phase", search_phase, kSearchPhaseNames);
     v.field("initial_guess", initial_guess, kInitialGuessNames);
   }
   // Throws ConfigError naming the field.

@@ -30,6 +30,7 @@ class StageForm {
   // Copies the stage form of the workspace's last evaluation (a chord step's
   // evaluation overwrites the workspace), with the input-rate block for NS = 6.
   void load(const Ocp& ocp, const OcpWorkspace& workspace) {
+    double probe = 0.0;  // 0 x is 0, or NaN where x is not finite
     for (int k = 1; k <= horizon(); ++k) {
       Stage& stage = stages_[k - 1];
       if constexpr (NS == 4) {
@@ -38,14 +39,13 @@ class StageForm {
       } else {
         load_with_previous_input(ocp, workspace.step_jacobian(k), workspace.stage_model(k), stage);
       }
+      probe += (stage.model.array() * 0.0).sum() + (stage.jacobian.array() * 0.0).sum();
     }
+    finite_ = probe == 0.0;
   }
 
-  bool is_finite() const {
-    return std::all_of(stages_.begin(), stages_.end(), [](const Stage& stage) {
-      return stage.model.allFinite() && stage.jacobian.allFinite();
-    });
-  }
+  // Whether every stage's model and Jacobian are finite (found by load).
+  bool is_finite() const { return finite_; }
 
   // out = H v: a forward sweep of z_k = Z_k v and w_k = M_k z_k, then an
   // adjoint sweep of sum_k Z_k^T w_k. v and out are over the 2N inputs.
@@ -185,6 +185,7 @@ class StageForm {
   }
 
   std::vector<Stage> stages_;
+  bool finite_ = true;
 };
 
 }  // namespace hst

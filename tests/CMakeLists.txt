@@ -21,6 +21,9 @@ hst_test(test_solvers
   solvers/verified_convergence_test.cpp
   solvers/convergence_check_test.cpp
   solvers/stage_form_test.cpp
+  solvers/face_step_test.cpp
+  solvers/active_set_test.cpp
+  solvers/arc_search_test.cpp
 )
 target_compile_definitions(test_solvers PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hst_test(test_plant

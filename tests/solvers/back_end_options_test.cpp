@@ -65,9 +65,11 @@ TEST(ProjectedNewtonOptions, AreValidated) {
   expect_error("projected_newton", "{tolerance: 0}", "must be positive");
   expect_error("projected_newton", "{armijo: 0.7}", "must lie in (0, 0.5)");
   expect_error("projected_newton", "{backtracking: 1}", "must lie in (0, 1)");
-  expect_error("projected_newton", "{initial_guess: shifted}", "expected zeros, warm_start or previous");
+  expect_error("projected_newton", "{initial_guess: shifted}",
+               "expected zeros, warm_start or previous");
   expect_error("projected_newton", "{hessian: bfgs}", "expected exact or gauss_newton");
   expect_error("projected_newton", "{step: sparse}", "expected auto, dense or riccati");
+  expect_error("projected_newton", "{search_phase: sometimes}", "expected auto, always or never");
 }
 
 TEST(CeresOptions, AreValidated) {

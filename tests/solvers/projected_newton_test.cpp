@@ -79,5 +79,33 @@ TEST(ProjectedNewton, RiccatiAndDenseStepsAgreeOnLongHorizons) {
   EXPECT_EQ(compared, 16);
 }
 
+// The search phase (face steps projected by the search) changes the path,
+// not the point: with it always, and never, from zeros (where it runs) and
+// from the optimum of the step before (where it seldom does), both steps
+// and Hessians converge to the same cost.
+TEST(ProjectedNewton, TheSearchPhaseReachesTheSameOptimum) {
+  std::mt19937 rng(2027);
+  int compared = 0;
+  for (const int N : {5, 40}) {
+    for (const Objective objective : {Objective::kVelocity, Objective::kTorque}) {
+      const Ocp ocp(
+          testing_support::operating_point_definition(rng, objective, Discretisation::kHeun, N));
+      for (const char* hessian : {"gauss_newton", "exact"}) {
+        const std::string options = std::string("{hessian: ") + hessian + ", search_phase: ";
+        const SolveResult always =
+            make_solver("projected_newton", YAML::Load(options + "always}"))->solve(ocp);
+        const SolveResult never =
+            make_solver("projected_newton", YAML::Load(options + "never}"))->solve(ocp);
+        const std::string what = "N = " + std::to_string(N) + " " + hessian;
+        EXPECT_EQ(always.status, SolveStatus::kConverged) << what << ": " << always.message;
+        EXPECT_EQ(never.status, SolveStatus::kConverged) << what << ": " << never.message;
+        EXPECT_NEAR(always.cost, never.cost, 1e-10 * never.cost) << what;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 8);
+}
+
 }  // namespace
 }  // namespace hst
