@@ -145,13 +145,16 @@ class Iteration {
     }
   }
 
-  // The search phase, used where a face change costs an O(N)
-  // refactorisation (Riccati steps) unless the options say otherwise, and
-  // given up for the solve once a face step found no decrease or a short one.
+  // The search phase: `auto` where it was measured to pay (docs/solvers.md),
+  // on the Riccati step (a face change is an O(N) refactorisation) with the
+  // Gauss-Newton Hessian (the exact one's face steps mislead far from the
+  // optimum); given up for the solve once a face step found no decrease or
+  // a short one.
   bool search_allowed() const {
     if (face_steps_failed_) return false;
     return options_.search_phase == SearchPhase::kAlways ||
-           (options_.search_phase == SearchPhase::kAuto && model_.structured());
+           (options_.search_phase == SearchPhase::kAuto && model_.structured() &&
+            options_.hessian == HessianKind::kGaussNewton);
   }
 
   // The variables that reach or leave a bound between u and `to`.

@@ -47,8 +47,9 @@ inline constexpr EnumNames<NewtonStep, 3> kNewtonStepNames{{{NewtonStep::kAuto, 
                                                             {NewtonStep::kDense, "dense"},
                                                             {NewtonStep::kRiccati, "riccati"}}};
 
-// When the search phase runs (docs/solvers.md): `auto` on the Riccati step
-// only, where a face change costs an O(N) refactorisation.
+// When the search phase runs (docs/solvers.md): `auto` with the Riccati step
+// (where a face change costs an O(N) refactorisation) and the Gauss-Newton
+// Hessian, where it was measured to pay.
 enum class SearchPhase { kAuto, kAlways, kNever };
 
 inline constexpr EnumNames<SearchPhase, 3> kSearchPhaseNames{{{SearchPhase::kAuto, "auto"},

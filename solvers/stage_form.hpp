@@ -84,9 +84,19 @@ class StageForm {
     StateMatrix P = first == N - 1 ? StateMatrix::Zero() : stages_[first + 1].P;
     for (int k = first; k >= 0; --k) {
       Stage& stage = stages_[k];
+      // Q = M + A^T P A; only its lower triangle is read (Q is symmetric),
+      // and for the 8 x 8 stages only that is formed: 0.73 of the
+      // instructions of a solve (instruction_counts.sh, rate_N40), while the
+      // 6 x 6 ones are as fast in full.
       ZMatrix Q = stage.model;
-      Q.noalias() += stage.jacobian.transpose() * P * stage.jacobian;
-      Eigen::Matrix2d Quu = Q.template bottomRightCorner<2, 2>();
+      if constexpr (NS == 6) {
+        const Eigen::Matrix<double, NS, NZ> PA = P * stage.jacobian;
+        Q.template triangularView<Eigen::Lower>() += stage.jacobian.transpose().lazyProduct(PA);
+      } else {
+        Q.noalias() += stage.jacobian.transpose() * P * stage.jacobian;
+      }
+      Eigen::Matrix2d Quu =
+          Q.template bottomRightCorner<2, 2>().template selfadjointView<Eigen::Lower>();
       largest_pivot = std::max({largest_pivot, std::abs(Quu(0, 0)), std::abs(Quu(1, 1))});
       const bool free[2] = {held[k] == 0, held[N + k] == 0};
       for (int a = 0; a < 2; ++a) {
@@ -101,16 +111,16 @@ class StageForm {
       const double det = Quu(0, 0) * Quu(1, 1) - Quu(0, 1) * Quu(1, 0);
       if (!(Quu(0, 0) > 0.0 && Quu(1, 1) > 0.0 && det > 0.0)) return k;
       stage.Quu_inverse << Quu(1, 1), -Quu(0, 1), -Quu(1, 0), Quu(0, 0);
-      stage.Quu_inverse /= det;
+      stage.Quu_inverse *= 1.0 / det;  // one division on the recursion's critical path, not four
       for (int a = 0; a < 2; ++a) {
         if (!free[a]) {
           stage.Quu_inverse.row(a).setZero();
           stage.Quu_inverse.col(a).setZero();
         }
       }
-      stage.Qsu = Q.template topRightCorner<NS, 2>();
+      stage.Qsu = Q.template bottomLeftCorner<2, NS>().transpose();
       stage.K.noalias() = -stage.Quu_inverse * Q.template bottomLeftCorner<2, NS>();
-      P = Q.template topLeftCorner<NS, NS>();
+      P = Q.template topLeftCorner<NS, NS>().template selfadjointView<Eigen::Lower>();
       P.noalias() += stage.Qsu * stage.K;
       P = 0.5 * (P + P.transpose()).eval();
       stage.P = P;
