@@ -13,6 +13,7 @@ packages=(
   gnuplot-nox chromium poppler-utils
   clang libclang-rt-14-dev
   slurm-wlm munge
+  valgrind
 )
 
 missing=()

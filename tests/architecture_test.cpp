@@ -28,7 +28,8 @@ const std::map<std::string, std::set<std::string>> kMayUse = {
     {"campaign", {"core", "solvers", "plant", "experiments", "config", "results", "campaign"}},
     {"reports", {"reports"}},  // and results' header-only schema files, below
     {"benchmarks",
-     {"core", "solvers", "plant", "experiments", "config", "results", "campaign", "reports"}},
+     {"core", "solvers", "plant", "experiments", "config", "results", "campaign", "reports",
+      "benchmarks"}},
     {"fuzz",
      {"core", "solvers", "plant", "experiments", "config", "results", "campaign", "reports",
       "fuzz"}},

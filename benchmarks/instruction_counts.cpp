@@ -1,0 +1,276 @@
+// Instructions per solve, counted by valgrind's callgrind: a measure of a
+// solver's cost that the machine's load does not move (timing medians move
+// by 10 to 30 % between runs here). The cases are the solver benchmark's
+// (benchmark_cases.hpp): every back end on its four instances, cold and
+// warm, and the horizon set with projected_newton's steps and Ipopt. The
+// baseline file (benchmarks/instruction_counts.json) holds each instance
+// in the input format (docs/instance-format.md, the warm start as its
+// initial_guess) and each case's count, so that a check rebuilds exactly
+// what was counted. scripts/instruction_counts.sh runs the three commands:
+//
+//   init FILE           the cases and instances, without counts (Ipopt
+//                       builds the warm starts)
+//   measure FILE        under callgrind: each case solved once to size its
+//                       storage, then once counted (callgrind collects only
+//                       inside do_solve, the back end's own work), the count
+//                       dumped under the case's name
+//   compare FILE DIR    the dumps against the file: exit 1 when a case's
+//                       count rose by more than the file's tolerance, or
+//                       is missing; --update writes the counts instead
+//
+// --ci restricts measure and compare to the cases marked "ci", --filter
+// REGEX to the cases whose name it matches (like --benchmark_filter).
+#include <valgrind/callgrind.h>
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <regex>
+
+#include "benchmarks/benchmark_cases.hpp"
+#include "config/campaign_file.hpp"
+#include "config/instance_file.hpp"
+#include "config/solver_options_file.hpp"
+#include "core/config_error.hpp"
+
+namespace hst {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+constexpr double kDefaultTolerance = 0.03;
+
+// The cases CI counts: projected_newton on every instance and start at
+// N = 5, its Riccati step at N = 40 and 160, and one case of each other
+// back end, about a minute under callgrind.
+bool in_ci_subset(const std::string& config, const std::string& instance) {
+  if (config == "projected_newton" || config == "projected_newton_exact") {
+    return instance.find("_N") == std::string::npos || instance == "velocity_transition_N40" ||
+           instance == "velocity_transition_N160";
+  }
+  return instance == "velocity_transition";
+}
+
+Json case_json(const std::string& group, const SolverConfig& config, const std::string& instance,
+               const char* start) {
+  return Json{{"name", group + config.label + "/" + instance + "/" + start},
+              {"solver", config.solver},
+              {"options", yaml_to_json(YAML::Load(config.options))},
+              {"instance", instance},
+              {"start", start},
+              {"ci", in_ci_subset(config.label, instance)},
+              {"instructions", nullptr}};
+}
+
+Json initial_baseline() {
+  Json file{{"about",
+             "Instructions per solve (callgrind, do_solve only, after one solve that sizes the "
+             "solver's storage). Written by scripts/instruction_counts.sh --update; checked by "
+             "scripts/instruction_counts.sh --ci (README, Performance)."},
+            {"tolerance", kDefaultTolerance},
+            {"instances", Json::object()},
+            {"cases", Json::array()}};
+  for (const Instance& instance : instances()) {
+    file["instances"][instance.name] =
+        to_instance_json(instance.ocp.definition(), instance.warm_start);
+    for (const SolverConfig& config : kConfigs) {
+      for (const char* start : {"cold", "warm"}) {
+        file["cases"].push_back(case_json("", config, instance.name, start));
+      }
+    }
+  }
+  std::vector<SolverConfig> horizon_configs = kHorizonConfigs;
+  horizon_configs.push_back({"ipopt", "ipopt", "{}"});
+  for (const Instance& instance : horizon_instances()) {
+    file["instances"][instance.name] =
+        to_instance_json(instance.ocp.definition(), instance.warm_start);
+    for (const SolverConfig& config : horizon_configs) {
+      for (const char* start : {"cold", "warm"}) {
+        file["cases"].push_back(case_json("horizon/", config, instance.name, start));
+      }
+    }
+  }
+  return file;
+}
+
+Json read_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, "cannot be read");
+  try {
+    return Json::parse(in);
+  } catch (const Json::parse_error& e) {
+    throw ConfigError(path, e.what());
+  }
+}
+
+void write_json(const std::string& path, const Json& json) {
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary);
+    out << std::setw(1) << json << "\n";
+    if (!out) throw ConfigError(path, "cannot be written");
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+// Solves every case (the CI subset with ci_only) twice, the second time
+// counted and dumped under its name. A solve that does not succeed is
+// counted all the same (some back ends fail on some cases; the benchmark
+// shows which) and named on stderr.
+struct Selection {
+  bool ci_only = false;
+  std::string filter = ".*";
+  bool contains(const Json& c) const {
+    return (!ci_only || c.at("ci").get<bool>()) &&
+           std::regex_search(c.at("name").get<std::string>(), std::regex(filter));
+  }
+};
+
+void measure(const Json& baseline, const Selection& selection) {
+  std::map<std::string, OcpInstance> instances;
+  for (const auto& [name, definition] : baseline.at("instances").items()) {
+    instances.emplace(name, parse_instance(YAML::Load(definition.dump())));
+  }
+  int unsuccessful = 0, done = 0;
+  for (const Json& c : baseline.at("cases")) {
+    if (!selection.contains(c)) continue;
+    const std::string name = c.at("name");
+    const OcpInstance& instance = instances.at(c.at("instance"));
+    const Ocp ocp(instance.definition);
+    const auto solver = make_solver(c.at("solver"), YAML::Load(c.at("options").dump()));
+    std::optional<Eigen::VectorXd> start;
+    if (c.at("start") == "warm") start = instance.initial_guess;
+    solver->solve(ocp, start);
+    CALLGRIND_ZERO_STATS;
+    const SolveResult result = solver->solve(ocp, start);
+    CALLGRIND_DUMP_STATS_AT(name.c_str());
+    ++done;
+    if (!is_success(result.status)) {
+      std::cerr << name << ": " << result.message << " (counted)\n";
+      ++unsuccessful;
+    }
+  }
+  std::cerr << done << " cases counted, " << unsuccessful << " of them unsuccessful solves\n";
+}
+
+// Each dump's case name and instruction count, from callgrind's files in dir.
+std::map<std::string, long long> read_dumps(const std::string& dir) {
+  static const std::string kTrigger = "desc: Trigger: Client Request: ";
+  std::map<std::string, long long> counts;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    std::ifstream in(entry.path());
+    std::string line, name;
+    long long count = -1;
+    while (std::getline(in, line)) {
+      if (line.rfind(kTrigger, 0) == 0) name = line.substr(kTrigger.size());
+      if (line.rfind("totals: ", 0) == 0 || (count < 0 && line.rfind("summary: ", 0) == 0)) {
+        count = std::stoll(line.substr(line.find(' ') + 1));
+      }
+    }
+    if (!name.empty() && count >= 0) counts[name] = count;
+  }
+  return counts;
+}
+
+// Prints each case's count against the baseline; returns the cases that
+// rose by more than the tolerance or were not counted.
+int compare(Json& baseline, const std::map<std::string, long long>& counts,
+            const Selection& selection, bool update) {
+  const double tolerance = baseline.value("tolerance", kDefaultTolerance);
+  int failures = 0;
+  std::cout << std::left << std::setw(64) << "case" << std::right << std::setw(14) << "baseline"
+            << std::setw(14) << "now" << std::setw(9) << "ratio"
+            << "\n";
+  for (Json& c : baseline.at("cases")) {
+    if (!selection.contains(c)) continue;
+    const std::string name = c.at("name");
+    const auto found = counts.find(name);
+    std::cout << std::left << std::setw(64) << name << std::right << std::setw(14)
+              << (c.at("instructions").is_null() ? std::string("-") : c.at("instructions").dump());
+    if (found == counts.end()) {
+      std::cout << std::setw(14) << "missing"
+                << "\n";
+      ++failures;
+      continue;
+    }
+    std::cout << std::setw(14) << found->second;
+    if (!c.at("instructions").is_null()) {
+      const double ratio = found->second / c.at("instructions").get<double>();
+      const bool rose = ratio > 1.0 + tolerance;
+      std::cout << std::setw(9) << std::fixed << std::setprecision(3) << ratio
+                << (rose && !update ? "  ROSE" : "");
+      failures += rose && !update;
+    } else if (!update) {
+      ++failures;  // a case without a baseline count cannot pass
+    }
+    std::cout << "\n";
+    if (update) c["instructions"] = found->second;
+  }
+  return failures;
+}
+
+}  // namespace
+}  // namespace hst
+
+int main(int argc, char** argv) {
+  CLI::App app{"Instructions per solve under valgrind's callgrind, against a baseline file."};
+  app.require_subcommand(1);
+  std::string file, dumps;
+  hst::Selection selection;
+  bool update = false;
+  CLI::App* init = app.add_subcommand("init", "Write the cases and instances, without counts.");
+  init->add_option("file", file, "baseline file")->required();
+  CLI::App* measure = app.add_subcommand(
+      "measure", "Count every case under callgrind (scripts/instruction_counts.sh runs it).");
+  measure->add_option("file", file, "baseline file")->required();
+  CLI::App* compare =
+      app.add_subcommand("compare",
+                         "Compare callgrind's dumps with the baseline. Exit codes: 0 "
+                         "within tolerance, 1 a count rose or is missing.");
+  compare->add_option("file", file, "baseline file")->required();
+  compare->add_option("dumps", dumps, "callgrind's output folder")->required();
+  compare->add_flag("--update", update, "write the counts into the baseline file");
+  for (CLI::App* command : {measure, compare}) {
+    command->add_flag("--ci", selection.ci_only, "only the cases marked ci");
+    command->add_option("--filter", selection.filter, "only the cases whose name matches REGEX");
+  }
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (init->parsed()) {
+      hst::write_json(file, hst::initial_baseline());
+      return 0;
+    }
+    hst::Json baseline = hst::read_json(file);
+    if (measure->parsed()) {
+      if (!RUNNING_ON_VALGRIND) {
+        std::cerr << "measure counts only under valgrind --tool=callgrind: run "
+                     "scripts/instruction_counts.sh\n";
+        return 2;
+      }
+      hst::measure(baseline, selection);
+      return 0;
+    }
+    const int failures = hst::compare(baseline, hst::read_dumps(dumps), selection, update);
+    if (update) {
+      hst::write_json(file, baseline);
+      return 0;
+    }
+    const int percent = static_cast<int>(std::lround(100.0 * baseline.value("tolerance", 0.03)));
+    if (failures == 0) {
+      std::cout << "every count within " << percent << " % of the baseline\n";
+      return 0;
+    }
+    std::cout << failures << " counts rose by more than " << percent
+              << " % or are missing: if the change is meant to be slower, run "
+                 "scripts/instruction_counts.sh --update and commit "
+                 "benchmarks/instruction_counts.json\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "hst_instruction_counts: " << e.what() << "\n";
+    return 2;
+  }
+}
