@@ -66,34 +66,32 @@ Json case_json(const std::string& group, const SolverConfig& config, const std::
               {"instructions", nullptr}};
 }
 
+// Each instance into the file, and each configuration on it cold and warm.
+void add_cases(const std::string& group, const std::vector<Instance>& set,
+               const std::vector<SolverConfig>& configs, Json& file) {
+  for (const Instance& instance : set) {
+    file["instances"][instance.name] =
+        to_instance_json(instance.ocp.definition(), instance.warm_start);
+    for (const SolverConfig& config : configs) {
+      for (const char* start : {"cold", "warm"}) {
+        file["cases"].push_back(case_json(group, config, instance.name, start));
+      }
+    }
+  }
+}
+
 Json initial_baseline() {
   Json file{{"about",
              "Instructions per solve (callgrind, do_solve only, after one solve that sizes the "
              "solver's storage). Written by scripts/instruction_counts.sh --update; checked by "
-             "scripts/instruction_counts.sh --ci (README, Performance)."},
+             "scripts/instruction_counts.sh --ci (README, Benchmarks)."},
             {"tolerance", kDefaultTolerance},
             {"instances", Json::object()},
             {"cases", Json::array()}};
-  for (const Instance& instance : instances()) {
-    file["instances"][instance.name] =
-        to_instance_json(instance.ocp.definition(), instance.warm_start);
-    for (const SolverConfig& config : kConfigs) {
-      for (const char* start : {"cold", "warm"}) {
-        file["cases"].push_back(case_json("", config, instance.name, start));
-      }
-    }
-  }
+  add_cases("", instances(), kConfigs, file);
   std::vector<SolverConfig> horizon_configs = kHorizonConfigs;
   horizon_configs.push_back({"ipopt", "ipopt", "{}"});
-  for (const Instance& instance : horizon_instances()) {
-    file["instances"][instance.name] =
-        to_instance_json(instance.ocp.definition(), instance.warm_start);
-    for (const SolverConfig& config : horizon_configs) {
-      for (const char* start : {"cold", "warm"}) {
-        file["cases"].push_back(case_json("horizon/", config, instance.name, start));
-      }
-    }
-  }
+  add_cases("horizon/", horizon_instances(), horizon_configs, file);
   return file;
 }
 
