@@ -32,6 +32,8 @@ mutants=(
   "merge accepts a missing shard|results/merge.cpp|if (!outcome.missing.empty()) {|if (false && !outcome.missing.empty()) {"
   "input-rate gradient misses the earlier input|core/ocp.cpp|if (k > 1) gradient[a * N + k - 2] -= 2.0 * w * increment;|"
   "Riccati stages drop the input-rate coupling|solvers/stage_form.hpp|stage.model(4 + a, 6 + a) -= curvature;|"
+  "arc search accepts any step|solvers/arc_search.hpp|if (J - cost_ >= armijo_ * g.dot(u - trial_) - noise) return true;|if (true || J - cost_ >= armijo_ * g.dot(u - trial_) - noise) return true;"
+  "active set never releases a bound|solvers/active_set.hpp|held_[release] = 0;|break;"
 )
 
 only="${1:-}"
