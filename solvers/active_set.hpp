@@ -53,10 +53,12 @@ class ActiveSetStep {
   // The step from the held set: the box minimiser, found within
   // max_face_changes changes of the face, else the first face's step
   // (face_step_taken()); the face step alone when face_only. Either only
-  // where H_FF needed no regularisation: else the loop runs to the end. Returns tau, the multiple
-  // of the identity added to H (0 when H_FF is positive definite, chosen on the first face and kept
-  // so that every face has the same model), with Hd() = H d; NaN when no tau of the safeguard makes
-  // H_FF + tau I positive definite. Counts a regularised step in safeguarded_steps.
+  // where H_FF needed no regularisation: else the loop runs to the end.
+  // Returns tau, the multiple of the identity added to H (0 when H_FF is
+  // positive definite; chosen on the first face and kept, so that every
+  // face has the same model), with Hd() = H d; NaN when no tau of the
+  // safeguard makes H_FF + tau I positive definite. Counts a regularised
+  // step in safeguarded_steps.
   double find(const Vector& u, const Vector& g, const Box& box, FaceStep<kMax>& model,
               bool face_only, int max_face_changes, int& safeguarded_steps) {
     for (int i = 0; i < n_; ++i) {
