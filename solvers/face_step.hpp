@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "core/ocp.hpp"
+#include "solvers/face_border.hpp"
 #include "solvers/stage_form.hpp"
 
 namespace hst {
@@ -38,11 +39,14 @@ class FaceStep {
         inverse_pivot_(n_),
         scratch_(n_),
         factorised_held_(n_),
+        border_(structured ? n_ : 0),
         stages_(structured ? horizon : 0),
         rate_stages_(structured ? horizon : 0) {}
 
   int horizon() const { return workspace_.horizon(); }
   bool structured() const { return structured_; }
+  // The variables held beyond the Riccati factors' face, by a border.
+  int bordered() const { return border_.size(); }
 
   // J and g at u, and the model's H there (of `kind`); with_hessian false
   // leaves the model as it was (a chord step keeps the previous point's H).
@@ -55,6 +59,7 @@ class FaceStep {
     }
     const double J = ocp.cost_gradient_stage_hessians(u, g, kind, workspace_);
     factorised_tau_ = -1.0;  // a new stage form
+    border_.clear();
     on_stages([&](auto& stages) { stages.load(ocp, workspace_); });
     return J;
   }
@@ -82,10 +87,20 @@ class FaceStep {
   }
 
   // Factorises H_FF + tau I on the face; false where it is not positive
-  // definite.
+  // definite. On the Riccati factors' face with a few more variables held,
+  // a border to them (face_border.hpp), where that costs less.
   bool factorise(const Indices& held, const Indices& free, int free_count, double tau) {
-    return (structured_ ? riccati_factorise(held, tau) : dense_factorise(free, free_count, tau)) <
-           0;
+    if (!structured_) return dense_factorise(free, free_count, tau) < 0;
+    // A stage's factorisation costs about 4.5 of its solves (660 and 145
+    // instructions): a border column, one solve, is worth it while the
+    // columns cost less than the stages to factorise again.
+    const int columns_worth = 4 * (last_changed_stage(held) + 1) / horizon();
+    if (tau == factorised_tau_ && columns_worth > 0 &&
+        border_.extend_to(held, factorised_held_, columns_worth,
+                          [&](Vector& v) { factored_solve(v); })) {
+      return true;
+    }
+    return riccati_factorise(held, tau) < 0;
   }
 
   // rhs <- (H_FF + tau I)^-1 rhs on its first free_count entries (free
@@ -97,7 +112,8 @@ class FaceStep {
     }
     scratch_.setZero();
     for (int a = 0; a < free_count; ++a) scratch_[free[a]] = rhs[a];
-    on_stages([&](auto& stages) { stages.solve(scratch_); });
+    factored_solve(scratch_);
+    border_.correct(scratch_);
     for (int a = 0; a < free_count; ++a) rhs[a] = scratch_[free[a]];
   }
 
@@ -189,13 +205,8 @@ class FaceStep {
   // is not positive definite.
   int riccati_factorise(const Indices& held, double tau) {
     const int N = horizon();
-    int first = N - 1;
-    if (tau == factorised_tau_) {
-      while (first >= 0 && held[first] == factorised_held_[first] &&
-             held[N + first] == factorised_held_[N + first]) {
-        --first;
-      }
-    }
+    const int first = tau == factorised_tau_ ? last_changed_stage(held) : N - 1;
+    border_.clear();
     factorised_tau_ = -1.0;  // until this factorisation succeeds
     factorised_held_ = held;
     if (first == N - 1) largest_pivot_ = 0.0;
@@ -203,6 +214,19 @@ class FaceStep {
         on_stages([&](auto& stages) { return stages.factorise(first, held, tau, largest_pivot_); });
     if (failed < 0) factorised_tau_ = tau;
     return failed;
+  }
+
+  // The last stage whose held inputs differ from the factors' face, or -1.
+  int last_changed_stage(const Indices& held) const {
+    const int N = horizon();
+    int k = N - 1;
+    while (k >= 0 && held[k] == factorised_held_[k] && held[N + k] == factorised_held_[N + k]) --k;
+    return k;
+  }
+
+  // v <- the solve on the factors' face (zero at its held variables).
+  void factored_solve(Vector& v) {
+    on_stages([&](auto& stages) { stages.solve(v); });
   }
 
   // 0, then from 1e-8 of the largest pivot seen, times 4 until every
@@ -224,6 +248,7 @@ class FaceStep {
   Vector inverse_pivot_;
   Vector scratch_;  // the shift's solve, and a vector over all 2N inputs for the Riccati sweeps
   Indices factorised_held_;  // the face of the Riccati factors
+  FaceBorder<kMax> border_;  // variables held since they were formed
   StageForm<4> stages_;
   StageForm<6> rate_stages_;  // in use when the input-rate term is on
   bool rate_ = false;

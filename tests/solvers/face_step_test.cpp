@@ -1,7 +1,9 @@
 // projected_newton's model and face step (solvers/face_step.hpp): the dense
 // Cholesky and the Riccati recursion solve the same face problem, the
 // safeguard's tau makes an indefinite face positive definite and is the
-// first of its sequence that does, and a chord evaluation keeps the model.
+// first of its sequence that does, a face bordered by bounds held after the
+// Riccati factorisation solves as if factorised, and a chord evaluation
+// keeps the model.
 #include "solvers/face_step.hpp"
 
 #include <gtest/gtest.h>
@@ -72,6 +74,49 @@ TEST(FaceStep, DenseAndRiccatiSolveTheSameFaceProblem) {
     Step::Vector v = Step::Vector::Random(n), Hv(n);
     riccati.multiply(v, Hv);
     EXPECT_LT((Hv - H * v).norm(), 1e-10 * (H * v).norm());
+  }
+}
+
+// Held inputs added after the factorisation, late in the horizon, are a
+// border (face_border.hpp); releasing one of them keeps the rest, releasing
+// an input of the factors' face factorises again. Each face's step is the
+// dense Cholesky's.
+TEST(FaceStep, ABorderedFaceSolvesAsIfFactorisedOnIt) {
+  std::mt19937 rng(13);
+  const Ocp ocp(testing_support::operating_point_definition(rng, Objective::kTorque,
+                                                            Discretisation::kHeun, 12));
+  const int n = ocp.num_variables(), N = ocp.horizon();
+  const Step::Vector u = testing_support::random_interior_point(rng, ocp);
+  Step dense(N, false), riccati(N, true);
+  Step::Vector g(n);
+  dense.evaluate(ocp, u, g, true, HessianKind::kGaussNewton);
+  riccati.evaluate(ocp, u, g, true, HessianKind::kGaussNewton);
+  Step::Indices held, free;
+  int free_count = 0;
+  every_third_held(n, held, free, free_count);
+  ASSERT_EQ(dense.regularise(held, free, free_count), 0.0);
+  ASSERT_EQ(riccati.regularise(held, free, free_count), 0.0);
+  struct Change {
+    int input;
+    int held;
+    int bordered;  // after the change
+  };
+  // Inputs 10 and 11 are u_M at stages 11 and 12, 2N - 1 is u_P at stage 12.
+  for (const Change change : {Change{N - 1, 1, 1}, Change{2 * N - 1, 1, 2}, Change{N - 2, 1, 3},
+                              Change{N - 1, 0, 2}, Change{0, 0, 0}}) {
+    held[change.input] = change.held;
+    free_count = 0;
+    for (int i = 0; i < n; ++i) {
+      if (!held[i]) free[free_count++] = i;
+    }
+    ASSERT_TRUE(dense.factorise(held, free, free_count, 0.0));
+    ASSERT_TRUE(riccati.factorise(held, free, free_count, 0.0));
+    EXPECT_EQ(riccati.bordered(), change.bordered) << "input " << change.input;
+    Step::Vector p_dense = Step::Vector::Random(n), p_riccati = p_dense;
+    dense.solve(free, free_count, p_dense);
+    riccati.solve(free, free_count, p_riccati);
+    EXPECT_LT((p_dense - p_riccati).head(free_count).norm(), 1e-8 * p_dense.head(free_count).norm())
+        << "input " << change.input;
   }
 }
 
