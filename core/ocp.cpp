@@ -207,6 +207,17 @@ double Ocp::cost_gradient_stage_hessians(ConstVectorRef u, VectorRef gradient, H
   return J + add_input_rate_gradient(u, gradient);
 }
 
+double Ocp::cost_gradient_stage_factors(ConstVectorRef u, VectorRef gradient,
+                                        OcpWorkspace& workspace) const {
+  require_size(gradient.size(), 2 * horizon(), "gradient");
+  if (!is_sum_of_squares()) {
+    throw std::invalid_argument("the Gauss-Newton Hessian needs weights that are not negative");
+  }
+  const double J = differentiate_steps<false>(u, workspace, HessianKind::kGaussNewton);
+  gradient_from_adjoints(workspace, gradient);
+  return J + add_input_rate_gradient(u, gradient);
+}
+
 double Ocp::differentiate_with_models(ConstVectorRef u, HessianKind kind,
                                       OcpWorkspace& workspace) const {
   if (kind == HessianKind::kExact) {

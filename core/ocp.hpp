@@ -56,6 +56,9 @@ class OcpWorkspace {
   // dF/dz and the Hessian M_k of J's stage k in z = [x_k-1; u_k] (ocp.cpp).
   const Matrix46& step_jacobian(int k) const { return steps_[k - 1].jacobian; }
   const Matrix6& stage_model(int k) const { return steps_[k - 1].model; }
+  // After Ocp::cost_gradient_stage_factors: the Gauss-Newton Hessian G_k of
+  // stage k's cost in x_k, so that M_k = (dF/dz)^T G_k dF/dz (not formed).
+  const Eigen::Matrix4d& stage_cost_hessian(int k) const { return steps_[k - 1].stage_hessian; }
 
  private:
   friend class Ocp;
@@ -204,6 +207,12 @@ class Ocp {
   // increments (input_rate_weight).
   double cost_gradient_stage_hessians(ConstVectorRef u, VectorRef gradient, HessianKind kind,
                                       OcpWorkspace& workspace) const;
+  // The Gauss-Newton stage form by its factors: step_jacobian and
+  // stage_cost_hessian, M_k = A_k^T G_k A_k left unformed (a Riccati
+  // recursion needs only A_k^T (P + G_k) A_k). As cost_gradient_gauss_newton
+  // otherwise.
+  double cost_gradient_stage_factors(ConstVectorRef u, VectorRef gradient,
+                                     OcpWorkspace& workspace) const;
 
   // Eq. 18 along the prediction for U: sum over i = 1..N of (V_i - V_0),
   // with V_0 the stage cost at x_0 against `reference_now` = r(t).

@@ -34,6 +34,7 @@ mutants=(
   "Riccati stages drop the input-rate coupling|solvers/stage_form.hpp|stage.model(4 + a, 6 + a) -= curvature;|"
   "arc search accepts any step|solvers/arc_search.hpp|if (J - cost_ >= armijo_ * g.dot(u - trial_) - noise) return true;|if (true || J - cost_ >= armijo_ * g.dot(u - trial_) - noise) return true;"
   "active set never releases a bound|solvers/active_set.hpp|held_[release] = 0;|break;"
+  "factored Gauss-Newton stages drop G_k from Q|solvers/stage_form.hpp|const StateMatrix PG = P + cost_hessian(stage);|const StateMatrix PG = P;"
   "bordered solve skips the correction|solvers/face_border.hpp|x.noalias() -= columns_.leftCols(size_) * lambda;|"
 )
 

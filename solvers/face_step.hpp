@@ -57,9 +57,14 @@ class FaceStep {
       return kind == HessianKind::kExact ? ocp.cost_gradient_hessian(u, g, H_, workspace_)
                                          : ocp.cost_gradient_gauss_newton(u, g, H_, workspace_);
     }
-    const double J = ocp.cost_gradient_stage_hessians(u, g, kind, workspace_);
     factorised_tau_ = -1.0;  // a new stage form
     border_.clear();
+    if (kind == HessianKind::kGaussNewton && !rate_) {
+      const double J = ocp.cost_gradient_stage_factors(u, g, workspace_);
+      stages_.load_gauss_newton(workspace_);
+      return J;
+    }
+    const double J = ocp.cost_gradient_stage_hessians(u, g, kind, workspace_);
     on_stages([&](auto& stages) { stages.load(ocp, workspace_); });
     return J;
   }

@@ -42,6 +42,24 @@ class StageForm {
       probe += (stage.model.array() * 0.0).sum() + (stage.jacobian.array() * 0.0).sum();
     }
     finite_ = probe == 0.0;
+    factored_ = false;
+  }
+
+  // The Gauss-Newton form by its factors (Ocp::cost_gradient_stage_factors):
+  // each stage keeps dF/dz and G_k, M_k = A^T G_k A is never formed, and the
+  // recursion forms A^T (P + G_k) A in its place. Saves forming M_k (a
+  // tenth of a warm solve's instructions at N = 40) and a third of H v.
+  void load_gauss_newton(const OcpWorkspace& workspace) {
+    static_assert(NS == 4, "the input-rate term has no such factors");
+    double probe = 0.0;
+    for (int k = 1; k <= horizon(); ++k) {
+      Stage& stage = stages_[k - 1];
+      stage.jacobian = workspace.step_jacobian(k);
+      cost_hessian(stage) = workspace.stage_cost_hessian(k);
+      probe += (cost_hessian(stage).array() * 0.0).sum() + (stage.jacobian.array() * 0.0).sum();
+    }
+    finite_ = probe == 0.0;
+    factored_ = true;
   }
 
   // Whether every stage's model and Jacobian are finite (found by load).
@@ -51,6 +69,7 @@ class StageForm {
   // adjoint sweep of sum_k Z_k^T w_k. v and out are over the 2N inputs.
   template <typename Vector>
   void multiply(const Vector& v, Vector& out) {
+    if (factored_) return multiply_gauss_newton(v, out);
     const int N = horizon();
     StateVector ds = StateVector::Zero();  // s_0 is data
     ZVector z;
@@ -82,6 +101,7 @@ class StageForm {
     const int N = horizon();
     // V_k(ds) = ds.P ds / 2 + ..., from the stage after `first`.
     StateMatrix P = first == N - 1 ? StateMatrix::Zero() : stages_[first + 1].P;
+    const bool factored = factored_;
     for (int k = first; k >= 0; --k) {
       Stage& stage = stages_[k];
       // Q = M + A^T P A; only its lower triangle is read (Q is symmetric),
@@ -92,6 +112,9 @@ class StageForm {
       if constexpr (NS == 6) {
         const Eigen::Matrix<double, NS, NZ> PA = P * stage.jacobian;
         Q.template triangularView<Eigen::Lower>() += stage.jacobian.transpose().lazyProduct(PA);
+      } else if (factored) {  // Q = A^T (P + G) A, M = A^T G A unformed
+        const StateMatrix PG = P + cost_hessian(stage);
+        Q.noalias() = stage.jacobian.transpose() * PG * stage.jacobian;
       } else {
         Q.noalias() += stage.jacobian.transpose() * P * stage.jacobian;
       }
@@ -194,7 +217,37 @@ class StageForm {
     }
   }
 
+  // In the factored Gauss-Newton form, G_k in the leading block of the
+  // model's storage (M_k itself is not formed).
+  static auto cost_hessian(Stage& stage) { return stage.model.template topLeftCorner<NS, NS>(); }
+
+  // H v = sum_k S_k^T G_k S_k v, S_k = dx_k/dU: ds_k = A_k ds_k-1 + B_k v_k
+  // and y_k = G_k ds_k forwards (into w), then lambda_k = y_k +
+  // A_k+1^T lambda_k+1 and out_k = B_k^T lambda_k backwards.
+  template <typename Vector>
+  [[gnu::noinline]] void multiply_gauss_newton(const Vector& v, Vector& out) {
+    const int N = horizon();
+    StateVector ds = StateVector::Zero();
+    ZVector z;
+    for (int k = 0; k < N; ++k) {
+      Stage& stage = stages_[k];
+      z << ds, v[k], v[N + k];
+      ds.noalias() = stage.jacobian * z;
+      stage.w.template head<NS>().noalias() = cost_hessian(stage) * ds;
+    }
+    StateVector lambda = StateVector::Zero();
+    for (int k = N - 1; k >= 0; --k) {
+      const Stage& stage = stages_[k];
+      lambda += stage.w.template head<NS>();
+      const Eigen::Vector2d r = stage.jacobian.template rightCols<2>().transpose() * lambda;
+      out[k] = r[0];
+      out[N + k] = r[1];
+      lambda = (stage.jacobian.template leftCols<NS>().transpose() * lambda).eval();
+    }
+  }
+
   std::vector<Stage> stages_;
+  bool factored_ = false;  // the Gauss-Newton form by its factors
   bool finite_ = true;
 };
 

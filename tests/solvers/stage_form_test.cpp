@@ -1,9 +1,10 @@
 // The Hessian's stage form and its Riccati recursion (solvers/stage_form.hpp)
 // against the dense Hessian of the same point: the product H v, and the
 // face step (H_FF + tau I) p = r with inputs held, with and without the
-// input-rate term (4- and 6-state stages), for both Hessians. A wrong stage
-// model only slows projected_newton down (the gradient is exact), so the
-// converged points cannot show it; these products can.
+// input-rate term (4- and 6-state stages), for both Hessians, and for the
+// Gauss-Newton one by its factors. A wrong stage model only slows
+// projected_newton down (the gradient is exact), so the converged points
+// cannot show it; these products can.
 #include "solvers/stage_form.hpp"
 
 #include <gtest/gtest.h>
@@ -16,16 +17,26 @@
 namespace hst {
 namespace {
 
+// factored: the Gauss-Newton form by its factors (load_gauss_newton).
 template <int NS>
-void expect_stage_form_matches_dense(const Ocp& ocp, HessianKind kind, std::mt19937& rng) {
+void expect_stage_form_matches_dense(const Ocp& ocp, HessianKind kind, std::mt19937& rng,
+                                     bool factored = false) {
   const int n = ocp.num_variables();
   const Eigen::VectorXd u = testing_support::random_interior_point(rng, ocp);
   OcpWorkspace workspace(ocp.horizon());
   Eigen::VectorXd g(n), g_dense(n);
   Eigen::MatrixXd H(n, n);
-  ocp.cost_gradient_stage_hessians(u, g, kind, workspace);
   StageForm<NS> stages(ocp.horizon());
-  stages.load(ocp, workspace);
+  if constexpr (NS == 4) {
+    if (factored) {
+      ocp.cost_gradient_stage_factors(u, g, workspace);
+      stages.load_gauss_newton(workspace);
+    }
+  }
+  if (!factored) {
+    ocp.cost_gradient_stage_hessians(u, g, kind, workspace);
+    stages.load(ocp, workspace);
+  }
   if (kind == HessianKind::kExact) {
     ocp.cost_gradient_hessian(u, g_dense, H, workspace);
   } else {
@@ -78,12 +89,16 @@ TEST(StageForm, ProductAndFaceStepMatchTheDenseHessian) {
           expect_stage_form_matches_dense<6>(ocp, kind, rng);
         } else {
           expect_stage_form_matches_dense<4>(ocp, kind, rng);
+          if (kind == HessianKind::kGaussNewton) {
+            expect_stage_form_matches_dense<4>(ocp, kind, rng, true);
+            ++checked;
+          }
         }
         ++checked;
       }
     }
   }
-  EXPECT_EQ(checked, 8);
+  EXPECT_EQ(checked, 10);
 }
 
 }  // namespace
