@@ -107,7 +107,9 @@ class StageForm {
       // Q = M + A^T P A; only its lower triangle is read (Q is symmetric),
       // and for the 8 x 8 stages only that is formed: 0.73 of the
       // instructions of a solve (instruction_counts.sh, rate_N40), while the
-      // 6 x 6 ones are as fast in full.
+      // 6 x 6 ones are as fast in full. The factored form overwrites the
+      // copy of M: without it the other forms compiled to 6 % more
+      // instructions (exact Hessian, warm N = 40).
       ZMatrix Q = stage.model;
       if constexpr (NS == 6) {
         const Eigen::Matrix<double, NS, NZ> PA = P * stage.jacobian;
@@ -224,6 +226,8 @@ class StageForm {
   // H v = sum_k S_k^T G_k S_k v, S_k = dx_k/dU: ds_k = A_k ds_k-1 + B_k v_k
   // and y_k = G_k ds_k forwards (into w), then lambda_k = y_k +
   // A_k+1^T lambda_k+1 and out_k = B_k^T lambda_k backwards.
+  // Out of line from an experiment that changed no count; the baseline was
+  // taken so.
   template <typename Vector>
   [[gnu::noinline]] void multiply_gauss_newton(const Vector& v, Vector& out) {
     const int N = horizon();
