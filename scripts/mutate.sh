@@ -36,6 +36,7 @@ mutants=(
   "active set never releases a bound|solvers/active_set.hpp|held_[release] = 0;|break;"
   "factored Gauss-Newton stages drop G_k from Q|solvers/stage_form.hpp|const StateMatrix PG = P + cost_hessian(stage);|const StateMatrix PG = P;"
   "bordered solve skips the correction|solvers/face_border.hpp|x.noalias() -= columns_.leftCols(size_) * lambda;|"
+  "hybrid Hessian never switches|solvers/projected_newton.cpp|const bool slow = local && step_size > kSlowContraction * previous_minimiser_step_;|const bool slow = false;"
 )
 
 only="${1:-}"

@@ -28,6 +28,12 @@ constexpr double kNegligibleDecrease = 1e-12;
 constexpr int kFaceChangesBeforeSearch = 6;
 constexpr int kSearchEndsAt = 3;
 constexpr double kShortFaceStep = 0.1;
+// Hybrid (projected_newton.hpp): near the optimum (the model predicts a
+// decrease below kNearOptimum |J|), a step to the model's minimiser longer
+// than kSlowContraction of the one before is linear convergence, and the
+// exact Hessian takes over (docs/solvers.md, "The worst case").
+constexpr double kSlowContraction = 0.5;
+constexpr double kNearOptimum = 1e-3;
 
 // The iteration: the model and its face steps (face_step.hpp), the step
 // over the box (active_set.hpp) and the search along it (arc_search.hpp),
@@ -53,8 +59,10 @@ class Iteration {
   void run(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
     ocp_ = &ocp;
     u_ = request.initial;
+    kind_ = initial_hessian(ocp);
     J_ = evaluate(u_, true, result);
     hessian_at_u_ = true;  // else H is from the previous point, a short step away
+    previous_minimiser_step_ = std::numeric_limits<double>::infinity();
     face_steps_failed_ = false;
     searching_ = options_.search_phase == SearchPhase::kAlways;
     arc_.restart();
@@ -126,17 +134,43 @@ class Iteration {
     }
     if (searching_ && arc_.alpha() < kShortFaceStep) face_steps_failed_ = true;
     const bool stalled = arc_.stalled_after_step(J_, step_size, hessian_at_u_);
-    accept(chord_next, result);
+    const bool local = to_minimiser && !regularised && predicted <= kNearOptimum * std::abs(J_) &&
+                       bounds_changed(arc_.point()) == 0;
+    accept(chord_next, switch_if_slow(local, step_size), result);
     return !stalled || !stop_if_verified(result);
+  }
+
+  // The Hessian a solve starts with: hybrid starts with Gauss-Newton where J
+  // is a sum of squares.
+  HessianKind initial_hessian(const Ocp& ocp) const {
+    if (options_.hessian == NewtonHessian::kExact) return HessianKind::kExact;
+    if (options_.hessian == NewtonHessian::kGaussNewton || ocp.is_sum_of_squares()) {
+      return HessianKind::kGaussNewton;
+    }
+    return HessianKind::kExact;
+  }
+
+  // Hybrid: the exact Hessian from the accepted point on, once two local
+  // steps in a row (to the Gauss-Newton model's minimiser, unregularised,
+  // near the optimum, changing no bound) contract by less than
+  // kSlowContraction: linear convergence. True when it switched.
+  bool switch_if_slow(bool local, double step_size) {
+    const bool slow = local && step_size > kSlowContraction * previous_minimiser_step_;
+    previous_minimiser_step_ = local ? step_size : std::numeric_limits<double>::infinity();
+    if (!slow || options_.hessian != NewtonHessian::kHybrid || kind_ == HessianKind::kExact) {
+      return false;
+    }
+    kind_ = HessianKind::kExact;
+    return true;
   }
 
   // Moves to the search's point; ends the search phase after a step that
   // changed few bounds.
-  void accept(bool chord_next, SolveResult& result) {
+  void accept(bool chord_next, bool new_hessian, SolveResult& result) {
     if (searching_ && bounds_changed(arc_.point()) <= kSearchEndsAt) searching_ = false;
     u_ = arc_.point();
     ++result.iterations;
-    if (arc_.alpha() == 1.0) {
+    if (arc_.alpha() == 1.0 && !new_hessian) {
       J_ = arc_.cost();
       hessian_at_u_ = !chord_next;
     } else {
@@ -154,7 +188,7 @@ class Iteration {
     if (face_steps_failed_) return false;
     return options_.search_phase == SearchPhase::kAlways ||
            (options_.search_phase == SearchPhase::kAuto && model_.structured() &&
-            options_.hessian == HessianKind::kGaussNewton);
+            kind_ == HessianKind::kGaussNewton);
   }
 
   // The variables that reach or leave a bound between u and `to`.
@@ -198,7 +232,7 @@ class Iteration {
     ++result.cost_evaluations;
     ++result.gradient_evaluations;
     if (with_hessian) ++result.hessian_evaluations;
-    return model_.evaluate(*ocp_, at, g_, with_hessian, options_.hessian);
+    return model_.evaluate(*ocp_, at, g_, with_hessian, kind_);
   }
 
   using Box = typename ActiveSetStep<kMax>::Box;
@@ -212,6 +246,8 @@ class Iteration {
   Vector u_, g_;
   double J_ = 0.0, pg_ = 0.0;
   bool hessian_at_u_ = true;
+  HessianKind kind_ = HessianKind::kGaussNewton;  // of the model now
+  double previous_minimiser_step_ = 0.0;  // the last full step to the model's minimiser
   bool searching_ = false;  // in the search phase: face steps, projected
   bool face_steps_failed_ = false;
 };
@@ -257,7 +293,7 @@ Iteration& storage_for(std::unique_ptr<Iteration>& slot, int horizon, bool struc
 }
 
 void ProjectedNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
-  if (options_.hessian == HessianKind::kGaussNewton && !ocp.is_sum_of_squares()) {
+  if (options_.hessian == NewtonHessian::kGaussNewton && !ocp.is_sum_of_squares()) {
     // The problem, not the program, is at fault: a status (Solver::solve).
     throw std::runtime_error(
         "the Gauss-Newton Hessian needs weights that are not negative (hessian: exact does not)");

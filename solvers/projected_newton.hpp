@@ -7,8 +7,9 @@
 //
 // Each iteration: the epsilon-active set (variables within eps of a bound with
 // the gradient pushing outward) as the first guess of the face, the Newton
-// step on the quadratic model over the box (the exact Hessian, or the
-// Gauss-Newton one: J is a sum of squares, core/ocp.hpp), found by
+// step on the quadratic model over the box (the Gauss-Newton Hessian, J
+// being a sum of squares, core/ocp.hpp, then the exact one where
+// Gauss-Newton converges slowly; or either alone), found by
 // a primal active-set loop from that face (variables the step would carry
 // past a bound are held there; held ones whose multiplier has the wrong sign
 // are released), a multiple of the identity added when the reduced Hessian
@@ -56,6 +57,20 @@ inline constexpr EnumNames<SearchPhase, 3> kSearchPhaseNames{{{SearchPhase::kAut
                                                               {SearchPhase::kAlways, "always"},
                                                               {SearchPhase::kNever, "never"}}};
 
+// The Hessian of the Newton model: Gauss-Newton (J is a sum of squares,
+// core/ocp.hpp; positive semidefinite, good far from the optimum), the exact
+// one, or `hybrid`: Gauss-Newton until, near the optimum, its steps show
+// linear convergence (each more than half the one before: the residuals are
+// large there, as on torque steps at long horizons), the exact Hessian from
+// then on, which converges quadratically (docs/solvers.md, "The worst
+// case"). Hybrid starts with the exact one where J is no sum of squares.
+enum class NewtonHessian { kHybrid, kGaussNewton, kExact };
+
+inline constexpr EnumNames<NewtonHessian, 3> kNewtonHessianNames{
+    {{NewtonHessian::kHybrid, "hybrid"},
+     {NewtonHessian::kGaussNewton, "gauss_newton"},
+     {NewtonHessian::kExact, "exact"}}};
+
 struct ProjectedNewtonOptions {
   using Solver = ProjectedNewton;
 
@@ -64,7 +79,7 @@ struct ProjectedNewtonOptions {
   double armijo = 1e-4;                             // sufficient-decrease fraction
   double backtracking = 0.5;                        // step shrink factor in (0, 1)
   double active_set_epsilon = 1e-4;                 // Bertsekas' epsilon (upper limit)
-  HessianKind hessian = HessianKind::kGaussNewton;  // faster, verified as often (README)
+  NewtonHessian hessian = NewtonHessian::kHybrid;
   NewtonStep step = NewtonStep::kAuto;
   SearchPhase search_phase = SearchPhase::kAuto;
   InitialGuess initial_guess = InitialGuess::kWarmStart;
@@ -76,7 +91,7 @@ struct ProjectedNewtonOptions {
     v.field("armijo", armijo);
     v.field("backtracking", backtracking);
     v.field("active_set_epsilon", active_set_epsilon);
-    v.field("hessian", hessian, kHessianKindNames);
+    v.field("hessian", hessian, kNewtonHessianNames);
     v.field("step", step, kNewtonStepNames);
     v.field("search_phase", search_phase, kSearchPhaseNames);
     v.field("initial_guess", initial_guess, kInitialGuessNames);

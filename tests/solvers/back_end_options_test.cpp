@@ -67,7 +67,7 @@ TEST(ProjectedNewtonOptions, AreValidated) {
   expect_error("projected_newton", "{backtracking: 1}", "must lie in (0, 1)");
   expect_error("projected_newton", "{initial_guess: shifted}",
                "expected zeros, warm_start or previous");
-  expect_error("projected_newton", "{hessian: bfgs}", "expected exact or gauss_newton");
+  expect_error("projected_newton", "{hessian: bfgs}", "expected hybrid, gauss_newton or exact");
   expect_error("projected_newton", "{step: sparse}", "expected auto, dense or riccati");
   expect_error("projected_newton", "{search_phase: sometimes}", "expected auto, always or never");
 }
@@ -248,7 +248,7 @@ TEST(ProjectedNewton, ModifiedCholeskyHandlesNegativeCurvature) {
   d.cost.weights = {.w1 = 0.0, .w2 = 0.0, .w3 = 1e3, .w4 = -1e4, .p = 0.6};
   const Ocp ocp(d);
   for (const NewtonStep step : {NewtonStep::kDense, NewtonStep::kRiccati}) {
-    const SolveResult result = ProjectedNewton({.hessian = HessianKind::kExact, .step = step})
+    const SolveResult result = ProjectedNewton({.hessian = NewtonHessian::kExact, .step = step})
                                    .solve(ocp, Eigen::VectorXd::Constant(10, 0.5));
     EXPECT_TRUE(is_success(result.status)) << result.message;
     EXPECT_GT(result.safeguarded_steps, 0);

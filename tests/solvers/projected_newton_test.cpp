@@ -1,7 +1,8 @@
 // projected_newton on harvested closed-loop steps, warm-started as the loop
 // gave them, where it once ran into its 500-iteration limit. Each must now
 // converge within a few iterations, at a cost no worse than Ipopt's at tol
-// 1e-12, inside the bounds. And its two ways of solving the Newton step
+// 1e-12, inside the bounds; and on a long horizon where Gauss-Newton alone
+// converges linearly. And its two ways of solving the Newton step
 // (dense Cholesky, Riccati recursion) on horizons beyond the test set's.
 #include <gtest/gtest.h>
 
@@ -46,6 +47,21 @@ TEST(ProjectedNewton, TakesNewtonStepsOnTheFaceNextToBounds) {
 // converge to the same point; at N = 20 and 40, for both Hessians and
 // objectives, with and without the input-rate term (whose stage form
 // carries the previous input in the state), from zeros (many bounds to find).
+// torque_constant step 1150 at N = 40 (harvested_N40, benchmarks/problem_sets/):
+// the residuals are large at the optimum, and the Gauss-Newton steps contract
+// by 0.92 each, on one face with full steps: 95 iterations. The hybrid
+// Hessian (the default) takes the exact one once that shows.
+TEST(ProjectedNewton, TheHybridHessianEndsGaussNewtonsLinearConvergence) {
+  expect_fast_and_optimal("large_residual_torque_N40_step.json", 20);
+  const OcpInstance instance = load_instance_file(
+      std::string(HST_SOURCE_DIR) + "/tests/solvers/data/large_residual_torque_N40_step.json");
+  const SolveResult gauss_newton =
+      make_solver("projected_newton", YAML::Load("{hessian: gauss_newton}"))
+          ->solve(Ocp(instance.definition), instance.initial_guess);
+  EXPECT_EQ(gauss_newton.status, SolveStatus::kConverged) << gauss_newton.message;
+  EXPECT_GT(gauss_newton.iterations, 50);
+}
+
 TEST(ProjectedNewton, RiccatiAndDenseStepsAgreeOnLongHorizons) {
   std::mt19937 rng(2026);
   int compared = 0;
