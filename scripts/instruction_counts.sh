@@ -32,5 +32,6 @@ done
 dumps=$(mktemp -d)
 trap 'rm -rf "$dumps"' EXIT
 valgrind --tool=callgrind --quiet --collect-atstart=no --toggle-collect='*::do_solve(*' \
-  --callgrind-out-file="$dumps/callgrind.out" "$tool" measure "$baseline" "${mode[@]}"
-"$tool" compare "$baseline" "$dumps" "${mode[@]}" "${update[@]}"
+  --callgrind-out-file="$dumps/callgrind.out" "$tool" measure "$baseline" "${mode[@]}" \
+  --solves "$dumps/solves.json"
+"$tool" compare "$baseline" "$dumps" "${mode[@]}" "${update[@]}" --solves "$dumps/solves.json"
