@@ -37,6 +37,7 @@ mutants=(
   "factored Gauss-Newton stages drop G_k from Q|solvers/stage_form.hpp|const StateMatrix PG = P + cost_hessian(stage);|const StateMatrix PG = P;"
   "bordered solve skips the correction|solvers/face_border.hpp|x.noalias() -= columns_.leftCols(size_) * lambda;|"
   "hybrid Hessian never switches|solvers/projected_newton.cpp|const bool slow = local && step_size > kSlowContraction * previous_minimiser_step_;|const bool slow = false;"
+  "input-rate stages drop P's input block|solvers/stage_form.hpp|P.template bottomRightCorner<2, 2>();|Eigen::Matrix2d::Zero();"
 )
 
 only="${1:-}"

@@ -76,17 +76,16 @@ class StageForm {
     for (int k = 0; k < N; ++k) {
       Stage& stage = stages_[k];
       z << ds, v[k], v[N + k];
-      stage.w.noalias() = stage.model * z;
-      ds.noalias() = stage.jacobian * z;
+      stage.w.noalias() = stage.model.lazyProduct(z);  // a general GEMV costs more at 8 x 8
+      ds = forward(stage, z);
     }
     StateVector mu = StateVector::Zero();  // d (sum_j>k w_j . z_j) / d ds_k
     for (int k = N - 1; k >= 0; --k) {
       const Stage& stage = stages_[k];
-      const Eigen::Vector2d r =
-          stage.w.template tail<2>() + stage.jacobian.template rightCols<2>().transpose() * mu;
-      out[k] = r[0];
-      out[N + k] = r[1];
-      mu = stage.w.template head<NS>() + stage.jacobian.template leftCols<NS>().transpose() * mu;
+      const ZVector r = stage.w + adjoint(stage, mu);
+      out[k] = r[NS];
+      out[N + k] = r[NS + 1];
+      mu = r.template head<NS>();
     }
   }
 
@@ -104,16 +103,14 @@ class StageForm {
     const bool factored = factored_;
     for (int k = first; k >= 0; --k) {
       Stage& stage = stages_[k];
-      // Q = M + A^T P A; only its lower triangle is read (Q is symmetric),
-      // and for the 8 x 8 stages only that is formed: 0.73 of the
-      // instructions of a solve (instruction_counts.sh, rate_N40), while the
-      // 6 x 6 ones are as fast in full. The factored form overwrites the
-      // copy of M: without it the other forms compiled to 6 % more
-      // instructions (exact Hessian, warm N = 40).
+      // Q = M + A^T P A; only its lower triangle is read (Q is symmetric).
+      // The 8 x 8 stages add only the blocks that P reaches; the 6 x 6 ones
+      // are as fast in full. The factored form overwrites the copy of M:
+      // without it the other forms compiled to 6 % more instructions (exact
+      // Hessian, warm N = 40).
       ZMatrix Q = stage.model;
       if constexpr (NS == 6) {
-        const Eigen::Matrix<double, NS, NZ> PA = P * stage.jacobian;
-        Q.template triangularView<Eigen::Lower>() += stage.jacobian.transpose().lazyProduct(PA);
+        add_previous_input_congruence(stage, P, Q);
       } else if (factored) {  // Q = A^T (P + G) A, M = A^T G A unformed
         const StateMatrix PG = P + cost_hessian(stage);
         Q.noalias() = stage.jacobian.transpose() * PG * stage.jacobian;
@@ -163,7 +160,7 @@ class StageForm {
     StateVector p = StateVector::Zero();
     for (int k = N - 1; k >= 0; --k) {
       Stage& stage = stages_[k];
-      ZVector q = stage.jacobian.transpose() * p;
+      ZVector q = adjoint(stage, p);
       q[NS] -= full[k];
       q[NS + 1] -= full[N + k];
       stage.k.noalias() = -stage.Quu_inverse * q.template tail<2>();
@@ -178,7 +175,7 @@ class StageForm {
       full[k] = du[0];
       full[N + k] = du[1];
       z << ds, du;
-      ds.noalias() = stage.jacobian * z;
+      ds = forward(stage, z);
     }
   }
 
@@ -195,6 +192,52 @@ class StageForm {
     Eigen::Vector2d k;
     StateMatrix P;  // the cost-to-go's Hessian from this stage on
   };
+
+  // ds_k = (ds_k / dz_k) z and (ds_k / dz_k)^T mu. With the previous input
+  // in the stage state the Jacobian is [[A, 0, B], [0, 0, I]]: only A and B
+  // are multiplied. With the congruence below, that cut a warm solve at
+  // N = 40 (horizon/projected_newton/velocity_transition_rate_N40) to 0.78
+  // of its instructions.
+  static StateVector forward(const Stage& stage, const ZVector& z) {
+    if constexpr (NS == 4) {
+      return stage.jacobian * z;
+    } else {
+      StateVector ds;
+      ds.template head<4>().noalias() =
+          step_a(stage) * z.template head<4>() + step_b(stage) * z.template tail<2>();
+      ds.template tail<2>() = z.template tail<2>();
+      return ds;
+    }
+  }
+  static ZVector adjoint(const Stage& stage, const StateVector& mu) {
+    if constexpr (NS == 4) {
+      return stage.jacobian.transpose() * mu;
+    } else {
+      ZVector q;
+      q.template head<4>().noalias() = step_a(stage).transpose() * mu.template head<4>();
+      q.template segment<2>(4).setZero();
+      q.template tail<2>().noalias() =
+          step_b(stage).transpose() * mu.template head<4>() + mu.template tail<2>();
+      return q;
+    }
+  }
+  static auto step_a(const Stage& stage) { return stage.jacobian.template topLeftCorner<4, 4>(); }
+  static auto step_b(const Stage& stage) { return stage.jacobian.template topRightCorner<4, 2>(); }
+
+  // Q += J^T P J in Q's lower triangle for J = [[A, 0, B], [0, 0, I]]: only
+  // the blocks of x_k-1 and u_k change (u_k-1 does not reach s_k).
+  static void add_previous_input_congruence(const Stage& stage, const StateMatrix& P, ZMatrix& Q) {
+    const auto A = step_a(stage);
+    const auto B = step_b(stage);
+    const Eigen::Matrix4d PA = P.template topLeftCorner<4, 4>() * A;
+    const Eigen::Matrix<double, 4, 2> PB =
+        P.template topLeftCorner<4, 4>() * B + P.template topRightCorner<4, 2>();
+    Q.template topLeftCorner<4, 4>().noalias() += A.transpose() * PA;
+    Q.template block<2, 4>(6, 0).noalias() += PB.transpose() * A;
+    Q.template bottomRightCorner<2, 2>().noalias() += B.transpose() * PB +
+                                                      P.template bottomLeftCorner<2, 4>() * B +
+                                                      P.template bottomRightCorner<2, 2>();
+  }
 
   // z_k = [x_k-1; u_k-1; u_k], s_k = [x_k; u_k]: the step's Jacobian
   // [[A, 0, B], [0, 0, I]], and M_k on (x_k-1, u_k) plus the input-rate term
