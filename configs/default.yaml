@@ -28,7 +28,8 @@ controllers:
   - name: coordinate_newton_previous
     solver: coordinate_newton
     options: {sweeps: 10, initial_guess: previous}
-  # Projected Newton with its default Gauss-Newton Hessian, and with the exact one.
+  # Projected Newton with its default hybrid Hessian (Gauss-Newton, then the exact one
+  # where Gauss-Newton converges slowly), and with the exact one alone.
   - name: projected_newton
     solver: projected_newton
   - name: projected_newton_exact
