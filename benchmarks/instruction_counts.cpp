@@ -104,6 +104,8 @@ void add_cases(const std::string& group, const std::vector<Instance>& set,
   }
 }
 
+constexpr std::string_view kTailGroup = "tail/";
+
 std::string problem_set_file(const std::string& set) { return "problem_sets/" + set + ".json"; }
 
 // Each instance of each harvested set, cold and warm, as "tail/CONFIG/SET/I/START".
@@ -115,8 +117,8 @@ void add_tail_cases(const std::filesystem::path& folder, Json& file) {
     for (const SolverConfig& config : kTailConfigs) {
       for (std::size_t i = 0; i < size; ++i) {
         for (const char* start : {"cold", "warm"}) {
-          Json c = case_json("tail/", config, std::string(set.name) + "/" + std::to_string(i),
-                             start);
+          Json c = case_json(std::string(kTailGroup), config,
+                             std::string(set.name) + "/" + std::to_string(i), start);
           c["problem_set"] = set.name;
           c["index"] = i;
           c["ci"] = set.ci && &config == &kTailConfigs.front();
@@ -300,17 +302,19 @@ void print_tail(const Json& baseline, const std::map<std::string, long long>& co
   struct Samples {
     std::vector<double> instructions, iterations;
   };
-  std::map<std::string, Samples> groups;  // "CONFIG SET START"
+  std::map<std::string, Samples> groups;  // "CONFIG SET START", from "tail/CONFIG/SET/I/START"
   for (const Json& c : baseline.at("cases")) {
     const std::string name = c.at("name");
     if (!c.contains("problem_set") || !selection.contains(c) || !counts.count(name)) continue;
-    Samples& samples = groups[c.at("options").dump() + " " + c.at("problem_set").get<std::string>() +
-                              " " + c.at("start").get<std::string>()];
+    const std::size_t after = kTailGroup.size();
+    const std::string config = name.substr(after, name.find('/', after) - after);
+    Samples& samples = groups[config + " " + c.at("problem_set").get<std::string>() + " " +
+                              c.at("start").get<std::string>()];
     samples.instructions.push_back(static_cast<double>(counts.at(name)));
     if (solves.contains(name)) samples.iterations.push_back(solves[name].at("iterations"));
   }
   if (groups.empty()) return;
-  std::cout << "\nharvested sets (options, set, start): instructions median / p90 / max "
+  std::cout << "\nharvested sets (configuration, set, start): instructions median / p90 / max "
                "(max over median), iterations median / p90 / max\n"
             << std::defaultfloat;
   for (auto& [group, samples] : groups) {

@@ -36,7 +36,7 @@ mutants=(
   "active set never releases a bound|solvers/active_set.hpp|held_[release] = 0;|break;"
   "factored Gauss-Newton stages drop G_k from Q|solvers/stage_form.hpp|const StateMatrix PG = P + cost_hessian(stage);|const StateMatrix PG = P;"
   "bordered solve skips the correction|solvers/face_border.hpp|x.noalias() -= columns_.leftCols(size_) * lambda;|"
-  "hybrid Hessian never switches|solvers/projected_newton.cpp|const bool slow = local && step_size > kSlowContraction * previous_minimiser_step_;|const bool slow = false;"
+  "hybrid Hessian never switches|solvers/projected_newton.cpp|const bool slow = local && step_size > kSlowContraction * previous_local_step_;|const bool slow = false;"
   "input-rate stages drop P's input block|solvers/stage_form.hpp|P.template bottomRightCorner<2, 2>();|Eigen::Matrix2d::Zero();"
 )
 

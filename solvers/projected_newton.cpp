@@ -62,7 +62,7 @@ class Iteration {
     kind_ = initial_hessian(ocp);
     J_ = evaluate(u_, true, result);
     hessian_at_u_ = true;  // else H is from the previous point, a short step away
-    previous_minimiser_step_ = std::numeric_limits<double>::infinity();
+    previous_local_step_ = std::numeric_limits<double>::infinity();
     face_steps_failed_ = false;
     searching_ = options_.search_phase == SearchPhase::kAlways;
     arc_.restart();
@@ -134,9 +134,12 @@ class Iteration {
     }
     if (searching_ && arc_.alpha() < kShortFaceStep) face_steps_failed_ = true;
     const bool stalled = arc_.stalled_after_step(J_, step_size, hessian_at_u_);
-    const bool local = to_minimiser && !regularised && predicted <= kNearOptimum * std::abs(J_) &&
+    const bool watched =
+        options_.hessian == NewtonHessian::kHybrid && kind_ == HessianKind::kGaussNewton;
+    const bool local = watched && to_minimiser && !regularised &&
+                       predicted <= kNearOptimum * std::abs(J_) &&
                        bounds_changed(arc_.point()) == 0;
-    accept(chord_next, switch_if_slow(local, step_size), result);
+    accept(chord_next, watched && switch_if_slow(local, step_size), result);
     return !stalled || !stop_if_verified(result);
   }
 
@@ -150,18 +153,15 @@ class Iteration {
     return HessianKind::kExact;
   }
 
-  // Hybrid: the exact Hessian from the accepted point on, once two local
-  // steps in a row (to the Gauss-Newton model's minimiser, unregularised,
-  // near the optimum, changing no bound) contract by less than
-  // kSlowContraction: linear convergence. True when it switched.
+  // Hybrid, while on Gauss-Newton: the exact Hessian from the accepted
+  // point on, once two local steps in a row (to the model's minimiser,
+  // unregularised, near the optimum, changing no bound) contract by less
+  // than kSlowContraction: linear convergence. True when it switched.
   bool switch_if_slow(bool local, double step_size) {
-    const bool slow = local && step_size > kSlowContraction * previous_minimiser_step_;
-    previous_minimiser_step_ = local ? step_size : std::numeric_limits<double>::infinity();
-    if (!slow || options_.hessian != NewtonHessian::kHybrid || kind_ == HessianKind::kExact) {
-      return false;
-    }
-    kind_ = HessianKind::kExact;
-    return true;
+    const bool slow = local && step_size > kSlowContraction * previous_local_step_;
+    previous_local_step_ = local ? step_size : std::numeric_limits<double>::infinity();
+    if (slow) kind_ = HessianKind::kExact;
+    return slow;
   }
 
   // Moves to the search's point; ends the search phase after a step that
@@ -247,8 +247,8 @@ class Iteration {
   double J_ = 0.0, pg_ = 0.0;
   bool hessian_at_u_ = true;
   HessianKind kind_ = HessianKind::kGaussNewton;  // of the model now
-  double previous_minimiser_step_ = 0.0;  // the last full step to the model's minimiser
-  bool searching_ = false;  // in the search phase: face steps, projected
+  double previous_local_step_ = 0.0;  // the full step of the last local one, else infinity
+  bool searching_ = false;            // in the search phase: face steps, projected
   bool face_steps_failed_ = false;
 };
 

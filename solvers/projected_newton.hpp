@@ -76,9 +76,9 @@ struct ProjectedNewtonOptions {
 
   double tolerance = 1e-8;  // on the projected-gradient norm
   int max_iterations = 500;
-  double armijo = 1e-4;                             // sufficient-decrease fraction
-  double backtracking = 0.5;                        // step shrink factor in (0, 1)
-  double active_set_epsilon = 1e-4;                 // Bertsekas' epsilon (upper limit)
+  double armijo = 1e-4;              // sufficient-decrease fraction
+  double backtracking = 0.5;         // step shrink factor in (0, 1)
+  double active_set_epsilon = 1e-4;  // Bertsekas' epsilon (upper limit)
   NewtonHessian hessian = NewtonHessian::kHybrid;
   NewtonStep step = NewtonStep::kAuto;
   SearchPhase search_phase = SearchPhase::kAuto;

@@ -247,13 +247,17 @@ TEST(ProjectedNewton, ModifiedCholeskyHandlesNegativeCurvature) {
   d.exogenous.omega_P = 73.3;
   d.cost.weights = {.w1 = 0.0, .w2 = 0.0, .w3 = 1e3, .w4 = -1e4, .p = 0.6};
   const Ocp ocp(d);
-  for (const NewtonStep step : {NewtonStep::kDense, NewtonStep::kRiccati}) {
-    const SolveResult result = ProjectedNewton({.hessian = NewtonHessian::kExact, .step = step})
-                                   .solve(ocp, Eigen::VectorXd::Constant(10, 0.5));
-    EXPECT_TRUE(is_success(result.status)) << result.message;
-    EXPECT_GT(result.safeguarded_steps, 0);
-    EXPECT_EQ(result.max_bound_violation, 0.0);
-    EXPECT_TRUE(result.u.tail(5).isApprox(Eigen::VectorXd::Constant(5, -1.0)));
+  // hybrid, the default, starts with the exact Hessian where J is no sum
+  // of squares (gauss_newton refuses it: LeastSquares.NegativeWeights...).
+  for (const NewtonHessian hessian : {NewtonHessian::kExact, NewtonHessian::kHybrid}) {
+    for (const NewtonStep step : {NewtonStep::kDense, NewtonStep::kRiccati}) {
+      const SolveResult result = ProjectedNewton({.hessian = hessian, .step = step})
+                                     .solve(ocp, Eigen::VectorXd::Constant(10, 0.5));
+      EXPECT_TRUE(is_success(result.status)) << result.message;
+      EXPECT_GT(result.safeguarded_steps, 0);
+      EXPECT_EQ(result.max_bound_violation, 0.0);
+      EXPECT_TRUE(result.u.tail(5).isApprox(Eigen::VectorXd::Constant(5, -1.0)));
+    }
   }
 }
 

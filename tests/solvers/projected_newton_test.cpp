@@ -13,9 +13,12 @@
 namespace hst {
 namespace {
 
+OcpInstance data_instance(const std::string& data_file) {
+  return load_instance_file(std::string(HST_SOURCE_DIR) + "/tests/solvers/data/" + data_file);
+}
+
 void expect_fast_and_optimal(const std::string& data_file, int max_iterations) {
-  const OcpInstance instance =
-      load_instance_file(std::string(HST_SOURCE_DIR) + "/tests/solvers/data/" + data_file);
+  const OcpInstance instance = data_instance(data_file);
   const Ocp ocp(instance.definition);
   const auto newton = make_solver("projected_newton", YAML::Node());
   const SolveResult r = newton->solve(ocp, instance.initial_guess);
@@ -43,18 +46,13 @@ TEST(ProjectedNewton, TakesNewtonStepsOnTheFaceNextToBounds) {
   expect_fast_and_optimal("bound_crawl_torque_step.json", 30);
 }
 
-// The Riccati step solves the same face problems as the dense one, so both
-// converge to the same point; at N = 20 and 40, for both Hessians and
-// objectives, with and without the input-rate term (whose stage form
-// carries the previous input in the state), from zeros (many bounds to find).
 // torque_constant step 1150 at N = 40 (harvested_N40, benchmarks/problem_sets/):
 // the residuals are large at the optimum, and the Gauss-Newton steps contract
 // by 0.92 each, on one face with full steps: 95 iterations. The hybrid
 // Hessian (the default) takes the exact one once that shows.
 TEST(ProjectedNewton, TheHybridHessianEndsGaussNewtonsLinearConvergence) {
   expect_fast_and_optimal("large_residual_torque_N40_step.json", 20);
-  const OcpInstance instance = load_instance_file(
-      std::string(HST_SOURCE_DIR) + "/tests/solvers/data/large_residual_torque_N40_step.json");
+  const OcpInstance instance = data_instance("large_residual_torque_N40_step.json");
   const SolveResult gauss_newton =
       make_solver("projected_newton", YAML::Load("{hessian: gauss_newton}"))
           ->solve(Ocp(instance.definition), instance.initial_guess);
@@ -62,6 +60,10 @@ TEST(ProjectedNewton, TheHybridHessianEndsGaussNewtonsLinearConvergence) {
   EXPECT_GT(gauss_newton.iterations, 50);
 }
 
+// The Riccati step solves the same face problems as the dense one, so both
+// converge to the same point; at N = 20 and 40, for both Hessians and
+// objectives, with and without the input-rate term (whose stage form
+// carries the previous input in the state), from zeros (many bounds to find).
 TEST(ProjectedNewton, RiccatiAndDenseStepsAgreeOnLongHorizons) {
   std::mt19937 rng(2026);
   int compared = 0;
