@@ -45,6 +45,7 @@
 #include "config/solver_options_file.hpp"
 #include "core/config_error.hpp"
 #include "results/schema.hpp"
+#include "results/statistics.hpp"
 
 namespace hst {
 namespace {
@@ -322,9 +323,9 @@ void print_tail(const Json& baseline, const std::map<std::string, long long>& co
     for (std::vector<double>* v : {&samples.instructions, &samples.iterations}) {
       if (v->empty()) continue;
       std::sort(v->begin(), v->end());
-      const double median = schema::quantile_of_sorted(*v, 0.5);
+      const double median = stats::quantile_of_sorted(*v, 0.5);
       std::cout << "  " << std::setprecision(4) << median << " / "
-                << schema::quantile_of_sorted(*v, 0.9) << " / " << v->back();
+                << stats::quantile_of_sorted(*v, 0.9) << " / " << v->back();
       if (v == &samples.instructions) {
         std::cout << " (" << std::setprecision(3) << v->back() / median << "x)";
       }

@@ -7,6 +7,7 @@ add_library(hst_config
   problem_set_file.cpp
   scenario_file.cpp
   solver_options_file.cpp
+  verdict_rules_file.cpp
   yaml_map.cpp
 )
 target_link_libraries(hst_config PUBLIC hst_experiments yaml-cpp nlohmann_json::nlohmann_json)

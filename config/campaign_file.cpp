@@ -10,6 +10,7 @@
 #include "config/controller_file.hpp"
 #include "config/instance_file.hpp"
 #include "config/scenario_file.hpp"
+#include "config/verdict_rules_file.hpp"
 #include "config/yaml_map.hpp"
 
 namespace hst {
@@ -115,7 +116,7 @@ class CampaignLoader {
     c.file = file_;
     YamlMap map(root, "");
     map.expect_keys({"campaign", "output", "seeds", "budget", "parameter_sets", "scenarios",
-                     "controllers", "experiments", "open_loop"});
+                     "controllers", "experiments", "open_loop", "verdict"});
     c.name = map.require_string("campaign");
     c.output_dir = map.get_string("output", "output/" + c.name);
     seeds_ = seeds_list(map, {1});
@@ -134,6 +135,7 @@ class CampaignLoader {
     parse_controllers(map);
     parse_experiments(map, c);
     parse_open_loop(map, c);
+    const nlohmann::ordered_json verdict = parse_verdict_rules(map.child("verdict"), "verdict");
     map.finish();
 
     Json experiments = Json::array();
@@ -145,7 +147,8 @@ class CampaignLoader {
     for (const OpenLoopRun& r : c.open_loop) open_loop.push_back(r.definition);
     c.resolved = {{"campaign", c.name},           {"file", c.file},
                   {"source", yaml_to_json(root)}, {"closed_loop_runs", experiments},
-                  {"problem_sets", problem_sets}, {"open_loop_runs", open_loop}};
+                  {"problem_sets", problem_sets}, {"open_loop_runs", open_loop},
+                  {"verdict", verdict}};
     return c;
   }
 

@@ -186,6 +186,23 @@ void parse_tracking_loss(YamlMap& map, Scenario& s) {
   loss.finish();
 }
 
+// The closed-loop cost's weights w1..w4, p (eq. 10 / 29-30), each defaulting
+// to the paper's for the objective; a formulation's w_du is no part of it.
+void parse_judging_weights(YamlMap& map, Scenario& s) {
+  if (!map.has("judging_weights")) return;
+  YamlMap weights(map.child("judging_weights"), map.child_path("judging_weights"));
+  CostWeights w = paper_simulation_weights(s.objective);
+  for (const auto& [key, value] : {std::pair{"w1", &w.w1}, std::pair{"w2", &w.w2},
+                                   std::pair{"w3", &w.w3}, std::pair{"w4", &w.w4}}) {
+    *value = weights.get_double(key, *value);
+    if (!(*value >= 0.0) || !std::isfinite(*value)) weights.fail(key, "must be finite, not negative");
+  }
+  w.p = weights.get_double("p", w.p);
+  if (!(w.p >= 0.0 && w.p <= 1.0)) weights.fail("p", "must lie in [0, 1]");
+  weights.finish();
+  s.judging_weights = w;
+}
+
 }  // namespace
 
 Scenario parse_scenario(const YAML::Node& node, const std::string& path) {
@@ -194,10 +211,11 @@ Scenario parse_scenario(const YAML::Node& node, const std::string& path) {
     YamlMap map(node, "");
     map.expect_keys({"name", "description", "objective", "reference", "duration_s",
                      "settling_time_s", "pump_speed_rpm", "pump_speed_rad_s", "load_torque_Nm",
-                     "tracking_loss", "plant", "sensor", "estimator"});
+                     "tracking_loss", "plant", "sensor", "estimator", "judging_weights"});
     s.name = map.require_string("name");
     map.get_string("description", "");
     s.objective = map.get_enum("objective", kObjectiveNames, s.objective);
+    parse_judging_weights(map, s);
     s.reference = parse_reference(map);
     s.duration_s = map.get_double("duration_s", s.reference.duration_s());
     if (s.duration_s <= 0.0 || s.duration_s > kMaxDurationS) {

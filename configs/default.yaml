@@ -8,9 +8,9 @@
 # The format is documented in configs/README.md.
 campaign: default
 output: output/default
-# Five sensor-noise seeds for every nominal experiment, so that the
-# verdicts' intervals mean something (docs/results.md, "The verdict").
-seeds: [1, 2, 3, 4, 5]
+# Eight sensor-noise seeds for every nominal experiment with a verdict, so
+# that its equivalence bounds can decide (docs/results.md, "The verdict").
+seeds: [1, 2, 3, 4, 5, 6, 7, 8]
 
 controllers:
   # The paper's NMPC: 10 coordinate-wise Newton-Raphson sweeps from u = 0.
@@ -66,36 +66,46 @@ experiments:
   - name: paper_scenarios
     scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
     controllers: [coordinate_newton_paper, coordinate_newton_warm, coordinate_newton_previous,
-                  projected_newton, projected_newton_exact, ceres, nlopt_slsqp, nlopt_lbfgs]
+                  projected_newton, nlopt_slsqp]
+  # Ceres, at 3 to 5 ms a solve, on two scenarios. projected_newton_exact and
+  # nlopt_lbfgs reach projected_newton's optimum (the same mean tracking to
+  # three digits on all four scenarios, five seeds, 2026-12-21): they are in
+  # the open loop only.
+  - name: ceres_closed_loop
+    scenarios: [velocity_constant, torque_constant]
+    controllers: [ceres]
   # Ipopt reaches the same verified optimum as projected_newton at every step
-  # (the same tracking to the last digit) at 6 to 12 ms a solve, and MUMPS
-  # runs one Ipopt at a time: five seeds of it would take the campaign past
-  # three minutes. One seed shows its closed-loop timing; the verdicts list
-  # it as not ranked (1 of the 5 shared runs). Ipopt is in the open loop.
+  # (the same tracking to the last digit) at 6 to 12 ms a solve: eight seeds
+  # of it would double the campaign. One seed on two scenarios shows its
+  # closed-loop timing; the verdicts list it as not ranked (1 of the 8
+  # shared runs). Ipopt is in the open loop.
   - name: ipopt_closed_loop
-    scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
+    scenarios: [velocity_constant, torque_constant]
     controllers: [ipopt]
     seeds: [1]
-  # The paper does not state i_max: its method (and the warm and previous
-  # starts) at four budgets, projected Newton at three, for the accuracy
-  # against compute figure. Budget 10 is paper_scenarios' own run.
+  # The paper does not state i_max: its method and the warm sweeps at two
+  # more budgets, projected Newton at two, one seed each, for the accuracy
+  # against compute figure (not ranked: 1 of the 8 shared runs). Budget 10
+  # is paper_scenarios' own run. Budgets 100 and 300 decided nothing (the
+  # sweeps track no better beyond 30) and took half the campaign's time.
   - name: iteration_budgets
     scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
-    controllers: [coordinate_newton_paper, coordinate_newton_warm, coordinate_newton_previous]
+    controllers: [coordinate_newton_paper, coordinate_newton_warm]
+    seeds: [1]
     sweep:
-      iterations: [30, 100, 300]
+      iterations: [3, 30]
   - name: projected_newton_budgets
     scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
     controllers: [projected_newton]
+    seeds: [1]
     sweep:
-      iterations: [1, 2, 4]
+      iterations: [1, 2]
 
   # Table I: the prediction model discretised three ways, the estimator's
-  # model fixed (RK4), five seeds for a confidence interval.
+  # model fixed (RK4), the campaign's eight seeds for a confidence interval.
   - name: table_I
     scenarios: [velocity_constant_table_I]
     controllers: [coordinate_newton_paper, coordinate_newton_warm, projected_newton]
-    seeds: [1, 2, 3, 4, 5]
     sweep:
       discretisation: [euler, heun, rk4]
   # Without sensor noise the seed changes nothing: one seed.

@@ -70,7 +70,8 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
     const std::optional<Eigen::VectorXd> warm = controller.guess_after(previous);
     if (hooks.on_ocp) hooks.on_ocp(k, ocp, warm);
     const SolveResult solved = solver.solve(ocp, warm, controller.budget);
-    const StepOptimum optimum = optimum_search.find(ocp, solved, warm);
+    const StepOptimum optimum =
+        optimum_search.find(ocp, solved, warm, StepOptimumSearch::starts_at(k));
     const bool usable = solved.has_usable_point();
     if (!is_success(solved.status) && result.solver_failures++ == 0) {
       result.first_failure = "step " + std::to_string(k) + ": " +
@@ -103,6 +104,7 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
         .iterations = solved.iterations,
         .cost = solved.cost,
         .solve_time_s = solved.solve_time_s,
+        .solve_cpu_time_s = solved.solve_cpu_time_s,
         .plant_time_s = 0.0,
         .estimator_time_s = 0.0,
         .stability_criterion =

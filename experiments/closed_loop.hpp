@@ -32,6 +32,7 @@ struct StepRecord {
   int iterations;
   double cost;
   double solve_time_s;
+  double solve_cpu_time_s;     // the solving thread's CPU time (SolveResult)
   double plant_time_s;         // CVODE over the interval
   double estimator_time_s;     // the UKF update after it
   double stability_criterion;  // eq. 18 along the optimal prediction

@@ -21,6 +21,9 @@ namespace hst {
 struct Scenario {
   std::string name;
   Objective objective = Objective::kVelocity;
+  // The weights every configuration's closed loop is judged by
+  // (judging_cost); unset: the paper's of the objective.
+  std::optional<CostWeights> judging_weights;
   Reference reference{0.0, {}};
   double duration_s = 60.0;
   double settling_time_s = 2.0;                     // summary errors also after this
@@ -37,5 +40,16 @@ struct Scenario {
   std::optional<Discretisation> estimator_discretisation;
   ExtendedState<double> estimate_x0 = ExtendedState<double>::Zero();
 };
+
+// The closed-loop cost's stage cost (results/metrics.hpp): V of eq. 10 /
+// 29-30 with the pressure rate in bar/s, the same for every configuration
+// whatever its own cost; state terms only, so w_du is no part of it.
+inline CostOptions judging_cost(const Scenario& s) {
+  CostOptions c;
+  c.objective = s.objective;
+  c.weights = s.judging_weights.value_or(paper_simulation_weights(s.objective));
+  c.weights.w_du_M = c.weights.w_du_P = 0.0;
+  return c;
+}
 
 }  // namespace hst

@@ -11,10 +11,12 @@ double relative_suboptimality(double cost, double optimal_cost) {
 
 // Tighter than the solvers' defaults: the reference must sit below any
 // answer it judges. The framework's check still decides `converged`.
-StepOptimumSearch::StepOptimumSearch() : newton_({.tolerance = 1e-10, .max_iterations = 200}) {}
+StepOptimumSearch::StepOptimumSearch()
+    : newton_({.tolerance = 1e-10, .max_iterations = 200}),
+      ipopt_({.tolerance = 1e-10, .max_iterations = 3000}) {}
 
 StepOptimum StepOptimumSearch::find(const Ocp& ocp, const SolveResult& answer,
-                                    const std::optional<Eigen::VectorXd>& warm) {
+                                    const std::optional<Eigen::VectorXd>& warm, Starts starts) {
   StepOptimum best;
   const auto consider = [&](const SolveResult& r) {
     const bool verified = r.status == SolveStatus::kConverged && r.max_bound_violation <= 1e-12;
@@ -22,9 +24,9 @@ StepOptimum StepOptimumSearch::find(const Ocp& ocp, const SolveResult& answer,
   };
   consider(answer);
   if (answer.has_usable_point()) consider(newton_.solve(ocp, answer.u));
-  // A verified answer is a local minimum already; the warm start is searched
-  // only for answers that are not (halving the cost for exact solvers).
-  if (warm && answer.status != SolveStatus::kConverged) consider(newton_.solve(ocp, *warm));
+  if (warm) consider(newton_.solve(ocp, *warm));
+  if (starts.zeros) consider(newton_.solve(ocp));
+  if (starts.ipopt) consider(ipopt_.solve(ocp, warm));
   if (answer.has_usable_point())
     best.suboptimality = relative_suboptimality(answer.cost, best.cost);
   return best;

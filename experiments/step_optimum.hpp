@@ -1,14 +1,17 @@
 // The verified optimum J* of one closed-loop step's OCP, found outside the
 // timed path so that a run can say how far its solver's answer u stood from
 // it: suboptimality = (J(u) - J*) / max(|J*|, 1e-12), the open loop's
-// definition (docs/results.md). J* is the lowest verified cost of
-// projected_newton at a tight tolerance started from u, from the step's
-// warm start when u is not verified, and of u itself when it is.
+// definition (docs/results.md). J* is the lowest verified cost of u itself
+// and of projected_newton at a tight tolerance from u and from the step's
+// warm start; on every kZerosEvery-th step also from zeros, and on every
+// kIpoptEvery-th of Ipopt at tol 1e-10 from the warm start: not only the
+// basin the solver under test found.
 #pragma once
 
 #include <optional>
 
 #include "core/ocp.hpp"
+#include "solvers/ipopt_solver.hpp"
 #include "solvers/projected_newton.hpp"
 
 namespace hst {
@@ -23,13 +26,27 @@ double relative_suboptimality(double cost, double optimal_cost);
 
 class StepOptimumSearch {
  public:
+  // A solve from zeros costs twice one from the warm start, and Ipopt about
+  // 100 projected Newton solves at N = 5: on every step they would double
+  // the default campaign's time.
+  static constexpr int kZerosEvery = 10;
+  static constexpr int kIpoptEvery = 100;
+  struct Starts {
+    bool zeros = false, ipopt = false;
+  };
+  static Starts starts_at(int step) {
+    return {step % kZerosEvery == 0, step % kIpoptEvery == 0};
+  }
+
   StepOptimumSearch();
-  // `answer` is the solver's result on `ocp`; `warm` the guess it was handed.
+  // `answer` is the solver's result on `ocp`; `warm` the guess it was handed;
+  // `starts` adds the candidates from zeros and Ipopt's (starts_at(step)).
   StepOptimum find(const Ocp& ocp, const SolveResult& answer,
-                   const std::optional<Eigen::VectorXd>& warm);
+                   const std::optional<Eigen::VectorXd>& warm, Starts starts = {true, true});
 
  private:
   ProjectedNewton newton_;
+  IpoptSolver ipopt_;
 };
 
 }  // namespace hst

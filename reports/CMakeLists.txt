@@ -11,4 +11,4 @@ add_library(hst_reports
   verdict_section.cpp
 )
 target_include_directories(hst_reports PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hst_reports PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(hst_reports PUBLIC nlohmann_json::nlohmann_json Boost::headers)

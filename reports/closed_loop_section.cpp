@@ -10,6 +10,7 @@
 #include "reports/gnuplot.hpp"
 #include "reports/report_page.hpp"
 #include "results/schema.hpp"
+#include "results/statistics.hpp"
 
 namespace hst::report::detail {
 namespace {
@@ -419,9 +420,9 @@ void timing(Context& c) {
     script += data_block_text({name, {x, y}});
     curves.push_back("$" + name + " using 1:2 with steps lw 1.5" + title(controller));
     rows.push_back({controller, std::to_string(n),
-                    fmt_time(schema::quantile_of_sorted(values, 0.5)),
-                    fmt_time(schema::quantile_of_sorted(values, 0.99)),
-                    fmt_time(schema::quantile_of_sorted(values, 1.0))});
+                    fmt_time(stats::quantile_of_sorted(values, 0.5)),
+                    fmt_time(stats::quantile_of_sorted(values, 0.99)),
+                    fmt_time(stats::quantile_of_sorted(values, 1.0))});
   }
   for (double deadline : deadlines) {
     if (!std::isfinite(deadline)) continue;

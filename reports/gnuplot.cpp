@@ -1,5 +1,7 @@
 #include "reports/gnuplot.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -29,6 +31,11 @@ std::string data_block_text(const DataBlock& block) {
   }
   out << "EOD\n";
   return out.str();
+}
+
+std::string gnuplot_name(std::string text) {
+  std::replace(text.begin(), text.end(), '-', '_');
+  return text;
 }
 
 std::string gnuplot_quote(const std::string& text) {

@@ -18,6 +18,9 @@ struct DataBlock {
 
 std::string data_block_text(const DataBlock& block);
 
+// `text` as a gnuplot variable name (data blocks): '-' becomes '_'.
+std::string gnuplot_name(std::string text);
+
 // Gnuplot's string literal for `text` (single-quoted, quotes doubled).
 std::string gnuplot_quote(const std::string& text);
 

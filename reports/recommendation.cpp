@@ -10,6 +10,7 @@
 #include "reports/report_page.hpp"
 #include "results/run_identity.hpp"
 #include "results/schema.hpp"
+#include "results/statistics.hpp"
 
 namespace hst::report::detail {
 
@@ -82,13 +83,17 @@ void accuracy_figure(Context& c, const std::string& scenario,
       std::vector<double> rms, median, p99;
       for (const ClosedLoopRecord* run : runs) {
         rms.push_back(summary_number(*run, schema::summary::kRmsErrorSettled));
-        median.push_back(summary_number(*run, schema::summary::kSolveTimeMedian));
-        p99.push_back(summary_number(*run, schema::summary::kSolveTimeP99));
+        median.push_back(solve_cpu_time(*run, schema::summary::kSolveCpuTimeMedian,
+                                        schema::summary::kSolveTimeMedian));
+        p99.push_back(solve_cpu_time(*run, schema::summary::kSolveCpuTimeP99,
+                                     schema::summary::kSolveTimeP99));
         p.start = json_text(at(
             at(at(at(run->record, schema::key::kResolved), schema::resolved::kSolver), "options"),
             "initial_guess"));
       }
-      p.rms = mean(rms), p.median = mean(median), p.p99 = mean(p99);
+      p.rms = mean(rms);
+      p.median = stats::quantile(stats::finite_of(median), 0.5);
+      p.p99 = stats::quantile(stats::finite_of(p99), 0.5);
       p.runs = static_cast<int>(runs.size());
       if (std::isfinite(p.rms) && p.median > 0.0) points.push_back(p);
     }
@@ -116,7 +121,7 @@ void accuracy_figure(Context& c, const std::string& scenario,
   const std::string unit = unit_of(c.results, scenario);
   std::string script =
       "set termoption noenhanced\nset grid\nset key below\nset logscale xy\n"
-      "set xlabel 'solve time per step (median; bar to p99)'\nset format x '%.0s %cs'\n"
+      "set xlabel 'solve CPU time per step (median over runs of each run''s median; bar to p99)'\nset format x '%.0s %cs'\n"
       "set ylabel 'RMS error after settling (" +
       unit + ")'\nset title " + gnuplot_quote(scenario) + "\n";
   std::vector<std::string> families_shown;
@@ -183,17 +188,21 @@ void recommendation(Context& c) {
       "on random plant draws are left out of the figure and its table.");
   c.doc.paragraph(
       "Then the verdicts, on the nominal plant and over the random plants apart, each computed "
-      "only on the runs its configurations share (the same plant and sensor seed). A "
-      "configuration meets the targets when every one of those runs ended ok (no failure, the "
-      "reference kept), none missed its deadline and its mean RMS tracking error after settling "
-      "is at most " +
+      "only on the runs its configurations share (the same plant and sensor seed), on two "
+      "criteria: the closed-loop cost (the stage cost of eq. 10 / 29-30 at the true plant state, "
+      "the scenario's weights for every configuration) and tracking (RMS error after settling). "
+      "A configuration meets the targets when every run ended ok (runs not ok as a rate with its "
+      "Clopper-Pearson 95 % interval), none missed its deadline and the upper 95 % bound of its "
+      "mean RMS error after settling is at most " +
       fmt(c.options.velocity_target) + " rad/s for velocity, " + fmt(c.options.torque_target) +
-      " N m for torque. Of those, the top group cannot be told apart from the most accurate at "
-      "95 % (the paired t interval of the difference holds 0), and the recommendation is the "
-      "cheapest member by median solve time (the most accurate of those whose median interval "
-      "overlaps the cheapest's). Intervals: Student t over the runs for errors, order statistics "
-      "over the steps for times. Suboptimality is (J - J*)/|J*| of each closed-loop solve "
-      "against the verified optimum J* of the same step's OCP (docs/results.md).");
+      " N m for torque. Per criterion each is compared with the best by the paired difference "
+      "against a margin (5 % of the best mean unless the campaign sets one): equivalent, worse or "
+      "undetermined by one-sided 95 % bounds, Holm-adjusted over the table. The recommendation "
+      "is the cheapest equivalent one by the paired per-run ratio of median solve CPU times "
+      "(within 10 % is as cheap, and then the lower mean decides). Median solve is everywhere "
+      "the median over runs of each run's median CPU time. Suboptimality is (J - J*)/|J*| of "
+      "each closed-loop solve against the reference optimum J* of the same step's OCP "
+      "(docs/results.md).");
   int figure = 0;
   for (const ScenarioVerdict& v : c.verdicts) {
     c.doc.subsection(v.scenario, v.anchor);

@@ -77,7 +77,7 @@ std::string parameter_ratios(const ClosedLoopRecord& run) {
   return text.empty() ? "nominal" : text;
 }
 
-std::string with_interval(const Json& row, const std::string& name) {
+std::string row_interval(const Json& row, const std::string& name) {
   const double value = number(at(row, name.c_str()));
   if (!std::isfinite(value)) return "n/a";
   return fmt(value) + " [" + fmt(number(at(row, (name + "_ci_low").c_str()))) + ", " +
@@ -139,8 +139,8 @@ void robustness(Context& c) {
       const std::string box = std::to_string(table.size() + 1);  // the box's tic
       table.push_back(
           {box, configuration, json_text(at(*row, "runs")), json_text(at(*row, "draws")),
-           json_text(at(*row, "seeds")), with_interval(*row, "rms_settled_mean"),
-           with_interval(*row, "rms_settled_median"), with_interval(*row, "rms_settled_p95"),
+           json_text(at(*row, "seeds")), row_interval(*row, "rms_settled_mean"),
+           row_interval(*row, "rms_settled_median"), row_interval(*row, "rms_settled_p95"),
            fmt(number(at(*row, "rms_settled_worst"))), percent_with_interval(*row, "failure_rate"),
            percent_with_interval(*row, "deadline_miss_rate")});
       std::vector<double> values;
@@ -193,7 +193,7 @@ void robustness(Context& c) {
       pairs.push_back({json_text(at(row, "configuration_a")), json_text(at(row, "configuration_b")),
                        json_text(at(row, "pairs")),
                        fmt(100.0 * number(at(row, "a_better_fraction")), 3) + " %",
-                       with_interval(row, "mean_difference"),
+                       row_interval(row, "mean_difference"),
                        at(row, "distinguishable") == true ? "yes" : "no"});
     }
     if (!pairs.empty()) {
@@ -579,7 +579,7 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
             fs::absolute(options.html).parent_path() / (stem + "_files"),
             stem + "_files",
             {}};
-  c.verdicts = verdicts_of(folder, options);
+  c.verdicts = verdicts_of(c);
   first_screen(c);
   header(c);
   recommendation(c);

@@ -62,6 +62,19 @@ double mean(const std::vector<double>& values) {
   return n ? sum / n : std::nan("");
 }
 
+std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
+std::string with_interval(const stats::Interval& i, bool time) {
+  const auto f = [&](double v) { return time ? fmt_time(v) : fmt(v); };
+  if (!std::isfinite(i.mean)) return "";
+  if (!std::isfinite(i.low)) return f(i.mean);
+  return f(i.mean) + " [" + f(i.low) + ", " + f(i.high) + "]";
+}
+
 void add_figure(Context& c, const std::string& name, const std::string& script, int width,
                 int height, const std::string& caption) {
   const std::string svg = render_svg(c.figure_folder, name, script, width, height);
@@ -70,6 +83,11 @@ void add_figure(Context& c, const std::string& name, const std::string& script, 
 
 double summary_number(const ClosedLoopRecord& run, const char* key) {
   return number(at(at(run.record, schema::key::kSummary), key));
+}
+
+double solve_cpu_time(const ClosedLoopRecord& run, const char* cpu, const char* wall) {
+  const double value = summary_number(run, cpu);
+  return std::isfinite(value) ? value : summary_number(run, wall);
 }
 
 std::string summary_text(const ClosedLoopRecord& run, const char* key) {

@@ -22,6 +22,9 @@ std::string fmt(double value, int digits = 3);
 std::string fmt_time(double seconds);            // in us, ms or s
 double number(const Json& value);                // NaN unless a number
 double mean(const std::vector<double>& values);  // of the finite values; NaN if none
+std::string join(const std::vector<std::string>& items, const std::string& separator);
+// "mean [low, high]", the mean alone without an interval, "" without a mean.
+std::string with_interval(const stats::Interval& i, bool time = false);
 
 // The page and its Markdown twin, written side by side.
 class Document {
@@ -129,6 +132,9 @@ void add_figure(Context& c, const std::string& name, const std::string& script, 
                 int height, const std::string& caption);
 
 double summary_number(const ClosedLoopRecord& run, const char* key);
+// The summary's CPU-time figure `cpu`; its wall-time `wall` for a folder
+// written before CPU times were recorded.
+double solve_cpu_time(const ClosedLoopRecord& run, const char* cpu, const char* wall);
 std::string summary_text(const ClosedLoopRecord& run, const char* key);
 // A number of the run's resolved block (NaN for a run file without one).
 double resolved_number(const ClosedLoopRecord& run, const char* key, std::size_t index = 0);
@@ -168,8 +174,9 @@ void print_pdf(const std::filesystem::path& html, const std::filesystem::path& p
                const std::filesystem::path& pdf);
 
 // The sections written outside report.cpp.
-std::vector<ScenarioVerdict> verdicts_of(const ResultsFolder& results,
-                                         const ReportOptions& options);
+std::vector<ScenarioVerdict> verdicts_of(const Context& c);  // verdict_section.cpp
+const char* criterion_key(verdict::Criterion k);    // as in the campaign's `verdict:` block
+const char* criterion_title(verdict::Criterion k);  // as the page names it
 void first_screen(Context& c);  // verdict_section.cpp: the summary that opens the page
 void verdict_tables(Context& c, const ScenarioVerdict& v);  // verdict_section.cpp
 void recommendation(Context& c);       // recommendation.cpp: accuracy against compute, verdicts

@@ -10,6 +10,7 @@
 #include "reports/gnuplot.hpp"
 #include "reports/report_page.hpp"
 #include "results/schema.hpp"
+#include "results/statistics.hpp"
 
 namespace hst::report::detail {
 namespace {
@@ -22,24 +23,12 @@ const std::map<std::string, double> kPaperTableOne = {
 
 // Mean and the half-width of its 95 % Student t interval ("n/a" for one value).
 std::string mean_and_interval(const std::vector<double>& values) {
-  std::vector<double> finite;
-  for (double v : values) {
-    if (std::isfinite(v)) finite.push_back(v);
-  }
-  if (finite.empty()) return "n/a";
-  const double m = mean(finite);
-  if (finite.size() < 2) return fmt(m, 4);
-  static constexpr double kT975[] = {12.71, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306,
-                                     2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120,
-                                     2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
-                                     2.060, 2.056, 2.052, 2.048, 2.045};
-  double squares = 0.0;
-  for (double v : finite) squares += (v - m) * (v - m);
-  const std::size_t dof = finite.size() - 1;
-  const double t = dof <= std::size(kT975) ? kT975[dof - 1] : 1.96;
-  const double half = t * std::sqrt(squares / dof / finite.size());
+  const stats::Interval i = stats::mean_interval(values);
+  if (i.n == 0) return "n/a";
+  if (i.n < 2) return fmt(i.mean, 4);
+  const double half = i.high - i.mean;
   // Equal runs (no sensor noise: the seed changes nothing) differ by rounding only.
-  return fmt(m, 4) + " +- " + (half <= 1e-12 * std::abs(m) ? "0" : fmt(half, 2));
+  return fmt(i.mean, 4) + " +- " + (half <= 1e-12 * std::abs(i.mean) ? "0" : fmt(half, 2));
 }
 
 std::string ratio_text(const std::map<std::string, std::vector<double>>& by_method,

@@ -1,8 +1,10 @@
 // The verdicts (results/verdict.hpp's rule, docs/results.md "The verdict"):
 // per scenario, one on the nominal plant and one over the random plant
-// draws, each on the runs its configurations share; the first screen that
-// opens the page; and the figure of tracking error against suboptimality
-// that says whether the solver or the formulation decides.
+// draws, each on the runs its configurations share and on two criteria, the
+// closed-loop cost and tracking; the first screen that opens the page; the
+// figure of tracking against the closed-loop cost with its Pareto front, and
+// the one of tracking against suboptimality that says whether the solver or
+// the formulation decides.
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -14,15 +16,28 @@
 namespace hst::report::detail {
 namespace {
 
+using verdict::Criterion;
+using verdict::index;
+
 verdict::Run run_of(const ClosedLoopRecord& run) {
   namespace k = schema::summary;
-  return {
-      .error = summary_number(run, k::kRmsErrorSettled),
-      .ok = run.status == schema::status::kOk,
-      .deadline_misses = static_cast<int>(std::max(0.0, summary_number(run, k::kDeadlineMisses))),
-      .chatter = summary_number(run, k::kChatter) == 1.0,
-      .suboptimality = summary_number(run, k::kSuboptimalityMedian),
-      .solve_times = run.trajectory.numbers(schema::trajectory::kSolveTime)};
+  const auto number = [&](const char* key) { return summary_number(run, key); };
+  const auto cpu_or_wall = [&](const char* cpu, const char* wall) {
+    return solve_cpu_time(run, cpu, wall);
+  };
+  return {.error = number(k::kRmsErrorSettled),
+          .cost = number(k::kClosedLoopCost),
+          .ok = run.status == schema::status::kOk,
+          .deadline_misses = static_cast<int>(std::max(0.0, number(k::kDeadlineMisses))),
+          .chatter = number(k::kChatter) == 1.0,
+          .suboptimality = number(k::kSuboptimalityMedian),
+          .below_reference = static_cast<int>(std::max(0.0, number(k::kBelowReferenceSteps))),
+          .median_time = cpu_or_wall(k::kSolveCpuTimeMedian, k::kSolveTimeMedian),
+          .p999_time = cpu_or_wall(k::kSolveCpuTimeP999, k::kSolveTimeMax),
+          .max_time = cpu_or_wall(k::kSolveCpuTimeMax, k::kSolveTimeMax),
+          .max_iterations = static_cast<int>(std::max(0.0, number(k::kMaxIterations))),
+          .motor_displacement = number(k::kMeanMotorDisplacement),
+          .mean_pressure = number(k::kMeanPressure)};
 }
 
 // The same plant is the same parameter values, whatever draw or experiment
@@ -45,43 +60,51 @@ std::string formulation_of(const ClosedLoopRecord& run) {
   return text;
 }
 
-std::vector<verdict::Candidate> candidates_of(const ResultsFolder& results,
-                                              const std::string& scenario,
-                                              const std::map<std::string, std::string>& same_as,
-                                              bool drawn) {
-  std::vector<verdict::Candidate> out;
+// Without sensor noise a run repeats exactly, whatever its seed.
+bool noise_free(const ClosedLoopRecord& run) {
+  const Json& sensor =
+      at(at(at(run.record, schema::key::kDefinition), "scenario"), "sensor");
+  return number(at(sensor, "sigma_dp_Pa")) == 0.0 && number(at(sensor, "sigma_omega_rad_s")) == 0.0;
+}
+
+struct Candidates {
+  std::vector<verdict::Candidate> list;
+  bool noise_free = true;
+};
+
+Candidates candidates_of(const ResultsFolder& results, const std::string& scenario,
+                         const std::map<std::string, std::string>& same_as, bool drawn) {
+  Candidates out;
   std::map<std::string, std::size_t> index;
   for (const ClosedLoopRecord& run : results.runs) {  // in the campaign's order
     if (run.scenario != scenario || run.draw().empty() == drawn ||
         same_as.count(run.configuration()) || !run.record.contains(schema::key::kSummary)) {
       continue;
     }
-    const auto [it, added] = index.emplace(run.configuration(), out.size());
-    if (added) out.push_back({run.configuration(), {}, formulation_of(run)});
-    out[it->second].runs.emplace(key_of(run), run_of(run));  // a repeat keeps the first
+    const auto [it, added] = index.emplace(run.configuration(), out.list.size());
+    if (added) out.list.push_back({run.configuration(), {}, formulation_of(run)});
+    out.list[it->second].runs.emplace(key_of(run), run_of(run));  // a repeat keeps the first
+    out.noise_free = out.noise_free && noise_free(run);
   }
   return out;
 }
 
-std::string with_interval(const verdict::Interval& i, bool time = false) {
-  const auto f = [&](double v) { return time ? fmt_time(v) : fmt(v); };
-  if (!std::isfinite(i.mean)) return "";
-  if (!std::isfinite(i.low)) return f(i.mean);
-  return f(i.mean) + " [" + f(i.low) + ", " + f(i.high) + "]";
-}
-
-std::string names(const std::vector<std::string>& list) {
-  std::string out;
-  for (const std::string& name : list) out += (out.empty() ? "" : ", ") + name;
-  return out;
-}
-
-std::vector<std::string> top_group(const verdict::Verdict& v) {
-  std::vector<std::string> out;
-  for (const verdict::Ranked& r : v.ranked) {
-    if (r.top) out.push_back(r.name);
+// The campaign's `verdict:` block as the manifest resolved it
+// (config/verdict_rules_file.hpp); the defaults for an older folder.
+verdict::Rules rules_of(const Context& c, double target) {
+  verdict::Rules rules;
+  rules.target = target;
+  const Json& block = at(at(c.results.manifest, schema::key::kConfig), "verdict");
+  if (json_text(at(block, "criterion")) == "tracking") rules.primary = Criterion::kTracking;
+  for (const Criterion k : verdict::kCriteria) {
+    const Json& margin = at(at(block, "margins"), criterion_key(k));
+    if (number(at(margin, "absolute")) > 0.0) {
+      rules.margins[index(k)] = {number(at(margin, "absolute")), false};
+    } else if (number(at(margin, "relative")) > 0.0) {
+      rules.margins[index(k)] = {number(at(margin, "relative")), true};
+    }
   }
-  return out;
+  return rules;
 }
 
 std::string runs_phrase(const verdict::Verdict& v, bool drawn) {
@@ -94,75 +117,81 @@ std::string runs_phrase(const verdict::Verdict& v, bool drawn) {
          std::to_string(seeds.size()) + " sensor seed" + (seeds.size() == 1 ? "" : "s") + ")";
 }
 
-// The first configuration that beats the optimum in full, the others in a
-// list, the conclusion once.
-std::string formulation_text(const std::vector<verdict::BeatsOptimum>& beats,
-                             const verdict::Verdict& v, const std::string& unit) {
-  const auto suboptimality = [&](const std::string& name) {
-    for (const verdict::Ranked& r : v.ranked) {
-      if (r.name == name) return r.suboptimality;
-    }
-    return std::nan("");
-  };
-  const verdict::BeatsOptimum& b = beats.front();
-  std::string text = b.above + "'s solves stay above the optimum of each step's OCP (median " +
-                     fmt(suboptimality(b.above)) + " relative), yet it ";
-  if (b.tracks_better) {
-    text += "tracks better than " + b.optimum + ", which reaches it: paired difference " +
-            with_interval(b.difference) + " " + unit + " over " + std::to_string(b.difference.n) +
-            " runs";
+std::string evidence_note(const verdict::Verdict& v) {
+  switch (v.evidence) {
+    case verdict::Evidence::kDeterministic:
+      return "One plant without sensor noise: every run repeats exactly, so the comparisons "
+             "are exact differences, with no interval.";
+    case verdict::Evidence::kOneRun:
+      return "One run: no statistical claim is made, and no configuration is recommended.";
+    case verdict::Evidence::kTooFew:
+      return std::to_string(v.shared.size()) + " runs, fewer than " +
+             std::to_string(verdict::Rules::kMinRuns) +
+             ": no statistical claim is made, and no configuration is recommended.";
+    default:
+      return "";
   }
-  if (b.keeps_more) {
-    text += std::string(b.tracks_better ? ", and it " : "") + "keeps the reference on more runs (" +
-            std::to_string(b.above_not_ok) + " not ok against " + std::to_string(b.optimum_not_ok) +
-            " for " + b.optimum + ")";
-  }
-  text += ".";
-  if (beats.size() > 1) {
-    std::string others;
-    for (std::size_t i = 1; i < beats.size(); ++i) {
-      others += (others.empty() ? "" : "; ") + beats[i].above + " (median " +
-                fmt(suboptimality(beats[i].above)) + ", " + with_interval(beats[i].difference) +
-                (beats[i].keeps_more ? ", fewer runs not ok" : "") + ")";
-    }
-    text += " So do, by the same test: " + others + ".";
-  }
-  return text +
-         " On this cost function and horizon the optimum is not the best controller: this is a "
-         "property of the formulation, not of the solvers.";
 }
 
-// At most four names, then how many more: the first screen stays one screen.
-std::string first_names(const std::vector<std::string>& list) {
-  constexpr std::size_t kShown = 4;
-  if (list.size() <= kShown) return names(list);
-  return names({list.begin(), list.begin() + kShown}) + " and " +
-         std::to_string(list.size() - kShown) + " more";
+std::string criterion_value(const verdict::Ranked& r, Criterion k, const std::string& unit) {
+  return with_interval(r.mean[index(k)]) + (k == Criterion::kTracking ? " " + unit : "");
 }
 
-// Several formulations at the optimum (configs/formulation.yaml): the best
-// of them, the calmest and safest, and the best against the most accurate
-// configuration above the optimum, paired.
-std::string formulations_text(const verdict::Formulations& f, const verdict::Verdict& v,
-                              const std::string& unit) {
-  const std::string n = std::to_string(v.shared.size());
-  const verdict::Ranked& best = *f.best;
-  std::string text =
-      "Formulations at the optimum (" + std::to_string(f.formulations) + " formulations, " +
-      std::to_string(f.count) + " configurations): " + best.name + " tracks best, " +
-      with_interval(best.error) + " " + unit + ", " + std::to_string(best.chattering) + " of " + n +
-      " runs chattering, " + std::to_string(best.not_ok) + " not ok, median solve " +
-      fmt_time(best.median_time.mean) + ". Fewest chattering (" +
-      std::to_string(f.fewest_chattering) + " of " + n + "): " + first_names(f.calmest) +
-      "; fewest not ok (" + std::to_string(f.fewest_not_ok) + "): " + first_names(f.safest) + ".";
-  if (!f.above) return text;
-  const verdict::Interval& d = f.above_minus_best;
-  text += " The most accurate configuration above the optimum, " + f.above->name + " (median " +
-          "suboptimality " + fmt(f.above->suboptimality) + ", median solve " +
-          fmt_time(f.above->median_time.mean) + "), minus " + best.name + ": " + with_interval(d) +
-          " " + unit + " over " + std::to_string(d.n) + (d.n == 1 ? " run: " : " runs: ");
-  if (!d.excludes_zero()) return text + "they cannot be told apart at 95 %.";
-  return text + (d.high < 0.0 ? f.above->name : best.name) + " tracks better.";
+// "by closed-loop cost: X (cost ..., error ...)" for one criterion.
+std::string pick_text(const verdict::Verdict& v, Criterion k, const std::string& unit) {
+  const verdict::Choice& choice = v.of(k);
+  const std::string by = std::string("by ") + criterion_title(k) + ": ";
+  if (choice.best < 0) return by + "no configuration meets the targets";
+  if (choice.recommended < 0) {
+    return by + "no claim on " + std::to_string(v.shared.size()) + " run" +
+           (v.shared.size() == 1 ? "" : "s") + " (lowest: " + v.ranked[choice.best].name + ")";
+  }
+  const verdict::Ranked& r = v.ranked[choice.recommended];
+  return by + r.name + " (cost " + fmt(r.mean[index(Criterion::kClosedLoopCost)].mean) +
+         ", error " + fmt(r.mean[index(Criterion::kTracking)].mean) + " " + unit + ", " +
+         fmt_time(r.median_time) + " median solve)";
+}
+
+// The two recommendations when they differ, in the rig's quantities.
+std::string trade_off_text(const verdict::TradeOff& t, const std::string& unit) {
+  return t.tracking->name + " tracks " + fmt(t.error_gain) + " " + unit + " better than " +
+         t.cost->name + ", at a mean motor displacement of " + fmt(t.tracking->motor_displacement) +
+         " against " + fmt(t.cost->motor_displacement) + " and " +
+         fmt(100.0 * t.pressure_increase, 2) + " % more mean pressure: " +
+         fmt(100.0 * t.cost_increase, 2) + " % higher closed-loop cost";
+}
+
+std::string class_text(const verdict::Comparison& x) {
+  switch (x.verdict) {
+    case verdict::Class::kBest:
+      return "best";
+    case verdict::Class::kEquivalent:
+      return "equivalent";
+    case verdict::Class::kWorse:
+      return "worse";
+    case verdict::Class::kUndetermined:
+      return x.runs_to_decide > 0 ? "undetermined (about " + std::to_string(x.runs_to_decide) +
+                                        " runs would decide)"
+                                  : "undetermined";
+    default:
+      return "fails targets";
+  }
+}
+
+std::string rate_text(const verdict::Rate& r) {
+  return std::to_string(r.k) + "/" + std::to_string(r.n) + " [" + fmt(r.low, 2) + ", " +
+         fmt(r.high, 2) + "]";
+}
+
+std::string beats_text(const verdict::BeatsOptimum& b, const std::string& unit) {
+  const bool tracking = b.criterion == Criterion::kTracking;
+  return b.above + "'s solves stay above the optimum of its OCP, yet by " +
+         criterion_title(b.criterion) + " it does better than " + b.optimum +
+         ", the same OCP at its optimum: paired difference " + with_interval(b.difference) +
+         (tracking ? " " + unit : "") + " over " + std::to_string(b.difference.n) +
+         " runs, beyond the margin " + fmt(b.margin) + "; runs not ok " +
+         rate_text(b.above_not_ok) + " against " + rate_text(b.optimum_not_ok) +
+         ". This is a property of the formulation, not of the solvers.";
 }
 
 // Tracking error against median suboptimality, one numbered point per
@@ -170,18 +199,18 @@ std::string formulations_text(const verdict::Formulations& f, const verdict::Ver
 void suboptimality_figure(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v) {
   std::vector<double> x, y, low, high, number;
   for (std::size_t i = 0; i < v.ranked.size(); ++i) {
-    const verdict::Ranked& r = v.ranked[i];
-    if (!std::isfinite(r.suboptimality) || !std::isfinite(r.error.mean)) continue;
-    x.push_back(std::max(r.suboptimality, 1e-12));
-    y.push_back(r.error.mean);
-    low.push_back(std::isfinite(r.error.low) ? r.error.low : r.error.mean);
-    high.push_back(std::isfinite(r.error.high) ? r.error.high : r.error.mean);
+    const verdict::Interval& error = v.ranked[i].mean[index(Criterion::kTracking)];
+    const double suboptimality = v.ranked[i].suboptimality;
+    if (!std::isfinite(suboptimality) || !std::isfinite(error.mean)) continue;
+    x.push_back(std::max(suboptimality, 1e-12));
+    y.push_back(error.mean);
+    low.push_back(std::isfinite(error.low) ? error.low : error.mean);
+    high.push_back(std::isfinite(error.high) ? error.high : error.mean);
     number.push_back(static_cast<double>(i + 1));
   }
   if (x.size() < 2) return;
-  std::string block = "so_" + s.anchor;
-  std::replace(block.begin(), block.end(), '-', '_');  // a gnuplot name
-  std::string script =
+  const std::string block = gnuplot_name("so_" + s.anchor);
+  const std::string script =
       "set termoption noenhanced\nset grid\nset logscale x\nunset key\n"
       "set xlabel 'median suboptimality of the closed-loop solves, (J - J*)/|J*| "
       "(1e-12 and below at 1e-12)'\nset ylabel 'RMS error after settling (" +
@@ -195,112 +224,192 @@ void suboptimality_figure(Context& c, const ScenarioVerdict& s, const verdict::V
                  "solves stay from the optimum; points are numbered as the verdict table's rows.");
 }
 
+// Tracking against the closed-loop cost, one numbered point per
+// configuration, with the front of those no other beats on both.
+void trade_off_figure(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < v.ranked.size(); ++i) {
+    const verdict::Ranked& r = v.ranked[i];
+    if (std::isfinite(r.mean[0].mean) && std::isfinite(r.mean[1].mean)) order.push_back(i);
+  }
+  if (order.size() < 2) return;
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) {
+    return v.ranked[a].mean[0].mean < v.ranked[b].mean[0].mean;
+  });
+  std::vector<double> x, y, number, front_x, front_y;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i : order) {
+    const verdict::Ranked& r = v.ranked[i];
+    x.push_back(r.mean[0].mean), y.push_back(r.mean[1].mean), number.push_back(i + 1.0);
+    if (r.mean[1].mean < best) {
+      best = r.mean[1].mean;
+      front_x.push_back(r.mean[0].mean), front_y.push_back(r.mean[1].mean);
+    }
+  }
+  const std::string block = gnuplot_name("to_" + s.anchor), front = block + "_front";
+  const std::string script =
+      "set termoption noenhanced\nset grid\nset key below\n"
+      "set xlabel 'closed-loop cost (mean over the shared runs)'\nset ylabel 'RMS error after "
+      "settling (" +
+      s.unit + ")'\nset title " + gnuplot_quote(s.scenario) + "\n" +
+      data_block_text({block, {x, y, number}}) + data_block_text({front, {front_x, front_y}}) +
+      "plot $" + block + " using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' notitle, $" + block +
+      " using 1:2:(sprintf('%d', $3)) with labels offset 1,0.6 font ',9' notitle, $" + front +
+      " using 1:2 with steps lw 2 dt 2 lc rgb 'black'" + title("Pareto front") + "\n";
+  add_figure(c, "trade_off_" + s.anchor, script, 900, 480,
+             s.scenario +
+                 ": tracking against the closed-loop cost per configuration, numbered as the "
+                 "verdict table's rows; on the dashed front none is beaten on both.");
+}
+
+std::string choice_text(const verdict::Verdict& v, Criterion k, const std::string& unit) {
+  const verdict::Choice& choice = v.of(k);
+  std::string text = pick_text(v, k, unit);
+  if (choice.recommended < 0) return text + ".";
+  text[0] = 'B';
+  std::vector<std::string> equivalent, cheap;
+  for (const verdict::Ranked& r : v.ranked) {
+    if (r.versus_best[index(k)].verdict == verdict::Class::kEquivalent) equivalent.push_back(r.name);
+  }
+  for (int i : choice.as_cheap) {
+    if (i != choice.recommended) cheap.push_back(v.ranked[i].name);
+  }
+  text += ". The best is " + v.ranked[choice.best].name + "; equivalent within the margin " +
+          fmt(v.ranked[choice.best].versus_best[index(k)].margin) + ": " +
+          (equivalent.empty() ? "none" : join(equivalent, ", ")) +
+          ". The recommendation is the cheapest of these";
+  return text + (cheap.empty() ? "." : ", as cheap (within 10 %) as " + join(cheap, ", ") + ".");
+}
+
+void verdict_table(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v) {
+  Rows rows;
+  int rank = 0;
+  const auto difference = [&](const verdict::Ranked& r, Criterion k) {
+    const verdict::Comparison& x = r.versus_best[index(k)];
+    if (x.verdict == verdict::Class::kBest || x.verdict == verdict::Class::kFailsTargets) {
+      return class_text(x);
+    }
+    return with_interval(x.difference) + ", " + class_text(x);
+  };
+  for (const verdict::Ranked& r : v.ranked) {
+    rows.push_back({std::to_string(++rank), r.name,
+                    criterion_value(r, Criterion::kClosedLoopCost, s.unit),
+                    difference(r, Criterion::kClosedLoopCost),
+                    criterion_value(r, Criterion::kTracking, s.unit),
+                    difference(r, Criterion::kTracking), fmt(r.motor_displacement),
+                    fmt(r.mean_pressure * 1e-5), fmt_time(r.median_time), fmt_time(r.p999_time),
+                    fmt_time(r.max_time), std::to_string(r.max_iterations),
+                    r.below_reference > 0 ? "below J* on " + std::to_string(r.below_reference)
+                                          : fmt(r.suboptimality),
+                    rate_text(r.not_ok), std::to_string(r.chattering), r.meets ? "yes" : "no"});
+  }
+  c.doc.table({"#", "configuration", "closed-loop cost [95 %]", "cost minus the best [95 %]",
+               "RMS error settled (" + s.unit + ") [95 %]", "error minus the best [95 %]",
+               "mean alpha_M", "mean dp (bar)", "median solve", "p99.9 solve", "max solve",
+               "max iterations", "median suboptimality", "runs not ok [95 %]",
+               "runs that chatter", "meets targets"},
+              rows);
+}
+
 void one_verdict(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v, bool drawn) {
   c.doc.paragraph(std::string(drawn ? "Over the random plants" : "On the nominal plant") +
                   ": computed on " + runs_phrase(v, drawn) + ".");
-  if (v.shared.size() < 2) {
-    c.doc.note(
-        "One run per configuration: no interval can be given, so no difference can be shown and "
-        "every configuration that meets the targets is in the top group. Run more seeds.");
+  if (const std::string note = evidence_note(v); !note.empty()) c.doc.note(note);
+  for (const Criterion k : {v.rules.primary, Criterion(1 - index(v.rules.primary))}) {
+    c.doc.paragraph(choice_text(v, k, s.unit));
   }
-  if (v.recommended < 0) {
-    c.doc.paragraph("No configuration meets both targets on these runs.");
-  } else {
-    const verdict::Ranked& best = v.ranked.front();
-    const verdict::Ranked& pick = v.ranked[static_cast<std::size_t>(v.recommended)];
-    std::vector<std::string> others, cheap;
-    for (const verdict::Ranked& r : v.ranked) {
-      if (r.top && r.name != pick.name) others.push_back(r.name);
-      if (r.time_tie && r.name != pick.name) cheap.push_back(r.name);
-    }
-    std::string text = "Recommended: " + pick.name + " (RMS error after settling " +
-                       with_interval(pick.error) + " " + s.unit + ", median solve " +
-                       with_interval(pick.median_time, true) + "). The most accurate is " +
-                       best.name + ".";
-    if (!others.empty()) {
-      text += " It cannot be told apart at 95 % from " + names(others) +
-              " (the top group); it is the cheapest of them";
-      text += cheap.empty() ? "." : ", as cheap within noise as " + names(cheap) + ".";
-    }
-    c.doc.paragraph(text);
+  if (const auto t = verdict::trade_off(v)) c.doc.paragraph(trade_off_text(*t, s.unit) + ".");
+  for (const verdict::BeatsOptimum& b : verdict::beats_optimum(v)) {
+    c.doc.paragraph(beats_text(b, s.unit));
   }
-  const std::vector<verdict::BeatsOptimum> beats = verdict::beats_optimum(v);
-  if (!beats.empty()) c.doc.paragraph(formulation_text(beats, v, s.unit));
-  const verdict::Formulations f = verdict::formulations(v);
-  if (f.formulations >= 2) c.doc.paragraph(formulations_text(f, v, s.unit));
-  Rows rows;
-  int rank = 0;
-  for (const verdict::Ranked& r : v.ranked) {
-    rows.push_back({std::to_string(++rank), r.name, with_interval(r.error),
-                    &r == &v.ranked.front() ? "" : with_interval(r.versus_best),
-                    with_interval(r.median_time, true), with_interval(r.p99_time, true),
-                    fmt(r.suboptimality), std::to_string(r.not_ok), std::to_string(r.chattering),
-                    r.meets ? "yes" : "no", r.top ? "yes" : ""});
-  }
-  const std::string unit = " (" + s.unit + ")";
-  c.doc.table(
-      {"#", "configuration", "RMS error settled" + unit + " [95 %]",
-       "minus the most accurate [95 %]", "median solve [95 %]", "p99 solve [95 %]",
-       "median suboptimality", "runs not ok", "runs that chatter", "meets targets", "top group"},
-      rows);
+  verdict_table(c, s, v);
   if (!v.unranked.empty()) {
-    std::string listed;
+    std::vector<std::string> listed;
     for (const auto& [name, held] : v.unranked) {
-      listed += (listed.empty() ? "" : "; ") + name + " (" + std::to_string(held) + ")";
+      listed.push_back(name + " (" + std::to_string(held) + ")");
     }
     c.doc.paragraph("Not ranked, as they lack some of the " + std::to_string(v.shared.size()) +
-                    " shared runs (other plants or seeds; the shared runs each has): " + listed +
-                    ".");
+                    " shared runs (other plants or seeds; the shared runs each has): " +
+                    join(listed, "; ") + ".");
   }
-  if (!drawn) suboptimality_figure(c, s, v);
+  if (!drawn) {
+    trade_off_figure(c, s, v);
+    suboptimality_figure(c, s, v);
+  }
+}
+
+// At most four names, then how many more: the first screen stays one screen.
+std::string first_names(const std::vector<std::string>& list) {
+  constexpr std::size_t kShown = 4;
+  if (list.size() <= kShown) return join(list, ", ");
+  return join({list.begin(), list.begin() + kShown}, ", ") + " and " +
+         std::to_string(list.size() - kShown) + " more";
 }
 
 // The first screen's findings of one verdict: who loses the reference,
-// chatters, or beats the optimum.
-std::vector<std::string> findings(const verdict::Verdict& v) {
-  std::vector<std::string> out;
+// chatters, sits below the reference optimum or beats the optimum.
+std::vector<std::string> findings(const verdict::Verdict& v, const std::string& unit) {
+  std::vector<std::string> out, lost, chatter, below, beat;
   const std::string n = std::to_string(v.shared.size());
-  std::vector<std::string> lost, chatter, beat;
   for (const verdict::Ranked& r : v.ranked) {
-    if (r.not_ok > 0) lost.push_back(r.name + " " + std::to_string(r.not_ok) + "/" + n);
+    if (r.not_ok.k > 0) lost.push_back(r.name + " " + rate_text(r.not_ok));
     if (r.chattering > 0) chatter.push_back(r.name + " " + std::to_string(r.chattering) + "/" + n);
+    if (r.below_reference > 0) below.push_back(r.name);
   }
-  for (const verdict::BeatsOptimum& b : verdict::beats_optimum(v)) beat.push_back(b.above);
-  if (!lost.empty()) out.push_back("runs not ok: " + first_names(lost));
+  std::map<std::string, std::vector<std::string>> beaten_on;  // name -> criteria
+  for (const verdict::BeatsOptimum& b : verdict::beats_optimum(v)) {
+    if (!beaten_on.count(b.above)) beat.push_back(b.above);
+    beaten_on[b.above].push_back(criterion_title(b.criterion));
+  }
+  for (std::string& name : beat) name += " (" + join(beaten_on.at(name), ", ") + ")";
+  if (const auto t = verdict::trade_off(v)) out.push_back("the trade-off: " + trade_off_text(*t, unit));
+  if (!lost.empty()) out.push_back("runs not ok [95 %]: " + first_names(lost));
   if (!chatter.empty()) out.push_back("chatter: " + first_names(chatter));
+  if (!below.empty()) out.push_back("steps below the reference optimum J*: " + first_names(below));
   if (!beat.empty()) {
-    out.push_back("better than the verified optimum, a property of the formulation: " +
+    out.push_back("better than the same OCP's optimum, a property of the formulation: " +
                   first_names(beat));
   }
   return out;
 }
 
 std::string verdict_line(const ScenarioVerdict& s, const verdict::Verdict& v, bool drawn) {
-  std::string text = s.scenario + (drawn ? ", random plants: " : ": ");
-  if (v.recommended < 0) return text + "no configuration meets the targets";
-  const verdict::Ranked& pick = v.ranked[static_cast<std::size_t>(v.recommended)];
-  const std::vector<std::string> top = top_group(v);
-  text += pick.name + " (" + with_interval(pick.error) + " " + s.unit + ", " +
-          fmt_time(pick.median_time.mean) + " median)";
-  if (top.size() > 1) text += "; top group of " + std::to_string(top.size());
-  return text + "; " + std::to_string(v.shared.size()) + " shared run" +
-         (v.shared.size() == 1 ? "" : "s");
+  std::string text = s.scenario + (drawn ? ", random plants" : "") + ", " +
+                     std::to_string(v.shared.size()) + " shared run" +
+                     (v.shared.size() == 1 ? "" : "s");
+  if (v.evidence == verdict::Evidence::kDeterministic) text += " (deterministic)";
+  text += ": ";
+  for (const Criterion k : {v.rules.primary, Criterion(1 - index(v.rules.primary))}) {
+    text += pick_text(v, k, s.unit) + (k == v.rules.primary ? "; " : "");
+  }
+  return text;
 }
 
 }  // namespace
 
-std::vector<ScenarioVerdict> verdicts_of(const ResultsFolder& results,
-                                         const ReportOptions& options) {
+const char* criterion_key(Criterion k) {
+  return k == Criterion::kTracking ? "tracking" : "closed_loop_cost";
+}
+
+const char* criterion_title(Criterion k) {
+  return k == Criterion::kTracking ? "tracking" : "closed-loop cost";
+}
+
+std::vector<ScenarioVerdict> verdicts_of(const Context& c) {
   std::vector<ScenarioVerdict> out;
-  for (const std::string& scenario : scenarios_of(results)) {
+  for (const std::string& scenario : scenarios_of(c.results)) {
     ScenarioVerdict s;
     s.scenario = scenario;
-    s.unit = unit_of(results, scenario);
+    s.unit = unit_of(c.results, scenario);
     s.anchor = "verdict-" + std::to_string(out.size());
-    s.same_as = repeated_configurations(results, scenario);
-    const double target = s.unit == "N m" ? options.torque_target : options.velocity_target;
-    s.nominal = verdict::decide(candidates_of(results, scenario, s.same_as, false), target);
-    s.robust = verdict::decide(candidates_of(results, scenario, s.same_as, true), target);
+    s.same_as = repeated_configurations(c.results, scenario);
+    const double target = s.unit == "N m" ? c.options.torque_target : c.options.velocity_target;
+    verdict::Rules rules = rules_of(c, target);
+    for (const bool drawn : {false, true}) {
+      const Candidates candidates = candidates_of(c.results, scenario, s.same_as, drawn);
+      rules.deterministic = candidates.noise_free;
+      (drawn ? s.robust : s.nominal) = verdict::decide(candidates.list, rules);
+    }
     out.push_back(std::move(s));
   }
   return out;
@@ -309,15 +418,18 @@ std::vector<ScenarioVerdict> verdicts_of(const ResultsFolder& results,
 void first_screen(Context& c) {
   c.doc.section("verdict", "Verdict");
   c.doc.paragraph(
-      "Per scenario: the recommendation (the cheapest configuration that cannot be told apart at "
-      "95 % from the most accurate, on the runs all share), then what changes a decision. Each "
-      "line links to its section; docs/results.md gives the rule.");
+      "Per scenario, on the runs all its configurations share, the recommendation by each "
+      "criterion: the closed-loop cost (the stage cost of eq. 10 / 29-30 at the true plant "
+      "state with the scenario's weights, what the controllers are asked to minimise) and "
+      "tracking (RMS error after settling). Each is the cheapest configuration equivalent to "
+      "the best within the margin (Holm-adjusted one-sided 95 % bounds). Then what changes a "
+      "decision. Each line links to its section; docs/results.md gives the rule.");
   std::vector<Document::LinkedLine> lines;
   for (const ScenarioVerdict& s : c.verdicts) {
     for (const auto* v : {&s.nominal, &s.robust}) {
       if (v->ranked.empty()) continue;
       lines.push_back({verdict_line(s, *v, v == &s.robust), s.anchor});
-      for (const std::string& finding : findings(*v)) lines.push_back({finding, s.anchor, true});
+      for (const std::string& finding : findings(*v, s.unit)) lines.push_back({finding, s.anchor, true});
     }
   }
   c.doc.linked_list(lines);

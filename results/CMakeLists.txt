@@ -10,7 +10,7 @@ add_library(hst_results
   run_records.cpp
   solve_result_json.cpp
 )
-target_link_libraries(hst_results PUBLIC hst_experiments nlohmann_json::nlohmann_json
+target_link_libraries(hst_results PUBLIC hst_experiments nlohmann_json::nlohmann_json Boost::headers
                                   PRIVATE PkgConfig::Ipopt NLopt::nlopt)
 
 # Provenance: the commit of the sources (regenerated at every build) and the

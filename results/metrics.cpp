@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "results/schema.hpp"
+#include "results/statistics.hpp"
 
 namespace hst {
 
@@ -38,6 +39,55 @@ InputQuality input_quality(const std::vector<double>& u) {
   }
   return q;
 }
+
+ClosedLoopCost closed_loop_cost(const std::vector<StepRecord>& steps, const Scenario& scenario) {
+  const CostOptions judging = judging_cost(scenario);
+  const ModelCoefficients plant(scenario.plant_parameters);
+  ClosedLoopCost c;
+  double settled = 0.0, rate_squares = 0.0;
+  for (const StepRecord& r : steps) {
+    const Displacements<double> d = displacements(plant, r.state);
+    const Exogenous e{r.pump_speed_rad_s, r.true_leakage, r.true_torque_disturbance};
+    const std::array<double, 4> error = stage_errors(judging, plant, e, r.state, d, r.reference);
+    const CostWeights& w = judging.weights;
+    const std::array<double, 4> weight{w.w1, w.w2, w.w3, w.w4};
+    for (int i = 0; i < 4; ++i) c.terms[i] += weight[i] * error[i] * error[i];
+    if (r.t < scenario.settling_time_s) continue;
+    ++settled;
+    c.mean_motor_displacement += r.state[kAlphaM];
+    c.mean_pressure_Pa += r.state[kPressure];
+    c.peak_pressure_Pa = std::max(c.peak_pressure_Pa, std::abs(r.state[kPressure]));
+    const double rate = pressure_rate(plant, r.state, d, e.omega_P, e.q_U);
+    rate_squares += rate * rate;
+  }
+  c.total = c.terms[0] + c.terms[1] + c.terms[2] + c.terms[3];
+  const double nan = std::nan("");
+  c.mean_motor_displacement = settled > 0 ? c.mean_motor_displacement / settled : nan;
+  c.mean_pressure_Pa = settled > 0 ? c.mean_pressure_Pa / settled : nan;
+  c.rms_pressure_rate_Pa_s = settled > 0 ? std::sqrt(rate_squares / settled) : nan;
+  return c;
+}
+
+namespace {
+
+void summarise_solves(const std::vector<StepRecord>& steps, double settling_time_s,
+                      ClosedLoopSummary& s) {
+  std::vector<double> cpu;
+  s.max_iterations = 0;
+  s.below_reference_steps = 0;
+  for (const StepRecord& r : steps) {
+    cpu.push_back(r.solve_cpu_time_s);
+    s.max_iterations = std::max(s.max_iterations, r.iterations);
+    s.below_reference_steps += r.t >= settling_time_s && r.suboptimality < -kBelowReference;
+  }
+  std::sort(cpu.begin(), cpu.end());
+  s.solve_cpu_time_median_s = stats::quantile_of_sorted(cpu, 0.5);
+  s.solve_cpu_time_p99_s = stats::quantile_of_sorted(cpu, 0.99);
+  s.solve_cpu_time_p999_s = stats::quantile_of_sorted(cpu, 0.999);
+  s.solve_cpu_time_max_s = stats::quantile_of_sorted(cpu, 1.0);
+}
+
+}  // namespace
 
 ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scenario,
                             const Controller& controller) {
@@ -83,13 +133,13 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
   s.estimation_rms_error = (squared_estimation_error / n).cwiseSqrt();
   s.rms_error_settled = settled > 0 ? std::sqrt(sum_sq_settled / settled) : std::nan("");
   std::sort(times.begin(), times.end());
-  s.solve_time_median_s = schema::quantile_of_sorted(times, 0.5);
-  s.solve_time_p99_s = schema::quantile_of_sorted(times, 0.99);
-  s.solve_time_max_s = schema::quantile_of_sorted(times, 1.0);
+  s.solve_time_median_s = stats::quantile_of_sorted(times, 0.5);
+  s.solve_time_p99_s = stats::quantile_of_sorted(times, 0.99);
+  s.solve_time_max_s = stats::quantile_of_sorted(times, 1.0);
   std::sort(suboptimality.begin(), suboptimality.end());
-  s.suboptimality_median = schema::quantile_of_sorted(suboptimality, 0.5);
-  s.suboptimality_p95 = schema::quantile_of_sorted(suboptimality, 0.95);
-  s.suboptimality_max = schema::quantile_of_sorted(suboptimality, 1.0);
+  s.suboptimality_median = stats::quantile_of_sorted(suboptimality, 0.5);
+  s.suboptimality_p95 = stats::quantile_of_sorted(suboptimality, 0.95);
+  s.suboptimality_max = stats::quantile_of_sorted(suboptimality, 1.0);
   s.negative_criterion_fraction = criteria > 0 ? static_cast<double>(negative) / criteria : 0.0;
   s.lost_reference_at_s = result.lost_reference_at_s.value_or(std::nan(""));
   s.u_M = input_quality(settled_u_M);
@@ -101,6 +151,8 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
                                       ? settled_t[longer.longest_alternation_start]
                                       : std::nan("");
   s.chatter = s.longest_alternation_steps >= schema::summary::kChatterSteps;
+  summarise_solves(result.steps, scenario.settling_time_s, s);
+  s.cost = closed_loop_cost(result.steps, scenario);
   return s;
 }
 

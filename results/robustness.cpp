@@ -9,8 +9,8 @@
 
 #include "results/record_checks.hpp"
 #include "results/schema.hpp"
+#include "results/statistics.hpp"
 #include "results/solve_result_json.hpp"
-#include "results/verdict.hpp"
 
 namespace hst {
 namespace {
@@ -21,6 +21,7 @@ using Statistic = std::function<double(const std::vector<double>&)>;
 struct Run {
   std::string draw;  // "draw=3", or "" outside a draw experiment
   unsigned seed = 0;
+  stats::RunKey key;  // pairs runs as the verdict does: the plant's values and the seed
   double rms = std::nan("");  // after settling
   bool ok = false, missed_deadline = false;
   std::map<std::string, double> ratios;  // plant / model, per parameter
@@ -34,10 +35,7 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? std::nan("") : sum / static_cast<double>(v.size());
 }
 
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return schema::quantile_of_sorted(v, q);
-}
+using stats::quantile;
 
 // The percentile bootstrap's 95 % interval of `statistic` over `values`.
 std::pair<double, double> bootstrap(const std::vector<double>& values, const Statistic& statistic,
@@ -50,8 +48,8 @@ std::pair<double, double> bootstrap(const std::vector<double>& values, const Sta
     estimate = statistic(resample);
   }
   std::sort(estimates.begin(), estimates.end());
-  return {schema::quantile_of_sorted(estimates, 0.025),
-          schema::quantile_of_sorted(estimates, 0.975)};
+  return {stats::quantile_of_sorted(estimates, 0.025),
+          stats::quantile_of_sorted(estimates, 0.975)};
 }
 
 // Average ranks (ties share theirs), then Pearson on them: Spearman's rho.
@@ -88,6 +86,11 @@ Json with_interval(Json row, const std::string& name, double value, std::pair<do
   return row;
 }
 
+// A rate with its Clopper-Pearson 95 % bounds.
+Json with_rate(Json row, const std::string& name, const stats::Rate& rate) {
+  return with_interval(row, name, rate.value(), {rate.low, rate.high});
+}
+
 Run read_run(const Json& record, const std::string& draw) {
   using schema::at;
   Run run;
@@ -101,6 +104,7 @@ Run read_run(const Json& record, const std::string& draw) {
   run.missed_deadline = number(at(summary, schema::summary::kDeadlineMisses)) > 0.0;
   const Json& resolved = at(record, schema::key::kResolved);
   const Json& plant = at(resolved, schema::resolved::kPlantParameterValues);
+  run.key = {plant.dump(), run.seed};
   const Json& model = at(resolved, schema::resolved::kModelParameterValues);
   if (plant.is_object() && model.is_object()) {
     for (const auto& [key, value] : plant.items()) {
@@ -140,13 +144,14 @@ RobustnessTables robustness_tables(const std::vector<Json>& records) {
   for (const auto& [where, configurations] : groups) {
     for (const auto& [configuration, runs] : configurations) {
       if (runs.size() < 2) continue;
-      std::vector<double> rms, failed, missed;
+      std::vector<double> rms;
+      int failed = 0, missed = 0;
       std::set<std::string> draws;
       std::set<unsigned> seeds;
       for (const Run& r : runs) {
         if (std::isfinite(r.rms)) rms.push_back(r.rms);
-        failed.push_back(r.ok ? 0.0 : 1.0);
-        missed.push_back(r.missed_deadline ? 1.0 : 0.0);
+        failed += !r.ok;
+        missed += r.missed_deadline;
         draws.insert(r.draw);
         seeds.insert(r.seed);
       }
@@ -161,8 +166,8 @@ RobustnessTables robustness_tables(const std::vector<Json>& records) {
                           bootstrap(rms, median_of, rng));
       row = with_interval(row, "rms_settled_p95", quantile(rms, 0.95), bootstrap(rms, p95_of, rng));
       row["rms_settled_worst"] = json_number(quantile(rms, 1.0));
-      row = with_interval(row, "failure_rate", mean(failed), bootstrap(failed, mean_of, rng));
-      row = with_interval(row, "deadline_miss_rate", mean(missed), bootstrap(missed, mean_of, rng));
+      row = with_rate(row, "failure_rate", stats::clopper_pearson(failed, int(runs.size())));
+      row = with_rate(row, "deadline_miss_rate", stats::clopper_pearson(missed, int(runs.size())));
       out.summary.push_back(row);
 
       // Sensitivity: rank correlation of the error with each parameter that varies.
@@ -189,16 +194,12 @@ RobustnessTables robustness_tables(const std::vector<Json>& records) {
     // Paired comparisons: the same draw and seed under two configurations.
     for (auto a = configurations.begin(); a != configurations.end(); ++a) {
       for (auto b = std::next(a); b != configurations.end(); ++b) {
-        std::map<std::pair<std::string, unsigned>, double> of_b;
-        for (const Run& r : b->second) of_b[{r.draw, r.seed}] = r.rms;
-        std::vector<double> difference;
-        int a_better = 0;
-        for (const Run& r : a->second) {
-          const auto it = of_b.find({r.draw, r.seed});
-          if (it == of_b.end() || !std::isfinite(r.rms) || !std::isfinite(it->second)) continue;
-          difference.push_back(r.rms - it->second);
-          a_better += r.rms < it->second;
-        }
+        stats::Paired of_a, of_b;
+        for (const Run& r : a->second) of_a.emplace(r.key, r.rms);
+        for (const Run& r : b->second) of_b.emplace(r.key, r.rms);
+        const std::vector<double> difference = stats::paired_differences(of_a, of_b);
+        const auto a_better = std::count_if(difference.begin(), difference.end(),
+                                            [](double d) { return d < 0.0; });
         if (difference.size() < 2) continue;
         const auto n = static_cast<double>(difference.size());
         Json row = {{"experiment", where.first},   {"scenario", where.second},
@@ -206,7 +207,7 @@ RobustnessTables robustness_tables(const std::vector<Json>& records) {
                     {"pairs", difference.size()},  {"a_better_fraction", a_better / n}};
         // The verdict's rule (verdict.hpp): a paired t interval, told apart
         // at 95 % when it excludes 0.
-        const verdict::Interval ci = verdict::mean_interval(difference);
+        const stats::Interval ci = stats::mean_interval(difference);
         row = with_interval(row, "mean_difference", ci.mean, {ci.low, ci.high});
         row["distinguishable"] = ci.excludes_zero();
         out.pairs.push_back(row);

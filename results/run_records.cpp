@@ -27,7 +27,9 @@ void write_trajectory_csv(std::ostream& out, const ClosedLoopResult& result) {
       field(v);
     }
     out << to_string(r.solve_status) << ',' << r.iterations << ',';
-    for (double v : {r.cost, r.solve_time_s, r.plant_time_s, r.estimator_time_s}) field(v);
+    for (double v : {r.cost, r.solve_time_s, r.solve_cpu_time_s, r.plant_time_s, r.estimator_time_s}) {
+      field(v);
+    }
     for (double v : {r.stability_criterion, r.optimal_cost}) field(v);
     if (std::isfinite(r.suboptimality)) out << r.suboptimality;
     out << '\n';
@@ -59,6 +61,21 @@ nlohmann::ordered_json to_json(const ClosedLoopSummary& s) {
       {k::kSuboptimalityMedian, json_number(s.suboptimality_median)},
       {k::kSuboptimalityP95, json_number(s.suboptimality_p95)},
       {k::kSuboptimalityMax, json_number(s.suboptimality_max)},
+      {k::kSolveCpuTimeMedian, json_number(s.solve_cpu_time_median_s)},
+      {k::kSolveCpuTimeP99, json_number(s.solve_cpu_time_p99_s)},
+      {k::kSolveCpuTimeP999, json_number(s.solve_cpu_time_p999_s)},
+      {k::kSolveCpuTimeMax, json_number(s.solve_cpu_time_max_s)},
+      {k::kMaxIterations, s.max_iterations},
+      {k::kBelowReferenceSteps, s.below_reference_steps},
+      {k::kClosedLoopCost, json_number(s.cost.total)},
+      {k::kCostTracking, json_number(s.cost.terms[0])},
+      {k::kCostPressureRate, json_number(s.cost.terms[1])},
+      {k::kCostMotor, json_number(s.cost.terms[2])},
+      {k::kCostPump, json_number(s.cost.terms[3])},
+      {k::kMeanMotorDisplacement, json_number(s.cost.mean_motor_displacement)},
+      {k::kMeanPressure, json_number(s.cost.mean_pressure_Pa)},
+      {k::kPeakPressure, json_number(s.cost.peak_pressure_Pa)},
+      {k::kRmsPressureRate, json_number(s.cost.rms_pressure_rate_Pa_s)},
   };
   nlohmann::ordered_json& e = out[k::kEstimationRmsError];
   for (std::size_t i = 0; i < k::kEstimatedStates.size(); ++i) {

@@ -17,7 +17,7 @@
 
 namespace hst::schema {
 
-inline constexpr int kVersion = 3;
+inline constexpr int kVersion = 4;
 
 namespace file {
 inline constexpr const char* kManifest = "manifest.json";
@@ -138,8 +138,27 @@ inline constexpr int kChatterSteps = 20;
 inline constexpr const char* kSuboptimalityMedian = "suboptimality_median";
 inline constexpr const char* kSuboptimalityP95 = "suboptimality_p95";
 inline constexpr const char* kSuboptimalityMax = "suboptimality_max";
+// The solving thread's CPU time per step, and the most iterations of a step.
+inline constexpr const char* kSolveCpuTimeMedian = "solve_cpu_time_median_s";
+inline constexpr const char* kSolveCpuTimeP99 = "solve_cpu_time_p99_s";
+inline constexpr const char* kSolveCpuTimeP999 = "solve_cpu_time_p999_s";
+inline constexpr const char* kSolveCpuTimeMax = "solve_cpu_time_max_s";
+inline constexpr const char* kMaxIterations = "max_iterations";
+// Settled steps whose cost is below J* (results/metrics.hpp, kBelowReference).
+inline constexpr const char* kBelowReferenceSteps = "below_reference_steps";
+// The closed-loop cost (results/metrics.hpp) and its four terms, and the rig
+// after the settling time.
+inline constexpr const char* kClosedLoopCost = "closed_loop_cost";
+inline constexpr const char* kCostTracking = "closed_loop_cost_tracking";
+inline constexpr const char* kCostPressureRate = "closed_loop_cost_pressure_rate";
+inline constexpr const char* kCostMotor = "closed_loop_cost_motor";
+inline constexpr const char* kCostPump = "closed_loop_cost_pump";
+inline constexpr const char* kMeanMotorDisplacement = "mean_motor_displacement_settled";
+inline constexpr const char* kMeanPressure = "mean_pressure_settled_Pa";
+inline constexpr const char* kPeakPressure = "peak_pressure_settled_Pa";
+inline constexpr const char* kRmsPressureRate = "rms_pressure_rate_settled_Pa_s";
 inline constexpr const char* kEstimationRmsError = "estimation_rms_error";
-inline constexpr std::array<const char*, 22> kMetrics{kRmsError,
+inline constexpr std::array<const char*, 37> kMetrics{kRmsError,
                                                       kMaxError,
                                                       kIntegralAbsError,
                                                       kRmsErrorSettled,
@@ -160,7 +179,22 @@ inline constexpr std::array<const char*, 22> kMetrics{kRmsError,
                                                       kChatter,
                                                       kSuboptimalityMedian,
                                                       kSuboptimalityP95,
-                                                      kSuboptimalityMax};
+                                                      kSuboptimalityMax,
+                                                      kSolveCpuTimeMedian,
+                                                      kSolveCpuTimeP99,
+                                                      kSolveCpuTimeP999,
+                                                      kSolveCpuTimeMax,
+                                                      kMaxIterations,
+                                                      kBelowReferenceSteps,
+                                                      kClosedLoopCost,
+                                                      kCostTracking,
+                                                      kCostPressureRate,
+                                                      kCostMotor,
+                                                      kCostPump,
+                                                      kMeanMotorDisplacement,
+                                                      kMeanPressure,
+                                                      kPeakPressure,
+                                                      kRmsPressureRate};
 // The keys of estimation_rms_error, in the order of the extended state.
 inline constexpr std::array<const char*, 6> kEstimatedStates{
     "alpha_M", "alpha_P", "dp_Pa", "omega_M_rad_s", "q_U_m3_s", "tau_U_Nm"};
@@ -181,10 +215,12 @@ inline constexpr const char* kUM = "u_M";
 inline constexpr const char* kUP = "u_P";
 inline constexpr const char* kSolveStatus = "solve_status";
 inline constexpr const char* kSolveTime = "solve_time_s";
+inline constexpr const char* kSolveCpuTime = "solve_cpu_time_s";
+inline constexpr const char* kIterations = "iterations";
 inline constexpr const char* kStabilityCriterion = "stability_criterion";
 inline constexpr const char* kOptimalCost = "optimal_cost";
 inline constexpr const char* kSuboptimality = "suboptimality";
-inline constexpr std::array<const char*, 30> kColumns{kTime,
+inline constexpr std::array<const char*, 31> kColumns{kTime,
                                                       kReference,
                                                       kOutput,
                                                       kPumpSpeed,
@@ -206,9 +242,10 @@ inline constexpr std::array<const char*, 30> kColumns{kTime,
                                                       kUM,
                                                       kUP,
                                                       kSolveStatus,
-                                                      "iterations",
+                                                      kIterations,
                                                       "cost",
                                                       kSolveTime,
+                                                      kSolveCpuTime,
                                                       "plant_time_s",
                                                       "estimator_time_s",
                                                       kStabilityCriterion,
@@ -260,8 +297,6 @@ inline constexpr const char* kShownProfile = "medium";
 // (5 us at Ts = 50 ms); a failed solve counts as the whole sampling time.
 inline constexpr double kGeometricMeanShiftPerSamplingTime = 1e-4;
 
-// The q-quantile of sorted values: the value at index floor(q (n - 1)), so
-// the median of an even count is the lower middle one. NaN when empty.
 // A variant label split into the rest and its draw: "x=1,draw=3" -> ("x=1",
 // "draw=3"); ("x=1", "") without one. A draw is always the label's last part.
 // (No std::regex: gcc 12 warns inside it under the sanitizers.)
@@ -274,12 +309,6 @@ inline std::pair<std::string, std::string> split_draw(const std::string& variant
                        last.find_first_not_of("0123456789", kDraw.size()) == std::string::npos;
   if (!is_draw) return {variant, ""};
   return {variant.substr(0, comma == std::string::npos ? 0 : comma), last};
-}
-
-inline double quantile_of_sorted(const std::vector<double>& sorted, double q) {
-  if (sorted.empty()) return std::nan("");
-  const auto index = static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1));
-  return sorted[std::min(index, sorted.size() - 1)];
 }
 
 }  // namespace hst::schema

@@ -1,16 +1,18 @@
 // The verdict rule (docs/results.md, "The verdict"): how configurations of
 // one scenario are compared, written once. Only on the runs they share (the
-// same plant and sensor seed); the mean error with a 95 % Student t interval;
-// paired differences against the most accurate configuration; the top group
-// (those that cannot be told apart from it at 95 %) and, of it, the cheapest
-// (median solve time over the steps, with a distribution-free interval).
-// Header-only and dependent on nothing of hstbench, so the report shares it.
+// same plant and sensor seed), on two criteria: the closed-loop cost (what
+// the controllers are asked to minimise) and the RMS tracking error. Each
+// configuration that meets the targets is compared with the best of a
+// criterion by the paired difference against a declared margin: one-sided
+// 95 % bounds, Holm-adjusted over the table, give `equivalent`, `worse` or
+// `undetermined`. The recommendation is the cheapest equivalent one, by the
+// paired per-run ratio of median solve CPU times. Header-only and dependent
+// on nothing of hstbench but the statistics, so the report shares it.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <compare>
 #include <limits>
 #include <map>
 #include <optional>
@@ -18,23 +20,49 @@
 #include <string>
 #include <vector>
 
+#include "results/statistics.hpp"
+
 namespace hst::verdict {
 
-// A run's place in a comparison: its plant ("nominal", or what identifies a
-// drawn plant) and its sensor-noise seed.
-struct RunKey {
-  std::string plant;
-  unsigned seed = 0;
-  auto operator<=>(const RunKey&) const = default;
+using stats::Interval;
+using stats::Paired;
+using stats::Rate;
+using stats::RunKey;
+
+enum class Criterion { kClosedLoopCost = 0, kTracking = 1 };
+inline constexpr std::array<Criterion, 2> kCriteria{Criterion::kClosedLoopCost,
+                                                    Criterion::kTracking};
+inline constexpr std::size_t index(Criterion c) { return static_cast<std::size_t>(c); }
+
+// Relative to the best mean of the criterion, or absolute in its unit.
+struct Margin {
+  double value = 0.05;
+  bool relative = true;
+  double of(double best) const { return relative ? value * std::abs(best) : value; }
+};
+
+struct Rules {
+  double target = 0.5;  // the largest acceptable mean RMS error (its upper bound)
+  Criterion primary = Criterion::kClosedLoopCost;
+  std::array<Margin, 2> margins{};  // per criterion
+  double alpha = 0.05;              // one-sided, family-wise over a table
+  double as_cheap = 1.10;           // a median-time ratio up to this is as cheap
+  // A run set whose comparisons are exact: one plant, no sensor noise.
+  bool deterministic = false;
+  static constexpr int kMinRuns = 3;  // below it, no statistical claim
 };
 
 struct Run {
   double error = std::nan("");  // RMS tracking error after settling
+  double cost = std::nan("");   // the closed-loop cost
   bool ok = false;              // status ok: no failure, the reference kept
   int deadline_misses = 0;
   bool chatter = false;
   double suboptimality = std::nan("");  // the run's median over its settled steps
-  std::vector<double> solve_times;      // one per step, seconds
+  int below_reference = 0;              // settled steps below J*
+  double median_time = std::nan(""), p999_time = std::nan(""), max_time = std::nan("");  // CPU s
+  int max_iterations = 0;
+  double motor_displacement = std::nan(""), mean_pressure = std::nan("");  // after settling
 };
 
 struct Candidate {
@@ -45,126 +73,99 @@ struct Candidate {
   std::string formulation{};
 };
 
-struct Interval {
-  double mean = std::nan(""), low = std::nan(""), high = std::nan("");
-  int n = 0;
-  bool excludes_zero() const { return n >= 2 && (low > 0.0 || high < 0.0); }
-  bool overlaps(const Interval& o) const { return !(high < o.low || o.high < low); }
+// How much a run set can say.
+enum class Evidence { kNone, kOneRun, kTooFew, kDeterministic, kStatistical };
+enum class Class { kBest, kEquivalent, kWorse, kUndetermined, kFailsTargets };
+
+struct Comparison {
+  Interval difference;  // this minus the best, paired
+  double margin = std::nan("");
+  double p_equivalent = 1.0, p_worse = 1.0;  // Holm-adjusted
+  Class verdict = Class::kFailsTargets;
+  int runs_to_decide = 0;  // undetermined: the runs that would decide; 0: over 1000
 };
 
-// The 97.5 % quantile of Student's t with `dof` degrees of freedom: the table
-// to 30, beyond it the Cornish-Fisher expansion (error below 1e-4 there).
-inline double t_quantile_975(int dof) {
-  static constexpr std::array<double, 30> kTable{
-      12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-      2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-      2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
-  if (dof < 1) return std::nan("");
-  if (dof <= 30) return kTable[static_cast<std::size_t>(dof - 1)];
-  const double z = 1.959964, v = dof, z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
-  return z + (z3 + z) / (4 * v) + (5 * z5 + 16 * z3 + 3 * z) / (96 * v * v) +
-         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * v * v * v);
-}
-
-// The mean of the finite values with its 95 % t interval (none below two).
-inline Interval mean_interval(const std::vector<double>& values) {
-  Interval out;
-  double sum = 0.0;
-  std::vector<double> finite;
-  for (double v : values) {
-    if (std::isfinite(v)) finite.push_back(v), sum += v;
-  }
-  out.n = static_cast<int>(finite.size());
-  if (out.n == 0) return out;
-  out.mean = sum / out.n;
-  if (out.n < 2) return out;
-  double squares = 0.0;
-  for (double v : finite) squares += (v - out.mean) * (v - out.mean);
-  const double half = t_quantile_975(out.n - 1) * std::sqrt(squares / (out.n - 1) / out.n);
-  out.low = out.mean - half, out.high = out.mean + half;
-  return out;
-}
-
-// The q-quantile of the samples (the lower empirical one, as schema.hpp) with
-// its distribution-free 95 % interval: the order statistics at ranks
-// n q -+ 1.96 sqrt(n q (1 - q)). Steps are not independent, so the interval
-// says what the sample supports, not what another machine would see.
-inline Interval quantile_interval(std::vector<double> samples, double q) {
-  Interval out;
-  std::erase_if(samples, [](double v) { return !std::isfinite(v); });
-  out.n = static_cast<int>(samples.size());
-  if (samples.empty()) return out;
-  std::sort(samples.begin(), samples.end());
-  const double n = static_cast<double>(samples.size());
-  const auto at = [&](double rank) {
-    return samples[static_cast<std::size_t>(std::clamp(rank, 0.0, n - 1.0))];
-  };
-  const double half = 1.959964 * std::sqrt(n * q * (1.0 - q));
-  out.mean = at(std::floor(q * (n - 1.0)));
-  out.low = at(std::floor(n * q - half) - 1.0);
-  out.high = at(std::ceil(n * q + half) - 1.0);
-  return out;
-}
-
-using Errors = std::map<RunKey, double>;
-
-// a's error minus b's, paired on the runs both have.
-inline Interval paired_difference(const Errors& a, const Errors& b) {
-  std::vector<double> difference;
-  for (const auto& [key, error] : a) {
-    const auto j = b.find(key);
-    if (j != b.end()) difference.push_back(error - j->second);
-  }
-  return mean_interval(difference);
-}
-
 // A configuration at the optimum of its OCPs: its runs' median
-// suboptimality at most this (the open loop's medium profile).
+// suboptimality at most this (the open loop's medium profile), none below J*.
 inline constexpr double kAtOptimum = 1e-6;
 
 struct Ranked {
   std::string name, formulation;
-  Errors errors;  // on the shared runs
-  Interval error, median_time, p99_time;
+  std::array<Paired, 2> values;  // per criterion, on the shared runs
+  std::array<Interval, 2> mean;  // per criterion
+  Paired log_time;               // log of each run's median solve CPU time
+  // "Median solve" everywhere: the median over runs of each run's median.
+  double median_time = std::nan(""), p999_time = std::nan(""), max_time = std::nan("");
+  int max_iterations = 0;
   double suboptimality = std::nan("");  // median of the runs' medians
-  int not_ok = 0, deadline_misses = 0, chattering = 0;
-  bool meets = false;     // every run ok, no deadline miss, mean error within the target
-  bool top = false;       // cannot be told apart from the most accurate at 95 %
-  Interval versus_best;   // error minus the most accurate one's, paired
-  bool time_tie = false;  // in the top group, median-time interval overlaps the cheapest's
-  bool at_optimum() const { return suboptimality <= kAtOptimum; }
+  int below_reference = 0;
+  Rate not_ok;
+  int deadline_misses = 0, chattering = 0;
+  double motor_displacement = std::nan(""), mean_pressure = std::nan("");  // mean over runs
+  bool meets = false;
+  std::array<Comparison, 2> versus_best;
+  bool at_optimum() const {
+    return below_reference == 0 && std::abs(suboptimality) <= kAtOptimum;
+  }
+  bool above_optimum() const { return suboptimality > kAtOptimum; }
+};
+
+// One criterion's decision.
+struct Choice {
+  int best = -1;         // into ranked: the lowest mean of those meeting the targets
+  int cheapest = -1;     // of the best and its equivalents, by median solve time
+  int recommended = -1;  // of those as cheap as the cheapest, the lowest mean; -1: no claim
+  std::vector<int> as_cheap;
 };
 
 struct Verdict {
   std::vector<RunKey> shared;  // the runs it is computed on
-  std::vector<Ranked> ranked;  // meeting the targets first, then by mean error
+  std::vector<Ranked> ranked;  // meeting the targets first, then by the primary mean
   // Lacking some of the shared runs: the name and how many of them it has.
   std::vector<std::pair<std::string, int>> unranked;
-  int recommended = -1;  // into ranked; -1 when none meets the targets
+  Evidence evidence = Evidence::kNone;
+  Rules rules;
+  std::array<Choice, 2> choice;
+  const Choice& of(Criterion c) const { return choice[index(c)]; }
 };
 
 namespace detail {
 
-inline Ranked rank_on(const Candidate& c, const std::vector<RunKey>& keys, double target) {
+inline double mean_of(const std::vector<double>& v) { return stats::mean_interval(v).mean; }
+
+inline Ranked rank_on(const Candidate& c, const std::vector<RunKey>& keys) {
   Ranked r;
   r.name = c.name;
   r.formulation = c.formulation.empty() ? "own:" + c.name : c.formulation;
-  std::vector<double> errors, suboptimality, times;
+  std::vector<double> medians, suboptimality, displacement, pressure;
+  int not_ok = 0;
   for (const RunKey& key : keys) {
     const Run& run = c.runs.at(key);
-    errors.push_back(run.error);
-    r.errors[key] = run.error;
+    r.values[index(Criterion::kTracking)][key] = run.error;
+    r.values[index(Criterion::kClosedLoopCost)][key] = run.cost;
+    if (run.median_time > 0.0) r.log_time[key] = std::log(run.median_time);
+    medians.push_back(run.median_time);
+    r.p999_time = std::fmax(r.p999_time, run.p999_time);
+    r.max_time = std::fmax(r.max_time, run.max_time);
+    r.max_iterations = std::max(r.max_iterations, run.max_iterations);
     suboptimality.push_back(run.suboptimality);
-    times.insert(times.end(), run.solve_times.begin(), run.solve_times.end());
-    r.not_ok += !run.ok || !std::isfinite(run.error);
+    r.below_reference += run.below_reference;
+    displacement.push_back(run.motor_displacement);
+    pressure.push_back(run.mean_pressure);
+    not_ok += !run.ok || !std::isfinite(run.error);
     r.deadline_misses += run.deadline_misses;
     r.chattering += run.chatter;
   }
-  r.error = mean_interval(errors);
-  r.median_time = quantile_interval(times, 0.5);
-  r.p99_time = quantile_interval(times, 0.99);
-  r.suboptimality = quantile_interval(suboptimality, 0.5).mean;
-  r.meets = r.not_ok == 0 && r.deadline_misses == 0 && r.error.mean <= target;
+  for (const Criterion k : kCriteria) {
+    std::vector<double> values;
+    for (const auto& [key, value] : r.values[index(k)]) values.push_back(value);
+    r.mean[index(k)] = stats::mean_interval(values);
+  }
+  r.median_time = stats::quantile(stats::finite_of(medians), 0.5);
+  r.suboptimality = stats::quantile(stats::finite_of(suboptimality), 0.5);
+  r.motor_displacement = mean_of(displacement);
+  r.mean_pressure = mean_of(pressure);
+  r.not_ok = stats::clopper_pearson(not_ok, static_cast<int>(keys.size()));
   return r;
 }
 
@@ -191,124 +192,200 @@ inline std::vector<RunKey> shared_keys(const std::vector<Candidate>& candidates)
   return best;
 }
 
+inline Evidence evidence_of(const std::vector<RunKey>& shared, bool deterministic) {
+  std::set<std::string> plants;
+  for (const RunKey& key : shared) plants.insert(key.plant);
+  if (shared.empty()) return Evidence::kNone;
+  if (deterministic && plants.size() == 1) return Evidence::kDeterministic;
+  if (shared.size() == 1) return Evidence::kOneRun;
+  if (static_cast<int>(shared.size()) < Rules::kMinRuns) return Evidence::kTooFew;
+  return Evidence::kStatistical;
+}
+
+// The targets, on the upper bound of the mean error where there is evidence
+// for one, on the mean otherwise; no run lost, no deadline missed.
+inline bool meets(const Ranked& r, const Verdict& v) {
+  const Interval& error = r.mean[index(Criterion::kTracking)];
+  const double bound =
+      v.evidence == Evidence::kStatistical ? error.upper(v.rules.alpha) : error.mean;
+  return r.not_ok.k == 0 && r.deadline_misses == 0 && bound <= v.rules.target;
+}
+
+// Every configuration meeting the targets against the criterion's best.
+inline void compare(Verdict& v, Criterion c) {
+  const std::size_t k = index(c);
+  Choice& choice = v.choice[k];
+  for (int i = 0; i < static_cast<int>(v.ranked.size()); ++i) {
+    const Ranked& r = v.ranked[i];
+    if (r.meets && (choice.best < 0 || r.mean[k].mean < v.ranked[choice.best].mean[k].mean)) {
+      choice.best = i;
+    }
+  }
+  if (choice.best < 0) return;
+  const Ranked& best = v.ranked[choice.best];
+  const double margin = v.rules.margins[k].of(best.mean[k].mean);
+  std::vector<Comparison*> family;
+  std::vector<double> p_equivalent, p_worse;
+  for (Ranked& r : v.ranked) {
+    Comparison& x = r.versus_best[k];
+    x.margin = margin;
+    if (!r.meets) continue;
+    x.difference = stats::paired_difference(r.values[k], best.values[k]);
+    if (&r == &best) {
+      x.verdict = Class::kBest;
+    } else if (v.evidence == Evidence::kDeterministic) {
+      x.verdict = x.difference.mean <= margin ? Class::kEquivalent : Class::kWorse;
+    } else {
+      x.verdict = Class::kUndetermined;
+      if (v.evidence != Evidence::kStatistical) continue;
+      family.push_back(&x);
+      p_equivalent.push_back(stats::p_below(x.difference, margin));
+      p_worse.push_back(stats::p_above(x.difference, margin));
+    }
+  }
+  const std::vector<double> equivalent = stats::holm(p_equivalent), worse = stats::holm(p_worse);
+  for (std::size_t i = 0; i < family.size(); ++i) {
+    Comparison& x = *family[i];
+    x.p_equivalent = equivalent[i], x.p_worse = worse[i];
+    if (x.p_equivalent <= v.rules.alpha) x.verdict = Class::kEquivalent;
+    if (x.p_worse <= v.rules.alpha) x.verdict = Class::kWorse;
+    if (x.verdict == Class::kUndetermined) {  // Bonferroni's level: what Holm needs at most
+      const double alpha = v.rules.alpha / static_cast<double>(family.size());
+      x.runs_to_decide = stats::runs_to_decide(x.difference, margin, alpha);
+    }
+  }
+}
+
+// Of the best and its equivalents, the cheapest by mean log median time;
+// those whose paired time ratio to it is within rules.as_cheap (its whole
+// 95 % interval, where there is one) are as cheap, and the lowest mean of
+// them is the recommendation.
+inline void choose(Verdict& v, Criterion c) {
+  const std::size_t k = index(c);
+  Choice& choice = v.choice[k];
+  if (choice.best < 0) return;
+  if (v.evidence != Evidence::kStatistical && v.evidence != Evidence::kDeterministic) return;
+  std::vector<int> pool;
+  for (int i = 0; i < static_cast<int>(v.ranked.size()); ++i) {
+    const Class verdict = v.ranked[i].versus_best[k].verdict;
+    if (verdict == Class::kBest || verdict == Class::kEquivalent) pool.push_back(i);
+  }
+  const auto log_time = [&](int i) {
+    std::vector<double> logs;
+    for (const auto& [key, value] : v.ranked[i].log_time) logs.push_back(value);
+    const double m = detail::mean_of(logs);
+    return std::isfinite(m) ? m : std::numeric_limits<double>::infinity();
+  };
+  choice.cheapest = *std::min_element(pool.begin(), pool.end(),
+                                      [&](int a, int b) { return log_time(a) < log_time(b); });
+  const double limit = std::log(v.rules.as_cheap);
+  for (int i : pool) {
+    const Interval ratio =
+        stats::paired_difference(v.ranked[i].log_time, v.ranked[choice.cheapest].log_time);
+    const double bound = ratio.n >= 2 ? ratio.high : ratio.mean;
+    if (i == choice.cheapest || bound <= limit) choice.as_cheap.push_back(i);
+  }
+  choice.recommended = *std::min_element(
+      choice.as_cheap.begin(), choice.as_cheap.end(),
+      [&](int a, int b) { return v.ranked[a].mean[k].mean < v.ranked[b].mean[k].mean; });
+}
+
 }  // namespace detail
 
-// `target`: the largest mean error that meets the accuracy target.
-inline Verdict decide(const std::vector<Candidate>& candidates, double target) {
+inline Verdict decide(const std::vector<Candidate>& candidates, const Rules& rules) {
   Verdict v;
+  v.rules = rules;
   v.shared = detail::shared_keys(candidates);
+  v.evidence = detail::evidence_of(v.shared, rules.deterministic);
   for (const Candidate& c : candidates) {
     const int held = static_cast<int>(std::count_if(
         v.shared.begin(), v.shared.end(), [&](const RunKey& k) { return c.runs.count(k) > 0; }));
     if (held < static_cast<int>(v.shared.size())) {
       v.unranked.emplace_back(c.name, held);
     } else {
-      v.ranked.push_back(detail::rank_on(c, v.shared, target));
+      v.ranked.push_back(detail::rank_on(c, v.shared));
     }
   }
-  std::stable_sort(v.ranked.begin(), v.ranked.end(), [](const Ranked& a, const Ranked& b) {
+  for (Ranked& r : v.ranked) r.meets = detail::meets(r, v);
+  const std::size_t primary = index(rules.primary);
+  std::stable_sort(v.ranked.begin(), v.ranked.end(), [&](const Ranked& a, const Ranked& b) {
     if (a.meets != b.meets) return a.meets;
-    return a.error.mean < b.error.mean;
+    return a.mean[primary].mean < b.mean[primary].mean;
   });
-  if (v.ranked.empty() || !v.ranked.front().meets) return v;
-  const Ranked& best = v.ranked.front();
-  for (Ranked& r : v.ranked) {
-    if (!r.meets) break;
-    r.versus_best = paired_difference(r.errors, best.errors);
-    r.top = !r.versus_best.excludes_zero();
-  }
-  // The cheapest of the top group by median solve time; those whose interval
-  // overlaps it are as cheap within noise, and the most accurate of them is
-  // the recommendation.
-  int cheapest = 0;
-  for (int i = 0; i < static_cast<int>(v.ranked.size()); ++i) {
-    if (v.ranked[i].top && v.ranked[i].median_time.mean < v.ranked[cheapest].median_time.mean) {
-      cheapest = i;
-    }
-  }
-  for (Ranked& r : v.ranked) {
-    r.time_tie = r.top && r.median_time.overlaps(v.ranked[cheapest].median_time);
-  }
-  for (int i = 0; i < static_cast<int>(v.ranked.size()); ++i) {
-    if (v.ranked[i].time_tie) {  // ranked is sorted by error: the first is the most accurate
-      v.recommended = i;
-      break;
-    }
+  for (const Criterion c : kCriteria) {
+    detail::compare(v, c);
+    detail::choose(v, c);
   }
   return v;
 }
 
-// A configuration whose solves stay above the optimum yet tracks better than
-// one at the optimum on the same runs (the paired interval below zero), or
-// loses fewer of them: the formulation, not the solver, sets the result.
+// The time of `a` over `b`: exp of the paired mean log ratio of per-run
+// medians, with its 95 % interval where there are two runs or more.
+inline Interval time_ratio(const Ranked& a, const Ranked& b) {
+  Interval i = stats::paired_difference(a.log_time, b.log_time);
+  i.mean = std::exp(i.mean), i.low = std::exp(i.low), i.high = std::exp(i.high);
+  return i;
+}
+
+// Two recommendations that differ: the one by tracking against the one by
+// the closed-loop cost, on the shared runs.
+struct TradeOff {
+  const Ranked *tracking = nullptr, *cost = nullptr;
+  double error_gain = std::nan("");         // cost's mean error minus tracking's
+  double cost_increase = std::nan("");      // tracking's mean cost over cost's, minus 1
+  double pressure_increase = std::nan("");  // tracking's mean pressure over cost's, minus 1
+};
+
+inline std::optional<TradeOff> trade_off(const Verdict& v) {
+  const int by_tracking = v.of(Criterion::kTracking).recommended;
+  const int by_cost = v.of(Criterion::kClosedLoopCost).recommended;
+  if (by_tracking < 0 || by_cost < 0 || by_tracking == by_cost) return std::nullopt;
+  TradeOff t{&v.ranked[by_tracking], &v.ranked[by_cost]};
+  const auto mean = [](const Ranked& r, Criterion c) { return r.mean[index(c)].mean; };
+  t.error_gain = mean(*t.cost, Criterion::kTracking) - mean(*t.tracking, Criterion::kTracking);
+  t.cost_increase =
+      mean(*t.tracking, Criterion::kClosedLoopCost) / mean(*t.cost, Criterion::kClosedLoopCost) -
+      1.0;
+  t.pressure_increase = t.tracking->mean_pressure / t.cost->mean_pressure - 1.0;
+  return t;
+}
+
+// A configuration whose solves stay above the optimum of its OCP yet does
+// better on a criterion than one of the same OCP at the optimum, by more
+// than the margin (the one-sided bound of the paired difference below
+// minus the margin; exactly, on a deterministic run set): the formulation,
+// not the solver, sets the result.
 struct BeatsOptimum {
   std::string above, optimum;  // names
-  Interval difference;         // above's error minus the optimum's
-  int above_not_ok = 0, optimum_not_ok = 0;
-  bool tracks_better = false, keeps_more = false;
+  Criterion criterion = Criterion::kTracking;
+  Interval difference;  // above's value minus the optimum's
+  double margin = std::nan("");
+  Rate above_not_ok, optimum_not_ok;
 };
 
-// The most accurate configuration at the optimum (nullptr when none is), or
-// above it.
-inline const Ranked* most_accurate(const Verdict& v, bool at_optimum) {
-  const Ranked* best = nullptr;
-  for (const Ranked& r : v.ranked) {
-    const bool here = at_optimum ? r.at_optimum() : r.suboptimality > kAtOptimum;
-    if (here && (!best || r.error.mean < best->error.mean)) best = &r;
-  }
-  return best;
-}
-
+// Per criterion and OCP, against that OCP's best configuration at the optimum.
 inline std::vector<BeatsOptimum> beats_optimum(const Verdict& v) {
   std::vector<BeatsOptimum> out;
-  const Ranked* optimum = most_accurate(v, true);
-  if (!optimum) return out;
-  for (const Ranked& r : v.ranked) {
-    if (!(r.suboptimality > kAtOptimum)) continue;
-    BeatsOptimum b{r.name, optimum->name, paired_difference(r.errors, optimum->errors)};
-    b.tracks_better = b.difference.excludes_zero() && b.difference.high < 0.0;
-    b.above_not_ok = r.not_ok, b.optimum_not_ok = optimum->not_ok;
-    b.keeps_more = r.not_ok < optimum->not_ok;
-    if (b.tracks_better || b.keeps_more) out.push_back(b);
+  if (v.evidence != Evidence::kStatistical && v.evidence != Evidence::kDeterministic) return out;
+  for (const Criterion c : kCriteria) {
+    const std::size_t k = index(c);
+    std::map<std::string, const Ranked*> optimum_of;  // formulation -> its best at the optimum
+    for (const Ranked& r : v.ranked) {
+      const Ranked*& best = optimum_of[r.formulation];
+      if (r.at_optimum() && (!best || r.mean[k].mean < best->mean[k].mean)) best = &r;
+    }
+    for (const Ranked& r : v.ranked) {
+      const Ranked* optimum = optimum_of.at(r.formulation);
+      if (!optimum || !r.above_optimum()) continue;
+      BeatsOptimum b{r.name, optimum->name, c,
+                     stats::paired_difference(r.values[k], optimum->values[k]),
+                     v.rules.margins[k].of(optimum->mean[k].mean), r.not_ok, optimum->not_ok};
+      const double bound = v.evidence == Evidence::kDeterministic ? b.difference.mean
+                                                                  : b.difference.upper(v.rules.alpha);
+      if (bound < -b.margin) out.push_back(b);
+    }
   }
   return out;
-}
-
-// Several formulations solved to the optimum (configs/formulation.yaml):
-// which tracks best, which chatter least and lose fewest runs, and the best
-// of them against the most accurate configuration above the optimum.
-struct Formulations {
-  int count = 0;                     // configurations at the optimum
-  int formulations = 0;              // distinct formulations among them
-  std::optional<Ranked> best;        // the most accurate of them
-  std::optional<Ranked> above;       // the most accurate above the optimum, if any
-  Interval above_minus_best;         // paired, on the shared runs
-  std::vector<std::string> calmest;  // fewest chattering runs (all tied)
-  std::vector<std::string> safest;   // fewest runs not ok (all tied)
-  int fewest_chattering = 0, fewest_not_ok = 0;
-};
-
-inline Formulations formulations(const Verdict& v) {
-  Formulations f;
-  if (const Ranked* best = most_accurate(v, true)) f.best = *best;
-  if (const Ranked* above = most_accurate(v, false)) f.above = *above;
-  if (f.best && f.above) f.above_minus_best = paired_difference(f.above->errors, f.best->errors);
-  f.fewest_chattering = f.fewest_not_ok = std::numeric_limits<int>::max();
-  std::set<std::string> distinct;
-  for (const Ranked& r : v.ranked) {
-    if (!r.at_optimum()) continue;
-    ++f.count;
-    distinct.insert(r.formulation);
-    f.fewest_chattering = std::min(f.fewest_chattering, r.chattering);
-    f.fewest_not_ok = std::min(f.fewest_not_ok, r.not_ok);
-  }
-  f.formulations = static_cast<int>(distinct.size());
-  for (const Ranked& r : v.ranked) {
-    if (!r.at_optimum()) continue;
-    if (r.chattering == f.fewest_chattering) f.calmest.push_back(r.name);
-    if (r.not_ok == f.fewest_not_ok) f.safest.push_back(r.name);
-  }
-  return f;
 }
 
 }  // namespace hst::verdict

@@ -14,6 +14,7 @@ packages=(
   clang libclang-rt-14-dev
   slurm-wlm munge
   valgrind
+  libboost-math-dev
 )
 
 missing=()

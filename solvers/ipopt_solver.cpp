@@ -3,6 +3,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 #include <chrono>
+#include <mutex>
 #include <cmath>
 #include <optional>
 
@@ -298,6 +299,11 @@ void IpoptSolver::do_solve(const Ocp& ocp, const SolveRequest& request, SolveRes
   list.SetIntegerValue("max_iter", request.max_iterations);
   Ipopt::SmartPtr<OcpTnlp> nlp =
       new OcpTnlp(ocp, request.initial, multipliers, request.deadline, result);
+  // MUMPS keeps global state: one Ipopt solve at a time in the process. The
+  // campaign keeps Ipopt's runs apart (registry.hpp); this guards the closed
+  // loop's reference solves (experiments/step_optimum.hpp) beside them.
+  static std::mutex mumps;
+  const std::lock_guard<std::mutex> one_at_a_time(mumps);
   const Ipopt::ApplicationReturnStatus status = app_->ipopt->OptimizeTNLP(nlp);
   result.status = map_status(status, nlp->deadline_hit);
   result.native_status = static_cast<int>(status);

@@ -77,6 +77,9 @@ struct SolveResult {
   // relative to |J|, along the projected-gradient arc (NaN: no claim checked).
   double verified_decrease = kNaN;
   double solve_time_s = 0.0;  // around the whole solve, set-up included
+  // The calling thread's CPU time over the same span (CLOCK_THREAD_CPUTIME_ID):
+  // what a neighbour on the same core does not inflate.
+  double solve_cpu_time_s = 0.0;
   double setup_time_s = 0.0;  // the part of it a back end spends setting up
 
   // Counted by the back end.

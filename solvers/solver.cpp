@@ -3,11 +3,21 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <exception>
 
 #include "solvers/convergence_check.hpp"
 
 namespace hst {
+namespace {
+
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace
 
 double SolveRequest::remaining_s() const {
   if (!has_deadline()) return std::numeric_limits<double>::infinity();
@@ -32,6 +42,7 @@ SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& 
 
   SolveRequest request;
   request.started = SolveRequest::Clock::now();
+  const double cpu_started = thread_cpu_seconds();
   if (std::isfinite(budget.max_wall_time_s)) {
     request.deadline = request.started + std::chrono::duration_cast<SolveRequest::Clock::duration>(
                                              std::chrono::duration<double>(budget.max_wall_time_s));
@@ -58,6 +69,7 @@ SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& 
   }
   result.solve_time_s =
       std::chrono::duration<double>(SolveRequest::Clock::now() - request.started).count();
+  result.solve_cpu_time_s = thread_cpu_seconds() - cpu_started;
 
   result.initial_cost = ocp.cost(request.initial);
   if (result.u.size() != n || !result.u.allFinite()) {

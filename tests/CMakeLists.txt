@@ -61,6 +61,7 @@ hst_test(test_allocations solvers/allocation_test.cpp)
 hst_test(test_reports reports/report_test.cpp reports/table_one_report_test.cpp)
 target_link_libraries(test_reports PRIVATE hst_reports)
 target_compile_definitions(test_reports PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-hst_test(test_results results/verdict_test.cpp)
+hst_test(test_results results/verdict_test.cpp results/statistics_test.cpp
+  results/metrics_test.cpp)
 hst_test(test_architecture architecture_test.cpp)
 target_compile_definitions(test_architecture PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

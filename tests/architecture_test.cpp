@@ -83,7 +83,8 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
           kMayUse.at(s.folder).count(folder) > 0 ||
           (s.folder == "reports" &&
            (header == "results/schema.hpp" || header == "results/record_checks.hpp" ||
-            header == "results/run_identity.hpp" || header == "results/verdict.hpp"));
+            header == "results/run_identity.hpp" || header == "results/verdict.hpp" ||
+            header == "results/statistics.hpp"));
       EXPECT_TRUE(allowed) << s.path.string() << " includes " << header;
     }
   }

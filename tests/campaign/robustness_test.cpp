@@ -1,6 +1,6 @@
 // Statistics across draws and seeds on records with known numbers: the
-// summary's estimates and their bootstrap intervals, the paired comparison
-// on the same draws, the rank correlation with a drawn parameter, and groups
+// summary's estimates and their bootstrap intervals (failure rates' exact
+// Clopper-Pearson ones), the paired comparison on the same plants and seeds, the rank correlation with a drawn parameter, and groups
 // of one run left out; the same records give the same intervals.
 #include "results/robustness.hpp"
 
@@ -70,8 +70,10 @@ TEST(Robustness, SummarisesEachConfigurationAcrossItsDrawsWithIntervals) {
   EXPECT_EQ(a["deadline_miss_rate"], 0.1);  // draw 1 missed
   const Json& b = row_of(t.summary, "b [x=1]");
   EXPECT_EQ(b["failure_rate"], 0.1);  // the lost reference counts
-  EXPECT_EQ(b["failure_rate_ci_low"], 0.0);
-  EXPECT_GT(b["failure_rate_ci_high"].get<double>(), 0.1);
+  // 1 of 10, Clopper-Pearson: 1 - 0.975^(1/10) and the printed 0.4450.
+  EXPECT_NEAR(b["failure_rate_ci_low"].get<double>(), 1.0 - std::pow(0.975, 0.1), 1e-12);
+  EXPECT_NEAR(b["failure_rate_ci_high"].get<double>(), 0.4450, 1e-4);
+  EXPECT_EQ(a["failure_rate_ci_low"], 0.0);
 }
 
 TEST(Robustness, ComparesConfigurationsOnTheSameDrawsAndRanksParameters) {
@@ -101,8 +103,8 @@ TEST(Robustness, TwoConfigurationsThatCannotBeToldApartAreSaidToBe) {
   std::vector<Json> runs;
   const double noise[] = {0.03, -0.02, 0.01, -0.04, 0.02, -0.01, 0.04, -0.03};
   for (int d = 1; d <= 8; ++d) {
-    runs.push_back(record("a", d, 1, 1.0 + noise[d - 1]));
-    runs.push_back(record("b", d, 1, 1.0 - noise[d - 1]));
+    runs.push_back(record("a", d, 1, 1.0 + noise[d - 1], "ok", 0.1 * d));
+    runs.push_back(record("b", d, 1, 1.0 - noise[d - 1], "ok", 0.1 * d));
   }
   const RobustnessTables t = robustness_tables(runs);
   ASSERT_EQ(t.pairs.size(), 1u);

@@ -326,5 +326,32 @@ TEST(Campaign, AListAMappingOrNothingWhereANameBelongsIsNamed) {
   }
 }
 
+
+// The verdict block resolves every default into the manifest's config, and
+// refuses an unknown criterion, two kinds of margin and a margin of 0.
+TEST(Campaign, TheVerdictBlockIsResolvedAndChecked) {
+  const TempDir dir;
+  const Campaign plain = load_campaign(dir.write("a.yaml", edited("controllers:", "controllers:")));
+  EXPECT_EQ(plain.resolved["verdict"].dump(),
+            R"({"criterion":"closed_loop_cost","margins":{"closed_loop_cost":{"relative":0.05},)"
+            R"("tracking":{"relative":0.05}}})");
+  const std::string block = "verdict:\n  criterion: tracking\n  margin: {tracking: {absolute: 0.01}}\n";
+  const Campaign set = load_campaign(dir.write("b.yaml", block + edited("controllers:", "controllers:")));
+  EXPECT_EQ(set.resolved["verdict"]["criterion"], "tracking");
+  EXPECT_EQ(set.resolved["verdict"]["margins"]["tracking"]["absolute"], 0.01);
+  EXPECT_EQ(set.resolved["verdict"]["margins"]["closed_loop_cost"]["relative"], 0.05);
+  EXPECT_THAT(error_of("verdict: {criterion: cost}\n" + edited("controllers:", "controllers:")),
+              HasSubstr("expected closed_loop_cost or tracking, got 'cost'"));
+  EXPECT_THAT(error_of("verdict: {margin: {tracking: {relative: 0.1, absolute: 1}}}\n" +
+                       edited("controllers:", "controllers:")),
+              HasSubstr("give one of relative (of the best mean) or absolute"));
+  EXPECT_THAT(error_of("verdict: {margin: {closed_loop_cost: {relative: 0}}}\n" +
+                       edited("controllers:", "controllers:")),
+              HasSubstr("must be positive and finite"));
+  EXPECT_THAT(error_of("verdict: {margin: {trackin: {relative: 0.1}}}\n" +
+                       edited("controllers:", "controllers:")),
+              HasSubstr("did you mean 'tracking'"));
+}
+
 }  // namespace
 }  // namespace hst

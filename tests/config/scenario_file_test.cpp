@@ -69,6 +69,23 @@ TEST(Scenario, BadInputNamesTheFileAndTheKey) {
               HasSubstr("C_X: is not a model parameter"));
 }
 
+// The closed-loop cost's weights: the paper's for the objective unless set,
+// each one alone; a negative weight and an input-rate weight are refused.
+TEST(Scenario, JudgingWeightsDefaultToThePapersAndAreChecked) {
+  const Scenario plain = parse(std::string(kMinimal) + ", objective: torque}");
+  EXPECT_FALSE(plain.judging_weights.has_value());
+  EXPECT_EQ(judging_cost(plain).weights.w1, paper_simulation_weights(Objective::kTorque).w1);
+  const Scenario set =
+      parse(std::string(kMinimal) + ", objective: torque, judging_weights: {w3: 0}}");
+  ASSERT_TRUE(set.judging_weights.has_value());
+  EXPECT_EQ(set.judging_weights->w3, 0.0);
+  EXPECT_EQ(set.judging_weights->w1, paper_simulation_weights(Objective::kTorque).w1);
+  EXPECT_THAT(error_of(std::string(kMinimal) + ", judging_weights: {w2: -1}}"),
+              HasSubstr("judging_weights.w2"));
+  EXPECT_THAT(error_of(std::string(kMinimal) + ", judging_weights: {w_du_M: 1}}"),
+              HasSubstr("judging_weights"));
+}
+
 TEST(Scenario, ValuesThatCannotBeMeantAreRefused) {
   const std::pair<const char*, const char*> cases[] = {
       {"{name: x, reference: {initial: 1}, duration_s: 1e9}", "duration_s (line 1): must lie in"},

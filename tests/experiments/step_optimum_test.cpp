@@ -10,6 +10,7 @@
 #include "../core/random_instances.hpp"
 #include "experiments/best_known.hpp"
 #include "solvers/coordinate_newton.hpp"
+#include "solvers/projected_newton.hpp"
 
 namespace hst {
 namespace {
@@ -70,6 +71,40 @@ TEST(StepOptimum, NoAnswerGivesNoSuboptimality) {
   const StepOptimum optimum = search.find(ocp, nothing, Eigen::VectorXd(ocp.lower_bounds()));
   EXPECT_TRUE(std::isfinite(optimum.cost));  // found from the warm start alone
   EXPECT_TRUE(std::isnan(optimum.suboptimality));
+}
+
+// Steps whose warm start lies in another basin than the lowest optimum
+// found: velocity at N = 10 with the reference moved to 2 or 4 times the
+// current speed and no weight on the displacements (w3 = w4 = 0), warm
+// started from a random point. The reference must come from the start at
+// zeros, and the warm basin's answer must show its suboptimality, not 0.
+TEST(StepOptimum, FindsTheOptimumOutsideTheWarmStartsBasin) {
+  std::mt19937 rng(11);
+  ProjectedNewton newton({.tolerance = 1e-10, .max_iterations = 200});
+  StepOptimumSearch search;
+  int found = 0;
+  for (int i = 0; i < 300 && found < 3; ++i) {
+    OcpDefinition d = testing_support::operating_point_definition(rng, Objective::kVelocity,
+                                                                  Discretisation::kHeun, 10);
+    for (double& r : d.reference) r *= i % 2 ? 2.0 : 4.0;
+    d.cost.weights.w3 = d.cost.weights.w4 = 0.0;
+    const Ocp ocp(d);
+    const Eigen::VectorXd warm = testing_support::random_interior_point(rng, ocp);
+    const SolveResult in_basin = newton.solve(ocp, warm);
+    const SolveResult from_zeros = newton.solve(ocp);
+    if (in_basin.status != SolveStatus::kConverged || from_zeros.status != SolveStatus::kConverged ||
+        !(in_basin.cost > from_zeros.cost * (1.0 + 1e-5))) {
+      continue;  // one basin, or the warm one is the lower: not this test's case
+    }
+    ++found;
+    // Without the start from zeros the search sees the warm basin only.
+    EXPECT_NEAR(search.find(ocp, in_basin, warm, {false, false}).suboptimality, 0.0, 1e-9);
+    const StepOptimum full = search.find(ocp, in_basin, warm);
+    EXPECT_LE(full.cost, from_zeros.cost * (1.0 + 1e-9));
+    EXPECT_NEAR(full.suboptimality, relative_suboptimality(in_basin.cost, full.cost), 1e-12);
+    EXPECT_GT(full.suboptimality, 1e-5);
+  }
+  EXPECT_EQ(found, 3) << "fewer than three steps with two basins among 300";
 }
 
 }  // namespace

@@ -115,11 +115,12 @@ TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
         "Pareto front"}) {
     EXPECT_TRUE(has(html, part)) << part;
   }
-  // Per scenario (two) accuracy against compute, the closed loop and the spread over
-  // the two seeds; the solve-time distribution and the performance profiles.
-  EXPECT_EQ(written.figures, 8);
-  EXPECT_EQ(count(html, "<svg"), 8u);
-  EXPECT_EQ(count(html, "</svg>"), 8u);
+  // Per scenario (two) accuracy against compute, tracking against the
+  // closed-loop cost, the closed loop and the spread over the two seeds; the
+  // solve-time distribution and the performance profiles.
+  EXPECT_EQ(written.figures, 10);
+  EXPECT_EQ(count(html, "<svg"), 10u);
+  EXPECT_EQ(count(html, "</svg>"), 10u);
   for (const std::string tag : {"table", "figure", "p", "pre", "h2", "h3"}) {
     EXPECT_EQ(count(html, "<" + tag + ">") + count(html, "<" + tag + " "),
               count(html, "</" + tag + ">"))
@@ -138,7 +139,7 @@ TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
   const std::string markdown = slurp(written.markdown);
   EXPECT_THAT(markdown, HasSubstr("## Verdict"));
   EXPECT_THAT(markdown, HasSubstr("## Accuracy against compute, and the verdicts"));
-  EXPECT_THAT(markdown, HasSubstr("| # | configuration | RMS error settled"));
+  EXPECT_THAT(markdown, HasSubstr("| # | configuration | closed-loop cost [95 %] |"));
   EXPECT_TRUE(fs::exists(out.path("r_files/solve_time_cdf.gp")));  // the scripts are kept
 }
 
@@ -223,7 +224,7 @@ TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
         "| configuration | worst draw | seed |", "Spearman rho of the error",
         "Over the random plants: computed on 6 shared runs (3 random plants, 2 sensor seeds)",
         "On the nominal plant: computed on 2 shared runs (the nominal plant, 2 sensor seeds)",
-        "velocity_constant, random plants: newton ("}) {
+        "velocity_constant, random plants, 6 shared runs: by closed-loop cost: newton ("}) {
     EXPECT_TRUE(has(markdown, expected)) << expected;
   }
   // The recommendation's rows name configurations, never a single draw.
@@ -232,8 +233,8 @@ TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
                       markdown.find("## Robustness") -
                           markdown.find("## Accuracy against compute, and the verdicts"));
   EXPECT_FALSE(has(recommendation, "draw=")) << recommendation;
-  // The small campaign's eight, its two suboptimality figures and mc's box plot.
-  EXPECT_EQ(written.figures, 11);
+  // The small campaign's ten, its two suboptimality figures and mc's box plot.
+  EXPECT_EQ(written.figures, 13);
 }
 
 // The page's document width in headless Chromium at `window_px`.
@@ -256,10 +257,10 @@ int page_width(const fs::path& page, int window_px) {
 // Twenty parameter sets: no element wider than a 1400 px window, no raw JSON
 // in the figures, the key of the accuracy figure numbered in its table.
 // Two formulations solved to the optimum on torque_short (projected_newton
-// with and without an input-rate weight), and the paper's cold sweeps above
-// it: the formulations paragraph names the more accurate of the two and
-// compares the sweeps with it, paired over the two seeds.
-TEST(ReportFormulations, NameTheBestAtTheOptimumAndCompareTheConfigurationAbove) {
+// with and without an input-rate weight), and the paper's cold sweeps: one
+// table judges both formulations by the same closed-loop cost. Two seeds
+// are fewer than three, so no formulation finding is claimed.
+TEST(ReportFormulations, OneTableJudgesBothFormulationsAndTwoSeedsClaimNothing) {
   const TempDir dir, out;
   const auto written = report_with_experiment(
       dir, out,
@@ -269,20 +270,12 @@ TEST(ReportFormulations, NameTheBestAtTheOptimumAndCompareTheConfigurationAbove)
   const std::size_t begin = markdown.find("### torque_short");
   ASSERT_NE(begin, std::string::npos);
   const std::string torque = markdown.substr(begin, markdown.find("\n## ", begin) - begin);
-  const std::string intro = "Formulations at the optimum (2 formulations, 2 configurations): ";
-  const std::size_t at = torque.find(intro);
-  ASSERT_NE(at, std::string::npos) << torque;
-  const std::string best =
-      torque.substr(at + intro.size(), torque.find(" tracks best", at) - at - intro.size());
-  EXPECT_TRUE(best == "newton" || best == "newton [cost.weights.w_du_M=1e7]") << best;
-  EXPECT_TRUE(has(torque,
-                  "The most accurate configuration above the optimum, paper (median "
-                  "suboptimality "))
-      << torque;
-  EXPECT_TRUE(has(torque, "minus " + best + ": ")) << torque;
-  EXPECT_TRUE(has(torque, " over 2 runs: ")) << torque;
-  // The velocity scenario has one configuration at the optimum on its shared runs.
-  EXPECT_FALSE(has(markdown.substr(0, begin), intro));
+  for (const char* row : {"| newton |", "| newton [cost.weights.w_du_M=1e7] |", "| paper |"}) {
+    EXPECT_TRUE(has(torque, row)) << row << "\n" << torque;
+  }
+  EXPECT_TRUE(has(torque, "no statistical claim is made")) << torque;
+  EXPECT_FALSE(has(torque, "property of the formulation")) << torque;
+  EXPECT_TRUE(fs::exists(out.path("r_files/trade_off_verdict-1.svg")));
 }
 
 TEST(ReportLayout, TwentyParameterSetsFitTheWindow) {
@@ -363,8 +356,8 @@ TEST_F(Report, ARunThatLostTheReferenceDoesNotMeetTheTargetsAndSaysWhen) {
   const TempDir out;
   const std::string markdown =
       slurp(report::write_report(folder, html_at(out.path("r.html"))).markdown);
-  for (const char* expected : {"| 1 | 0 | no |",               // newton: one run not ok, no chatter
-                               "  - runs not ok: newton 1/2",  // on the first screen
+  for (const char* expected : {"| 1/2 [0.013, 0.99] | 0 | no |",  // newton: one run not ok, no chatter
+                               "  - runs not ok [95 %]: newton 1/2 [0.013, 0.99]",  // first screen
                                "| lost_reference | lost the reference at t = 0.45 s: test |"}) {
     EXPECT_TRUE(has(markdown, expected)) << expected;
   }
@@ -393,12 +386,12 @@ void set_solve_times(const fs::path& csv, double seconds) {
   std::ofstream(csv) << out;
 }
 
-// Known numbers written into the runs (docs/results.md, "The verdict"):
-// on velocity_constant newton and paper differ by 0.01 rad/s with paired
-// differences +0.03 and -0.01 (t(1) = 12.7: a tie), so the cheaper paper is
-// recommended and the horizon variants, one seed each, are not ranked; on
-// torque_short paper stays 20 % above the optimum and tracks 0.04 N m better
-// on both seeds: the formulation sentence.
+// Known numbers written into the runs (docs/results.md, "The verdict"): on
+// velocity_constant newton and paper differ by 0.01 rad/s; on torque_short
+// paper stays 20 % above the optimum and tracks 0.04 N m better. Two seeds
+// are fewer than three: the tables give the intervals, and no
+// recommendation and no formulation finding is claimed. The horizon
+// variants, one seed each, are not ranked.
 TEST_F(Report, RanksKnownNumbersOnSharedRunsAndDrawsTheParetoFront) {
   const fs::path folder = copy_of_results("known");
   struct Known {
@@ -428,8 +421,8 @@ TEST_F(Report, RanksKnownNumbersOnSharedRunsAndDrawsTheParetoFront) {
     run["status"] = "ok";
     auto& summary = run["summary"];
     summary["rms_error_settled"] = it->second.rms;
-    summary["solve_time_median_s"] = it->second.median_s;
-    summary["solve_time_p99_s"] = it->second.p99_s;
+    summary["solve_cpu_time_median_s"] = summary["solve_time_median_s"] = it->second.median_s;
+    summary["solve_cpu_time_p99_s"] = summary["solve_time_p99_s"] = it->second.p99_s;
     summary["suboptimality_median"] = it->second.suboptimality;
     summary["deadline_misses"] = 0;
     summary["chatter"] = d["variant"] == "horizon=3" ? 1 : 0;  // drawn in the chatter figure
@@ -450,26 +443,19 @@ TEST_F(Report, RanksKnownNumbersOnSharedRunsAndDrawsTheParetoFront) {
   const std::string velocity = section("### velocity_constant", "### torque_short");
   EXPECT_TRUE(has(velocity, "computed on 2 shared runs (the nominal plant, 2 sensor seeds)"))
       << velocity;
-  EXPECT_TRUE(has(velocity, "Recommended: paper (RMS error after settling 0.07 [")) << velocity;
-  EXPECT_TRUE(has(velocity,
-                  "The most accurate is newton. It cannot be told apart at 95 % from "
-                  "newton (the top group); it is the cheapest of them."))
-      << velocity;
-  // t(1) = 12.706, s = sqrt(0.0008), s / sqrt(2) = 0.02: 0.01 -+ 0.254.
-  EXPECT_TRUE(has(velocity, "| 2 | paper | 0.07 [") && has(velocity, "| 0.01 [-0.244, 0.264] |"))
+  EXPECT_TRUE(has(velocity, "2 runs, fewer than 3: no statistical claim is made")) << velocity;
+  EXPECT_TRUE(has(velocity, "by tracking: no claim on 2 runs (lowest: newton).")) << velocity;
+  // paper 0.08, 0.06: t(1) = 12.706 times s / sqrt(2) = 0.01, 0.07 -+ 0.127; the paired
+  // differences +0.03, -0.01: s / sqrt(2) = 0.02, 0.01 -+ 0.254.
+  EXPECT_TRUE(has(velocity, "| 0.07 [-0.0571, 0.197] rad/s | 0.01 [-0.244, 0.264], undetermined"))
       << velocity;
   EXPECT_TRUE(has(velocity, "newton [horizon=3] (1); newton [horizon=10] (1).")) << velocity;
-  EXPECT_FALSE(has(velocity, "is not the best controller")) << "paper tracks worse here";
+  EXPECT_FALSE(has(velocity, "Recommended")) << "no claim on two runs";
 
   const std::string torque = section("### torque_short", "## Robustness");
-  EXPECT_TRUE(has(torque,
-                  "paper's solves stay above the optimum of each step's OCP (median 0.2 "
-                  "relative), yet it tracks better than newton, which reaches it: paired "
-                  "difference -0.04"))
-      << torque;
-  EXPECT_TRUE(has(torque, "property of the formulation, not of the solvers")) << torque;
+  EXPECT_FALSE(has(torque, "property of the formulation")) << "no claim on two runs";
   EXPECT_TRUE(has(section("## Verdict", "## Campaign"),
-                  "better than the verified optimum, a property of the formulation: paper"));
+                  "torque_short, 2 shared runs: by closed-loop cost: no claim on 2 runs"));
 
   // The front: horizon=3 (fastest) and horizon=10 (most accurate); newton is
   // slower than horizon=3 and no more accurate, paper slower and less accurate.

@@ -1,0 +1,44 @@
+#include "config/verdict_rules_file.hpp"
+
+#include <array>
+#include <cmath>
+
+namespace hst {
+namespace {
+
+constexpr std::array<const char*, 2> kCriteria{"closed_loop_cost", "tracking"};
+constexpr double kDefaultRelativeMargin = 0.05;
+
+nlohmann::ordered_json parse_margin(YamlMap& margins, const char* criterion) {
+  if (!margins.has(criterion)) return {{"relative", kDefaultRelativeMargin}};
+  YamlMap margin(margins.child_mapping(criterion), margins.child_path(criterion));
+  margin.expect_keys({"relative", "absolute"});
+  if (margin.has("relative") == margin.has("absolute")) {
+    margins.fail(criterion, "give one of relative (of the best mean) or absolute");
+  }
+  const char* kind = margin.has("relative") ? "relative" : "absolute";
+  const double value = margin.require_double(kind);
+  if (!(value > 0.0) || !std::isfinite(value)) margin.fail(kind, "must be positive and finite");
+  margin.finish();
+  return {{kind, value}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json parse_verdict_rules(YAML::Node node, const std::string& path) {
+  YamlMap map(node, path);
+  map.expect_keys({"criterion", "margin"});
+  const std::string criterion = map.get_string("criterion", kCriteria[0]);
+  if (criterion != kCriteria[0] && criterion != kCriteria[1]) {
+    map.fail("criterion", "expected closed_loop_cost or tracking, got '" + shortened(criterion) + "'");
+  }
+  YamlMap margins(map.child_mapping("margin"), map.child_path("margin"));
+  margins.expect_keys({kCriteria[0], kCriteria[1]});
+  nlohmann::ordered_json out = {{"criterion", criterion}, {"margins", nlohmann::ordered_json::object()}};
+  for (const char* c : kCriteria) out["margins"][c] = parse_margin(margins, c);
+  margins.finish();
+  map.finish();
+  return out;
+}
+
+}  // namespace hst
