@@ -435,7 +435,10 @@ void timing(Context& c) {
              "Distribution of the solve time per closed-loop step, per controller, all scenarios "
              "(sweep variants left out); red: the deadlines (the budget's wall time, else the "
              "sampling time).");
-  c.doc.table({"controller", "steps", "median", "p99", "max"}, rows);
+  // Wall time, against the deadline; the verdicts' "median solve" is the
+  // per-run CPU time (docs/results.md), a different figure.
+  c.doc.table({"controller", "steps (pooled)", "wall time: median of the steps", "p99", "max"},
+              rows);
 }
 
 }  // namespace hst::report::detail

@@ -154,11 +154,14 @@ std::string pick_text(const verdict::Verdict& v, Criterion k, const std::string&
 
 // The two recommendations when they differ, in the rig's quantities.
 std::string trade_off_text(const verdict::TradeOff& t, const std::string& unit) {
+  const auto change = [](double fraction, const char* up, const char* down) {
+    return fmt(100.0 * std::abs(fraction), 2) + " % " + (fraction >= 0.0 ? up : down);
+  };
   return t.tracking->name + " tracks " + fmt(t.error_gain) + " " + unit + " better than " +
          t.cost->name + ", at a mean motor displacement of " + fmt(t.tracking->motor_displacement) +
          " against " + fmt(t.cost->motor_displacement) + " and " +
-         fmt(100.0 * t.pressure_increase, 2) + " % more mean pressure: " +
-         fmt(100.0 * t.cost_increase, 2) + " % higher closed-loop cost";
+         change(t.pressure_increase, "more", "less") + " mean pressure: " +
+         change(t.cost_increase, "higher", "lower") + " closed-loop cost";
 }
 
 std::string class_text(const verdict::Comparison& x) {
@@ -284,6 +287,10 @@ std::string choice_text(const verdict::Verdict& v, Criterion k, const std::strin
 void verdict_table(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v) {
   Rows rows;
   int rank = 0;
+  const int pick = v.of(v.rules.primary).recommended;
+  const auto ratio = [&](const verdict::Ranked& r) {
+    return pick < 0 ? std::string() : with_interval(verdict::time_ratio(r, v.ranked[pick]));
+  };
   const auto difference = [&](const verdict::Ranked& r, Criterion k) {
     const verdict::Comparison& x = r.versus_best[index(k)];
     if (x.verdict == verdict::Class::kBest || x.verdict == verdict::Class::kFailsTargets) {
@@ -297,7 +304,8 @@ void verdict_table(Context& c, const ScenarioVerdict& s, const verdict::Verdict&
                     difference(r, Criterion::kClosedLoopCost),
                     criterion_value(r, Criterion::kTracking, s.unit),
                     difference(r, Criterion::kTracking), fmt(r.motor_displacement),
-                    fmt(r.mean_pressure * 1e-5), fmt_time(r.median_time), fmt_time(r.p999_time),
+                    fmt(r.mean_pressure * 1e-5), fmt_time(r.median_time), ratio(r),
+                    fmt_time(r.p999_time),
                     fmt_time(r.max_time), std::to_string(r.max_iterations),
                     r.below_reference > 0 ? "below J* on " + std::to_string(r.below_reference)
                                           : fmt(r.suboptimality),
@@ -305,7 +313,8 @@ void verdict_table(Context& c, const ScenarioVerdict& s, const verdict::Verdict&
   }
   c.doc.table({"#", "configuration", "closed-loop cost [95 %]", "cost minus the best [95 %]",
                "RMS error settled (" + s.unit + ") [95 %]", "error minus the best [95 %]",
-               "mean alpha_M", "mean dp (bar)", "median solve", "p99.9 solve", "max solve",
+               "mean alpha_M", "mean dp (bar)", "median solve",
+               "over the recommendation's [95 %]", "p99.9 solve", "max solve",
                "max iterations", "median suboptimality", "runs not ok [95 %]",
                "runs that chatter", "meets targets"},
               rows);
