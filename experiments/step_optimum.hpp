@@ -26,9 +26,9 @@ double relative_suboptimality(double cost, double optimal_cost);
 
 class StepOptimumSearch {
  public:
-  // A solve from zeros costs twice one from the warm start, and Ipopt about
-  // 100 projected Newton solves at N = 5: on every step they would double
-  // the default campaign's time.
+  // At N = 5 a solve from zeros costs 1.6 warm ones (170k against 106k
+  // instructions) and Ipopt's 6 to 12 ms some hundred: on every step they
+  // would double the default campaign's time.
   static constexpr int kZerosEvery = 10;
   static constexpr int kIpoptEvery = 100;
   struct Starts {

@@ -104,8 +104,9 @@ void robustness(Context& c) {
       "Per experiment and scenario, each configuration over its runs (plant draws x seeds): the "
       "RMS tracking error after settling (rad/s for velocity, N m for torque) with seeded "
       "bootstrap 95 % intervals, the rate of runs that did not end ok (a lost reference "
-      "included) and of runs with a deadline miss; the paired comparison of two configurations "
-      "on the same draws and seeds (a Student t interval, the verdict's rule); the worst run of "
+      "included) and of runs with a deadline miss with exact Clopper-Pearson 95 % intervals; the "
+      "paired comparison of two configurations on the same plants and seeds (a Student t "
+      "interval); the worst run of "
       "each; and the rank correlation (Spearman) "
       "of the error with each drawn parameter's plant/model ratio (docs/results.md).");
   std::map<std::pair<std::string, std::string>, std::vector<const Json*>> groups;

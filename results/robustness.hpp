@@ -2,9 +2,10 @@
 // per experiment, scenario and configuration (the controller with its sweep
 // values, the draw left out), the RMS error after settling (mean, median,
 // p95, worst), the failure rate (runs not `ok`, a lost reference included)
-// and the deadline-miss rate (runs with a solve slower than its deadline),
-// each with a seeded bootstrap 95 % interval; paired comparisons of two
-// configurations on the same draws and seeds; and the rank correlation of
+// and the deadline-miss rate (runs with a solve slower than its deadline);
+// the error's statistics with seeded bootstrap 95 % intervals, the rates
+// with Clopper-Pearson ones (results/statistics.hpp); paired comparisons of
+// two configurations on the same plants and seeds; and the rank correlation of
 // the error with each drawn plant parameter (plant over model).
 #pragma once
 

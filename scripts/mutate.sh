@@ -38,6 +38,12 @@ mutants=(
   "bordered solve skips the correction|solvers/face_border.hpp|x.noalias() -= columns_.leftCols(size_) * lambda;|"
   "hybrid Hessian never switches|solvers/projected_newton.cpp|const bool slow = local && step_size > kSlowContraction * previous_local_step_;|const bool slow = false;"
   "input-rate stages drop P's input block|solvers/stage_form.hpp|P.template bottomRightCorner<2, 2>();|Eigen::Matrix2d::Zero();"
+  "Holm does not adjust|results/statistics.hpp|const double scaled = static_cast<double>(p.size() - rank) * p[order[rank]];|const double scaled = p[order[rank]];"
+  "equivalence ignores the margin|results/verdict.hpp|p_equivalent.push_back(stats::p_below(x.difference, margin));|p_equivalent.push_back(stats::p_below(x.difference, 1e300));"
+  "meets on the mean, not the bound|results/verdict.hpp|v.evidence == Evidence::kStatistical ? error.upper(v.rules.alpha) : error.mean;|error.mean;"
+  "the closed-loop cost drops the motor term|results/metrics.cpp|c.total = c.terms[0] + c.terms[1] + c.terms[2] + c.terms[3];|c.total = c.terms[0] + c.terms[1] + c.terms[3];"
+  "J* never starts from zeros|experiments/step_optimum.cpp|if (starts.zeros) consider(newton_.solve(ocp));|"
+  "formulation finding across OCPs|results/verdict.hpp|const Ranked* optimum = optimum_of.at(r.formulation);|const Ranked* optimum = optimum_of.begin()->second;"
 )
 
 only="${1:-}"
