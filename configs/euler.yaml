@@ -5,7 +5,7 @@
 # (|1 + lambda Ts| > 1 whenever zeta < omega_n Ts / 2; rostock_like has
 # omega_n Ts = 0.58, zeta = 0.0065). C_H and J_V of plant and model move
 # both without changing any steady state: omega_n ~ 1/sqrt(C_H J_V),
-# zeta ~ d_V sqrt(C_H / J_V). The README ("Why Euler fails") gives the
+# zeta ~ d_V sqrt(C_H / J_V). docs/findings.md ("Why Euler fails here") gives the
 # answer; `hstbench report` draws the map.
 campaign: euler
 output: output/euler

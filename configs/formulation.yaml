@@ -5,8 +5,8 @@
 # 20 random plants (the robustness study's spread) with one. The weights
 # are in the units of J (inputs are normalised): torque's w1 is 4.5e7, the
 # velocity's 8e4, so the grids differ. `hstbench report output/formulation`
-# gives each scenario's verdict with the formulation paragraph; the README
-# ("The formulation") quotes the answer.
+# gives each scenario's verdict by the closed-loop cost and by tracking;
+# docs/findings.md ("The formulation") quotes the answer.
 campaign: formulation
 output: output/formulation
 seeds: [1, 2, 3, 4, 5]

@@ -4,7 +4,7 @@
 # scenarios: 6400 runs, about 9700 CPU seconds (48 s per draw, of which
 # Ipopt takes 39), so about 80 minutes on 2 cores. The natural cluster job:
 # hstbench slurm configs/robustness.yaml --shards 32 -o /shared/robustness
-# (README, "Running on a Slurm cluster").
+# (docs/usage.md, "Running on a Slurm cluster").
 campaign: robustness
 output: output/robustness
 seeds: [1]
