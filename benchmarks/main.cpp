@@ -1,14 +1,17 @@
-// hstbench: the command line. Bad input of any kind ends in one message on
-// stderr and exit code 2, before anything is printed on stdout; stdout
-// carries only the command's result. Exit codes are listed in --help and in
-// the README.
+// hstbench: the command line, one Command per subcommand and main() that
+// dispatches. Bad input of any kind ends in one message on stderr and exit
+// code 2, before anything is printed on stdout; stdout carries only the
+// command's result. Exit codes are listed in --help and in docs/usage.md.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -216,234 +219,293 @@ int run_slurm_command(const hst::SlurmOptions& options, bool dry_run) {
   return 0;
 }
 
-}  // namespace
+// ---- The subcommands: each declares its options and runs -----------------
 
-int main(int argc, char** argv) {
-  CLI::App app{
-      "hstbench: benchmarks NMPC optimisers on the hydrostatic transmission problem of\n"
-      "Dang and Aschemann (coordinate-wise Newton-Raphson NMPC)."};
-  app.require_subcommand(1);
-  app.footer(
-      "Exit codes: 0 done; 1 a solve or some runs failed (recorded); 2 bad input, nothing\n"
-      "written; 3 a result could not be written (the finished runs are kept); 4 an internal\n"
-      "error (please report it); 130 interrupted. Each command's --help says more.");
+// One `hstbench` subcommand: its options on its CLI11 subcommand, and what
+// it does once parsed. Errors are exceptions, mapped to exit codes by main().
+class Command {
+ public:
+  virtual ~Command() = default;
+  virtual const char* name() const = 0;
+  virtual void define(CLI::App& command) = 0;
+  virtual int run() = 0;
+  const char* description() const { return description_; }
 
-  std::string file;
-  std::string solver_name;
-  std::vector<std::string> overrides;
-  CLI::App* solve = app.add_subcommand(
-      "solve",
-      "Solve one OCP instance (one NMPC step, 2N inputs) and print the SolveResult as JSON.\n"
-      "Exit codes: 0 solved, 1 the solver reported a failure status, 2 bad input.");
-  solve->add_option("INSTANCE", file, "OCP instance file (YAML, see docs/instance-format.md)")
-      ->required()
-      ->check(kNonEmpty);
-  solve
-      ->add_option("--solver", solver_name,
-                   "solver name, overrides the file's solver.name; the file's solver.options then "
-                   "apply only if it names the same solver (see 'hstbench solvers')")
-      ->check(kNonEmpty);
-  solve
-      ->add_option("--option", overrides,
-                   "solver option key=value, overrides the file's solver.options (repeatable)")
-      ->type_name("KEY=VALUE");
+ protected:
+  explicit Command(const char* description) : description_(description) {}
 
-  CLI::App* solvers = app.add_subcommand("solvers", "List the registered solvers.");
+ private:
+  const char* description_;
+};
 
-  CLI::App* validate = app.add_subcommand(
-      "validate",
-      "Check a campaign file without running it: every key, type, range, scenario file, solver\n"
-      "and solver option. Exit codes: 0 valid, 2 invalid (the message names the YAML path).");
-  validate->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")
-      ->required()
-      ->check(kNonEmpty);
-
-  RunFlags run_flags;
-  CLI::App* run = app.add_subcommand(
-      "run",
-      "Run a campaign into its results folder (docs/results.md). Exit codes: 0 every run ok,\n"
-      "1 some runs did not end ok (recorded in the folder: a failure or a lost reference),\n"
-      "2 bad input (or the folder is in use or not writable), 3 a result could not be written\n"
-      "mid-run (the finished runs are kept: free space, then --resume), 130 interrupted\n"
-      "(--resume).");
-  run->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")
-      ->required()
-      ->check(kNonEmpty);
-  run->add_option("-j,--jobs", run_flags.jobs,
-                  "runs in parallel (default 1; at most " + std::to_string(kMaxJobs) +
-                      ", and never more than there are runs)")
-      ->check(CLI::Range(1, kMaxJobs));
-  run->add_option("--shard", run_flags.shard, "run only shard I of N (deterministic), e.g. 2/4")
-      ->type_name("I/N")
-      ->check(kNonEmpty);
-  run->add_flag("--resume", run_flags.resume,
-                "continue an interrupted or failed run: skip the finished runs, run again the "
-                "damaged ones");
-  run->add_flag("--allow-mixed-builds", run_flags.allow_mixed_builds,
-                "with --resume: continue results made by another build of hstbench (the "
-                "manifest and the report then say that the folder mixes builds)");
-  run->add_option("-o,--output", run_flags.output,
-                  "results folder, overrides the campaign's output")
-      ->check(kNonEmpty);
-  run->add_flag("--problem-sets-only", run_flags.problem_sets_only,
-                "build the campaign's open-loop problem sets (harvest and reference solves) and "
-                "run nothing else: the preparation step of a sharded study");
-  run->add_option("--problem-sets-from", run_flags.problem_sets_from,
-                  "take the problem sets from this results folder (made with "
-                  "--problem-sets-only) instead of building them again in every shard")
-      ->check(CLI::ExistingDirectory)
-      ->excludes("--problem-sets-only");
-
-  std::string output;
-  std::vector<std::string> shard_folders;
-  bool allow_partial = false;
-  CLI::App* merge = app.add_subcommand(
-      "merge",
-      "Join the results folders of the shards of one campaign (run --shard I/K) into one\n"
-      "folder. Every shard 1..K must be given once and be complete. Exit codes: 0 merged,\n"
-      "2 refused (nothing is written), 3 the merged folder could not be written.");
-  merge->add_option("-o,--output", output, "the merged results folder (new, or an empty folder)")
-      ->required()
-      ->check(kNonEmpty);
-  merge->add_option("SHARDS", shard_folders, "shard results folders")->required()->check(kNonEmpty);
-  merge->add_flag("--allow-partial", allow_partial,
-                  "merge even with shards missing or unfinished (the manifest's status is then "
-                  "'partial' and the report says which shards are missing)");
-
-  hst::SlurmOptions slurm_options;
-  std::string slurm_output;
-  bool dry_run = false;
-  CLI::App* slurm = app.add_subcommand(
-      "slurm",
-      "Run a campaign on a Slurm cluster in K shards: write a preparation job (the open-loop\n"
-      "problem sets, built once), an array job of K tasks (run --shard I/K, reusing them) and a\n"
-      "merge job (after every task succeeded) into OUTPUT/slurm/, then submit them with sbatch\n"
-      "unless --dry-run. OUTPUT must be on a file system the nodes share; the merged results go\n"
-      "to OUTPUT/merged. Exit codes: 0 submitted (or written), 1 sbatch refused the jobs,\n"
-      "2 bad input, 3 the job scripts could not be written.");
-  slurm->add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")
-      ->required()
-      ->check(kNonEmpty);
-  slurm->add_option("--shards", slurm_options.shards, "the number of shards, array tasks")
-      ->required()
-      ->check(CLI::Range(1, hst::kMaxShards));
-  slurm->add_option("--partition", slurm_options.partition, "the partition to submit to")
-      ->check(kNonEmpty);
-  slurm
-      ->add_option("--time", slurm_options.time_limit,
-                   "each job's time limit, as sbatch --time takes it (e.g. 2:00:00)")
-      ->check(kNonEmpty);
-  slurm
-      ->add_option("--cpus-per-task", slurm_options.cpus_per_task,
-                   "CPUs per job, and hstbench's -j (default 1)")
-      ->check(CLI::Range(1, 1024));
-  slurm->add_flag("--dry-run", dry_run, "write the job scripts and submit nothing");
-  slurm
-      ->add_option("-o,--output", slurm_output,
-                   "the study's folder (default: the campaign's output)")
-      ->check(kNonEmpty);
-
-  std::string results_folder;
-  hst::report::ReportOptions report_options;
-  std::string report_output = "report.html";
-  CLI::App* report = app.add_subcommand(
-      "report",
-      "Render a results folder as one self-contained HTML page (figures by gnuplot, inlined as\n"
-      "SVG) and a Markdown summary beside it (NAME.md for NAME.html); the gnuplot scripts and\n"
-      "SVG files go to NAME_files/. Reads only the folder; run files of the wrong shape and\n"
-      "damaged CSV files are left out with a note. Exit codes: 0 written, 2 the folder cannot be\n"
-      "read (no manifest, a manifest of the wrong shape or of another schema version), a file\n"
-      "cannot be written, gnuplot failed or Chromium could not print the PDF.");
-  report->add_option("RESULTS", results_folder, "results folder of 'hstbench run'")
-      ->required()
-      ->check(kNonEmpty);
-  report->add_option("-o,--output", report_output, "the HTML file (default report.html)")
-      ->check(kNonEmpty);
-  report
-      ->add_option("--velocity-target", report_options.velocity_target,
-                   "accuracy target of the recommendation: RMS velocity error after settling, "
-                   "rad/s")
-      ->check(kPositiveFinite)
-      ->capture_default_str();
-  bool report_pdf = false;
-  report->add_flag("--pdf", report_pdf,
-                   "also print the page to NAME.pdf beside NAME.html (headless Chromium), its "
-                   "collapsed tables open");
-  report
-      ->add_option("--torque-target", report_options.torque_target,
-                   "accuracy target of the recommendation: RMS torque error after settling, N m")
-      ->check(kPositiveFinite)
-      ->capture_default_str();
-
-  std::vector<std::string> names;
-  for (const CLI::App* command : app.get_subcommands({})) names.push_back(command->get_name());
-  if (argc > 1 && argv[1][0] != '-' &&
-      std::find(names.begin(), names.end(), argv[1]) == names.end()) {
-    std::string message = "unknown command '" + hst::shortened(argv[1]) + "'";
-    const std::string suggestion = hst::closest_match(argv[1], names);
-    if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
-    std::cerr << "hstbench: error: " << message << "; the commands are solve, solvers, validate, "
-              << "run, merge and report (see --help)\n";
-    return kExitBadInput;
+class SolveCommand final : public Command {
+ public:
+  SolveCommand()
+      : Command(
+            "Solve one OCP instance (one NMPC step, 2N inputs) and print the SolveResult as "
+            "JSON.\nExit codes: 0 solved, 1 the solver reported a failure status, 2 bad input.") {}
+  const char* name() const override { return "solve"; }
+  void define(CLI::App& c) override {
+    c.add_option("INSTANCE", file_, "OCP instance file (YAML, see docs/instance-format.md)")
+        ->required()
+        ->check(kNonEmpty);
+    c.add_option("--solver", solver_,
+                 "solver name, overrides the file's solver.name; the file's solver.options then "
+                 "apply only if it names the same solver (see 'hstbench solvers')")
+        ->check(kNonEmpty);
+    c.add_option("--option", overrides_,
+                 "solver option key=value, overrides the file's solver.options (repeatable)")
+        ->type_name("KEY=VALUE");
   }
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "hstbench: error: " << e.what() << " (see --help)\n";
-    return kExitBadInput;
+  int run() override { return run_solve(file_, solver_, overrides_); }
+
+ private:
+  std::string file_, solver_;
+  std::vector<std::string> overrides_;
+};
+
+class SolversCommand final : public Command {
+ public:
+  SolversCommand() : Command("List the registered solvers.") {}
+  const char* name() const override { return "solvers"; }
+  void define(CLI::App&) override {}
+  int run() override {
+    for (const hst::SolverEntry& entry : hst::registered_solvers()) {
+      std::cout << entry.name << "\t" << entry.summary << "\n";
+    }
+    return 0;
+  }
+};
+
+class ValidateCommand final : public Command {
+ public:
+  ValidateCommand()
+      : Command(
+            "Check a campaign file without running it: every key, type, range, scenario file, "
+            "solver\nand solver option. Exit codes: 0 valid, 2 invalid (the message names the "
+            "YAML path).") {}
+  const char* name() const override { return "validate"; }
+  void define(CLI::App& c) override {
+    c.add_option("CAMPAIGN", file_, "campaign file (YAML, see configs/README.md)")
+        ->required()
+        ->check(kNonEmpty);
+  }
+  int run() override { return run_validate(file_); }
+
+ private:
+  std::string file_;
+};
+
+class RunCommand final : public Command {
+ public:
+  RunCommand()
+      : Command(
+            "Run a campaign into its results folder (docs/results.md). Exit codes: 0 every run "
+            "ok,\n1 some runs did not end ok (recorded in the folder: a failure or a lost "
+            "reference),\n2 bad input (or the folder is in use or not writable), 3 a result could "
+            "not be written\nmid-run (the finished runs are kept: free space, then --resume), 130 "
+            "interrupted\n(--resume).") {}
+  const char* name() const override { return "run"; }
+  void define(CLI::App& c) override {
+    c.add_option("CAMPAIGN", file_, "campaign file (YAML, see configs/README.md)")
+        ->required()
+        ->check(kNonEmpty);
+    c.add_option("-j,--jobs", flags_.jobs,
+                 "runs in parallel (default 1; at most " + std::to_string(kMaxJobs) +
+                     ", and never more than there are runs)")
+        ->check(CLI::Range(1, kMaxJobs));
+    c.add_option("--shard", flags_.shard, "run only shard I of N (deterministic), e.g. 2/4")
+        ->type_name("I/N")
+        ->check(kNonEmpty);
+    c.add_flag("--resume", flags_.resume,
+               "continue an interrupted or failed run: skip the finished runs, run again the "
+               "damaged ones");
+    c.add_flag("--allow-mixed-builds", flags_.allow_mixed_builds,
+               "with --resume: continue results made by another build of hstbench (the "
+               "manifest and the report then say that the folder mixes builds)");
+    c.add_option("-o,--output", flags_.output, "results folder, overrides the campaign's output")
+        ->check(kNonEmpty);
+    c.add_flag("--problem-sets-only", flags_.problem_sets_only,
+               "build the campaign's open-loop problem sets (harvest and reference solves) and "
+               "run nothing else: the preparation step of a sharded study");
+    c.add_option("--problem-sets-from", flags_.problem_sets_from,
+                 "take the problem sets from this results folder (made with "
+                 "--problem-sets-only) instead of building them again in every shard")
+        ->check(CLI::ExistingDirectory)
+        ->excludes("--problem-sets-only");
+  }
+  int run() override { return run_campaign_command(file_, flags_); }
+
+ private:
+  std::string file_;
+  RunFlags flags_;
+};
+
+class MergeCommand final : public Command {
+ public:
+  MergeCommand()
+      : Command(
+            "Join the results folders of the shards of one campaign (run --shard I/K) into one\n"
+            "folder. Every shard 1..K must be given once and be complete. Exit codes: 0 merged,\n"
+            "2 refused (nothing is written), 3 the merged folder could not be written.") {}
+  const char* name() const override { return "merge"; }
+  void define(CLI::App& c) override {
+    c.add_option("-o,--output", output_, "the merged results folder (new, or an empty folder)")
+        ->required()
+        ->check(kNonEmpty);
+    c.add_option("SHARDS", shards_, "shard results folders")->required()->check(kNonEmpty);
+    c.add_flag("--allow-partial", allow_partial_,
+               "merge even with shards missing or unfinished (the manifest's status is then "
+               "'partial' and the report says which shards are missing)");
+  }
+  int run() override {
+    const std::vector<std::filesystem::path> folders(shards_.begin(), shards_.end());
+    const hst::MergeOutcome merged = hst::merge_results(folders, output_, {allow_partial_});
+    std::cerr << "hstbench: merged " << merged.shards << " of " << merged.shard_count
+              << " shards into " << output_ << (merged.partial() ? " (partial)" : "") << "\n";
+    return 0;
   }
 
+ private:
+  std::string output_;
+  std::vector<std::string> shards_;
+  bool allow_partial_ = false;
+};
+
+class SlurmCommand final : public Command {
+ public:
+  SlurmCommand()
+      : Command(
+            "Run a campaign on a Slurm cluster in K shards: write a preparation job (the "
+            "open-loop\nproblem sets, built once), an array job of K tasks (run --shard I/K, "
+            "reusing them) and a\nmerge job (after every task succeeded) into OUTPUT/slurm/, then "
+            "submit them with sbatch\nunless --dry-run. OUTPUT must be on a file system the nodes "
+            "share; the merged results go\nto OUTPUT/merged. Exit codes: 0 submitted (or "
+            "written), 1 sbatch refused the jobs,\n2 bad input, 3 the job scripts could not be "
+            "written.") {}
+  const char* name() const override { return "slurm"; }
+  void define(CLI::App& c) override {
+    c.add_option("CAMPAIGN", file_, "campaign file (YAML, see configs/README.md)")
+        ->required()
+        ->check(kNonEmpty);
+    c.add_option("--shards", options_.shards, "the number of shards, array tasks")
+        ->required()
+        ->check(CLI::Range(1, hst::kMaxShards));
+    c.add_option("--partition", options_.partition, "the partition to submit to")
+        ->check(kNonEmpty);
+    c.add_option("--time", options_.time_limit,
+                 "each job's time limit, as sbatch --time takes it (e.g. 2:00:00)")
+        ->check(kNonEmpty);
+    c.add_option("--cpus-per-task", options_.cpus_per_task,
+                 "CPUs per job, and hstbench's -j (default 1)")
+        ->check(CLI::Range(1, 1024));
+    c.add_flag("--dry-run", dry_run_, "write the job scripts and submit nothing");
+    c.add_option("-o,--output", output_, "the study's folder (default: the campaign's output)")
+        ->check(kNonEmpty);
+  }
+  int run() override {
+    const hst::Campaign campaign = hst::load_campaign(file_);  // bad input fails here, not on a node
+    options_.campaign_file = file_;
+    options_.output = output_.empty() ? campaign.output_dir : output_;
+    options_.hstbench = std::filesystem::read_symlink("/proc/self/exe");
+    return run_slurm_command(options_, dry_run_);
+  }
+
+ private:
+  std::string file_, output_;
+  hst::SlurmOptions options_;
+  bool dry_run_ = false;
+};
+
+class ReportCommand final : public Command {
+ public:
+  ReportCommand()
+      : Command(
+            "Render a results folder as one self-contained HTML page (figures by gnuplot, "
+            "inlined as\nSVG) and a Markdown summary beside it (NAME.md for NAME.html); the "
+            "gnuplot scripts and\nSVG files go to NAME_files/. Reads only the folder; run files "
+            "of the wrong shape and\ndamaged CSV files are left out with a note. Exit codes: 0 "
+            "written, 2 the folder cannot be\nread (no manifest, a manifest of the wrong shape or "
+            "of another schema version), a file\ncannot be written, gnuplot failed or Chromium "
+            "could not print the PDF.") {}
+  const char* name() const override { return "report"; }
+  void define(CLI::App& c) override {
+    c.add_option("RESULTS", results_, "results folder of 'hstbench run'")
+        ->required()
+        ->check(kNonEmpty);
+    c.add_option("-o,--output", output_, "the HTML file (default report.html)")->check(kNonEmpty);
+    c.add_option("--velocity-target", options_.velocity_target,
+                 "accuracy target of the recommendation: RMS velocity error after settling, "
+                 "rad/s")
+        ->check(kPositiveFinite)
+        ->capture_default_str();
+    c.add_flag("--pdf", pdf_,
+               "also print the page to NAME.pdf beside NAME.html (headless Chromium), its "
+               "collapsed tables open");
+    c.add_option("--torque-target", options_.torque_target,
+                 "accuracy target of the recommendation: RMS torque error after settling, N m")
+        ->check(kPositiveFinite)
+        ->capture_default_str();
+  }
+  int run() override {
+    options_.html = output_;
+    if (pdf_) options_.pdf = std::filesystem::path(output_).replace_extension(".pdf");
+    try {
+      hst::check_output_path(options_.html, hst::OutputKind::kFile);
+      if (!options_.pdf.empty()) hst::check_output_path(options_.pdf, hst::OutputKind::kFile);
+      const auto written = hst::report::write_report(results_, options_);
+      std::cerr << "hstbench: wrote " << written.html.string() << " (" << written.figures
+                << " figures), " << written.markdown.string()
+                << (written.pdf.empty() ? "" : " and " + written.pdf.string()) << "\n";
+      return 0;
+    } catch (const std::runtime_error& e) {
+      std::cerr << "hstbench: error: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+
+ private:
+  std::string results_, output_ = "report.html";
+  hst::report::ReportOptions options_;
+  bool pdf_ = false;
+};
+
+// ---- Dispatch ----------------------------------------------------------------
+
+// The registration table, in --help's order.
+std::vector<std::unique_ptr<Command>> all_commands() {
+  std::vector<std::unique_ptr<Command>> out;
+  out.push_back(std::make_unique<SolveCommand>());
+  out.push_back(std::make_unique<SolversCommand>());
+  out.push_back(std::make_unique<ValidateCommand>());
+  out.push_back(std::make_unique<RunCommand>());
+  out.push_back(std::make_unique<MergeCommand>());
+  out.push_back(std::make_unique<SlurmCommand>());
+  out.push_back(std::make_unique<ReportCommand>());
+  return out;
+}
+
+// A first argument that names no command: the message, with the nearest
+// name; empty when it names one (or is an option).
+std::string unknown_command(int argc, char** argv, const std::vector<std::string>& names) {
+  if (argc < 2 || argv[1][0] == '-' ||
+      std::find(names.begin(), names.end(), argv[1]) != names.end()) {
+    return "";
+  }
+  std::string message = "unknown command '" + hst::shortened(argv[1]) + "'";
+  const std::string suggestion = hst::closest_match(argv[1], names);
+  if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
+  std::string listed;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    listed += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+  }
+  return message + "; the commands are " + listed + " (see --help)";
+}
+
+// The command's errors as exit codes (the list in --help's footer).
+int run_guarded(Command& command) {
   try {
-    if (solvers->parsed()) {
-      for (const hst::SolverEntry& entry : hst::registered_solvers()) {
-        std::cout << entry.name << "\t" << entry.summary << "\n";
-      }
-      return 0;
-    }
-    if (report->parsed()) {
-      report_options.html = report_output;
-      if (report_pdf) {
-        report_options.pdf = std::filesystem::path(report_output).replace_extension(".pdf");
-      }
-      try {
-        hst::check_output_path(report_options.html, hst::OutputKind::kFile);
-        if (!report_options.pdf.empty()) {
-          hst::check_output_path(report_options.pdf, hst::OutputKind::kFile);
-        }
-        const auto written = hst::report::write_report(results_folder, report_options);
-        std::cerr << "hstbench: wrote " << written.html.string() << " (" << written.figures
-                  << " figures), " << written.markdown.string()
-                  << (written.pdf.empty() ? "" : " and " + written.pdf.string()) << "\n";
-        return 0;
-      } catch (const std::runtime_error& e) {
-        std::cerr << "hstbench: error: " << e.what() << "\n";
-        return kExitBadInput;
-      }
-    }
-    if (validate->parsed()) return run_validate(file);
-    if (slurm->parsed()) {
-      const hst::Campaign campaign =
-          hst::load_campaign(file);  // bad input fails here, not on a node
-      slurm_options.campaign_file = file;
-      slurm_options.output = slurm_output.empty() ? campaign.output_dir : slurm_output;
-      slurm_options.hstbench = std::filesystem::read_symlink("/proc/self/exe");
-      return run_slurm_command(slurm_options, dry_run);
-    }
-    if (run->parsed()) {
-      return run_campaign_command(file, run_flags);
-    }
-    if (merge->parsed()) {
-      std::vector<std::filesystem::path> folders(shard_folders.begin(), shard_folders.end());
-      const hst::MergeOutcome merged = hst::merge_results(folders, output, {allow_partial});
-      std::cerr << "hstbench: merged " << merged.shards << " of " << merged.shard_count
-                << " shards into " << output << (merged.partial() ? " (partial)" : "") << "\n";
-      return 0;
-    }
-    return run_solve(file, solver_name, overrides);
+    return command.run();
   } catch (const hst::ConfigError& e) {
     std::cerr << "hstbench: error: " << e.what() << "\n";
     return kExitBadInput;
@@ -457,4 +519,44 @@ int main(int argc, char** argv) {
     std::cerr << "hstbench: internal error: " << e.what() << " (please report it)\n";
     return kExitInternalError;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "hstbench: benchmarks NMPC optimisers on the hydrostatic transmission problem of\n"
+      "Dang and Aschemann (coordinate-wise Newton-Raphson NMPC)."};
+  app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 done; 1 a solve or some runs failed (recorded); 2 bad input, nothing\n"
+      "written; 3 a result could not be written (the finished runs are kept); 4 an internal\n"
+      "error (please report it); 130 interrupted. Each command's --help says more.");
+  const std::vector<std::unique_ptr<Command>> commands = all_commands();
+  std::vector<std::pair<CLI::App*, Command*>> parsed;
+  std::vector<std::string> names;
+  for (const auto& command : commands) {
+    CLI::App* sub = app.add_subcommand(command->name(), command->description());
+    command->define(*sub);
+    parsed.emplace_back(sub, command.get());
+    names.emplace_back(command->name());
+  }
+  if (const std::string message = unknown_command(argc, argv, names); !message.empty()) {
+    std::cerr << "hstbench: error: " << message << "\n";
+    return kExitBadInput;
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "hstbench: error: " << e.what() << " (see --help)\n";
+    return kExitBadInput;
+  }
+  for (const auto& [sub, command] : parsed) {
+    if (sub->parsed()) return run_guarded(*command);
+  }
+  return kExitInternalError;  // require_subcommand(1): not reached
 }

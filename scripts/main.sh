@@ -9,7 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake --preset release
-cmake --build --preset release
+# Only what the main job runs: hstbench and its libraries (scripts/test.sh
+# builds the tests and benchmarks).
+cmake --build --preset release --target hstbench
 hstbench=./build/release/benchmarks/hstbench
 # Exit 1 means every run was recorded and some did not end `ok` (a solver
 # failure, a lost reference): the report is what shows them.
