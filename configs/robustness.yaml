@@ -1,8 +1,10 @@
 # The full robustness study: 200 random plants (C_H and d_V within +-40 %,
 # J_V, T_uP and T_uM within +-20 %, against the nominal model in every
 # controller) x every controller of the default campaign x the paper's four
-# scenarios: 6400 runs, about 9700 CPU seconds (48 s per draw, of which
-# Ipopt takes 39), so about 80 minutes on 2 cores. The natural cluster job:
+# scenarios: 6400 runs. Measured on 2 draws (2026-12-22): 64 s of run time
+# per draw, 46 of them Ipopt's, so about 3.6 hours of run time, and at least
+# 2.6 hours wall in one process (Ipopt's runs are serialised: MUMPS is not
+# reentrant). The natural cluster job:
 # hstbench slurm configs/robustness.yaml --shards 32 -o /shared/robustness
 # (docs/usage.md, "Running on a Slurm cluster").
 campaign: robustness

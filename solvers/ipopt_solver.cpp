@@ -17,6 +17,16 @@ using Clock = std::chrono::steady_clock;
 using Ipopt::Index;
 using Ipopt::Number;
 
+// MUMPS keeps global state: its solver is made, used and freed by one Ipopt
+// at a time in the process. The campaign keeps Ipopt's runs apart
+// (registry.hpp); this guards the closed loop's reference solves
+// (experiments/step_optimum.hpp) beside them, which make and free an Ipopt
+// per run.
+std::mutex& mumps_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 SolveStatus map_status(Ipopt::ApplicationReturnStatus status, bool deadline_hit) {
   switch (status) {
     case Ipopt::Solve_Succeeded:
@@ -285,7 +295,11 @@ IpoptSolver::IpoptSolver(const IpoptOptions& options)
   }
 }
 
-IpoptSolver::~IpoptSolver() = default;
+// Freeing the application frees its MUMPS instance.
+IpoptSolver::~IpoptSolver() {
+  const std::lock_guard<std::mutex> one_at_a_time(mumps_mutex());
+  app_.reset();
+}
 
 void IpoptSolver::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
   const int n = ocp.num_variables();
@@ -299,11 +313,7 @@ void IpoptSolver::do_solve(const Ocp& ocp, const SolveRequest& request, SolveRes
   list.SetIntegerValue("max_iter", request.max_iterations);
   Ipopt::SmartPtr<OcpTnlp> nlp =
       new OcpTnlp(ocp, request.initial, multipliers, request.deadline, result);
-  // MUMPS keeps global state: one Ipopt solve at a time in the process. The
-  // campaign keeps Ipopt's runs apart (registry.hpp); this guards the closed
-  // loop's reference solves (experiments/step_optimum.hpp) beside them.
-  static std::mutex mumps;
-  const std::lock_guard<std::mutex> one_at_a_time(mumps);
+  const std::lock_guard<std::mutex> one_at_a_time(mumps_mutex());
   const Ipopt::ApplicationReturnStatus status = app_->ipopt->OptimizeTNLP(nlp);
   result.status = map_status(status, nlp->deadline_hit);
   result.native_status = static_cast<int>(status);
