@@ -18,7 +18,7 @@ using Ipopt::Index;
 using Ipopt::Number;
 
 // MUMPS keeps global state: its solver is made, used and freed by one Ipopt
-// at a time in the process. The campaign keeps Ipopt's runs apart
+// at a time in the process, and Ipopt is set up under the same lock. The campaign keeps Ipopt's runs apart
 // (registry.hpp); this guards the closed loop's reference solves
 // (experiments/step_optimum.hpp) beside them, which make and free an Ipopt
 // per run.
@@ -241,6 +241,7 @@ IpoptSolver::IpoptSolver(const IpoptOptions& options)
       options_(options),
       app_(std::make_unique<Application>()) {
   options_.validate();
+  const std::lock_guard<std::mutex> one_at_a_time(mumps_mutex());  // Ipopt's set-up too
   // No console journal unless output is asked for: Ipopt prints nothing else.
   app_->ipopt = new Ipopt::IpoptApplication(options_.print_level > 0);
   // An exception in a callback keeps its type and message (Solver::solve
