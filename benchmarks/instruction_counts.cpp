@@ -134,7 +134,7 @@ Json initial_baseline(const std::filesystem::path& folder) {
   Json file{{"about",
              "Instructions per solve (callgrind, do_solve only, after one solve that sizes the "
              "solver's storage). Written by scripts/instruction_counts.sh --update; checked by "
-             "scripts/instruction_counts.sh --ci (README, Benchmarks)."},
+             "scripts/instruction_counts.sh --ci (docs/findings.md, Benchmarks)."},
             {"tolerance", kDefaultTolerance},
             {"instances", Json::object()},
             {"cases", Json::array()}};

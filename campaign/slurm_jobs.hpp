@@ -1,4 +1,4 @@
-// A sharded study as Slurm jobs (README, "Running on a Slurm cluster"): a
+// A sharded study as Slurm jobs (docs/usage.md, "Running on a Slurm cluster"): a
 // preparation job that builds the open-loop problem sets once, an array job
 // with one task per shard (`run --shard I/K`, reusing the prepared sets), and
 // a merge job that starts when every task has succeeded (afterok). The jobs

@@ -112,7 +112,7 @@ INSTANTIATE_TEST_SUITE_P(Short, ClosedLoop, testing::ValuesIn(kLoopCases),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // The paper's zero start with 10 sweeps leaves a steady error that warm
-// starts and exact solvers do not (README): each of those tracks at least
+// starts and exact solvers do not (docs/findings.md): each of those tracks at least
 // twice as well as it, on the same scenario and seed.
 TEST(ClosedLoopComparison, WarmStartsAndExactSolversRemoveTheZeroStartsSteadyError) {
   int compared = 0;

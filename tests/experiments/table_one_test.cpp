@@ -3,7 +3,7 @@
 // discretised by Euler, Euler-Heun and RK4, solved exactly (projected_newton)
 // so that the solver's own error does not hide the discretisation's. The
 // sensor is noise-free here: with the paper's noise the Heun and RK4 errors
-// lie within the noise's spread (see the README's Table I figures). With
+// lie within the noise's spread (see docs/findings.md, Table I). With
 // Euler the loop oscillates from the first seconds, and the run is marked as
 // having lost the reference (experiments/tracking_loss.hpp).
 #include <gtest/gtest.h>
