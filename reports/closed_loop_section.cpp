@@ -220,7 +220,6 @@ void criterion_locations(Context& c) {
 }  // namespace
 
 void closed_loop_figures(Context& c) {
-  c.doc.section("closed-loop", "Closed loop");
   int index = 0;
   for (const std::string& scenario : scenarios_of(c.results)) {
     const auto runs = figure_runs(c.results, scenario);
@@ -385,7 +384,6 @@ void closed_loop_figures(Context& c) {
 // ---- 4. Timing -------------------------------------------------------------
 
 void timing(Context& c) {
-  c.doc.section("timing", "Timing");
   std::map<std::string, std::vector<double>> times;  // per controller, every step of every run
   std::set<double> deadlines;                        // the sampling time or the budgets
   for (const ClosedLoopRecord& run : c.results.runs) {

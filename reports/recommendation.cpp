@@ -178,7 +178,6 @@ void accuracy_figure(Context& c, const std::string& scenario,
 }  // namespace
 
 void recommendation(Context& c) {
-  c.doc.section("recommendation", "Accuracy against compute, and the verdicts");
   c.doc.paragraph(
       "Per scenario, first the figure: each point is one configuration (mean over its seeds); "
       "the points of a swept controller are labelled by its start and iteration limit (i_max "

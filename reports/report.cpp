@@ -26,7 +26,6 @@ namespace fs = std::filesystem;
 void header(Context& c) {
   const Json& m = c.results.manifest;
   const Json& p = at(m, "provenance");
-  c.doc.section("header", "Campaign");
   std::set<std::string> parameter_sets;
   for (const ClosedLoopRecord& run : c.results.runs) {
     const Json& resolved = at(run.record, schema::key::kResolved);
@@ -92,7 +91,6 @@ std::string percent_with_interval(const Json& row, const std::string& name) {
 }
 
 void robustness(Context& c) {
-  c.doc.section("robustness", "Robustness across plant draws and seeds");
   const Json& summary = at(c.results.robustness, "summary");
   if (!summary.is_array() || summary.empty()) {
     c.doc.paragraph(
@@ -251,7 +249,6 @@ std::string time_with_penalties(const std::pair<double, double>& rate_and_mean,
 }
 
 void open_loop(Context& c) {
-  c.doc.section("open-loop", "Open loop");
   const Table& s = c.results.open_loop_summary;
   if (s.size() == 0) {
     c.doc.paragraph("This campaign has no open-loop problem sets.");
@@ -376,7 +373,6 @@ void open_loop(Context& c) {
 // ---- 7. Failures -------------------------------------------------------------
 
 void failures(Context& c) {
-  c.doc.section("failures", "Failures");
   Rows runs, steps;
   for (const ClosedLoopRecord& run : c.results.runs) {
     if (run.status != schema::status::kOk) {
@@ -458,7 +454,6 @@ std::string input_rate_weights(const Json& cost) {
 }
 
 void configuration(Context& c) {
-  c.doc.section("configuration", "Configuration");
   namespace r = schema::resolved;
   // What each configuration solved, as the runs resolved it (plant draws left out).
   Rows controllers, scenarios, parameters;
@@ -560,6 +555,30 @@ void write_text_file(const fs::path& file, const std::string& text) {
 
 }  // namespace detail
 
+namespace {
+
+// The page's sections in order: each one's anchor, heading, navigation
+// link and writer. The navigation bar and the PDF's outline follow it.
+struct Section {
+  const char *id, *title, *link;
+  void (*write)(Context&);
+};
+constexpr Section kSections[] = {
+    {"verdict", "Verdict", "Verdict", first_screen},
+    {"header", "Campaign", "Campaign", header},
+    {"recommendation", "Accuracy against compute, and the verdicts", "Accuracy and verdicts",
+     recommendation},
+    {"robustness", "Robustness across plant draws and seeds", "Robustness", robustness},
+    {"closed-loop", "Closed loop", "Closed loop", closed_loop_figures},
+    {"timing", "Timing", "Timing", timing},
+    {"open-loop", "Open loop", "Open loop", open_loop},
+    {"table-i", "Table I: discretisation of the prediction model", "Table I", table_one},
+    {"failures", "Failures", "Failures", failures},
+    {"configuration", "Configuration", "Configuration", configuration},
+};
+
+}  // namespace
+
 ReportOutcome write_report(const fs::path& results, const ReportOptions& options) {
   if (options.html.empty()) throw std::runtime_error("no HTML file named");
   if (fs::is_directory(options.html)) {
@@ -581,32 +600,18 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
             stem + "_files",
             {}};
   c.verdicts = verdicts_of(c);
-  first_screen(c);
-  header(c);
-  recommendation(c);
-  robustness(c);
-  closed_loop_figures(c);
-  timing(c);
-  open_loop(c);
-  table_one(c);
-  failures(c);
-  configuration(c);
+  for (const Section& section : kSections) {
+    c.doc.section(section.id, section.title);
+    section.write(c);
+  }
 
   const std::string title = "hstbench report: " + json_text(at(folder.manifest, "campaign"));
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
       escape(title) + "</title>\n<style>\n" + kStyle + "\n</style>\n</head>\n<body>\n<h1>" +
       escape(title) + "</h1>\n<nav>";
-  for (const auto& [id, name] :
-       std::vector<std::pair<std::string, std::string>>{{"verdict", "Verdict"},
-                                                        {"recommendation", "Accuracy and verdicts"},
-                                                        {"closed-loop", "Closed loop"},
-                                                        {"timing", "Timing"},
-                                                        {"open-loop", "Open loop"},
-                                                        {"table-i", "Table I"},
-                                                        {"failures", "Failures"},
-                                                        {"configuration", "Configuration"}}) {
-    html += "<a href=\"#" + id + "\">" + name + "</a>";
+  for (const Section& section : kSections) {
+    html += "<a href=\"#" + std::string(section.id) + "\">" + section.link + "</a>";
   }
   html += "</nav>\n" + c.doc.html() + "</body>\n</html>\n";
   write_text_file(outcome.html, html);

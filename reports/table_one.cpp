@@ -234,7 +234,6 @@ void stiffness(Context& c) {
 }  // namespace
 
 void table_one(Context& c) {
-  c.doc.section("table-i", "Table I: discretisation of the prediction model");
   // An experiment enters the table when its velocity runs use more than one
   // discretisation (by a sweep, or by controllers that fix their own) on one
   // plant (a stiffness study, over several, has its own section).

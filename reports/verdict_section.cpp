@@ -425,7 +425,6 @@ std::vector<ScenarioVerdict> verdicts_of(const Context& c) {
 }
 
 void first_screen(Context& c) {
-  c.doc.section("verdict", "Verdict");
   c.doc.paragraph(
       "Per scenario, on the runs all its configurations share, the recommendation by each "
       "criterion: the closed-loop cost (the stage cost of eq. 10 / 29-30 at the true plant "
