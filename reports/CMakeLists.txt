@@ -1,12 +1,14 @@
 # Reports read result files only: this library links no solver or plant code.
 add_library(hst_reports
   closed_loop_section.cpp
+  format.cpp
   gnuplot.cpp
   pdf.cpp
   recommendation.cpp
   report.cpp
   report_page.cpp
   results_folder.cpp
+  run_fields.cpp
   table_one.cpp
   verdict_section.cpp
 )

@@ -77,4 +77,32 @@ std::string render_svg(const fs::path& folder, const std::string& name, const st
   return svg.substr(start);
 }
 
+namespace detail {
+
+// A key entry shown as written, also where enhanced text is on (the log
+// axes' 10^{n} labels): names hold underscores.
+std::string title(const std::string& text) {
+  return " title " + gnuplot_quote(text) + " noenhanced";
+}
+
+// Series k's line: 16 distinct colours (Okabe-Ito, then Tol's), and a dash
+// pattern that changes every four series, so that neighbours differ twice.
+std::string series_colour(std::size_t k) {
+  static constexpr const char* kColours[] = {
+      "#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#D55E00", "#000000", "#999933",
+      "#882255", "#44AA99", "#117733", "#AA4499", "#332288", "#DDCC77", "#661100", "#6699CC"};
+  return std::string(" lc rgb '") + kColours[k % 16] + "'";
+}
+std::string series_style(std::size_t k) {
+  return series_colour(k) + " dt " + std::to_string(1 + (k / 4) % 4);
+}
+
+std::string plot_list(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : ", \\\n     ") + item;
+  return out;
+}
+
+}  // namespace detail
+
 }  // namespace hst::report

@@ -31,4 +31,15 @@ std::string gnuplot_quote(const std::string& text);
 std::string render_svg(const std::filesystem::path& folder, const std::string& name,
                        const std::string& script, int width, int height);
 
+namespace detail {
+
+// A key entry shown as written, also where enhanced text is on.
+std::string title(const std::string& text);
+// Series k's colour (16 distinct), and its colour with a dash pattern.
+std::string series_colour(std::size_t k);
+std::string series_style(std::size_t k);
+std::string plot_list(const std::vector<std::string>& items);
+
+}  // namespace detail
+
 }  // namespace hst::report
