@@ -68,13 +68,10 @@ struct Interval {
   double standard_error = std::nan("");
   int n = 0;
   bool excludes_zero() const { return n >= 2 && (low > 0.0 || high < 0.0); }
-  // One-sided bounds at 1 - alpha (95 % by default): the mean is below
-  // upper(), above lower(). NaN without a spread.
+  // The one-sided upper bound at 1 - alpha (95 % by default). NaN without
+  // a spread.
   double upper(double alpha = 0.05) const {
     return mean + t_quantile(1.0 - alpha, n - 1) * standard_error;
-  }
-  double lower(double alpha = 0.05) const {
-    return mean - t_quantile(1.0 - alpha, n - 1) * standard_error;
   }
 };
 
@@ -90,26 +87,6 @@ inline Interval mean_interval(const std::vector<double>& values) {
   out.standard_error = std::sqrt(squares / (out.n - 1) / out.n);
   const double half = t_quantile(0.975, out.n - 1) * out.standard_error;
   out.low = out.mean - half, out.high = out.mean + half;
-  return out;
-}
-
-// The q-quantile of the samples (quantile_of_sorted's) with its
-// distribution-free 95 % interval: the order statistics at ranks
-// n q -+ 1.96 sqrt(n q (1 - q)). For independent samples only.
-inline Interval quantile_interval(std::vector<double> samples, double q) {
-  Interval out;
-  samples = finite_of(samples);
-  out.n = static_cast<int>(samples.size());
-  if (samples.empty()) return out;
-  std::sort(samples.begin(), samples.end());
-  const double n = static_cast<double>(samples.size());
-  const auto at = [&](double rank) {
-    return samples[static_cast<std::size_t>(std::clamp(rank, 0.0, n - 1.0))];
-  };
-  const double half = 1.959964 * std::sqrt(n * q * (1.0 - q));
-  out.mean = at(std::floor(q * (n - 1.0)));
-  out.low = at(std::floor(n * q - half) - 1.0);
-  out.high = at(std::ceil(n * q + half) - 1.0);
   return out;
 }
 

@@ -14,7 +14,7 @@ TEST(Statistics, StudentQuantilesAreThePrintedOnes) {
   EXPECT_TRUE(std::isnan(t_quantile(0.975, 0)));
 }
 
-TEST(Statistics, MeanIntervalAndOneSidedBoundsByHand) {
+TEST(Statistics, MeanIntervalAndOneSidedBoundByHand) {
   const Interval i = mean_interval({1, 2, 3, 4, 5, std::nan("")});
   EXPECT_EQ(i.n, 5);
   EXPECT_DOUBLE_EQ(i.mean, 3.0);
@@ -22,19 +22,13 @@ TEST(Statistics, MeanIntervalAndOneSidedBoundsByHand) {
   EXPECT_NEAR(i.standard_error, std::sqrt(0.5), 1e-15);
   EXPECT_NEAR(i.high - 3.0, 2.776445 * std::sqrt(0.5), 1e-6);
   EXPECT_NEAR(i.upper(), 3.0 + 2.131847 * std::sqrt(0.5), 1e-6);
-  EXPECT_NEAR(i.lower(), 3.0 - 2.131847 * std::sqrt(0.5), 1e-6);
   EXPECT_TRUE(std::isnan(mean_interval({2.0}).low));  // no spread from one value
 }
 
-TEST(Statistics, QuantileIntervalIsTheOrderStatistics) {
-  std::vector<double> v;
-  for (int i = 100; i >= 1; --i) v.push_back(i);
-  const Interval median = quantile_interval(v, 0.5);
-  // Ranks 50 -+ 1.96 * 5 = 40.2 .. 59.8: the 40th and 60th smallest.
-  EXPECT_EQ(median.mean, 50.0);
-  EXPECT_EQ(median.low, 40.0);
-  EXPECT_EQ(median.high, 60.0);
+TEST(Statistics, QuantilesAreTheLowerEmpiricalOnes) {
   EXPECT_EQ(quantile({3, 1, 2, 4}, 0.5), 2.0);  // the lower middle one
+  EXPECT_EQ(quantile({3, 1, 2, 4}, 1.0), 4.0);
+  EXPECT_TRUE(std::isnan(quantile({}, 0.5)));
 }
 
 TEST(Statistics, PairedDifferencesUseTheSharedFiniteRunsOnly) {
