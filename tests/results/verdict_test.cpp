@@ -93,7 +93,8 @@ TEST(Verdict, HolmAdjustedBoundsGiveTheThreeClasses) {
 TEST(Verdict, AnUndeterminedComparisonSaysHowManyRunsWouldDecide) {
   std::vector<Candidate> c = three_classes();
   for (auto& [key, r] : c[3].runs) r.cost -= 2.0;  // d: 3 above the best, +- 4
-  const Comparison& d = named(decide(c, {}), "d").versus_best[kCost];
+  const Verdict v = decide(c, {});
+  const Comparison& d = named(v, "d").versus_best[kCost];
   EXPECT_EQ(d.verdict, Class::kUndetermined);
   // spread s = 4 sqrt(8/7) = 4.276; gap 2; Bonferroni alpha 0.05 / 3:
   // t(n - 1, 1 - 0.0167) s / sqrt(n) is 2.2703 * 4.276 / sqrt(23) = 2.024 at
