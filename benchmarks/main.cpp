@@ -238,6 +238,13 @@ class Command {
   const char* description_;
 };
 
+// The positional campaign file of validate, run and slurm.
+void add_campaign_file(CLI::App& command, std::string& file) {
+  command.add_option("CAMPAIGN", file, "campaign file (YAML, see configs/README.md)")
+      ->required()
+      ->check(kNonEmpty);
+}
+
 class SolveCommand final : public Command {
  public:
   SolveCommand()
@@ -285,11 +292,7 @@ class ValidateCommand final : public Command {
             "solver\nand solver option. Exit codes: 0 valid, 2 invalid (the message names the "
             "YAML path).") {}
   const char* name() const override { return "validate"; }
-  void define(CLI::App& c) override {
-    c.add_option("CAMPAIGN", file_, "campaign file (YAML, see configs/README.md)")
-        ->required()
-        ->check(kNonEmpty);
-  }
+  void define(CLI::App& c) override { add_campaign_file(c, file_); }
   int run() override { return run_validate(file_); }
 
  private:
@@ -307,9 +310,7 @@ class RunCommand final : public Command {
             "interrupted\n(--resume).") {}
   const char* name() const override { return "run"; }
   void define(CLI::App& c) override {
-    c.add_option("CAMPAIGN", file_, "campaign file (YAML, see configs/README.md)")
-        ->required()
-        ->check(kNonEmpty);
+    add_campaign_file(c, file_);
     c.add_option("-j,--jobs", flags_.jobs,
                  "runs in parallel (default 1; at most " + std::to_string(kMaxJobs) +
                      ", and never more than there are runs)")
@@ -385,14 +386,11 @@ class SlurmCommand final : public Command {
             "written.") {}
   const char* name() const override { return "slurm"; }
   void define(CLI::App& c) override {
-    c.add_option("CAMPAIGN", file_, "campaign file (YAML, see configs/README.md)")
-        ->required()
-        ->check(kNonEmpty);
+    add_campaign_file(c, file_);
     c.add_option("--shards", options_.shards, "the number of shards, array tasks")
         ->required()
         ->check(CLI::Range(1, hst::kMaxShards));
-    c.add_option("--partition", options_.partition, "the partition to submit to")
-        ->check(kNonEmpty);
+    c.add_option("--partition", options_.partition, "the partition to submit to")->check(kNonEmpty);
     c.add_option("--time", options_.time_limit,
                  "each job's time limit, as sbatch --time takes it (e.g. 2:00:00)")
         ->check(kNonEmpty);
@@ -404,7 +402,8 @@ class SlurmCommand final : public Command {
         ->check(kNonEmpty);
   }
   int run() override {
-    const hst::Campaign campaign = hst::load_campaign(file_);  // bad input fails here, not on a node
+    const hst::Campaign campaign =
+        hst::load_campaign(file_);  // bad input fails here, not on a node
     options_.campaign_file = file_;
     options_.output = output_.empty() ? campaign.output_dir : output_;
     options_.hstbench = std::filesystem::read_symlink("/proc/self/exe");

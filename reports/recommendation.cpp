@@ -92,8 +92,8 @@ void accuracy_figure(Context& c, const std::string& scenario,
             "initial_guess"));
       }
       p.rms = mean(rms);
-      p.median = stats::quantile(stats::finite_of(median), 0.5);
-      p.p99 = stats::quantile(stats::finite_of(p99), 0.5);
+      p.median = stats::quantile(median, 0.5);
+      p.p99 = stats::quantile(p99, 0.5);
       p.runs = static_cast<int>(runs.size());
       if (std::isfinite(p.rms) && p.median > 0.0) points.push_back(p);
     }
@@ -121,7 +121,8 @@ void accuracy_figure(Context& c, const std::string& scenario,
   const std::string unit = unit_of(c.results, scenario);
   std::string script =
       "set termoption noenhanced\nset grid\nset key below\nset logscale xy\n"
-      "set xlabel 'solve CPU time per step (median over runs of each run''s median; bar to p99)'\nset format x '%.0s %cs'\n"
+      "set xlabel 'solve CPU time per step (median over runs of each run''s median; bar to "
+      "p99)'\nset format x '%.0s %cs'\n"
       "set ylabel 'RMS error after settling (" +
       unit + ")'\nset title " + gnuplot_quote(scenario) + "\n";
   std::vector<std::string> families_shown;

@@ -23,7 +23,7 @@ verdict::Run run_of(const ClosedLoopRecord& run) {
   namespace k = schema::summary;
   const auto number = [&](const char* key) { return summary_number(run, key); };
   const auto cpu_or_wall = [&](const char* cpu, const char* wall) {
-    return solve_cpu_time(run, cpu, wall);
+    return solve_cpu_time(run, cpu, wall);  // a folder without CPU times: the wall times
   };
   return {.error = number(k::kRmsErrorSettled),
           .cost = number(k::kClosedLoopCost),

@@ -44,13 +44,13 @@ ClosedLoopCost closed_loop_cost(const std::vector<StepRecord>& steps, const Scen
   const CostOptions judging = judging_cost(scenario);
   const ModelCoefficients plant(scenario.plant_parameters);
   ClosedLoopCost c;
+  const CostWeights& w = judging.weights;
+  const std::array<double, 4> weight{w.w1, w.w2, w.w3, w.w4};
   double settled = 0.0, rate_squares = 0.0;
   for (const StepRecord& r : steps) {
     const Displacements<double> d = displacements(plant, r.state);
     const Exogenous e{r.pump_speed_rad_s, r.true_leakage, r.true_torque_disturbance};
     const std::array<double, 4> error = stage_errors(judging, plant, e, r.state, d, r.reference);
-    const CostWeights& w = judging.weights;
-    const std::array<double, 4> weight{w.w1, w.w2, w.w3, w.w4};
     for (int i = 0; i < 4; ++i) c.terms[i] += weight[i] * error[i] * error[i];
     if (r.t < scenario.settling_time_s) continue;
     ++settled;

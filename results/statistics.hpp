@@ -28,6 +28,14 @@ struct RunKey {
 
 using Paired = std::map<RunKey, double>;
 
+// The values of a pairing, in key order.
+inline std::vector<double> values_of(const Paired& paired) {
+  std::vector<double> out;
+  out.reserve(paired.size());
+  for (const auto& [key, value] : paired) out.push_back(value);
+  return out;
+}
+
 // The q-quantile of sorted values: the value at index floor(q (n - 1)), so
 // the median of an even count is the lower middle one. NaN when empty.
 inline double quantile_of_sorted(const std::vector<double>& sorted, double q) {
@@ -36,16 +44,18 @@ inline double quantile_of_sorted(const std::vector<double>& sorted, double q) {
   return sorted[std::min(index, sorted.size() - 1)];
 }
 
-inline double quantile(std::vector<double> values, double q) {
-  std::sort(values.begin(), values.end());
-  return quantile_of_sorted(values, q);
-}
-
 inline std::vector<double> finite_of(const std::vector<double>& values) {
   std::vector<double> out;
   std::copy_if(values.begin(), values.end(), std::back_inserter(out),
                [](double v) { return std::isfinite(v); });
   return out;
+}
+
+// The q-quantile (quantile_of_sorted's) of the finite values.
+inline double quantile(std::vector<double> values, double q) {
+  std::erase_if(values, [](double v) { return !std::isfinite(v); });
+  std::sort(values.begin(), values.end());
+  return quantile_of_sorted(values, q);
 }
 
 // The p-quantile of Student's t with `dof` degrees of freedom; NaN below 1.

@@ -104,9 +104,7 @@ struct Ranked {
   double motor_displacement = std::nan(""), mean_pressure = std::nan("");  // mean over runs
   bool meets = false;
   std::array<Comparison, 2> versus_best;
-  bool at_optimum() const {
-    return below_reference == 0 && std::abs(suboptimality) <= kAtOptimum;
-  }
+  bool at_optimum() const { return below_reference == 0 && std::abs(suboptimality) <= kAtOptimum; }
   bool above_optimum() const { return suboptimality > kAtOptimum; }
 };
 
@@ -128,6 +126,14 @@ struct Verdict {
   std::array<Choice, 2> choice;
   const Choice& of(Criterion c) const { return choice[index(c)]; }
 };
+
+// The time of `a` over `b`: exp of the paired mean log ratio of per-run
+// medians, with its 95 % interval where there are two runs or more.
+inline Interval time_ratio(const Ranked& a, const Ranked& b) {
+  Interval i = stats::paired_difference(a.log_time, b.log_time);
+  i.mean = std::exp(i.mean), i.low = std::exp(i.low), i.high = std::exp(i.high);
+  return i;
+}
 
 namespace detail {
 
@@ -156,13 +162,10 @@ inline Ranked rank_on(const Candidate& c, const std::vector<RunKey>& keys) {
     r.deadline_misses += run.deadline_misses;
     r.chattering += run.chatter;
   }
-  for (const Criterion k : kCriteria) {
-    std::vector<double> values;
-    for (const auto& [key, value] : r.values[index(k)]) values.push_back(value);
-    r.mean[index(k)] = stats::mean_interval(values);
-  }
-  r.median_time = stats::quantile(stats::finite_of(medians), 0.5);
-  r.suboptimality = stats::quantile(stats::finite_of(suboptimality), 0.5);
+  for (const Criterion k : kCriteria)
+    r.mean[index(k)] = stats::mean_interval(stats::values_of(r.values[index(k)]));
+  r.median_time = stats::quantile(medians, 0.5);
+  r.suboptimality = stats::quantile(suboptimality, 0.5);
   r.motor_displacement = mean_of(displacement);
   r.mean_pressure = mean_of(pressure);
   r.not_ok = stats::clopper_pearson(not_ok, static_cast<int>(keys.size()));
@@ -270,20 +273,17 @@ inline void choose(Verdict& v, Criterion c) {
     const Class verdict = v.ranked[i].versus_best[k].verdict;
     if (verdict == Class::kBest || verdict == Class::kEquivalent) pool.push_back(i);
   }
-  const auto log_time = [&](int i) {
-    std::vector<double> logs;
-    for (const auto& [key, value] : v.ranked[i].log_time) logs.push_back(value);
-    const double m = detail::mean_of(logs);
-    return std::isfinite(m) ? m : std::numeric_limits<double>::infinity();
-  };
-  choice.cheapest = *std::min_element(pool.begin(), pool.end(),
-                                      [&](int a, int b) { return log_time(a) < log_time(b); });
-  const double limit = std::log(v.rules.as_cheap);
+  std::map<int, double> log_time;  // mean over runs; no time sorts last
   for (int i : pool) {
-    const Interval ratio =
-        stats::paired_difference(v.ranked[i].log_time, v.ranked[choice.cheapest].log_time);
+    const double m = mean_of(stats::values_of(v.ranked[i].log_time));
+    log_time[i] = std::isfinite(m) ? m : std::numeric_limits<double>::infinity();
+  }
+  choice.cheapest = *std::min_element(pool.begin(), pool.end(),
+                                      [&](int a, int b) { return log_time[a] < log_time[b]; });
+  for (int i : pool) {
+    const Interval ratio = time_ratio(v.ranked[i], v.ranked[choice.cheapest]);
     const double bound = ratio.n >= 2 ? ratio.high : ratio.mean;
-    if (i == choice.cheapest || bound <= limit) choice.as_cheap.push_back(i);
+    if (i == choice.cheapest || bound <= v.rules.as_cheap) choice.as_cheap.push_back(i);
   }
   choice.recommended = *std::min_element(
       choice.as_cheap.begin(), choice.as_cheap.end(),
@@ -317,14 +317,6 @@ inline Verdict decide(const std::vector<Candidate>& candidates, const Rules& rul
     detail::choose(v, c);
   }
   return v;
-}
-
-// The time of `a` over `b`: exp of the paired mean log ratio of per-run
-// medians, with its 95 % interval where there are two runs or more.
-inline Interval time_ratio(const Ranked& a, const Ranked& b) {
-  Interval i = stats::paired_difference(a.log_time, b.log_time);
-  i.mean = std::exp(i.mean), i.low = std::exp(i.low), i.high = std::exp(i.high);
-  return i;
 }
 
 // Two recommendations that differ: the one by tracking against the one by
@@ -377,11 +369,16 @@ inline std::vector<BeatsOptimum> beats_optimum(const Verdict& v) {
     for (const Ranked& r : v.ranked) {
       const Ranked* optimum = optimum_of.at(r.formulation);
       if (!optimum || !r.above_optimum()) continue;
-      BeatsOptimum b{r.name, optimum->name, c,
+      BeatsOptimum b{r.name,
+                     optimum->name,
+                     c,
                      stats::paired_difference(r.values[k], optimum->values[k]),
-                     v.rules.margins[k].of(optimum->mean[k].mean), r.not_ok, optimum->not_ok};
-      const double bound = v.evidence == Evidence::kDeterministic ? b.difference.mean
-                                                                  : b.difference.upper(v.rules.alpha);
+                     v.rules.margins[k].of(optimum->mean[k].mean),
+                     r.not_ok,
+                     optimum->not_ok};
+      const double bound = v.evidence == Evidence::kDeterministic
+                               ? b.difference.mean
+                               : b.difference.upper(v.rules.alpha);
       if (bound < -b.margin) out.push_back(b);
     }
   }
