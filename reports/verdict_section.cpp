@@ -62,8 +62,7 @@ std::string formulation_of(const ClosedLoopRecord& run) {
 
 // Without sensor noise a run repeats exactly, whatever its seed.
 bool noise_free(const ClosedLoopRecord& run) {
-  const Json& sensor =
-      at(at(at(run.record, schema::key::kDefinition), "scenario"), "sensor");
+  const Json& sensor = at(at(at(run.record, schema::key::kDefinition), "scenario"), "sensor");
   return number(at(sensor, "sigma_dp_Pa")) == 0.0 && number(at(sensor, "sigma_omega_rad_s")) == 0.0;
 }
 
@@ -137,31 +136,42 @@ std::string criterion_value(const verdict::Ranked& r, Criterion k, const std::st
   return with_interval(r.mean[index(k)]) + (k == Criterion::kTracking ? " " + unit : "");
 }
 
-// "by closed-loop cost: X (cost ..., error ...)" for one criterion.
+// The criterion's margin as the campaign set it: "5 % of the best" or an amount.
+std::string margin_text(const verdict::Verdict& v, Criterion k, const std::string& unit) {
+  const verdict::Margin& m = v.rules.margins[index(k)];
+  if (m.relative) return fmt(100.0 * m.value, 2) + " % of the best";
+  return fmt(m.value) + (k == Criterion::kTracking ? " " + unit : "");
+}
+
+// "by closed-loop cost (margin 5 % of the best): X (cost ..., error ...)".
 std::string pick_text(const verdict::Verdict& v, Criterion k, const std::string& unit) {
   const verdict::Choice& choice = v.of(k);
-  const std::string by = std::string("by ") + criterion_title(k) + ": ";
-  if (choice.best < 0) return by + "no configuration meets the targets";
+  const std::string by = std::string("by ") + criterion_title(k);
+  if (choice.best < 0) return by + ": no configuration meets the targets";
   if (choice.recommended < 0) {
-    return by + "no claim on " + std::to_string(v.shared.size()) + " run" +
+    return by + ": no claim on " + std::to_string(v.shared.size()) + " run" +
            (v.shared.size() == 1 ? "" : "s") + " (lowest: " + v.ranked[choice.best].name + ")";
   }
   const verdict::Ranked& r = v.ranked[choice.recommended];
-  return by + r.name + " (cost " + fmt(r.mean[index(Criterion::kClosedLoopCost)].mean) +
-         ", error " + fmt(r.mean[index(Criterion::kTracking)].mean) + " " + unit + ", " +
+  return by + " (margin " + margin_text(v, k, unit) + "): " + r.name + " (cost " +
+         fmt(r.mean[index(Criterion::kClosedLoopCost)].mean) + ", error " +
+         fmt(r.mean[index(Criterion::kTracking)].mean) + " " + unit + ", " +
          fmt_time(r.median_time) + " median solve)";
 }
 
-// The two recommendations when they differ, in the rig's quantities.
+// The two recommendations when they differ, in the rig's quantities, with
+// the paired differences on the shared runs and each criterion's margin.
 std::string trade_off_text(const verdict::TradeOff& t, const std::string& unit) {
   const auto change = [](double fraction, const char* up, const char* down) {
     return fmt(100.0 * std::abs(fraction), 2) + " % " + (fraction >= 0.0 ? up : down);
   };
-  return t.tracking->name + " tracks " + fmt(t.error_gain) + " " + unit + " better than " +
-         t.cost->name + ", at a mean motor displacement of " + fmt(t.tracking->motor_displacement) +
-         " against " + fmt(t.cost->motor_displacement) + " and " +
-         change(t.pressure_increase, "more", "less") + " mean pressure: " +
-         change(t.cost_increase, "higher", "lower") + " closed-loop cost";
+  return t.tracking->name + " tracks " + with_interval(t.error_gain) + " " + unit +
+         " better than " + t.cost->name + " (paired over " + std::to_string(t.error_gain.n) +
+         " runs; margin " + fmt(t.error_margin) + " " + unit +
+         "), at a mean motor displacement of " + fmt(t.tracking->motor_displacement) + " against " +
+         fmt(t.cost->motor_displacement) + " and " + change(t.pressure_increase, "more", "less") +
+         " mean pressure: " + change(t.cost_increase, "higher", "lower") + " closed-loop cost (" +
+         with_interval(t.cost_excess) + "; margin " + fmt(t.cost_margin) + ")";
 }
 
 std::string class_text(const verdict::Comparison& x) {
@@ -173,9 +183,9 @@ std::string class_text(const verdict::Comparison& x) {
     case verdict::Class::kWorse:
       return "worse";
     case verdict::Class::kUndetermined:
-      return x.runs_to_decide > 0 ? "undetermined (about " + std::to_string(x.runs_to_decide) +
-                                        " runs would decide)"
-                                  : "undetermined";
+      return x.runs_to_decide > 0
+                 ? "undetermined (about " + std::to_string(x.runs_to_decide) + " runs would decide)"
+                 : "undetermined";
     default:
       return "fails targets";
   }
@@ -236,9 +246,8 @@ void trade_off_figure(Context& c, const ScenarioVerdict& s, const verdict::Verdi
     if (std::isfinite(r.mean[0].mean) && std::isfinite(r.mean[1].mean)) order.push_back(i);
   }
   if (order.size() < 2) return;
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) {
-    return v.ranked[a].mean[0].mean < v.ranked[b].mean[0].mean;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](auto a, auto b) { return v.ranked[a].mean[0].mean < v.ranked[b].mean[0].mean; });
   std::vector<double> x, y, number, front_x, front_y;
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i : order) {
@@ -272,7 +281,8 @@ std::string choice_text(const verdict::Verdict& v, Criterion k, const std::strin
   text[0] = 'B';
   std::vector<std::string> equivalent, cheap;
   for (const verdict::Ranked& r : v.ranked) {
-    if (r.versus_best[index(k)].verdict == verdict::Class::kEquivalent) equivalent.push_back(r.name);
+    if (r.versus_best[index(k)].verdict == verdict::Class::kEquivalent)
+      equivalent.push_back(r.name);
   }
   for (int i : choice.as_cheap) {
     if (i != choice.recommended) cheap.push_back(v.ranked[i].name);
@@ -299,24 +309,21 @@ void verdict_table(Context& c, const ScenarioVerdict& s, const verdict::Verdict&
     return with_interval(x.difference) + ", " + class_text(x);
   };
   for (const verdict::Ranked& r : v.ranked) {
-    rows.push_back({std::to_string(++rank), r.name,
-                    criterion_value(r, Criterion::kClosedLoopCost, s.unit),
-                    difference(r, Criterion::kClosedLoopCost),
-                    criterion_value(r, Criterion::kTracking, s.unit),
-                    difference(r, Criterion::kTracking), fmt(r.motor_displacement),
-                    fmt(r.mean_pressure * 1e-5), fmt_time(r.median_time), ratio(r),
-                    fmt_time(r.p999_time),
-                    fmt_time(r.max_time), std::to_string(r.max_iterations),
-                    r.below_reference > 0 ? "below J* on " + std::to_string(r.below_reference)
-                                          : fmt(r.suboptimality),
-                    rate_text(r.not_ok), std::to_string(r.chattering), r.meets ? "yes" : "no"});
+    rows.push_back(
+        {std::to_string(++rank), r.name, criterion_value(r, Criterion::kClosedLoopCost, s.unit),
+         difference(r, Criterion::kClosedLoopCost),
+         criterion_value(r, Criterion::kTracking, s.unit), difference(r, Criterion::kTracking),
+         fmt(r.motor_displacement), fmt(r.mean_pressure * 1e-5), fmt_time(r.median_time), ratio(r),
+         fmt_time(r.p999_time), fmt_time(r.max_time), std::to_string(r.max_iterations),
+         r.below_reference > 0 ? "below J* on " + std::to_string(r.below_reference)
+                               : fmt(r.suboptimality),
+         rate_text(r.not_ok), std::to_string(r.chattering), r.meets ? "yes" : "no"});
   }
   c.doc.table({"#", "configuration", "closed-loop cost [95 %]", "cost minus the best [95 %]",
                "RMS error settled (" + s.unit + ") [95 %]", "error minus the best [95 %]",
-               "mean alpha_M", "mean dp (bar)", "median solve",
-               "over the recommendation's [95 %]", "p99.9 solve", "max solve",
-               "max iterations", "median suboptimality", "runs not ok [95 %]",
-               "runs that chatter", "meets targets"},
+               "mean alpha_M", "mean dp (bar)", "median solve", "over the recommendation's [95 %]",
+               "p99.9 solve", "max solve", "max iterations", "median suboptimality",
+               "runs not ok [95 %]", "runs that chatter", "meets targets"},
               rows);
 }
 
@@ -371,7 +378,8 @@ std::vector<std::string> findings(const verdict::Verdict& v, const std::string& 
     beaten_on[b.above].push_back(criterion_title(b.criterion));
   }
   for (std::string& name : beat) name += " (" + join(beaten_on.at(name), ", ") + ")";
-  if (const auto t = verdict::trade_off(v)) out.push_back("the trade-off: " + trade_off_text(*t, unit));
+  if (const auto t = verdict::trade_off(v))
+    out.push_back("the trade-off: " + trade_off_text(*t, unit));
   if (!lost.empty()) out.push_back("runs not ok [95 %]: " + first_names(lost));
   if (!chatter.empty()) out.push_back("chatter: " + first_names(chatter));
   if (!below.empty()) out.push_back("steps below the reference optimum J*: " + first_names(below));
@@ -437,7 +445,8 @@ void first_screen(Context& c) {
     for (const auto* v : {&s.nominal, &s.robust}) {
       if (v->ranked.empty()) continue;
       lines.push_back({verdict_line(s, *v, v == &s.robust), s.anchor});
-      for (const std::string& finding : findings(*v, s.unit)) lines.push_back({finding, s.anchor, true});
+      for (const std::string& finding : findings(*v, s.unit))
+        lines.push_back({finding, s.anchor, true});
     }
   }
   c.doc.linked_list(lines);

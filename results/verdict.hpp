@@ -323,7 +323,9 @@ inline Verdict decide(const std::vector<Candidate>& candidates, const Rules& rul
 // the closed-loop cost, on the shared runs.
 struct TradeOff {
   const Ranked *tracking = nullptr, *cost = nullptr;
-  double error_gain = std::nan("");         // cost's mean error minus tracking's
+  Interval error_gain;   // cost's error minus tracking's, paired on the shared runs
+  Interval cost_excess;  // tracking's closed-loop cost minus cost's, paired
+  double error_margin = std::nan(""), cost_margin = std::nan("");  // the criteria's margins
   double cost_increase = std::nan("");      // tracking's mean cost over cost's, minus 1
   double pressure_increase = std::nan("");  // tracking's mean pressure over cost's, minus 1
 };
@@ -332,12 +334,15 @@ inline std::optional<TradeOff> trade_off(const Verdict& v) {
   const int by_tracking = v.of(Criterion::kTracking).recommended;
   const int by_cost = v.of(Criterion::kClosedLoopCost).recommended;
   if (by_tracking < 0 || by_cost < 0 || by_tracking == by_cost) return std::nullopt;
-  TradeOff t{&v.ranked[by_tracking], &v.ranked[by_cost]};
-  const auto mean = [](const Ranked& r, Criterion c) { return r.mean[index(c)].mean; };
-  t.error_gain = mean(*t.cost, Criterion::kTracking) - mean(*t.tracking, Criterion::kTracking);
-  t.cost_increase =
-      mean(*t.tracking, Criterion::kClosedLoopCost) / mean(*t.cost, Criterion::kClosedLoopCost) -
-      1.0;
+  TradeOff t;
+  t.tracking = &v.ranked[by_tracking], t.cost = &v.ranked[by_cost];
+  constexpr std::size_t kTrack = index(Criterion::kTracking),
+                        kCost = index(Criterion::kClosedLoopCost);
+  t.error_gain = stats::paired_difference(t.cost->values[kTrack], t.tracking->values[kTrack]);
+  t.cost_excess = stats::paired_difference(t.tracking->values[kCost], t.cost->values[kCost]);
+  t.error_margin = t.tracking->versus_best[kTrack].margin;
+  t.cost_margin = t.cost->versus_best[kCost].margin;
+  t.cost_increase = t.tracking->mean[kCost].mean / t.cost->mean[kCost].mean - 1.0;
   t.pressure_increase = t.tracking->mean_pressure / t.cost->mean_pressure - 1.0;
   return t;
 }

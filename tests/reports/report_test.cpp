@@ -224,7 +224,8 @@ TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
         "| configuration | worst draw | seed |", "Spearman rho of the error",
         "Over the random plants: computed on 6 shared runs (3 random plants, 2 sensor seeds)",
         "On the nominal plant: computed on 2 shared runs (the nominal plant, 2 sensor seeds)",
-        "velocity_constant, random plants, 6 shared runs: by closed-loop cost: newton ("}) {
+        "velocity_constant, random plants, 6 shared runs: by closed-loop cost (margin 5 % of the "
+        "best): newton ("}) {
     EXPECT_TRUE(has(markdown, expected)) << expected;
   }
   // The recommendation's rows name configurations, never a single draw.
@@ -356,9 +357,10 @@ TEST_F(Report, ARunThatLostTheReferenceDoesNotMeetTheTargetsAndSaysWhen) {
   const TempDir out;
   const std::string markdown =
       slurp(report::write_report(folder, html_at(out.path("r.html"))).markdown);
-  for (const char* expected : {"| 1/2 [0.013, 0.99] | 0 | no |",  // newton: one run not ok, no chatter
-                               "  - runs not ok [95 %]: newton 1/2 [0.013, 0.99]",  // first screen
-                               "| lost_reference | lost the reference at t = 0.45 s: test |"}) {
+  for (const char* expected :
+       {"| 1/2 [0.013, 0.99] | 0 | no |",                    // newton: one run not ok, no chatter
+        "  - runs not ok [95 %]: newton 1/2 [0.013, 0.99]",  // first screen
+        "| lost_reference | lost the reference at t = 0.45 s: test |"}) {
     EXPECT_TRUE(has(markdown, expected)) << expected;
   }
 }

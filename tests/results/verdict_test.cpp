@@ -47,7 +47,8 @@ std::vector<Candidate> three_classes() {
   const std::vector<double> base{100, 101, 99, 100, 102, 98, 100, 100};
   const auto shifted = [&](double by, double wobble) {
     std::vector<double> out;
-    for (std::size_t i = 0; i < base.size(); ++i) out.push_back(base[i] + by + (i % 2 ? wobble : -wobble));
+    for (std::size_t i = 0; i < base.size(); ++i)
+      out.push_back(base[i] + by + (i % 2 ? wobble : -wobble));
     return out;
   };
   return {on_seeds("a", base), on_seeds("b", shifted(1, 0.1)), on_seeds("c", shifted(20, 0.1)),
@@ -122,12 +123,12 @@ TEST(Verdict, TheCheapestEquivalentIsRecommendedByThePairedTimeRatio) {
 TEST(Verdict, ADeterministicComparisonIsExact) {
   Rules rules;
   rules.deterministic = true;
-  const Verdict v = decide({on_seeds("a", {100}, 2e-5), on_seeds("b", {104}, 1e-5),
-                            on_seeds("c", {106}, 0.5e-5)},
-                           rules);
+  const Verdict v =
+      decide({on_seeds("a", {100}, 2e-5), on_seeds("b", {104}, 1e-5), on_seeds("c", {106}, 0.5e-5)},
+             rules);
   EXPECT_EQ(v.evidence, Evidence::kDeterministic);
-  EXPECT_EQ(named(v, "b").versus_best[kCost].verdict, Class::kEquivalent);  // 4 <= 5
-  EXPECT_EQ(named(v, "c").versus_best[kCost].verdict, Class::kWorse);       // 6 > 5
+  EXPECT_EQ(named(v, "b").versus_best[kCost].verdict, Class::kEquivalent);   // 4 <= 5
+  EXPECT_EQ(named(v, "c").versus_best[kCost].verdict, Class::kWorse);        // 6 > 5
   EXPECT_TRUE(std::isnan(named(v, "b").versus_best[kCost].difference.low));  // no interval
   EXPECT_EQ(v.ranked[v.of(Criterion::kClosedLoopCost).recommended].name, "b");
 }
@@ -175,7 +176,11 @@ TEST(Verdict, TheTradeOffNamesBothRecommendationsInTheRigsTerms) {
   ASSERT_TRUE(t.has_value());
   EXPECT_EQ(t->cost->name, "a");
   EXPECT_EQ(t->tracking->name, "b");
-  EXPECT_NEAR(t->error_gain, 0.05, 1e-12);
+  EXPECT_NEAR(t->error_gain.mean, 0.05, 1e-12);
+  EXPECT_EQ(t->error_gain.n, 4);  // paired on the shared runs
+  EXPECT_NEAR(t->cost_excess.mean, 25.0, 1e-12);
+  EXPECT_NEAR(t->error_margin, 0.05 * 0.10, 1e-12);  // 5 % of the best error, b's
+  EXPECT_NEAR(t->cost_margin, 0.05 * 100.0, 1e-12);  // 5 % of the best cost, a's
   EXPECT_NEAR(t->cost_increase, 0.25, 1e-12);
   EXPECT_NEAR(t->pressure_increase, 0.30, 1e-12);
   EXPECT_NEAR(t->tracking->motor_displacement, 0.5, 1e-12);
