@@ -240,10 +240,12 @@ void suboptimality_figure(Context& c, const ScenarioVerdict& s, const verdict::V
 // Tracking against the closed-loop cost, one numbered point per
 // configuration, with the front of those no other beats on both.
 void trade_off_figure(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v) {
-  std::vector<std::size_t> order;
+  std::vector<std::size_t> order;  // those meeting the targets: one far off would hide the rest
   for (std::size_t i = 0; i < v.ranked.size(); ++i) {
     const verdict::Ranked& r = v.ranked[i];
-    if (std::isfinite(r.mean[0].mean) && std::isfinite(r.mean[1].mean)) order.push_back(i);
+    if (r.meets && std::isfinite(r.mean[0].mean) && std::isfinite(r.mean[1].mean)) {
+      order.push_back(i);
+    }
   }
   if (order.size() < 2) return;
   std::sort(order.begin(), order.end(),
@@ -270,8 +272,9 @@ void trade_off_figure(Context& c, const ScenarioVerdict& s, const verdict::Verdi
       " using 1:2 with steps lw 2 dt 2 lc rgb 'black'" + title("Pareto front") + "\n";
   add_figure(c, "trade_off_" + s.anchor, script, 900, 480,
              s.scenario +
-                 ": tracking against the closed-loop cost per configuration, numbered as the "
-                 "verdict table's rows; on the dashed front none is beaten on both.");
+                 ": tracking against the closed-loop cost of the configurations that meet "
+                 "the targets, numbered as the verdict tables' rows; on the dashed front none is "
+                 "beaten on both.");
 }
 
 std::string choice_text(const verdict::Verdict& v, Criterion k, const std::string& unit) {
@@ -294,13 +297,8 @@ std::string choice_text(const verdict::Verdict& v, Criterion k, const std::strin
   return text + (cheap.empty() ? "." : ", as cheap (within 10 %) as " + join(cheap, ", ") + ".");
 }
 
-void verdict_table(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v) {
-  Rows rows;
-  int rank = 0;
-  const int pick = v.of(v.rules.primary).recommended;
-  const auto ratio = [&](const verdict::Ranked& r) {
-    return pick < 0 ? std::string() : with_interval(verdict::time_ratio(r, v.ranked[pick]));
-  };
+// The criteria, one row per configuration (numbered as the figures' points).
+void criteria_table(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v) {
   const auto difference = [&](const verdict::Ranked& r, Criterion k) {
     const verdict::Comparison& x = r.versus_best[index(k)];
     if (x.verdict == verdict::Class::kBest || x.verdict == verdict::Class::kFailsTargets) {
@@ -308,22 +306,39 @@ void verdict_table(Context& c, const ScenarioVerdict& s, const verdict::Verdict&
     }
     return with_interval(x.difference) + ", " + class_text(x);
   };
+  Rows rows;
+  int rank = 0;
   for (const verdict::Ranked& r : v.ranked) {
     rows.push_back(
         {std::to_string(++rank), r.name, criterion_value(r, Criterion::kClosedLoopCost, s.unit),
          difference(r, Criterion::kClosedLoopCost),
          criterion_value(r, Criterion::kTracking, s.unit), difference(r, Criterion::kTracking),
-         fmt(r.motor_displacement), fmt(r.mean_pressure * 1e-5), fmt_time(r.median_time), ratio(r),
+         fmt(r.motor_displacement), fmt(r.mean_pressure * 1e-5), rate_text(r.not_ok),
+         std::to_string(r.chattering), r.meets ? "yes" : "no"});
+  }
+  c.doc.table(
+      {"#", "configuration", "closed-loop cost [95 %]", "cost minus the best [95 %]",
+       "RMS error settled (" + s.unit + ") [95 %]", "error minus the best [95 %]", "mean alpha_M",
+       "mean dp (bar)", "runs not ok [95 %]", "runs that chatter", "meets targets"},
+      rows);
+}
+
+// The cost of computing it: per-run solve CPU times, the tail, iterations
+// and how far from the optimum, numbered as the criteria table.
+void compute_table(Context& c, const verdict::Verdict& v) {
+  const int pick = v.of(v.rules.primary).recommended;
+  Rows rows;
+  int rank = 0;
+  for (const verdict::Ranked& r : v.ranked) {
+    rows.push_back(
+        {std::to_string(++rank), r.name, fmt_time(r.median_time),
+         pick < 0 ? std::string() : with_interval(verdict::time_ratio(r, v.ranked[pick])),
          fmt_time(r.p999_time), fmt_time(r.max_time), std::to_string(r.max_iterations),
          r.below_reference > 0 ? "below J* on " + std::to_string(r.below_reference)
-                               : fmt(r.suboptimality),
-         rate_text(r.not_ok), std::to_string(r.chattering), r.meets ? "yes" : "no"});
+                               : fmt(r.suboptimality)});
   }
-  c.doc.table({"#", "configuration", "closed-loop cost [95 %]", "cost minus the best [95 %]",
-               "RMS error settled (" + s.unit + ") [95 %]", "error minus the best [95 %]",
-               "mean alpha_M", "mean dp (bar)", "median solve", "over the recommendation's [95 %]",
-               "p99.9 solve", "max solve", "max iterations", "median suboptimality",
-               "runs not ok [95 %]", "runs that chatter", "meets targets"},
+  c.doc.table({"#", "configuration", "median solve", "over the recommendation's [95 %]",
+               "p99.9 solve", "max solve", "max iterations", "median suboptimality"},
               rows);
 }
 
@@ -338,7 +353,8 @@ void one_verdict(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v
   for (const verdict::BeatsOptimum& b : verdict::beats_optimum(v)) {
     c.doc.paragraph(beats_text(b, s.unit));
   }
-  verdict_table(c, s, v);
+  criteria_table(c, s, v);
+  compute_table(c, v);
   if (!v.unranked.empty()) {
     std::vector<std::string> listed;
     for (const auto& [name, held] : v.unranked) {

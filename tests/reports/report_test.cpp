@@ -115,12 +115,14 @@ TEST_F(Report, HasEverySectionOneSvgPerFigureAndNoNan) {
         "Pareto front"}) {
     EXPECT_TRUE(has(html, part)) << part;
   }
-  // Per scenario (two) accuracy against compute, tracking against the
-  // closed-loop cost, the closed loop and the spread over the two seeds; the
-  // solve-time distribution and the performance profiles.
-  EXPECT_EQ(written.figures, 10);
-  EXPECT_EQ(count(html, "<svg"), 10u);
-  EXPECT_EQ(count(html, "</svg>"), 10u);
+  // Per scenario (two) accuracy against compute, the closed loop and the
+  // spread over the two seeds; the solve-time distribution and the
+  // performance profiles. No figure of tracking against the closed-loop
+  // cost: it needs two configurations that meet the targets, and the
+  // paper's cold sweeps fail them here.
+  EXPECT_EQ(written.figures, 8);
+  EXPECT_EQ(count(html, "<svg"), 8u);
+  EXPECT_EQ(count(html, "</svg>"), 8u);
   for (const std::string tag : {"table", "figure", "p", "pre", "h2", "h3"}) {
     EXPECT_EQ(count(html, "<" + tag + ">") + count(html, "<" + tag + " "),
               count(html, "</" + tag + ">"))
@@ -234,8 +236,8 @@ TEST(ReportRobustness, DrawsGiveBoxPlotsTablesAndOneRecommendationRow) {
                       markdown.find("## Robustness") -
                           markdown.find("## Accuracy against compute, and the verdicts"));
   EXPECT_FALSE(has(recommendation, "draw=")) << recommendation;
-  // The small campaign's ten, its two suboptimality figures and mc's box plot.
-  EXPECT_EQ(written.figures, 13);
+  // The small campaign's eight, its two suboptimality figures and mc's box plot.
+  EXPECT_EQ(written.figures, 11);
 }
 
 // The page's document width in headless Chromium at `window_px`.
