@@ -197,13 +197,14 @@ void criterion_locations(Context& c) {
     std::vector<std::string> row{key.first, key.second};
     int steps = 0, positive = 0;
     for (int where = 0; where < 3; ++where) {
-      row.push_back(n.steps[where] ? fmt(100.0 * n.positive[where] / n.steps[where], 2) + " % of " +
-                                         std::to_string(n.steps[where])
-                                   : "-");
+      row.push_back(n.steps[where]
+                        ? percent(static_cast<double>(n.positive[where]) / n.steps[where]) +
+                              " of " + std::to_string(n.steps[where])
+                        : "-");
       steps += n.steps[where];
       positive += n.positive[where];
     }
-    row.push_back(steps ? fmt(100.0 * positive / steps, 2) + " %" : "-");
+    row.push_back(steps ? percent(static_cast<double>(positive) / steps) : "-");
     rows.push_back(row);
   }
   c.doc.subsection("Where the stability criterion (eq. 18) is positive");
@@ -417,8 +418,7 @@ void timing(Context& c) {
     const std::string name = "cdf" + std::to_string(k++);
     script += data_block_text({name, {x, y}});
     curves.push_back("$" + name + " using 1:2 with steps lw 1.5" + title(controller));
-    rows.push_back({controller, std::to_string(n),
-                    fmt_time(stats::quantile_of_sorted(values, 0.5)),
+    rows.push_back({controller, std::to_string(n), fmt_time(stats::quantile_of_sorted(values, 0.5)),
                     fmt_time(stats::quantile_of_sorted(values, 0.99)),
                     fmt_time(stats::quantile_of_sorted(values, 1.0))});
   }

@@ -1,5 +1,6 @@
 #include "reports/format.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -33,6 +34,14 @@ std::string fmt(double value, int digits) {
   char text[32];
   std::snprintf(text, sizeof text, "%.*g", digits, value);
   return text;
+}
+
+std::string percent(double fraction, int digits) {
+  const double value = 100.0 * fraction;
+  const int whole = std::isfinite(value) && std::abs(value) >= 1.0
+                        ? static_cast<int>(std::floor(std::log10(std::abs(value)))) + 1
+                        : 0;
+  return fmt(value, std::max(digits, whole)) + " %";
 }
 
 std::string fmt_time(double seconds) {

@@ -12,7 +12,9 @@ namespace hst::report::detail {
 
 std::string escape(const std::string& text);
 std::string fmt(double value, int digits = 3);
-std::string fmt_time(double seconds);            // in us, ms or s
+std::string fmt_time(double seconds);  // in us, ms or s
+// A fraction as "28 %": `digits` significant, never an exponent ("116 %").
+std::string percent(double fraction, int digits = 2);
 double number(const Json& value);                // NaN unless a number
 double mean(const std::vector<double>& values);  // of the finite values; NaN if none
 std::string join(const std::vector<std::string>& items, const std::string& separator);

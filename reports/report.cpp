@@ -84,9 +84,7 @@ std::string row_interval(const Json& row, const std::string& name) {
 }
 
 std::string percent_with_interval(const Json& row, const std::string& name) {
-  const auto pct = [&](const std::string& key) {
-    return fmt(100.0 * number(at(row, key.c_str())), 2) + " %";
-  };
+  const auto pct = [&](const std::string& key) { return percent(number(at(row, key.c_str()))); };
   return pct(name) + " [" + pct(name + "_ci_low") + ", " + pct(name + "_ci_high") + "]";
 }
 
@@ -191,7 +189,7 @@ void robustness(Context& c) {
       }
       pairs.push_back({json_text(at(row, "configuration_a")), json_text(at(row, "configuration_b")),
                        json_text(at(row, "pairs")),
-                       fmt(100.0 * number(at(row, "a_better_fraction")), 3) + " %",
+                       percent(number(at(row, "a_better_fraction")), 3),
                        row_interval(row, "mean_difference"),
                        at(row, "distinguishable") == true ? "yes" : "no"});
     }
@@ -275,7 +273,7 @@ void open_loop(Context& c) {
     std::vector<std::string> a = key, b = key;
     for (const schema::ToleranceProfile& p : schema::kToleranceProfiles) {
       const auto it = by_profile.find(p.name);
-      a.push_back(it == by_profile.end() ? "n/a" : fmt(100.0 * it->second.first) + " %");
+      a.push_back(it == by_profile.end() ? "n/a" : percent(it->second.first, 3));
       b.push_back(it == by_profile.end() ? "n/a" : time_with_penalties(it->second, key[3]));
     }
     success.push_back(a);
@@ -296,8 +294,7 @@ void open_loop(Context& c) {
   for (std::size_t i = 0; i < s.size() && !claimed.empty(); ++i) {
     if (profile[i] != schema::kShownProfile) continue;  // the same in every profile
     claims.push_back({set[i], start[i], controller[i], fmt(instances[i]), fmt(claimed[i]),
-                      fmt(verified[i]),
-                      std::isfinite(correct[i]) ? fmt(100.0 * correct[i]) + " %" : "n/a",
+                      fmt(verified[i]), std::isfinite(correct[i]) ? percent(correct[i], 3) : "n/a",
                       fmt(minima[i]), fmt(premature[i])});
   }
   if (!claims.empty()) {

@@ -139,7 +139,7 @@ std::string criterion_value(const verdict::Ranked& r, Criterion k, const std::st
 // The criterion's margin as the campaign set it: "5 % of the best" or an amount.
 std::string margin_text(const verdict::Verdict& v, Criterion k, const std::string& unit) {
   const verdict::Margin& m = v.rules.margins[index(k)];
-  if (m.relative) return fmt(100.0 * m.value, 2) + " % of the best";
+  if (m.relative) return percent(m.value) + " of the best";
   return fmt(m.value) + (k == Criterion::kTracking ? " " + unit : "");
 }
 
@@ -163,7 +163,7 @@ std::string pick_text(const verdict::Verdict& v, Criterion k, const std::string&
 // the paired differences on the shared runs and each criterion's margin.
 std::string trade_off_text(const verdict::TradeOff& t, const std::string& unit) {
   const auto change = [](double fraction, const char* up, const char* down) {
-    return fmt(100.0 * std::abs(fraction), 2) + " % " + (fraction >= 0.0 ? up : down);
+    return percent(std::abs(fraction)) + " " + (fraction >= 0.0 ? up : down);
   };
   return t.tracking->name + " tracks " + with_interval(t.error_gain) + " " + unit +
          " better than " + t.cost->name + " (paired over " + std::to_string(t.error_gain.n) +

@@ -299,6 +299,18 @@ TEST(ReportLayout, TwentyParameterSetsFitTheWindow) {
   EXPECT_FALSE(has(script, "{\"set\"")) << "no raw parameter set in the figure";
 }
 
+// Percentages keep their significant digits and never turn into an
+// exponent: a rate of 1 read "1e+02 %" in the robustness table.
+TEST(ReportFormat, PercentNeverUsesAnExponent) {
+  using report::detail::percent;
+  EXPECT_EQ(percent(1.0), "100 %");
+  EXPECT_EQ(percent(1.164), "116 %");
+  EXPECT_EQ(percent(0.284), "28 %");
+  EXPECT_EQ(percent(0.00023), "0.023 %");
+  EXPECT_EQ(percent(0.3694, 3), "36.9 %");
+  EXPECT_EQ(percent(0.0), "0 %");
+}
+
 TEST_F(Report, ShortLabelsNameOnlyWhatVaries) {
   const report::ResultsFolder folder = report::read_results_folder(results());
   const std::vector<std::string> labels = report::detail::short_labels(
