@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "experiments/step_optimum.hpp"
-#include "solvers/projected_newton.hpp"
+#include "solvers/projected_newton/projected_newton.hpp"
 
 
 namespace hst {

@@ -12,7 +12,7 @@
 
 #include "core/ocp.hpp"
 #include "solvers/ipopt_solver.hpp"
-#include "solvers/projected_newton.hpp"
+#include "solvers/projected_newton/projected_newton.hpp"
 
 namespace hst {
 

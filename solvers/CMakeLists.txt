@@ -5,7 +5,7 @@ add_library(hst_solvers
   coordinate_sweep.cpp
   ipopt_solver.cpp
   nlopt_solver.cpp
-  projected_newton.cpp
+  projected_newton/projected_newton.cpp
   registry.cpp
   solver.cpp
 )

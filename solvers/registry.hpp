@@ -13,7 +13,7 @@
 #include "solvers/coordinate_newton.hpp"
 #include "solvers/ipopt_solver.hpp"
 #include "solvers/nlopt_solver.hpp"
-#include "solvers/projected_newton.hpp"
+#include "solvers/projected_newton/projected_newton.hpp"
 #include "solvers/solver.hpp"
 
 namespace hst {

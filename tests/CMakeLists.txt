@@ -17,13 +17,13 @@ hst_test(test_solvers
   solvers/coordinate_newton_test.cpp
   solvers/solver_comparison_test.cpp
   solvers/back_end_options_test.cpp
-  solvers/projected_newton_test.cpp
+  solvers/projected_newton/projected_newton_test.cpp
   solvers/verified_convergence_test.cpp
   solvers/convergence_check_test.cpp
-  solvers/stage_form_test.cpp
-  solvers/face_step_test.cpp
-  solvers/active_set_test.cpp
-  solvers/arc_search_test.cpp
+  solvers/projected_newton/stage_form_test.cpp
+  solvers/projected_newton/face_solver_test.cpp
+  solvers/projected_newton/active_set_step_test.cpp
+  solvers/projected_newton/arc_search_test.cpp
 )
 target_compile_definitions(test_solvers PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hst_test(test_plant

@@ -44,7 +44,7 @@ struct Source {
 std::vector<Source> sources() {
   std::vector<Source> out;
   for (const auto& [folder, uses] : kMayUse) {
-    for (const auto& entry : fs::directory_iterator(fs::path(HST_SOURCE_DIR) / folder)) {
+    for (const auto& entry : fs::recursive_directory_iterator(fs::path(HST_SOURCE_DIR) / folder)) {
       const std::string ext = entry.path().extension();
       if (ext != ".cpp" && ext != ".hpp") continue;
       Source s{entry.path(), folder, {}};

@@ -10,7 +10,7 @@
 #include "../core/random_instances.hpp"
 #include "experiments/best_known.hpp"
 #include "solvers/coordinate_newton.hpp"
-#include "solvers/projected_newton.hpp"
+#include "solvers/projected_newton/projected_newton.hpp"
 
 namespace hst {
 namespace {

@@ -10,7 +10,7 @@
 #include "solvers/ceres_solver.hpp"
 #include "solvers/ipopt_solver.hpp"
 #include "solvers/nlopt_solver.hpp"
-#include "solvers/projected_newton.hpp"
+#include "solvers/projected_newton/projected_newton.hpp"
 #include "tests/solvers/registry_coverage.hpp"
 
 namespace hst {

@@ -15,7 +15,7 @@
 #include "config/solver_options_file.hpp"
 #include "experiments/best_known.hpp"
 #include "solvers/ipopt_solver.hpp"
-#include "solvers/projected_newton.hpp"
+#include "solvers/projected_newton/projected_newton.hpp"
 
 namespace hst::testing_support {
 

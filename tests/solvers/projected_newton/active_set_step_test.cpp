@@ -1,35 +1,52 @@
-// projected_newton's step over the box (solvers/active_set.hpp): the box
+// projected_newton's step over the box (active_set_step.hpp): the box
 // minimiser satisfies the quadratic program's optimality conditions, on the
 // dense and the Riccati step, from a cold start where many bounds are
 // active; the face step alone and the budget of face changes give the
 // epsilon-active face's Newton step; every step is a descent direction.
-#include "solvers/active_set.hpp"
+#include "solvers/projected_newton/active_set_step.hpp"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "../core/random_instances.hpp"
+#include "../../core/random_instances.hpp"
+#include "solvers/projected_newton/dense_face_solver.hpp"
+#include "solvers/projected_newton/riccati_face_solver.hpp"
 
-namespace hst {
+namespace hst::projected_newton {
 namespace {
 
 using Step = ActiveSetStep<Eigen::Dynamic>;
-using Model = FaceStep<Eigen::Dynamic>;
+using Vec = Vector<Eigen::Dynamic>;
 
 struct Point {
   Ocp ocp;
-  Model::Vector u, g;
+  Vec u, g;
 };
+
+// A face solver with the model at p (the Gauss-Newton Hessian), g set.
+std::unique_ptr<FaceSolver<Eigen::Dynamic>> model_at(Point& p, bool structured) {
+  std::unique_ptr<FaceSolver<Eigen::Dynamic>> solver;
+  if (structured) {
+    solver = std::make_unique<RiccatiFaceSolver<Eigen::Dynamic>>(p.ocp.horizon());
+  } else {
+    solver = std::make_unique<DenseFaceSolver<Eigen::Dynamic>>(p.ocp.num_variables());
+  }
+  SolveResult counts;
+  Evaluator<Eigen::Dynamic> evaluator(p.ocp.horizon());
+  evaluator.start(p.ocp, counts);
+  solver->evaluate_model(evaluator, p.u, p.g, HessianKind::kGaussNewton);
+  return solver;
+}
 
 // From the projected zero input (every u_M at its lower bound), as a cold
 // start, at N = 20; or from a random interior point.
 Point make_point(std::mt19937& rng, bool cold) {
   Ocp ocp(testing_support::operating_point_definition(rng, Objective::kVelocity,
                                                       Discretisation::kHeun, 20));
-  Model::Vector u = cold ? Model::Vector(ocp.project(Eigen::VectorXd::Zero(40)))
-                         : Model::Vector(testing_support::random_interior_point(rng, ocp));
-  return {std::move(ocp), u, Model::Vector(40)};
+  Vec u = cold ? Vec(ocp.project(Eigen::VectorXd::Zero(40)))
+               : Vec(testing_support::random_interior_point(rng, ocp));
+  return {std::move(ocp), u, Vec(40)};
 }
 
 // The box QP min g.d + d.(H + tau I) d / 2, l <= u + d <= up: at d its
@@ -69,18 +86,17 @@ TEST(ActiveSetStep, FindsTheBoxMinimiserOfTheModel) {
     for (const bool structured : {false, true}) {
       SCOPED_TRACE(std::string(cold ? "cold" : "interior") +
                    (structured ? ", Riccati" : ", dense"));
-      Model model(p.ocp.horizon(), structured);
-      model.evaluate(p.ocp, p.u, p.g, true, HessianKind::kGaussNewton);
+      const auto model = model_at(p, structured);
       Step step(p.u.size());
-      const Step::Box box{p.ocp.lower_bounds(), p.ocp.upper_bounds()};
+      const Box box{p.ocp.lower_bounds(), p.ocp.upper_bounds()};
       step.hold_epsilon_active(p.u, p.g, box, 1e-4);
-      int safeguarded = 0;
-      const double tau = step.find(p.u, p.g, box, model, false, 1000, safeguarded);
-      ASSERT_EQ(tau, 0.0);
-      EXPECT_FALSE(step.face_step_taken());
+      const std::optional<BoxStep> found = step.find(p.u, p.g, box, *model, {false, 1000});
+      ASSERT_TRUE(found.has_value());
+      ASSERT_EQ(found->tau, 0.0);
+      EXPECT_TRUE(found->to_minimiser());
       EXPECT_LT(p.g.dot(step.d()), 0.0);
-      if (step.face_changes() == 2 * p.u.size()) continue;
-      expect_box_minimiser(p, step, tau, p.g.cwiseAbs().maxCoeff());
+      if (found->face_changes == 2 * p.u.size()) continue;
+      expect_box_minimiser(p, step, found->tau, p.g.cwiseAbs().maxCoeff());
       ++minimisers;
     }
   }
@@ -94,20 +110,19 @@ TEST(ActiveSetStep, TheFaceStepIsTheNewtonStepOnTheEpsilonActiveFace) {
   std::mt19937 rng(19);
   Point p = make_point(rng, true);
   const int n = p.u.size();
-  Model model(p.ocp.horizon(), true);
-  model.evaluate(p.ocp, p.u, p.g, true, HessianKind::kGaussNewton);
+  const auto model = model_at(p, true);
   Eigen::MatrixXd H(n, n);
   Eigen::VectorXd g(n);
   p.ocp.cost_gradient_gauss_newton(p.u, g, H);
-  const Step::Box box{p.ocp.lower_bounds(), p.ocp.upper_bounds()};
+  const Box box{p.ocp.lower_bounds(), p.ocp.upper_bounds()};
   Step face_only(n), budget(n);
-  int safeguarded = 0;
   face_only.hold_epsilon_active(p.u, p.g, box, 1e-4);
-  face_only.find(p.u, p.g, box, model, true, 1000, safeguarded);
+  const std::optional<BoxStep> alone = face_only.find(p.u, p.g, box, *model, {true, 1000});
   budget.hold_epsilon_active(p.u, p.g, box, 1e-4);
-  budget.find(p.u, p.g, box, model, false, 1, safeguarded);
-  EXPECT_TRUE(face_only.face_step_taken());
-  ASSERT_TRUE(budget.face_step_taken()) << "the cold start needs more than one face change";
+  const std::optional<BoxStep> out_of_budget = budget.find(p.u, p.g, box, *model, {false, 1});
+  ASSERT_TRUE(alone && out_of_budget);
+  EXPECT_TRUE(alone->face_step);
+  ASSERT_TRUE(out_of_budget->face_step) << "the cold start needs more than one face change";
   EXPECT_EQ(face_only.d(), budget.d());
 
   const Eigen::VectorXd d = face_only.d();
@@ -128,4 +143,4 @@ TEST(ActiveSetStep, TheFaceStepIsTheNewtonStepOnTheEpsilonActiveFace) {
 }
 
 }  // namespace
-}  // namespace hst
+}  // namespace hst::projected_newton

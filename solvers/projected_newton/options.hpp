@@ -1,38 +1,7 @@
-// Beyond the paper: a projected Newton method for the box-constrained OCP
-// (Bertsekas, "Projected Newton methods for optimization problems with simple
-// constraints", SIAM J. Control Optim. 20(2), 1982). At N = 5 the full 2N x 2N
-// Hessian that the paper avoided is a 10 x 10 matrix, cheap to factorise;
-// on long horizons the step on each face is a Riccati recursion over the
-// Hessian's stage form instead (as HPIPM does for SQP), O(N) per face.
-//
-// Each iteration: the epsilon-active set (variables within eps of a bound with
-// the gradient pushing outward) as the first guess of the face, the Newton
-// step on the quadratic model over the box (the Gauss-Newton Hessian, J
-// being a sum of squares, core/ocp.hpp, then the exact one where
-// Gauss-Newton converges slowly; or either alone), found by
-// a primal active-set loop from that face (variables the step would carry
-// past a bound are held there; held ones whose multiplier has the wrong sign
-// are released), a multiple of the identity added when the reduced Hessian
-// is not positive definite (counted in safeguarded_steps), and an Armijo
-// backtracking search along the projection arc P(u + alpha d). Converged
-// when the projected-gradient norm is at most `tolerance`, when the Newton
-// model predicts a decrease below 1e-12 |J|, or, where rounding stops the
-// iteration, when the framework's check (convergence_check.hpp) finds no
-// lower point.
-//
-// The search phase, for starts far from the optimum's active set (a cold
-// start on a long horizon): when the active-set loop needs more than a few
-// face changes, each one a refactorisation, the step is instead the Newton
-// step on the epsilon-active face, projected onto the box by the search,
-// which finds many active bounds at once (Bertsekas' projected Newton step).
-// The phase ends after a step that changes few bounds (docs/solvers.md).
-// Files: face_step.hpp (the model and its face steps), active_set.hpp (the
-// step over the box), arc_search.hpp (the globalisation).
+// projected_newton's options (minimiser.hpp has the algorithm they set).
 #pragma once
 
-#include <memory>
-
-#include "solvers/solver.hpp"
+#include "solvers/solve_result.hpp"
 
 namespace hst {
 
@@ -98,21 +67,6 @@ struct ProjectedNewtonOptions {
   }
   // Throws ConfigError naming the field.
   void validate() const;
-};
-
-class ProjectedNewton final : public Solver {
- public:
-  explicit ProjectedNewton(const ProjectedNewtonOptions& options);
-  ~ProjectedNewton() override;
-  const ProjectedNewtonOptions& options() const { return options_; }
-
- protected:
-  void do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) override;
-
- private:
-  ProjectedNewtonOptions options_;
-  struct Storage;  // iteration storage, reused while the horizon stays the same
-  std::unique_ptr<Storage> storage_;
 };
 
 }  // namespace hst

@@ -1,4 +1,4 @@
-// projected_newton's globalisation: an Armijo backtracking search along the
+// The minimiser's globalisation: an Armijo backtracking search along the
 // projection arc P(u + alpha d) (Bertsekas 1982), the chord rule that lets
 // a short step keep the previous point's Hessian, and the stall rule that
 // hands a point where double precision shows no decrease to the framework's
@@ -12,15 +12,14 @@
 #include <limits>
 
 #include "core/ocp.hpp"
-#include "solvers/face_step.hpp"
+#include "solvers/projected_newton/evaluator.hpp"
+#include "solvers/projected_newton/face_solver.hpp"
 
-namespace hst {
+namespace hst::projected_newton {
 
 template <int kMax>
 class ArcSearch {
  public:
-  using Vector = typename FaceStep<kMax>::Vector;
-
   // A full step this short (largest change in u) leaves H for the next step.
   static constexpr double kChordStep = 1e-3;
   static constexpr int kMaxBacktracks = 60;
@@ -36,7 +35,7 @@ class ArcSearch {
 
   // Sets the trial point to the full step P(u + d) and returns its size,
   // the largest change in u.
-  double full_step(const Ocp& ocp, const Vector& u, const Vector& d) {
+  double full_step(const Ocp& ocp, const Vector<kMax>& u, const Vector<kMax>& d) {
     trial_ = (u + d).cwiseMax(ocp.lower_bounds()).cwiseMin(ocp.upper_bounds());
     return (trial_ - u).cwiseAbs().maxCoeff();
   }
@@ -57,8 +56,9 @@ class ArcSearch {
   // gives them and J), the shorter ones by J alone. False when no step of
   // kMaxBacktracks halvings is accepted.
   template <typename EvaluateFull>
-  bool search(const Ocp& ocp, double J, const Vector& u, const Vector& g, const Vector& d,
-              EvaluateFull&& evaluate_full, int& cost_evaluations) {
+  bool search(Evaluator<kMax>& evaluator, double J, const Vector<kMax>& u, const Vector<kMax>& g,
+              const Vector<kMax>& d, EvaluateFull&& evaluate_full) {
+    const Ocp& ocp = evaluator.ocp();
     const double noise = 16.0 * std::numeric_limits<double>::epsilon() * std::abs(J);
     alpha_ = 1.0;
     for (int trial = 0; trial < kMaxBacktracks; ++trial, alpha_ *= backtracking_) {
@@ -66,8 +66,7 @@ class ArcSearch {
         cost_ = evaluate_full(trial_);
       } else {
         trial_ = (u + alpha_ * d).cwiseMax(ocp.lower_bounds()).cwiseMin(ocp.upper_bounds());
-        cost_ = ocp.cost(trial_);
-        ++cost_evaluations;
+        cost_ = evaluator.cost(trial_);
       }
       if (J - cost_ >= armijo_ * g.dot(u - trial_) - noise) return true;
     }
@@ -76,7 +75,7 @@ class ArcSearch {
 
   double alpha() const { return alpha_; }
   double cost() const { return cost_; }
-  const Vector& point() const { return trial_; }
+  const Vector<kMax>& point() const { return trial_; }
 
   // Books an accepted step of `step_size` from a point of cost J. Returns
   // true when it, and the one before, decreased J only within rounding with
@@ -93,10 +92,10 @@ class ArcSearch {
 
  private:
   double armijo_, backtracking_;
-  Vector trial_;
+  Vector<kMax> trial_;
   double alpha_ = 1.0, cost_ = 0.0;
   int stalled_ = 0;  // consecutive steps that decreased J only within rounding
   double previous_step_ = std::numeric_limits<double>::infinity();
 };
 
-}  // namespace hst
+}  // namespace hst::projected_newton

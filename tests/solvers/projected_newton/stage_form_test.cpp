@@ -1,20 +1,20 @@
-// The Hessian's stage form and its Riccati recursion (solvers/stage_form.hpp)
-// against the dense Hessian of the same point: the product H v, and the
-// face step (H_FF + tau I) p = r with inputs held, with and without the
+// The Hessian's stage form and its Riccati recursion
+// (solvers/projected_newton/stage_form.hpp) against the dense Hessian of the same point: the
+// product H v, and the face step (H_FF + tau I) p = r with inputs held, with and without the
 // input-rate term (4- and 6-state stages), for both Hessians, and for the
 // Gauss-Newton one by its factors. A wrong stage model only slows
 // projected_newton down (the gradient is exact), so the converged points
 // cannot show it; these products can.
-#include "solvers/stage_form.hpp"
+#include "solvers/projected_newton/stage_form.hpp"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <random>
 
-#include "../core/random_instances.hpp"
+#include "../../core/random_instances.hpp"
 
-namespace hst {
+namespace hst::projected_newton {
 namespace {
 
 // factored: the Gauss-Newton form by its factors (load_gauss_newton).
@@ -102,4 +102,4 @@ TEST(StageForm, ProductAndFaceStepMatchTheDenseHessian) {
 }
 
 }  // namespace
-}  // namespace hst
+}  // namespace hst::projected_newton

@@ -13,7 +13,7 @@
 
 #include "core/ocp.hpp"
 
-namespace hst {
+namespace hst::projected_newton {
 
 template <int NS>
 class StageForm {
@@ -47,8 +47,8 @@ class StageForm {
 
   // The Gauss-Newton form by its factors (Ocp::cost_gradient_stage_factors):
   // each stage keeps dF/dz and G_k, M_k = A^T G_k A is never formed, and the
-  // recursion forms A^T (P + G_k) A in its place. Saves forming M_k (a
-  // tenth of a warm solve's instructions at N = 40) and a third of H v.
+  // recursion forms A^T (P + G_k) A in its place. Saves forming M_k and a
+  // third of H v (docs/solvers.md).
   void load_gauss_newton(const OcpWorkspace& workspace) {
     static_assert(NS == 4, "the input-rate term has no such factors");
     double probe = 0.0;
@@ -105,9 +105,8 @@ class StageForm {
       Stage& stage = stages_[k];
       // Q = M + A^T P A; only its lower triangle is read (Q is symmetric).
       // The 8 x 8 stages add only the blocks that P reaches; the 6 x 6 ones
-      // are as fast in full. The factored form overwrites the copy of M:
-      // without it the other forms compiled to 6 % more instructions (exact
-      // Hessian, warm N = 40).
+      // are as fast in full. The factored form overwrites the copy of M
+      // rather than taking a path of its own (docs/solvers.md).
       ZMatrix Q = stage.model;
       if constexpr (NS == 6) {
         add_previous_input_congruence(stage, P, Q);
@@ -195,9 +194,7 @@ class StageForm {
 
   // ds_k = (ds_k / dz_k) z and (ds_k / dz_k)^T mu. With the previous input
   // in the stage state the Jacobian is [[A, 0, B], [0, 0, I]]: only A and B
-  // are multiplied. With the congruence below, that cut a warm solve at
-  // N = 40 (horizon/projected_newton/velocity_transition_rate_N40) to 0.78
-  // of its instructions.
+  // are multiplied (docs/solvers.md).
   static StateVector forward(const Stage& stage, const ZVector& z) {
     if constexpr (NS == 4) {
       return stage.jacobian * z;
@@ -298,4 +295,4 @@ class StageForm {
   bool finite_ = true;
 };
 
-}  // namespace hst
+}  // namespace hst::projected_newton

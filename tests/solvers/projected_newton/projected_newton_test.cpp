@@ -6,7 +6,7 @@
 // (dense Cholesky, Riccati recursion) on horizons beyond the test set's.
 #include <gtest/gtest.h>
 
-#include "../core/random_instances.hpp"
+#include "../../core/random_instances.hpp"
 #include "config/instance_file.hpp"
 #include "config/solver_options_file.hpp"
 

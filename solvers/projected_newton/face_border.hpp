@@ -11,13 +11,13 @@
 #include <Eigen/Core>
 #include <array>
 
-namespace hst {
+#include "solvers/projected_newton/face_solver.hpp"
+
+namespace hst::projected_newton {
 
 template <int kMax>
 class FaceBorder {
  public:
-  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1>;
-  using Indices = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMax, 1>;
   // Variables held beyond the factored face; more, and it is factorised.
   static constexpr int kMaxSize = 8;
 
@@ -32,7 +32,8 @@ class FaceBorder {
   // released. solve(v) solves in place with the factors. False, the border
   // cleared, where held is no such face.
   template <typename Solve>
-  bool extend_to(const Indices& held, const Indices& factored_held, int max_new, Solve&& solve) {
+  bool extend_to(const Indices<kMax>& held, const Indices<kMax>& factored_held, int max_new,
+                 Solve&& solve) {
     int kept = 0;  // the border's variables still held keep their columns
     for (int b = 0; b < size_; ++b) {
       if (!held[variables_[b]]) continue;
@@ -66,7 +67,7 @@ class FaceBorder {
 
   // x <- x - W C^-1 E^T x, W = A^-1 E: the factored face's solution of
   // A x = r made the bordered face's (zero at the border's variables).
-  void correct(Vector& x) const {
+  void correct(Vector<kMax>& x) const {
     if (size_ == 0) return;
     Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSize, 1> lambda(size_);
     for (int a = 0; a < size_; ++a) lambda[a] = x[variables_[a]];
@@ -91,10 +92,10 @@ class FaceBorder {
   }
 
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMaxSize> columns_;  // W
-  Vector column_;
+  Vector<kMax> column_;
   std::array<int, kMaxSize> variables_{};  // E's columns
   int size_ = 0;
   Eigen::LLT<Schur> schur_;
 };
 
-}  // namespace hst
+}  // namespace hst::projected_newton

@@ -1,0 +1,71 @@
+// The minimiser's evaluations of the Ocp: J, its gradient and the forms of
+// its Hessian that the face solvers read (dense, or by stages), on one
+// workspace sized for the horizon, each one counted in the solve's result.
+#pragma once
+
+#include "core/ocp.hpp"
+#include "solvers/projected_newton/face_solver.hpp"
+#include "solvers/solve_result.hpp"
+
+namespace hst::projected_newton {
+
+template <int kMax>
+class Evaluator {
+ public:
+  explicit Evaluator(int horizon) : workspace_(horizon) {}
+
+  // The problem of a solve, and the result that counts its evaluations.
+  void start(const Ocp& ocp, SolveResult& result) {
+    ocp_ = &ocp;
+    result_ = &result;
+  }
+
+  int horizon() const { return workspace_.horizon(); }
+  const Ocp& ocp() const { return *ocp_; }
+  // The stage form of the last evaluation by stages.
+  const OcpWorkspace& workspace() const { return workspace_; }
+
+  double cost(const Vector<kMax>& u) {
+    ++result_->cost_evaluations;
+    return ocp_->cost(u);
+  }
+
+  double cost_gradient(const Vector<kMax>& u, Vector<kMax>& g) {
+    count(false);
+    return ocp_->cost_gradient(u, g, workspace_);
+  }
+
+  double dense_hessian(const Vector<kMax>& u, Vector<kMax>& g, HessianKind kind, Matrix<kMax>& H) {
+    count(true);
+    return kind == HessianKind::kExact ? ocp_->cost_gradient_hessian(u, g, H, workspace_)
+                                       : ocp_->cost_gradient_gauss_newton(u, g, H, workspace_);
+  }
+
+  // Each stage's Hessian (of `kind`) into the workspace.
+  double stage_hessians(const Vector<kMax>& u, Vector<kMax>& g, HessianKind kind) {
+    count(true);
+    return ocp_->cost_gradient_stage_hessians(u, g, kind, workspace_);
+  }
+
+  // The Gauss-Newton Hessian's stage factors into the workspace.
+  double stage_factors(const Vector<kMax>& u, Vector<kMax>& g) {
+    count(true);
+    return ocp_->cost_gradient_stage_factors(u, g, workspace_);
+  }
+
+  // Evaluations of J made elsewhere (the framework's check).
+  void add_cost_evaluations(int count) { result_->cost_evaluations += count; }
+
+ private:
+  void count(bool with_hessian) {
+    ++result_->cost_evaluations;
+    ++result_->gradient_evaluations;
+    if (with_hessian) ++result_->hessian_evaluations;
+  }
+
+  OcpWorkspace workspace_;
+  const Ocp* ocp_ = nullptr;
+  SolveResult* result_ = nullptr;
+};
+
+}  // namespace hst::projected_newton

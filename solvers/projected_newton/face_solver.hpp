@@ -1,0 +1,77 @@
+// The Newton step on one face of the box, the linear algebra of the
+// minimiser: (H_FF + tau I) p = r over the free variables F, the held ones
+// fixed, on the model's Hessian H. Two solvers share this interface, one
+// chosen per horizon: DenseFaceSolver (a Cholesky factorisation of the
+// dense reduced Hessian, O(N^3)) and RiccatiFaceSolver (a Riccati recursion
+// over the Hessian's stage form, O(N)). Storage holds at most kMax entries
+// per side: fixed capacity for small horizons (no heap at all), dynamic
+// otherwise.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+
+#include "core/ocp.hpp"
+
+namespace hst::projected_newton {
+
+template <int kMax>
+using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1>;
+template <int kMax>
+using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
+template <int kMax>
+using Indices = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMax, 1>;
+
+// A face of the box: held[i] nonzero where variable i is held at a bound;
+// free lists the other free_count variables in order.
+template <int kMax>
+struct Face {
+  explicit Face(int n) : held(Indices<kMax>::Zero(n)), free(n) {}
+
+  // Lists the variables not held in `free`.
+  void list_free() {
+    free_count = 0;
+    for (int i = 0; i < held.size(); ++i) {
+      if (!held[i]) free[free_count++] = i;
+    }
+  }
+
+  Indices<kMax> held;
+  Indices<kMax> free;
+  int free_count = 0;
+};
+
+// Growths of tau (times 4 each) before the safeguard gives up: from 1e-8 of
+// the largest pivot, 64 reach 3e30 of it, past any finite H's need (its
+// order times 2N); only an overflowing H exhausts them.
+inline constexpr int kMaxRegularisations = 64;
+
+template <int kMax>
+class Evaluator;
+
+template <int kMax>
+class FaceSolver {
+ public:
+  virtual ~FaceSolver() = default;
+
+  // J and g at u through the evaluator, and H there (of `kind`) as the
+  // model from now on.
+  virtual double evaluate_model(Evaluator<kMax>& evaluator, const Vector<kMax>& u, Vector<kMax>& g,
+                                HessianKind kind) = 0;
+  // Whether the model is finite.
+  virtual bool is_finite() const = 0;
+  // out = H v.
+  virtual void multiply(const Vector<kMax>& v, Vector<kMax>& out) = 0;
+  // The smallest tau of the safeguard's sequence for which H_FF + tau I is
+  // positive definite on the face, that factorisation kept for solve().
+  // None after kMaxRegularisations growths.
+  virtual std::optional<double> regularise(const Face<kMax>& face) = 0;
+  // Factorises H_FF + tau I on the face; false where it is not positive
+  // definite.
+  virtual bool factorise(const Face<kMax>& face, double tau) = 0;
+  // rhs <- (H_FF + tau I)^-1 rhs on its first free_count entries (free
+  // order), with the last successful factorisation.
+  virtual void solve(const Face<kMax>& face, Vector<kMax>& rhs) = 0;
+};
+
+}  // namespace hst::projected_newton

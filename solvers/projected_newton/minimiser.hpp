@@ -1,0 +1,278 @@
+// The projected Newton iteration (Bertsekas 1982). At N = 5 the full
+// 2N x 2N Hessian that the paper avoided is a 10 x 10 matrix, cheap to
+// factorise; on long horizons the step on each face is a Riccati recursion
+// over the Hessian's stage form instead (as HPIPM does for SQP), O(N) per
+// face.
+//
+// Each iteration evaluates J, g and the model's Hessian (hessian_schedule.hpp),
+// picks the face (the epsilon-active set: variables within eps of a bound
+// with the gradient pushing outward), takes the Newton step on the quadratic
+// model over the box from that face (active_set_step.hpp; a multiple of the
+// identity added where the reduced Hessian is not positive definite,
+// counted in safeguarded_steps), searches along the projection arc
+// P(u + alpha d) (arc_search.hpp), accepts the point and tests. Converged
+// when the projected-gradient norm is at most `tolerance`, when the Newton
+// model predicts a decrease below 1e-12 |J|, or, where rounding stops the
+// iteration, when the framework's check (convergence_check.hpp) finds no
+// lower point. For starts far from the optimum's active set, the search
+// phase (search_phase.hpp) takes face steps instead of box minimisers.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <optional>
+
+#include "solvers/convergence_check.hpp"
+#include "solvers/projected_newton/active_set_step.hpp"
+#include "solvers/projected_newton/arc_search.hpp"
+#include "solvers/projected_newton/dense_face_solver.hpp"
+#include "solvers/projected_newton/evaluator.hpp"
+#include "solvers/projected_newton/hessian_schedule.hpp"
+#include "solvers/projected_newton/options.hpp"
+#include "solvers/projected_newton/riccati_face_solver.hpp"
+#include "solvers/projected_newton/search_phase.hpp"
+#include "solvers/solver.hpp"
+
+namespace hst::projected_newton {
+
+// Fixed capacity up to N = 10 (20 variables), the horizons of interest.
+inline constexpr int kFixedCapacity = 20;
+
+// The face solver is chosen once, here: `structured` picks the Riccati one.
+// Storage is for OCPs of one horizon, kept by the solver from one solve to
+// the next (the closed loop solves the same size again and again).
+template <int kMax>
+class Minimiser {
+ public:
+  Minimiser(int horizon, bool structured, const ProjectedNewtonOptions& options)
+      : options_(options),
+        n_(2 * horizon),
+        structured_(structured),
+        evaluator_(horizon),
+        face_solver_(make_face_solver(horizon, structured)),
+        active_set_(n_),
+        arc_(n_, options.armijo, options.backtracking),
+        hessian_(options.hessian),
+        search_phase_(options.search_phase, structured),
+        u_(n_),
+        g_(n_) {}
+
+  int horizon() const { return n_ / 2; }
+  bool structured() const { return structured_; }
+
+  void run(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
+    start(ocp, request, result);
+    while (!stops_before_step(request, result) && iterate(result)) {
+    }
+    result.u = u_;
+  }
+
+ private:
+  static std::unique_ptr<FaceSolver<kMax>> make_face_solver(int horizon, bool structured) {
+    if (structured) return std::make_unique<RiccatiFaceSolver<kMax>>(horizon);
+    return std::make_unique<DenseFaceSolver<kMax>>(2 * horizon);
+  }
+
+  void start(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
+    evaluator_.start(ocp, result);
+    u_ = request.initial;
+    hessian_.start(ocp);
+    search_phase_.start();
+    arc_.restart();
+    evaluate_model();
+  }
+
+  // One iteration after the tests: pick the face, take the step over the
+  // box, search along its arc, accept the point. False to stop (the status
+  // is set).
+  bool iterate(SolveResult& result) {
+    const std::optional<BoxStep> step = take_box_step();
+    if (!step) return !hessian_overflowed(result);
+    if (step->regularised()) ++result.safeguarded_steps;
+    const double predicted = predicted_decrease();
+    if (model_predicts_no_decrease(*step, predicted)) return !converged_on_the_model(result);
+    // A full step that no longer moves u beyond rounding cannot improve it.
+    const double step_size = arc_.full_step(ocp(), u_, active_set_.d());
+    if (step_size <= kRoundingStep) return !stop_if_verified(result);
+
+    const bool chord_next = arc_.chord_next(step->regularised(), step->to_minimiser(), step_size);
+    if (!search(chord_next)) return !after_failed_search(result);
+    search_phase_.after_accepted_step(arc_.alpha(), [&] { return bounds_changed(); });
+    const bool stalled = arc_.stalled_after_step(J_, step_size, hessian_at_u_);
+    const bool switched = hessian_.switch_if_slow(is_local(*step, predicted), step_size);
+    accept(chord_next, switched, result);
+    return !stalled || !stop_if_verified(result);
+  }
+
+  // The face (the epsilon-active set) and the step from it.
+  std::optional<BoxStep> take_box_step() {
+    const Box box{ocp().lower_bounds(), ocp().upper_bounds()};
+    active_set_.hold_epsilon_active(u_, g_, box, std::min(options_.active_set_epsilon, pg_));
+    const StepRule rule{search_phase_.active(),
+                        search_phase_.face_change_budget(n_, hessian_.kind())};
+    std::optional<BoxStep> step = active_set_.find(u_, g_, box, *face_solver_, rule);
+    if (step) search_phase_.after_box_step(step->face_step);
+    return step;
+  }
+
+  // The decrease the quadratic model predicts for the full step.
+  double predicted_decrease() const {
+    const Vector<kMax>& d = active_set_.d();
+    return -g_.dot(d) - 0.5 * d.dot(active_set_.Hd());
+  }
+
+  // Along the arc from the full step, which is evaluated with H unless the
+  // next step is a chord step.
+  bool search(bool chord_next) {
+    const auto evaluate_full = [&](const Vector<kMax>& at) {
+      return chord_next ? evaluator_.cost_gradient(at, g_)
+                        : face_solver_->evaluate_model(evaluator_, at, g_, hessian_.kind());
+    };
+    return arc_.search(evaluator_, J_, u_, g_, active_set_.d(), evaluate_full);
+  }
+
+  // A step to the model's minimiser, unregularised, near the optimum and
+  // changing no bound (hessian_schedule.hpp).
+  bool is_local(const BoxStep& step, double predicted) const {
+    return hessian_.watching() && step.to_minimiser() && !step.regularised() &&
+           predicted <= HessianSchedule::kNearOptimum * std::abs(J_) && bounds_changed() == 0;
+  }
+
+  // Moves to the search's point, with J and H there (H kept for a chord
+  // step; evaluated again after a shortened step or a new Hessian kind).
+  void accept(bool chord_next, bool new_hessian, SolveResult& result) {
+    u_ = arc_.point();
+    ++result.iterations;
+    if (arc_.alpha() == 1.0 && !new_hessian) {
+      J_ = arc_.cost();
+      hessian_at_u_ = !chord_next;
+    } else {
+      evaluate_model();
+    }
+  }
+
+  // The tests before a step. True to stop, with the status set.
+  bool stops_before_step(const SolveRequest& request, SolveResult& result) {
+    pg_ = ocp().projected_gradient_norm(u_, g_);
+    return converged_on_the_gradient(result) || not_finite(result) ||
+           at_the_iteration_limit(request, result) || past_the_deadline(request, result);
+  }
+
+  bool converged_on_the_gradient(SolveResult& result) const {
+    if (!(pg_ <= options_.tolerance)) return false;
+    result.status = SolveStatus::kConverged;
+    return true;
+  }
+
+  bool not_finite(SolveResult& result) const {
+    if (std::isfinite(J_) && g_.allFinite() && face_solver_->is_finite()) return false;
+    result.status = SolveStatus::kNumericalError;
+    result.message = "non-finite cost or derivatives";
+    return true;
+  }
+
+  static bool at_the_iteration_limit(const SolveRequest& request, SolveResult& result) {
+    if (result.iterations < request.max_iterations) return false;
+    result.status = SolveStatus::kIterationLimit;
+    return true;
+  }
+
+  static bool past_the_deadline(const SolveRequest& request, SolveResult& result) {
+    if (!request.past_deadline()) return false;
+    result.status = SolveStatus::kTimeLimit;
+    return true;
+  }
+
+  // The tests after the step is found. True to stop.
+  static bool hessian_overflowed(SolveResult& result) {
+    result.status = SolveStatus::kNumericalError;
+    result.message = "the Hessian could not be made positive definite (overflow)";
+    return true;
+  }
+
+  bool model_predicts_no_decrease(const BoxStep& step, double predicted) const {
+    return step.to_minimiser() && !step.regularised() &&
+           predicted <= kNegligibleDecrease * std::abs(J_);
+  }
+
+  static bool converged_on_the_model(SolveResult& result) {
+    result.status = SolveStatus::kConverged;
+    result.message = "converged: the Newton model predicts a decrease below 1e-12 |J|";
+    return true;
+  }
+
+  // No step along the arc decreased J: the face step, or the previous
+  // point's H, misled, and the step is tried again with H at u; else the
+  // check decides (the first trial overwrote g and H). True to stop.
+  bool after_failed_search(SolveResult& result) {
+    const bool retry = search_phase_.after_failed_search() || !hessian_at_u_;
+    evaluate_model();
+    return !retry && stop_if_verified(result);
+  }
+
+  // Where rounding stops the Newton iteration (a step too short to move u,
+  // a line search that finds nothing, decreases within rounding) while the
+  // model still predicts a decrease, the framework's own check
+  // (convergence_check.hpp) decides: converged if it finds no lower point,
+  // else the iteration goes on from the point it found. True to stop.
+  bool stop_if_verified(SolveResult& result) {
+    const VerificationResult check =
+        verify_stationarity(ocp(), Eigen::VectorXd(u_), Eigen::VectorXd(g_), J_);
+    evaluator_.add_cost_evaluations(check.cost_evaluations);
+    if (check.verified()) {
+      result.status = SolveStatus::kConverged;
+      result.message =
+          "converged: no step along the gradient or Newton arc lowers J beyond "
+          "1e-9 |J|";
+      return true;
+    }
+    u_ = check.best_point;
+    evaluate_model();
+    arc_.restart();
+    return false;
+  }
+
+  // J, g and the model's H at u.
+  void evaluate_model() {
+    J_ = face_solver_->evaluate_model(evaluator_, u_, g_, hessian_.kind());
+    hessian_at_u_ = true;
+  }
+
+  // The variables that reach or leave a bound between u and the search's point.
+  int bounds_changed() const {
+    const Vector<kMax>& to = arc_.point();
+    const Eigen::VectorXd& lower = ocp().lower_bounds();
+    const Eigen::VectorXd& upper = ocp().upper_bounds();
+    int changed = 0;
+    for (int i = 0; i < n_; ++i) {
+      const bool before = u_[i] == lower[i] || u_[i] == upper[i];
+      const bool after = to[i] == lower[i] || to[i] == upper[i];
+      changed += before != after;
+    }
+    return changed;
+  }
+
+  const Ocp& ocp() const { return evaluator_.ocp(); }
+
+  // Inputs are of order one: a step below this changes them by a few ulps only.
+  static constexpr double kRoundingStep = 8.0 * std::numeric_limits<double>::epsilon();
+  // A decrease the Newton model predicts below this fraction of |J| is no
+  // decrease: three orders below what the framework's check refutes.
+  static constexpr double kNegligibleDecrease = 1e-12;
+
+  const ProjectedNewtonOptions& options_;
+  int n_;
+  bool structured_;
+  Evaluator<kMax> evaluator_;
+  std::unique_ptr<FaceSolver<kMax>> face_solver_;
+  ActiveSetStep<kMax> active_set_;
+  ArcSearch<kMax> arc_;
+  HessianSchedule hessian_;
+  SearchPhaseState search_phase_;
+  Vector<kMax> u_, g_;
+  double J_ = 0.0, pg_ = 0.0;
+  bool hessian_at_u_ = true;  // else H is from the previous point, a short step away
+};
+
+}  // namespace hst::projected_newton

@@ -1,0 +1,72 @@
+#include "solvers/projected_newton/projected_newton.hpp"
+
+#include <stdexcept>
+
+#include "core/config_error.hpp"
+#include "solvers/projected_newton/minimiser.hpp"
+
+namespace hst {
+
+using projected_newton::kFixedCapacity;
+using projected_newton::Minimiser;
+
+struct ProjectedNewton::Storage {
+  std::unique_ptr<Minimiser<kFixedCapacity>> small;
+  std::unique_ptr<Minimiser<Eigen::Dynamic>> large;
+};
+
+void ProjectedNewtonOptions::validate() const {
+  if (!(tolerance > 0.0)) throw ConfigError("tolerance", "must be positive");
+  if (max_iterations < 1) throw ConfigError("max_iterations", "must be at least 1");
+  if (!(armijo > 0.0 && armijo < 0.5)) throw ConfigError("armijo", "must lie in (0, 0.5)");
+  if (!(backtracking > 0.0 && backtracking < 1.0)) {
+    throw ConfigError("backtracking", "must lie in (0, 1)");
+  }
+  if (!(active_set_epsilon >= 0.0)) {
+    throw ConfigError("active_set_epsilon", "must not be negative");
+  }
+}
+
+ProjectedNewton::ProjectedNewton(const ProjectedNewtonOptions& options)
+    : Solver("projected_newton", options.initial_guess, options.max_iterations),
+      options_(options),
+      storage_(std::make_unique<Storage>()) {
+  options_.validate();
+}
+
+ProjectedNewton::~ProjectedNewton() = default;
+
+namespace {
+
+template <typename Minimiser>
+Minimiser& storage_for(std::unique_ptr<Minimiser>& slot, int horizon, bool structured,
+                       const ProjectedNewtonOptions& options) {
+  if (!slot || slot->horizon() != horizon || slot->structured() != structured) {
+    slot = std::make_unique<Minimiser>(horizon, structured, options);
+  }
+  return *slot;
+}
+
+}  // namespace
+
+void ProjectedNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
+  if (options_.hessian == NewtonHessian::kGaussNewton && !ocp.is_sum_of_squares()) {
+    // The problem, not the program, is at fault: a status (Solver::solve).
+    throw std::runtime_error(
+        "the Gauss-Newton Hessian needs weights that are not negative (hessian: exact does not)");
+  }
+  const bool small = ocp.num_variables() <= kFixedCapacity;
+  const bool structured =
+      options_.step == NewtonStep::kRiccati || (options_.step == NewtonStep::kAuto && !small);
+  if (small) {
+    storage_for(storage_->small, ocp.horizon(), structured, options_).run(ocp, request, result);
+  } else {
+    storage_for(storage_->large, ocp.horizon(), structured, options_).run(ocp, request, result);
+  }
+  if (result.message.empty()) {
+    result.message = std::string(to_string(result.status)) + " after " +
+                     std::to_string(result.iterations) + " iterations";
+  }
+}
+
+}  // namespace hst

@@ -1,0 +1,37 @@
+// Beyond the paper: a projected Newton method for the box-constrained OCP
+// (Bertsekas, "Projected Newton methods for optimization problems with simple
+// constraints", SIAM J. Control Optim. 20(2), 1982), behind the Solver
+// interface. The folder holds its parts, as Ceres splits its solver:
+// - minimiser.hpp: the iteration, its stopping tests, the search phase and
+//   the Hessian schedule (search_phase.hpp, hessian_schedule.hpp);
+// - evaluator.hpp: the Ocp's values and derivatives;
+// - face_solver.hpp: the Newton step on one face, by DenseFaceSolver or
+//   RiccatiFaceSolver (stage_form.hpp, face_border.hpp);
+// - active_set_step.hpp: the step over the box; arc_search.hpp: the search
+//   along its projection arc.
+// None of them does I/O or knows the registry.
+#pragma once
+
+#include <memory>
+
+#include "solvers/projected_newton/options.hpp"
+#include "solvers/solver.hpp"
+
+namespace hst {
+
+class ProjectedNewton final : public Solver {
+ public:
+  explicit ProjectedNewton(const ProjectedNewtonOptions& options);
+  ~ProjectedNewton() override;
+  const ProjectedNewtonOptions& options() const { return options_; }
+
+ protected:
+  void do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) override;
+
+ private:
+  ProjectedNewtonOptions options_;
+  struct Storage;  // iteration storage, reused while the horizon stays the same
+  std::unique_ptr<Storage> storage_;
+};
+
+}  // namespace hst
