@@ -43,6 +43,7 @@
 #include "config/instance_file.hpp"
 #include "config/problem_set_file.hpp"
 #include "config/solver_options_file.hpp"
+#include "config/yaml_map.hpp"
 #include "core/config_error.hpp"
 #include "results/schema.hpp"
 #include "results/statistics.hpp"

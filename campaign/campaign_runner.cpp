@@ -351,7 +351,7 @@ std::vector<std::string> repeated_runs(const Campaign& campaign) {
 
 std::string campaign_hash(const Campaign& campaign) {
   const Json& r = campaign.resolved;
-  return definition_hash({r["closed_loop_runs"], r["problem_sets"], r["open_loop_runs"]});
+  return schema::definition_hash({r["closed_loop_runs"], r["problem_sets"], r["open_loop_runs"]});
 }
 
 // The prepared set, copied into `folder` unless it holds it already; the
@@ -371,83 +371,101 @@ void copy_prepared_problem_set(const fs::path& prepared, const fs::path& folder,
   write_file_atomically(target, std::string(std::istreambuf_iterator<char>(in), {}));
 }
 
-CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options) {
-  if (options.shard_count < 1 || options.shard_index < 1 ||
-      options.shard_index > options.shard_count) {
-    throw ConfigError("--shard", "expected I/N with 1 <= I <= N");
-  }
-  CampaignOutcome outcome;
-  const fs::path folder = campaign.output_dir;
-  outcome.folder = folder;
-  const FolderLock lock(folder, FolderLock::Mode::kExclusive);
-  const std::string hash = campaign_hash(campaign);
-  const fs::path manifest_file = folder / schema::file::kManifest;
-  const Json earlier = earlier_manifest(folder, hash, options);
+namespace {
 
-  // This shard's share: every run whose position in id order falls to it.
+// This shard's share: every run whose position in id order falls to it.
+struct ShardShare {
   std::vector<const ClosedLoopRun*> closed;
   std::vector<const OpenLoopRun*> open;
-  {
-    std::vector<std::pair<std::string, std::size_t>> ids;
-    for (std::size_t i = 0; i < campaign.closed_loop.size(); ++i) {
-      ids.emplace_back(campaign.closed_loop[i].id, i);
-    }
-    for (std::size_t i = 0; i < campaign.open_loop.size(); ++i) {
-      ids.emplace_back(campaign.open_loop[i].id, campaign.closed_loop.size() + i);
-    }
-    std::sort(ids.begin(), ids.end());
-    for (std::size_t k = 0; k < ids.size(); ++k) {
-      if (options.problem_sets_only || !in_shard(k, options)) continue;
-      const std::size_t i = ids[k].second;
-      if (i < campaign.closed_loop.size()) {
-        closed.push_back(&campaign.closed_loop[i]);
-      } else {
-        open.push_back(&campaign.open_loop[i - campaign.closed_loop.size()]);
-      }
+};
+
+ShardShare shard_share(const Campaign& campaign, const RunOptions& options) {
+  std::vector<std::pair<std::string, std::size_t>> ids;
+  for (std::size_t i = 0; i < campaign.closed_loop.size(); ++i) {
+    ids.emplace_back(campaign.closed_loop[i].id, i);
+  }
+  for (std::size_t i = 0; i < campaign.open_loop.size(); ++i) {
+    ids.emplace_back(campaign.open_loop[i].id, campaign.closed_loop.size() + i);
+  }
+  std::sort(ids.begin(), ids.end());
+  ShardShare share;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    if (options.problem_sets_only || !in_shard(k, options)) continue;
+    const std::size_t i = ids[k].second;
+    if (i < campaign.closed_loop.size()) {
+      share.closed.push_back(&campaign.closed_loop[i]);
+    } else {
+      share.open.push_back(&campaign.open_loop[i - campaign.closed_loop.size()]);
     }
   }
+  return share;
+}
+
+// The tasks left to run: closed-loop runs and problem sets first, the open
+// loop (which reads the problem sets) second.
+struct Phases {
   std::vector<Task> first, second;
-  const auto done = [&](const fs::path& file) {
-    if (!fs::exists(file)) return false;
-    if (const std::string problem = damage(file); !problem.empty()) {
-      if (options.log) *options.log << "hstbench: running again a damaged run: " << problem << "\n";
-      return false;
-    }
-    ++outcome.skipped;
-    return true;
-  };
-  for (const ClosedLoopRun* run : closed) {
+};
+
+// Whether a run's file is there and sound (counted as skipped); a damaged
+// one runs again.
+bool already_done(const fs::path& file, const RunOptions& options, CampaignOutcome& outcome) {
+  if (!fs::exists(file)) return false;
+  if (const std::string problem = damage(file); !problem.empty()) {
+    if (options.log) *options.log << "hstbench: running again a damaged run: " << problem << "\n";
+    return false;
+  }
+  ++outcome.skipped;
+  return true;
+}
+
+Phases tasks_to_run(const Campaign& campaign, const ShardShare& share, const RunOptions& options,
+                    CampaignOutcome& outcome) {
+  const fs::path folder = outcome.folder;
+  Phases phases;
+  for (const ClosedLoopRun* run : share.closed) {
     ++outcome.total;
-    if (done(folder / schema::file::kRuns / (run->id + ".json"))) continue;
+    if (already_done(folder / schema::file::kRuns / (run->id + ".json"), options, outcome))
+      continue;
     const std::string label = run->scenario.name + " / " + run->controller.name +
                               (run->variant.empty() ? "" : " [" + run->variant + "]") + " / seed " +
                               std::to_string(run->seed);
-    first.push_back({label, [=, &options] { return run_closed_loop_task(*run, folder, options); },
-                     solver_entry(run->controller.solver).capabilities.reentrant});
+    phases.first.push_back({label,
+                            [=, &options] { return run_closed_loop_task(*run, folder, options); },
+                            solver_entry(run->controller.solver).capabilities.reentrant});
   }
   for (const ProblemSetSpec& spec : campaign.problem_sets) {
-    const bool needed = options.problem_sets_only ||
-                        std::any_of(open.begin(), open.end(), [&](const OpenLoopRun* r) {
-                          return r->problem_set_id == spec.id;
-                        });
+    const bool needed =
+        options.problem_sets_only ||
+        std::any_of(share.open.begin(), share.open.end(),
+                    [&](const OpenLoopRun* r) { return r->problem_set_id == spec.id; });
     if (!needed) continue;
     if (!options.prepared_problem_sets.empty()) {
       copy_prepared_problem_set(options.prepared_problem_sets, folder, spec);
     }
     ++outcome.total;
-    if (done(problem_set_file(folder, spec.id))) continue;
-    first.push_back({"problem set " + spec.name,
-                     [=, &spec, &options] { return problem_set_task(spec, folder, options); },
-                     solver_entry(IpoptOptions{}).capabilities.reentrant});  // best known costs
+    if (already_done(problem_set_file(folder, spec.id), options, outcome)) continue;
+    phases.first.push_back(
+        {"problem set " + spec.name,
+         [=, &spec, &options] { return problem_set_task(spec, folder, options); },
+         solver_entry(IpoptOptions{}).capabilities.reentrant});  // best known costs
   }
-  for (const OpenLoopRun* run : open) {
+  for (const OpenLoopRun* run : share.open) {
     ++outcome.total;
-    if (done(folder / schema::file::kOpenLoop / (run->id + ".json"))) continue;
-    second.push_back({"open loop " + run->problem_set + " / " + run->controller.name,
-                      [=, &options] { return open_loop_task(*run, folder, options); },
-                      solver_entry(run->controller.solver).capabilities.reentrant});
+    if (already_done(folder / schema::file::kOpenLoop / (run->id + ".json"), options, outcome)) {
+      continue;
+    }
+    phases.second.push_back({"open loop " + run->problem_set + " / " + run->controller.name,
+                             [=, &options] { return open_loop_task(*run, folder, options); },
+                             solver_entry(run->controller.solver).capabilities.reentrant});
   }
+  return phases;
+}
 
+// The manifest of a run that starts or resumes: the first run's provenance
+// stays, and each resume adds its own.
+Json running_manifest(const Campaign& campaign, const std::string& hash, const RunOptions& options,
+                      const Json& earlier) {
   Json manifest = {{key::kSchemaVersion, schema::kVersion},
                    {key::kCampaign, campaign.name},
                    {key::kConfigHash, hash},
@@ -457,30 +475,35 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
                    {key::kStatus, schema::status::kRunning},
                    {key::kProvenance, provenance()},
                    {key::kConfig, campaign.resolved}};
-  if (!earlier.is_null()) {
-    // The first run's provenance stays; each resume adds its own.
-    manifest[key::kProvenance] = earlier[key::kProvenance];
-    manifest[key::kResumes] =
-        schema::at(earlier, key::kResumes).is_array() ? earlier[key::kResumes] : Json::array();
-    manifest[key::kResumes].push_back(provenance());
-    if (earlier.contains(key::kMixedBuilds) ||
-        !same_build(earlier[key::kProvenance], build_provenance())) {
-      manifest[key::kMixedBuilds] = true;
-    }
+  if (earlier.is_null()) return manifest;
+  manifest[key::kProvenance] = earlier[key::kProvenance];
+  manifest[key::kResumes] =
+      schema::at(earlier, key::kResumes).is_array() ? earlier[key::kResumes] : Json::array();
+  manifest[key::kResumes].push_back(provenance());
+  if (earlier.contains(key::kMixedBuilds) ||
+      !same_build(earlier[key::kProvenance], build_provenance())) {
+    manifest[key::kMixedBuilds] = true;
   }
-  write_file_atomically(manifest_file, json_file_text(manifest, 2));
+  return manifest;
+}
 
-  Progress progress(options, static_cast<int>(first.size() + second.size()));
-  const int jobs = std::clamp(options.jobs, 1, std::max<int>(1, first.size() + second.size()));
+// Runs both phases on the pool; where a result cannot be written, the
+// manifest records why, if the disk still lets it, and the error goes on.
+void run_phases(const Phases& phases, const RunOptions& options, Json& manifest,
+                const fs::path& manifest_file, CampaignOutcome& outcome) {
+  const std::size_t count = phases.first.size() + phases.second.size();
+  Progress progress(options, static_cast<int>(count));
+  const int jobs = std::clamp(options.jobs, 1, std::max<int>(1, count));
   const TaskFinished finished = [&](const Task& task, RunStatus status, double seconds) {
     progress.finished(task, status, seconds);
   };
   int interrupted = 0;
   try {
-    interrupted = run_tasks(first, jobs, finished);
-    if (!(options.stop && options.stop->load())) interrupted += run_tasks(second, jobs, finished);
+    interrupted = run_tasks(phases.first, jobs, finished);
+    if (!(options.stop && options.stop->load())) {
+      interrupted += run_tasks(phases.second, jobs, finished);
+    }
   } catch (const std::exception& e) {
-    // A result could not be written: record why, if the disk still lets us.
     progress.end();
     manifest[key::kStatus] = schema::status::kFailed;
     manifest[key::kMessage] = e.what();
@@ -494,6 +517,27 @@ CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options
   outcome.interrupted = interrupted > 0 || (options.stop && options.stop->load());
   outcome.failed = progress.failed();
   outcome.finished = progress.done();
+}
+
+}  // namespace
+
+CampaignOutcome run_campaign(const Campaign& campaign, const RunOptions& options) {
+  if (options.shard_count < 1 || options.shard_index < 1 ||
+      options.shard_index > options.shard_count) {
+    throw ConfigError("--shard", "expected I/N with 1 <= I <= N");
+  }
+  CampaignOutcome outcome;
+  const fs::path folder = campaign.output_dir;
+  outcome.folder = folder;
+  const FolderLock lock(folder, FolderLock::Mode::kExclusive);
+  const std::string hash = campaign_hash(campaign);
+  const fs::path manifest_file = folder / schema::file::kManifest;
+  const Json earlier = earlier_manifest(folder, hash, options);
+
+  const Phases phases = tasks_to_run(campaign, shard_share(campaign, options), options, outcome);
+  Json manifest = running_manifest(campaign, hash, options, earlier);
+  write_file_atomically(manifest_file, json_file_text(manifest, 2));
+  run_phases(phases, options, manifest, manifest_file, outcome);
 
   manifest[key::kStatus] =
       outcome.interrupted ? schema::status::kInterrupted : schema::status::kComplete;

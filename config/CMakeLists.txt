@@ -2,6 +2,7 @@
 # campaigns and problem sets. The only library that sees YAML.
 add_library(hst_config
   campaign_file.cpp
+  sweep.cpp
   controller_file.cpp
   instance_file.cpp
   problem_set_file.cpp

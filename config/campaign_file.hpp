@@ -5,10 +5,7 @@
 // first run, with the YAML path and line of the mistake.
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
 #include <cstddef>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "experiments/runs.hpp"
@@ -24,10 +21,5 @@ inline constexpr std::size_t kMaxClosedLoopRuns = 100000;
 // sets a lower limit, so that one input stays within its time limit).
 Campaign load_campaign(const std::string& filename,
                        std::size_t max_closed_loop_runs = kMaxClosedLoopRuns);
-
-// FNV-1a over the compact dump, as 12 hex digits: stable across machines.
-std::string definition_hash(const nlohmann::ordered_json& definition);
-
-nlohmann::ordered_json yaml_to_json(const YAML::Node& node);
 
 }  // namespace hst

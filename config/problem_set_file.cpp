@@ -1,9 +1,12 @@
 #include "config/problem_set_file.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "config/instance_file.hpp"
+#include "config/yaml_map.hpp"
+#include "results/run_identity.hpp"
 
 namespace hst {
 
@@ -57,6 +60,103 @@ ProblemSet load_problem_set_file(const std::string& filename) {
                                  filename);
   } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number out of range
     throw ConfigError(filename, std::string("not valid JSON: ") + e.what());
+  }
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kMaxRepeats = 1000;
+constexpr int kMaxRandomProblems = 100000;
+
+ProblemSetSpec parse_problem_set(const YAML::Node& node, const std::string& path,
+                                 const CampaignCatalog& catalog) {
+  ProblemSetSpec set;
+  YamlMap map(node, path);
+  set.name = map.require_string("name");
+  const int kinds = map.has("random") + map.has("harvest") + map.has("file");
+  if (kinds != 1) map.fail("name", "give exactly one of random, harvest or file");
+  if (map.has("random")) {
+    YamlMap r(map.child("random"), map.child_path("random"));
+    RandomProblems p;
+    p.count = r.get_int_in("count", p.count, 1, kMaxRandomProblems);
+    p.seed = static_cast<unsigned>(r.get_int_in("seed", 1, 0, kMaxSeed));
+    p.objective = r.get_enum("objective", kObjectiveNames, p.objective);
+    p.horizon = r.get_int_in("horizon", p.horizon, 1, kMaxHorizon);
+    p.discretisation = r.get_enum("discretisation", kDiscretisationNames, p.discretisation);
+    r.finish();
+    set.random = p;
+  } else if (map.has("harvest")) {
+    YamlMap h(map.child("harvest"), map.child_path("harvest"));
+    HarvestedProblems p;
+    const std::vector<std::string> scenarios = names_list(h, "scenarios", catalog.scenario_names);
+    const std::string controller = h.require_string("controller");
+    if (!catalog.controller_yaml.count(controller)) {
+      h.fail("controller", "unknown controller '" + shortened(controller) + "'");
+    }
+    p.every = h.get_int("every", p.every);
+    if (p.every < 1) h.fail("every", "must be at least 1");
+    p.seed = static_cast<unsigned>(h.get_int_in("seed", 1, 0, kMaxSeed));
+    h.finish();
+    Json sources = Json::array();
+    for (const std::string& name : scenarios) {
+      p.scenarios.push_back(catalog.scenarios.at(name));
+      p.controllers.push_back(catalog.controller_for(controller,
+                                                     catalog.scenarios.at(name).objective,
+                                                     catalog.controller_yaml.at(controller).first));
+      sources.push_back(yaml_to_json(catalog.scenario_yaml.at(name)));
+    }
+    set.harvest = std::move(p);
+    set.definition["harvest_scenarios"] = sources;
+    set.definition["harvest_controller"] =
+        yaml_to_json(catalog.controller_yaml.at(controller).first);
+  } else {
+    set.file =
+        (fs::path(catalog.file).parent_path() / map.require_string("file")).lexically_normal();
+    if (!fs::is_regular_file(set.file)) map.fail("file", "no such file: " + set.file);
+  }
+  Json spec = yaml_to_json(node);
+  set.definition["name"] = set.name;
+  set.definition["spec"] = spec;
+  set.id = "ps-" + schema::definition_hash(set.definition);
+  map.finish();
+  return set;
+}
+
+}  // namespace
+
+void parse_open_loop(YamlMap& root, const CampaignCatalog& catalog, Campaign& c) {
+  if (!root.has("open_loop")) return;
+  YamlMap map(root.child("open_loop"), "open_loop");
+  const int repeats = map.get_int_in("repeats", 5, 1, kMaxRepeats);
+  const std::vector<std::string> controllers =
+      names_list(map, "controllers", catalog.controller_names);
+  const YAML::Node list = map.child("problem_sets");
+  if (!list.IsSequence() || list.size() == 0) {
+    map.fail("problem_sets", "expected a non-empty list of problem sets");
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    c.problem_sets.push_back(
+        parse_problem_set(list[i], "open_loop.problem_sets[" + std::to_string(i) + "]", catalog));
+  }
+  map.finish();
+  for (const ProblemSetSpec& set : c.problem_sets) {
+    for (const std::string& name : controllers) {
+      const YAML::Node& yaml = catalog.controller_yaml.at(name).first;
+      OpenLoopRun run;
+      run.problem_set_id = set.id;
+      run.problem_set = set.name;
+      run.controller = catalog.controller_for(name, Objective::kVelocity, yaml);
+      run.repeats = repeats;
+      run.definition = {{"kind", "open_loop"},
+                        {"problem_set", set.name},
+                        {"problem_set_id", set.id},
+                        {"controller", yaml_to_json(yaml)},
+                        {"repeats", repeats}};
+      run.id = "ol-" + schema::definition_hash(run.definition);
+      c.open_loop.push_back(std::move(run));
+    }
   }
 }
 

@@ -195,7 +195,8 @@ void parse_judging_weights(YamlMap& map, Scenario& s) {
   for (const auto& [key, value] : {std::pair{"w1", &w.w1}, std::pair{"w2", &w.w2},
                                    std::pair{"w3", &w.w3}, std::pair{"w4", &w.w4}}) {
     *value = weights.get_double(key, *value);
-    if (!(*value >= 0.0) || !std::isfinite(*value)) weights.fail(key, "must be finite, not negative");
+    if (!(*value >= 0.0) || !std::isfinite(*value))
+      weights.fail(key, "must be finite, not negative");
   }
   w.p = weights.get_double("p", w.p);
   if (!(w.p >= 0.0 && w.p <= 1.0)) weights.fail("p", "must lie in [0, 1]");

@@ -30,11 +30,13 @@ nlohmann::ordered_json parse_verdict_rules(YAML::Node node, const std::string& p
   map.expect_keys({"criterion", "margin"});
   const std::string criterion = map.get_string("criterion", kCriteria[0]);
   if (criterion != kCriteria[0] && criterion != kCriteria[1]) {
-    map.fail("criterion", "expected closed_loop_cost or tracking, got '" + shortened(criterion) + "'");
+    map.fail("criterion",
+             "expected closed_loop_cost or tracking, got '" + shortened(criterion) + "'");
   }
   YamlMap margins(map.child_mapping("margin"), map.child_path("margin"));
   margins.expect_keys({kCriteria[0], kCriteria[1]});
-  nlohmann::ordered_json out = {{"criterion", criterion}, {"margins", nlohmann::ordered_json::object()}};
+  nlohmann::ordered_json out = {{"criterion", criterion},
+                                {"margins", nlohmann::ordered_json::object()}};
   for (const char* c : kCriteria) out["margins"][c] = parse_margin(margins, c);
   margins.finish();
   map.finish();

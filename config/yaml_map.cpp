@@ -204,4 +204,98 @@ void YamlMap::finish() const {
   }
 }
 
+namespace {
+
+// YAML aliases share nodes; JSON copies them. A file of nested aliases (an
+// "alias bomb") would expand exponentially, so the copy has a size limit.
+constexpr std::size_t kMaxJsonNodes = 1'000'000;
+
+nlohmann::ordered_json yaml_to_json(const YAML::Node& node, std::size_t& budget) {
+  if (budget-- == 0) {
+    throw ConfigError("top level", "expands to more than " + std::to_string(kMaxJsonNodes) +
+                                       " values (nested YAML aliases?)");
+  }
+  switch (node.Type()) {
+    case YAML::NodeType::Map: {
+      nlohmann::ordered_json out = nlohmann::ordered_json::object();
+      for (const auto& entry : node) {
+        out[yaml_key(entry.first, "")] = yaml_to_json(entry.second, budget);
+      }
+      return out;
+    }
+    case YAML::NodeType::Sequence: {
+      nlohmann::ordered_json out = nlohmann::ordered_json::array();
+      for (const auto& item : node) out.push_back(yaml_to_json(item, budget));
+      return out;
+    }
+    case YAML::NodeType::Scalar: {
+      const std::string text = yaml_text(node, "a value");
+      if (node.Tag() == "!") return text;  // quoted: a string
+      if (text == "true" || text == "false") return text == "true";
+      long long integer;
+      if (YAML::convert<long long>::decode(node, integer)) return integer;
+      double real;
+      if (YAML::convert<double>::decode(node, real)) return real;
+      return text;
+    }
+    default:
+      return nullptr;
+  }
+}
+
+}  // namespace
+
+nlohmann::ordered_json yaml_to_json(const YAML::Node& node) {
+  std::size_t budget = kMaxJsonNodes;
+  return yaml_to_json(node, budget);
+}
+
+// Merges `overrides` into `base` in place (mappings merge, everything else
+// is replaced). No cloning: YAML::Clone drops the line numbers that error
+// messages point to.
+YAML::Node merged(YAML::Node base, const YAML::Node& overrides, const std::string& path) {
+  if (!overrides || overrides.IsNull()) return base;
+  if (!base.IsMap() || !overrides.IsMap()) return overrides;
+  for (const auto& entry : overrides) {
+    const std::string key = yaml_key(entry.first, path);
+    base[key] = base[key] ? merged(base[key], entry.second, path + "." + key) : entry.second;
+  }
+  return base;
+}
+
+// Sets `dotted.key` in a mapping, creating the mappings on the way.
+void set_path(YAML::Node node, const std::string& dotted, const YAML::Node& value) {
+  const auto dot = dotted.find('.');
+  if (dot == std::string::npos) {
+    node[dotted] = value;
+    return;
+  }
+  const std::string head = dotted.substr(0, dot);
+  if (!node[head] || !node[head].IsMap()) node[head] = YAML::Node(YAML::NodeType::Map);
+  set_path(node[head], dotted.substr(dot + 1), value);
+}
+
+std::vector<std::string> names_list(YamlMap& map, const std::string& key,
+                                    const std::vector<std::string>& all) {
+  if (!map.has(key)) return all;
+  const YAML::Node node = map.child(key);
+  if (node.IsScalar() && node.Scalar() == "all") return all;
+  if (!node.IsSequence() || node.size() == 0) {
+    map.fail(key, "expected 'all' or a non-empty list of names");
+  }
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string name =
+        yaml_to_name(node[i], map.child_path(key) + "[" + std::to_string(i) + "]");
+    if (std::find(all.begin(), all.end(), name) == all.end()) {
+      std::string message = "unknown name '" + shortened(name) + "'";
+      const std::string suggestion = closest_match(name, all);
+      if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
+      map.fail(key, message);
+    }
+    names.push_back(name);
+  }
+  return names;
+}
+
 }  // namespace hst

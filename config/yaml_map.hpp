@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <string>
@@ -83,5 +84,23 @@ std::string yaml_key(const YAML::Node& key, const std::string& mapping_path);
 // A node as a message shows it: a scalar quoted and cut to a bounded length,
 // else what kind of node it is. Messages never echo an unbounded value.
 std::string shown(const YAML::Node& node);
+
+// The node as JSON: a quoted scalar a string, true/false a boolean, an
+// integer or a real a number. Throws past a million values (an "alias
+// bomb" of nested YAML aliases would expand exponentially).
+nlohmann::ordered_json yaml_to_json(const YAML::Node& node);
+
+// Merges `overrides` into `base` in place (mappings merge, everything else
+// is replaced). No cloning: YAML::Clone drops the line numbers that error
+// messages point to.
+YAML::Node merged(YAML::Node base, const YAML::Node& overrides, const std::string& path);
+
+// Sets `dotted.key` in a mapping, creating the mappings on the way.
+void set_path(YAML::Node node, const std::string& dotted, const YAML::Node& value);
+
+// The list of names at `key`, each one of `all`: every one when the key is
+// absent or `all`; an unknown name fails with a "did you mean".
+std::vector<std::string> names_list(YamlMap& map, const std::string& key,
+                                    const std::vector<std::string>& all);
 
 }  // namespace hst

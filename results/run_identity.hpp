@@ -1,14 +1,31 @@
-// What a closed-loop run computes, as one text: two runs whose texts are
+// A run's identity. definition_hash() names a run's, a problem set's or a
+// campaign's definition (its file names and ids). What a closed-loop run
+// computes, as one text: two runs whose texts are
 // equal give the same numbers (timings aside), whatever experiment or
 // variant they were listed under. The runner names such repeats when it
 // loads a campaign; the report lists their configuration once. Header-only
 // and dependent on nothing of hstbench, so the report shares it.
 #pragma once
 
+#include <cstdint>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 
 namespace hst::schema {
+
+// FNV-1a over the compact dump, as 12 hex digits: stable across machines.
+inline std::string definition_hash(const nlohmann::ordered_json& definition) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (const unsigned char byte :
+       definition.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace)) {
+    hash ^= byte;
+    hash *= 1099511628211ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return std::string(hex, 12);
+}
 
 // `definition` is a run record's definition (scenario, controller, seed as
 // written), `resolved` its resolved block. Of the definition, what the

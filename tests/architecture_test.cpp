@@ -79,8 +79,10 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
       if (header.empty()) continue;
       const std::string folder = header.substr(0, header.find('/'));
       if (folder == "generated") continue;  // written by the build (results/CMakeLists.txt)
+      // The run identity names runs, and the campaign loader gives them their ids.
       const bool allowed =
           kMayUse.at(s.folder).count(folder) > 0 ||
+          (s.folder == "config" && header == "results/run_identity.hpp") ||
           (s.folder == "reports" &&
            (header == "results/schema.hpp" || header == "results/record_checks.hpp" ||
             header == "results/run_identity.hpp" || header == "results/verdict.hpp" ||
