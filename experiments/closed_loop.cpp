@@ -24,6 +24,83 @@ double tracked_output(const CostOptions& cost, const ModelCoefficients& plant,
              : hydraulic_torque(plant, x, displacements(plant, x));
 }
 
+// The OCP of step k at time t: the estimate as x0, the last input held,
+// the estimated disturbances and the reference over the horizon.
+OcpDefinition step_definition(const Scenario& scenario, const Controller& controller, double t,
+                              const ExtendedState<double>& estimate, const Input<double>& held,
+                              double pump_speed) {
+  const double Ts = controller.ocp.sampling_time_s;
+  const int N = controller.ocp.horizon;
+  OcpDefinition d = controller.ocp;
+  d.x0 = estimate.head<4>();
+  d.previous_input = held;
+  d.exogenous = {pump_speed, estimate[kLeakage], estimate[kTorqueDisturbance]};
+  d.reference.resize(N);
+  for (int i = 0; i < N; ++i) d.reference[i] = scenario.reference.at(t + (i + 1) * Ts);
+  return d;
+}
+
+// Counts a failed solve (the first one's reason kept) and an unusable point.
+void book_solve(int k, const SolveResult& solved, ClosedLoopResult& result) {
+  if (!is_success(solved.status) && result.solver_failures++ == 0) {
+    result.first_failure = "step " + std::to_string(k) + ": " +
+                           std::string(to_string(solved.status)) + ": " + solved.message;
+  }
+  if (!solved.has_usable_point()) ++result.unusable_solutions;
+}
+
+// What step k records before the plant moves: the true state and
+// disturbances beside the estimate, the input and the solve.
+StepRecord step_record(const Scenario& scenario, const Controller& controller,
+                       const CvodePlant& plant, double t, const ExtendedState<double>& estimate,
+                       const Input<double>& held, const Ocp& ocp, const SolveResult& solved,
+                       const StepOptimum& optimum) {
+  const PlantDisturbances& disturbances = scenario.disturbances;
+  const State<double> x = plant.state();
+  const PlantModel& model = plant.model();
+  const double acceleration = model.rhs(t, x, held)[kOmegaM];
+  return StepRecord{
+      .t = t,
+      .reference = scenario.reference.at(t),
+      .pump_speed_rad_s = disturbances.pump_speed_rad_s.at(t),
+      .load_torque_Nm = disturbances.load_torque_Nm.at(t),
+      .output =
+          tracked_output(controller.ocp.cost, ModelCoefficients(scenario.plant_parameters), x),
+      .state = x,
+      .estimate = estimate,
+      .true_leakage = disturbances.leakage_per_pascal * x[kPressure],
+      .true_torque_disturbance =
+          disturbances.inertial_fraction * scenario.plant_parameters.J_V * acceleration +
+          model.static_torque(x[kOmegaM], t),
+      .measurement = Eigen::Vector2d::Zero(),
+      .input = held,
+      .solve_status = solved.status,
+      .iterations = solved.iterations,
+      .cost = solved.cost,
+      .solve_time_s = solved.solve_time_s,
+      .solve_cpu_time_s = solved.solve_cpu_time_s,
+      .plant_time_s = 0.0,
+      .estimator_time_s = 0.0,
+      .stability_criterion = solved.has_usable_point()
+                                 ? ocp.stability_criterion(solved.u, scenario.reference.at(t))
+                                 : std::nan(""),
+      .optimal_cost = optimum.cost,
+      .suboptimality = optimum.suboptimality,
+  };
+}
+
+// A run that ended ok has lost the reference if its tracking says so.
+void judge_tracking(const Scenario& scenario, ClosedLoopResult& result) {
+  if (result.status != RunStatus::kOk) return;  // a run cut short already says why
+  const std::optional<TrackingLoss> loss =
+      find_tracking_loss(result.steps, scenario.settling_time_s, scenario.tracking_loss,
+                         scenario.objective == Objective::kVelocity ? "rad/s" : "N m");
+  if (!loss) return;
+  result.status = RunStatus::kLostReference;
+  result.message = loss->reason;
+  result.lost_reference_at_s = loss->time_s;
+}
+
 }  // namespace
 
 ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& controller,
@@ -31,9 +108,8 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
   ClosedLoopResult result;
   const double Ts = controller.ocp.sampling_time_s;
   const int N = controller.ocp.horizon;
-  const ModelCoefficients plant_coefficients(scenario.plant_parameters);
-  const PlantDisturbances& disturbances = scenario.disturbances;
-  CvodePlant plant(scenario.plant_parameters, disturbances, scenario.integrator, scenario.plant_x0);
+  CvodePlant plant(scenario.plant_parameters, scenario.disturbances, scenario.integrator,
+                   scenario.plant_x0);
   UkfOptions estimator = scenario.estimator;
   estimator.discretisation =
       scenario.estimator_discretisation.value_or(controller.ocp.discretisation);
@@ -54,13 +130,8 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
     }
     const double t = k * Ts;
     const ExtendedState<double> estimate = ukf.estimate();
-    const double pump_speed = disturbances.pump_speed_rad_s.at(t);
-    OcpDefinition d = controller.ocp;
-    d.x0 = estimate.head<4>();
-    d.previous_input = held;
-    d.exogenous = {pump_speed, estimate[kLeakage], estimate[kTorqueDisturbance]};
-    d.reference.resize(N);
-    for (int i = 0; i < N; ++i) d.reference[i] = scenario.reference.at(t + (i + 1) * Ts);
+    const double pump_speed = scenario.disturbances.pump_speed_rad_s.at(t);
+    const OcpDefinition d = step_definition(scenario, controller, t, estimate, held, pump_speed);
     if (!d.x0.allFinite() || !std::isfinite(d.exogenous.q_U) || !std::isfinite(d.exogenous.tau_U)) {
       result.status = RunStatus::kEstimatorFailure;
       result.message = "the UKF estimate is not finite";
@@ -72,46 +143,13 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
     const SolveResult solved = solver.solve(ocp, warm, controller.budget);
     const StepOptimum optimum =
         optimum_search.find(ocp, solved, warm, StepOptimumSearch::starts_at(k));
-    const bool usable = solved.has_usable_point();
-    if (!is_success(solved.status) && result.solver_failures++ == 0) {
-      result.first_failure = "step " + std::to_string(k) + ": " +
-                             std::string(to_string(solved.status)) + ": " + solved.message;
-    }
-    if (!usable) ++result.unusable_solutions;
-    if (usable) {
+    book_solve(k, solved, result);
+    if (solved.has_usable_point()) {
       held = Input<double>(solved.u[0], solved.u[N]);
       previous = solved.u;
     }  // otherwise the last input is held
-
-    const State<double> x = plant.state();
-    const PlantModel& model = plant.model();
-    const double acceleration = model.rhs(t, x, held)[kOmegaM];
-    StepRecord record{
-        .t = t,
-        .reference = scenario.reference.at(t),
-        .pump_speed_rad_s = pump_speed,
-        .load_torque_Nm = disturbances.load_torque_Nm.at(t),
-        .output = tracked_output(controller.ocp.cost, plant_coefficients, x),
-        .state = x,
-        .estimate = estimate,
-        .true_leakage = disturbances.leakage_per_pascal * x[kPressure],
-        .true_torque_disturbance =
-            disturbances.inertial_fraction * scenario.plant_parameters.J_V * acceleration +
-            model.static_torque(x[kOmegaM], t),
-        .measurement = Eigen::Vector2d::Zero(),
-        .input = held,
-        .solve_status = solved.status,
-        .iterations = solved.iterations,
-        .cost = solved.cost,
-        .solve_time_s = solved.solve_time_s,
-        .solve_cpu_time_s = solved.solve_cpu_time_s,
-        .plant_time_s = 0.0,
-        .estimator_time_s = 0.0,
-        .stability_criterion =
-            usable ? ocp.stability_criterion(solved.u, scenario.reference.at(t)) : std::nan(""),
-        .optimal_cost = optimum.cost,
-        .suboptimality = optimum.suboptimality,
-    };
+    StepRecord record =
+        step_record(scenario, controller, plant, t, estimate, held, ocp, solved, optimum);
 
     const auto plant_start = Clock::now();
     const PlantStatus plant_status = plant.advance(held, Ts);
@@ -131,16 +169,7 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
     record.estimator_time_s = seconds_since(estimator_start);
     result.steps.push_back(record);
   }
-  if (result.status == RunStatus::kOk) {  // a run cut short already says why
-    const std::optional<TrackingLoss> loss =
-        find_tracking_loss(result.steps, scenario.settling_time_s, scenario.tracking_loss,
-                           scenario.objective == Objective::kVelocity ? "rad/s" : "N m");
-    if (loss) {
-      result.status = RunStatus::kLostReference;
-      result.message = loss->reason;
-      result.lost_reference_at_s = loss->time_s;
-    }
-  }
+  judge_tracking(scenario, result);
   return result;
 }
 

@@ -121,15 +121,17 @@ std::string ClosedLoopRecord::configuration() const {
 
 std::string ClosedLoopRecord::draw() const { return schema::split_draw(variant).second; }
 
-ResultsFolder read_results_folder(const fs::path& folder) {
-  ResultsFolder r;
-  r.path = folder;
-  if (!fs::is_regular_file(folder / schema::file::kManifest)) {
-    throw std::runtime_error(folder.string() + ": not a results folder (no manifest.json)");
+namespace {
+
+// The manifest, checked, and the notes its status and provenance call for.
+void read_manifest(ResultsFolder& r) {
+  const fs::path file = r.path / schema::file::kManifest;
+  if (!fs::is_regular_file(file)) {
+    throw std::runtime_error(r.path.string() + ": not a results folder (no manifest.json)");
   }
-  r.manifest = read_json(folder / schema::file::kManifest);
+  r.manifest = read_json(file);
   if (const std::string problem = schema::manifest_problem(r.manifest); !problem.empty()) {
-    throw std::runtime_error((folder / schema::file::kManifest).string() + " " + problem);
+    throw std::runtime_error(file.string() + " " + problem);
   }
   const std::string status = r.manifest[schema::key::kStatus];
   if (status != schema::status::kComplete) {
@@ -148,44 +150,53 @@ ResultsFolder read_results_folder(const fs::path& folder) {
         "The runs were made by more than one build of hstbench (a resume or a merge across "
         "builds; each run file names its build): timings and results may not be comparable.");
   }
-  for (const fs::path& file : json_files(folder / schema::file::kRuns)) {
-    ClosedLoopRecord run;
+}
+
+// A closed-loop run's fields from its record, and its trajectory beside it.
+ClosedLoopRecord closed_loop_record(Json record, const fs::path& file,
+                                    std::vector<std::string>& notes) {
+  ClosedLoopRecord run;
+  run.record = std::move(record);
+  const Json& d = at(run.record, schema::key::kDefinition);
+  const Json& resolved = at(run.record, schema::key::kResolved);
+  run.scenario = json_text(at(at(d, "scenario"), "name"));
+  run.controller = json_text(at(at(d, "controller"), "name"));
+  run.variant = json_text(at(d, "variant"));
+  run.experiment = json_text(at(d, "experiment"));
+  // A run file without a resolved block: the scenario as written, velocity by default.
+  run.objective = json_text(at(resolved, schema::resolved::kObjective));
+  if (run.objective.empty()) run.objective = json_text(at(at(d, "scenario"), "objective"));
+  if (run.objective.empty()) run.objective = "velocity";
+  run.discretisation = json_text(at(resolved, schema::resolved::kDiscretisation));
+  run.status = json_text(at(run.record, schema::key::kStatus));
+  const Json& seed = at(d, "seed");
+  run.seed = seed.is_number_unsigned() ? seed.get<unsigned>() : 0u;
+  fs::path csv = file;
+  csv.replace_extension(".csv");
+  if (fs::is_regular_file(csv)) {
     try {
-      run.record = read_record(file);
+      run.trajectory = read_csv(csv);
+    } catch (const std::runtime_error& e) {
+      notes.push_back(std::string("Left a trajectory out of the figures: ") + e.what());
+    }
+  } else if (run.status != schema::status::kFailed) {
+    notes.push_back("Run " + json_text(at(run.record, "id")) + " (" + run.scenario + " / " +
+                    run.label() + ") has no trajectory file; it is left out of the figures.");
+  }
+  return run;
+}
+
+// The closed-loop runs in the campaign's order (the manifest lists the runs
+// as the file has them), so that scenarios and controllers appear as the
+// user wrote them.
+void read_closed_loop_runs(ResultsFolder& r) {
+  for (const fs::path& file : json_files(r.path / schema::file::kRuns)) {
+    try {
+      r.runs.push_back(closed_loop_record(read_record(file), file, r.notes));
     } catch (const std::exception& e) {
       r.notes.push_back(std::string("Skipped an unreadable run file: ") + e.what());
-      continue;
     }
-    const Json& d = at(run.record, schema::key::kDefinition);
-    const Json& resolved = at(run.record, schema::key::kResolved);
-    run.scenario = json_text(at(at(d, "scenario"), "name"));
-    run.controller = json_text(at(at(d, "controller"), "name"));
-    run.variant = json_text(at(d, "variant"));
-    run.experiment = json_text(at(d, "experiment"));
-    // A run file without a resolved block: the scenario as written, velocity by default.
-    run.objective = json_text(at(resolved, schema::resolved::kObjective));
-    if (run.objective.empty()) run.objective = json_text(at(at(d, "scenario"), "objective"));
-    if (run.objective.empty()) run.objective = "velocity";
-    run.discretisation = json_text(at(resolved, schema::resolved::kDiscretisation));
-    run.status = json_text(at(run.record, schema::key::kStatus));
-    const Json& seed = at(d, "seed");
-    run.seed = seed.is_number_unsigned() ? seed.get<unsigned>() : 0u;
-    fs::path csv = file;
-    csv.replace_extension(".csv");
-    if (fs::is_regular_file(csv)) {
-      try {
-        run.trajectory = read_csv(csv);
-      } catch (const std::runtime_error& e) {
-        r.notes.push_back(std::string("Left a trajectory out of the figures: ") + e.what());
-      }
-    } else if (run.status != schema::status::kFailed) {
-      r.notes.push_back("Run " + json_text(at(run.record, "id")) + " (" + run.scenario + " / " +
-                        run.label() + ") has no trajectory file; it is left out of the figures.");
-    }
-    r.runs.push_back(std::move(run));
   }
-  // In the campaign's order (the manifest lists the runs as the file has
-  // them), so that scenarios and controllers appear as the user wrote them.
   std::map<std::string, std::size_t> position;
   const Json& listed = at(at(r.manifest, "config"), "closed_loop_runs");
   for (std::size_t i = 0; listed.is_array() && i < listed.size(); ++i) {
@@ -197,17 +208,21 @@ ResultsFolder read_results_folder(const fs::path& folder) {
   };
   std::stable_sort(r.runs.begin(), r.runs.end(),
                    [&](const auto& a, const auto& b) { return order(a) < order(b); });
-  for (const fs::path& file : json_files(folder / schema::file::kOpenLoop)) {
+}
+
+// The open-loop records and their summaries.
+void read_open_loop(ResultsFolder& r) {
+  for (const fs::path& file : json_files(r.path / schema::file::kOpenLoop)) {
     try {
       r.open_loop_runs.push_back(read_record(file));
     } catch (const std::exception& e) {
       r.notes.push_back(std::string("Skipped an unreadable open-loop file: ") + e.what());
     }
   }
-  if (fs::is_regular_file(folder / schema::file::kOpenLoopSummary)) {
+  if (fs::is_regular_file(r.path / schema::file::kOpenLoopSummary)) {
     try {
-      r.open_loop_summary = read_csv(folder / schema::file::kOpenLoopSummary);
-      r.performance_ratios = read_csv(folder / schema::file::kPerformanceRatios);
+      r.open_loop_summary = read_csv(r.path / schema::file::kOpenLoopSummary);
+      r.performance_ratios = read_csv(r.path / schema::file::kPerformanceRatios);
     } catch (const std::runtime_error& e) {
       r.open_loop_summary = {};
       r.performance_ratios = {};
@@ -216,15 +231,28 @@ ResultsFolder read_results_folder(const fs::path& folder) {
   } else if (!r.open_loop_runs.empty()) {
     r.notes.push_back("open_loop_summary.csv is missing: the open-loop summaries are not shown.");
   }
-  if (fs::is_regular_file(folder / schema::file::kRobustnessJson)) {
-    try {
-      r.robustness = read_json(folder / schema::file::kRobustnessJson);
-      if (!r.robustness.is_object()) throw std::runtime_error("not a JSON object");
-    } catch (const std::runtime_error& e) {
-      r.robustness = nullptr;
-      r.notes.push_back(std::string("The robustness statistics are not shown: ") + e.what());
-    }
+}
+
+void read_robustness(ResultsFolder& r) {
+  if (!fs::is_regular_file(r.path / schema::file::kRobustnessJson)) return;
+  try {
+    r.robustness = read_json(r.path / schema::file::kRobustnessJson);
+    if (!r.robustness.is_object()) throw std::runtime_error("not a JSON object");
+  } catch (const std::runtime_error& e) {
+    r.robustness = nullptr;
+    r.notes.push_back(std::string("The robustness statistics are not shown: ") + e.what());
   }
+}
+
+}  // namespace
+
+ResultsFolder read_results_folder(const fs::path& folder) {
+  ResultsFolder r;
+  r.path = folder;
+  read_manifest(r);
+  read_closed_loop_runs(r);
+  read_open_loop(r);
+  read_robustness(r);
   if (r.runs.empty()) r.notes.push_back("The folder holds no closed-loop runs.");
   return r;
 }

@@ -67,14 +67,11 @@ void copy_records(const Shard& shard, const fs::path& out) {
   }
 }
 
-}  // namespace
-
-MergeOutcome merge_results(const std::vector<fs::path>& folders, const fs::path& out,
-                           const MergeOptions& options) {
-  if (folders.empty()) throw ConfigError("merge", "no shard folders given");
-  check_output_path(out, OutputKind::kFolder);
+// The shards, each checked against those read before: one campaign, one
+// shard count, each index once. Each is locked (shared) while it is merged.
+std::vector<Shard> read_shards(const std::vector<fs::path>& folders,
+                               std::vector<std::unique_ptr<FolderLock>>& locks) {
   std::vector<Shard> shards;
-  std::vector<std::unique_ptr<FolderLock>> locks;  // no shard changes while it is merged
   std::set<fs::path> seen;
   for (const fs::path& folder : folders) {
     if (!fs::is_directory(folder)) throw ConfigError(folder.string(), "is not a folder");
@@ -110,32 +107,77 @@ MergeOutcome merge_results(const std::vector<fs::path>& folders, const fs::path&
     }
     shards.push_back(std::move(s));
   }
+  return shards;
+}
 
+// Which shards are missing and which did not finish; an error unless a
+// partial merge is allowed.
+MergeOutcome shard_coverage(const std::vector<Shard>& shards, const MergeOptions& options) {
   MergeOutcome outcome;
   outcome.shards = static_cast<int>(shards.size());
   outcome.shard_count = shards.front().count;
   std::vector<bool> given(outcome.shard_count + 1, false);
   for (const Shard& s : shards) {
     given[s.index] = true;
-    if (s.manifest[key::kStatus] != schema::status::kComplete)
+    if (s.manifest[key::kStatus] != schema::status::kComplete) {
       outcome.unfinished.push_back(s.index);
+    }
   }
   for (int i = 1; i <= outcome.shard_count; ++i) {
     if (!given[i]) outcome.missing.push_back(i);
   }
-  if (!options.allow_partial) {
-    const std::string advice =
-        "; pass --allow-partial to merge what there is (the manifest and the report then say so)";
-    if (!outcome.missing.empty()) {
-      throw ConfigError(
-          "merge", "shard " + list(outcome.missing, outcome.shard_count) + " is missing" + advice);
-    }
-    if (!outcome.unfinished.empty()) {
-      throw ConfigError("merge", "shard " + list(outcome.unfinished, outcome.shard_count) +
-                                     " did not finish (its manifest is not complete)" + advice);
-    }
+  if (options.allow_partial) return outcome;
+  const std::string advice =
+      "; pass --allow-partial to merge what there is (the manifest and the report then say so)";
+  if (!outcome.missing.empty()) {
+    throw ConfigError(
+        "merge", "shard " + list(outcome.missing, outcome.shard_count) + " is missing" + advice);
   }
+  if (!outcome.unfinished.empty()) {
+    throw ConfigError("merge", "shard " + list(outcome.unfinished, outcome.shard_count) +
+                                   " did not finish (its manifest is not complete)" + advice);
+  }
+  return outcome;
+}
 
+// Every shard's records into `staging`, with the merged manifest and the
+// summaries.
+void write_merged(const std::vector<Shard>& shards, const MergeOutcome& outcome,
+                  const fs::path& staging) {
+  Json manifest = shards.front().manifest;
+  Json merged_from = Json::array();
+  bool mixed_builds = false;
+  for (const Shard& s : shards) {
+    copy_records(s, staging);
+    merged_from.push_back({{"folder", s.folder.string()},
+                           {key::kShard, s.manifest[key::kShard]},
+                           {key::kStatus, s.manifest[key::kStatus]},
+                           {key::kProvenance, s.manifest[key::kProvenance]}});
+    mixed_builds |= !same_build(s.manifest[key::kProvenance], manifest[key::kProvenance]);
+  }
+  manifest[key::kShard] = nullptr;
+  manifest[key::kStatus] = outcome.partial() ? schema::status::kPartial : schema::status::kComplete;
+  manifest[key::kMergedFrom] = merged_from;
+  if (outcome.partial()) {
+    manifest[key::kMissingShards] = outcome.missing;
+    manifest[key::kUnfinishedShards] = outcome.unfinished;
+  }
+  if (mixed_builds) manifest[key::kMixedBuilds] = true;
+  write_file_atomically(staging / schema::file::kManifest, json_file_text(manifest, 2));
+  write_summaries(staging);
+}
+
+}  // namespace
+
+MergeOutcome merge_results(const std::vector<fs::path>& folders, const fs::path& out,
+                           const MergeOptions& options) {
+  if (folders.empty()) throw ConfigError("merge", "no shard folders given");
+  check_output_path(out, OutputKind::kFolder);
+  std::vector<std::unique_ptr<FolderLock>> locks;  // no shard changes while it is merged
+  const std::vector<Shard> shards = read_shards(folders, locks);
+  const MergeOutcome outcome = shard_coverage(shards, options);
+
+  // Written beside the output and renamed into place: no half-merged folder.
   std::error_code error;
   if (fs::exists(out, error) && !(fs::is_directory(out, error) && fs::is_empty(out, error))) {
     throw ConfigError(out.string(), "exists and is not an empty folder");
@@ -147,28 +189,7 @@ MergeOutcome merge_results(const std::vector<fs::path>& folders, const fs::path&
   try {
     fs::create_directories(parent);
     fs::remove_all(staging);
-    Json manifest = shards.front().manifest;
-    Json merged_from = Json::array();
-    bool mixed_builds = false;
-    for (const Shard& s : shards) {
-      copy_records(s, staging);
-      merged_from.push_back({{"folder", s.folder.string()},
-                             {key::kShard, s.manifest[key::kShard]},
-                             {key::kStatus, s.manifest[key::kStatus]},
-                             {key::kProvenance, s.manifest[key::kProvenance]}});
-      mixed_builds |= !same_build(s.manifest[key::kProvenance], manifest[key::kProvenance]);
-    }
-    manifest[key::kShard] = nullptr;
-    manifest[key::kStatus] =
-        outcome.partial() ? schema::status::kPartial : schema::status::kComplete;
-    manifest[key::kMergedFrom] = merged_from;
-    if (outcome.partial()) {
-      manifest[key::kMissingShards] = outcome.missing;
-      manifest[key::kUnfinishedShards] = outcome.unfinished;
-    }
-    if (mixed_builds) manifest[key::kMixedBuilds] = true;
-    write_file_atomically(staging / schema::file::kManifest, json_file_text(manifest, 2));
-    write_summaries(staging);
+    write_merged(shards, outcome, staging);
     fs::rename(staging, out);
   } catch (...) {
     fs::remove_all(staging, error);

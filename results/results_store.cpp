@@ -83,10 +83,14 @@ std::string open_loop_row_problem(const Json& row) {
   return "";
 }
 
-void write_open_loop_summaries(const fs::path& dir) {
-  // (problem set, start) -> controller -> instance -> row
-  std::map<std::pair<std::string, std::string>, std::map<std::string, std::map<int, Json>>> table;
+// (problem set, start) -> controller -> instance -> row
+using OpenLoopTable =
+    std::map<std::pair<std::string, std::string>, std::map<std::string, std::map<int, Json>>>;
+using ControllerRows = std::map<std::string, std::map<int, Json>>;
+
+OpenLoopTable read_open_loop_rows(const fs::path& dir) {
   namespace col = schema::open_loop;
+  OpenLoopTable table;
   for (const fs::path& file : files_in(dir / schema::file::kOpenLoop, ".json")) {
     const Json run = read_run_record(file);
     const Json& definition = run[key::kDefinition];
@@ -103,67 +107,80 @@ void write_open_loop_summaries(const fs::path& dir) {
       table[{set, row[col::kStart]}][controller][row[col::kInstance].get<int>()] = row;
     }
   }
+  return table;
+}
+
+// One problem set, start and tolerance profile: each controller's summary
+// row, and its performance ratio per instance against the fastest solver
+// that solved it.
+void summarise_profile(const std::string& set, const std::string& start,
+                       const schema::ToleranceProfile& profile, const ControllerRows& by_controller,
+                       std::vector<Json>& summary, std::vector<Json>& ratios) {
+  namespace col = schema::open_loop;
+  const auto solved = [&](const Json& row) {
+    const Json& suboptimality = schema::at(row, col::kSuboptimality);
+    return row[col::kSuccess].get<bool>() && suboptimality.is_number() &&
+           suboptimality.get<double>() <= profile.max_suboptimality;
+  };
+  std::map<int, double> best_time;
+  for (const auto& [controller, rows] : by_controller) {
+    for (const auto& [instance, row] : rows) {
+      if (!solved(row)) continue;
+      const double t = row[col::kMedianTime];
+      auto [it, inserted] = best_time.emplace(instance, t);
+      if (!inserted) it->second = std::min(it->second, t);
+    }
+  }
+  for (const auto& [controller, rows] : by_controller) {
+    int successes = 0, claimed = 0, verified = 0, local_minima = 0, premature = 0;
+    std::vector<double> times;
+    double Ts = 0.0;
+    for (const auto& [instance, row] : rows) {
+      Ts = row[col::kSamplingTime];
+      const bool claim = schema::at(row, col::kClaimedConverged) == true;
+      claimed += claim;
+      verified += claim && row[col::kStatus] == schema::status::kConverged;
+      const Json& outcome = schema::at(row, col::kOutcome);
+      local_minima += outcome == "local_minimum";
+      premature += outcome == "premature_stop";
+      const bool ok = solved(row);
+      successes += ok;
+      // A failure costs the whole sampling interval: the step is lost.
+      const double time = row[col::kMedianTime].get<double>();
+      times.push_back(ok ? time : Ts);
+      const auto best = best_time.find(instance);
+      ratios.push_back({{col::kProblemSet, set},
+                        {col::kStart, start},
+                        {col::kProfile, profile.name},
+                        {col::kController, controller},
+                        {col::kInstance, instance},
+                        {col::kRatio, ok ? Json(time / best->second) : Json(nullptr)}});
+    }
+    const double n = static_cast<double>(rows.size());
+    const double shift = schema::kGeometricMeanShiftPerSamplingTime * Ts;
+    summary.push_back({{col::kProblemSet, set},
+                       {col::kStart, start},
+                       {col::kProfile, profile.name},
+                       {col::kMaxSuboptimality, profile.max_suboptimality},
+                       {col::kController, controller},
+                       {col::kInstances, rows.size()},
+                       {col::kSuccesses, successes},
+                       {col::kSuccessRate, successes / n},
+                       {col::kShift, shift},
+                       {col::kShiftedGeometricMean, shifted_geometric_mean(times, shift)},
+                       {col::kClaimed, claimed},
+                       {col::kVerified, verified},
+                       {col::kCorrectRate, claimed ? Json(double(verified) / claimed) : Json()},
+                       {col::kLocalMinima, local_minima},
+                       {col::kPrematureStops, premature}});
+  }
+}
+
+void write_open_loop_summaries(const fs::path& dir) {
   std::vector<Json> summary, ratios;
-  for (const auto& [key, by_controller] : table) {
-    const auto& [set, start] = key;
+  for (const auto& [key, by_controller] : read_open_loop_rows(dir)) {
     for (const schema::ToleranceProfile& profile : schema::kToleranceProfiles) {
-      const auto solved = [&](const Json& row) {
-        const Json& suboptimality = schema::at(row, col::kSuboptimality);
-        return row[col::kSuccess].get<bool>() && suboptimality.is_number() &&
-               suboptimality.get<double>() <= profile.max_suboptimality;
-      };
-      std::map<int, double> best_time;
-      for (const auto& [controller, rows] : by_controller) {
-        for (const auto& [instance, row] : rows) {
-          if (!solved(row)) continue;
-          const double t = row[col::kMedianTime];
-          auto [it, inserted] = best_time.emplace(instance, t);
-          if (!inserted) it->second = std::min(it->second, t);
-        }
-      }
-      for (const auto& [controller, rows] : by_controller) {
-        int successes = 0, claimed = 0, verified = 0, local_minima = 0, premature = 0;
-        std::vector<double> times;
-        double Ts = 0.0;
-        for (const auto& [instance, row] : rows) {
-          Ts = row[col::kSamplingTime];
-          const bool claim = schema::at(row, col::kClaimedConverged) == true;
-          claimed += claim;
-          verified += claim && row[col::kStatus] == schema::status::kConverged;
-          const Json& outcome = schema::at(row, col::kOutcome);
-          local_minima += outcome == "local_minimum";
-          premature += outcome == "premature_stop";
-          const bool ok = solved(row);
-          successes += ok;
-          // A failure costs the whole sampling interval: the step is lost.
-          const double time = row[col::kMedianTime].get<double>();
-          times.push_back(ok ? time : Ts);
-          const auto best = best_time.find(instance);
-          ratios.push_back({{col::kProblemSet, set},
-                            {col::kStart, start},
-                            {col::kProfile, profile.name},
-                            {col::kController, controller},
-                            {col::kInstance, instance},
-                            {col::kRatio, ok ? Json(time / best->second) : Json(nullptr)}});
-        }
-        const double n = static_cast<double>(rows.size());
-        const double shift = schema::kGeometricMeanShiftPerSamplingTime * Ts;
-        summary.push_back({{col::kProblemSet, set},
-                           {col::kStart, start},
-                           {col::kProfile, profile.name},
-                           {col::kMaxSuboptimality, profile.max_suboptimality},
-                           {col::kController, controller},
-                           {col::kInstances, rows.size()},
-                           {col::kSuccesses, successes},
-                           {col::kSuccessRate, successes / n},
-                           {col::kShift, shift},
-                           {col::kShiftedGeometricMean, shifted_geometric_mean(times, shift)},
-                           {col::kClaimed, claimed},
-                           {col::kVerified, verified},
-                           {col::kCorrectRate, claimed ? Json(double(verified) / claimed) : Json()},
-                           {col::kLocalMinima, local_minima},
-                           {col::kPrematureStops, premature}});
-      }
+      summarise_profile(key.first, key.second, profile, by_controller, summary, ratios);
     }
   }
   write_file_atomically(dir / schema::file::kOpenLoopSummary, to_csv(summary));

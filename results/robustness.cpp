@@ -9,8 +9,8 @@
 
 #include "results/record_checks.hpp"
 #include "results/schema.hpp"
-#include "results/statistics.hpp"
 #include "results/solve_result_json.hpp"
+#include "results/statistics.hpp"
 
 namespace hst {
 namespace {
@@ -21,7 +21,7 @@ using Statistic = std::function<double(const std::vector<double>&)>;
 struct Run {
   std::string draw;  // "draw=3", or "" outside a draw experiment
   unsigned seed = 0;
-  stats::RunKey key;  // pairs runs as the verdict does: the plant's values and the seed
+  stats::RunKey key;          // pairs runs as the verdict does: the plant's values and the seed
   double rms = std::nan("");  // after settling
   bool ok = false, missed_deadline = false;
   std::map<std::string, double> ratios;  // plant / model, per parameter
@@ -48,8 +48,7 @@ std::pair<double, double> bootstrap(const std::vector<double>& values, const Sta
     estimate = statistic(resample);
   }
   std::sort(estimates.begin(), estimates.end());
-  return {stats::quantile_of_sorted(estimates, 0.025),
-          stats::quantile_of_sorted(estimates, 0.975)};
+  return {stats::quantile_of_sorted(estimates, 0.025), stats::quantile_of_sorted(estimates, 0.975)};
 }
 
 // Average ranks (ties share theirs), then Pearson on them: Spearman's rho.
@@ -115,12 +114,13 @@ Run read_run(const Json& record, const std::string& draw) {
   return run;
 }
 
-}  // namespace
+using Where = std::pair<std::string, std::string>;  // (experiment, scenario)
+using Configurations = std::map<std::string, std::vector<Run>>;
 
-RobustnessTables robustness_tables(const std::vector<Json>& records) {
+// (experiment, scenario) -> configuration (the variant without its draw) -> runs
+std::map<Where, Configurations> group_runs(const std::vector<Json>& records) {
   using schema::at;
-  // (experiment, scenario) -> configuration -> runs
-  std::map<std::pair<std::string, std::string>, std::map<std::string, std::vector<Run>>> groups;
+  std::map<Where, Configurations> groups;
   for (const Json& record : records) {
     const Json& d = at(record, schema::key::kDefinition);
     const Json& variant = at(d, "variant");
@@ -135,84 +135,103 @@ RobustnessTables robustness_tables(const std::vector<Json>& records) {
     groups[{experiment.get<std::string>(), scenario.get<std::string>()}][configuration].push_back(
         read_run(record, draw));
   }
+  return groups;
+}
 
-  RobustnessTables out;
-  std::mt19937 rng(kBootstrapSeed);
+// A configuration's error statistics with bootstrap intervals, and its
+// failure and deadline-miss rates with Clopper-Pearson intervals.
+Json summary_row(const Where& where, const std::string& configuration, const std::vector<Run>& runs,
+                 std::mt19937& rng) {
   const Statistic mean_of = [](const std::vector<double>& v) { return mean(v); };
   const Statistic median_of = [](const std::vector<double>& v) { return quantile(v, 0.5); };
   const Statistic p95_of = [](const std::vector<double>& v) { return quantile(v, 0.95); };
-  for (const auto& [where, configurations] : groups) {
+  std::vector<double> rms;
+  int failed = 0, missed = 0;
+  std::set<std::string> draws;
+  std::set<unsigned> seeds;
+  for (const Run& r : runs) {
+    if (std::isfinite(r.rms)) rms.push_back(r.rms);
+    failed += !r.ok;
+    missed += r.missed_deadline;
+    draws.insert(r.draw);
+    seeds.insert(r.seed);
+  }
+  Json row = {{"experiment", where.first},
+              {"scenario", where.second},
+              {"configuration", configuration},
+              {"runs", runs.size()},
+              {"draws", draws.count("") ? 0 : draws.size()},
+              {"seeds", seeds.size()}};
+  row = with_interval(row, "rms_settled_mean", mean(rms), bootstrap(rms, mean_of, rng));
+  row =
+      with_interval(row, "rms_settled_median", quantile(rms, 0.5), bootstrap(rms, median_of, rng));
+  row = with_interval(row, "rms_settled_p95", quantile(rms, 0.95), bootstrap(rms, p95_of, rng));
+  row["rms_settled_worst"] = json_number(quantile(rms, 1.0));
+  row = with_rate(row, "failure_rate", stats::clopper_pearson(failed, int(runs.size())));
+  row = with_rate(row, "deadline_miss_rate", stats::clopper_pearson(missed, int(runs.size())));
+  return row;
+}
+
+// Sensitivity: rank correlation of the error with each parameter that varies.
+void add_sensitivity(const Where& where, const std::string& configuration,
+                     const std::vector<Run>& runs, std::vector<Json>& out) {
+  std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> by_parameter;
+  for (const Run& r : runs) {
+    if (!std::isfinite(r.rms)) continue;
+    for (const auto& [key, ratio] : r.ratios) {
+      by_parameter[key].first.push_back(ratio);
+      by_parameter[key].second.push_back(r.rms);
+    }
+  }
+  for (const auto& [key, xy] : by_parameter) {
+    const double rho = spearman(xy.first, xy.second);
+    if (!std::isfinite(rho)) continue;  // the parameter did not vary
+    out.push_back({{"experiment", where.first},
+                   {"scenario", where.second},
+                   {"configuration", configuration},
+                   {"parameter", key},
+                   {"runs", xy.first.size()},
+                   {"spearman_rho", rho}});
+  }
+}
+
+// Paired comparisons: the same draw and seed under two configurations.
+void add_pairs(const Where& where, const Configurations& configurations, std::vector<Json>& out) {
+  for (auto a = configurations.begin(); a != configurations.end(); ++a) {
+    for (auto b = std::next(a); b != configurations.end(); ++b) {
+      stats::Paired of_a, of_b;
+      for (const Run& r : a->second) of_a.emplace(r.key, r.rms);
+      for (const Run& r : b->second) of_b.emplace(r.key, r.rms);
+      const std::vector<double> difference = stats::paired_differences(of_a, of_b);
+      const auto a_better =
+          std::count_if(difference.begin(), difference.end(), [](double d) { return d < 0.0; });
+      if (difference.size() < 2) continue;
+      const auto n = static_cast<double>(difference.size());
+      Json row = {{"experiment", where.first},   {"scenario", where.second},
+                  {"configuration_a", a->first}, {"configuration_b", b->first},
+                  {"pairs", difference.size()},  {"a_better_fraction", a_better / n}};
+      // The verdict's rule (verdict.hpp): a paired t interval, told apart
+      // at 95 % when it excludes 0.
+      const stats::Interval ci = stats::mean_interval(difference);
+      row = with_interval(row, "mean_difference", ci.mean, {ci.low, ci.high});
+      row["distinguishable"] = ci.excludes_zero();
+      out.push_back(row);
+    }
+  }
+}
+
+}  // namespace
+
+RobustnessTables robustness_tables(const std::vector<Json>& records) {
+  RobustnessTables out;
+  std::mt19937 rng(kBootstrapSeed);
+  for (const auto& [where, configurations] : group_runs(records)) {
     for (const auto& [configuration, runs] : configurations) {
       if (runs.size() < 2) continue;
-      std::vector<double> rms;
-      int failed = 0, missed = 0;
-      std::set<std::string> draws;
-      std::set<unsigned> seeds;
-      for (const Run& r : runs) {
-        if (std::isfinite(r.rms)) rms.push_back(r.rms);
-        failed += !r.ok;
-        missed += r.missed_deadline;
-        draws.insert(r.draw);
-        seeds.insert(r.seed);
-      }
-      Json row = {{"experiment", where.first},
-                  {"scenario", where.second},
-                  {"configuration", configuration},
-                  {"runs", runs.size()},
-                  {"draws", draws.count("") ? 0 : draws.size()},
-                  {"seeds", seeds.size()}};
-      row = with_interval(row, "rms_settled_mean", mean(rms), bootstrap(rms, mean_of, rng));
-      row = with_interval(row, "rms_settled_median", quantile(rms, 0.5),
-                          bootstrap(rms, median_of, rng));
-      row = with_interval(row, "rms_settled_p95", quantile(rms, 0.95), bootstrap(rms, p95_of, rng));
-      row["rms_settled_worst"] = json_number(quantile(rms, 1.0));
-      row = with_rate(row, "failure_rate", stats::clopper_pearson(failed, int(runs.size())));
-      row = with_rate(row, "deadline_miss_rate", stats::clopper_pearson(missed, int(runs.size())));
-      out.summary.push_back(row);
-
-      // Sensitivity: rank correlation of the error with each parameter that varies.
-      std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> by_parameter;
-      for (const Run& r : runs) {
-        if (!std::isfinite(r.rms)) continue;
-        for (const auto& [key, ratio] : r.ratios) {
-          by_parameter[key].first.push_back(ratio);
-          by_parameter[key].second.push_back(r.rms);
-        }
-      }
-      for (const auto& [key, xy] : by_parameter) {
-        const double rho = spearman(xy.first, xy.second);
-        if (!std::isfinite(rho)) continue;  // the parameter did not vary
-        out.sensitivity.push_back({{"experiment", where.first},
-                                   {"scenario", where.second},
-                                   {"configuration", configuration},
-                                   {"parameter", key},
-                                   {"runs", xy.first.size()},
-                                   {"spearman_rho", rho}});
-      }
+      out.summary.push_back(summary_row(where, configuration, runs, rng));
+      add_sensitivity(where, configuration, runs, out.sensitivity);
     }
-
-    // Paired comparisons: the same draw and seed under two configurations.
-    for (auto a = configurations.begin(); a != configurations.end(); ++a) {
-      for (auto b = std::next(a); b != configurations.end(); ++b) {
-        stats::Paired of_a, of_b;
-        for (const Run& r : a->second) of_a.emplace(r.key, r.rms);
-        for (const Run& r : b->second) of_b.emplace(r.key, r.rms);
-        const std::vector<double> difference = stats::paired_differences(of_a, of_b);
-        const auto a_better = std::count_if(difference.begin(), difference.end(),
-                                            [](double d) { return d < 0.0; });
-        if (difference.size() < 2) continue;
-        const auto n = static_cast<double>(difference.size());
-        Json row = {{"experiment", where.first},   {"scenario", where.second},
-                    {"configuration_a", a->first}, {"configuration_b", b->first},
-                    {"pairs", difference.size()},  {"a_better_fraction", a_better / n}};
-        // The verdict's rule (verdict.hpp): a paired t interval, told apart
-        // at 95 % when it excludes 0.
-        const stats::Interval ci = stats::mean_interval(difference);
-        row = with_interval(row, "mean_difference", ci.mean, {ci.low, ci.high});
-        row["distinguishable"] = ci.excludes_zero();
-        out.pairs.push_back(row);
-      }
-    }
+    add_pairs(where, configurations, out.pairs);
   }
   return out;
 }
