@@ -8,6 +8,7 @@ add_library(hst_reports
   report.cpp
   report_page.cpp
   results_folder.cpp
+  robustness_section.cpp
   run_fields.cpp
   table_one.cpp
   verdict_section.cpp

@@ -1,7 +1,6 @@
 #include "reports/gnuplot.hpp"
 
 #include <algorithm>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -31,6 +30,30 @@ std::string data_block_text(const DataBlock& block) {
   }
   out << "EOD\n";
   return out.str();
+}
+
+PlotScript::PlotScript(std::initializer_list<std::string_view> settings) {
+  set("termoption noenhanced");
+  for (const std::string_view setting : settings) set(setting);
+}
+
+PlotScript& PlotScript::set(std::string_view setting) {
+  text_.append("set ").append(setting).append("\n");
+  return *this;
+}
+
+PlotScript& PlotScript::line(std::string_view command) {
+  text_.append(command).append("\n");
+  return *this;
+}
+
+PlotScript& PlotScript::data(const DataBlock& block) {
+  text_ += data_block_text(block);
+  return *this;
+}
+
+PlotScript& PlotScript::plot(const std::vector<std::string>& items) {
+  return line("plot " + detail::plot_list(items));
 }
 
 std::string gnuplot_name(std::string text) {

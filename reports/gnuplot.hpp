@@ -4,7 +4,9 @@
 #pragma once
 
 #include <filesystem>
+#include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace hst::report {
@@ -17,6 +19,26 @@ struct DataBlock {
 };
 
 std::string data_block_text(const DataBlock& block);
+
+// A figure's gnuplot script, built in order: the settings every figure
+// shares (no enhanced text: names hold underscores), the figure's own,
+// its data blocks and its plot commands.
+class PlotScript {
+ public:
+  // "set termoption noenhanced", then "set <setting>" for each.
+  explicit PlotScript(std::initializer_list<std::string_view> settings = {});
+
+  PlotScript& set(std::string_view setting);   // "set <setting>"
+  PlotScript& line(std::string_view command);  // any command, as it is
+  PlotScript& data(const DataBlock& block);
+  // "plot <items>", one item per line.
+  PlotScript& plot(const std::vector<std::string>& items);
+
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string text_;
+};
 
 // `text` as a gnuplot variable name (data blocks): '-' becomes '_'.
 std::string gnuplot_name(std::string text);

@@ -13,6 +13,7 @@
 
 #include "reports/gnuplot.hpp"
 #include "reports/report_page.hpp"
+#include "reports/robustness_section.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report {
@@ -56,180 +57,6 @@ void header(Context& c) {
       "rostock_like is an assumed parameter set: the test rig's values are not published, so the "
       "figures show the method on a plausible HST, not the rig (docs/parameters.md).");
   for (const std::string& note : c.results.notes) c.doc.note(note);
-}
-
-// ---- Robustness: across plant draws and seeds ------------------------------
-
-// "C_H 0.71, J_V 1.12": the plant/model ratio of each parameter that differs.
-std::string parameter_ratios(const ClosedLoopRecord& run) {
-  const Json& resolved = at(run.record, schema::key::kResolved);
-  const Json& plant = at(resolved, schema::resolved::kPlantParameterValues);
-  const Json& model = at(resolved, schema::resolved::kModelParameterValues);
-  std::string text;
-  if (!plant.is_object()) return "n/a";
-  for (const auto& [key, value] : plant.items()) {
-    const double ratio = number(value) / number(at(model, key.c_str()));
-    if (std::isfinite(ratio) && std::abs(ratio - 1.0) > 1e-9) {
-      text += (text.empty() ? "" : ", ") + key + " " + fmt(ratio, 3);
-    }
-  }
-  return text.empty() ? "nominal" : text;
-}
-
-std::string row_interval(const Json& row, const std::string& name) {
-  const double value = number(at(row, name.c_str()));
-  if (!std::isfinite(value)) return "n/a";
-  return fmt(value) + " [" + fmt(number(at(row, (name + "_ci_low").c_str()))) + ", " +
-         fmt(number(at(row, (name + "_ci_high").c_str()))) + "]";
-}
-
-std::string percent_with_interval(const Json& row, const std::string& name) {
-  const auto pct = [&](const std::string& key) { return percent(number(at(row, key.c_str()))); };
-  return pct(name) + " [" + pct(name + "_ci_low") + ", " + pct(name + "_ci_high") + "]";
-}
-
-void robustness(Context& c) {
-  const Json& summary = at(c.results.robustness, "summary");
-  if (!summary.is_array() || summary.empty()) {
-    c.doc.paragraph(
-        "No experiment in this campaign repeats a configuration over plant draws (draws: K) or "
-        "seeds, so there is no spread to show.");
-    return;
-  }
-  c.doc.paragraph(
-      "Per experiment and scenario, each configuration over its runs (plant draws x seeds): the "
-      "RMS tracking error after settling (rad/s for velocity, N m for torque) with seeded "
-      "bootstrap 95 % intervals, the rate of runs that did not end ok (a lost reference "
-      "included) and of runs with a deadline miss with exact Clopper-Pearson 95 % intervals; the "
-      "paired comparison of two configurations on the same plants and seeds (a Student t "
-      "interval); the worst run of "
-      "each; and the rank correlation (Spearman) "
-      "of the error with each drawn parameter's plant/model ratio (docs/results.md).");
-  std::map<std::pair<std::string, std::string>, std::vector<const Json*>> groups;
-  for (const Json& row : summary) {
-    groups[{json_text(at(row, "experiment")), json_text(at(row, "scenario"))}].push_back(&row);
-  }
-  int index = 0;
-  for (const auto& [where, rows] : groups) {
-    const auto& [experiment, scenario] = where;
-    c.doc.subsection(experiment + " / " + scenario);
-    // The runs of each configuration, for the box plot and the worst draws.
-    std::map<std::string, std::vector<const ClosedLoopRecord*>> runs_of;
-    for (const ClosedLoopRecord& run : c.results.runs) {
-      if (run.experiment == experiment && run.scenario == scenario) {
-        runs_of[run.configuration()].push_back(&run);
-      }
-    }
-    std::string script =
-        "set termoption noenhanced\nset grid ytics\nset style fill solid 0.25 border -1\n"
-        "set style boxplot outliers pointtype 7\nset style data boxplot\nset boxwidth 0.5\n"
-        "set xtics nomirror\n";
-    const bool torque = !runs_of.empty() && !runs_of.begin()->second.empty() &&
-                        runs_of.begin()->second.front()->objective == "torque";
-    script +=
-        std::string("set ylabel 'RMS error after settling (") + (torque ? "N m" : "rad/s") + ")'\n";
-    std::string xtics, plots;
-    Rows table, worst;
-    int x = 0;
-    for (const Json* row : rows) {
-      const std::string configuration = json_text(at(*row, "configuration"));
-      const std::string box = std::to_string(table.size() + 1);  // the box's tic
-      table.push_back(
-          {box, configuration, json_text(at(*row, "runs")), json_text(at(*row, "draws")),
-           json_text(at(*row, "seeds")), row_interval(*row, "rms_settled_mean"),
-           row_interval(*row, "rms_settled_median"), row_interval(*row, "rms_settled_p95"),
-           fmt(number(at(*row, "rms_settled_worst"))), percent_with_interval(*row, "failure_rate"),
-           percent_with_interval(*row, "deadline_miss_rate")});
-      std::vector<double> values;
-      const ClosedLoopRecord* worst_run = nullptr;
-      for (const ClosedLoopRecord* run : runs_of[configuration]) {
-        const double rms = summary_number(*run, schema::summary::kRmsErrorSettled);
-        if (!std::isfinite(rms)) continue;
-        values.push_back(rms);
-        if (!worst_run || rms > summary_number(*worst_run, schema::summary::kRmsErrorSettled)) {
-          worst_run = run;
-        }
-      }
-      if (worst_run) {
-        worst.push_back({configuration, worst_run->draw().empty() ? "-" : worst_run->draw(),
-                         std::to_string(worst_run->seed),
-                         summary_text(*worst_run, schema::summary::kRmsErrorSettled),
-                         worst_run->status, json_text(at(worst_run->record, "id")),
-                         parameter_ratios(*worst_run)});
-      }
-      if (values.empty()) continue;
-      ++x;
-      const std::string name = "box" + std::to_string(index) + "_" + std::to_string(x);
-      script += data_block_text({name, {values}});
-      xtics += (xtics.empty() ? "" : ", ") + std::string("'") + box + "' " + std::to_string(x);
-      plots += (plots.empty() ? "" : ", ") + std::string("$") + name + " using (" +
-               std::to_string(x) + "):1 notitle";
-    }
-    if (x > 0) {
-      script += "set xrange [0.5:" + std::to_string(x) + ".5]\nset xtics (" + xtics + ")\nplot " +
-                plots + "\n";
-      add_figure(c, "robustness_" + std::to_string(index), script, 1000, 480,
-                 experiment + " / " + scenario +
-                     ": RMS tracking error after settling across plant draws and seeds, one box "
-                     "per configuration, numbered as in the table below (median, quartiles, "
-                     "whiskers at 1.5 IQR, outliers as points).");
-    }
-    ++index;
-    const std::string unit = " (" + unit_of(c.results, scenario) + ")";
-    c.doc.table({"#", "configuration", "runs", "draws", "seeds", "mean" + unit + " [95 % CI]",
-                 "median" + unit + " [95 % CI]", "p95" + unit + " [95 % CI]", "worst" + unit,
-                 "not ok [95 % CI]", "deadline misses [95 % CI]"},
-                table);
-
-    Rows pairs;
-    for (const Json& row : at(c.results.robustness, "pairs")) {
-      if (json_text(at(row, "experiment")) != experiment ||
-          json_text(at(row, "scenario")) != scenario) {
-        continue;
-      }
-      pairs.push_back({json_text(at(row, "configuration_a")), json_text(at(row, "configuration_b")),
-                       json_text(at(row, "pairs")),
-                       percent(number(at(row, "a_better_fraction")), 3),
-                       row_interval(row, "mean_difference"),
-                       at(row, "distinguishable") == true ? "yes" : "no"});
-    }
-    if (!pairs.empty()) {
-      c.doc.begin_details("Paired comparisons (" + std::to_string(pairs.size()) + " pairs)");
-      c.doc.table({"a", "b", "pairs (same draw and seed)", "a better",
-                   "mean of a - b" + unit + " [95 % CI]", "told apart at 95 %"},
-                  pairs);
-      c.doc.end_details();
-    }
-    c.doc.begin_details("The worst run of each configuration");
-    c.doc.table({"configuration", "worst draw", "seed", "RMS settled" + unit, "status", "run",
-                 "plant / model parameters"},
-                worst);
-    c.doc.end_details();
-
-    std::map<std::string, std::vector<std::pair<double, std::string>>> ranking;
-    for (const Json& row : at(c.results.robustness, "sensitivity")) {
-      if (json_text(at(row, "experiment")) != experiment ||
-          json_text(at(row, "scenario")) != scenario) {
-        continue;
-      }
-      ranking[json_text(at(row, "configuration"))].emplace_back(number(at(row, "spearman_rho")),
-                                                                json_text(at(row, "parameter")));
-    }
-    Rows sensitivity;
-    for (auto& [configuration, rhos] : ranking) {
-      std::sort(rhos.begin(), rhos.end(),
-                [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
-      std::string text;
-      for (const auto& [rho, parameter] : rhos) {
-        text += (text.empty() ? "" : ", ") + parameter + " " + fmt(rho, 2);
-      }
-      sensitivity.push_back({configuration, text});
-    }
-    if (!sensitivity.empty()) {
-      c.doc.table({"configuration", "Spearman rho of the error with plant/model, strongest first"},
-                  sensitivity);
-    }
-  }
 }
 
 // ---- 5. Open loop ----------------------------------------------------------
@@ -565,7 +392,8 @@ constexpr Section kSections[] = {
     {"header", "Campaign", "Campaign", header},
     {"recommendation", "Accuracy against compute, and the verdicts", "Accuracy and verdicts",
      recommendation},
-    {"robustness", "Robustness across plant draws and seeds", "Robustness", robustness},
+    {"robustness", "Robustness across plant draws and seeds", "Robustness",
+     [](Context& c) { write_robustness(c, collect_robustness(c.results)); }},
     {"closed-loop", "Closed loop", "Closed loop", closed_loop_figures},
     {"timing", "Timing", "Timing", timing},
     {"open-loop", "Open loop", "Open loop", open_loop},

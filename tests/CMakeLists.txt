@@ -58,7 +58,8 @@ target_compile_definitions(test_benchmarks PRIVATE
   HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_benchmarks hstbench)
 hst_test(test_allocations solvers/allocation_test.cpp)
-hst_test(test_reports reports/report_test.cpp reports/table_one_report_test.cpp)
+hst_test(test_reports reports/report_test.cpp reports/sections_test.cpp
+  reports/table_one_report_test.cpp)
 target_link_libraries(test_reports PRIVATE hst_reports)
 target_compile_definitions(test_reports PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hst_test(test_results results/verdict_test.cpp results/statistics_test.cpp

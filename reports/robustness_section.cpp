@@ -1,0 +1,202 @@
+#include "reports/robustness_section.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "results/schema.hpp"
+
+namespace hst::report::detail {
+namespace {
+
+// "C_H 0.71, J_V 1.12": the plant/model ratio of each parameter that differs.
+std::string parameter_ratios(const ClosedLoopRecord& run) {
+  const Json& resolved = at(run.record, schema::key::kResolved);
+  const Json& plant = at(resolved, schema::resolved::kPlantParameterValues);
+  const Json& model = at(resolved, schema::resolved::kModelParameterValues);
+  std::string text;
+  if (!plant.is_object()) return "n/a";
+  for (const auto& [key, value] : plant.items()) {
+    const double ratio = number(value) / number(at(model, key.c_str()));
+    if (std::isfinite(ratio) && std::abs(ratio - 1.0) > 1e-9) {
+      text += (text.empty() ? "" : ", ") + key + " " + fmt(ratio, 3);
+    }
+  }
+  return text.empty() ? "nominal" : text;
+}
+
+std::string row_interval(const Json& row, const std::string& name) {
+  const double value = number(at(row, name.c_str()));
+  if (!std::isfinite(value)) return "n/a";
+  return fmt(value) + " [" + fmt(number(at(row, (name + "_ci_low").c_str()))) + ", " +
+         fmt(number(at(row, (name + "_ci_high").c_str()))) + "]";
+}
+
+std::string percent_with_interval(const Json& row, const std::string& name) {
+  const auto pct = [&](const std::string& key) { return percent(number(at(row, key.c_str()))); };
+  return pct(name) + " [" + pct(name + "_ci_low") + ", " + pct(name + "_ci_high") + "]";
+}
+
+bool is_of(const Json& row, const RobustnessGroup& g) {
+  return json_text(at(row, "experiment")) == g.experiment &&
+         json_text(at(row, "scenario")) == g.scenario;
+}
+
+// A configuration's row, its box and its worst run.
+void add_configuration(const Json& row, const std::vector<const ClosedLoopRecord*>& runs,
+                       RobustnessGroup& g) {
+  const std::string configuration = json_text(at(row, "configuration"));
+  const std::string number_in_table = std::to_string(g.table.size() + 1);
+  g.table.push_back(
+      {number_in_table, configuration, json_text(at(row, "runs")), json_text(at(row, "draws")),
+       json_text(at(row, "seeds")), row_interval(row, "rms_settled_mean"),
+       row_interval(row, "rms_settled_median"), row_interval(row, "rms_settled_p95"),
+       fmt(number(at(row, "rms_settled_worst"))), percent_with_interval(row, "failure_rate"),
+       percent_with_interval(row, "deadline_miss_rate")});
+  std::vector<double> values;
+  const ClosedLoopRecord* worst = nullptr;
+  for (const ClosedLoopRecord* run : runs) {
+    const double rms = summary_number(*run, schema::summary::kRmsErrorSettled);
+    if (!std::isfinite(rms)) continue;
+    values.push_back(rms);
+    if (!worst || rms > summary_number(*worst, schema::summary::kRmsErrorSettled)) worst = run;
+  }
+  if (worst) {
+    g.worst.push_back({configuration, worst->draw().empty() ? "-" : worst->draw(),
+                       std::to_string(worst->seed),
+                       summary_text(*worst, schema::summary::kRmsErrorSettled), worst->status,
+                       json_text(at(worst->record, "id")), parameter_ratios(*worst)});
+  }
+  if (values.empty()) return;
+  g.boxes.push_back(std::move(values));
+  g.box_numbers.push_back(number_in_table);
+}
+
+void add_pairs(const Json& robustness, RobustnessGroup& g) {
+  for (const Json& row : at(robustness, "pairs")) {
+    if (!is_of(row, g)) continue;
+    g.pairs.push_back(
+        {json_text(at(row, "configuration_a")), json_text(at(row, "configuration_b")),
+         json_text(at(row, "pairs")), percent(number(at(row, "a_better_fraction")), 3),
+         row_interval(row, "mean_difference"), at(row, "distinguishable") == true ? "yes" : "no"});
+  }
+}
+
+void add_sensitivity(const Json& robustness, RobustnessGroup& g) {
+  std::map<std::string, std::vector<std::pair<double, std::string>>> ranking;
+  for (const Json& row : at(robustness, "sensitivity")) {
+    if (!is_of(row, g)) continue;
+    ranking[json_text(at(row, "configuration"))].emplace_back(number(at(row, "spearman_rho")),
+                                                              json_text(at(row, "parameter")));
+  }
+  for (auto& [configuration, rhos] : ranking) {
+    std::sort(rhos.begin(), rhos.end(),
+              [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
+    std::vector<std::string> parts;
+    for (const auto& [rho, parameter] : rhos) parts.push_back(parameter + " " + fmt(rho, 2));
+    g.sensitivity.push_back({configuration, join(parts, ", ")});
+  }
+}
+
+}  // namespace
+
+std::vector<RobustnessGroup> collect_robustness(const ResultsFolder& results) {
+  const Json& summary = at(results.robustness, "summary");
+  if (!summary.is_array()) return {};
+  std::map<std::pair<std::string, std::string>, std::vector<const Json*>> rows_of;
+  for (const Json& row : summary) {
+    rows_of[{json_text(at(row, "experiment")), json_text(at(row, "scenario"))}].push_back(&row);
+  }
+  std::vector<RobustnessGroup> groups;
+  for (const auto& [where, rows] : rows_of) {
+    RobustnessGroup g;
+    g.experiment = where.first;
+    g.scenario = where.second;
+    g.unit = unit_of(results, g.scenario);
+    std::map<std::string, std::vector<const ClosedLoopRecord*>> runs_of;
+    for (const ClosedLoopRecord& run : results.runs) {
+      if (run.experiment == g.experiment && run.scenario == g.scenario) {
+        runs_of[run.configuration()].push_back(&run);
+      }
+    }
+    g.torque = !runs_of.empty() && !runs_of.begin()->second.empty() &&
+               runs_of.begin()->second.front()->objective == "torque";
+    for (const Json* row : rows)
+      add_configuration(*row, runs_of[json_text(at(*row, "configuration"))], g);
+    add_pairs(results.robustness, g);
+    add_sensitivity(results.robustness, g);
+    groups.push_back(std::move(g));
+  }
+  return groups;
+}
+
+void plot_robustness(Context& c, const RobustnessGroup& g, int index) {
+  if (g.boxes.empty()) return;
+  PlotScript script({"grid ytics", "style fill solid 0.25 border -1",
+                     "style boxplot outliers pointtype 7", "style data boxplot", "boxwidth 0.5",
+                     "xtics nomirror"});
+  script.set(std::string("ylabel 'RMS error after settling (") + (g.torque ? "N m" : "rad/s") +
+             ")'");
+  std::vector<std::string> xtics, plots;
+  for (std::size_t b = 0; b < g.boxes.size(); ++b) {
+    const std::string x = std::to_string(b + 1);
+    const std::string name = "box" + std::to_string(index) + "_" + x;
+    script.data({name, {g.boxes[b]}});
+    xtics.push_back("'" + g.box_numbers[b] + "' " + x);
+    plots.push_back("$" + name + " using (" + x + "):1 notitle");
+  }
+  script.set("xrange [0.5:" + std::to_string(g.boxes.size()) + ".5]")
+      .set("xtics (" + join(xtics, ", ") + ")")
+      .line("plot " + join(plots, ", "));
+  add_figure(c, "robustness_" + std::to_string(index), script.text(), 1000, 480,
+             g.experiment + " / " + g.scenario +
+                 ": RMS tracking error after settling across plant draws and seeds, one box "
+                 "per configuration, numbered as in the table below (median, quartiles, "
+                 "whiskers at 1.5 IQR, outliers as points).");
+}
+
+void write_robustness(Context& c, const std::vector<RobustnessGroup>& groups) {
+  if (groups.empty()) {
+    c.doc.paragraph(
+        "No experiment in this campaign repeats a configuration over plant draws (draws: K) or "
+        "seeds, so there is no spread to show.");
+    return;
+  }
+  c.doc.paragraph(
+      "Per experiment and scenario, each configuration over its runs (plant draws x seeds): the "
+      "RMS tracking error after settling (rad/s for velocity, N m for torque) with seeded "
+      "bootstrap 95 % intervals, the rate of runs that did not end ok (a lost reference "
+      "included) and of runs with a deadline miss with exact Clopper-Pearson 95 % intervals; the "
+      "paired comparison of two configurations on the same plants and seeds (a Student t "
+      "interval); the worst run of "
+      "each; and the rank correlation (Spearman) "
+      "of the error with each drawn parameter's plant/model ratio (docs/results.md).");
+  int index = 0;
+  for (const RobustnessGroup& g : groups) {
+    c.doc.subsection(g.experiment + " / " + g.scenario);
+    plot_robustness(c, g, index++);
+    const std::string unit = " (" + g.unit + ")";
+    c.doc.table({"#", "configuration", "runs", "draws", "seeds", "mean" + unit + " [95 % CI]",
+                 "median" + unit + " [95 % CI]", "p95" + unit + " [95 % CI]", "worst" + unit,
+                 "not ok [95 % CI]", "deadline misses [95 % CI]"},
+                g.table);
+    if (!g.pairs.empty()) {
+      c.doc.begin_details("Paired comparisons (" + std::to_string(g.pairs.size()) + " pairs)");
+      c.doc.table({"a", "b", "pairs (same draw and seed)", "a better",
+                   "mean of a - b" + unit + " [95 % CI]", "told apart at 95 %"},
+                  g.pairs);
+      c.doc.end_details();
+    }
+    c.doc.begin_details("The worst run of each configuration");
+    c.doc.table({"configuration", "worst draw", "seed", "RMS settled" + unit, "status", "run",
+                 "plant / model parameters"},
+                g.worst);
+    c.doc.end_details();
+    if (!g.sensitivity.empty()) {
+      c.doc.table({"configuration", "Spearman rho of the error with plant/model, strongest first"},
+                  g.sensitivity);
+    }
+  }
+}
+
+}  // namespace hst::report::detail

@@ -1,0 +1,114 @@
+// Each report section's collect_<section>() on hand-made runs: what the
+// section shows, computed without a results folder on disk or gnuplot.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "reports/robustness_section.hpp"
+#include "results/schema.hpp"
+
+namespace hst::report::detail {
+namespace {
+
+using testing::ElementsAre;
+
+// A closed-loop run of `configuration` (controller [variant]) on `scenario`
+// with the summary's fields given; the plant's C_H drawn at `ratio` of the model's.
+ClosedLoopRecord hand_made_run(const std::string& scenario, const std::string& controller,
+                               const std::string& variant, unsigned seed, Json summary,
+                               double ratio = 1.0) {
+  ClosedLoopRecord run;
+  run.scenario = scenario;
+  run.controller = controller;
+  run.variant = variant;
+  run.experiment = "study";
+  run.objective = "velocity";
+  run.status = "ok";
+  run.seed = seed;
+  run.record = {{"id", controller + variant + std::to_string(seed)},
+                {schema::key::kSummary, std::move(summary)},
+                {schema::key::kResolved,
+                 {{schema::resolved::kPlantParameterValues, {{"C_H", ratio}, {"J_V", 2.0}}},
+                  {schema::resolved::kModelParameterValues, {{"C_H", 1.0}, {"J_V", 2.0}}}}}};
+  return run;
+}
+
+Json rms(double value) { return {{schema::summary::kRmsErrorSettled, value}}; }
+
+TEST(RobustnessSection, GroupsRowsBoxesWorstRunsPairsAndSensitivity) {
+  ResultsFolder results;
+  for (const auto& [draw, seed, a, b] :
+       {std::tuple{"draw=1", 1u, 0.10, 0.30}, std::tuple{"draw=2", 1u, 0.20, 0.25}}) {
+    results.runs.push_back(hand_made_run("velocity_constant", "pn", draw, seed, rms(a),
+                                         draw == std::string("draw=1") ? 0.8 : 1.2));
+    results.runs.push_back(hand_made_run("velocity_constant", "ipopt", draw, seed, rms(b)));
+  }
+  const auto summary_row = [](const char* configuration, double mean) {
+    return Json{{"experiment", "study"},
+                {"scenario", "velocity_constant"},
+                {"configuration", configuration},
+                {"runs", 2},
+                {"draws", 2},
+                {"seeds", 1},
+                {"rms_settled_mean", mean},
+                {"rms_settled_mean_ci_low", mean - 0.01},
+                {"rms_settled_mean_ci_high", mean + 0.01},
+                {"failure_rate", 0.0},
+                {"failure_rate_ci_low", 0.0},
+                {"failure_rate_ci_high", 0.84}};
+  };
+  results.robustness = {{"summary", {summary_row("pn", 0.15), summary_row("ipopt", 0.275)}},
+                        {"pairs",
+                         {{{"experiment", "study"},
+                           {"scenario", "velocity_constant"},
+                           {"configuration_a", "ipopt"},
+                           {"configuration_b", "pn"},
+                           {"pairs", 2},
+                           {"a_better_fraction", 0.0},
+                           {"mean_difference", 0.125},
+                           {"distinguishable", false}}}},
+                        {"sensitivity",
+                         {{{"experiment", "study"},
+                           {"scenario", "velocity_constant"},
+                           {"configuration", "pn"},
+                           {"parameter", "J_V"},
+                           {"spearman_rho", 0.2}},
+                          {{"experiment", "study"},
+                           {"scenario", "velocity_constant"},
+                           {"configuration", "pn"},
+                           {"parameter", "C_H"},
+                           {"spearman_rho", -0.9}}}}};
+
+  const std::vector<RobustnessGroup> groups = collect_robustness(results);
+  ASSERT_EQ(groups.size(), 1u);
+  const RobustnessGroup& g = groups.front();
+  EXPECT_EQ(g.unit, "rad/s");
+  EXPECT_FALSE(g.torque);
+  ASSERT_EQ(g.table.size(), 2u);
+  EXPECT_THAT(g.table[0], testing::Contains("0.15 [0.14, 0.16]"));
+  EXPECT_EQ(g.table[0][0], "1");
+  EXPECT_EQ(g.table[1][1], "ipopt");
+  // The boxes hold each configuration's runs, numbered as the table.
+  ASSERT_EQ(g.boxes.size(), 2u);
+  EXPECT_THAT(g.boxes[0], ElementsAre(0.10, 0.20));
+  EXPECT_THAT(g.box_numbers, ElementsAre("1", "2"));
+  // The worst run of pn is draw 2, whose C_H is 1.2 times the model's.
+  ASSERT_EQ(g.worst.size(), 2u);
+  EXPECT_EQ(g.worst[0][1], "draw=2");
+  EXPECT_EQ(g.worst[0].back(), "C_H 1.2");
+  EXPECT_EQ(g.worst[1].back(), "nominal");
+  ASSERT_EQ(g.pairs.size(), 1u);
+  EXPECT_EQ(g.pairs[0].back(), "no");
+  // Strongest correlation first.
+  ASSERT_EQ(g.sensitivity.size(), 1u);
+  EXPECT_EQ(g.sensitivity[0][1], "C_H -0.9, J_V 0.2");
+}
+
+TEST(RobustnessSection, NothingToShowWithoutRepeatedConfigurations) {
+  ResultsFolder results;
+  EXPECT_TRUE(collect_robustness(results).empty());
+  results.robustness = {{"summary", Json::array()}};
+  EXPECT_TRUE(collect_robustness(results).empty());
+}
+
+}  // namespace
+}  // namespace hst::report::detail
