@@ -2,6 +2,7 @@
 add_library(hst_reports
   closed_loop_section.cpp
   format.cpp
+  open_loop_section.cpp
   gnuplot.cpp
   pdf.cpp
   recommendation.cpp

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "reports/gnuplot.hpp"
+#include "reports/open_loop_section.hpp"
 #include "reports/report_page.hpp"
 #include "reports/robustness_section.hpp"
 #include "results/schema.hpp"
@@ -57,141 +58,6 @@ void header(Context& c) {
       "rostock_like is an assumed parameter set: the test rig's values are not published, so the "
       "figures show the method on a plausible HST, not the rig (docs/parameters.md).");
   for (const std::string& note : c.results.notes) c.doc.note(note);
-}
-
-// ---- 5. Open loop ----------------------------------------------------------
-
-// A shifted geometric mean that counts failures at the penalty (a whole
-// sampling time) is not a time alone: say how many entered it so.
-std::string time_with_penalties(const std::pair<double, double>& rate_and_mean,
-                                const std::string& instances) {
-  const auto [rate, time] = rate_and_mean;
-  const double n = std::strtod(instances.c_str(), nullptr);
-  const double failed = std::round(n * (1.0 - rate));
-  if (!(n > 0.0) || !(failed > 0.0)) return fmt_time(time);
-  if (failed >= n) return "none solved (all at the penalty)";
-  return fmt_time(time) + " (" + fmt(failed) + " of " + fmt(n) + " at the penalty)";
-}
-
-void open_loop(Context& c) {
-  const Table& s = c.results.open_loop_summary;
-  if (s.size() == 0) {
-    c.doc.paragraph("This campaign has no open-loop problem sets.");
-    return;
-  }
-  c.doc.paragraph(
-      "Every solver configuration on every instance of each problem set, from a cold start (no "
-      "initial guess) and warm (the guess the harvesting controller was given). Success: status "
-      "success and relative suboptimality against the best known cost within the profile's "
-      "tolerance (high 1e-9, medium 1e-6, low 1e-3). Shifted geometric mean of the median solve "
-      "time, with failures counted as a whole sampling time and a shift of 1e-4 of the sampling "
-      "time.");
-  namespace col = schema::open_loop;
-  const auto set = s.texts(col::kProblemSet), start = s.texts(col::kStart),
-             profile = s.texts(col::kProfile), controller = s.texts(col::kController);
-  const auto rate = s.numbers(col::kSuccessRate), sgm = s.numbers(col::kShiftedGeometricMean),
-             instances = s.numbers(col::kInstances);
-  std::map<std::vector<std::string>, std::map<std::string, std::pair<double, double>>> table;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    table[{set[i], start[i], controller[i], fmt(instances[i])}][profile[i]] = {rate[i], sgm[i]};
-  }
-  Rows success, speed;
-  for (const auto& [key, by_profile] : table) {
-    std::vector<std::string> a = key, b = key;
-    for (const schema::ToleranceProfile& p : schema::kToleranceProfiles) {
-      const auto it = by_profile.find(p.name);
-      a.push_back(it == by_profile.end() ? "n/a" : percent(it->second.first, 3));
-      b.push_back(it == by_profile.end() ? "n/a" : time_with_penalties(it->second, key[3]));
-    }
-    success.push_back(a);
-    speed.push_back(b);
-  }
-  c.doc.subsection("Success rate per tolerance profile");
-  c.doc.table({"problem set", "start", "controller", "instances", "high", "medium", "low"},
-              success);
-  c.doc.subsection("Shifted geometric mean of solve time");
-  c.doc.table({"problem set", "start", "controller", "instances", "high", "medium", "low"}, speed);
-
-  // Claims of convergence and what the framework's check made of them
-  // (qpbenchmark's correct rate), and the results above the best known cost.
-  const auto claimed = s.numbers(col::kClaimed), verified = s.numbers(col::kVerified),
-             correct = s.numbers(col::kCorrectRate), minima = s.numbers(col::kLocalMinima),
-             premature = s.numbers(col::kPrematureStops);
-  Rows claims;
-  for (std::size_t i = 0; i < s.size() && !claimed.empty(); ++i) {
-    if (profile[i] != schema::kShownProfile) continue;  // the same in every profile
-    claims.push_back({set[i], start[i], controller[i], fmt(instances[i]), fmt(claimed[i]),
-                      fmt(verified[i]), std::isfinite(correct[i]) ? percent(correct[i], 3) : "n/a",
-                      fmt(minima[i]), fmt(premature[i])});
-  }
-  if (!claims.empty()) {
-    c.doc.subsection("Verified convergence");
-    c.doc.paragraph(
-        "A claim of convergence stands when no step along the projected-gradient or the "
-        "projected Newton arc from the returned point lowers J by more than 1e-9 |J| "
-        "(docs/solvers.md); a refuted claim is the status not_converged. Results above the best "
-        "known cost (by more than 1e-8) are local minima when a local solve from them finds "
-        "nothing lower, else premature stops.");
-    c.doc.table({"problem set", "start", "controller", "instances", "claimed converged", "verified",
-                 "correct rate", "local minima", "premature stops"},
-                claims);
-  }
-
-  // Dolan-More: the fraction of instances solved within tau times the best.
-  const Table& p = c.results.performance_ratios;
-  const auto p_set = p.texts(col::kProblemSet), p_start = p.texts(col::kStart),
-             p_profile = p.texts(col::kProfile), p_controller = p.texts(col::kController);
-  const auto ratio = p.numbers(col::kRatio);
-  std::map<std::string, std::map<std::string, std::vector<double>>> curves;  // panel -> controller
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p_profile[i] != schema::kShownProfile) continue;
-    curves[p_set[i] + " (" + p_start[i] + " start)"][p_controller[i]].push_back(ratio[i]);
-  }
-  if (curves.empty()) return;
-  std::string script =
-      "set termoption noenhanced\nset grid\nset key below\n"
-      "set logscale x 2\nset xlabel 'tau (time / best time)'\n"
-      "set ylabel 'fraction of instances'\nset yrange [0:1.02]\n"
-      "set multiplot layout 1," +
-      std::to_string(curves.size()) + "\n";
-  // One x-range for every panel, starting left of tau = 1 so that the best
-  // solver's curve is not drawn on the frame.
-  double tau_max = 2.0;
-  for (const auto& [panel, by_controller] : curves) {
-    for (const auto& [controller, values] : by_controller) {
-      for (double v : values) {
-        if (std::isfinite(v)) tau_max = std::max(tau_max, v * 1.5);
-      }
-    }
-  }
-  script += "set xrange [0.9:" + fmt(tau_max, 6) + "]\n";
-  int k = 0;
-  for (const auto& [panel, by_controller] : curves) {
-    std::vector<std::string> series;
-    std::size_t index = 0;
-    for (const auto& [controller, values] : by_controller) {
-      std::vector<double> solved;
-      for (double v : values) {
-        if (std::isfinite(v)) solved.push_back(v);
-      }
-      std::sort(solved.begin(), solved.end());
-      std::vector<double> x{1.0}, y{0.0};
-      for (std::size_t i = 0; i < solved.size(); ++i) {
-        x.push_back(solved[i]);
-        y.push_back(static_cast<double>(i + 1) / values.size());
-      }
-      const std::string name = "pp" + std::to_string(k++);
-      script += data_block_text({name, {x, y}});
-      series.push_back("$" + name + " using 1:2 with steps lw 1.5" + series_style(index++) +
-                       title(solved.empty() ? controller + " (solved none)" : controller));
-    }
-    script += "set title " + gnuplot_quote(panel) + "\nplot " + plot_list(series) + "\n";
-  }
-  script += "unset multiplot\n";
-  add_figure(c, "performance_profiles", script, 1100, 520,
-             "Dolan-More performance profiles, medium profile (suboptimality within 1e-6): the "
-             "fraction of instances each controller solves within tau times the fastest "
-             "successful controller's time.");
 }
 
 // ---- 7. Failures -------------------------------------------------------------
@@ -396,7 +262,8 @@ constexpr Section kSections[] = {
      [](Context& c) { write_robustness(c, collect_robustness(c.results)); }},
     {"closed-loop", "Closed loop", "Closed loop", closed_loop_figures},
     {"timing", "Timing", "Timing", timing},
-    {"open-loop", "Open loop", "Open loop", open_loop},
+    {"open-loop", "Open loop", "Open loop",
+     [](Context& c) { write_open_loop(c, collect_open_loop(c.results)); }},
     {"table-i", "Table I: discretisation of the prediction model", "Table I", table_one},
     {"failures", "Failures", "Failures", failures},
     {"configuration", "Configuration", "Configuration", configuration},

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "reports/open_loop_section.hpp"
 #include "reports/robustness_section.hpp"
 #include "results/schema.hpp"
 
@@ -108,6 +109,55 @@ TEST(RobustnessSection, NothingToShowWithoutRepeatedConfigurations) {
   EXPECT_TRUE(collect_robustness(results).empty());
   results.robustness = {{"summary", Json::array()}};
   EXPECT_TRUE(collect_robustness(results).empty());
+}
+
+// Two controllers on one set, warm: pn solves both instances at medium
+// tolerance, slsqp one of them at twice pn's time and claims a convergence
+// the check refutes.
+TEST(OpenLoopSection, TablesPerProfileClaimsAndPerformanceProfiles) {
+  namespace col = schema::open_loop;
+  ResultsFolder results;
+  results.open_loop_summary.header = {
+      col::kProblemSet,           col::kStart,       col::kProfile,
+      col::kController,           col::kInstances,   col::kSuccessRate,
+      col::kShiftedGeometricMean, col::kClaimed,     col::kVerified,
+      col::kCorrectRate,          col::kLocalMinima, col::kPrematureStops};
+  for (const char* profile : {"high", "medium", "low"}) {
+    results.open_loop_summary.rows.push_back(
+        {"harvested", "warm", profile, "pn", "2", "1", "1e-05", "2", "2", "1", "0", "0"});
+    results.open_loop_summary.rows.push_back(
+        {"harvested", "warm", profile, "slsqp", "2", "0.5", "0.001", "2", "1", "0.5", "0", "1"});
+  }
+  results.performance_ratios.header = {col::kProblemSet, col::kStart,    col::kProfile,
+                                       col::kController, col::kInstance, col::kRatio};
+  results.performance_ratios.rows = {{"harvested", "warm", "medium", "pn", "0", "1"},
+                                     {"harvested", "warm", "medium", "pn", "1", "1"},
+                                     {"harvested", "warm", "medium", "slsqp", "0", "2"},
+                                     {"harvested", "warm", "medium", "slsqp", "1", ""},
+                                     {"harvested", "warm", "high", "slsqp", "0", "8"}};
+
+  const OpenLoopView view = collect_open_loop(results);
+  ASSERT_TRUE(view.has_problem_sets);
+  ASSERT_EQ(view.success.size(), 2u);
+  EXPECT_THAT(view.success[1],
+              ElementsAre("harvested", "warm", "slsqp", "2", "50 %", "50 %", "50 %"));
+  EXPECT_EQ(view.speed[1][4], fmt_time(0.001) + " (1 of 2 at the penalty)");
+  ASSERT_EQ(view.claims.size(), 2u);  // the medium profile's rows
+  EXPECT_THAT(view.claims[1],
+              ElementsAre("harvested", "warm", "slsqp", "2", "2", "1", "50 %", "0", "1"));
+  ASSERT_EQ(view.panels.size(), 1u);
+  EXPECT_EQ(view.panels[0].title, "harvested (warm start)");
+  ASSERT_EQ(view.panels[0].curves.size(), 2u);
+  const ProfileCurve& slsqp = view.panels[0].curves[1];
+  EXPECT_THAT(slsqp.tau, ElementsAre(1.0, 2.0));
+  EXPECT_THAT(slsqp.fraction, ElementsAre(0.0, 0.5));
+  EXPECT_DOUBLE_EQ(view.tau_max, 3.0);  // 1.5 times the largest medium ratio
+}
+
+TEST(OpenLoopSection, NoProblemSetsNoTables) {
+  const OpenLoopView view = collect_open_loop(ResultsFolder{});
+  EXPECT_FALSE(view.has_problem_sets);
+  EXPECT_TRUE(view.success.empty() && view.panels.empty());
 }
 
 }  // namespace
