@@ -12,6 +12,7 @@ add_library(hst_reports
   robustness_section.cpp
   run_fields.cpp
   table_one.cpp
+  timing_section.cpp
   verdict_section.cpp
 )
 target_include_directories(hst_reports PUBLIC ${PROJECT_SOURCE_DIR})

@@ -11,10 +11,12 @@
 #include <sstream>
 #include <tuple>
 
+#include "reports/closed_loop_section.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/open_loop_section.hpp"
 #include "reports/report_page.hpp"
 #include "reports/robustness_section.hpp"
+#include "reports/timing_section.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report {
@@ -260,8 +262,9 @@ constexpr Section kSections[] = {
      recommendation},
     {"robustness", "Robustness across plant draws and seeds", "Robustness",
      [](Context& c) { write_robustness(c, collect_robustness(c.results)); }},
-    {"closed-loop", "Closed loop", "Closed loop", closed_loop_figures},
-    {"timing", "Timing", "Timing", timing},
+    {"closed-loop", "Closed loop", "Closed loop",
+     [](Context& c) { write_closed_loop(c, collect_closed_loop(c.results)); }},
+    {"timing", "Timing", "Timing", [](Context& c) { write_timing(c, collect_timing(c.results)); }},
     {"open-loop", "Open loop", "Open loop",
      [](Context& c) { write_open_loop(c, collect_open_loop(c.results)); }},
     {"table-i", "Table I: discretisation of the prediction model", "Table I", table_one},

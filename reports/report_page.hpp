@@ -67,9 +67,7 @@ const char* criterion_key(verdict::Criterion k);    // as in the campaign's `ver
 const char* criterion_title(verdict::Criterion k);  // as the page names it
 void first_screen(Context& c);  // verdict_section.cpp: the summary that opens the page
 void verdict_tables(Context& c, const ScenarioVerdict& v);  // verdict_section.cpp
-void recommendation(Context& c);       // recommendation.cpp: accuracy against compute, verdicts
-void closed_loop_figures(Context& c);  // closed_loop_section.cpp
-void timing(Context& c);               // closed_loop_section.cpp
-void table_one(Context& c);            // table_one.cpp: Table I and the stiffness study
+void recommendation(Context& c);  // recommendation.cpp: accuracy against compute, verdicts
+void table_one(Context& c);       // table_one.cpp: Table I and the stiffness study
 
 }  // namespace hst::report::detail

@@ -3,8 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "reports/closed_loop_section.hpp"
 #include "reports/open_loop_section.hpp"
 #include "reports/robustness_section.hpp"
+#include "reports/timing_section.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report::detail {
@@ -158,6 +160,77 @@ TEST(OpenLoopSection, NoProblemSetsNoTables) {
   const OpenLoopView view = collect_open_loop(ResultsFolder{});
   EXPECT_FALSE(view.has_problem_sets);
   EXPECT_TRUE(view.success.empty() && view.panels.empty());
+}
+
+// A trajectory of four steps at 1 s: the output off the reference by
+// `error` from t = 2 s on (the settling time), S = -1 but +2 at t = 3 s,
+// dp 1 bar, pump speed constant, solve times 1, 2, 3 and 4 ms.
+Table trajectory(double error) {
+  namespace col = schema::trajectory;
+  Table t;
+  t.header = {col::kTime,      col::kReference,  col::kOutput,   col::kAlphaM,
+              col::kAlphaP,    col::kUM,         col::kUP,       col::kStabilityCriterion,
+              col::kPumpSpeed, col::kLoadTorque, col::kPressure, col::kSolveTime};
+  for (int k = 0; k < 4; ++k) {
+    const double y = 100.0 + (k >= 2 ? error : 0.0);
+    t.rows.push_back({std::to_string(k), "100", std::to_string(y), "1", "0.5", "1", "0.5",
+                      k == 3 ? "2" : "-1", "150", "10", "1e5", std::to_string(1e-3 * (k + 1))});
+  }
+  return t;
+}
+
+ClosedLoopRecord run_with_trajectory(const std::string& controller, double error) {
+  ClosedLoopRecord run = hand_made_run("velocity_constant", controller, "", 1, rms(error));
+  run.trajectory = trajectory(error);
+  run.record[schema::key::kDefinition] = {{"scenario", {{"settling_time_s", 2.0}}}};
+  run.record[schema::key::kResolved][schema::resolved::kUMBounds] = {0.05, 1.0};
+  run.record[schema::key::kResolved][schema::resolved::kDeadline] = 0.05;
+  return run;
+}
+
+// Three controllers, one of them far off after settling: the error panel is
+// scaled for the other two and says so; pn2 follows pn exactly and is drawn
+// over it.
+TEST(ClosedLoopSection, SeriesErrorPanelHiddenSeriesAndCriterionLocations) {
+  ResultsFolder results;
+  results.runs = {run_with_trajectory("pn", 0.1), run_with_trajectory("pn2", 0.1),
+                  run_with_trajectory("far", 5.0)};
+  const ClosedLoopView view = collect_closed_loop(results);
+  ASSERT_EQ(view.figures.size(), 1u);
+  const ScenarioFigure& f = view.figures.front();
+  ASSERT_EQ(f.series.size(), 3u);
+  const TrajectorySeries& pn = f.series[0];
+  EXPECT_NEAR(pn.error[3], 0.1, 1e-12);
+  EXPECT_NEAR(pn.settled_error, 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(pn.pressure_bar[0], 1.0);
+  EXPECT_DOUBLE_EQ(pn.criterion_magnitude[0], 1.0);
+  EXPECT_TRUE(std::isnan(pn.criterion_positive[0]));
+  EXPECT_DOUBLE_EQ(pn.criterion_positive[3], 2.0);
+  EXPECT_FALSE(f.varying_disturbances);
+  EXPECT_DOUBLE_EQ(f.lower_u_M, 0.05);
+  EXPECT_NEAR(f.error_range, 0.12, 1e-12);
+  EXPECT_EQ(f.clipped, "far (up to 5)");
+  EXPECT_THAT(f.hidden, testing::HasSubstr("hidden under pn2's output"));
+  EXPECT_THAT(f.hidden, testing::HasSubstr(": pn (0)"));
+  EXPECT_EQ(view.runs.size(), 3u);
+  EXPECT_TRUE(view.chatter.empty());
+  // S > 0 only at the last step, which is not judged (no next reference): 0 of 3 holds.
+  ASSERT_EQ(view.criterion_locations.size(), 3u);
+  EXPECT_EQ(view.criterion_locations[0][2], "0 % of 3");
+}
+
+TEST(TimingSection, PooledDistributionsPerControllerAndTheDeadline) {
+  ResultsFolder results;
+  results.runs = {run_with_trajectory("pn", 0.1), run_with_trajectory("pn", 0.2)};
+  const TimingView view = collect_timing(results);
+  ASSERT_EQ(view.distributions.size(), 1u);
+  const TimeDistribution& d = view.distributions.front();
+  EXPECT_THAT(d.time, ElementsAre(1e-3, 1e-3, 2e-3, 2e-3, 3e-3, 3e-3, 4e-3, 4e-3, 4e-3));
+  EXPECT_DOUBLE_EQ(d.fraction.back(), 1.0);
+  EXPECT_THAT(view.deadlines, ElementsAre(0.05));
+  ASSERT_EQ(view.rows.size(), 1u);
+  EXPECT_EQ(view.rows[0][1], "8");
+  EXPECT_TRUE(collect_timing(ResultsFolder{}).distributions.empty());
 }
 
 }  // namespace
