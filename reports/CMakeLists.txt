@@ -11,7 +11,7 @@ add_library(hst_reports
   results_folder.cpp
   robustness_section.cpp
   run_fields.cpp
-  table_one.cpp
+  table_one_section.cpp
   timing_section.cpp
   verdict_section.cpp
 )

@@ -16,6 +16,7 @@
 #include "reports/open_loop_section.hpp"
 #include "reports/report_page.hpp"
 #include "reports/robustness_section.hpp"
+#include "reports/table_one_section.hpp"
 #include "reports/timing_section.hpp"
 #include "results/schema.hpp"
 
@@ -267,7 +268,8 @@ constexpr Section kSections[] = {
     {"timing", "Timing", "Timing", [](Context& c) { write_timing(c, collect_timing(c.results)); }},
     {"open-loop", "Open loop", "Open loop",
      [](Context& c) { write_open_loop(c, collect_open_loop(c.results)); }},
-    {"table-i", "Table I: discretisation of the prediction model", "Table I", table_one},
+    {"table-i", "Table I: discretisation of the prediction model", "Table I",
+     [](Context& c) { write_table_one(c, collect_table_one(c.results)); }},
     {"failures", "Failures", "Failures", failures},
     {"configuration", "Configuration", "Configuration", configuration},
 };

@@ -6,6 +6,7 @@
 #include "reports/closed_loop_section.hpp"
 #include "reports/open_loop_section.hpp"
 #include "reports/robustness_section.hpp"
+#include "reports/table_one_section.hpp"
 #include "reports/timing_section.hpp"
 #include "results/schema.hpp"
 
@@ -231,6 +232,69 @@ TEST(TimingSection, PooledDistributionsPerControllerAndTheDeadline) {
   ASSERT_EQ(view.rows.size(), 1u);
   EXPECT_EQ(view.rows[0][1], "8");
   EXPECT_TRUE(collect_timing(ResultsFolder{}).distributions.empty());
+}
+
+// A velocity run of `method` on a rig of natural frequency omega_n (Ts =
+// 0.05 s), optionally of damping ratio zeta.
+ClosedLoopRecord discretised_run(const std::string& experiment, const std::string& method,
+                                 double rms_error, double omega_n, double zeta = std::nan("")) {
+  ClosedLoopRecord run = hand_made_run("velocity_constant", "pn", "discretisation=" + method, 1,
+                                       {{schema::summary::kRmsError, rms_error},
+                                        {schema::summary::kRmsErrorSettled, rms_error / 2.0}});
+  run.experiment = experiment;
+  run.discretisation = method;
+  Json& resolved = run.record[schema::key::kResolved];
+  resolved[schema::resolved::kModelNaturalFrequency] = omega_n;
+  resolved[schema::resolved::kSamplingTime] = 0.05;
+  resolved[schema::resolved::kEstimatorDiscretisation] = "heun";
+  if (std::isfinite(zeta)) resolved[schema::resolved::kModelDampingRatio] = zeta;
+  return run;
+}
+
+// Two one-rig experiments in Table I; over both rigs, the stiffness study,
+// whose Euler / Heun ratio crosses the paper's 1.66 between them.
+TEST(TableOneSection, TableIStiffnessStudyAndItsCrossing) {
+  ResultsFolder results;
+  results.runs = {
+      discretised_run("table", "euler", 0.8, 8.0), discretised_run("table", "heun", 0.4, 8.0),
+      discretised_run("soft", "euler", 0.3, 4.0), discretised_run("soft", "heun", 0.2, 4.0)};
+  const TableOneView view = collect_table_one(results);
+  // The paper's row, then one per one-rig experiment: soft's too.
+  ASSERT_EQ(view.table.size(), 3u);
+  EXPECT_EQ(view.table[0][8], "1.66");
+  EXPECT_EQ(view.table[1][2], "soft");
+  EXPECT_THAT(view.table[2], ElementsAre("pn", "velocity_constant", "table", "heun", "1", "0.8",
+                                         "0.4", "n/a", "2", "n/a", "0.4", "0.2", "n/a"));
+  ASSERT_EQ(view.stiffness.size(), 1u);
+  const StiffnessStudy& study = view.stiffness.front();
+  EXPECT_THAT(study.omega_Ts, ElementsAre(0.2, 0.4));
+  EXPECT_THAT(study.euler_ratio,
+              testing::Pointwise(testing::DoubleNear(1e-12), std::vector<double>{1.5, 2.0}));
+  EXPECT_EQ(study.crossing, "between 0.2 and 0.4");
+  EXPECT_TRUE(view.maps.empty()) << "no damping ratios recorded";
+}
+
+// Two rigs at two damping ratios make a map; the closest cell to the
+// paper's ratios is taken among those where Euler-Heun tracks.
+TEST(TableOneSection, TheDampingMapsClosestCellTracks) {
+  ResultsFolder results;
+  // The last cell's ratios (1.67, 0.867) are the nearest, but Euler-Heun lost the reference.
+  for (const auto& [omega_n, zeta, euler, heun, rk4] :
+       {std::tuple{4.0, 0.01, 0.6, 0.2, 0.18}, std::tuple{8.0, 0.01, 1.2, 0.2, 0.2},
+        std::tuple{4.0, 0.1, 0.33, 0.2, 0.17}, std::tuple{8.0, 0.1, 50.0, 30.0, 26.0}}) {
+    results.runs.push_back(discretised_run("map", "euler", euler, omega_n, zeta));
+    results.runs.push_back(discretised_run("map", "heun", heun, omega_n, zeta));
+    results.runs.push_back(discretised_run("map", "rk4", rk4, omega_n, zeta));
+  }
+  const TableOneView view = collect_table_one(results);
+  EXPECT_TRUE(view.table.empty()) << "several rigs: no Table I";
+  EXPECT_EQ(view.stiffness.size(), 2u);  // one curve per damping ratio
+  ASSERT_EQ(view.maps.size(), 1u);
+  const DampingMap& map = view.maps.front();
+  EXPECT_EQ(map.cells.size(), 4u);
+  ASSERT_TRUE(map.closest.has_value());
+  EXPECT_DOUBLE_EQ(map.closest->omega_Ts, 0.2);
+  EXPECT_DOUBLE_EQ(map.closest->zeta, 0.1);
 }
 
 }  // namespace
