@@ -5,7 +5,7 @@ add_library(hst_reports
   open_loop_section.cpp
   gnuplot.cpp
   pdf.cpp
-  recommendation.cpp
+  recommendation_section.cpp
   report.cpp
   report_page.cpp
   results_folder.cpp

@@ -26,7 +26,7 @@ struct ScenarioFigure {
   bool torque = false;
   bool varying_disturbances = false;  // pump speed or load torque change
   double lower_u_M = 0.0;             // eps_M, the lower bound of u_M
-  double error_range = 0.0;  // the error panel's: all but the worst series after settling
+  double error_range = 0.0;           // the error panel's: all but the worst series after settling
   std::vector<TrajectorySeries> series;
   std::string hidden, clipped;  // notes: series hidden under others, and left the error panel
 };

@@ -14,6 +14,7 @@
 #include "reports/closed_loop_section.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/open_loop_section.hpp"
+#include "reports/recommendation_section.hpp"
 #include "reports/report_page.hpp"
 #include "reports/robustness_section.hpp"
 #include "reports/table_one_section.hpp"
@@ -260,7 +261,7 @@ constexpr Section kSections[] = {
     {"verdict", "Verdict", "Verdict", first_screen},
     {"header", "Campaign", "Campaign", header},
     {"recommendation", "Accuracy against compute, and the verdicts", "Accuracy and verdicts",
-     recommendation},
+     write_recommendation},
     {"robustness", "Robustness across plant draws and seeds", "Robustness",
      [](Context& c) { write_robustness(c, collect_robustness(c.results)); }},
     {"closed-loop", "Closed loop", "Closed loop",

@@ -43,10 +43,6 @@ void add_figure(Context& c, const std::string& name, const std::string& script, 
 // The variant label without `field=...` (commas inside a list or mapping value kept).
 std::string without_field(const std::string& variant, const std::string& field);
 
-// The configurations of `scenario` whose every run repeats a run of one
-// earlier configuration, each mapped to the one it repeats.
-std::map<std::string, std::string> repeated_configurations(const ResultsFolder& results,
-                                                           const std::string& scenario);
 // A short label per series: the fields of `controller [a=1,b=2]` that are
 // the same in every label are left out, and a parameter set reads as the
 // ratios of the values it changes to its base set's (`C_H x0.5`).
@@ -61,13 +57,16 @@ void write_text_file(const std::filesystem::path& file, const std::string& text)
 void print_pdf(const std::filesystem::path& html, const std::filesystem::path& print_copy,
                const std::filesystem::path& pdf);
 
-// The sections written outside report.cpp.
-std::vector<ScenarioVerdict> verdicts_of(const Context& c);  // verdict_section.cpp
+// The verdict (verdict_section.cpp): collected once for the first screen
+// and the recommendation section.
+std::vector<ScenarioVerdict> verdicts_of(const Context& c);
+// The configurations of `scenario` whose every run repeats a run of one
+// earlier configuration, each mapped to the one it repeats.
+std::map<std::string, std::string> repeated_configurations(const ResultsFolder& results,
+                                                           const std::string& scenario);
 const char* criterion_key(verdict::Criterion k);    // as in the campaign's `verdict:` block
 const char* criterion_title(verdict::Criterion k);  // as the page names it
-void first_screen(Context& c);  // verdict_section.cpp: the summary that opens the page
-void verdict_tables(Context& c, const ScenarioVerdict& v);  // verdict_section.cpp
-void recommendation(Context& c);  // recommendation.cpp: accuracy against compute, verdicts
-void table_one(Context& c);       // table_one.cpp: Table I and the stiffness study
+void first_screen(Context& c);                      // the summary that opens the page
+void verdict_tables(Context& c, const ScenarioVerdict& v);
 
 }  // namespace hst::report::detail

@@ -18,7 +18,7 @@ struct TimeDistribution {
 
 struct TimingView {
   std::vector<TimeDistribution> distributions;
-  Rows rows;                     // steps, median, p99 and max of the wall time
+  Rows rows;                      // steps, median, p99 and max of the wall time
   std::vector<double> deadlines;  // the budgets' wall times, else the sampling times
 };
 

@@ -7,10 +7,12 @@
 // the formulation decides.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "reports/gnuplot.hpp"
 #include "reports/report_page.hpp"
+#include "results/run_identity.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report::detail {
@@ -426,6 +428,30 @@ const char* criterion_key(Criterion k) {
 
 const char* criterion_title(Criterion k) {
   return k == Criterion::kTracking ? "tracking" : "closed-loop cost";
+}
+
+// The configurations of `scenario` whose every run repeats a run of one
+// other, earlier configuration (a sweep value equal to a default, a
+// parameter set restated; `hstbench run` names them too): each maps to the
+// one it repeats, so that it is listed once.
+std::map<std::string, std::string> repeated_configurations(const ResultsFolder& results,
+                                                           const std::string& scenario) {
+  std::map<std::string, std::string> first_with;         // content -> configuration
+  std::map<std::string, std::set<std::string>> repeats;  // configuration -> first ones
+  for (const ClosedLoopRecord& run : results.runs) {     // in the campaign's order
+    if (run.scenario != scenario) continue;
+    const std::string content = schema::closed_loop_content(
+        at(run.record, schema::key::kDefinition), at(run.record, schema::key::kResolved));
+    const std::string first = first_with.emplace(content, run.configuration()).first->second;
+    repeats[run.configuration()].insert(first);
+  }
+  std::map<std::string, std::string> same_as;
+  for (const auto& [configuration, firsts] : repeats) {
+    if (firsts.size() == 1 && *firsts.begin() != configuration) {
+      same_as.emplace(configuration, *firsts.begin());
+    }
+  }
+  return same_as;
 }
 
 std::vector<ScenarioVerdict> verdicts_of(const Context& c) {

@@ -5,6 +5,7 @@
 
 #include "reports/closed_loop_section.hpp"
 #include "reports/open_loop_section.hpp"
+#include "reports/recommendation_section.hpp"
 #include "reports/robustness_section.hpp"
 #include "reports/table_one_section.hpp"
 #include "reports/timing_section.hpp"
@@ -295,6 +296,53 @@ TEST(TableOneSection, TheDampingMapsClosestCellTracks) {
   ASSERT_TRUE(map.closest.has_value());
   EXPECT_DOUBLE_EQ(map.closest->omega_Ts, 0.2);
   EXPECT_DOUBLE_EQ(map.closest->zeta, 0.1);
+}
+
+// A run of `controller` at an iteration limit, with its error and solve times.
+ClosedLoopRecord timed_run(const std::string& controller, const std::string& limit, unsigned seed,
+                           double rms_error, double median_s) {
+  ClosedLoopRecord run = hand_made_run("velocity_constant", controller,
+                                       limit.empty() ? "" : "iterations=" + limit, seed,
+                                       {{schema::summary::kRmsErrorSettled, rms_error},
+                                        {schema::summary::kSolveCpuTimeMedian, median_s},
+                                        {schema::summary::kSolveCpuTimeP99, 2.0 * median_s}});
+  Json& resolved = run.record[schema::key::kResolved];
+  resolved[schema::resolved::kIterationLimit] = limit.empty() ? "100" : limit;
+  resolved[schema::resolved::kSolver] = {{"options", {{"initial_guess", "warm_start"}}}};
+  return run;
+}
+
+// The paper's sweeps at two budgets make one curve; Ipopt is slower and
+// less accurate than the larger budget, so off the front; a repeated
+// configuration and a plant draw are left out.
+TEST(RecommendationSection, CurvesPerFamilyAndTheParetoFront) {
+  ResultsFolder results;
+  for (unsigned seed : {1u, 2u}) {
+    results.runs.push_back(timed_run("sweeps", "5", seed, 0.3, 1e-5));
+    results.runs.push_back(timed_run("sweeps", "20", seed, 0.1 * seed, 4e-5));
+    results.runs.push_back(timed_run("ipopt", "", seed, 0.2, 1e-3));
+    results.runs.push_back(timed_run("again", "", seed, 0.01, 1e-6));
+  }
+  results.runs.push_back(timed_run("sweeps", "5", 1, 0.0, 1e-9));
+  results.runs.back().variant = "iterations=5,draw=1";
+  const AccuracyView view =
+      collect_accuracy(results, "velocity_constant", {{"again", "sweeps [iterations=5]"}});
+  ASSERT_EQ(view.curves.size(), 2u);
+  const std::vector<ComputePoint>& sweeps = view.curves[0];
+  ASSERT_EQ(sweeps.size(), 2u);
+  EXPECT_EQ(sweeps[0].limit, "5");
+  EXPECT_NEAR(sweeps[1].rms, 0.15, 1e-12);
+  EXPECT_DOUBLE_EQ(sweeps[1].median, 4e-5);
+  EXPECT_DOUBLE_EQ(sweeps[1].p99, 8e-5);
+  EXPECT_EQ(sweeps[1].runs, 2);
+  EXPECT_EQ(sweeps[0].start, "warm_start");
+  EXPECT_TRUE(sweeps[0].pareto && sweeps[1].pareto);
+  EXPECT_FALSE(view.curves[1][0].pareto);
+  EXPECT_THAT(view.front_time, ElementsAre(1e-5, 4e-5));
+  ASSERT_EQ(view.rows.size(), 3u);
+  EXPECT_EQ(view.rows[2][0], "2");
+  EXPECT_EQ(view.rows[2].back(), "");
+  EXPECT_TRUE(collect_accuracy(results, "elsewhere", {}).curves.empty());
 }
 
 }  // namespace
