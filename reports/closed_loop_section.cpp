@@ -287,9 +287,16 @@ ClosedLoopView collect_closed_loop(const ResultsFolder& results) {
   return view;
 }
 
-void plot_closed_loop(Context& c, const ScenarioFigure& f, int index) {
-  PlotScript script({"grid"});
+namespace {
+
+// The figure's series, one per run in each panel, their data blocks
+// written into the script.
+struct PanelSeries {
   std::vector<std::string> output, error, alpha_M, alpha_P, criterion, pressure, key;
+};
+
+PanelSeries panel_series(PlotScript& script, const ScenarioFigure& f) {
+  PanelSeries p;
   for (std::size_t k = 0; k < f.series.size(); ++k) {
     const TrajectorySeries& s = f.series[k];
     const std::string name = "run" + std::to_string(k);
@@ -301,42 +308,53 @@ void plot_closed_loop(Context& c, const ScenarioFigure& f, int index) {
     const auto column = [&](int n) {  // the key has a panel of its own
       return "$" + name + " using 1:" + std::to_string(n) + style + " notitle";
     };
-    key.push_back("NaN" + style + title(s.label));
-    output.push_back(column(3));
-    error.push_back(column(4));
-    alpha_M.push_back(column(5));
-    alpha_P.push_back(column(6));
-    criterion.push_back(column(9));
-    pressure.push_back(column(13));
+    p.key.push_back("NaN" + style + title(s.label));
+    p.output.push_back(column(3));
+    p.error.push_back(column(4));
+    p.alpha_M.push_back(column(5));
+    p.alpha_P.push_back(column(6));
+    p.criterion.push_back(column(9));
+    p.pressure.push_back(column(13));
   }
   for (std::size_t k = 0; k < f.series.size(); ++k) {
-    criterion.push_back("$run" + std::to_string(k) + " using 1:10 with points pt " +
-                        std::to_string(1 + k % 13) + " ps 0.6" + series_colour(k) + " notitle");
+    p.criterion.push_back("$run" + std::to_string(k) + " using 1:10 with points pt " +
+                          std::to_string(1 + k % 13) + " ps 0.6" + series_colour(k) + " notitle");
   }
+  p.output.insert(p.output.begin(),
+                  "$run0 using 1:2 with lines dt 2 lw 2 lc rgb 'black' title 'reference'");
+  // What the eq. 18 markers mean, in the key panel.
+  p.key.push_back(
+      "NaN with points pt 7 ps 0.6 lc rgb 'gray40' title 'S > 0 (eq. 18 panel): a "
+      "marker in the series colour'");
+  return p;
+}
+
+// Output, error, both displacements with their bounds.
+void tracking_panels(PlotScript& script, const ScenarioFigure& f, const PanelSeries& p) {
   const std::string bound = " with lines dt 2 lc rgb 'gray40'";
-  script.set("multiplot layout 4,2 title " + gnuplot_quote(f.scenario))
-      .set("xlabel 't (s)'")
-      .set("key top right")
+  script
       .set(std::string("ylabel '") + (f.torque ? "hydraulic torque (N m)" : "omega_M (rad/s)") +
-           "'");
-  output.insert(output.begin(),
-                "$run0 using 1:2 with lines dt 2 lw 2 lc rgb 'black' title 'reference'");
-  script.plot(output).set(std::string("ylabel '") + (f.torque ? "error (N m)" : "error (rad/s)") +
-                          "'");
+           "'")
+      .plot(p.output)
+      .set(std::string("ylabel '") + (f.torque ? "error (N m)" : "error (rad/s)") + "'");
   if (f.error_range > 0.0) {
     script.set("yrange [" + fmt(-f.error_range, 4) + ":" + fmt(f.error_range, 4) + "]");
   }
-  script.plot(error).set("autoscale y").set("ylabel 'alpha_M (-)'");
-  script.line("plot " + plot_list(alpha_M) + ", \\\n     " + fmt(f.lower_u_M, 6) + bound +
+  script.plot(p.error).set("autoscale y").set("ylabel 'alpha_M (-)'");
+  script.line("plot " + plot_list(p.alpha_M) + ", \\\n     " + fmt(f.lower_u_M, 6) + bound +
               " title 'bounds of u_M', 1" + bound + " notitle");
   script.set("ylabel 'alpha_P (-)'");
-  script.line("plot " + plot_list(alpha_P) + ", \\\n     -1" + bound + " title 'bounds of u_P', 1" +
-              bound + " notitle");
+  script.line("plot " + plot_list(p.alpha_P) + ", \\\n     -1" + bound +
+              " title 'bounds of u_P', 1" + bound + " notitle");
+}
+
+// The stability criterion, the disturbances or the pressure, and the key.
+void criterion_and_key_panels(PlotScript& script, const ScenarioFigure& f, const PanelSeries& p) {
   script.set("logscale y")
       .set("format y '10^{%L}'")
       .set("termoption enhanced")
       .set("ylabel '|S| (eq. 18)'")
-      .plot(criterion)
+      .plot(p.criterion)
       .line("unset logscale y")
       .set("format y '%g'")
       .set("termoption noenhanced");
@@ -350,21 +368,29 @@ void plot_closed_loop(Context& c, const ScenarioFigure& f, int index) {
         .line("unset y2tics")
         .line("unset y2label");
   } else {
-    script.set("ylabel 'dp (bar)'").plot(pressure);
+    script.set("ylabel 'dp (bar)'").plot(p.pressure);
   }
-  // The key panel: every series once, and what the eq. 18 markers mean.
-  key.push_back(
-      "NaN with points pt 7 ps 0.6 lc rgb 'gray40' title 'S > 0 (eq. 18 panel): a "
-      "marker in the series colour'");
   for (const char* unset : {"border", "tics", "xlabel", "ylabel", "y2tics", "y2label"}) {
     script.line(std::string("unset ") + unset);
   }
   script
       .set("key center center maxrows " +
-           std::to_string(std::max<std::size_t>(4, (key.size() + 1) / 2)) + " width 2")
+           std::to_string(std::max<std::size_t>(4, (p.key.size() + 1) / 2)) + " width 2")
       .set("yrange [0:1]")
-      .plot(key)
-      .line("unset multiplot");
+      .plot(p.key);
+}
+
+}  // namespace
+
+void plot_closed_loop(Context& c, const ScenarioFigure& f, int index) {
+  PlotScript script({"grid"});
+  const PanelSeries panels = panel_series(script, f);
+  script.set("multiplot layout 4,2 title " + gnuplot_quote(f.scenario))
+      .set("xlabel 't (s)'")
+      .set("key top right");
+  tracking_panels(script, f, panels);
+  criterion_and_key_panels(script, f, panels);
+  script.line("unset multiplot");
   add_figure(
       c, "closed_loop_" + std::to_string(index), script.text(), 1100, 1500,
       f.scenario +

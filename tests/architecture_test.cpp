@@ -2,12 +2,14 @@
 // project include points down the dependency order, no solver and no
 // experiment sees YAML (only config/ and the programs do), experiments open
 // no files, the report includes nothing of the results but the schema and
-// its record checks, and no folder holds more than 30 % of the code.
+// its record checks, no folder holds more than 30 % of the code, and no
+// function outside tests/ is over 80 lines.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <set>
 #include <string>
 #include <vector>
@@ -114,6 +116,135 @@ TEST(Architecture, NoFolderHoldsMoreThanThirtyPercentOfTheCode) {
     EXPECT_LE(static_cast<double>(n), 0.3 * static_cast<double>(total))
         << folder << " holds " << n << " of " << total << " lines";
   }
+}
+
+// A function found by function_lengths(): where it starts and its lines.
+struct FunctionSpan {
+  std::string header;
+  std::size_t first_line;
+  std::size_t lines;
+};
+
+// Whether the code before a `{` (comments, strings and preprocessor lines
+// taken out) opens a function body: a parameter list, then only
+// qualifiers or a trailing return type. Classes, namespaces, enums and
+// initialisers end otherwise.
+bool opens_function(const std::string& header) {
+  const std::size_t close = header.rfind(')');
+  if (close == std::string::npos) return false;
+  static const std::regex qualifiers(
+      R"(^(\s|const|override|final|noexcept|mutable|&|->\s*[\w:<>,\s*&]+)*$)");
+  return std::regex_match(header.substr(close + 1), qualifiers);
+}
+
+// The outermost functions of a source (lambdas and blocks count within
+// theirs), from the first line of the signature to the closing brace.
+std::vector<FunctionSpan> function_lengths(const std::vector<std::string>& lines) {
+  std::vector<FunctionSpan> out;
+  std::string header;           // code since the last ;, { or }
+  std::size_t header_line = 0;  // where it starts
+  int depth = 0, function_depth = -1;
+  std::size_t function_start = 0;
+  std::string function_header;
+  bool block_comment = false;
+  for (std::size_t n = 0; n < lines.size(); ++n) {
+    const std::string& line = lines[n];
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (!block_comment && first != std::string::npos && line[first] == '#') continue;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (block_comment) {
+        if (c == '*' && i + 1 < line.size() && line[i + 1] == '/') block_comment = false, ++i;
+        continue;
+      }
+      if (c == '/' && i + 1 < line.size() && line[i + 1] == '/') break;
+      if (c == '/' && i + 1 < line.size() && line[i + 1] == '*') {
+        block_comment = true, ++i;
+        continue;
+      }
+      if (c == 'R' && i + 1 < line.size() && line[i + 1] == '"') {  // a raw string, on one line
+        const std::size_t open = line.find('(', i);
+        if (open == std::string::npos) break;
+        const std::string delimiter(line.begin() + static_cast<std::ptrdiff_t>(i) + 2,
+                                    line.begin() + static_cast<std::ptrdiff_t>(open));
+        const std::size_t close = line.find(")" + delimiter + "\"", open);
+        if (close == std::string::npos) break;
+        i = close + delimiter.size() + 1;
+        continue;
+      }
+      if (c == '"' ||
+          (c == '\'' && (i == 0 || !std::isalnum(static_cast<unsigned char>(line[i - 1]))))) {
+        for (++i; i < line.size() && line[i] != c; ++i) {
+          if (line[i] == '\\') ++i;
+        }
+        continue;
+      }
+      if (c == '{') {
+        if (function_depth < 0 && opens_function(header)) {
+          function_depth = depth;
+          function_start = header_line;
+          function_header = header;
+        }
+        ++depth;
+      } else if (c == '}') {
+        --depth;
+        if (depth == function_depth) {
+          out.push_back({function_header, function_start + 1, n - function_start + 1});
+          function_depth = -1;
+        }
+      }
+      if (c == '{' || c == '}' || c == ';') {
+        header.clear();
+      } else if (!std::isspace(static_cast<unsigned char>(c))) {
+        if (header.empty()) header_line = n;
+        header += c;
+      } else if (!header.empty()) {
+        header += ' ';
+      }
+    }
+    if (!header.empty()) header += ' ';
+  }
+  return out;
+}
+
+TEST(Architecture, TheFunctionScannerFindsFunctionsAndOnlyThem) {
+  const std::vector<std::string> code = {
+      "#include <map>",
+      "namespace hst {",
+      "const std::map<int, int> kTable = {{1, 2}, {3, 4}};",
+      "struct Box : Base<decltype(f())> {",
+      "  int size() const override { return 1; }",
+      "};",
+      "// void commented() {",
+      "template <typename T>",
+      "auto twice(T x)",
+      "    -> decltype(x + x) {",
+      "  const auto f = [](int y) { return \"}{\"; };",
+      "  /* } */ if (x) { return x + x; }",
+      "  return '}' + x;",
+      "}",
+      "}  // namespace hst",
+  };
+  const std::vector<FunctionSpan> found = function_lengths(code);
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_EQ(found[0].first_line, 5u);
+  EXPECT_EQ(found[0].lines, 1u);
+  EXPECT_EQ(found[1].first_line, 8u);
+  EXPECT_EQ(found[1].lines, 7u);
+}
+
+// A function fits on a screen (docs/architecture.md); tests/ is exempt.
+TEST(Architecture, NoFunctionOutsideTestsIsOverEightyLines) {
+  constexpr std::size_t kMaxLines = 80;
+  std::size_t functions = 0;
+  for (const Source& s : sources()) {
+    for (const FunctionSpan& f : function_lengths(s.lines)) {
+      ++functions;
+      EXPECT_LE(f.lines, kMaxLines) << s.path.string() << ":" << f.first_line << " " << f.header
+                                    << " has " << f.lines << " lines";
+    }
+  }
+  EXPECT_GT(functions, 500u);  // 850 when it was written: the scanner sees them
 }
 
 }  // namespace
