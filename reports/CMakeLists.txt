@@ -1,6 +1,9 @@
 # Reports read result files only: this library links no solver or plant code.
 add_library(hst_reports
+  campaign_section.cpp
   closed_loop_section.cpp
+  configuration_section.cpp
+  failures_section.cpp
   format.cpp
   open_loop_section.cpp
   gnuplot.cpp

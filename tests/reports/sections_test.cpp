@@ -3,7 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "reports/campaign_section.hpp"
 #include "reports/closed_loop_section.hpp"
+#include "reports/configuration_section.hpp"
+#include "reports/failures_section.hpp"
 #include "reports/open_loop_section.hpp"
 #include "reports/recommendation_section.hpp"
 #include "reports/robustness_section.hpp"
@@ -343,6 +346,93 @@ TEST(RecommendationSection, CurvesPerFamilyAndTheParetoFront) {
   EXPECT_EQ(view.rows[2][0], "2");
   EXPECT_EQ(view.rows[2].back(), "");
   EXPECT_TRUE(collect_accuracy(results, "elsewhere", {}).curves.empty());
+}
+
+TEST(CampaignSection, FactsFromTheManifestAndTheRunsParameterSets) {
+  ResultsFolder results;
+  results.path = "results/demo";
+  results.manifest = {
+      {"campaign", "demo"},
+      {"status", "complete"},
+      {"load_average_at_end", 1.5},
+      {"provenance",
+       {{"date", "2026-12-22"},
+        {"machine", {{"cpu_model", "EPYC"}, {"cores", 2}, {"load_average_1min", 1}}},
+        {"versions", {{"ipopt", "3.14"}}}}}};
+  ClosedLoopRecord run = hand_made_run("velocity_constant", "pn", "", 1, rms(0.1));
+  run.record[schema::key::kResolved][schema::resolved::kPlantParameters] = "rostock_like";
+  run.record[schema::key::kResolved][schema::resolved::kModelParameters] = "nominal";
+  results.runs = {run};
+  results.notes = {"one note"};
+  const CampaignView view = collect_campaign(results);
+  ASSERT_EQ(view.facts.size(), 9u);
+  EXPECT_THAT(view.facts[0], ElementsAre("campaign", "demo"));
+  EXPECT_EQ(view.facts[5][1], "EPYC, 2 cores, load average 1 at start, 1.5 at end");
+  EXPECT_EQ(view.facts[7][1], "model nominal, plant rostock_like");
+  EXPECT_EQ(view.facts[8][1], "results/demo");
+  EXPECT_THAT(view.notes, ElementsAre("one note"));
+}
+
+TEST(FailuresSection, RunsNotOkFailedStepsAndOpenLoopSolves) {
+  ResultsFolder results;
+  ClosedLoopRecord lost = hand_made_run("torque_constant", "pn", "", 2, rms(9.0));
+  lost.status = "lost_reference";
+  lost.record["message"] = "lost at 3 s";
+  ClosedLoopRecord failing = hand_made_run("torque_constant", "sweeps", "", 1, rms(0.1));
+  failing.record["solver_failures"] = 3;
+  failing.record["first_solver_failure"] = "step 4: max_iterations";
+  failing.trajectory.header = {"solve_status"};
+  failing.trajectory.rows = {
+      {"converged"}, {"max_iterations"}, {"max_iterations"}, {"numerical_error"}};
+  results.runs = {lost, failing};
+  results.open_loop_runs = {
+      {{"id", "ol-1"},
+       {"status", "failed"},
+       {"message", "no set"},
+       {"definition", {{"problem_set", "h"}, {"controller", {{"name", "nl"}}}}},
+       {"instances",
+        {{{"success", false}, {"status", "max_iterations"}},
+         {{"success", true}, {"status", "converged"}}}}}};
+  const FailuresView view = collect_failures(results);
+  ASSERT_EQ(view.runs.size(), 2u);
+  EXPECT_EQ(view.runs[0][4], "lost_reference");
+  EXPECT_EQ(view.runs[0][5], "lost at 3 s");
+  EXPECT_EQ(view.runs[1][1], "open loop: h");
+  ASSERT_EQ(view.steps.size(), 1u);
+  EXPECT_EQ(view.steps[0][3], "3");
+  EXPECT_EQ(view.steps[0][4], "max_iterations 2, numerical_error 1");
+  ASSERT_EQ(view.instance_failures.size(), 1u);
+  EXPECT_THAT(view.instance_failures[0], ElementsAre("nl", "max_iterations", "1"));
+  EXPECT_TRUE(collect_failures(ResultsFolder{}).runs.empty());
+}
+
+// Each configuration and scenario once; plant draws left out; each
+// parameter set's values once.
+TEST(ConfigurationSection, ControllersScenariosAndParameterSetsOnce) {
+  ResultsFolder results;
+  for (unsigned seed : {1u, 2u}) {
+    ClosedLoopRecord run = hand_made_run("velocity_constant", "pn", "", seed, rms(0.1));
+    Json& resolved = run.record[schema::key::kResolved];
+    resolved[schema::resolved::kHorizon] = 5;
+    resolved[schema::resolved::kCost] = {{"w1", 1},  {"w2", 0},          {"w3", 0},    {"w4", 0},
+                                         {"p", 0.5}, {"w_du_M", 100000}, {"w_du_P", 0}};
+    resolved[schema::resolved::kPlantParameters] = "rostock_like";
+    resolved[schema::resolved::kModelParameters] = "rostock_like";
+    run.record[schema::key::kDefinition] = {{"scenario", {{"duration_s", 60}}}};
+    results.runs.push_back(run);
+  }
+  results.runs.push_back(hand_made_run("velocity_constant", "pn", "draw=1", 1, rms(0.1)));
+  results.manifest = {{"config", {{"source", {{"campaign", "demo"}}}}}};
+  const ConfigurationView view = collect_configuration(results);
+  ASSERT_EQ(view.controllers.size(), 1u);
+  EXPECT_EQ(view.controllers[0][0], "pn (velocity)");
+  EXPECT_THAT(view.controllers[0][5], testing::HasSubstr("p 0.5, w_du_M 100000, w_du_P 0"));
+  ASSERT_EQ(view.scenarios.size(), 1u);
+  EXPECT_EQ(view.scenarios[0][1], "60 s");
+  // The plant's values (C_H 1) and the model's (C_H 1) are one set's.
+  ASSERT_EQ(view.parameters.size(), 1u);
+  EXPECT_THAT(view.parameters[0], ElementsAre("rostock_like", "C_H 1, J_V 2"));
+  EXPECT_THAT(view.source, testing::HasSubstr("\"campaign\": \"demo\""));
 }
 
 }  // namespace
