@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "reports/verdict_section.hpp"
 #include "results/schema.hpp"
 #include "results/statistics.hpp"
 
@@ -186,7 +187,7 @@ void write_recommendation(Context& c) {
           accuracy.rows);
     }
     ++figure;
-    verdict_tables(c, v);
+    write_verdict_tables(c, v);
     if (!v.same_as.empty()) {
       std::vector<std::string> listed;
       for (const auto& [repeat, first] : v.same_as)

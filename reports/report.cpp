@@ -22,6 +22,7 @@
 #include "reports/robustness_section.hpp"
 #include "reports/table_one_section.hpp"
 #include "reports/timing_section.hpp"
+#include "reports/verdict_section.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report {
@@ -70,7 +71,7 @@ struct Section {
   void (*write)(Context&);
 };
 constexpr Section kSections[] = {
-    {"verdict", "Verdict", "Verdict", first_screen},
+    {"verdict", "Verdict", "Verdict", write_first_screen},
     {"header", "Campaign", "Campaign",
      [](Context& c) { write_campaign(c, collect_campaign(c.results)); }},
     {"recommendation", "Accuracy against compute, and the verdicts", "Accuracy and verdicts",
@@ -112,7 +113,7 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
             fs::absolute(options.html).parent_path() / (stem + "_files"),
             stem + "_files",
             {}};
-  c.verdicts = verdicts_of(c);
+  c.verdicts = collect_verdicts(c.results, c.options);
   for (const Section& section : kSections) {
     c.doc.section(section.id, section.title);
     section.write(c);

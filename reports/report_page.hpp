@@ -57,16 +57,4 @@ void write_text_file(const std::filesystem::path& file, const std::string& text)
 void print_pdf(const std::filesystem::path& html, const std::filesystem::path& print_copy,
                const std::filesystem::path& pdf);
 
-// The verdict (verdict_section.cpp): collected once for the first screen
-// and the recommendation section.
-std::vector<ScenarioVerdict> verdicts_of(const Context& c);
-// The configurations of `scenario` whose every run repeats a run of one
-// earlier configuration, each mapped to the one it repeats.
-std::map<std::string, std::string> repeated_configurations(const ResultsFolder& results,
-                                                           const std::string& scenario);
-const char* criterion_key(verdict::Criterion k);    // as in the campaign's `verdict:` block
-const char* criterion_title(verdict::Criterion k);  // as the page names it
-void first_screen(Context& c);                      // the summary that opens the page
-void verdict_tables(Context& c, const ScenarioVerdict& v);
-
 }  // namespace hst::report::detail

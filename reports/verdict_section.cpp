@@ -1,17 +1,10 @@
-// The verdicts (results/verdict.hpp's rule, docs/results.md "The verdict"):
-// per scenario, one on the nominal plant and one over the random plant
-// draws, each on the runs its configurations share and on two criteria, the
-// closed-loop cost and tracking; the first screen that opens the page; the
-// figure of tracking against the closed-loop cost with its Pareto front, and
-// the one of tracking against suboptimality that says whether the solver or
-// the formulation decides.
+#include "reports/verdict_section.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 
-#include "reports/gnuplot.hpp"
-#include "reports/report_page.hpp"
 #include "results/run_identity.hpp"
 #include "results/schema.hpp"
 
@@ -92,10 +85,10 @@ Candidates candidates_of(const ResultsFolder& results, const std::string& scenar
 
 // The campaign's `verdict:` block as the manifest resolved it
 // (config/verdict_rules_file.hpp); the defaults for an older folder.
-verdict::Rules rules_of(const Context& c, double target) {
+verdict::Rules rules_of(const ResultsFolder& results, double target) {
   verdict::Rules rules;
   rules.target = target;
-  const Json& block = at(at(c.results.manifest, schema::key::kConfig), "verdict");
+  const Json& block = at(at(results.manifest, schema::key::kConfig), "verdict");
   if (json_text(at(block, "criterion")) == "tracking") rules.primary = Criterion::kTracking;
   for (const Criterion k : verdict::kCriteria) {
     const Json& margin = at(at(block, "margins"), criterion_key(k));
@@ -211,7 +204,7 @@ std::string beats_text(const verdict::BeatsOptimum& b, const std::string& unit) 
 
 // Tracking error against median suboptimality, one numbered point per
 // configuration (the numbers are keyed in the table below it).
-void suboptimality_figure(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v) {
+void plot_suboptimality(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v) {
   std::vector<double> x, y, low, high, number;
   for (std::size_t i = 0; i < v.ranked.size(); ++i) {
     const verdict::Interval& error = v.ranked[i].mean[index(Criterion::kTracking)];
@@ -225,15 +218,17 @@ void suboptimality_figure(Context& c, const ScenarioVerdict& s, const verdict::V
   }
   if (x.size() < 2) return;
   const std::string block = gnuplot_name("so_" + s.anchor);
-  const std::string script =
-      "set termoption noenhanced\nset grid\nset logscale x\nunset key\n"
-      "set xlabel 'median suboptimality of the closed-loop solves, (J - J*)/|J*| "
-      "(1e-12 and below at 1e-12)'\nset ylabel 'RMS error after settling (" +
-      s.unit + ")'\nset title " + gnuplot_quote(s.scenario) + "\n" +
-      data_block_text({block, {x, y, low, high, number}}) + "plot $" + block +
-      " using 1:2:3:4 with yerrorbars pt 7 ps 1.1 lc rgb '#1f77b4', $" + block +
-      " using 1:2:(sprintf('%d', $5)) with labels offset 1,0.6 font ',9'\n";
-  add_figure(c, "suboptimality_" + s.anchor, script, 900, 480,
+  PlotScript script({"grid", "logscale x"});
+  script.line("unset key")
+      .set(
+          "xlabel 'median suboptimality of the closed-loop solves, (J - J*)/|J*| "
+          "(1e-12 and below at 1e-12)'")
+      .set("ylabel 'RMS error after settling (" + s.unit + ")'")
+      .set("title " + gnuplot_quote(s.scenario))
+      .data({block, {x, y, low, high, number}})
+      .line("plot $" + block + " using 1:2:3:4 with yerrorbars pt 7 ps 1.1 lc rgb '#1f77b4', $" +
+            block + " using 1:2:(sprintf('%d', $5)) with labels offset 1,0.6 font ',9'");
+  add_figure(c, "suboptimality_" + s.anchor, script.text(), 900, 480,
              s.scenario +
                  ": tracking error (mean, 95 % interval) against how far each configuration's "
                  "solves stay from the optimum; points are numbered as the verdict table's rows.");
@@ -241,7 +236,7 @@ void suboptimality_figure(Context& c, const ScenarioVerdict& s, const verdict::V
 
 // Tracking against the closed-loop cost, one numbered point per
 // configuration, with the front of those no other beats on both.
-void trade_off_figure(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v) {
+void plot_trade_off(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v) {
   std::vector<std::size_t> order;  // those meeting the targets: one far off would hide the rest
   for (std::size_t i = 0; i < v.ranked.size(); ++i) {
     const verdict::Ranked& r = v.ranked[i];
@@ -263,16 +258,15 @@ void trade_off_figure(Context& c, const ScenarioVerdict& s, const verdict::Verdi
     }
   }
   const std::string block = gnuplot_name("to_" + s.anchor), front = block + "_front";
-  const std::string script =
-      "set termoption noenhanced\nset grid\nset key below\n"
-      "set xlabel 'closed-loop cost (mean over the shared runs)'\nset ylabel 'RMS error after "
-      "settling (" +
-      s.unit + ")'\nset title " + gnuplot_quote(s.scenario) + "\n" +
-      data_block_text({block, {x, y, number}}) + data_block_text({front, {front_x, front_y}}) +
-      "plot $" + block + " using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' notitle, $" + block +
-      " using 1:2:(sprintf('%d', $3)) with labels offset 1,0.6 font ',9' notitle, $" + front +
-      " using 1:2 with steps lw 2 dt 2 lc rgb 'black'" + title("Pareto front") + "\n";
-  add_figure(c, "trade_off_" + s.anchor, script, 900, 480,
+  PlotScript script({"grid", "key below", "xlabel 'closed-loop cost (mean over the shared runs)'"});
+  script.set("ylabel 'RMS error after settling (" + s.unit + ")'")
+      .set("title " + gnuplot_quote(s.scenario))
+      .data({block, {x, y, number}})
+      .data({front, {front_x, front_y}})
+      .line("plot $" + block + " using 1:2 with points pt 7 ps 1.1 lc rgb '#1f77b4' notitle, $" +
+            block + " using 1:2:(sprintf('%d', $3)) with labels offset 1,0.6 font ',9' notitle, $" +
+            front + " using 1:2 with steps lw 2 dt 2 lc rgb 'black'" + title("Pareto front"));
+  add_figure(c, "trade_off_" + s.anchor, script.text(), 900, 480,
              s.scenario +
                  ": tracking against the closed-loop cost of the configurations that meet "
                  "the targets, numbered as the verdict tables' rows; on the dashed front none is "
@@ -367,8 +361,8 @@ void one_verdict(Context& c, const ScenarioVerdict& s, const verdict::Verdict& v
                     join(listed, "; ") + ".");
   }
   if (!drawn) {
-    trade_off_figure(c, s, v);
-    suboptimality_figure(c, s, v);
+    plot_trade_off(c, s, v);
+    plot_suboptimality(c, s, v);
   }
 }
 
@@ -454,18 +448,19 @@ std::map<std::string, std::string> repeated_configurations(const ResultsFolder& 
   return same_as;
 }
 
-std::vector<ScenarioVerdict> verdicts_of(const Context& c) {
+std::vector<ScenarioVerdict> collect_verdicts(const ResultsFolder& results,
+                                              const ReportOptions& options) {
   std::vector<ScenarioVerdict> out;
-  for (const std::string& scenario : scenarios_of(c.results)) {
+  for (const std::string& scenario : scenarios_of(results)) {
     ScenarioVerdict s;
     s.scenario = scenario;
-    s.unit = unit_of(c.results, scenario);
+    s.unit = unit_of(results, scenario);
     s.anchor = "verdict-" + std::to_string(out.size());
-    s.same_as = repeated_configurations(c.results, scenario);
-    const double target = s.unit == "N m" ? c.options.torque_target : c.options.velocity_target;
-    verdict::Rules rules = rules_of(c, target);
+    s.same_as = repeated_configurations(results, scenario);
+    const double target = s.unit == "N m" ? options.torque_target : options.velocity_target;
+    verdict::Rules rules = rules_of(results, target);
     for (const bool drawn : {false, true}) {
-      const Candidates candidates = candidates_of(c.results, scenario, s.same_as, drawn);
+      const Candidates candidates = candidates_of(results, scenario, s.same_as, drawn);
       rules.deterministic = candidates.noise_free;
       (drawn ? s.robust : s.nominal) = verdict::decide(candidates.list, rules);
     }
@@ -474,7 +469,7 @@ std::vector<ScenarioVerdict> verdicts_of(const Context& c) {
   return out;
 }
 
-void first_screen(Context& c) {
+void write_first_screen(Context& c) {
   c.doc.paragraph(
       "Per scenario, on the runs all its configurations share, the recommendation by each "
       "criterion: the closed-loop cost (the stage cost of eq. 10 / 29-30 at the true plant "
@@ -494,7 +489,7 @@ void first_screen(Context& c) {
   c.doc.linked_list(lines);
 }
 
-void verdict_tables(Context& c, const ScenarioVerdict& s) {
+void write_verdict_tables(Context& c, const ScenarioVerdict& s) {
   if (!s.nominal.ranked.empty()) one_verdict(c, s, s.nominal, false);
   if (!s.robust.ranked.empty()) one_verdict(c, s, s.robust, true);
 }

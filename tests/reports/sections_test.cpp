@@ -12,6 +12,7 @@
 #include "reports/robustness_section.hpp"
 #include "reports/table_one_section.hpp"
 #include "reports/timing_section.hpp"
+#include "reports/verdict_section.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report::detail {
@@ -433,6 +434,47 @@ TEST(ConfigurationSection, ControllersScenariosAndParameterSetsOnce) {
   ASSERT_EQ(view.parameters.size(), 1u);
   EXPECT_THAT(view.parameters[0], ElementsAre("rostock_like", "C_H 1, J_V 2"));
   EXPECT_THAT(view.source, testing::HasSubstr("\"campaign\": \"demo\""));
+}
+
+// A run for the verdict: its error, closed-loop cost and median solve time,
+// and a definition that names the controller and seed.
+ClosedLoopRecord judged_run(const std::string& controller, const std::string& variant,
+                            unsigned seed, double error, double cost, double median_s) {
+  ClosedLoopRecord run = hand_made_run("velocity_constant", controller, variant, seed,
+                                       {{schema::summary::kRmsErrorSettled, error},
+                                        {schema::summary::kClosedLoopCost, cost},
+                                        {schema::summary::kSolveCpuTimeMedian, median_s},
+                                        {schema::summary::kDeadlineMisses, 0}});
+  run.record[schema::key::kDefinition] = {{"controller", {{"name", controller}}}, {"seed", seed}};
+  return run;
+}
+
+// Two configurations over four seeds, and a third that repeats the first
+// under another variant: it is listed once, under the one it repeats. The
+// faster configuration with the lower error and cost is recommended by
+// both criteria; no plant draws, no robust verdict.
+TEST(VerdictSection, ScenariosVerdictsOnSharedRunsWithRepeatsListedOnce) {
+  ResultsFolder results;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    results.runs.push_back(judged_run("pn", "", seed, 0.10 + 0.001 * seed, 100.0 + seed, 1e-5));
+    results.runs.push_back(judged_run("slow", "", seed, 0.20 + 0.001 * seed, 200.0 + seed, 1e-3));
+    results.runs.push_back(
+        judged_run("pn", "iterations=500", seed, 0.10 + 0.001 * seed, 100.0 + seed, 1e-5));
+  }
+  const std::vector<ScenarioVerdict> verdicts = collect_verdicts(results, ReportOptions{});
+  ASSERT_EQ(verdicts.size(), 1u);
+  const ScenarioVerdict& v = verdicts.front();
+  EXPECT_EQ(v.anchor, "verdict-0");
+  EXPECT_EQ(v.unit, "rad/s");
+  EXPECT_THAT(v.same_as,
+              ElementsAre(std::pair<const std::string, std::string>("pn [iterations=500]", "pn")));
+  ASSERT_EQ(v.nominal.ranked.size(), 2u);
+  for (const verdict::Criterion k : verdict::kCriteria) {
+    const int recommended = v.nominal.of(k).recommended;
+    ASSERT_GE(recommended, 0) << criterion_key(k);
+    EXPECT_EQ(v.nominal.ranked[recommended].name, "pn") << criterion_key(k);
+  }
+  EXPECT_TRUE(v.robust.ranked.empty());
 }
 
 }  // namespace
