@@ -55,7 +55,7 @@ std::string hidden_series(const std::vector<TrajectorySeries>& series) {
       if (std::isfinite(v)) low = std::min(low, v), high = std::max(high, v);
     }
   }
-  std::map<std::size_t, std::string> under;  // the covering series -> the hidden ones
+  std::map<std::size_t, std::vector<std::string>> under;  // the covering series -> the hidden ones
   for (std::size_t j = 0; j < outputs.size(); ++j) {
     for (std::size_t k = outputs.size(); k-- > j + 1;) {
       if (outputs[j].size() != outputs[k].size() || outputs[j].empty()) continue;
@@ -64,8 +64,7 @@ std::string hidden_series(const std::vector<TrajectorySeries>& series) {
         apart = std::max(apart, std::abs(outputs[j][i] - outputs[k][i]));
       }
       if (apart <= 0.005 * (high - low)) {
-        std::string& names = under[k];
-        names += (names.empty() ? "" : ", ") + series[j].full_label + " (" + fmt(apart, 2) + ")";
+        under[k].push_back(series[j].full_label + " (" + fmt(apart, 2) + ")");
         break;
       }
     }
@@ -75,7 +74,7 @@ std::string hidden_series(const std::vector<TrajectorySeries>& series) {
     if (!note.empty()) note += ' ';  // appended piece by piece: gcc 12's -Wrestrict
     note += "Drawn but hidden under ";
     note += series[k].full_label;
-    note += "'s output (largest difference in brackets): " + names + ".";
+    note += "'s output (largest difference in brackets): " + join(names, ", ") + ".";
   }
   return note;
 }

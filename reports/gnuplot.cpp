@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "reports/format.hpp"
+
 namespace hst::report {
 
 namespace fs = std::filesystem;
@@ -120,11 +122,7 @@ std::string series_style(std::size_t k) {
   return series_colour(k) + " dt " + std::to_string(1 + (k / 4) % 4);
 }
 
-std::string plot_list(const std::vector<std::string>& items) {
-  std::string out;
-  for (const std::string& item : items) out += (out.empty() ? "" : ", \\\n     ") + item;
-  return out;
-}
+std::string plot_list(const std::vector<std::string>& items) { return join(items, ", \\\n     "); }
 
 }  // namespace detail
 

@@ -78,11 +78,11 @@ std::string parameter_set_text(const std::string& value, const std::map<std::str
 }  // namespace
 
 std::string without_field(const std::string& variant, const std::string& field) {
-  std::string kept;
+  std::vector<std::string> kept;
   for (const std::string& part : variant_parts(variant)) {
-    if (part.rfind(field + "=", 0) != 0) kept += (kept.empty() ? "" : ",") + part;
+    if (part.rfind(field + "=", 0) != 0) kept.push_back(part);
   }
-  return kept;
+  return join(kept, ",");
 }
 
 std::vector<std::string> short_labels(const ResultsFolder& results,

@@ -14,15 +14,15 @@ std::string parameter_ratios(const ClosedLoopRecord& run) {
   const Json& resolved = at(run.record, schema::key::kResolved);
   const Json& plant = at(resolved, schema::resolved::kPlantParameterValues);
   const Json& model = at(resolved, schema::resolved::kModelParameterValues);
-  std::string text;
   if (!plant.is_object()) return "n/a";
+  std::vector<std::string> ratios;
   for (const auto& [key, value] : plant.items()) {
     const double ratio = number(value) / number(at(model, key.c_str()));
     if (std::isfinite(ratio) && std::abs(ratio - 1.0) > 1e-9) {
-      text += (text.empty() ? "" : ", ") + key + " " + fmt(ratio, 3);
+      ratios.push_back(key + " " + fmt(ratio, 3));
     }
   }
-  return text.empty() ? "nominal" : text;
+  return ratios.empty() ? "nominal" : join(ratios, ", ");
 }
 
 std::string row_interval(const Json& row, const std::string& name) {
