@@ -40,6 +40,7 @@ hst_test(test_config
   config/instance_file_test.cpp
   config/scenario_file_test.cpp
   config/campaign_file_test.cpp
+  config/sweep_test.cpp
   config/solver_options_file_test.cpp
 )
 target_compile_definitions(test_config PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
