@@ -1,3 +1,5 @@
+// The step over the box: which bounds hold (the face), and where the free variables go.
+//
 // The minimiser's step d at u over the box l <= u + d <= up, on the
 // quadratic model of a FaceSolver: which variables are held at a bound (the
 // face) and where the free ones go. Two kinds of step:

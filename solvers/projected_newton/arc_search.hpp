@@ -1,3 +1,5 @@
+// The search along the projection arc, with the chord and stall rules.
+//
 // The minimiser's globalisation: an Armijo backtracking search along the
 // projection arc P(u + alpha d) (Bertsekas 1982), the chord rule that lets
 // a short step keep the previous point's Hessian, and the stall rule that

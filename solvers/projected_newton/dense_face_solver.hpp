@@ -1,5 +1,6 @@
-// The face step on the dense 2N x 2N Hessian: a Cholesky factorisation of
-// H_FF + tau I, O(N^3), the choice for short horizons.
+// The face step by a dense Cholesky factorisation, for short horizons.
+//
+// The dense 2N x 2N Hessian, H_FF + tau I factorised in O(N^3).
 #pragma once
 
 #include <algorithm>

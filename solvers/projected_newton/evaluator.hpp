@@ -1,3 +1,5 @@
+// The Ocp's values and derivatives for the minimiser, each evaluation counted.
+//
 // The minimiser's evaluations of the Ocp: J, its gradient and the forms of
 // its Hessian that the face solvers read (dense, or by stages), on one
 // workspace sized for the horizon, each one counted in the solve's result.

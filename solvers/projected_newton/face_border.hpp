@@ -1,3 +1,5 @@
+// A Riccati face bordered by bounds held since its factorisation.
+//
 // The face of a Riccati factorisation with variables held since, without
 // factorising again: the Newton system on the smaller face is the factored
 // one bordered by the new bounds, [A E; E^T 0] [x; lambda] = [r; 0], and is

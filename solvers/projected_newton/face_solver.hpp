@@ -1,11 +1,12 @@
-// The Newton step on one face of the box, the linear algebra of the
-// minimiser: (H_FF + tau I) p = r over the free variables F, the held ones
-// fixed, on the model's Hessian H. Two solvers share this interface, one
-// chosen per horizon: DenseFaceSolver (a Cholesky factorisation of the
-// dense reduced Hessian, O(N^3)) and RiccatiFaceSolver (a Riccati recursion
-// over the Hessian's stage form, O(N)). Storage holds at most kMax entries
-// per side: fixed capacity for small horizons (no heap at all), dynamic
-// otherwise.
+// The face step's linear algebra behind one interface, and the face it solves on.
+//
+// The Newton step on one face of the box, (H_FF + tau I) p = r over the free
+// variables F, the held ones fixed, on the model's Hessian H. Two solvers
+// share this interface, one chosen per horizon: DenseFaceSolver (a Cholesky
+// factorisation of the dense reduced Hessian, O(N^3)) and RiccatiFaceSolver
+// (a Riccati recursion over the Hessian's stage form, O(N)). Storage holds at
+// most kMax entries per side: fixed capacity for small horizons (no heap at
+// all), dynamic otherwise.
 #pragma once
 
 #include <Eigen/Core>

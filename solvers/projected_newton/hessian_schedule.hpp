@@ -1,3 +1,5 @@
+// Which Hessian the model uses, and when hybrid switches to the exact one.
+//
 // Which Hessian the minimiser's model uses (options.hpp): Gauss-Newton, the
 // exact one, or hybrid's switch from the first to the second once its
 // steps near the optimum show linear convergence (docs/solvers.md, "The

@@ -1,8 +1,9 @@
-// The projected Newton iteration (Bertsekas 1982). At N = 5 the full
-// 2N x 2N Hessian that the paper avoided is a 10 x 10 matrix, cheap to
-// factorise; on long horizons the step on each face is a Riccati recursion
-// over the Hessian's stage form instead (as HPIPM does for SQP), O(N) per
-// face.
+// The projected Newton iteration: evaluate, pick the face, step, search, accept, test.
+//
+// Bertsekas 1982. At N = 5 the full 2N x 2N Hessian that the paper avoided is
+// a 10 x 10 matrix, cheap to factorise; on long horizons the step on each
+// face is a Riccati recursion over the Hessian's stage form instead (as HPIPM
+// does for SQP), O(N) per face.
 //
 // Each iteration evaluates J, g and the model's Hessian (hessian_schedule.hpp),
 // picks the face (the epsilon-active set: variables within eps of a bound

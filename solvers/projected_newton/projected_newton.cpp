@@ -1,3 +1,4 @@
+// projected_newton behind the Solver interface: options checked, a minimiser kept per horizon.
 #include "solvers/projected_newton/projected_newton.hpp"
 
 #include <stdexcept>

@@ -1,7 +1,9 @@
-// Beyond the paper: a projected Newton method for the box-constrained OCP
-// (Bertsekas, "Projected Newton methods for optimization problems with simple
-// constraints", SIAM J. Control Optim. 20(2), 1982), behind the Solver
-// interface. The folder holds its parts, as Ceres splits its solver:
+// projected_newton: a projected Newton method for the box-constrained OCP.
+//
+// Beyond the paper (Bertsekas, "Projected Newton methods for optimization
+// problems with simple constraints", SIAM J. Control Optim. 20(2), 1982),
+// behind the Solver interface. The folder holds its parts, as Ceres splits
+// its solver:
 // - minimiser.hpp: the iteration, its stopping tests, the search phase and
 //   the Hessian schedule (search_phase.hpp, hessian_schedule.hpp);
 // - evaluator.hpp: the Ocp's values and derivatives;

@@ -1,6 +1,7 @@
-// The face step on the Hessian's stage form (stage_form.hpp): a Riccati
-// recursion over the stages, O(N), no 2N x 2N matrix formed; the choice for
-// long horizons. Variables held since the last factorisation are a border
+// The face step by a Riccati recursion over the stages, for long horizons.
+//
+// On the Hessian's stage form (stage_form.hpp), O(N), no 2N x 2N matrix
+// formed. Variables held since the last factorisation are a border
 // (face_border.hpp) where that costs less than factorising again.
 #pragma once
 

@@ -1,3 +1,5 @@
+// The search phase's state: when face steps replace box minimisers.
+//
 // The search phase's state (minimiser.hpp): for starts far from the
 // optimum's active set, the step is the Newton step on the epsilon-active
 // face, projected onto the box by the search, which finds many active

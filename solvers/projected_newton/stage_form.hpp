@@ -1,6 +1,7 @@
-// The Hessian of J in stage form, H = sum_k Z_k^T M_k Z_k (core/ocp.hpp), and
-// the Riccati recursion that solves a face's Newton system on it in O(N), as
-// HPIPM does for SQP. The stage state s_k is x_k (NS = 4), or [x_k; u_k]
+// The Hessian in stage form, and the Riccati recursion that solves a face on it.
+//
+// H = sum_k Z_k^T M_k Z_k (core/ocp.hpp); the recursion is O(N), as HPIPM
+// does for SQP. The stage state s_k is x_k (NS = 4), or [x_k; u_k]
 // (NS = 6) when the input-rate term couples neighbouring inputs: its Hessian
 // 2 w_a D^T D is then a constant block on (u_k-1, u_k) of each stage model,
 // and the recursion stays block-diagonal in the stages.
