@@ -22,7 +22,6 @@ class Evaluator {
     result_ = &result;
   }
 
-  int horizon() const { return workspace_.horizon(); }
   const Ocp& ocp() const { return *ocp_; }
   // The stage form of the last evaluation by stages.
   const OcpWorkspace& workspace() const { return workspace_; }
