@@ -6,11 +6,12 @@
 // function outside tests/ is over 80 lines.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -132,9 +133,17 @@ struct FunctionSpan {
 bool opens_function(const std::string& header) {
   const std::size_t close = header.rfind(')');
   if (close == std::string::npos) return false;
-  static const std::regex qualifiers(
-      R"(^(\s|const|override|final|noexcept|mutable|&|->\s*[\w:<>,\s*&]+)*$)");
-  return std::regex_match(header.substr(close + 1), qualifiers);
+  std::string tail = header.substr(close + 1);
+  tail.erase(std::min(tail.find("->"), tail.size()));  // a trailing return type
+  std::replace(tail.begin(), tail.end(), '&', ' ');
+  std::istringstream words(tail);
+  for (std::string word; words >> word;) {
+    if (word != "const" && word != "override" && word != "final" && word != "noexcept" &&
+        word != "mutable") {
+      return false;
+    }
+  }
+  return true;
 }
 
 // The outermost functions of a source (lambdas and blocks count within
