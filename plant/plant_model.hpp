@@ -39,6 +39,7 @@ class PlantModel {
       : coefficients_(parameters), disturbances_(disturbances), J_V_(parameters.J_V) {}
 
   const PlantDisturbances& disturbances() const { return disturbances_; }
+  const ModelCoefficients& coefficients() const { return coefficients_; }
 
   // The static part of tau_U at speed omega (everything but the inertial term).
   double static_torque(double omega, double t) const {
