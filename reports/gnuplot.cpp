@@ -13,6 +13,8 @@ namespace hst::report {
 
 namespace fs = std::filesystem;
 
+namespace {
+
 std::string data_block_text(const DataBlock& block) {
   std::ostringstream out;
   out.precision(9);
@@ -33,6 +35,8 @@ std::string data_block_text(const DataBlock& block) {
   out << "EOD\n";
   return out.str();
 }
+
+}  // namespace
 
 PlotScript::PlotScript(std::initializer_list<std::string_view> settings) {
   set("termoption noenhanced");

@@ -18,8 +18,6 @@ struct DataBlock {
   std::vector<std::vector<double>> columns;
 };
 
-std::string data_block_text(const DataBlock& block);
-
 // A figure's gnuplot script, built in order: the settings every figure
 // shares (no enhanced text: names hold underscores), the figure's own,
 // its data blocks and its plot commands.

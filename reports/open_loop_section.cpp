@@ -24,11 +24,20 @@ std::string time_with_penalties(const std::pair<double, double>& rate_and_mean,
   return fmt_time(time) + " (" + fmt(failed) + " of " + fmt(n) + " at the penalty)";
 }
 
+// The columns that key the rows of the summary and of the ratios.
+struct KeyColumns {
+  explicit KeyColumns(const Table& t)
+      : set(t.texts(col::kProblemSet)),
+        start(t.texts(col::kStart)),
+        profile(t.texts(col::kProfile)),
+        controller(t.texts(col::kController)) {}
+  std::vector<std::string> set, start, profile, controller;
+};
+
 // Success rates and times: a row per set, start and controller, a column
 // per tolerance profile.
-void add_profile_tables(const Table& s, OpenLoopView& view) {
-  const auto set = s.texts(col::kProblemSet), start = s.texts(col::kStart),
-             profile = s.texts(col::kProfile), controller = s.texts(col::kController);
+void add_profile_tables(const Table& s, const KeyColumns& key_of, OpenLoopView& view) {
+  const auto& [set, start, profile, controller] = key_of;
   const auto rate = s.numbers(col::kSuccessRate), sgm = s.numbers(col::kShiftedGeometricMean),
              instances = s.numbers(col::kInstances);
   std::map<std::vector<std::string>, std::map<std::string, std::pair<double, double>>> table;
@@ -49,9 +58,8 @@ void add_profile_tables(const Table& s, OpenLoopView& view) {
 
 // Claims of convergence and what the framework's check made of them
 // (qpbenchmark's correct rate), and the results above the best known cost.
-void add_claims(const Table& s, OpenLoopView& view) {
-  const auto set = s.texts(col::kProblemSet), start = s.texts(col::kStart),
-             profile = s.texts(col::kProfile), controller = s.texts(col::kController);
+void add_claims(const Table& s, const KeyColumns& key_of, OpenLoopView& view) {
+  const auto& [set, start, profile, controller] = key_of;
   const auto instances = s.numbers(col::kInstances), claimed = s.numbers(col::kClaimed),
              verified = s.numbers(col::kVerified), correct = s.numbers(col::kCorrectRate),
              minima = s.numbers(col::kLocalMinima), premature = s.numbers(col::kPrematureStops);
@@ -66,8 +74,7 @@ void add_claims(const Table& s, OpenLoopView& view) {
 
 // Dolan-More: the fraction of instances solved within tau times the best.
 void add_performance_profiles(const Table& p, OpenLoopView& view) {
-  const auto set = p.texts(col::kProblemSet), start = p.texts(col::kStart),
-             profile = p.texts(col::kProfile), controller = p.texts(col::kController);
+  const auto& [set, start, profile, controller] = KeyColumns(p);
   const auto ratio = p.numbers(col::kRatio);
   std::map<std::string, std::map<std::string, std::vector<double>>> curves;  // panel -> controller
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -103,8 +110,9 @@ OpenLoopView collect_open_loop(const ResultsFolder& results) {
   const Table& s = results.open_loop_summary;
   view.has_problem_sets = s.size() > 0;
   if (!view.has_problem_sets) return view;
-  add_profile_tables(s, view);
-  add_claims(s, view);
+  const KeyColumns key_of(s);
+  add_profile_tables(s, key_of, view);
+  add_claims(s, key_of, view);
   add_performance_profiles(results.performance_ratios, view);
   return view;
 }
