@@ -7,7 +7,11 @@
 
 namespace hst {
 
-using Matrix46 = Eigen::Matrix<double, 4, 6>;
-using Matrix6 = Eigen::Matrix<double, 6, 6>;
+template <typename T>
+using Matrix46Of = Eigen::Matrix<T, 4, 6>;
+template <typename T>
+using Matrix6Of = Eigen::Matrix<T, 6, 6>;
+using Matrix46 = Matrix46Of<double>;
+using Matrix6 = Matrix6Of<double>;
 
 }  // namespace hst

@@ -17,37 +17,38 @@ enum class HessianKind { kExact, kGaussNewton };
 inline constexpr EnumNames<HessianKind, 2> kHessianKindNames{
     {{HessianKind::kExact, "exact"}, {HessianKind::kGaussNewton, "gauss_newton"}}};
 
-struct StageDerivatives {
-  double value;
-  State<double> gradient;
-  Eigen::Matrix4d hessian;
+template <typename T>
+struct BasicStageDerivatives {
+  T value;
+  State<T> gradient;
+  Eigen::Matrix<T, 4, 4> hessian;
 };
 
 // `m` holds the model derivatives at x (model_derivatives()). With
 // kGaussNewton the Hessian is 2 sum_i w_i grad r_i grad r_i^T: positive
 // semidefinite, the residuals' second derivatives left out.
-inline StageDerivatives stage_derivatives(const CostOptions& options, const State<double>& x,
-                                          const ModelDerivatives& m, double reference,
-                                          HessianKind kind = HessianKind::kExact) {
-  const CostWeights& w = options.weights;
-  StageDerivatives s;
+template <typename T>
+BasicStageDerivatives<T> stage_derivatives(const BasicCostOptions<T>& options, const State<T>& x,
+                                           const BasicModelDerivatives<T>& m, RealOf<T> reference,
+                                           HessianKind kind = HessianKind::kExact) {
+  using Matrix4 = Eigen::Matrix<T, 4, 4>;
+  const BasicCostWeights<T>& w = options.weights;
+  BasicStageDerivatives<T> s;
   s.gradient.setZero();
   s.hessian.setZero();
-
   // A term weight * r^2 adds 2 weight (r grad r) and 2 weight (grad r grad r^T + r hess r).
-  const auto add_square = [&](double weight, double r, const State<double>& grad,
-                              const Eigen::Matrix4d& hess) {
-    s.gradient += 2.0 * weight * r * grad;
-    s.hessian += 2.0 * weight * grad * grad.transpose();
-    if (kind == HessianKind::kExact) s.hessian += 2.0 * weight * r * hess;
+  const auto add_square = [&](T weight, T r, const State<T>& grad, const Matrix4& hess) {
+    const T twice = T(2) * weight;
+    s.gradient += twice * r * grad;
+    s.hessian += twice * grad * grad.transpose();
+    if (kind == HessianKind::kExact) s.hessian += twice * r * hess;
     return weight * r * r;
   };
-
-  State<double> grad = State<double>::Zero();
-  Eigen::Matrix4d hess = Eigen::Matrix4d::Zero();
-  double tracked = x[kOmegaM];
+  State<T> grad = State<T>::Zero();
+  Matrix4 hess = Matrix4::Zero();
+  T tracked = x[kOmegaM];
   if (options.objective == Objective::kVelocity) {
-    grad[kOmegaM] = -1.0;
+    grad[kOmegaM] = T(-1);
   } else {
     tracked = m.torque.value;
     grad[kAlphaM] = -m.torque.d_alpha_M;
@@ -56,25 +57,23 @@ inline StageDerivatives stage_derivatives(const CostOptions& options, const Stat
     hess(kAlphaM, kPressure) = hess(kPressure, kAlphaM) = -m.torque.d_alpha_M_dp;
   }
   s.value = add_square(w.w1, reference - tracked, grad, hess);
-
-  const double scale = options.pressure_unit == PressureUnit::kBar ? 1e-5 : 1.0;
+  const T scale = options.pressure_scale();
   grad.setZero();
   hess.setZero();
-  double pressure = x[kPressure];
+  T pressure = x[kPressure];
   if (options.pressure_term == PressureTerm::kRate) {
     pressure = m.pressure_rate;
-    grad << m.rate_d_alpha_M, m.rate_d_alpha_P, 0.0, m.rate_d_omega;
+    grad << m.rate_d_alpha_M, m.rate_d_alpha_P, T(0), m.rate_d_omega;
     hess(kAlphaM, kAlphaM) = m.rate_d_alpha_M_alpha_M;
     hess(kAlphaP, kAlphaP) = m.rate_d_alpha_P_alpha_P;
     hess(kAlphaM, kOmegaM) = hess(kOmegaM, kAlphaM) = m.rate_d_alpha_M_omega;
   } else {
-    grad[kPressure] = 1.0;
+    grad[kPressure] = T(1);
   }
   s.value += add_square(w.w2, scale * pressure, scale * grad, scale * hess);
-
-  const Eigen::Matrix4d none = Eigen::Matrix4d::Zero();
-  s.value += add_square(w.w3, 1.0 - x[kAlphaM], -State<double>::Unit(kAlphaM), none);
-  s.value += add_square(w.w4, w.p - x[kAlphaP], -State<double>::Unit(kAlphaP), none);
+  const Matrix4 none = Matrix4::Zero();
+  s.value += add_square(w.w3, T(1) - x[kAlphaM], -State<T>::Unit(kAlphaM), none);
+  s.value += add_square(w.w4, w.p - x[kAlphaP], -State<T>::Unit(kAlphaP), none);
   return s;
 }
 

@@ -19,12 +19,13 @@ inline constexpr EnumNames<Discretisation, 3> kDiscretisationNames{
 inline std::string_view to_string(Discretisation d) { return enum_name(kDiscretisationNames, d); }
 
 // `k1` is f(x), which callers often have already.
-template <typename Vector, typename Rhs>
+// `Ts` is double, or float for a model evaluated in single precision.
+template <typename Vector, typename Rhs, typename Real>
 Vector integrate_step(Discretisation method, const Rhs& f, const Vector& x, const Vector& k1,
-                      double Ts) {
+                      Real Ts) {
   // Step sizes as the vector's scalar: nested AD scalars do not mix with double.
   using Scalar = typename Vector::Scalar;
-  const Scalar h(Ts), half(0.5 * Ts), sixth(Ts / 6.0), two(2.0);
+  const Scalar h(Ts), half(Real(0.5) * Ts), sixth(Ts / Real(6)), two(Real(2));
   switch (method) {
     case Discretisation::kEuler:
       return x + h * k1;
@@ -42,8 +43,8 @@ Vector integrate_step(Discretisation method, const Rhs& f, const Vector& x, cons
   return x;  // unreachable: every enumerator is handled above
 }
 
-template <typename Vector, typename Rhs>
-Vector integrate_step(Discretisation method, const Rhs& f, const Vector& x, double Ts) {
+template <typename Vector, typename Rhs, typename Real>
+Vector integrate_step(Discretisation method, const Rhs& f, const Vector& x, Real Ts) {
   return integrate_step(method, f, x, Vector(f(x)), Ts);
 }
 

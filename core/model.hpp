@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <type_traits>
 
 #include "core/parameters.hpp"
 
@@ -30,39 +31,53 @@ enum ExtendedIndex { kLeakage = 4, kTorqueDisturbance = 5 };
 enum InputIndex { kUM = 0, kUP = 1 };
 
 // Signals that the prediction holds constant over the horizon (eq. 20):
-// pump speed, leakage flow q_U and disturbance torque tau_U.
-struct Exogenous {
-  double omega_P = 0.0;  // rad/s
-  double q_U = 0.0;      // m^3/s
-  double tau_U = 0.0;    // N m
-};
+// pump speed, leakage flow q_U and disturbance torque tau_U, in the real
+// type T the model is evaluated in (double; float for single precision).
+template <typename T>
+struct BasicExogenous {
+  T omega_P = 0;  // rad/s
+  T q_U = 0;      // m^3/s
+  T tau_U = 0;    // N m
 
-// The parameter groups of eq. 9.
-struct ModelCoefficients {
-  explicit ModelCoefficients(const HstParameters& p)
-      : alpha_M_max(p.alpha_M_max),
-        alpha_P_max(p.alpha_P_max),
-        inv_T_uM(1.0 / p.T_uM),
-        gain_uM(p.k_M / p.T_uM),
-        inv_T_uP(1.0 / p.T_uP),
-        gain_uP(p.k_P / p.T_uP),
-        pump_flow(2.0 * p.V_P / p.C_H),
-        motor_flow(2.0 * p.V_M / p.C_H),
-        inv_C_H(1.0 / p.C_H),
-        V_M(p.V_M),
-        damping(p.d_V / p.J_V),
-        inv_J_V(1.0 / p.J_V) {}
-
-  double alpha_M_max, alpha_P_max;
-  double inv_T_uM, gain_uM;  // 1 / T_uM, k_M / T_uM
-  double inv_T_uP, gain_uP;  // 1 / T_uP, k_P / T_uP
-  double pump_flow;          // 2 V_P / C_H
-  double motor_flow;         // 2 V_M / C_H
-  double inv_C_H;            // 1 / C_H
-  double V_M;                // motor displacement constant
-  double damping;            // d_V / J_V
-  double inv_J_V;            // 1 / J_V
+  template <typename U>
+  BasicExogenous<U> cast() const {
+    return {U(omega_P), U(q_U), U(tau_U)};
+  }
 };
+using Exogenous = BasicExogenous<double>;
+
+// The parameter groups of eq. 9, formed in double and then rounded to T.
+template <typename T>
+struct BasicModelCoefficients {
+  explicit BasicModelCoefficients(const HstParameters& p)
+      : alpha_M_max(T(p.alpha_M_max)),
+        alpha_P_max(T(p.alpha_P_max)),
+        inv_T_uM(T(1.0 / p.T_uM)),
+        gain_uM(T(p.k_M / p.T_uM)),
+        inv_T_uP(T(1.0 / p.T_uP)),
+        gain_uP(T(p.k_P / p.T_uP)),
+        pump_flow(T(2.0 * p.V_P / p.C_H)),
+        motor_flow(T(2.0 * p.V_M / p.C_H)),
+        inv_C_H(T(1.0 / p.C_H)),
+        V_M(T(p.V_M)),
+        damping(T(p.d_V / p.J_V)),
+        inv_J_V(T(1.0 / p.J_V)) {}
+
+  T alpha_M_max, alpha_P_max;
+  T inv_T_uM, gain_uM;  // 1 / T_uM, k_M / T_uM
+  T inv_T_uP, gain_uP;  // 1 / T_uP, k_P / T_uP
+  T pump_flow;          // 2 V_P / C_H
+  T motor_flow;         // 2 V_M / C_H
+  T inv_C_H;            // 1 / C_H
+  T V_M;                // motor displacement constant
+  T damping;            // d_V / J_V
+  T inv_J_V;            // 1 / J_V
+};
+using ModelCoefficients = BasicModelCoefficients<double>;
+
+// A real argument that takes the coefficients' type without deducing it.
+template <typename T>
+using RealOf = std::type_identity_t<T>;
 
 template <typename Scalar>
 struct Displacements {
@@ -70,8 +85,8 @@ struct Displacements {
   Scalar tan_P;  // tan(alpha_P,max alpha_P), eq. 3
 };
 
-template <typename Scalar>
-Displacements<Scalar> displacements(const ModelCoefficients& c, const State<Scalar>& x) {
+template <typename Scalar, typename T>
+Displacements<Scalar> displacements(const BasicModelCoefficients<T>& c, const State<Scalar>& x) {
   using std::sin;
   using std::tan;
   return {sin(c.alpha_M_max * x[kAlphaM]), tan(c.alpha_P_max * x[kAlphaP])};
@@ -79,25 +94,25 @@ Displacements<Scalar> displacements(const ModelCoefficients& c, const State<Scal
 
 // Row 3 of eq. 9: d(dp)/dt. It depends on the state only, which is why the
 // cost's pressure-rate term (eq. 17, 29) is a function of x_k alone.
-template <typename Scalar, typename Disturbance>
-Scalar pressure_rate(const ModelCoefficients& c, const State<Scalar>& x,
-                     const Displacements<Scalar>& d, double omega_P, const Disturbance& q_U) {
+template <typename Scalar, typename T, typename Disturbance>
+Scalar pressure_rate(const BasicModelCoefficients<T>& c, const State<Scalar>& x,
+                     const Displacements<Scalar>& d, RealOf<T> omega_P, const Disturbance& q_U) {
   return c.pump_flow * omega_P * d.tan_P - c.motor_flow * d.sin_M * x[kOmegaM] - c.inv_C_H * q_U;
 }
 
 // Eq. 30: hydraulic motor torque.
-template <typename Scalar>
-Scalar hydraulic_torque(const ModelCoefficients& c, const State<Scalar>& x,
+template <typename Scalar, typename T>
+Scalar hydraulic_torque(const BasicModelCoefficients<T>& c, const State<Scalar>& x,
                         const Displacements<Scalar>& d) {
   return c.V_M * d.sin_M * x[kPressure];
 }
 
 // Eq. 9 with the disturbances q_U, tau_U of scalar type D (double, or the
 // estimator's state scalar).
-template <typename Scalar, typename InputScalar, typename D>
-State<Scalar> dynamics(const ModelCoefficients& c, const State<Scalar>& x,
-                       const Displacements<Scalar>& d, const Input<InputScalar>& u, double omega_P,
-                       const D& q_U, const D& tau_U) {
+template <typename Scalar, typename T, typename InputScalar, typename D>
+State<Scalar> dynamics(const BasicModelCoefficients<T>& c, const State<Scalar>& x,
+                       const Displacements<Scalar>& d, const Input<InputScalar>& u,
+                       RealOf<T> omega_P, const D& q_U, const D& tau_U) {
   State<Scalar> dx;
   dx[kAlphaM] = c.gain_uM * u[kUM] - c.inv_T_uM * x[kAlphaM];
   dx[kAlphaP] = c.gain_uP * u[kUP] - c.inv_T_uP * x[kAlphaP];
@@ -106,15 +121,16 @@ State<Scalar> dynamics(const ModelCoefficients& c, const State<Scalar>& x,
   return dx;
 }
 
-template <typename Scalar, typename InputScalar, typename D>
-State<Scalar> dynamics(const ModelCoefficients& c, const State<Scalar>& x,
-                       const Input<InputScalar>& u, double omega_P, const D& q_U, const D& tau_U) {
+template <typename Scalar, typename T, typename InputScalar, typename D>
+State<Scalar> dynamics(const BasicModelCoefficients<T>& c, const State<Scalar>& x,
+                       const Input<InputScalar>& u, RealOf<T> omega_P, const D& q_U,
+                       const D& tau_U) {
   return dynamics(c, x, displacements(c, x), u, omega_P, q_U, tau_U);
 }
 
-template <typename Scalar, typename InputScalar>
-State<Scalar> dynamics(const ModelCoefficients& c, const State<Scalar>& x,
-                       const Input<InputScalar>& u, const Exogenous& e) {
+template <typename Scalar, typename T, typename InputScalar>
+State<Scalar> dynamics(const BasicModelCoefficients<T>& c, const State<Scalar>& x,
+                       const Input<InputScalar>& u, const BasicExogenous<T>& e) {
   return dynamics(c, x, displacements(c, x), u, e.omega_P, e.q_U, e.tau_U);
 }
 

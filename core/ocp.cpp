@@ -23,11 +23,16 @@ void require_size(Eigen::Index size, int expected, const char* what) {
 
 }  // namespace
 
-OcpWorkspace::OcpWorkspace(int horizon)
-    : steps_(horizon), sensitivities_(horizon), weighted_(horizon) {}
-
-Ocp::Ocp(OcpDefinition definition)
-    : definition_(std::move(definition)), coefficients_(definition_.parameters) {
+template <typename T>
+BasicOcp<T>::BasicOcp(OcpDefinition definition)
+    : definition_(std::move(definition)),
+      coefficients_(definition_.parameters),
+      cost_(definition_.cost.template cast<T>()),
+      exogenous_(definition_.exogenous.template cast<T>()),
+      x0_(definition_.x0.template cast<T>()),
+      reference_(definition_.reference.template cast<T>()),
+      previous_input_(definition_.previous_input.template cast<T>()),
+      sampling_time_(T(definition_.sampling_time_s)) {
   const OcpDefinition& d = definition_;
   require(d.horizon >= 1, "horizon N must be at least 1");
   require(d.reference.size() == d.horizon, "reference has " + std::to_string(d.reference.size()) +
@@ -46,32 +51,38 @@ Ocp::Ocp(OcpDefinition definition)
   const int N = d.horizon;
   lower_.resize(2 * N);
   upper_.resize(2 * N);
-  lower_.head(N).setConstant(d.parameters.eps_M);
-  upper_.head(N).setConstant(1.0);
-  lower_.tail(N).setConstant(-1.0);
-  upper_.tail(N).setConstant(1.0);
+  lower_.head(N).setConstant(T(d.parameters.eps_M));
+  upper_.head(N).setConstant(T(1));
+  lower_.tail(N).setConstant(T(-1));
+  upper_.tail(N).setConstant(T(1));
 }
 
-void Ocp::require_inputs(ConstVectorRef u) const { require_size(u.size(), 2 * horizon(), "u"); }
+template <typename T>
+void BasicOcp<T>::require_inputs(ConstVectorRef u) const {
+  require_size(u.size(), 2 * horizon(), "u");
+}
 
-std::vector<State<double>> Ocp::predict(ConstVectorRef u) const {
+template <typename T>
+std::vector<State<T>> BasicOcp<T>::predict(ConstVectorRef u) const {
   require_inputs(u);
-  std::vector<State<double>> x(horizon());
-  along_prediction(u.data(), [&](const Point<double>& at, int k) { x[k - 1] = at.x; });
+  std::vector<State<T>> x(horizon());
+  along_prediction(u.data(), [&](const Point<T>& at, int k) { x[k - 1] = at.x; });
   return x;
 }
 
-HST_FLATTEN double Ocp::cost(ConstVectorRef u) const {
+template <typename T>
+T BasicOcp<T>::cost(ConstVectorRef u) const {
   require_inputs(u);
-  double J = 0.0;
-  along_prediction(u.data(), [&](const Point<double>& x, int k) { J += stage_cost(x, k); });
+  T J = 0;
+  along_prediction(u.data(), [&](const Point<T>& x, int k) { J += stage_cost(x, k); });
   return has_input_rate() ? J + input_rate_cost(u) : J;
 }
 
-double Ocp::input_rate_cost(ConstVectorRef u) const {
+template <typename T>
+T BasicOcp<T>::input_rate_cost(ConstVectorRef u) const {
   require_inputs(u);
-  double J = 0.0;
-  along_increments(u.data(), [&](int a, int, double increment) {
+  T J = 0;
+  along_increments(u.data(), [&](int a, int, T increment) {
     J += input_rate_weight(a) * increment * increment;
   });
   return J;
@@ -79,63 +90,64 @@ double Ocp::input_rate_cost(ConstVectorRef u) const {
 
 // d/du_a,k of w_a (u_a,k - u_a,k-1)^2 is 2 w_a times the increment; u_a,k-1
 // gets its negative (none for u_a,0, which is data).
-double Ocp::add_input_rate_gradient(ConstVectorRef u, VectorRef gradient) const {
-  if (!has_input_rate()) return 0.0;
+template <typename T>
+T BasicOcp<T>::add_input_rate_gradient(ConstVectorRef u, VectorRef gradient) const {
+  if (!has_input_rate()) return 0;
   const int N = horizon();
-  double J = 0.0;
-  along_increments(u.data(), [&](int a, int k, double increment) {
-    const double w = input_rate_weight(a);
+  T J = 0;
+  along_increments(u.data(), [&](int a, int k, T increment) {
+    const T w = input_rate_weight(a);
     J += w * increment * increment;
-    gradient[a * N + k - 1] += 2.0 * w * increment;
-    if (k > 1) gradient[a * N + k - 2] -= 2.0 * w * increment;
+    gradient[a * N + k - 1] += T(2) * w * increment;
+    if (k > 1) gradient[a * N + k - 2] -= T(2) * w * increment;
   });
   return J;
 }
 
 // 2 w_a D^T D with D the first-difference matrix from u_a,0: tridiagonal,
 // 4 w_a on the diagonal (2 w_a at the last step), -2 w_a beside it.
-void Ocp::add_input_rate_hessian(MatrixRef hessian) const {
+template <typename T>
+void BasicOcp<T>::add_input_rate_hessian(MatrixRef hessian) const {
   if (!has_input_rate()) return;
   const int N = horizon();
   for (int a = 0; a < 2; ++a) {
-    const double w = input_rate_weight(a);
+    const T w = input_rate_weight(a);
     for (int k = 0; k < N; ++k) {
       const int i = a * N + k;
-      hessian(i, i) += k + 1 < N ? 4.0 * w : 2.0 * w;
+      hessian(i, i) += k + 1 < N ? T(4) * w : T(2) * w;
       if (k + 1 < N) {
-        hessian(i, i + 1) -= 2.0 * w;
-        hessian(i + 1, i) -= 2.0 * w;
+        hessian(i, i + 1) -= T(2) * w;
+        hessian(i + 1, i) -= T(2) * w;
       }
     }
   }
 }
 
+template <typename T>
 template <bool kSecondOrder>
-HST_FLATTEN double Ocp::differentiate_steps(ConstVectorRef u, OcpWorkspace& workspace,
-                                            HessianKind stage_hessian) const {
+T BasicOcp<T>::differentiate_steps(ConstVectorRef u, Workspace& workspace,
+                                   HessianKind stage_hessian) const {
   require_inputs(u);
   const int N = horizon();
   if (workspace.horizon() != N) {
     throw std::invalid_argument("workspace is for horizon " + std::to_string(workspace.horizon()) +
                                 ", the OCP has " + std::to_string(N));
   }
-  const OcpDefinition& d = definition_;
-  const Exogenous& e = d.exogenous;
+  const BasicExogenous<T>& e = exogenous_;
+  using Jet = StepJet<T, kSecondOrder>;
   // Each predicted state's displacements and model derivatives serve twice:
   // for its stage cost and for the first stage of the next step.
-  State<double> x = d.x0;
-  Displacements<double> at_x = displacements(coefficients_, x);
-  ModelDerivatives m = model_derivatives(coefficients_, x, at_x, e.omega_P, e.q_U);
-  double J = 0.0;
+  State<T> x = x0_;
+  Displacements<T> at_x = displacements(coefficients_, x);
+  BasicModelDerivatives<T> m = model_derivatives(coefficients_, x, at_x, e.omega_P, e.q_U);
+  T J = 0;
   for (int k = 1; k <= N; ++k) {
-    const Input<double> u_k(u[k - 1], u[N + k - 1]);
-    const auto f = [&](const StepJet<kSecondOrder>& s) {
-      return dynamics_jet(coefficients_, s, u_k, e);
-    };
+    const Input<T> u_k(u[k - 1], u[N + k - 1]);
+    const auto f = [&](const Jet& s) { return dynamics_jet(coefficients_, s, u_k, e); };
     const auto k1 = dynamics_jet_at_seed<kSecondOrder>(coefficients_, x, at_x, m, u_k, e);
     const auto next =
-        integrate_step(d.discretisation, f, StepJet<kSecondOrder>::seed(x), k1, d.sampling_time_s);
-    OcpWorkspace::Step& step = workspace.steps_[k - 1];
+        integrate_step(definition_.discretisation, f, Jet::seed(x), k1, sampling_time_);
+    typename Workspace::Step& step = workspace.steps_[k - 1];
     step.jacobian = next.jacobian;
     if constexpr (kSecondOrder) {
       step.hessian_dp = next.hessian_dp;
@@ -144,97 +156,106 @@ HST_FLATTEN double Ocp::differentiate_steps(ConstVectorRef u, OcpWorkspace& work
     x = next.value;
     at_x = displacements(coefficients_, x);
     m = model_derivatives(coefficients_, x, at_x, e.omega_P, e.q_U);
-    const StageDerivatives stage =
-        stage_derivatives(d.cost, x, m, d.reference[k - 1], stage_hessian);
+    const BasicStageDerivatives<T> stage =
+        stage_derivatives(cost_, x, m, reference_[k - 1], stage_hessian);
     J += stage.value;
     step.stage_gradient = stage.gradient;
     step.stage_hessian = stage.hessian;
   }
   // Adjoint mu_k = dJ/dx_k = g_k + A_k+1^T mu_k+1, with A = dF/dx.
-  State<double> mu = State<double>::Zero();
+  State<T> mu = State<T>::Zero();
   for (int k = N; k >= 1; --k) {
-    OcpWorkspace::Step& step = workspace.steps_[k - 1];
+    typename Workspace::Step& step = workspace.steps_[k - 1];
     mu += step.stage_gradient;
     step.adjoint = mu;
-    mu = step.jacobian.leftCols<4>().transpose() * mu;
+    mu = step.jacobian.template leftCols<4>().transpose() * mu;
   }
   return J;
 }
 
-double Ocp::cost_gradient(ConstVectorRef u, VectorRef gradient, OcpWorkspace& workspace) const {
+template <typename T>
+T BasicOcp<T>::cost_gradient(ConstVectorRef u, VectorRef gradient, Workspace& workspace) const {
   require_size(gradient.size(), 2 * horizon(), "gradient");
-  const double J = differentiate_steps<false>(u, workspace, HessianKind::kExact);
+  const T J = differentiate_steps<false>(u, workspace, HessianKind::kExact);
   gradient_from_adjoints(workspace, gradient);
   return J + add_input_rate_gradient(u, gradient);
 }
 
-void Ocp::gradient_from_adjoints(const OcpWorkspace& workspace, VectorRef gradient) const {
+template <typename T>
+void BasicOcp<T>::gradient_from_adjoints(const Workspace& workspace, VectorRef gradient) const {
   const int N = horizon();
   for (int k = 1; k <= N; ++k) {  // dJ/du_k = B_k^T mu_k
-    const OcpWorkspace::Step& step = workspace.steps_[k - 1];
+    const typename Workspace::Step& step = workspace.steps_[k - 1];
     gradient[k - 1] = step.jacobian.col(4).dot(step.adjoint);
     gradient[N + k - 1] = step.jacobian.col(5).dot(step.adjoint);
   }
 }
 
-double Ocp::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
-                                  OcpWorkspace& workspace) const {
+template <typename T>
+T BasicOcp<T>::cost_gradient_hessian(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
+                                     Workspace& workspace) const {
   return dense_derivatives(u, gradient, hessian, HessianKind::kExact, workspace);
 }
 
-double Ocp::cost_gradient_gauss_newton(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
-                                       OcpWorkspace& workspace) const {
+template <typename T>
+T BasicOcp<T>::cost_gradient_gauss_newton(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
+                                          Workspace& workspace) const {
   return dense_derivatives(u, gradient, hessian, HessianKind::kGaussNewton, workspace);
 }
 
-double Ocp::dense_derivatives(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
-                              HessianKind kind, OcpWorkspace& workspace) const {
+template <typename T>
+T BasicOcp<T>::dense_derivatives(ConstVectorRef u, VectorRef gradient, MatrixRef hessian,
+                                 HessianKind kind, Workspace& workspace) const {
   require_size(gradient.size(), 2 * horizon(), "gradient");
   require_size(hessian.rows(), 2 * horizon(), "hessian rows");
   require_size(hessian.cols(), 2 * horizon(), "hessian columns");
-  const double J = differentiate_with_models(u, kind, workspace);
+  const T J = differentiate_with_models(u, kind, workspace);
   assemble_hessian(workspace, hessian);
   add_input_rate_hessian(hessian);
   gradient_from_adjoints(workspace, gradient);
   return J + add_input_rate_gradient(u, gradient);
 }
 
-double Ocp::cost_gradient_stage_hessians(ConstVectorRef u, VectorRef gradient, HessianKind kind,
-                                         OcpWorkspace& workspace) const {
+template <typename T>
+T BasicOcp<T>::cost_gradient_stage_hessians(ConstVectorRef u, VectorRef gradient, HessianKind kind,
+                                            Workspace& workspace) const {
   require_size(gradient.size(), 2 * horizon(), "gradient");
-  const double J = differentiate_with_models(u, kind, workspace);
+  const T J = differentiate_with_models(u, kind, workspace);
   gradient_from_adjoints(workspace, gradient);
   return J + add_input_rate_gradient(u, gradient);
 }
 
-double Ocp::cost_gradient_stage_factors(ConstVectorRef u, VectorRef gradient,
-                                        OcpWorkspace& workspace) const {
+template <typename T>
+T BasicOcp<T>::cost_gradient_stage_factors(ConstVectorRef u, VectorRef gradient,
+                                           Workspace& workspace) const {
   require_size(gradient.size(), 2 * horizon(), "gradient");
   if (!is_sum_of_squares()) {
     throw std::invalid_argument("the Gauss-Newton Hessian needs weights that are not negative");
   }
-  const double J = differentiate_steps<false>(u, workspace, HessianKind::kGaussNewton);
+  const T J = differentiate_steps<false>(u, workspace, HessianKind::kGaussNewton);
   gradient_from_adjoints(workspace, gradient);
   return J + add_input_rate_gradient(u, gradient);
 }
 
-double Ocp::differentiate_with_models(ConstVectorRef u, HessianKind kind,
-                                      OcpWorkspace& workspace) const {
+template <typename T>
+T BasicOcp<T>::differentiate_with_models(ConstVectorRef u, HessianKind kind,
+                                         Workspace& workspace) const {
   if (kind == HessianKind::kExact) {
-    const double J = differentiate_steps<true>(u, workspace, kind);
+    const T J = differentiate_steps<true>(u, workspace, kind);
     compute_stage_models<true>(workspace);
     return J;
   }
   if (!is_sum_of_squares()) {  // tested first: a hot path builds no message
     throw std::invalid_argument("the Gauss-Newton Hessian needs weights that are not negative");
   }
-  const double J = differentiate_steps<false>(u, workspace, kind);
+  const T J = differentiate_steps<false>(u, workspace, kind);
   compute_stage_models<false>(workspace);
   return J;
 }
 
-bool Ocp::is_sum_of_squares() const {
-  const CostWeights& w = definition_.cost.weights;
+template <typename T>
+bool BasicOcp<T>::is_sum_of_squares() const {
+  const CostWeights& w = definition_.cost.weights;  // the signs, in double
   return w.w1 >= 0.0 && w.w2 >= 0.0 && w.w3 >= 0.0 && w.w4 >= 0.0 && w.w_du_M >= 0.0 &&
          w.w_du_P >= 0.0;
 }
@@ -245,9 +266,10 @@ bool Ocp::is_sum_of_squares() const {
 // Only the dp and omega outputs have a Hessian (rows alpha are linear).
 // Gauss-Newton keeps M_k = A_k^T G_k A_k with G_k's own Gauss-Newton
 // Hessian: then the sum is sum_k S_k^T G_k S_k, positive semidefinite.
+template <typename T>
 template <bool kStepCurvature>
-void Ocp::compute_stage_models(OcpWorkspace& workspace) const {
-  for (OcpWorkspace::Step& step : workspace.steps_) {
+void BasicOcp<T>::compute_stage_models(Workspace& workspace) const {
+  for (typename Workspace::Step& step : workspace.steps_) {
     step.model = step.jacobian.transpose() * step.stage_hessian * step.jacobian;
     if constexpr (kStepCurvature) {
       step.model += step.adjoint[kPressure] * step.hessian_dp;
@@ -258,29 +280,30 @@ void Ocp::compute_stage_models(OcpWorkspace& workspace) const {
 
 // Z_k has one 6 x 2 block per input step i <= k ([S_k-1,i; 0] for i < k,
 // [0; I] for i = k), so the sum is built from fixed-size 2 x 2 blocks.
-void Ocp::assemble_hessian(OcpWorkspace& workspace, MatrixRef hessian) const {
+template <typename T>
+void BasicOcp<T>::assemble_hessian(Workspace& workspace, MatrixRef hessian) const {
   const int N = horizon();
   auto& S = workspace.sensitivities_;  // S[i] = d x_k / d u_i+1 (4 x 2)
   auto& W = workspace.weighted_;       // W[i] = M_k Z_k,i (6 x 2)
   hessian.setZero();
   for (int k = 1; k <= N; ++k) {
-    const OcpWorkspace::Step& step = workspace.steps_[k - 1];
-    const Matrix6& M = step.model;
-    for (int i = 0; i < k - 1; ++i) W[i].noalias() = M.leftCols<4>() * S[i];
-    W[k - 1] = M.rightCols<2>();
+    const typename Workspace::Step& step = workspace.steps_[k - 1];
+    const Matrix6Of<T>& M = step.model;
+    for (int i = 0; i < k - 1; ++i) W[i].noalias() = M.template leftCols<4>() * S[i];
+    W[k - 1] = M.template rightCols<2>();
     for (int j = 0; j < k; ++j) {
       for (int i = 0; i <= j; ++i) {
         // Z_k,i^T W_j, with Z_k,i = [S_i; 0] or [0; I].
-        const Eigen::Matrix2d block = i < k - 1
-                                          ? Eigen::Matrix2d(S[i].transpose() * W[j].topRows<4>())
-                                          : Eigen::Matrix2d(W[j].bottomRows<2>());
+        using Matrix2 = Eigen::Matrix<T, 2, 2>;
+        const Matrix2 block = i < k - 1 ? Matrix2(S[i].transpose() * W[j].template topRows<4>())
+                                        : Matrix2(W[j].template bottomRows<2>());
         for (int a = 0; a < 2; ++a) {
           for (int b = 0; b < 2; ++b) hessian(a * N + i, b * N + j) += block(a, b);
         }
       }
     }
-    for (int i = 0; i < k - 1; ++i) S[i] = step.jacobian.leftCols<4>() * S[i];
-    S[k - 1] = step.jacobian.rightCols<2>();
+    for (int i = 0; i < k - 1; ++i) S[i] = step.jacobian.template leftCols<4>() * S[i];
+    S[k - 1] = step.jacobian.template rightCols<2>();
   }
   // Blocks were added for i <= j only.
   for (int j = 0; j < N; ++j) {
@@ -292,60 +315,67 @@ void Ocp::assemble_hessian(OcpWorkspace& workspace, MatrixRef hessian) const {
   }
 }
 
-double Ocp::cost_gradient(const Eigen::VectorXd& u, Eigen::VectorXd& gradient) const {
-  OcpWorkspace workspace(horizon());
+template <typename T>
+T BasicOcp<T>::cost_gradient(const Vector& u, Vector& gradient) const {
+  Workspace workspace(horizon());
   gradient.resize(2 * horizon());
   return cost_gradient(u, gradient, workspace);
 }
 
-double Ocp::cost_gradient_hessian(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
-                                  Eigen::MatrixXd& hessian) const {
+template <typename T>
+T BasicOcp<T>::cost_gradient_hessian(const Vector& u, Vector& gradient,
+                                     MatrixOf<T>& hessian) const {
   return allocating_dense_derivatives(u, gradient, hessian, HessianKind::kExact);
 }
 
-double Ocp::cost_gradient_gauss_newton(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
-                                       Eigen::MatrixXd& hessian) const {
+template <typename T>
+T BasicOcp<T>::cost_gradient_gauss_newton(const Vector& u, Vector& gradient,
+                                          MatrixOf<T>& hessian) const {
   return allocating_dense_derivatives(u, gradient, hessian, HessianKind::kGaussNewton);
 }
 
-double Ocp::allocating_dense_derivatives(const Eigen::VectorXd& u, Eigen::VectorXd& gradient,
-                                         Eigen::MatrixXd& hessian, HessianKind kind) const {
-  OcpWorkspace workspace(horizon());
+template <typename T>
+T BasicOcp<T>::allocating_dense_derivatives(const Vector& u, Vector& gradient, MatrixOf<T>& hessian,
+                                            HessianKind kind) const {
+  Workspace workspace(horizon());
   gradient.resize(2 * horizon());
   hessian.resize(2 * horizon(), 2 * horizon());
   return dense_derivatives(u, gradient, hessian, kind, workspace);
 }
 
-double Ocp::stability_criterion(ConstVectorRef u, double reference_now) const {
+template <typename T>
+T BasicOcp<T>::stability_criterion(ConstVectorRef u, T reference_now) const {
   require_inputs(u);
-  const Point<double> x0 = point(definition_.x0);
-  const double V_0 = hst::stage_cost(definition_.cost, coefficients_, definition_.exogenous, x0.x,
-                                     x0.d, reference_now);
-  double S = 0.0;
-  along_prediction(u.data(), [&](const Point<double>& x, int k) { S += stage_cost(x, k) - V_0; });
+  const Point<T> x0 = point(x0_);
+  const T V_0 = hst::stage_cost(cost_, coefficients_, exogenous_, x0.x, x0.d, reference_now);
+  T S = 0;
+  along_prediction(u.data(), [&](const Point<T>& x, int k) { S += stage_cost(x, k) - V_0; });
   return S;
 }
 
-Eigen::VectorXd Ocp::project(ConstVectorRef u) const {
+template <typename T>
+typename BasicOcp<T>::Vector BasicOcp<T>::project(ConstVectorRef u) const {
   require_inputs(u);
   return u.cwiseMax(lower_).cwiseMin(upper_);
 }
 
-double Ocp::projected_gradient_norm(ConstVectorRef u, ConstVectorRef gradient) const {
+template <typename T>
+T BasicOcp<T>::projected_gradient_norm(ConstVectorRef u, ConstVectorRef gradient) const {
   require_inputs(u);
   require_size(gradient.size(), 2 * horizon(), "gradient");
-  double sum = 0.0;  // written out: solvers call this in their loops, without allocating
+  T sum = 0;  // written out: solvers call this in their loops, without allocating
   for (Eigen::Index i = 0; i < u.size(); ++i) {
-    const double step = std::clamp(u[i] - gradient[i], lower_[i], upper_[i]) - u[i];
+    const T step = std::clamp(u[i] - gradient[i], lower_[i], upper_[i]) - u[i];
     sum += step * step;
   }
   return std::sqrt(sum);
 }
 
-double Ocp::max_bound_violation(ConstVectorRef u) const {
+template <typename T>
+T BasicOcp<T>::max_bound_violation(ConstVectorRef u) const {
   require_inputs(u);
-  const double below = (lower_ - u).cwiseMax(0.0).maxCoeff();
-  const double above = (u - upper_).cwiseMax(0.0).maxCoeff();
+  const T below = (lower_ - u).cwiseMax(T(0)).maxCoeff();
+  const T above = (u - upper_).cwiseMax(T(0)).maxCoeff();
   return std::max(below, above);
 }
 
@@ -377,5 +407,8 @@ double finite_difference_gradient_hessian(const Ocp& ocp, ConstVectorRef u, doub
   }
   return J0;
 }
+
+template class BasicOcp<double>;
+template class BasicOcp<float>;
 
 }  // namespace hst

@@ -18,20 +18,20 @@
 
 namespace hst {
 
-template <bool kSecondOrder>
+template <typename T, bool kSecondOrder>
 struct StepJet {
-  using Scalar = double;  // what integrate_step() scales by
+  using Scalar = T;  // what integrate_step() scales by
 
   // Empty when only first derivatives are wanted.
-  using Hessian = std::conditional_t<kSecondOrder, Matrix6, Eigen::Matrix<double, 0, 0>>;
+  using Hessian = std::conditional_t<kSecondOrder, Matrix6Of<T>, Eigen::Matrix<T, 0, 0>>;
 
-  State<double> value;
-  Matrix46 jacobian;      // d value / dz
-  Hessian hessian_dp;     // d^2 value[dp] / dz^2
-  Hessian hessian_omega;  // d^2 value[omega_M] / dz^2
+  State<T> value;
+  Matrix46Of<T> jacobian;  // d value / dz
+  Hessian hessian_dp;      // d^2 value[dp] / dz^2
+  Hessian hessian_omega;   // d^2 value[omega_M] / dz^2
 
   // z itself: x_k-1 with d x / dz = [I 0].
-  static StepJet seed(const State<double>& x) {
+  static StepJet seed(const State<T>& x) {
     StepJet s;
     s.value = x;
     s.jacobian.setZero();
@@ -44,9 +44,10 @@ struct StepJet {
   }
 };
 
-template <bool kSecondOrder>
-StepJet<kSecondOrder> operator+(const StepJet<kSecondOrder>& a, const StepJet<kSecondOrder>& b) {
-  StepJet<kSecondOrder> sum;
+template <typename T, bool kSecondOrder>
+StepJet<T, kSecondOrder> operator+(const StepJet<T, kSecondOrder>& a,
+                                   const StepJet<T, kSecondOrder>& b) {
+  StepJet<T, kSecondOrder> sum;
   sum.value = a.value + b.value;
   sum.jacobian = a.jacobian + b.jacobian;
   if constexpr (kSecondOrder) {
@@ -56,9 +57,9 @@ StepJet<kSecondOrder> operator+(const StepJet<kSecondOrder>& a, const StepJet<kS
   return sum;
 }
 
-template <bool kSecondOrder>
-StepJet<kSecondOrder> operator*(double s, const StepJet<kSecondOrder>& a) {
-  StepJet<kSecondOrder> scaled;
+template <typename T, bool kSecondOrder>
+StepJet<T, kSecondOrder> operator*(RealOf<T> s, const StepJet<T, kSecondOrder>& a) {
+  StepJet<T, kSecondOrder> scaled;
   scaled.value = s * a.value;
   scaled.jacobian = s * a.jacobian;
   if constexpr (kSecondOrder) {
@@ -69,12 +70,14 @@ StepJet<kSecondOrder> operator*(double s, const StepJet<kSecondOrder>& a) {
 }
 
 // f(s, u) of eq. 9 with its derivatives by the chain rule; u = z[4..5].
-template <bool kSecondOrder>
-StepJet<kSecondOrder> dynamics_jet(const ModelCoefficients& c, const StepJet<kSecondOrder>& s,
-                                   const Input<double>& u, const Exogenous& e) {
-  const Displacements<double> d = displacements(c, s.value);
-  const ModelDerivatives m = model_derivatives(c, s.value, d, e.omega_P, e.q_U);
-  StepJet<kSecondOrder> k;
+template <typename T, bool kSecondOrder>
+StepJet<T, kSecondOrder> dynamics_jet(const BasicModelCoefficients<T>& c,
+                                      const StepJet<T, kSecondOrder>& s, const Input<T>& u,
+                                      const BasicExogenous<T>& e) {
+  using Matrix6 = Matrix6Of<T>;
+  const Displacements<T> d = displacements(c, s.value);
+  const BasicModelDerivatives<T> m = model_derivatives(c, s.value, d, e.omega_P, e.q_U);
+  StepJet<T, kSecondOrder> k;
   k.value = dynamics(c, s.value, d, u, e.omega_P, e.q_U, e.tau_U);
 
   const auto r_M = s.jacobian.row(kAlphaM);
@@ -87,8 +90,8 @@ StepJet<kSecondOrder> dynamics_jet(const ModelCoefficients& c, const StepJet<kSe
   k.jacobian(kAlphaP, 5) += c.gain_uP;
   k.jacobian.row(kPressure) =
       m.rate_d_alpha_M * r_M + m.rate_d_alpha_P * r_P + m.rate_d_omega * r_w;
-  const double w_d_alpha_M = c.inv_J_V * m.torque.d_alpha_M;
-  const double w_d_dp = c.inv_J_V * m.torque.d_dp;
+  const T w_d_alpha_M = c.inv_J_V * m.torque.d_alpha_M;
+  const T w_d_dp = c.inv_J_V * m.torque.d_dp;
   k.jacobian.row(kOmegaM) = w_d_alpha_M * r_M + w_d_dp * r_dp - c.damping * r_w;
 
   if constexpr (kSecondOrder) {
@@ -111,12 +114,12 @@ StepJet<kSecondOrder> dynamics_jet(const ModelCoefficients& c, const StepJet<kSe
 // the chain rule collapses to the model derivatives, without the outer
 // products. Every step starts here, so it is worth the special case.
 // `d` and `m` are the displacements and model derivatives at x.
-template <bool kSecondOrder>
-StepJet<kSecondOrder> dynamics_jet_at_seed(const ModelCoefficients& c, const State<double>& x,
-                                           const Displacements<double>& d,
-                                           const ModelDerivatives& m, const Input<double>& u,
-                                           const Exogenous& e) {
-  StepJet<kSecondOrder> k;
+template <bool kSecondOrder, typename T>
+StepJet<T, kSecondOrder> dynamics_jet_at_seed(const BasicModelCoefficients<T>& c, const State<T>& x,
+                                              const Displacements<T>& d,
+                                              const BasicModelDerivatives<T>& m, const Input<T>& u,
+                                              const BasicExogenous<T>& e) {
+  StepJet<T, kSecondOrder> k;
   k.value = dynamics(c, x, d, u, e.omega_P, e.q_U, e.tau_U);
   k.jacobian.setZero();
   k.jacobian(kAlphaM, kAlphaM) = -c.inv_T_uM;

@@ -74,6 +74,36 @@ TEST_P(ExactDerivatives, MatchFiniteDifferences) {
   }
 }
 
+// The same problem in single precision (BasicOcp<float>): its J, gradient
+// and both Hessians agree with double to float's rounding, amplified by the
+// cancellation inside the pressure rate (two large flows differenced).
+TEST_P(ExactDerivatives, SinglePrecisionAgreesWithDouble) {
+  const DerivativeCase c = GetParam();
+  std::mt19937 rng(54321);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Ocp ocp = case_ocp(rng, c, 5);
+    const BasicOcp<float> single(ocp.definition());
+    const Eigen::VectorXd u = testing_support::random_interior_point(rng, ocp);
+    const Eigen::VectorXf u_f = u.cast<float>();
+    for (HessianKind kind : {HessianKind::kExact, HessianKind::kGaussNewton}) {
+      if (kind == HessianKind::kGaussNewton && !ocp.is_sum_of_squares()) continue;
+      Eigen::VectorXd g;
+      Eigen::MatrixXd H;
+      Eigen::VectorXf g_f;
+      Eigen::MatrixXf H_f;
+      const bool exact = kind == HessianKind::kExact;
+      const double J =
+          exact ? ocp.cost_gradient_hessian(u, g, H) : ocp.cost_gradient_gauss_newton(u, g, H);
+      const float J_f = exact ? single.cost_gradient_hessian(u_f, g_f, H_f)
+                              : single.cost_gradient_gauss_newton(u_f, g_f, H_f);
+      EXPECT_NEAR(J_f, J, 1e-4 * std::abs(J)) << "trial " << trial;
+      EXPECT_NEAR(single.cost(u_f), J, 1e-4 * std::abs(J)) << "trial " << trial;
+      EXPECT_LT((g_f.cast<double>() - g).norm(), 1e-3 * g.norm()) << "trial " << trial;
+      EXPECT_LT((H_f.cast<double>() - H).norm(), 1e-3 * H.norm()) << "trial " << trial;
+    }
+  }
+}
+
 std::vector<DerivativeCase> all_cases() {
   std::vector<DerivativeCase> cases;
   for (Objective o : {Objective::kVelocity, Objective::kTorque}) {
@@ -135,7 +165,7 @@ TEST(StepJet, SeedShortcutEqualsTheGeneralChainRule) {
       testing_support::random_definition(rng, Objective::kTorque, Discretisation::kHeun, 1);
   const ModelCoefficients c(d.parameters);
   const Input<double> u(0.8, 0.4);
-  const auto general = dynamics_jet(c, StepJet<true>::seed(d.x0), u, d.exogenous);
+  const auto general = dynamics_jet(c, StepJet<double, true>::seed(d.x0), u, d.exogenous);
   const Displacements<double> at_x0 = displacements(c, d.x0);
   const ModelDerivatives m =
       model_derivatives(c, d.x0, at_x0, d.exogenous.omega_P, d.exogenous.q_U);
