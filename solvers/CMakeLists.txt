@@ -10,3 +10,4 @@ add_library(hst_solvers
   solver.cpp
 )
 target_link_libraries(hst_solvers PUBLIC hst_core PRIVATE PkgConfig::Ipopt NLopt::nlopt Ceres::ceres)
+target_compile_options(hst_solvers PRIVATE -Wdouble-promotion)

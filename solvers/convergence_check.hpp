@@ -24,21 +24,29 @@ namespace hst {
 inline constexpr double kVerifiedDecrease = 1e-9;
 inline constexpr int kVerificationSteps = 41;
 
-double stationarity(const Ocp& ocp, const Eigen::VectorXd& u, const Eigen::VectorXd& gradient,
-                    double cost);
+// In T, on BasicOcp<T>: double for every answer the framework judges; float
+// inside a single-precision solver, which checks its own stops so.
+template <typename T>
+T stationarity(const BasicOcp<T>& ocp, const VectorOf<T>& u, const VectorOf<T>& gradient, T cost);
 
-struct VerificationResult {
+template <typename T>
+struct BasicVerificationResult {
   // (J(u) - min J along the arc) / |J(u)|, >= 0; infinite when J, u, the
   // gradient or the Hessian at u is not finite (never verified).
-  double relative_decrease = 0.0;
-  Eigen::VectorXd best_point;  // the point of that decrease (u if none)
+  T relative_decrease = 0;
+  VectorOf<T> best_point;  // the point of that decrease (u if none)
   int cost_evaluations = 0;
-  bool verified() const { return relative_decrease <= kVerifiedDecrease; }
+  T threshold = T(kVerifiedDecrease);  // the claim stands up to this decrease
+  bool verified() const { return relative_decrease <= threshold; }
 };
+using VerificationResult = BasicVerificationResult<double>;
 
 // `gradient` and `cost` are J's at u. Stops at the first point that refutes
 // the claim; evaluates the Hessian once when the gradient arc finds none.
-VerificationResult verify_stationarity(const Ocp& ocp, const Eigen::VectorXd& u,
-                                       const Eigen::VectorXd& gradient, double cost);
+// `threshold` is kVerifiedDecrease, or a precision's own (precision.hpp).
+template <typename T>
+BasicVerificationResult<T> verify_stationarity(const BasicOcp<T>& ocp, const VectorOf<T>& u,
+                                               const VectorOf<T>& gradient, T cost,
+                                               T threshold = T(kVerifiedDecrease));
 
 }  // namespace hst

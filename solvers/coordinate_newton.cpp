@@ -11,26 +11,29 @@ void CoordinateNewtonOptions::validate() const {
 }
 
 CoordinateNewton::CoordinateNewton(const CoordinateNewtonOptions& options)
-    : Solver("coordinate_newton", options.initial_guess, options.sweeps, ZeroStart::kLiteral),
+    : Solver("coordinate_newton", options.initial_guess, options.sweeps, ZeroStart::kLiteral,
+             options.precision),
       options_(options) {
   options_.validate();
 }
 
-void CoordinateNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
-  Eigen::VectorXd& u = result.u;
-  u = request.initial;
-  CoordinateSweep sweep(ocp, options_.derivatives, options_.perturbation, u);
+template <typename T>
+void run_sweeps(const BasicOcp<T>& ocp, const CoordinateNewtonOptions& options,
+                const SolveRequest& request, SolveResult& result) {
+  VectorOf<T> u = request.initial.template cast<T>();
+  CoordinateSweep<T> sweep(ocp, options.derivatives,
+                           PrecisionTraits<T>::perturbation(options.perturbation), u);
   result.status =
       request.clamped_by_budget ? SolveStatus::kIterationLimit : SolveStatus::kCompleted;
   const auto past_deadline = [&] { return request.past_deadline(); };
   for (int i = 0; i < request.max_iterations; ++i) {
-    const double largest_move = sweep.run(past_deadline);
+    const T largest_move = sweep.run(past_deadline);
     ++result.iterations;
     if (sweep.stopped()) {
       result.status = SolveStatus::kTimeLimit;
       break;
     }
-    if (options_.step_tolerance > 0.0 && largest_move <= options_.step_tolerance) {
+    if (options.step_tolerance > 0.0 && largest_move <= T(options.step_tolerance)) {
       result.status = SolveStatus::kConverged;
       break;
     }
@@ -39,11 +42,25 @@ void CoordinateNewton::do_solve(const Ocp& ocp, const SolveRequest& request, Sol
       break;
     }
   }
+  result.u = u.template cast<double>();
   const SweepCounts& counts = sweep.counts();
   result.cost_evaluations = counts.cost_evaluations;
   result.gradient_evaluations = counts.gradient_evaluations;
   result.hessian_evaluations = counts.hessian_evaluations;
   result.safeguarded_steps = counts.safeguarded_steps;
+}
+
+template void run_sweeps(const BasicOcp<double>&, const CoordinateNewtonOptions&,
+                         const SolveRequest&, SolveResult&);
+template void run_sweeps(const BasicOcp<float>&, const CoordinateNewtonOptions&,
+                         const SolveRequest&, SolveResult&);
+
+void CoordinateNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
+  if (options_.precision == Precision::kSingle) {
+    run_sweeps(BasicOcp<float>(ocp.definition()), options_, request, result);
+  } else {
+    run_sweeps(ocp, options_, request, result);
+  }
   result.message = std::string(to_string(result.status)) + " after " +
                    std::to_string(result.iterations) + " sweeps";
 }

@@ -21,6 +21,10 @@ struct CoordinateNewtonOptions {
   InitialGuess initial_guess = InitialGuess::kZeros;
   // Stop early once no coordinate moved more than this in a sweep (0: off).
   double step_tolerance = 0.0;
+  // single: the sweeps in float on BasicOcp<float>, the perturbation scaled
+  // by (eps_float / eps_double)^(1/4) (precision.hpp); the answer is judged
+  // in double like every other.
+  Precision precision = Precision::kDouble;
 
   // Every field by the name a user types (config/ reads and writes them).
   template <typename Visitor>
@@ -30,6 +34,7 @@ struct CoordinateNewtonOptions {
     v.field("derivatives", derivatives, kDerivativeSourceNames);
     v.field("initial_guess", initial_guess, kInitialGuessNames);
     v.field("step_tolerance", step_tolerance);
+    v.field("precision", precision, kPrecisionNames);
   }
   // Throws ConfigError naming the field.
   void validate() const;
@@ -46,5 +51,17 @@ class CoordinateNewton final : public Solver {
  private:
   CoordinateNewtonOptions options_;
 };
+
+// The sweeps of one solve in T, from request.initial, with the counts and
+// the status in `result` (result.u the answer, in double): the kernel a
+// controller runs, without the framework's measurements around it.
+template <typename T>
+void run_sweeps(const BasicOcp<T>& ocp, const CoordinateNewtonOptions& options,
+                const SolveRequest& request, SolveResult& result);
+
+extern template void run_sweeps(const BasicOcp<double>&, const CoordinateNewtonOptions&,
+                                const SolveRequest&, SolveResult&);
+extern template void run_sweeps(const BasicOcp<float>&, const CoordinateNewtonOptions&,
+                                const SolveRequest&, SolveResult&);
 
 }  // namespace hst

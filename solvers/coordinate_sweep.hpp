@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/enum_names.hpp"
+#include "core/inline.hpp"
 #include "core/ocp.hpp"
 
 namespace hst {
@@ -37,49 +38,55 @@ struct SweepCounts {
   int safeguarded_steps = 0;
 };
 
+// In the real type T of its BasicOcp<T>: double, or float for single precision.
+template <typename T>
 class CoordinateSweep {
  public:
+  using Vector = VectorOf<T>;
   // `u` is the iterate, updated in place; it must outlive this object.
-  CoordinateSweep(const Ocp& ocp, DerivativeSource derivatives, double perturbation,
-                  Eigen::VectorXd& u);
+  CoordinateSweep(const BasicOcp<T>& ocp, DerivativeSource derivatives, T perturbation, Vector& u);
 
   // One pass over all 2N elements; returns the largest change of any u_j.
   // `stop` is asked every kCoordinatesBetweenStopChecks elements: a long
   // horizon's sweep ends early (at a point no worse than it started) when it
   // returns true, so a wall-time budget holds inside a sweep too.
-  double run(const std::function<bool()>& stop = {});
+  T run(const std::function<bool()>& stop = {});
   bool stopped() const { return stopped_; }
   static constexpr int kCoordinatesBetweenStopChecks = 16;
 
-  double cost() const { return prefix_cost_[N_] + input_rate_cost_; }
+  T cost() const { return prefix_cost_[N_] + input_rate_cost_; }
   const SweepCounts& counts() const { return counts_; }
 
  private:
-  void recompute_from(int k);
+  // Flattened where declared: on a template, GCC reads the attribute there.
+  HST_FLATTEN void recompute_from(int k);
   // J with element j of U set to `first`, and to `second`; the rest as is.
-  std::array<double, 2> costs_with(int j, double first, double second) const;
+  HST_FLATTEN std::array<T, 2> costs_with(int j, T first, T second) const;
   int step_of(int j) const { return j < N_ ? j + 1 : j - N_ + 1; }
   // The input-rate term with element j of U set to `value` (ocp.hpp): only
   // the increments into and out of step k change.
-  double input_rate_cost_with(int j, double value) const;
-  double input_rate_terms_of(int j, double value) const;
+  T input_rate_cost_with(int j, T value) const;
+  T input_rate_terms_of(int j, T value) const;
   // The horizon the exact-derivative storage is sized for (0: not needed).
   int exact_size() const { return derivatives_ == DerivativeSource::kExact ? N_ : 0; }
 
-  const Ocp& ocp_;
+  const BasicOcp<T>& ocp_;
   DerivativeSource derivatives_;
   bool stopped_ = false;
-  double perturbation_;
-  Eigen::VectorXd& u_;
+  T perturbation_;
+  Vector& u_;
   int N_;
-  std::vector<Ocp::Point<double>> x_;  // x_0 .. x_N for the current u
-  std::vector<double> prefix_cost_;    // sum of the first k stage costs
-  double input_rate_cost_ = 0.0;       // the input-rate term for the current u
+  std::vector<typename BasicOcp<T>::template Point<T>> x_;  // x_0 .. x_N for the current u
+  std::vector<T> prefix_cost_;                              // sum of the first k stage costs
+  T input_rate_cost_ = 0;                                   // the input-rate term for the current u
   // For exact derivatives, sized once (empty with central differences).
-  OcpWorkspace workspace_;
-  Eigen::VectorXd gradient_;
-  Eigen::MatrixXd hessian_;
+  BasicOcpWorkspace<T> workspace_;
+  Vector gradient_;
+  MatrixOf<T> hessian_;
   SweepCounts counts_;
 };
+
+extern template class CoordinateSweep<double>;
+extern template class CoordinateSweep<float>;
 
 }  // namespace hst

@@ -88,21 +88,28 @@ SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& 
     result.status = SolveStatus::kNumericalError;
     result.message = "cost is not finite at the returned point";
   }
-  if (result.status == SolveStatus::kConverged) {
-    const VerificationResult check = verify_stationarity(ocp, result.u, gradient, result.cost);
-    result.verified_decrease = check.relative_decrease;
-    if (!check.verified()) {
-      result.status = SolveStatus::kNotConverged;
-      char decrease[32];
-      std::snprintf(decrease, sizeof decrease, "%.2g", check.relative_decrease);
-      result.message =
-          "claimed converged (" + result.message + "), but " +
-          (std::isinf(check.relative_decrease)
-               ? std::string("J's derivatives are not finite there")
-               : "a projected-gradient step lowers J by " + std::string(decrease) + " |J|");
-    }
-  }
+  if (result.status == SolveStatus::kConverged) verify_claim(ocp, gradient, result);
   return result;
+}
+
+// A convergence claim stands only if the framework's check finds no lower
+// point, at the threshold of the precision the answer was computed in.
+void Solver::verify_claim(const Ocp& ocp, const Eigen::VectorXd& gradient,
+                          SolveResult& result) const {
+  const VerificationResult check =
+      verify_stationarity(ocp, result.u, gradient, result.cost,
+                          verified_decrease_threshold(precision_, kVerifiedDecrease));
+  result.verified_decrease = check.relative_decrease;
+  if (!check.verified()) {
+    result.status = SolveStatus::kNotConverged;
+    char decrease[32];
+    std::snprintf(decrease, sizeof decrease, "%.2g", check.relative_decrease);
+    result.message =
+        "claimed converged (" + result.message + "), but " +
+        (std::isinf(check.relative_decrease)
+             ? std::string("J's derivatives are not finite there")
+             : "a projected-gradient step lowers J by " + std::string(decrease) + " |J|");
+  }
 }
 
 }  // namespace hst

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "core/ocp.hpp"
+#include "solvers/precision.hpp"
 #include "solvers/solve_result.hpp"
 
 namespace hst {
@@ -34,7 +35,7 @@ struct SolveRequest {
   Clock::time_point deadline = Clock::time_point::max();  // none: max()
 
   bool has_deadline() const { return deadline != Clock::time_point::max(); }
-  bool past_deadline() const { return Clock::now() > deadline; }
+  bool past_deadline() const { return has_deadline() && Clock::now() > deadline; }
   // What is left of the wall-time budget (infinite without one).
   double remaining_s() const;
 };
@@ -47,13 +48,16 @@ enum class ZeroStart { kProjected, kLiteral };
 class Solver {
  public:
   // `initial_guess` and `max_iterations` are the back end's own options: the
-  // start it takes when given a guess, and its iteration limit.
+  // start it takes when given a guess, and its iteration limit. `precision`
+  // is what it computes in: a single-precision answer's convergence claim
+  // is judged in double against float's threshold (precision.hpp).
   Solver(std::string name, InitialGuess initial_guess, int max_iterations,
-         ZeroStart zero_start = ZeroStart::kProjected)
+         ZeroStart zero_start = ZeroStart::kProjected, Precision precision = Precision::kDouble)
       : name_(std::move(name)),
         initial_guess_(initial_guess),
         max_iterations_(max_iterations),
-        zero_start_(zero_start) {}
+        zero_start_(zero_start),
+        precision_(precision) {}
   virtual ~Solver() = default;
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
@@ -70,10 +74,13 @@ class Solver {
   virtual void do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) = 0;
 
  private:
+  void verify_claim(const Ocp& ocp, const Eigen::VectorXd& gradient, SolveResult& result) const;
+
   std::string name_;
   InitialGuess initial_guess_;
   int max_iterations_;
   ZeroStart zero_start_;
+  Precision precision_;
 };
 
 }  // namespace hst

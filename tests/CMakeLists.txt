@@ -20,6 +20,7 @@ hst_test(test_solvers
   solvers/projected_newton/projected_newton_test.cpp
   solvers/verified_convergence_test.cpp
   solvers/convergence_check_test.cpp
+  solvers/single_precision_test.cpp
   solvers/projected_newton/stage_form_test.cpp
   solvers/projected_newton/face_solver_test.cpp
   solvers/projected_newton/active_set_step_test.cpp

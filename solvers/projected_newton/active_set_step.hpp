@@ -28,9 +28,10 @@
 namespace hst::projected_newton {
 
 // The bounds of the box, l <= u <= up.
+template <typename T>
 struct Box {
-  const Eigen::VectorXd& lower;
-  const Eigen::VectorXd& upper;
+  const VectorOf<T>& lower;
+  const VectorOf<T>& upper;
 };
 
 // What ActiveSetStep::find may do: take the face step alone, and how many
@@ -42,33 +43,34 @@ struct StepRule {
 };
 
 // A step found (d and H d are the ActiveSetStep's).
+template <typename T>
 struct BoxStep {
   // The multiple of the identity added to H: 0 when H_FF is positive
   // definite; chosen on the first face and kept, so that every face has
   // the same model.
-  double tau = 0.0;
+  T tau = T(0);
   // The first face's step, for the search to project, rather than the
   // loop's point (the box minimiser, unless H_FF + tau I was not convex on
   // a released face or 2n + 1 changes ran out).
   bool face_step = false;
   int face_changes = 0;
 
-  bool regularised() const { return tau > 0.0; }
+  bool regularised() const { return tau > T(0); }
   bool to_minimiser() const { return !face_step; }
 };
 
-template <int kMax>
+template <typename T, int kMax>
 class ActiveSetStep {
  public:
   explicit ActiveSetStep(int n) : n_(n), d_(n), Hd_(n), face_step_(n), rhs_(n), face_(n) {}
 
   // Bertsekas' epsilon-active set at u: within epsilon of a bound, with the
   // gradient pushing outward.
-  void hold_epsilon_active(const Vector<kMax>& u, const Vector<kMax>& g, const Box& box,
-                           double epsilon) {
+  void hold_epsilon_active(const Vector<T, kMax>& u, const Vector<T, kMax>& g, const Box<T>& box,
+                           T epsilon) {
     for (int i = 0; i < n_; ++i) {
-      const bool at_lower = u[i] <= box.lower[i] + epsilon && g[i] > 0.0;
-      const bool at_upper = u[i] >= box.upper[i] - epsilon && g[i] < 0.0;
+      const bool at_lower = u[i] <= box.lower[i] + epsilon && g[i] > T(0);
+      const bool at_upper = u[i] >= box.upper[i] - epsilon && g[i] < T(0);
       face_.held[i] = at_lower || at_upper;
     }
   }
@@ -78,15 +80,16 @@ class ActiveSetStep {
   // rule says so. Either only where H_FF needed no regularisation: else the
   // loop runs to the end. Afterwards Hd() = H d. None when no tau of the
   // safeguard makes H_FF + tau I positive definite.
-  std::optional<BoxStep> find(const Vector<kMax>& u, const Vector<kMax>& g, const Box& box,
-                              FaceSolver<kMax>& solver, const StepRule& rule) {
+  std::optional<BoxStep<T>> find(const Vector<T, kMax>& u, const Vector<T, kMax>& g,
+                                 const Box<T>& box, FaceSolver<T, kMax>& solver,
+                                 const StepRule& rule) {
     start_from_held(u, g, box);
-    BoxStep step;
-    std::optional<double> tau;  // chosen on the first face with free variables
+    BoxStep<T> step;
+    std::optional<T> tau;  // chosen on the first face with free variables
     for (int change = 0; change <= 2 * n_; ++change) {
       step.face_changes = change;
       // A regularised face step is no Newton step: the loop goes on.
-      if (change > 0 && tau.value_or(0.0) <= 0.0 &&
+      if (change > 0 && tau.value_or(T(0)) <= T(0) &&
           (rule.face_only || change == rule.max_face_changes)) {
         step.face_step = true;
         d_ = face_step_;
@@ -108,31 +111,31 @@ class ActiveSetStep {
         if (move_to_blocking_bound(u, box)) continue;
       }
       update_Hd(solver);
-      const int release = wrong_sign_multiplier(u, g, box, tau.value_or(0.0));
+      const int release = wrong_sign_multiplier(u, g, box, tau.value_or(T(0)));
       if (release < 0) break;
       face_.held[release] = 0;
     }
     update_Hd(solver);
-    step.tau = tau.value_or(0.0);
+    step.tau = tau.value_or(T(0));
     return step;
   }
 
-  const Vector<kMax>& d() const { return d_; }
-  const Vector<kMax>& Hd() const { return Hd_; }
+  const Vector<T, kMax>& d() const { return d_; }
+  const Vector<T, kMax>& Hd() const { return Hd_; }
 
  private:
   // d: the held variables at their bounds, the free ones where they are.
-  void start_from_held(const Vector<kMax>& u, const Vector<kMax>& g, const Box& box) {
+  void start_from_held(const Vector<T, kMax>& u, const Vector<T, kMax>& g, const Box<T>& box) {
     for (int i = 0; i < n_; ++i) {
-      d_[i] = face_.held[i] ? (g[i] > 0.0 ? box.lower[i] : box.upper[i]) - u[i] : 0.0;
+      d_[i] = face_.held[i] ? (g[i] > T(0) ? box.lower[i] : box.upper[i]) - u[i] : T(0);
     }
     face_step_ = d_;
-    Hd_is_current_ = d_.isZero(0.0);  // nothing held: H d = 0, no product needed
+    Hd_is_current_ = d_.isZero(T(0));  // nothing held: H d = 0, no product needed
     if (Hd_is_current_) Hd_.setZero();
   }
 
   // rhs_ = the Newton step on the face from d, towards its minimiser d_F + p_F.
-  void newton_step_on_face(const Vector<kMax>& g, double tau, FaceSolver<kMax>& solver) {
+  void newton_step_on_face(const Vector<T, kMax>& g, T tau, FaceSolver<T, kMax>& solver) {
     update_Hd(solver);
     for (int a = 0; a < face_.free_count; ++a) {
       const int i = face_.free[a];
@@ -143,23 +146,23 @@ class ActiveSetStep {
 
   // Moves d along the face step to its first blocking bound, or all the way.
   // Returns true when a bound blocked (and the face changed).
-  bool move_to_blocking_bound(const Vector<kMax>& u, const Box& box) {
+  bool move_to_blocking_bound(const Vector<T, kMax>& u, const Box<T>& box) {
     const int free_count = face_.free_count;
-    double beta = 1.0;
+    T beta = T(1);
     int blocking = -1;
     for (int a = 0; a < free_count; ++a) {
-      const double room = room_along_step(u, box, a);
-      if (rhs_[a] != 0.0 && room / rhs_[a] < beta) {
-        beta = std::max(room / rhs_[a], 0.0);
+      const T room = room_along_step(u, box, a);
+      if (rhs_[a] != T(0) && room / rhs_[a] < beta) {
+        beta = std::max(room / rhs_[a], T(0));
         blocking = a;
       }
     }
-    if (blocking >= 0 && beta == 0.0) {
+    if (blocking >= 0 && beta == T(0)) {
       // Free variables at a bound that the step would carry outward: all
       // are held at once, as d stays where it is (one factorisation for
       // all, not one each).
       for (int a = 0; a < free_count; ++a) {
-        if (rhs_[a] != 0.0 && room_along_step(u, box, a) / rhs_[a] <= 0.0) hold(u, box, a);
+        if (rhs_[a] != T(0) && room_along_step(u, box, a) / rhs_[a] <= T(0)) hold(u, box, a);
       }
       return true;
     }
@@ -171,7 +174,7 @@ class ActiveSetStep {
   }
 
   // Hd_ = H d, unless it is already (a release leaves d where it was).
-  void update_Hd(FaceSolver<kMax>& solver) {
+  void update_Hd(FaceSolver<T, kMax>& solver) {
     if (Hd_is_current_) return;
     solver.multiply(d_, Hd_);
     Hd_is_current_ = true;
@@ -179,28 +182,28 @@ class ActiveSetStep {
 
   // How far free variable a (in free order) can move in the direction of
   // the face step rhs_[a] before it meets its bound.
-  double room_along_step(const Vector<kMax>& u, const Box& box, int a) const {
+  T room_along_step(const Vector<T, kMax>& u, const Box<T>& box, int a) const {
     const int i = face_.free[a];
-    return rhs_[a] < 0.0 ? box.lower[i] - u[i] - d_[i] : box.upper[i] - u[i] - d_[i];
+    return rhs_[a] < T(0) ? box.lower[i] - u[i] - d_[i] : box.upper[i] - u[i] - d_[i];
   }
 
   // Free variable a is held at the bound its face step points to.
-  void hold(const Vector<kMax>& u, const Box& box, int a) {
+  void hold(const Vector<T, kMax>& u, const Box<T>& box, int a) {
     const int i = face_.free[a];
-    d_[i] = (rhs_[a] < 0.0 ? box.lower[i] : box.upper[i]) - u[i];
+    d_[i] = (rhs_[a] < T(0) ? box.lower[i] : box.upper[i]) - u[i];
     face_.held[i] = 1;
     Hd_is_current_ = false;
   }
 
   // The held variable whose model gradient points furthest into the box, or -1.
-  int wrong_sign_multiplier(const Vector<kMax>& u, const Vector<kMax>& g, const Box& box,
-                            double tau) const {
+  int wrong_sign_multiplier(const Vector<T, kMax>& u, const Vector<T, kMax>& g, const Box<T>& box,
+                            T tau) const {
     int release = -1;
-    double worst = 0.0;
+    T worst = T(0);
     for (int i = 0; i < n_; ++i) {
       if (!face_.held[i]) continue;
-      const double r = g[i] + Hd_[i] + tau * d_[i];
-      const double into_box = u[i] + d_[i] <= box.lower[i] ? -r : r;
+      const T r = g[i] + Hd_[i] + tau * d_[i];
+      const T into_box = u[i] + d_[i] <= box.lower[i] ? -r : r;
       if (into_box > worst) {
         worst = into_box;
         release = i;
@@ -210,9 +213,9 @@ class ActiveSetStep {
   }
 
   int n_;
-  Vector<kMax> d_, Hd_;
-  Vector<kMax> face_step_;  // the first face's Newton step, unclipped
-  Vector<kMax> rhs_;        // the face step, in free order
+  Vector<T, kMax> d_, Hd_;
+  Vector<T, kMax> face_step_;  // the first face's Newton step, unclipped
+  Vector<T, kMax> rhs_;        // the face step, in free order
   Face<kMax> face_;
   bool Hd_is_current_ = false;
 };

@@ -12,55 +12,53 @@
 
 namespace hst::projected_newton {
 
-template <int kMax>
-class DenseFaceSolver final : public FaceSolver<kMax> {
+template <typename T, int kMax>
+class DenseFaceSolver final : public FaceSolver<T, kMax> {
  public:
   explicit DenseFaceSolver(int n) : H_(n, n), factor_(n, n), inverse_pivot_(n), scratch_(n) {}
 
-  double evaluate_model(Evaluator<kMax>& evaluator, const Vector<kMax>& u, Vector<kMax>& g,
-                        HessianKind kind) override {
+  T evaluate_model(Evaluator<T, kMax>& evaluator, const Vector<T, kMax>& u, Vector<T, kMax>& g,
+                   HessianKind kind) override {
     return evaluator.dense_hessian(u, g, kind, H_);
   }
 
   bool is_finite() const override { return H_.allFinite(); }
 
-  void multiply(const Vector<kMax>& v, Vector<kMax>& out) override { out.noalias() = H_ * v; }
+  void multiply(const Vector<T, kMax>& v, Vector<T, kMax>& out) override { out.noalias() = H_ * v; }
 
   // Nocedal and Wright, Alg. 3.3: tau = 0, or beta minus the least diagonal
   // entry, then times 4, here also at least the shift a failed
   // factorisation proves necessary.
-  std::optional<double> regularise(const Face<kMax>& face) override {
-    double min_diagonal = std::numeric_limits<double>::infinity(), max_diagonal = 0.0;
+  std::optional<T> regularise(const Face<kMax>& face) override {
+    T min_diagonal = std::numeric_limits<T>::infinity(), max_diagonal = T(0);
     for (int a = 0; a < face.free_count; ++a) {
-      const double h = H_(face.free[a], face.free[a]);
+      const T h = H_(face.free[a], face.free[a]);
       min_diagonal = std::min(min_diagonal, h);
       max_diagonal = std::max(max_diagonal, std::abs(h));
     }
     // A small start for tau: the diagonal spans decades here, and a tau of
     // 1e-3 of its largest entry would flatten the weakly curved directions.
-    const double beta = std::max(1e-8 * max_diagonal, 1e-12);
-    double tau = min_diagonal > 0.0 ? 0.0 : beta - min_diagonal;
+    const T beta = std::max(T(1e-8) * max_diagonal, T(1e-12));
+    T tau = min_diagonal > T(0) ? T(0) : beta - min_diagonal;
     for (int tries = 0, failed; (failed = factorise_at(face, tau)) >= 0; ++tries) {
       if (tries == kMaxRegularisations || !std::isfinite(tau)) return std::nullopt;
-      tau = std::max({4.0 * tau, beta, tau + necessary_shift(failed)});
+      tau = std::max({T(4) * tau, beta, tau + necessary_shift(failed)});
     }
     return tau;
   }
 
-  bool factorise(const Face<kMax>& face, double tau) override {
-    return factorise_at(face, tau) < 0;
-  }
+  bool factorise(const Face<kMax>& face, T tau) override { return factorise_at(face, tau) < 0; }
 
   // rhs <- (L L^T)^-1 rhs on the first free_count entries.
-  void solve(const Face<kMax>& face, Vector<kMax>& rhs) override {
+  void solve(const Face<kMax>& face, Vector<T, kMax>& rhs) override {
     const int free_count = face.free_count;
     for (int i = 0; i < free_count; ++i) {
-      double sum = rhs[i];
+      T sum = rhs[i];
       for (int k = 0; k < i; ++k) sum -= factor_(i, k) * rhs[k];
       rhs[i] = sum * inverse_pivot_[i];
     }
     for (int i = free_count - 1; i >= 0; --i) {
-      double sum = rhs[i];
+      T sum = rhs[i];
       for (int k = i + 1; k < free_count; ++k) sum -= factor_(k, i) * rhs[k];
       rhs[i] = sum * inverse_pivot_[i];
     }
@@ -71,20 +69,20 @@ class DenseFaceSolver final : public FaceSolver<kMax> {
   // the column where it fails (-1 on success). Written out, column by column
   // with independent updates: at these sizes a general library call costs
   // more than the arithmetic.
-  int factorise_at(const Face<kMax>& face, double tau) {
+  int factorise_at(const Face<kMax>& face, T tau) {
     const int free_count = face.free_count;
     for (int b = 0; b < free_count; ++b) {
       for (int a = b; a < free_count; ++a) factor_(a, b) = H_(face.free[a], face.free[b]);
       factor_(b, b) += tau;
     }
     for (int j = 0; j < free_count; ++j) {
-      if (!(factor_(j, j) > 0.0)) return j;
-      const double pivot = std::sqrt(factor_(j, j));
+      if (!(factor_(j, j) > T(0))) return j;
+      const T pivot = std::sqrt(factor_(j, j));
       factor_(j, j) = pivot;
-      inverse_pivot_[j] = 1.0 / pivot;  // divisions are slow: one per column
+      inverse_pivot_[j] = T(1) / pivot;  // divisions are slow: one per column
       for (int i = j + 1; i < free_count; ++i) factor_(i, j) *= inverse_pivot_[j];
       for (int k = j + 1; k < free_count; ++k) {
-        const double l_kj = factor_(k, j);
+        const T l_kj = factor_(k, j);
         for (int i = k; i < free_count; ++i) factor_(i, k) -= factor_(i, j) * l_kj;
       }
     }
@@ -95,10 +93,10 @@ class DenseFaceSolver final : public FaceSolver<kMax> {
   // leading j + 1 block and v = [-A_j^-1 b; 1] (b its last column above the
   // diagonal), v.A v = p, so lambda_min <= p / |v|^2 and the shift must grow
   // by at least -p / |v|^2. A_j^-1 b = L_j^-T l, with l row j of L.
-  double necessary_shift(int j) {
-    double norm2 = 1.0;
+  T necessary_shift(int j) {
+    T norm2 = T(1);
     for (int i = j - 1; i >= 0; --i) {
-      double w = factor_(j, i);
+      T w = factor_(j, i);
       for (int k = i + 1; k < j; ++k) w -= factor_(k, i) * scratch_[k];
       scratch_[i] = w * inverse_pivot_[i];
       norm2 += scratch_[i] * scratch_[i];
@@ -106,10 +104,10 @@ class DenseFaceSolver final : public FaceSolver<kMax> {
     return -factor_(j, j) / norm2;
   }
 
-  Matrix<kMax> H_;
-  Matrix<kMax> factor_;
-  Vector<kMax> inverse_pivot_;
-  Vector<kMax> scratch_;  // the shift's solve
+  Matrix<T, kMax> H_;
+  Matrix<T, kMax> factor_;
+  Vector<T, kMax> inverse_pivot_;
+  Vector<T, kMax> scratch_;  // the shift's solve
 };
 
 }  // namespace hst::projected_newton

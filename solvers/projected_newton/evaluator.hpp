@@ -11,45 +11,46 @@
 
 namespace hst::projected_newton {
 
-template <int kMax>
+template <typename T, int kMax>
 class Evaluator {
  public:
   explicit Evaluator(int horizon) : workspace_(horizon) {}
 
   // The problem of a solve, and the result that counts its evaluations.
-  void start(const Ocp& ocp, SolveResult& result) {
+  void start(const BasicOcp<T>& ocp, SolveResult& result) {
     ocp_ = &ocp;
     result_ = &result;
   }
 
-  const Ocp& ocp() const { return *ocp_; }
+  const BasicOcp<T>& ocp() const { return *ocp_; }
   // The stage form of the last evaluation by stages.
-  const OcpWorkspace& workspace() const { return workspace_; }
+  const BasicOcpWorkspace<T>& workspace() const { return workspace_; }
 
-  double cost(const Vector<kMax>& u) {
+  T cost(const Vector<T, kMax>& u) {
     ++result_->cost_evaluations;
     return ocp_->cost(u);
   }
 
-  double cost_gradient(const Vector<kMax>& u, Vector<kMax>& g) {
+  T cost_gradient(const Vector<T, kMax>& u, Vector<T, kMax>& g) {
     count(false);
     return ocp_->cost_gradient(u, g, workspace_);
   }
 
-  double dense_hessian(const Vector<kMax>& u, Vector<kMax>& g, HessianKind kind, Matrix<kMax>& H) {
+  T dense_hessian(const Vector<T, kMax>& u, Vector<T, kMax>& g, HessianKind kind,
+                  Matrix<T, kMax>& H) {
     count(true);
     return kind == HessianKind::kExact ? ocp_->cost_gradient_hessian(u, g, H, workspace_)
                                        : ocp_->cost_gradient_gauss_newton(u, g, H, workspace_);
   }
 
   // Each stage's Hessian (of `kind`) into the workspace.
-  double stage_hessians(const Vector<kMax>& u, Vector<kMax>& g, HessianKind kind) {
+  T stage_hessians(const Vector<T, kMax>& u, Vector<T, kMax>& g, HessianKind kind) {
     count(true);
     return ocp_->cost_gradient_stage_hessians(u, g, kind, workspace_);
   }
 
   // The Gauss-Newton Hessian's stage factors into the workspace.
-  double stage_factors(const Vector<kMax>& u, Vector<kMax>& g) {
+  T stage_factors(const Vector<T, kMax>& u, Vector<T, kMax>& g) {
     count(true);
     return ocp_->cost_gradient_stage_factors(u, g, workspace_);
   }
@@ -64,8 +65,8 @@ class Evaluator {
     if (with_hessian) ++result_->hessian_evaluations;
   }
 
-  OcpWorkspace workspace_;
-  const Ocp* ocp_ = nullptr;
+  BasicOcpWorkspace<T> workspace_;
+  const BasicOcp<T>* ocp_ = nullptr;
   SolveResult* result_ = nullptr;
 };
 

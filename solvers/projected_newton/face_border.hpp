@@ -17,7 +17,7 @@
 
 namespace hst::projected_newton {
 
-template <int kMax>
+template <typename T, int kMax>
 class FaceBorder {
  public:
   // Variables held beyond the factored face; more, and it is factorised.
@@ -53,7 +53,7 @@ class FaceBorder {
     for (int i = 0; i < n; ++i) {
       if (held[i] == factored_held[i] || contains(i)) continue;
       column_.setZero();
-      column_[i] = 1.0;
+      column_[i] = T(1);
       solve(column_);
       columns_.col(size_) = column_;
       variables_[size_++] = i;
@@ -69,17 +69,17 @@ class FaceBorder {
 
   // x <- x - W C^-1 E^T x, W = A^-1 E: the factored face's solution of
   // A x = r made the bordered face's (zero at the border's variables).
-  void correct(Vector<kMax>& x) const {
+  void correct(Vector<T, kMax>& x) const {
     if (size_ == 0) return;
-    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxSize, 1> lambda(size_);
+    Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMaxSize, 1> lambda(size_);
     for (int a = 0; a < size_; ++a) lambda[a] = x[variables_[a]];
     schur_.solveInPlace(lambda);
     x.noalias() -= columns_.leftCols(size_) * lambda;
-    for (int a = 0; a < size_; ++a) x[variables_[a]] = 0.0;
+    for (int a = 0; a < size_; ++a) x[variables_[a]] = T(0);
   }
 
  private:
-  using Schur = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSize, kMaxSize>;
+  using Schur = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSize, kMaxSize>;
 
   bool contains(int i) const {
     for (int b = 0; b < size_; ++b) {
@@ -93,8 +93,8 @@ class FaceBorder {
     return false;
   }
 
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMaxSize> columns_;  // W
-  Vector<kMax> column_;
+  Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMaxSize> columns_;  // W
+  Vector<T, kMax> column_;
   std::array<int, kMaxSize> variables_{};  // E's columns
   int size_ = 0;
   Eigen::LLT<Schur> schur_;

@@ -16,10 +16,10 @@
 
 namespace hst::projected_newton {
 
-template <int kMax>
-using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMax, 1>;
-template <int kMax>
-using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
+template <typename T, int kMax>
+using Vector = Eigen::Matrix<T, Eigen::Dynamic, 1, 0, kMax, 1>;
+template <typename T, int kMax>
+using Matrix = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, kMax>;
 template <int kMax>
 using Indices = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMax, 1>;
 
@@ -47,32 +47,32 @@ struct Face {
 // order times 2N); only an overflowing H exhausts them.
 inline constexpr int kMaxRegularisations = 64;
 
-template <int kMax>
+template <typename T, int kMax>
 class Evaluator;
 
-template <int kMax>
+template <typename T, int kMax>
 class FaceSolver {
  public:
   virtual ~FaceSolver() = default;
 
   // J and g at u through the evaluator, and H there (of `kind`) as the
   // model from now on.
-  virtual double evaluate_model(Evaluator<kMax>& evaluator, const Vector<kMax>& u, Vector<kMax>& g,
-                                HessianKind kind) = 0;
+  virtual T evaluate_model(Evaluator<T, kMax>& evaluator, const Vector<T, kMax>& u,
+                           Vector<T, kMax>& g, HessianKind kind) = 0;
   // Whether the model is finite.
   virtual bool is_finite() const = 0;
   // out = H v.
-  virtual void multiply(const Vector<kMax>& v, Vector<kMax>& out) = 0;
+  virtual void multiply(const Vector<T, kMax>& v, Vector<T, kMax>& out) = 0;
   // The smallest tau of the safeguard's sequence for which H_FF + tau I is
   // positive definite on the face, that factorisation kept for solve().
   // None after kMaxRegularisations growths.
-  virtual std::optional<double> regularise(const Face<kMax>& face) = 0;
+  virtual std::optional<T> regularise(const Face<kMax>& face) = 0;
   // Factorises H_FF + tau I on the face; false where it is not positive
   // definite.
-  virtual bool factorise(const Face<kMax>& face, double tau) = 0;
+  virtual bool factorise(const Face<kMax>& face, T tau) = 0;
   // rhs <- (H_FF + tau I)^-1 rhs on its first free_count entries (free
   // order), with the last successful factorisation.
-  virtual void solve(const Face<kMax>& face, Vector<kMax>& rhs) = 0;
+  virtual void solve(const Face<kMax>& face, Vector<T, kMax>& rhs) = 0;
 };
 
 }  // namespace hst::projected_newton

@@ -13,19 +13,20 @@
 
 namespace hst::projected_newton {
 
+template <typename T>
 class HessianSchedule {
  public:
   // Near the optimum (the model predicts a decrease below kNearOptimum |J|),
   // a step to the model's minimiser longer than kSlowContraction of the one
   // before is linear convergence.
-  static constexpr double kSlowContraction = 0.5;
-  static constexpr double kNearOptimum = 1e-3;
+  static constexpr T kSlowContraction = T(0.5);
+  static constexpr T kNearOptimum = T(1e-3);
 
   explicit HessianSchedule(NewtonHessian option) : option_(option) {}
 
   // Hybrid starts with Gauss-Newton where J is a sum of squares.
-  void start(const Ocp& ocp) {
-    previous_local_step_ = std::numeric_limits<double>::infinity();
+  void start(const BasicOcp<T>& ocp) {
+    previous_local_step_ = std::numeric_limits<T>::infinity();
     if (option_ == NewtonHessian::kExact) {
       kind_ = HessianKind::kExact;
     } else if (option_ == NewtonHessian::kGaussNewton || ocp.is_sum_of_squares()) {
@@ -47,10 +48,10 @@ class HessianSchedule {
   // bound: the exact Hessian from the accepted point on once two local
   // steps in a row contract by less than kSlowContraction. True when it
   // switched.
-  bool switch_if_slow(bool local, double step_size) {
+  bool switch_if_slow(bool local, T step_size) {
     if (!watching()) return false;
     const bool slow = local && step_size > kSlowContraction * previous_local_step_;
-    previous_local_step_ = local ? step_size : std::numeric_limits<double>::infinity();
+    previous_local_step_ = local ? step_size : std::numeric_limits<T>::infinity();
     if (slow) kind_ = HessianKind::kExact;
     return slow;
   }
@@ -58,7 +59,7 @@ class HessianSchedule {
  private:
   NewtonHessian option_;
   HessianKind kind_ = HessianKind::kGaussNewton;
-  double previous_local_step_ = std::numeric_limits<double>::infinity();
+  T previous_local_step_ = std::numeric_limits<T>::infinity();
 };
 
 }  // namespace hst::projected_newton

@@ -23,8 +23,10 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <type_traits>
 
 #include "solvers/convergence_check.hpp"
+#include "solvers/precision.hpp"
 #include "solvers/projected_newton/active_set_step.hpp"
 #include "solvers/projected_newton/arc_search.hpp"
 #include "solvers/projected_newton/dense_face_solver.hpp"
@@ -43,11 +45,13 @@ inline constexpr int kFixedCapacity = 20;
 // The face solver is chosen once, here: `structured` picks the Riccati one.
 // Storage is for OCPs of one horizon, kept by the solver from one solve to
 // the next (the closed loop solves the same size again and again).
-template <int kMax>
+template <typename T, int kMax>
 class Minimiser {
  public:
   Minimiser(int horizon, bool structured, const ProjectedNewtonOptions& options)
       : options_(options),
+        tolerance_(T(options.tolerance)),
+        active_set_epsilon_(T(options.active_set_epsilon)),
         n_(2 * horizon),
         structured_(structured),
         evaluator_(horizon),
@@ -62,22 +66,22 @@ class Minimiser {
   int horizon() const { return n_ / 2; }
   bool structured() const { return structured_; }
 
-  void run(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
+  void run(const BasicOcp<T>& ocp, const SolveRequest& request, SolveResult& result) {
     start(ocp, request, result);
     while (!stops_before_step(request, result) && iterate(result)) {
     }
-    result.u = u_;
+    result.u = u_.template cast<double>();
   }
 
  private:
-  static std::unique_ptr<FaceSolver<kMax>> make_face_solver(int horizon, bool structured) {
-    if (structured) return std::make_unique<RiccatiFaceSolver<kMax>>(horizon);
-    return std::make_unique<DenseFaceSolver<kMax>>(2 * horizon);
+  static std::unique_ptr<FaceSolver<T, kMax>> make_face_solver(int horizon, bool structured) {
+    if (structured) return std::make_unique<RiccatiFaceSolver<T, kMax>>(horizon);
+    return std::make_unique<DenseFaceSolver<T, kMax>>(2 * horizon);
   }
 
-  void start(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
+  void start(const BasicOcp<T>& ocp, const SolveRequest& request, SolveResult& result) {
     evaluator_.start(ocp, result);
-    u_ = request.initial;
+    u_ = request.initial.template cast<T>();
     hessian_.start(ocp);
     search_phase_.start();
     arc_.restart();
@@ -88,13 +92,19 @@ class Minimiser {
   // box, search along its arc, accept the point. False to stop (the status
   // is set).
   bool iterate(SolveResult& result) {
-    const std::optional<BoxStep> step = take_box_step();
+    const std::optional<BoxStep<T>> step = take_box_step();
     if (!step) return !hessian_overflowed(result);
     if (step->regularised()) ++result.safeguarded_steps;
-    const double predicted = predicted_decrease();
-    if (model_predicts_no_decrease(*step, predicted)) return !converged_on_the_model(result);
+    const T predicted = predicted_decrease();
+    if (model_predicts_no_decrease(*step, predicted)) {
+      // In single precision the model can be wrong by more than its
+      // prediction (a Hessian of 1e10 condition factorised in float): the
+      // check decides there.
+      if constexpr (kTrustsTheModel) return !converged_on_the_model(result);
+      return !stop_if_verified(result);
+    }
     // A full step that no longer moves u beyond rounding cannot improve it.
-    const double step_size = arc_.full_step(ocp(), u_, active_set_.d());
+    const T step_size = arc_.full_step(ocp(), u_, active_set_.d());
     if (step_size <= kRoundingStep) return !stop_if_verified(result);
 
     const bool chord_next = arc_.chord_next(step->regularised(), step->to_minimiser(), step_size);
@@ -107,26 +117,26 @@ class Minimiser {
   }
 
   // The face (the epsilon-active set) and the step from it.
-  std::optional<BoxStep> take_box_step() {
-    const Box box{ocp().lower_bounds(), ocp().upper_bounds()};
-    active_set_.hold_epsilon_active(u_, g_, box, std::min(options_.active_set_epsilon, pg_));
+  std::optional<BoxStep<T>> take_box_step() {
+    const Box<T> box{ocp().lower_bounds(), ocp().upper_bounds()};
+    active_set_.hold_epsilon_active(u_, g_, box, std::min(active_set_epsilon_, pg_));
     const StepRule rule{search_phase_.active(),
                         search_phase_.face_change_budget(n_, hessian_.kind())};
-    std::optional<BoxStep> step = active_set_.find(u_, g_, box, *face_solver_, rule);
+    std::optional<BoxStep<T>> step = active_set_.find(u_, g_, box, *face_solver_, rule);
     if (step) search_phase_.after_box_step(step->face_step);
     return step;
   }
 
   // The decrease the quadratic model predicts for the full step.
-  double predicted_decrease() const {
-    const Vector<kMax>& d = active_set_.d();
-    return -g_.dot(d) - 0.5 * d.dot(active_set_.Hd());
+  T predicted_decrease() const {
+    const Vector<T, kMax>& d = active_set_.d();
+    return -g_.dot(d) - T(0.5) * d.dot(active_set_.Hd());
   }
 
   // Along the arc from the full step, which is evaluated with H unless the
   // next step is a chord step.
   bool search(bool chord_next) {
-    const auto evaluate_full = [&](const Vector<kMax>& at) {
+    const auto evaluate_full = [&](const Vector<T, kMax>& at) {
       return chord_next ? evaluator_.cost_gradient(at, g_)
                         : face_solver_->evaluate_model(evaluator_, at, g_, hessian_.kind());
     };
@@ -135,9 +145,9 @@ class Minimiser {
 
   // A step to the model's minimiser, unregularised, near the optimum and
   // changing no bound (hessian_schedule.hpp).
-  bool is_local(const BoxStep& step, double predicted) const {
+  bool is_local(const BoxStep<T>& step, T predicted) const {
     return hessian_.watching() && step.to_minimiser() && !step.regularised() &&
-           predicted <= HessianSchedule::kNearOptimum * std::abs(J_) && bounds_changed() == 0;
+           predicted <= HessianSchedule<T>::kNearOptimum * std::abs(J_) && bounds_changed() == 0;
   }
 
   // Moves to the search's point, with J and H there (H kept for a chord
@@ -145,7 +155,7 @@ class Minimiser {
   void accept(bool chord_next, bool new_hessian, SolveResult& result) {
     u_ = arc_.point();
     ++result.iterations;
-    if (arc_.alpha() == 1.0 && !new_hessian) {
+    if (arc_.alpha() == T(1) && !new_hessian) {
       J_ = arc_.cost();
       hessian_at_u_ = !chord_next;
     } else {
@@ -161,7 +171,7 @@ class Minimiser {
   }
 
   bool converged_on_the_gradient(SolveResult& result) const {
-    if (!(pg_ <= options_.tolerance)) return false;
+    if (!(pg_ <= tolerance_)) return false;
     result.status = SolveStatus::kConverged;
     return true;
   }
@@ -192,7 +202,7 @@ class Minimiser {
     return true;
   }
 
-  bool model_predicts_no_decrease(const BoxStep& step, double predicted) const {
+  bool model_predicts_no_decrease(const BoxStep<T>& step, T predicted) const {
     return step.to_minimiser() && !step.regularised() &&
            predicted <= kNegligibleDecrease * std::abs(J_);
   }
@@ -218,8 +228,8 @@ class Minimiser {
   // (convergence_check.hpp) decides: converged if it finds no lower point,
   // else the iteration goes on from the point it found. True to stop.
   bool stop_if_verified(SolveResult& result) {
-    const VerificationResult check =
-        verify_stationarity(ocp(), Eigen::VectorXd(u_), Eigen::VectorXd(g_), J_);
+    const BasicVerificationResult<T> check =
+        verify_stationarity(ocp(), VectorOf<T>(u_), VectorOf<T>(g_), J_, kCheckThreshold);
     evaluator_.add_cost_evaluations(check.cost_evaluations);
     if (check.verified()) {
       result.status = SolveStatus::kConverged;
@@ -229,6 +239,7 @@ class Minimiser {
       return true;
     }
     u_ = check.best_point;
+    ++result.iterations;  // a move, and what bounds a run of them
     evaluate_model();
     arc_.restart();
     return false;
@@ -242,9 +253,9 @@ class Minimiser {
 
   // The variables that reach or leave a bound between u and the search's point.
   int bounds_changed() const {
-    const Vector<kMax>& to = arc_.point();
-    const Eigen::VectorXd& lower = ocp().lower_bounds();
-    const Eigen::VectorXd& upper = ocp().upper_bounds();
+    const Vector<T, kMax>& to = arc_.point();
+    const VectorOf<T>& lower = ocp().lower_bounds();
+    const VectorOf<T>& upper = ocp().upper_bounds();
     int changed = 0;
     for (int i = 0; i < n_; ++i) {
       const bool before = u_[i] == lower[i] || u_[i] == upper[i];
@@ -254,25 +265,29 @@ class Minimiser {
     return changed;
   }
 
-  const Ocp& ocp() const { return evaluator_.ocp(); }
+  const BasicOcp<T>& ocp() const { return evaluator_.ocp(); }
 
   // Inputs are of order one: a step below this changes them by a few ulps only.
-  static constexpr double kRoundingStep = 8.0 * std::numeric_limits<double>::epsilon();
+  static constexpr bool kTrustsTheModel = std::is_same_v<T, double>;
+  static constexpr T kRoundingStep = 8 * std::numeric_limits<T>::epsilon();
   // A decrease the Newton model predicts below this fraction of |J| is no
-  // decrease: three orders below what the framework's check refutes.
-  static constexpr double kNegligibleDecrease = 1e-12;
+  // decrease: three orders below what the framework's check refutes (in
+  // single precision, 8 and 64 ulps of J: precision.hpp).
+  static constexpr T kNegligibleDecrease = PrecisionTraits<T>::relative_decrease(T(1e-12), 8);
+  static constexpr T kCheckThreshold = PrecisionTraits<T>::relative_decrease(kVerifiedDecrease, 64);
 
   const ProjectedNewtonOptions& options_;
+  T tolerance_, active_set_epsilon_;  // the options in T
   int n_;
   bool structured_;
-  Evaluator<kMax> evaluator_;
-  std::unique_ptr<FaceSolver<kMax>> face_solver_;
-  ActiveSetStep<kMax> active_set_;
-  ArcSearch<kMax> arc_;
-  HessianSchedule hessian_;
-  SearchPhaseState search_phase_;
-  Vector<kMax> u_, g_;
-  double J_ = 0.0, pg_ = 0.0;
+  Evaluator<T, kMax> evaluator_;
+  std::unique_ptr<FaceSolver<T, kMax>> face_solver_;
+  ActiveSetStep<T, kMax> active_set_;
+  ArcSearch<T, kMax> arc_;
+  HessianSchedule<T> hessian_;
+  SearchPhaseState<T> search_phase_;
+  Vector<T, kMax> u_, g_;
+  T J_ = 0, pg_ = 0;
   bool hessian_at_u_ = true;  // else H is from the previous point, a short step away
 };
 

@@ -1,6 +1,7 @@
 // projected_newton's options (minimiser.hpp has the algorithm they set).
 #pragma once
 
+#include "solvers/precision.hpp"
 #include "solvers/solve_result.hpp"
 
 namespace hst {
@@ -52,6 +53,9 @@ struct ProjectedNewtonOptions {
   NewtonStep step = NewtonStep::kAuto;
   SearchPhase search_phase = SearchPhase::kAuto;
   InitialGuess initial_guess = InitialGuess::kWarmStart;
+  // single: the iteration in float on BasicOcp<float> (precision.hpp); the
+  // answer is judged in double like every other.
+  Precision precision = Precision::kDouble;
 
   template <typename Visitor>
   void visit_fields(Visitor& v) {
@@ -64,6 +68,7 @@ struct ProjectedNewtonOptions {
     v.field("step", step, kNewtonStepNames);
     v.field("search_phase", search_phase, kSearchPhaseNames);
     v.field("initial_guess", initial_guess, kInitialGuessNames);
+    v.field("precision", precision, kPrecisionNames);
   }
   // Throws ConfigError naming the field.
   void validate() const;

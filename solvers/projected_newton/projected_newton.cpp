@@ -11,9 +11,18 @@ namespace hst {
 using projected_newton::kFixedCapacity;
 using projected_newton::Minimiser;
 
+// Iteration storage for one real type: fixed capacity for short horizons.
+template <typename T>
+struct MinimiserSlots {
+  std::unique_ptr<Minimiser<T, kFixedCapacity>> small;
+  std::unique_ptr<Minimiser<T, Eigen::Dynamic>> large;
+};
+
 struct ProjectedNewton::Storage {
-  std::unique_ptr<Minimiser<kFixedCapacity>> small;
-  std::unique_ptr<Minimiser<Eigen::Dynamic>> large;
+  MinimiserSlots<double> in_double;
+  MinimiserSlots<float> in_single;
+  // The problem rounded to float, for a single-precision solve.
+  std::optional<BasicOcp<float>> single;
 };
 
 void ProjectedNewtonOptions::validate() const {
@@ -29,7 +38,8 @@ void ProjectedNewtonOptions::validate() const {
 }
 
 ProjectedNewton::ProjectedNewton(const ProjectedNewtonOptions& options)
-    : Solver("projected_newton", options.initial_guess, options.max_iterations),
+    : Solver("projected_newton", options.initial_guess, options.max_iterations,
+             ZeroStart::kProjected, options.precision),
       options_(options),
       storage_(std::make_unique<Storage>()) {
   options_.validate();
@@ -48,6 +58,19 @@ Minimiser& storage_for(std::unique_ptr<Minimiser>& slot, int horizon, bool struc
   return *slot;
 }
 
+template <typename T>
+void run_minimiser(MinimiserSlots<T>& slots, const BasicOcp<T>& ocp, const SolveRequest& request,
+                   SolveResult& result, const ProjectedNewtonOptions& options) {
+  const bool small = ocp.num_variables() <= kFixedCapacity;
+  const bool structured =
+      options.step == NewtonStep::kRiccati || (options.step == NewtonStep::kAuto && !small);
+  if (small) {
+    storage_for(slots.small, ocp.horizon(), structured, options).run(ocp, request, result);
+  } else {
+    storage_for(slots.large, ocp.horizon(), structured, options).run(ocp, request, result);
+  }
+}
+
 }  // namespace
 
 void ProjectedNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
@@ -56,13 +79,11 @@ void ProjectedNewton::do_solve(const Ocp& ocp, const SolveRequest& request, Solv
     throw std::runtime_error(
         "the Gauss-Newton Hessian needs weights that are not negative (hessian: exact does not)");
   }
-  const bool small = ocp.num_variables() <= kFixedCapacity;
-  const bool structured =
-      options_.step == NewtonStep::kRiccati || (options_.step == NewtonStep::kAuto && !small);
-  if (small) {
-    storage_for(storage_->small, ocp.horizon(), structured, options_).run(ocp, request, result);
+  if (options_.precision == Precision::kSingle) {
+    storage_->single.emplace(ocp.definition());
+    run_minimiser(storage_->in_single, *storage_->single, request, result, options_);
   } else {
-    storage_for(storage_->large, ocp.horizon(), structured, options_).run(ocp, request, result);
+    run_minimiser(storage_->in_double, ocp, request, result, options_);
   }
   if (result.message.empty()) {
     result.message = std::string(to_string(result.status)) + " after " +

@@ -11,7 +11,8 @@
 //   RiccatiFaceSolver (stage_form.hpp, face_border.hpp);
 // - active_set_step.hpp: the step over the box; arc_search.hpp: the search
 //   along its projection arc.
-// None of them does I/O or knows the registry.
+// None of them does I/O or knows the registry. Each is a template on the
+// real type T, double or float (`precision: single`, precision.hpp).
 #pragma once
 
 #include <memory>

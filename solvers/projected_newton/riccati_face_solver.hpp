@@ -15,8 +15,8 @@
 
 namespace hst::projected_newton {
 
-template <int kMax>
-class RiccatiFaceSolver final : public FaceSolver<kMax> {
+template <typename T, int kMax>
+class RiccatiFaceSolver final : public FaceSolver<T, kMax> {
  public:
   explicit RiccatiFaceSolver(int horizon)
       : scratch_(2 * horizon),
@@ -29,54 +29,54 @@ class RiccatiFaceSolver final : public FaceSolver<kMax> {
   // The variables held beyond the factors' face, by the border.
   int bordered() const { return border_.size(); }
 
-  double evaluate_model(Evaluator<kMax>& evaluator, const Vector<kMax>& u, Vector<kMax>& g,
-                        HessianKind kind) override {
+  T evaluate_model(Evaluator<T, kMax>& evaluator, const Vector<T, kMax>& u, Vector<T, kMax>& g,
+                   HessianKind kind) override {
     rate_ = evaluator.ocp().has_input_rate();
-    factorised_tau_ = -1.0;  // a new stage form
+    factorised_tau_ = -T(1);  // a new stage form
     border_.clear();
     if (kind == HessianKind::kGaussNewton && !rate_) {
-      const double J = evaluator.stage_factors(u, g);
+      const T J = evaluator.stage_factors(u, g);
       stages_.load_gauss_newton(evaluator.workspace());
       return J;
     }
-    const double J = evaluator.stage_hessians(u, g, kind);
+    const T J = evaluator.stage_hessians(u, g, kind);
     on_stages([&](auto& stages) { stages.load(evaluator.ocp(), evaluator.workspace()); });
     return J;
   }
 
   bool is_finite() const override { return rate_ ? rate_stages_.is_finite() : stages_.is_finite(); }
 
-  void multiply(const Vector<kMax>& v, Vector<kMax>& out) override {
+  void multiply(const Vector<T, kMax>& v, Vector<T, kMax>& out) override {
     on_stages([&](auto& stages) { stages.multiply(v, out); });
   }
 
   // 0, then from 1e-8 of the largest pivot seen, times 4 until every
   // stage's Q_FF is positive definite.
-  std::optional<double> regularise(const Face<kMax>& face) override {
-    double tau = 0.0;
+  std::optional<T> regularise(const Face<kMax>& face) override {
+    T tau = T(0);
     for (int tries = 0; factorise_stages(face.held, tau) >= 0; ++tries) {
       if (tries == kMaxRegularisations || !std::isfinite(tau)) return std::nullopt;
-      tau = std::max(4.0 * tau, std::max(1e-8 * largest_pivot_, 1e-12));
+      tau = std::max(T(4) * tau, std::max(T(1e-8) * largest_pivot_, T(1e-12)));
     }
     return tau;
   }
 
   // On the factors' face with a few more variables held, a border to them,
   // where that costs less than factorising again.
-  bool factorise(const Face<kMax>& face, double tau) override {
+  bool factorise(const Face<kMax>& face, T tau) override {
     // A stage's factorisation costs about 4.5 of its solves (660 and 145
     // instructions): a border column, one solve, is worth it while the
     // columns cost less than the stages to factorise again.
     const int columns_worth = 4 * (last_changed_stage(face.held) + 1) / horizon();
     if (tau == factorised_tau_ && columns_worth > 0 &&
         border_.extend_to(face.held, factorised_held_, columns_worth,
-                          [&](Vector<kMax>& v) { factored_solve(v); })) {
+                          [&](Vector<T, kMax>& v) { factored_solve(v); })) {
       return true;
     }
     return factorise_stages(face.held, tau) < 0;
   }
 
-  void solve(const Face<kMax>& face, Vector<kMax>& rhs) override {
+  void solve(const Face<kMax>& face, Vector<T, kMax>& rhs) override {
     scratch_.setZero();
     for (int a = 0; a < face.free_count; ++a) scratch_[face.free[a]] = rhs[a];
     factored_solve(scratch_);
@@ -97,13 +97,13 @@ class RiccatiFaceSolver final : public FaceSolver<kMax> {
   // factorised again: the others' factors are as they were (a face change,
   // or a chord step on the same face). Returns -1, or the stage whose Q_FF
   // is not positive definite.
-  int factorise_stages(const Indices<kMax>& held, double tau) {
+  int factorise_stages(const Indices<kMax>& held, T tau) {
     const int N = horizon();
     const int first = tau == factorised_tau_ ? last_changed_stage(held) : N - 1;
     border_.clear();
-    factorised_tau_ = -1.0;  // until this factorisation succeeds
+    factorised_tau_ = -T(1);  // until this factorisation succeeds
     factorised_held_ = held;
-    if (first == N - 1) largest_pivot_ = 0.0;
+    if (first == N - 1) largest_pivot_ = T(0);
     const int failed =
         on_stages([&](auto& stages) { return stages.factorise(first, held, tau, largest_pivot_); });
     if (failed < 0) factorised_tau_ = tau;
@@ -119,18 +119,18 @@ class RiccatiFaceSolver final : public FaceSolver<kMax> {
   }
 
   // v <- the solve on the factors' face (zero at its held variables).
-  void factored_solve(Vector<kMax>& v) {
+  void factored_solve(Vector<T, kMax>& v) {
     on_stages([&](auto& stages) { stages.solve(v); });
   }
 
-  Vector<kMax> scratch_;           // over all 2N inputs, for the sweeps
+  Vector<T, kMax> scratch_;        // over all 2N inputs, for the sweeps
   Indices<kMax> factorised_held_;  // the face of the factors
-  FaceBorder<kMax> border_;        // variables held since they were formed
-  StageForm<4> stages_;
-  StageForm<6> rate_stages_;  // in use when the input-rate term is on
+  FaceBorder<T, kMax> border_;     // variables held since they were formed
+  StageForm<T, 4> stages_;
+  StageForm<T, 6> rate_stages_;  // in use when the input-rate term is on
   bool rate_ = false;
-  double largest_pivot_ = 0.0;
-  double factorised_tau_ = -1.0;  // of the factors; -1: there are none
+  T largest_pivot_ = T(0);
+  T factorised_tau_ = -T(1);  // of the factors; -1: there are none
 };
 
 }  // namespace hst::projected_newton

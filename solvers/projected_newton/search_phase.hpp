@@ -13,6 +13,7 @@
 
 namespace hst::projected_newton {
 
+template <typename T>
 class SearchPhaseState {
  public:
   // The phase starts when the box minimiser needs more face changes than
@@ -23,7 +24,7 @@ class SearchPhaseState {
   // rounding would follow.
   static constexpr int kFaceChangesBefore = 6;
   static constexpr int kEndsAt = 3;
-  static constexpr double kShortFaceStep = 0.1;
+  static constexpr T kShortFaceStep = T(0.1);
 
   SearchPhaseState(SearchPhase option, bool structured)
       : option_(option), structured_(structured) {}
@@ -56,7 +57,7 @@ class SearchPhaseState {
   // An accepted step of length alpha along the arc that changed the bound
   // status of `bounds_changed()` variables (evaluated only while on).
   template <typename BoundsChanged>
-  void after_accepted_step(double alpha, BoundsChanged&& bounds_changed) {
+  void after_accepted_step(T alpha, BoundsChanged&& bounds_changed) {
     if (!active_) return;
     if (alpha < kShortFaceStep) given_up_ = true;
     if (bounds_changed() <= kEndsAt) active_ = false;

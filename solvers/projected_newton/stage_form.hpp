@@ -16,22 +16,22 @@
 
 namespace hst::projected_newton {
 
-template <int NS>
+template <typename T, int NS>
 class StageForm {
   static_assert(NS == 4 || NS == 6, "the stage state is x, or x with the last input");
 
  public:
   static constexpr int NZ = NS + 2;  // z_k = [s_k-1; u_k]
-  using StateVector = Eigen::Matrix<double, NS, 1>;
-  using ZVector = Eigen::Matrix<double, NZ, 1>;
+  using StateVector = Eigen::Matrix<T, NS, 1>;
+  using ZVector = Eigen::Matrix<T, NZ, 1>;
 
   explicit StageForm(int horizon) : stages_(horizon) {}
   int horizon() const { return static_cast<int>(stages_.size()); }
 
   // Copies the stage form of the workspace's last evaluation (a chord step's
   // evaluation overwrites the workspace), with the input-rate block for NS = 6.
-  void load(const Ocp& ocp, const OcpWorkspace& workspace) {
-    double probe = 0.0;  // 0 x is 0, or NaN where x is not finite
+  void load(const BasicOcp<T>& ocp, const BasicOcpWorkspace<T>& workspace) {
+    T probe = T(0);  // 0 x is 0, or NaN where x is not finite
     for (int k = 1; k <= horizon(); ++k) {
       Stage& stage = stages_[k - 1];
       if constexpr (NS == 4) {
@@ -40,9 +40,9 @@ class StageForm {
       } else {
         load_with_previous_input(ocp, workspace.step_jacobian(k), workspace.stage_model(k), stage);
       }
-      probe += (stage.model.array() * 0.0).sum() + (stage.jacobian.array() * 0.0).sum();
+      probe += (stage.model.array() * T(0)).sum() + (stage.jacobian.array() * T(0)).sum();
     }
-    finite_ = probe == 0.0;
+    finite_ = probe == T(0);
     factored_ = false;
   }
 
@@ -50,16 +50,16 @@ class StageForm {
   // each stage keeps dF/dz and G_k, M_k = A^T G_k A is never formed, and the
   // recursion forms A^T (P + G_k) A in its place. Saves forming M_k and a
   // third of H v (docs/solvers.md).
-  void load_gauss_newton(const OcpWorkspace& workspace) {
+  void load_gauss_newton(const BasicOcpWorkspace<T>& workspace) {
     static_assert(NS == 4, "the input-rate term has no such factors");
-    double probe = 0.0;
+    T probe = T(0);
     for (int k = 1; k <= horizon(); ++k) {
       Stage& stage = stages_[k - 1];
       stage.jacobian = workspace.step_jacobian(k);
       cost_hessian(stage) = workspace.stage_cost_hessian(k);
-      probe += (cost_hessian(stage).array() * 0.0).sum() + (stage.jacobian.array() * 0.0).sum();
+      probe += (cost_hessian(stage).array() * T(0)).sum() + (stage.jacobian.array() * T(0)).sum();
     }
-    finite_ = probe == 0.0;
+    finite_ = probe == T(0);
     factored_ = true;
   }
 
@@ -97,7 +97,7 @@ class StageForm {
   // the stage whose Q_FF is not positive definite; largest_pivot grows to
   // the largest |Q_uu| diagonal seen.
   template <typename Held>
-  int factorise(int first, const Held& held, double tau, double& largest_pivot) {
+  int factorise(int first, const Held& held, T tau, T& largest_pivot) {
     const int N = horizon();
     // V_k(ds) = ds.P ds / 2 + ..., from the stage after `first`.
     StateMatrix P = first == N - 1 ? StateMatrix::Zero() : stages_[first + 1].P;
@@ -117,7 +117,7 @@ class StageForm {
       } else {
         Q.noalias() += stage.jacobian.transpose() * P * stage.jacobian;
       }
-      Eigen::Matrix2d Quu =
+      Eigen::Matrix<T, 2, 2> Quu =
           Q.template bottomRightCorner<2, 2>().template selfadjointView<Eigen::Lower>();
       largest_pivot = std::max({largest_pivot, std::abs(Quu(0, 0)), std::abs(Quu(1, 1))});
       const bool free[2] = {held[k] == 0, held[N + k] == 0};
@@ -127,13 +127,13 @@ class StageForm {
         } else {  // a held input: an identity row and column, zeroed in the inverse
           Quu.row(a).setZero();
           Quu.col(a).setZero();
-          Quu(a, a) = 1.0;
+          Quu(a, a) = T(1);
         }
       }
-      const double det = Quu(0, 0) * Quu(1, 1) - Quu(0, 1) * Quu(1, 0);
-      if (!(Quu(0, 0) > 0.0 && Quu(1, 1) > 0.0 && det > 0.0)) return k;
+      const T det = Quu(0, 0) * Quu(1, 1) - Quu(0, 1) * Quu(1, 0);
+      if (!(Quu(0, 0) > T(0) && Quu(1, 1) > T(0) && det > T(0))) return k;
       stage.Quu_inverse << Quu(1, 1), -Quu(0, 1), -Quu(1, 0), Quu(0, 0);
-      stage.Quu_inverse *= 1.0 / det;  // one division on the recursion's critical path, not four
+      stage.Quu_inverse *= T(1) / det;  // one division on the recursion's critical path, not four
       for (int a = 0; a < 2; ++a) {
         if (!free[a]) {
           stage.Quu_inverse.row(a).setZero();
@@ -144,7 +144,7 @@ class StageForm {
       stage.K.noalias() = -stage.Quu_inverse * Q.template bottomLeftCorner<2, NS>();
       P = Q.template topLeftCorner<NS, NS>().template selfadjointView<Eigen::Lower>();
       P.noalias() += stage.Qsu * stage.K;
-      P = 0.5 * (P + P.transpose()).eval();
+      P = T(0.5) * (P + P.transpose()).eval();
       stage.P = P;
     }
     return -1;
@@ -171,7 +171,7 @@ class StageForm {
     ZVector z;
     for (int k = 0; k < N; ++k) {
       const Stage& stage = stages_[k];
-      const Eigen::Vector2d du = stage.K * ds + stage.k;
+      const Eigen::Matrix<T, 2, 1> du = stage.K * ds + stage.k;
       full[k] = du[0];
       full[N + k] = du[1];
       z << ds, du;
@@ -180,16 +180,16 @@ class StageForm {
   }
 
  private:
-  using StateMatrix = Eigen::Matrix<double, NS, NS>;
-  using ZMatrix = Eigen::Matrix<double, NZ, NZ>;
+  using StateMatrix = Eigen::Matrix<T, NS, NS>;
+  using ZMatrix = Eigen::Matrix<T, NZ, NZ>;
   struct Stage {
-    Eigen::Matrix<double, NS, NZ> jacobian;  // ds_k / dz_k
-    ZMatrix model;                           // M_k
-    ZVector w;                               // M_k z_k, in multiply()
-    Eigen::Matrix2d Quu_inverse;             // of Q_FF, zero rows and columns for held inputs
-    Eigen::Matrix<double, NS, 2> Qsu;
-    Eigen::Matrix<double, 2, NS> K;  // du = K ds + k
-    Eigen::Vector2d k;
+    Eigen::Matrix<T, NS, NZ> jacobian;   // ds_k / dz_k
+    ZMatrix model;                       // M_k
+    ZVector w;                           // M_k z_k, in multiply()
+    Eigen::Matrix<T, 2, 2> Quu_inverse;  // of Q_FF, zero rows and columns for held inputs
+    Eigen::Matrix<T, NS, 2> Qsu;
+    Eigen::Matrix<T, 2, NS> K;  // du = K ds + k
+    Eigen::Matrix<T, 2, 1> k;
     StateMatrix P;  // the cost-to-go's Hessian from this stage on
   };
 
@@ -227,8 +227,8 @@ class StageForm {
   static void add_previous_input_congruence(const Stage& stage, const StateMatrix& P, ZMatrix& Q) {
     const auto A = step_a(stage);
     const auto B = step_b(stage);
-    const Eigen::Matrix4d PA = P.template topLeftCorner<4, 4>() * A;
-    const Eigen::Matrix<double, 4, 2> PB =
+    const Eigen::Matrix<T, 4, 4> PA = P.template topLeftCorner<4, 4>() * A;
+    const Eigen::Matrix<T, 4, 2> PB =
         P.template topLeftCorner<4, 4>() * B + P.template topRightCorner<4, 2>();
     Q.template topLeftCorner<4, 4>().noalias() += A.transpose() * PA;
     Q.template block<2, 4>(6, 0).noalias() += PB.transpose() * A;
@@ -240,11 +240,11 @@ class StageForm {
   // z_k = [x_k-1; u_k-1; u_k], s_k = [x_k; u_k]: the step's Jacobian
   // [[A, 0, B], [0, 0, I]], and M_k on (x_k-1, u_k) plus the input-rate term
   // w_a (u_a,k - u_a,k-1)^2 of both inputs (Hessian 2 w_a [1 -1; -1 1]).
-  static void load_with_previous_input(const Ocp& ocp, const Matrix46& jacobian,
-                                       const Matrix6& model, Stage& stage) {
+  static void load_with_previous_input(const BasicOcp<T>& ocp, const Matrix46Of<T>& jacobian,
+                                       const Matrix6Of<T>& model, Stage& stage) {
     stage.jacobian.setZero();
-    stage.jacobian.template topLeftCorner<4, 4>() = jacobian.leftCols<4>();
-    stage.jacobian.template topRightCorner<4, 2>() = jacobian.rightCols<2>();
+    stage.jacobian.template topLeftCorner<4, 4>() = jacobian.template leftCols<4>();
+    stage.jacobian.template topRightCorner<4, 2>() = jacobian.template rightCols<2>();
     stage.jacobian.template bottomRightCorner<2, 2>().setIdentity();
     const int x[6] = {0, 1, 2, 3, 6, 7};  // where z's entries of M_k go
     stage.model.setZero();
@@ -252,7 +252,7 @@ class StageForm {
       for (int j = 0; j < 6; ++j) stage.model(x[i], x[j]) = model(i, j);
     }
     for (int a = 0; a < 2; ++a) {
-      const double curvature = 2.0 * ocp.input_rate_weight(a);
+      const T curvature = T(2) * ocp.input_rate_weight(a);
       stage.model(4 + a, 4 + a) += curvature;
       stage.model(6 + a, 6 + a) += curvature;
       stage.model(4 + a, 6 + a) -= curvature;
@@ -284,7 +284,7 @@ class StageForm {
     for (int k = N - 1; k >= 0; --k) {
       const Stage& stage = stages_[k];
       lambda += stage.w.template head<NS>();
-      const Eigen::Vector2d r = stage.jacobian.template rightCols<2>().transpose() * lambda;
+      const Eigen::Matrix<T, 2, 1> r = stage.jacobian.template rightCols<2>().transpose() * lambda;
       out[k] = r[0];
       out[N + k] = r[1];
       lambda = (stage.jacobian.template leftCols<NS>().transpose() * lambda).eval();

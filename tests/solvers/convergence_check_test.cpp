@@ -40,7 +40,8 @@ TEST(ConvergenceCheck, ANonFiniteCostGradientOrPointIsNeverVerified) {
   Eigen::VectorXd bad_point = u;
   bad_point[0] = nan;
   EXPECT_FALSE(verify_stationarity(ocp, bad_point, g, J).verified()) << "a NaN point";
-  EXPECT_FALSE(verify_stationarity(ocp, u, g.head(3), J).verified()) << "a gradient of 3";
+  EXPECT_FALSE(verify_stationarity(ocp, u, Eigen::VectorXd(g.head(3)), J).verified())
+      << "a gradient of 3";
 }
 
 TEST(ConvergenceCheck, AClaimAwayFromTheOptimumIsRefuted) {

@@ -16,8 +16,8 @@
 namespace hst::projected_newton {
 namespace {
 
-using Step = ActiveSetStep<Eigen::Dynamic>;
-using Vec = Vector<Eigen::Dynamic>;
+using Step = ActiveSetStep<double, Eigen::Dynamic>;
+using Vec = Vector<double, Eigen::Dynamic>;
 
 struct Point {
   Ocp ocp;
@@ -25,15 +25,15 @@ struct Point {
 };
 
 // A face solver with the model at p (the Gauss-Newton Hessian), g set.
-std::unique_ptr<FaceSolver<Eigen::Dynamic>> model_at(Point& p, bool structured) {
-  std::unique_ptr<FaceSolver<Eigen::Dynamic>> solver;
+std::unique_ptr<FaceSolver<double, Eigen::Dynamic>> model_at(Point& p, bool structured) {
+  std::unique_ptr<FaceSolver<double, Eigen::Dynamic>> solver;
   if (structured) {
-    solver = std::make_unique<RiccatiFaceSolver<Eigen::Dynamic>>(p.ocp.horizon());
+    solver = std::make_unique<RiccatiFaceSolver<double, Eigen::Dynamic>>(p.ocp.horizon());
   } else {
-    solver = std::make_unique<DenseFaceSolver<Eigen::Dynamic>>(p.ocp.num_variables());
+    solver = std::make_unique<DenseFaceSolver<double, Eigen::Dynamic>>(p.ocp.num_variables());
   }
   SolveResult counts;
-  Evaluator<Eigen::Dynamic> evaluator(p.ocp.horizon());
+  Evaluator<double, Eigen::Dynamic> evaluator(p.ocp.horizon());
   evaluator.start(p.ocp, counts);
   solver->evaluate_model(evaluator, p.u, p.g, HessianKind::kGaussNewton);
   return solver;
@@ -88,9 +88,9 @@ TEST(ActiveSetStep, FindsTheBoxMinimiserOfTheModel) {
                    (structured ? ", Riccati" : ", dense"));
       const auto model = model_at(p, structured);
       Step step(p.u.size());
-      const Box box{p.ocp.lower_bounds(), p.ocp.upper_bounds()};
+      const Box<double> box{p.ocp.lower_bounds(), p.ocp.upper_bounds()};
       step.hold_epsilon_active(p.u, p.g, box, 1e-4);
-      const std::optional<BoxStep> found = step.find(p.u, p.g, box, *model, {false, 1000});
+      const std::optional<BoxStep<double>> found = step.find(p.u, p.g, box, *model, {false, 1000});
       ASSERT_TRUE(found.has_value());
       ASSERT_EQ(found->tau, 0.0);
       EXPECT_TRUE(found->to_minimiser());
@@ -114,12 +114,13 @@ TEST(ActiveSetStep, TheFaceStepIsTheNewtonStepOnTheEpsilonActiveFace) {
   Eigen::MatrixXd H(n, n);
   Eigen::VectorXd g(n);
   p.ocp.cost_gradient_gauss_newton(p.u, g, H);
-  const Box box{p.ocp.lower_bounds(), p.ocp.upper_bounds()};
+  const Box<double> box{p.ocp.lower_bounds(), p.ocp.upper_bounds()};
   Step face_only(n), budget(n);
   face_only.hold_epsilon_active(p.u, p.g, box, 1e-4);
-  const std::optional<BoxStep> alone = face_only.find(p.u, p.g, box, *model, {true, 1000});
+  const std::optional<BoxStep<double>> alone = face_only.find(p.u, p.g, box, *model, {true, 1000});
   budget.hold_epsilon_active(p.u, p.g, box, 1e-4);
-  const std::optional<BoxStep> out_of_budget = budget.find(p.u, p.g, box, *model, {false, 1});
+  const std::optional<BoxStep<double>> out_of_budget =
+      budget.find(p.u, p.g, box, *model, {false, 1});
   ASSERT_TRUE(alone && out_of_budget);
   EXPECT_TRUE(alone->face_step);
   ASSERT_TRUE(out_of_budget->face_step) << "the cold start needs more than one face change";

@@ -15,8 +15,8 @@
 namespace hst::projected_newton {
 namespace {
 
-using Search = ArcSearch<Eigen::Dynamic>;
-using Vec = Vector<Eigen::Dynamic>;
+using Search = ArcSearch<double, Eigen::Dynamic>;
+using Vec = Vector<double, Eigen::Dynamic>;
 
 struct Fixture {
   std::mt19937 rng{23};
@@ -34,7 +34,7 @@ struct Fixture {
   double search(Search& arc, const Vec& d, int& evaluations) {
     arc.full_step(ocp, u, d);
     SolveResult counts;
-    Evaluator<Eigen::Dynamic> evaluator(ocp.horizon());
+    Evaluator<double, Eigen::Dynamic> evaluator(ocp.horizon());
     evaluator.start(ocp, counts);
     const auto full = [&](const Vec& at) { return ocp.cost(at); };
     const bool found = arc.search(evaluator, J, u, g, d, full);

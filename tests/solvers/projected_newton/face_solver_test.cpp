@@ -17,7 +17,7 @@ namespace hst::projected_newton {
 namespace {
 
 constexpr int kDynamic = Eigen::Dynamic;
-using Vec = Vector<kDynamic>;
+using Vec = Vector<double, kDynamic>;
 using Held = Face<kDynamic>;
 
 // The two face solvers of one horizon, and an evaluator for them.
@@ -26,13 +26,13 @@ struct Solvers {
       : evaluator(ocp.horizon()), dense(ocp.num_variables()), riccati(ocp.horizon()) {
     evaluator.start(ocp, counts);
   }
-  FaceSolver<kDynamic>& operator[](bool structured) {
-    return structured ? static_cast<FaceSolver<kDynamic>&>(riccati) : dense;
+  FaceSolver<double, kDynamic>& operator[](bool structured) {
+    return structured ? static_cast<FaceSolver<double, kDynamic>&>(riccati) : dense;
   }
   SolveResult counts;
-  Evaluator<kDynamic> evaluator;
-  DenseFaceSolver<kDynamic> dense;
-  RiccatiFaceSolver<kDynamic> riccati;
+  Evaluator<double, kDynamic> evaluator;
+  DenseFaceSolver<double, kDynamic> dense;
+  RiccatiFaceSolver<double, kDynamic> riccati;
 };
 
 // Every third input held.

@@ -26,7 +26,7 @@ void expect_stage_form_matches_dense(const Ocp& ocp, HessianKind kind, std::mt19
   OcpWorkspace workspace(ocp.horizon());
   Eigen::VectorXd g(n), g_dense(n);
   Eigen::MatrixXd H(n, n);
-  StageForm<NS> stages(ocp.horizon());
+  StageForm<double, NS> stages(ocp.horizon());
   if constexpr (NS == 4) {
     if (factored) {
       ocp.cost_gradient_stage_factors(u, g, workspace);

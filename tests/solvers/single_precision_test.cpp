@@ -1,0 +1,54 @@
+// Both solvers in single precision on the fixed instance set
+// (instance_set.hpp): every answer judged in double, as the framework does.
+// projected_newton must still converge, at float's threshold, to the best
+// known cost; the paper's method must follow its own sweeps in double.
+#include <gtest/gtest.h>
+
+#include "instance_set.hpp"
+#include "solvers/coordinate_newton.hpp"
+
+namespace hst {
+namespace {
+
+using testing_support::instance_set;
+
+// A relative excess over the reference cost of `reference`.
+double excess(double cost, double reference) { return (cost - reference) / std::abs(reference); }
+
+TEST(SinglePrecision, ProjectedNewtonConvergesToTheBestKnownCost) {
+  for (NewtonStep step : {NewtonStep::kDense, NewtonStep::kRiccati}) {
+    ProjectedNewton single({.step = step, .precision = Precision::kSingle});
+    double worst = 0.0;
+    for (const auto& instance : instance_set()) {
+      const SolveResult r = single.solve(*instance.ocp);
+      EXPECT_EQ(r.status, SolveStatus::kConverged) << instance.name << ": " << r.message;
+      EXPECT_EQ(r.max_bound_violation, 0.0) << instance.name;
+      EXPECT_LE(r.verified_decrease, verified_decrease_threshold(Precision::kSingle, 1e-9));
+      worst = std::max(worst, excess(r.cost, instance.reference.cost));
+      EXPECT_LT(excess(r.cost, instance.reference.cost), 1e-4) << instance.name;
+    }
+    std::printf("projected_newton %s single: worst excess over the best known %.2g\n",
+                step == NewtonStep::kDense ? "dense" : "riccati", worst);
+  }
+}
+
+// Ten sweeps from zeros stop far from the optimum (the paper's method does
+// not converge in ten sweeps), in both precisions: single must follow
+// double's path, its J within 5 % of the distance double has still to go to
+// the best known J*, or within 1e-5 J* where double is there.
+TEST(SinglePrecision, TheCoordinateMethodFollowsItsDoubleSweeps) {
+  CoordinateNewton in_double({});
+  CoordinateNewton single({.precision = Precision::kSingle});
+  for (const auto& instance : instance_set()) {
+    const double best = instance.reference.cost;
+    const SolveResult d = in_double.solve(*instance.ocp);
+    const SolveResult s = single.solve(*instance.ocp);
+    EXPECT_EQ(s.status, SolveStatus::kCompleted) << instance.name << ": " << s.message;
+    EXPECT_EQ(s.max_bound_violation, 0.0) << instance.name;
+    const double allowed = 0.05 * (d.cost - best) + 1e-5 * std::abs(best);
+    EXPECT_LE(std::abs(s.cost - d.cost), allowed) << instance.name;
+  }
+}
+
+}  // namespace
+}  // namespace hst
