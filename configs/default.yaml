@@ -1,7 +1,8 @@
 # The default campaign (README's main command): the paper's four scenarios
 # (V.A) for the paper's solver (as published, warm-started and restarted
 # from the previous solution) and six others; the paper's method at several
-# iteration budgets; its Table I study with the estimator held fixed; a
+# iteration budgets; the paper's method and projected_newton in single
+# precision; its Table I study with the estimator held fixed; a
 # stiffness study; an input-rate penalty for the exact solver on torque; a
 # small robustness study over random plants; plus an
 # open-loop problem set harvested from the same scenarios.
@@ -28,6 +29,15 @@ controllers:
   - name: coordinate_newton_previous
     solver: coordinate_newton
     options: {sweeps: 10, initial_guess: previous}
+  # The two fast solvers in single precision (precision.hpp): a controller
+  # whose FPU has no double (Cortex-M4F class) runs these.
+  - name: coordinate_newton_paper_single
+    solver: coordinate_newton
+    options: {sweeps: 10, initial_guess: zeros, precision: single}
+    warm_start: false
+  - name: projected_newton_single
+    solver: projected_newton
+    options: {precision: single}
   # Projected Newton with its default hybrid Hessian (Gauss-Newton, then the exact one
   # where Gauss-Newton converges slowly), and with the exact one alone.
   - name: projected_newton
@@ -66,7 +76,8 @@ experiments:
   - name: paper_scenarios
     scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
     controllers: [coordinate_newton_paper, coordinate_newton_warm, coordinate_newton_previous,
-                  projected_newton, nlopt_slsqp]
+                  projected_newton, nlopt_slsqp, coordinate_newton_paper_single,
+                  projected_newton_single]
   # Ceres, at 3 to 5 ms a solve, on two scenarios. projected_newton_exact and
   # nlopt_lbfgs reach projected_newton's optimum (the same mean tracking to
   # three digits on all four scenarios, five seeds, 2026-12-21): they are in
