@@ -106,12 +106,12 @@ BENCHMARK(BM_SweepFullResimulation);
 void BM_CoordinateSweep(benchmark::State& state) {
   const Ocp ocp = benchmark_ocp();
   const Eigen::VectorXd start = interior_point();
-  Eigen::VectorXd u = start;
-  CoordinateSweep sweep(ocp, DerivativeSource::kCentralDifference, 1e-4, u);
+  CoordinateSweep<double> sweep(ocp.horizon(), DerivativeSource::kCentralDifference, 1e-4);
+  sweep.start(ocp, start);
   for (auto _ : state) {
     benchmark::DoNotOptimize(sweep.run());
   }
-  check(ocp.cost(u) < ocp.cost(start), state, "sweeps did not lower J");
+  check(ocp.cost(sweep.u()) < ocp.cost(start), state, "sweeps did not lower J");
   state.counters["cost_evaluations_per_sweep"] =
       static_cast<double>(sweep.counts().cost_evaluations) /
       static_cast<double>(state.iterations());
@@ -151,7 +151,8 @@ void BM_ClosedLoop60s(benchmark::State& state) {
     result = run_closed_loop(scenario, controller, 1, solver);
     benchmark::DoNotOptimize(result.steps.data());
   }
-  check(result.status == RunStatus::kOk && result.steps.size() == 1200, state, "run did not finish");
+  check(result.status == RunStatus::kOk && result.steps.size() == 1200, state,
+        "run did not finish");
   double solver_s = 0.0, plant_s = 0.0, estimator_s = 0.0;
   for (const StepRecord& r : result.steps) {
     solver_s += r.solve_time_s;

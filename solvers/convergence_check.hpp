@@ -18,11 +18,9 @@
 #include <Eigen/Core>
 
 #include "core/ocp.hpp"
+#include "solvers/stationarity_check.hpp"
 
 namespace hst {
-
-inline constexpr double kVerifiedDecrease = 1e-9;
-inline constexpr int kVerificationSteps = 41;
 
 // In T, on BasicOcp<T>: double for every answer the framework judges; float
 // inside a single-precision solver, which checks its own stops so.
@@ -41,8 +39,7 @@ struct BasicVerificationResult {
 };
 using VerificationResult = BasicVerificationResult<double>;
 
-// `gradient` and `cost` are J's at u. Stops at the first point that refutes
-// the claim; evaluates the Hessian once when the gradient arc finds none.
+// StationarityCheck (stationarity_check.hpp) on storage of its own.
 // `threshold` is kVerifiedDecrease, or a precision's own (precision.hpp).
 template <typename T>
 BasicVerificationResult<T> verify_stationarity(const BasicOcp<T>& ocp, const VectorOf<T>& u,

@@ -18,11 +18,10 @@ CoordinateNewton::CoordinateNewton(const CoordinateNewtonOptions& options)
 }
 
 template <typename T>
-void run_sweeps(const BasicOcp<T>& ocp, const CoordinateNewtonOptions& options,
-                const SolveRequest& request, SolveResult& result) {
-  VectorOf<T> u = request.initial.template cast<T>();
-  CoordinateSweep<T> sweep(ocp, options.derivatives,
-                           PrecisionTraits<T>::perturbation(options.perturbation), u);
+void run_sweeps(CoordinateSweep<T>& sweep, const BasicOcp<T>& ocp,
+                const CoordinateNewtonOptions& options, const SolveRequest& request,
+                SolveResult& result) {
+  sweep.start(ocp, request.initial);
   result.status =
       request.clamped_by_budget ? SolveStatus::kIterationLimit : SolveStatus::kCompleted;
   const auto past_deadline = [&] { return request.past_deadline(); };
@@ -42,7 +41,7 @@ void run_sweeps(const BasicOcp<T>& ocp, const CoordinateNewtonOptions& options,
       break;
     }
   }
-  result.u = u.template cast<double>();
+  result.u = sweep.u().template cast<double>();
   const SweepCounts& counts = sweep.counts();
   result.cost_evaluations = counts.cost_evaluations;
   result.gradient_evaluations = counts.gradient_evaluations;
@@ -50,16 +49,29 @@ void run_sweeps(const BasicOcp<T>& ocp, const CoordinateNewtonOptions& options,
   result.safeguarded_steps = counts.safeguarded_steps;
 }
 
-template void run_sweeps(const BasicOcp<double>&, const CoordinateNewtonOptions&,
-                         const SolveRequest&, SolveResult&);
-template void run_sweeps(const BasicOcp<float>&, const CoordinateNewtonOptions&,
-                         const SolveRequest&, SolveResult&);
+template void run_sweeps(CoordinateSweep<double>&, const BasicOcp<double>&,
+                         const CoordinateNewtonOptions&, const SolveRequest&, SolveResult&);
+template void run_sweeps(CoordinateSweep<float>&, const BasicOcp<float>&,
+                         const CoordinateNewtonOptions&, const SolveRequest&, SolveResult&);
+
+namespace {
+
+// A sweep for `ocp`'s horizon in T, with eq. 15's step for T (precision.hpp).
+template <typename T>
+CoordinateSweep<T> sweep_for(const Ocp& ocp, const CoordinateNewtonOptions& options) {
+  return CoordinateSweep<T>(ocp.horizon(), options.derivatives,
+                            PrecisionTraits<T>::perturbation(options.perturbation));
+}
+
+}  // namespace
 
 void CoordinateNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
   if (options_.precision == Precision::kSingle) {
-    run_sweeps(BasicOcp<float>(ocp.definition()), options_, request, result);
+    CoordinateSweep<float> sweep = sweep_for<float>(ocp, options_);
+    run_sweeps(sweep, BasicOcp<float>(ocp.definition()), options_, request, result);
   } else {
-    run_sweeps(ocp, options_, request, result);
+    CoordinateSweep<double> sweep = sweep_for<double>(ocp, options_);
+    run_sweeps(sweep, ocp, options_, request, result);
   }
   result.message = std::string(to_string(result.status)) + " after " +
                    std::to_string(result.iterations) + " sweeps";

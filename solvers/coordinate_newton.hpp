@@ -52,16 +52,18 @@ class CoordinateNewton final : public Solver {
   CoordinateNewtonOptions options_;
 };
 
-// The sweeps of one solve in T, from request.initial, with the counts and
-// the status in `result` (result.u the answer, in double): the kernel a
-// controller runs, without the framework's measurements around it.
+// The sweeps of one solve in T on `sweep` (of the OCP's horizon), from
+// request.initial, with the counts and the status in `result` (result.u
+// the answer, in double; no allocation when it already has 2N entries): the
+// kernel a controller runs, without the framework's measurements around it.
 template <typename T>
-void run_sweeps(const BasicOcp<T>& ocp, const CoordinateNewtonOptions& options,
-                const SolveRequest& request, SolveResult& result);
+void run_sweeps(CoordinateSweep<T>& sweep, const BasicOcp<T>& ocp,
+                const CoordinateNewtonOptions& options, const SolveRequest& request,
+                SolveResult& result);
 
-extern template void run_sweeps(const BasicOcp<double>&, const CoordinateNewtonOptions&,
-                                const SolveRequest&, SolveResult&);
-extern template void run_sweeps(const BasicOcp<float>&, const CoordinateNewtonOptions&,
-                                const SolveRequest&, SolveResult&);
+extern template void run_sweeps(CoordinateSweep<double>&, const BasicOcp<double>&,
+                                const CoordinateNewtonOptions&, const SolveRequest&, SolveResult&);
+extern template void run_sweeps(CoordinateSweep<float>&, const BasicOcp<float>&,
+                                const CoordinateNewtonOptions&, const SolveRequest&, SolveResult&);
 
 }  // namespace hst

@@ -43,8 +43,14 @@ template <typename T>
 class CoordinateSweep {
  public:
   using Vector = VectorOf<T>;
-  // `u` is the iterate, updated in place; it must outlive this object.
-  CoordinateSweep(const BasicOcp<T>& ocp, DerivativeSource derivatives, T perturbation, Vector& u);
+  // Storage for OCPs of one horizon, allocated here and nowhere after:
+  // a controller builds it once and sweeps sample after sample.
+  CoordinateSweep(int horizon, DerivativeSource derivatives, T perturbation);
+
+  // A new problem (of this horizon) from `initial`; the counts restart.
+  // `ocp` must outlive the sweeps.
+  void start(const BasicOcp<T>& ocp, const Eigen::VectorXd& initial);
+  const Vector& u() const { return u_; }
 
   // One pass over all 2N elements; returns the largest change of any u_j.
   // `stop` is asked every kCoordinatesBetweenStopChecks elements: a long
@@ -70,12 +76,12 @@ class CoordinateSweep {
   // The horizon the exact-derivative storage is sized for (0: not needed).
   int exact_size() const { return derivatives_ == DerivativeSource::kExact ? N_ : 0; }
 
-  const BasicOcp<T>& ocp_;
+  const BasicOcp<T>* ocp_ = nullptr;
   DerivativeSource derivatives_;
   bool stopped_ = false;
   T perturbation_;
-  Vector& u_;
   int N_;
+  Vector u_;                                                // the iterate
   std::vector<typename BasicOcp<T>::template Point<T>> x_;  // x_0 .. x_N for the current u
   std::vector<T> prefix_cost_;                              // sum of the first k stage costs
   T input_rate_cost_ = 0;                                   // the input-rate term for the current u

@@ -3,8 +3,8 @@
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 #include <chrono>
-#include <mutex>
 #include <cmath>
+#include <mutex>
 #include <optional>
 
 #include "core/config_error.hpp"
@@ -18,8 +18,8 @@ using Ipopt::Index;
 using Ipopt::Number;
 
 // MUMPS keeps global state: its solver is made, used and freed by one Ipopt
-// at a time in the process, and Ipopt is set up under the same lock. The campaign keeps Ipopt's runs apart
-// (registry.hpp); this guards the closed loop's reference solves
+// at a time in the process, and Ipopt is set up under the same lock. The campaign keeps Ipopt's
+// runs apart (registry.hpp); this guards the closed loop's reference solves
 // (experiments/step_optimum.hpp) beside them, which make and free an Ipopt
 // per run.
 std::mutex& mumps_mutex() {

@@ -25,7 +25,6 @@
 #include <optional>
 #include <type_traits>
 
-#include "solvers/convergence_check.hpp"
 #include "solvers/precision.hpp"
 #include "solvers/projected_newton/active_set_step.hpp"
 #include "solvers/projected_newton/arc_search.hpp"
@@ -36,6 +35,7 @@
 #include "solvers/projected_newton/riccati_face_solver.hpp"
 #include "solvers/projected_newton/search_phase.hpp"
 #include "solvers/solver.hpp"
+#include "solvers/stationarity_check.hpp"
 
 namespace hst::projected_newton {
 
@@ -60,6 +60,7 @@ class Minimiser {
         arc_(n_, options.armijo, options.backtracking),
         hessian_(options.hessian),
         search_phase_(options.search_phase, structured),
+        check_(horizon),
         u_(n_),
         g_(n_) {}
 
@@ -228,8 +229,7 @@ class Minimiser {
   // (convergence_check.hpp) decides: converged if it finds no lower point,
   // else the iteration goes on from the point it found. True to stop.
   bool stop_if_verified(SolveResult& result) {
-    const BasicVerificationResult<T> check =
-        verify_stationarity(ocp(), VectorOf<T>(u_), VectorOf<T>(g_), J_, kCheckThreshold);
+    const CheckOutcome<T> check = check_.verify(ocp(), u_, g_, J_, kCheckThreshold);
     evaluator_.add_cost_evaluations(check.cost_evaluations);
     if (check.verified()) {
       result.status = SolveStatus::kConverged;
@@ -238,7 +238,7 @@ class Minimiser {
           "1e-9 |J|";
       return true;
     }
-    u_ = check.best_point;
+    u_ = check_.best_point();
     ++result.iterations;  // a move, and what bounds a run of them
     evaluate_model();
     arc_.restart();
@@ -286,6 +286,7 @@ class Minimiser {
   ArcSearch<T, kMax> arc_;
   HessianSchedule<T> hessian_;
   SearchPhaseState<T> search_phase_;
+  StationarityCheck<T, kMax> check_;  // the framework's check, on storage of its own
   Vector<T, kMax> u_, g_;
   T J_ = 0, pg_ = 0;
   bool hessian_at_u_ = true;  // else H is from the previous point, a short step away
