@@ -21,6 +21,13 @@ if(HST_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# The bare-metal presets (cortex-m4f, cortex-m7) build the kernels and the
+# target harness only (embedded/CMakeLists.txt).
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  add_subdirectory(embedded)
+  return()
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -41,6 +48,7 @@ add_subdirectory(config)
 add_subdirectory(results)
 add_subdirectory(campaign)
 add_subdirectory(reports)
+add_subdirectory(embedded/host)
 add_subdirectory(benchmarks)
 if(HST_FUZZ)
   add_subdirectory(fuzz)

@@ -1,6 +1,8 @@
 # The programs: the hstbench command line and the Google Benchmark programs.
 add_executable(hstbench main.cpp)
-target_link_libraries(hstbench PRIVATE hst_campaign hst_reports CLI11::CLI11)
+target_link_libraries(hstbench PRIVATE hst_campaign hst_reports hst_target_runs CLI11::CLI11)
+# Where `hstbench embedded` finds the harness the target presets build.
+target_compile_definitions(hstbench PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(HST_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

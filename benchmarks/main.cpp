@@ -21,6 +21,7 @@
 #include "config/instance_file.hpp"
 #include "config/solver_options_file.hpp"
 #include "core/text.hpp"
+#include "embedded/host/target_run.hpp"
 #include "reports/report.hpp"
 #include "results/merge.hpp"
 #include "results/output_path.hpp"
@@ -469,6 +470,58 @@ class ReportCommand final : public Command {
   bool pdf_ = false;
 };
 
+class EmbeddedCommand final : public Command {
+ public:
+  EmbeddedCommand()
+      : Command(
+            "Solve a results folder's problem sets on a bare-metal target under QEMU "
+            "(-icount shift=0):\ncoordinate_newton (10 sweeps) and projected_newton, double and "
+            "single precision, warm\nand cold, instructions counted by SysTick. Every answer is "
+            "checked on the host; writes\nembedded/TARGET.csv and .json into the folder "
+            "(docs/embedded.md). Build the harness first:\ncmake --preset TARGET && cmake --build "
+            "--preset TARGET. Exit codes: 0 every answer passed,\n1 some failed (recorded), 2 bad "
+            "input or the harness could not run.") {}
+  const char* name() const override { return "embedded"; }
+  void define(CLI::App& c) override {
+    c.add_option("RESULTS", options_.results, "results folder with problem sets (problem_sets/)")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    c.add_option("--target", target_, "cortex-m4f (mps2-an386) or cortex-m7 (mps2-an500)")
+        ->required()
+        ->check(CLI::IsMember({"cortex-m4f", "cortex-m7"}));
+    c.add_option("--elf", elf_, "the harness (default: build/TARGET/embedded/hst_target.elf)");
+    c.add_option("--limit", options_.limit, "at most this many instances a set (0: all)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    c.add_option("--qemu", options_.qemu, "the QEMU program")->capture_default_str();
+  }
+  int run() override {
+    const hst::embedded::TargetSpec& target = hst::embedded::target_spec(target_);
+    options_.elf = elf_.empty() ? std::string(HST_SOURCE_DIR) + "/build/" + target_ +
+                                      "/embedded/hst_target.elf"
+                                : elf_;
+    if (!std::filesystem::exists(options_.elf)) {
+      std::cerr << "hstbench: error: " << options_.elf.string() << " is missing: cmake --preset "
+                << target_ << " && cmake --build --preset " << target_ << "\n";
+      return kExitBadInput;
+    }
+    try {
+      const auto summary = hst::embedded::run_on_target(target, options_);
+      std::cerr << "hstbench: " << summary.passed << " of " << summary.answers
+                << " answers passed their host check; wrote " << summary.csv.string() << " and "
+                << summary.json.string() << "\n";
+      return summary.passed == summary.answers ? 0 : 1;
+    } catch (const std::runtime_error& e) {
+      std::cerr << "hstbench: error: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+
+ private:
+  hst::embedded::TargetRunOptions options_;
+  std::string target_, elf_;
+};
+
 // ---- Dispatch ----------------------------------------------------------------
 
 // The registration table, in --help's order.
@@ -481,6 +534,7 @@ std::vector<std::unique_ptr<Command>> all_commands() {
   out.push_back(std::make_unique<MergeCommand>());
   out.push_back(std::make_unique<SlurmCommand>());
   out.push_back(std::make_unique<ReportCommand>());
+  out.push_back(std::make_unique<EmbeddedCommand>());
   return out;
 }
 

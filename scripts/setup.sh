@@ -15,6 +15,7 @@ packages=(
   slurm-wlm munge
   valgrind
   libboost-math-dev
+  gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
 )
 
 missing=()

@@ -1,0 +1,200 @@
+// The target harness: reads a problem set's instances from the host
+// (instances.bin, instance_blob.hpp), solves each one warm and cold with
+// coordinate_newton (10 sweeps) and projected_newton in double and in
+// single precision, counts SysTick ticks and malloc calls around each solve
+// and writes the answers to answers.bin. The host converts ticks to
+// instructions by the calibration loops and checks every answer
+// (benchmarks/embedded_command.cpp).
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "embedded/instance_blob.hpp"
+#include "embedded/semihosting.hpp"
+#include "embedded/target_runtime.hpp"
+#include "solvers/coordinate_newton.hpp"
+#include "solvers/projected_newton/minimiser.hpp"
+
+namespace hst::embedded {
+namespace {
+
+OcpDefinition definition_of(const InstanceRecord& r) {
+  OcpDefinition d;
+  int i = 0;
+  for_each_parameter(d.parameters, [&](const char*, double& value) { value = r.parameters[i++]; });
+  d.cost.objective = static_cast<Objective>(r.objective);
+  d.cost.pressure_term = static_cast<PressureTerm>(r.pressure_term);
+  d.cost.pressure_unit = static_cast<PressureUnit>(r.pressure_unit);
+  d.cost.weights = {r.weights[0], r.weights[1], r.weights[2], r.weights[3],
+                    r.weights[4], r.weights[5], r.weights[6]};
+  d.discretisation = static_cast<Discretisation>(r.discretisation);
+  d.horizon = static_cast<int>(r.horizon);
+  d.sampling_time_s = r.sampling_time_s;
+  d.exogenous = {r.omega_P, r.q_U, r.tau_U};
+  d.x0 = State<double>(r.x0[0], r.x0[1], r.x0[2], r.x0[3]);
+  d.previous_input = Input<double>(r.previous_input[0], r.previous_input[1]);
+  d.reference = Eigen::Map<const Eigen::VectorXd>(r.reference, d.horizon);
+  return d;
+}
+
+// The start as Solver::solve resolves it: the warm guess projected, or
+// zeros (literal for coordinate_newton, projected for projected_newton).
+SolveRequest request_for(const Ocp& ocp, const InstanceRecord& r, bool warm, TargetSolver solver) {
+  SolveRequest request;
+  const int n = ocp.num_variables();
+  if (warm) {
+    request.initial = ocp.project(Eigen::Map<const Eigen::VectorXd>(r.initial_guess, n));
+    request.start = InitialGuess::kWarmStart;
+  } else if (solver == TargetSolver::kCoordinateNewton) {
+    request.initial = Eigen::VectorXd::Zero(n);
+  } else {
+    request.initial = ocp.project(Eigen::VectorXd::Zero(n));
+  }
+  request.max_iterations = solver == TargetSolver::kCoordinateNewton ? 10 : 500;
+  return request;
+}
+
+template <typename T>
+using Minimiser = projected_newton::Minimiser<T, projected_newton::kFixedCapacity>;
+
+// What one instance needs, built before its solves are counted.
+struct Problem {
+  Ocp in_double;
+  BasicOcp<float> in_single;
+};
+
+class Harness {
+ public:
+  explicit Harness(int horizon)
+      : cn_double_(horizon, cn_options_.derivatives, cn_options_.perturbation),
+        cn_single_(horizon, cn_options_.derivatives,
+                   PrecisionTraits<float>::perturbation(cn_options_.perturbation)),
+        pn_double_(horizon, false, pn_options_),
+        pn_single_(horizon, false, pn_options_) {}
+
+  AnswerRecord solve(const Problem& problem, const InstanceRecord& record, int index,
+                     TargetSolver solver, bool single, bool warm) {
+    const SolveRequest request = request_for(problem.in_double, record, warm, solver);
+    SolveResult result;
+    result.u.resize(problem.in_double.num_variables());  // the answer's storage, before the count
+    result.message.reserve(160);
+    const std::uint32_t mallocs_before = malloc_calls();
+    const std::uint32_t start = ticks_now();
+    if (solver == TargetSolver::kCoordinateNewton) {
+      if (single) {
+        run_sweeps(cn_single_, problem.in_single, cn_options_, request, result);
+      } else {
+        run_sweeps(cn_double_, problem.in_double, cn_options_, request, result);
+      }
+    } else if (single) {
+      pn_single_.run(problem.in_single, request, result);
+    } else {
+      pn_double_.run(problem.in_double, request, result);
+    }
+    const std::uint32_t ticks = ticks_between(start, ticks_now());
+    AnswerRecord a{};
+    a.instance = index;
+    a.solver = static_cast<double>(solver);
+    a.single = single;
+    a.warm = warm;
+    a.status = static_cast<double>(result.status);
+    a.iterations = result.iterations;
+    a.ticks = ticks;
+    a.mallocs = malloc_calls() - mallocs_before;
+    for (Eigen::Index i = 0; i < result.u.size(); ++i) a.u[i] = result.u[i];
+    return a;
+  }
+
+ private:
+  ProjectedNewtonOptions pn_options_;
+  CoordinateNewtonOptions cn_options_;
+  CoordinateSweep<double> cn_double_;
+  CoordinateSweep<float> cn_single_;
+  Minimiser<double> pn_double_;
+  Minimiser<float> pn_single_;
+};
+
+std::vector<InstanceRecord> read_instances() {
+  const int in = open_file("instances.bin", "rb");
+  if (in < 0) {
+    print("hst_target: cannot open instances.bin");
+    exit_with(2);
+  }
+  InstancesHeader header;
+  if (read_file(in, &header, sizeof header) != sizeof header || header.magic != kInstancesMagic ||
+      header.version != kVersion) {
+    print("hst_target: instances.bin is not an instance file of this version");
+    exit_with(2);
+  }
+  std::vector<InstanceRecord> records(static_cast<std::size_t>(header.count));
+  const std::size_t bytes = records.size() * sizeof(InstanceRecord);
+  if (read_file(in, records.data(), bytes) != bytes) {
+    print("hst_target: instances.bin is truncated");
+    exit_with(2);
+  }
+  close_file(in);
+  return records;
+}
+
+void calibrate(AnswersHeader& header) {
+  const std::uint32_t lengths[2][2] = {{1000000, 2}, {700000, 3}};
+  for (int k = 0; k < 2; ++k) {
+    const std::uint32_t start = ticks_now();
+    run_known_loop(lengths[k][0], static_cast<int>(lengths[k][1]));
+    header.calibration_ticks[k] = ticks_between(start, ticks_now());
+    header.calibration_instructions[k] = double(lengths[k][0]) * lengths[k][1];
+  }
+}
+
+}  // namespace
+}  // namespace hst::embedded
+
+extern "C" int harness_main() {
+  using namespace hst::embedded;
+  start_tick_counter();
+  AnswersHeader header;
+  calibrate(header);
+  const std::vector<InstanceRecord> records = read_instances();
+  std::vector<AnswerRecord> answers;
+  answers.reserve(records.size() * kConfigurations * 2);
+  const int horizon = records.empty() ? 1 : static_cast<int>(records.front().horizon);
+  Harness harness(horizon);
+  // The set-up is the solvers' storage and the first instance, its problem
+  // and its solves (the requests and results around them allocate, outside
+  // the counted solves): from then on _sbrk fails (and counts the attempt),
+  // so that anything needing more heap would end the run. A problem is
+  // built again for every instance (a controller would update its OCP in
+  // place) from the blocks the previous one freed; the solves themselves
+  // must not call malloc (counted per solve).
+  std::optional<Problem> problem;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    if (static_cast<int>(records[i].horizon) != horizon) exit_with(2);  // one horizon a file
+    problem.reset();  // first: every instance then allocates as the first did
+    const hst::OcpDefinition d = definition_of(records[i]);
+    problem.emplace(Problem{hst::Ocp(d), hst::BasicOcp<float>(d)});
+    for (TargetSolver solver : {TargetSolver::kCoordinateNewton, TargetSolver::kProjectedNewton}) {
+      for (bool single : {false, true}) {
+        for (bool warm : {true, false}) {
+          answers.push_back(
+              harness.solve(*problem, records[i], static_cast<int>(i), solver, single, warm));
+        }
+      }
+    }
+    if (i == 0) {
+      header.heap_bytes_at_setup = heap_bytes();
+      end_of_setup(true);
+    }
+  }
+  header.count = static_cast<double>(answers.size());
+  header.peak_stack_bytes = peak_stack_bytes();
+  header.sbrk_after_setup = sbrk_calls_after_setup();
+  header.heap_bytes_at_end = heap_bytes();
+  const int out = open_file("answers.bin", "wb");
+  if (out < 0 || !write_file(out, &header, sizeof header) ||
+      !write_file(out, answers.data(), answers.size() * sizeof(AnswerRecord))) {
+    print("hst_target: cannot write answers.bin");
+    return 2;
+  }
+  close_file(out);
+  return 0;
+}

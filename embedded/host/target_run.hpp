@@ -1,0 +1,42 @@
+// The host side of a target run (`hstbench embedded`): a results folder's
+// problem sets written for the harness (instance_blob.hpp), the harness run
+// under QEMU with -icount shift=0, its answers read back, every answer
+// checked on the host, and embedded/<target>.csv and .json written into the
+// folder (docs/embedded.md).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace hst::embedded {
+
+struct TargetSpec {
+  std::string name;     // cortex-m4f, cortex-m7
+  std::string machine;  // QEMU's -M
+  double clock_hz;      // the stated clock of the time figures
+  std::string fpu;      // what the FPU computes in hardware
+};
+
+// Throws ConfigError for a name that is not a target.
+const TargetSpec& target_spec(const std::string& name);
+
+struct TargetRunOptions {
+  std::filesystem::path results;  // a results folder with problem_sets/
+  std::filesystem::path elf;      // the harness, built by the target's preset
+  std::string qemu = "qemu-system-arm";
+  std::string size_tool = "arm-none-eabi-size";
+  int limit = 0;  // at most this many instances a set (0: all)
+  int timeout_s = 3600;
+};
+
+struct TargetRunSummary {
+  int answers = 0;
+  int passed = 0;
+  std::filesystem::path csv, json;
+};
+
+// Throws std::runtime_error when the harness cannot run or its answers
+// cannot be read; answers that fail their check are recorded, not thrown.
+TargetRunSummary run_on_target(const TargetSpec& target, const TargetRunOptions& options);
+
+}  // namespace hst::embedded

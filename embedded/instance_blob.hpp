@@ -1,0 +1,62 @@
+// The files the host and the target harness exchange through semihosting:
+// a problem set's instances in, the answers out. Every field is a double, so
+// that x86-64 and the Arm EABI lay the records out alike; enums and counts
+// are stored as their integer values.
+#pragma once
+
+#include <cstdint>
+
+namespace hst::embedded {
+
+// Fixed capacity: the harness solves horizons up to N = 10 (20 inputs), the
+// projected_newton minimiser's fixed-size storage.
+inline constexpr int kMaxHorizon = 10;
+inline constexpr double kInstancesMagic = 0x485354494E53;  // "HSTINS"
+inline constexpr double kAnswersMagic = 0x48535441534E;    // "HSTASN"
+inline constexpr double kVersion = 1;
+
+struct InstancesHeader {
+  double magic = kInstancesMagic;
+  double version = kVersion;
+  double count = 0;
+};
+
+struct InstanceRecord {
+  double parameters[12];  // in the order of for_each_parameter (core/parameters.hpp)
+  double objective, pressure_term, pressure_unit, discretisation;
+  double weights[7];  // w1, w2, w3, w4, p, w_du_M, w_du_P
+  double horizon, sampling_time_s;
+  double omega_P, q_U, tau_U;
+  double x0[4];
+  double previous_input[2];
+  double reference[kMaxHorizon];
+  double initial_guess[2 * kMaxHorizon];  // the warm start
+};
+
+// The solver configurations the harness runs, each warm and cold.
+enum class TargetSolver { kCoordinateNewton = 0, kProjectedNewton = 1 };
+inline constexpr int kConfigurations = 4;  // 2 solvers x 2 precisions
+
+struct AnswersHeader {
+  double magic = kAnswersMagic;
+  double version = kVersion;
+  double count = 0;  // answer records that follow
+  // SysTick ticks of two loops of known length (calibration.hpp).
+  double calibration_ticks[2] = {0, 0};
+  double calibration_instructions[2] = {0, 0};
+  double peak_stack_bytes = 0;     // painted stack found touched
+  double heap_bytes_at_setup = 0;  // what the set-up took from _sbrk
+  double heap_bytes_at_end = 0;
+  double sbrk_after_setup = 0;  // calls to _sbrk after the set-up
+};
+
+struct AnswerRecord {
+  double instance, solver, single, warm;  // indices and flags
+  double status;                          // SolveStatus
+  double iterations;
+  double ticks;    // SysTick ticks around the solve
+  double mallocs;  // malloc calls inside the solve
+  double u[2 * kMaxHorizon];
+};
+
+}  // namespace hst::embedded

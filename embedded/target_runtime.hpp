@@ -1,0 +1,33 @@
+// What the bare-metal harness needs from its runtime (target_runtime.cpp):
+// the SysTick counter QEMU drives from the instruction count, the heap lock
+// and its counters, and the painted stack.
+#pragma once
+
+#include <cstdint>
+
+namespace hst::embedded {
+
+// SysTick runs from the processor clock; under -icount shift=0 QEMU
+// advances it by a fixed number of instructions per tick (calibrated).
+void start_tick_counter();
+std::uint32_t ticks_now();  // counts down, 24 bits
+inline std::uint32_t ticks_between(std::uint32_t start, std::uint32_t end) {
+  return (start - end) & 0xFFFFFFu;
+}
+
+// After end_of_setup(), every call of _sbrk is counted (the heap should no
+// longer grow); with fail_after_setup true it also fails (returns -1).
+void end_of_setup(bool fail_after_setup);
+std::uint32_t heap_bytes();
+std::uint32_t sbrk_calls_after_setup();
+std::uint32_t malloc_calls();  // every allocation, before and after the lock
+
+// The stack below the caller is painted at start-up; the deepest word
+// touched since then, as bytes from the top of the stack.
+std::uint32_t peak_stack_bytes();
+
+// A loop of `iterations` x `per_iteration` (2 or 3) instructions, for the
+// calibration: the conversion from ticks to instructions.
+void run_known_loop(std::uint32_t iterations, int per_iteration);
+
+}  // namespace hst::embedded
