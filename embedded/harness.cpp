@@ -158,7 +158,9 @@ extern "C" int harness_main() {
   std::vector<AnswerRecord> answers;
   answers.reserve(records.size() * kConfigurations * 2);
   const int horizon = records.empty() ? 1 : static_cast<int>(records.front().horizon);
+  const std::uint32_t before_solvers = heap_bytes();
   Harness harness(horizon);
+  header.solver_heap_bytes = heap_bytes() - before_solvers;
   // The set-up is the solvers' storage and the first instance, its problem
   // and its solves (the requests and results around them allocate, outside
   // the counted solves): from then on _sbrk fails (and counts the attempt),

@@ -45,7 +45,8 @@ struct AnswersHeader {
   double calibration_ticks[2] = {0, 0};
   double calibration_instructions[2] = {0, 0};
   double peak_stack_bytes = 0;     // painted stack found touched
-  double heap_bytes_at_setup = 0;  // what the set-up took from _sbrk
+  double solver_heap_bytes = 0;    // the solvers' storage alone
+  double heap_bytes_at_setup = 0;  // what the set-up took from _sbrk (with the I/O buffers)
   double heap_bytes_at_end = 0;
   double sbrk_after_setup = 0;  // calls to _sbrk after the set-up
 };

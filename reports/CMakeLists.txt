@@ -3,6 +3,7 @@ add_library(hst_reports
   campaign_section.cpp
   closed_loop_section.cpp
   configuration_section.cpp
+  embedded_section.cpp
   failures_section.cpp
   format.cpp
   open_loop_section.cpp

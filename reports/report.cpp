@@ -14,6 +14,7 @@
 #include "reports/campaign_section.hpp"
 #include "reports/closed_loop_section.hpp"
 #include "reports/configuration_section.hpp"
+#include "reports/embedded_section.hpp"
 #include "reports/failures_section.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/open_loop_section.hpp"
@@ -85,6 +86,8 @@ constexpr Section kSections[] = {
      [](Context& c) { write_open_loop(c, collect_open_loop(c.results)); }},
     {"table-i", "Table I: discretisation of the prediction model", "Table I",
      [](Context& c) { write_table_one(c, collect_table_one(c.results)); }},
+    {"embedded", "Embedded targets", "Embedded",
+     [](Context& c) { write_embedded(c, collect_embedded(c.results)); }},
     {"failures", "Failures", "Failures",
      [](Context& c) { write_failures(c, collect_failures(c.results)); }},
     {"configuration", "Configuration", "Configuration",

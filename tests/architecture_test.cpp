@@ -2,8 +2,9 @@
 // project include points down the dependency order, no solver and no
 // experiment sees YAML (only config/ and the programs do), experiments open
 // no files, the report includes nothing of the results but the schema and
-// its record checks, no folder holds more than 30 % of the code, and no
-// function outside tests/ is over 80 lines.
+// its record checks, no folder holds more than 30 % of the code, no
+// function outside tests/ is over 80 lines, and the bare-metal build reaches
+// only core/, the two solvers' kernels and the harness.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,10 +33,13 @@ const std::map<std::string, std::set<std::string>> kMayUse = {
     {"reports", {"reports"}},  // and results' header-only schema files, below
     {"benchmarks",
      {"core", "solvers", "plant", "experiments", "config", "results", "campaign", "reports",
-      "benchmarks"}},
+      "embedded", "benchmarks"}},
     {"fuzz",
      {"core", "solvers", "plant", "experiments", "config", "results", "campaign", "reports",
       "fuzz"}},
+    // The harness and its host side; what the target build compiles is
+    // held to core/ and the kernels below.
+    {"embedded", {"core", "solvers", "experiments", "config", "embedded"}},
 };
 
 struct Source {
@@ -104,6 +108,54 @@ TEST(Architecture, OnlyConfigSeesYamlAndExperimentsOpenNoFiles) {
       EXPECT_FALSE(includes_system(s, "fstream")) << s.path.string();
     }
   }
+}
+
+// The sources embedded/CMakeLists.txt compiles for the target: the kernel
+// library's ${PROJECT_SOURCE_DIR}/... files and the harness's own.
+std::vector<std::string> target_sources() {
+  std::ifstream in(fs::path(HST_SOURCE_DIR) / "embedded" / "CMakeLists.txt");
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) {
+    const std::string prefix = "${PROJECT_SOURCE_DIR}/";
+    if (const auto at = line.find(prefix); at != std::string::npos) {
+      out.push_back(line.substr(at + prefix.size()));
+    }
+  }
+  for (const char* own : {"harness.cpp", "semihosting.cpp", "target_runtime.cpp"}) {
+    out.push_back(std::string("embedded/") + own);
+  }
+  return out;
+}
+
+bool reachable_on_the_target(const std::string& file) {
+  const bool folder = file.rfind("core/", 0) == 0 || file.rfind("solvers/", 0) == 0 ||
+                      (file.rfind("embedded/", 0) == 0 && file.rfind("embedded/host/", 0) != 0);
+  const bool host_back_end =
+      file.find("ipopt") != std::string::npos || file.find("nlopt") != std::string::npos ||
+      file.find("ceres") != std::string::npos || file.find("registry") != std::string::npos;
+  return folder && !host_back_end;
+}
+
+TEST(Architecture, TheTargetBuildReachesOnlyCoreAndTheKernels) {
+  std::vector<std::string> queue = target_sources();
+  ASSERT_GE(queue.size(), 9u);
+  std::set<std::string> seen(queue.begin(), queue.end());
+  while (!queue.empty()) {
+    const std::string file = queue.back();
+    queue.pop_back();
+    EXPECT_TRUE(reachable_on_the_target(file)) << file << " is in the target build";
+    std::ifstream in(fs::path(HST_SOURCE_DIR) / file);
+    ASSERT_TRUE(in) << file;
+    for (std::string line; std::getline(in, line);) {
+      for (const char* host : {"<yaml-cpp", "<nlohmann", "<Ip", "<nlopt", "<ceres", "<cvode",
+                               "<sundials", "<CLI", "<fstream", "<thread"}) {
+        EXPECT_NE(line.rfind(std::string("#include ") + host, 0), 0u) << file << ": " << line;
+      }
+      const std::string header = project_include(line);
+      if (!header.empty() && seen.insert(header).second) queue.push_back(header);
+    }
+  }
+  EXPECT_GT(seen.size(), 25u);  // the walk did follow the includes
 }
 
 TEST(Architecture, NoFolderHoldsMoreThanThirtyPercentOfTheCode) {

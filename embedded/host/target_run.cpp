@@ -250,17 +250,19 @@ nlohmann::ordered_json configurations(const std::vector<Checked>& checked, doubl
   for (const auto& [name, rows] : by_name) {
     std::vector<double> instructions;
     double iterations = 0, mallocs = 0;
-    int passed = 0;
+    int passed = 0, converged = 0;
     for (const Checked* c : rows) {
       instructions.push_back(c->instructions);
       iterations = std::max(iterations, c->answer.iterations);
       mallocs = std::max(mallocs, c->answer.mallocs);
       passed += c->passed;
+      converged += static_cast<SolveStatus>(c->answer.status) == SolveStatus::kConverged;
     }
     const double worst = *std::max_element(instructions.begin(), instructions.end());
     out.push_back({{"configuration", name},
                    {"solves", rows.size()},
                    {"passed", passed},
+                   {"converged", converged},
                    {"median_instructions", median(instructions)},
                    {"max_instructions", worst},
                    {"max_iterations", iterations},

@@ -3,9 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../temp_file.hpp"
 #include "reports/campaign_section.hpp"
 #include "reports/closed_loop_section.hpp"
 #include "reports/configuration_section.hpp"
+#include "reports/embedded_section.hpp"
 #include "reports/failures_section.hpp"
 #include "reports/open_loop_section.hpp"
 #include "reports/recommendation_section.hpp"
@@ -372,6 +374,59 @@ TEST(CampaignSection, FactsFromTheManifestAndTheRunsParameterSets) {
   EXPECT_EQ(view.facts[7][1], "model nominal, plant rostock_like");
   EXPECT_EQ(view.facts[8][1], "results/demo");
   EXPECT_THAT(view.notes, ElementsAre("one note"));
+}
+
+// A target's embedded/TARGET.json with two configurations: the cheaper one
+// claims no convergence, so the pick is the other, which converges, passes
+// and fits; on the second target nothing fits.
+Json hand_made_target(const std::string& name, double worst_converging) {
+  const auto configuration = [](const std::string& c, int converged, double worst) {
+    return Json{{"configuration", c},
+                {"solves", 4},
+                {"passed", 4},
+                {"converged", converged},
+                {"median_instructions", worst / 2},
+                {"max_instructions", worst},
+                {"max_iterations", 7},
+                {"fits", worst < 1e7}};
+  };
+  return {{"target", name},
+          {"qemu_machine", "mps2-an386"},
+          {"fpu", "single precision"},
+          {"clock_hz", 1e8},
+          {"sampling_time_s", 0.05},
+          {"share_of_ts", 0.5},
+          {"memory",
+           {{"flash_bytes", 2048.0},
+            {"static_ram_bytes", 512.0},
+            {"solver_heap_bytes", 512.0},
+            {"peak_stack_bytes", 1024.0},
+            {"sbrk_calls_after_setup", 0.0}}},
+          {"configurations",
+           {configuration("coordinate_newton single cold", 0, 1e5),
+            configuration("projected_newton single cold", 4, worst_converging)}}};
+}
+
+TEST(EmbeddedSection, RowsMemoryAndTheCheapestConfigurationThatMeetsTheRule) {
+  testing_support::TempDir dir;
+  std::filesystem::create_directories(dir.path("embedded"));
+  dir.write("embedded/cortex-m4f.json", hand_made_target("cortex-m4f", 3e5).dump());
+  dir.write("embedded/cortex-m7.json", hand_made_target("cortex-m7", 2e7).dump());
+  ResultsFolder results;
+  results.path = dir.path("");
+  const EmbeddedView view = collect_embedded(results);
+  ASSERT_EQ(view.solves.size(), 4u);
+  EXPECT_THAT(view.solves[1], ElementsAre("cortex-m4f", "projected_newton single cold", "1.5e+05",
+                                          "3e+05", "7", "3", "yes", "4/4"));
+  EXPECT_EQ(view.solves[3][6], "no");  // 2e7 instructions at 100 MHz: 200 ms
+  ASSERT_EQ(view.memory.size(), 2u);
+  EXPECT_THAT(view.memory[0], ElementsAre("cortex-m4f", "mps2-an386", "single precision", "2 KiB",
+                                          "2 KiB", "1 KiB", "0"));
+  EXPECT_THAT(view.picks,
+              ElementsAre("cortex-m4f: projected_newton single cold (3e+05 instructions at "
+                          "worst, 3 ms at 100 MHz)",
+                          "cortex-m7: no configuration meets the rule"));
+  EXPECT_TRUE(collect_embedded(ResultsFolder{}).solves.empty());
 }
 
 TEST(FailuresSection, RunsNotOkFailedStepsAndOpenLoopSolves) {

@@ -1,0 +1,23 @@
+// The embedded targets section: instructions per solve, memory and the time
+// at a stated clock for each solver and precision on the Cortex-M4F and M7
+// (embedded/TARGET.json of `hstbench embedded`). Internal to reports/.
+#pragma once
+
+#include "reports/report_page.hpp"
+
+namespace hst::report::detail {
+
+struct EmbeddedView {
+  Rows solves;  // per target and configuration
+  Rows memory;  // per target
+  // Per target: the cheapest configuration (by its worst solve) that
+  // converges on every instance, passes every host check and fits its
+  // share of Ts; empty when none does.
+  std::vector<std::string> picks;
+  double sampling_time_s = 0.0, share_of_ts = 0.0;
+};
+
+EmbeddedView collect_embedded(const ResultsFolder& results);
+void write_embedded(Context& c, const EmbeddedView& view);
+
+}  // namespace hst::report::detail
