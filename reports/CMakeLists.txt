@@ -5,6 +5,7 @@ add_library(hst_reports
   configuration_section.cpp
   embedded_section.cpp
   failures_section.cpp
+  precision_section.cpp
   format.cpp
   open_loop_section.cpp
   gnuplot.cpp

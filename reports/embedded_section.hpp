@@ -12,7 +12,7 @@ struct EmbeddedView {
   Rows memory;  // per target
   // Per target: the cheapest configuration (by its worst solve) that
   // converges on every instance, passes every host check and fits its
-  // share of Ts; empty when none does.
+  // share of Ts, or that none does; the verdict lists them too.
   std::vector<std::string> picks;
   double sampling_time_s = 0.0, share_of_ts = 0.0;
 };

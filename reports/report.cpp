@@ -18,6 +18,7 @@
 #include "reports/failures_section.hpp"
 #include "reports/gnuplot.hpp"
 #include "reports/open_loop_section.hpp"
+#include "reports/precision_section.hpp"
 #include "reports/recommendation_section.hpp"
 #include "reports/report_page.hpp"
 #include "reports/robustness_section.hpp"
@@ -86,6 +87,8 @@ constexpr Section kSections[] = {
      [](Context& c) { write_open_loop(c, collect_open_loop(c.results)); }},
     {"table-i", "Table I: discretisation of the prediction model", "Table I",
      [](Context& c) { write_table_one(c, collect_table_one(c.results)); }},
+    {"precision", "Single against double precision", "Precision",
+     [](Context& c) { write_precision(c, collect_precision(c.results)); }},
     {"embedded", "Embedded targets", "Embedded",
      [](Context& c) { write_embedded(c, collect_embedded(c.results)); }},
     {"failures", "Failures", "Failures",

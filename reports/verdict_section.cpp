@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "reports/embedded_section.hpp"
 #include "results/run_identity.hpp"
 #include "results/schema.hpp"
 
@@ -485,6 +486,10 @@ void write_first_screen(Context& c) {
       for (const std::string& finding : findings(*v, s.unit))
         lines.push_back({finding, s.anchor, true});
     }
+  }
+  // On a controller: the target runs' picks (embedded_section.hpp).
+  for (const std::string& pick : collect_embedded(c.results).picks) {
+    lines.push_back({"on " + pick, "embedded"});
   }
   c.doc.linked_list(lines);
 }

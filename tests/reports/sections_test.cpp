@@ -10,6 +10,7 @@
 #include "reports/embedded_section.hpp"
 #include "reports/failures_section.hpp"
 #include "reports/open_loop_section.hpp"
+#include "reports/precision_section.hpp"
 #include "reports/recommendation_section.hpp"
 #include "reports/robustness_section.hpp"
 #include "reports/table_one_section.hpp"
@@ -427,6 +428,34 @@ TEST(EmbeddedSection, RowsMemoryAndTheCheapestConfigurationThatMeetsTheRule) {
                           "worst, 3 ms at 100 MHz)",
                           "cortex-m7: no configuration meets the rule"));
   EXPECT_TRUE(collect_embedded(ResultsFolder{}).solves.empty());
+}
+
+// A run of `controller` with the resolved solver options and the summary.
+ClosedLoopRecord precision_run(const std::string& controller, const std::string& precision,
+                               unsigned seed, double cost, double error, double suboptimality) {
+  ClosedLoopRecord run = hand_made_run("torque_constant", controller, "", seed,
+                                       {{"closed_loop_cost", cost},
+                                        {"rms_error_settled", error},
+                                        {"suboptimality_median", suboptimality},
+                                        {"suboptimality_p95", 10 * suboptimality}});
+  run.record[schema::key::kResolved]["solver"] = {
+      {"name", "projected_newton"}, {"options", {{"tolerance", 1e-8}, {"precision", precision}}}};
+  return run;
+}
+
+TEST(PrecisionSection, EachSingleRunBesideItsTwinInDouble) {
+  ResultsFolder results;
+  for (unsigned seed : {1u, 2u}) {
+    results.runs.push_back(precision_run("pn", "double", seed, 100.0, 0.1, 0.0));
+    results.runs.push_back(precision_run("pn_single", "single", seed, 101.0, 0.1, 1e-8 * seed));
+  }
+  results.runs.push_back(precision_run("pn_single", "single", 3, 500.0, 0.5, 1.0));  // no twin
+  results.runs[1].status = "lost_reference";
+  const PrecisionView view = collect_precision(results);
+  ASSERT_EQ(view.pairs.size(), 1u);
+  EXPECT_THAT(view.pairs[0], ElementsAre("torque_constant", "pn_single / pn", "2", "101 / 100",
+                                         "1 %", "0.1 / 0.1", "0 %", "1 / 0", "1.5e-08, 2e-07"));
+  EXPECT_TRUE(collect_precision(ResultsFolder{}).pairs.empty());
 }
 
 TEST(FailuresSection, RunsNotOkFailedStepsAndOpenLoopSolves) {
