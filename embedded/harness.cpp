@@ -39,7 +39,8 @@ OcpDefinition definition_of(const InstanceRecord& r) {
 
 // The start as Solver::solve resolves it: the warm guess projected, or
 // zeros (literal for coordinate_newton, projected for projected_newton).
-SolveRequest request_for(const Ocp& ocp, const InstanceRecord& r, bool warm, TargetSolver solver) {
+SolveRequest request_for(const Ocp& ocp, const InstanceRecord& r, bool warm, TargetSolver solver,
+                         int max_iterations) {
   SolveRequest request;
   const int n = ocp.num_variables();
   if (warm) {
@@ -50,7 +51,7 @@ SolveRequest request_for(const Ocp& ocp, const InstanceRecord& r, bool warm, Tar
   } else {
     request.initial = ocp.project(Eigen::VectorXd::Zero(n));
   }
-  request.max_iterations = solver == TargetSolver::kCoordinateNewton ? 10 : 500;
+  request.max_iterations = max_iterations;
   return request;
 }
 
@@ -74,7 +75,10 @@ class Harness {
 
   AnswerRecord solve(const Problem& problem, const InstanceRecord& record, int index,
                      TargetSolver solver, bool single, bool warm) {
-    const SolveRequest request = request_for(problem.in_double, record, warm, solver);
+    const int max_iterations =
+        solver == TargetSolver::kCoordinateNewton ? cn_options_.sweeps : pn_options_.max_iterations;
+    const SolveRequest request =
+        request_for(problem.in_double, record, warm, solver, max_iterations);
     SolveResult result;
     result.u.resize(problem.in_double.num_variables());  // the answer's storage, before the count
     result.message.reserve(160);
