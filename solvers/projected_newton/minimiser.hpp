@@ -233,9 +233,11 @@ class Minimiser {
     evaluator_.add_cost_evaluations(check.cost_evaluations);
     if (check.verified()) {
       result.status = SolveStatus::kConverged;
-      result.message =
-          "converged: no step along the gradient or Newton arc lowers J beyond "
-          "1e-9 |J|";
+      result.message = kTrustsTheModel
+                           ? "converged: no step along the gradient or Newton arc lowers J "
+                             "beyond 1e-9 |J|"
+                           : "converged: no step along the gradient or Newton arc lowers J "
+                             "beyond 64 float ulps of |J|";
       return true;
     }
     u_ = check_.best_point();
