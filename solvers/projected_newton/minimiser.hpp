@@ -269,13 +269,14 @@ class Minimiser {
 
   const BasicOcp<T>& ocp() const { return evaluator_.ocp(); }
 
-  // Inputs are of order one: a step below this changes them by a few ulps only.
+  // Whether a stop on the model's prediction alone is sound (see iterate()).
   static constexpr bool kTrustsTheModel = std::is_same_v<T, double>;
+  // Inputs are of order one: a step below this changes them by a few ulps only.
   static constexpr T kRoundingStep = 8 * std::numeric_limits<T>::epsilon();
   // A decrease the Newton model predicts below this fraction of |J| is no
   // decrease: three orders below what the framework's check refutes (in
   // single precision, 8 and 64 ulps of J: precision.hpp).
-  static constexpr T kNegligibleDecrease = PrecisionTraits<T>::relative_decrease(T(1e-12), 8);
+  static constexpr T kNegligibleDecrease = PrecisionTraits<T>::relative_decrease(1e-12, 8);
   static constexpr T kCheckThreshold = PrecisionTraits<T>::relative_decrease(kVerifiedDecrease, 64);
 
   const ProjectedNewtonOptions& options_;
