@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "core/config_error.hpp"
+#include "core/text.hpp"
 #include "results/results_store.hpp"
 
 namespace hst {
@@ -10,21 +11,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A word for bash: single quotes, each ' as '\''.
-std::string quoted(const std::string& text) {
-  std::string out(1, '\'');
-  for (char ch : text) {
-    if (ch == '\'') {
-      out.append("'\\''");
-    } else {
-      out.push_back(ch);
-    }
-  }
-  out.push_back('\'');
-  return out;
-}
-
-std::string quoted(const fs::path& path) { return quoted(path.string()); }
+std::string quoted(const fs::path& path) { return shell_quoted(path.string()); }
 
 // The #SBATCH header every job shares, with `extra` directives (sbatch reads
 // them only before the first command).
@@ -82,14 +69,15 @@ SlurmJobs write_slurm_jobs(const SlurmOptions& o) {
 
   write_script(jobs.folder / "prepare.sbatch",
                header(o, "hst-prepare", (jobs.folder / "prepare-%j.out").string()) + hstbench +
-                   " run " + quoted(campaign) + " --problem-sets-only --resume -j " + cpus +
+                   " run " + shell_quoted(campaign) + " --problem-sets-only --resume -j " + cpus +
                    " -o " + prepared + "\n" + kRunStatus);
   write_script(jobs.folder / "shards.sbatch",
                header(o, "hst-shard", (jobs.folder / "shard-%a-%A.out").string(),
                       "#SBATCH --array=1-" + k + "\n") +
-                   hstbench + " run " + quoted(campaign) + " --shard \"$SLURM_ARRAY_TASK_ID/" + k +
-                   "\" --problem-sets-from " + prepared + " --resume -j " + cpus + " -o " +
-                   quoted(out) + "/shard-\"$SLURM_ARRAY_TASK_ID\"\n" + kRunStatus);
+                   hstbench + " run " + shell_quoted(campaign) +
+                   " --shard \"$SLURM_ARRAY_TASK_ID/" + k + "\" --problem-sets-from " + prepared +
+                   " --resume -j " + cpus + " -o " + quoted(out) +
+                   "/shard-\"$SLURM_ARRAY_TASK_ID\"\n" + kRunStatus);
   std::string shard_folders;
   for (int i = 1; i <= o.shards; ++i) {
     shard_folders.push_back(' ');  // (+ on a temporary trips gcc 12's -Wrestrict)

@@ -66,4 +66,17 @@ std::string shortened(const std::string& text, std::size_t limit) {
   return text.substr(0, limit) + "... (" + std::to_string(text.size()) + " characters)";
 }
 
+std::string shell_quoted(const std::string& text) {
+  std::string out(1, '\'');
+  for (char ch : text) {
+    if (ch == '\'') {
+      out.append("'\\''");
+    } else {
+      out.push_back(ch);
+    }
+  }
+  out.push_back('\'');
+  return out;
+}
+
 }  // namespace hst

@@ -1,4 +1,5 @@
-// Small text helpers shared by every reader of user input.
+// Small text helpers shared by every reader of user input and every
+// writer of a command line.
 #pragma once
 
 #include <string>
@@ -13,6 +14,9 @@ std::string closest_match(const std::string& word, const std::vector<std::string
 // `text` cut to at most `limit` characters (with "..." and the full length):
 // a message quotes what the user typed, never an unbounded value.
 std::string shortened(const std::string& text, std::size_t limit = 60);
+
+// `text` as one word for a POSIX shell: single-quoted, each ' as '\''.
+std::string shell_quoted(const std::string& text);
 
 // Whether `text` is well-formed UTF-8 (what JSON text must be).
 bool is_valid_utf8(const std::string& text);

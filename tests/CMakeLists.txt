@@ -9,6 +9,7 @@ endfunction()
 hst_test(test_core
   core/model_test.cpp
   core/ocp_derivatives_test.cpp
+  core/text_test.cpp
   core/shift_test.cpp
   core/ocp_sizes_test.cpp
   core/ukf_test.cpp

@@ -14,6 +14,7 @@
 
 #include "config/problem_set_file.hpp"
 #include "core/config_error.hpp"
+#include "core/text.hpp"
 #include "embedded/instance_blob.hpp"
 #include "solvers/convergence_check.hpp"
 #include "solvers/coordinate_newton.hpp"
@@ -111,20 +112,14 @@ void write_instances(const fs::path& file, const std::vector<ProblemInstance>& i
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
-std::string quoted(const std::string& text) {
-  std::string out = "'";
-  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 // The harness under QEMU, in `dir` (its semihosting files are relative).
 void run_harness(const TargetSpec& target, const TargetRunOptions& options, const fs::path& dir) {
-  const std::string command = "cd " + quoted(dir.string()) + " && timeout " +
+  const std::string command = "cd " + shell_quoted(dir.string()) + " && timeout " +
                               std::to_string(options.timeout_s) + " " + options.qemu + " -M " +
                               target.machine +
                               " -nographic -monitor none -serial none -icount shift=0"
                               " -semihosting-config enable=on,target=native -kernel " +
-                              quoted(fs::absolute(options.elf).string());
+                              shell_quoted(fs::absolute(options.elf).string());
   const int status = std::system(command.c_str());
   if (status != 0) {
     throw std::runtime_error("the harness failed under QEMU (" + command + "): status " +
@@ -275,7 +270,7 @@ nlohmann::ordered_json configurations(const std::vector<Checked>& checked, doubl
 
 // text, data and bss of the ELF, by the toolchain's size tool.
 std::array<double, 3> section_sizes(const TargetRunOptions& options) {
-  const std::string command = options.size_tool + " -B " + quoted(options.elf.string());
+  const std::string command = options.size_tool + " -B " + shell_quoted(options.elf.string());
   std::FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) throw std::runtime_error("cannot run " + command);
   char line[512];
