@@ -4,7 +4,7 @@
 // single precision, counts SysTick ticks and malloc calls around each solve
 // and writes the answers to answers.bin. The host converts ticks to
 // instructions by the calibration loops and checks every answer
-// (benchmarks/embedded_command.cpp).
+// (embedded/host/target_run.cpp).
 #include <memory>
 #include <optional>
 #include <vector>
@@ -37,20 +37,17 @@ OcpDefinition definition_of(const InstanceRecord& r) {
   return d;
 }
 
-// The start as Solver::solve resolves it: the warm guess projected, or
-// zeros (literal for coordinate_newton, projected for projected_newton).
+// The request Solver::solve would make: the warm guess projected, or zeros
+// as each solver takes them (literal for coordinate_newton).
 SolveRequest request_for(const Ocp& ocp, const InstanceRecord& r, bool warm, TargetSolver solver,
                          int max_iterations) {
   SolveRequest request;
-  const int n = ocp.num_variables();
-  if (warm) {
-    request.initial = ocp.project(Eigen::Map<const Eigen::VectorXd>(r.initial_guess, n));
-    request.start = InitialGuess::kWarmStart;
-  } else if (solver == TargetSolver::kCoordinateNewton) {
-    request.initial = Eigen::VectorXd::Zero(n);
-  } else {
-    request.initial = ocp.project(Eigen::VectorXd::Zero(n));
-  }
+  const Eigen::VectorXd guess =
+      Eigen::Map<const Eigen::VectorXd>(r.initial_guess, ocp.num_variables());
+  const ZeroStart zeros =
+      solver == TargetSolver::kCoordinateNewton ? ZeroStart::kLiteral : ZeroStart::kProjected;
+  request.initial = start_point(ocp, warm ? &guess : nullptr, zeros);
+  request.start = warm ? InitialGuess::kWarmStart : InitialGuess::kZeros;
   request.max_iterations = max_iterations;
   return request;
 }
@@ -67,9 +64,8 @@ struct Problem {
 class Harness {
  public:
   explicit Harness(int horizon)
-      : cn_double_(horizon, cn_options_.derivatives, cn_options_.perturbation),
-        cn_single_(horizon, cn_options_.derivatives,
-                   PrecisionTraits<float>::perturbation(cn_options_.perturbation)),
+      : cn_double_(sweep_for<double>(horizon, cn_options_)),
+        cn_single_(sweep_for<float>(horizon, cn_options_)),
         pn_double_(horizon, false, pn_options_),
         pn_single_(horizon, false, pn_options_) {}
 

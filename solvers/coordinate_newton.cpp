@@ -54,23 +54,12 @@ template void run_sweeps(CoordinateSweep<double>&, const BasicOcp<double>&,
 template void run_sweeps(CoordinateSweep<float>&, const BasicOcp<float>&,
                          const CoordinateNewtonOptions&, const SolveRequest&, SolveResult&);
 
-namespace {
-
-// A sweep for `ocp`'s horizon in T, with eq. 15's step for T (precision.hpp).
-template <typename T>
-CoordinateSweep<T> sweep_for(const Ocp& ocp, const CoordinateNewtonOptions& options) {
-  return CoordinateSweep<T>(ocp.horizon(), options.derivatives,
-                            PrecisionTraits<T>::perturbation(options.perturbation));
-}
-
-}  // namespace
-
 void CoordinateNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
   if (options_.precision == Precision::kSingle) {
-    CoordinateSweep<float> sweep = sweep_for<float>(ocp, options_);
+    CoordinateSweep<float> sweep = sweep_for<float>(ocp.horizon(), options_);
     run_sweeps(sweep, BasicOcp<float>(ocp.definition()), options_, request, result);
   } else {
-    CoordinateSweep<double> sweep = sweep_for<double>(ocp, options_);
+    CoordinateSweep<double> sweep = sweep_for<double>(ocp.horizon(), options_);
     run_sweeps(sweep, ocp, options_, request, result);
   }
   result.message = std::string(to_string(result.status)) + " after " +

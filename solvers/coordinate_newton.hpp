@@ -52,6 +52,13 @@ class CoordinateNewton final : public Solver {
   CoordinateNewtonOptions options_;
 };
 
+// A sweep for OCPs of `horizon` in T, with eq. 15's step for T (precision.hpp).
+template <typename T>
+CoordinateSweep<T> sweep_for(int horizon, const CoordinateNewtonOptions& options) {
+  return CoordinateSweep<T>(horizon, options.derivatives,
+                            PrecisionTraits<T>::perturbation(options.perturbation));
+}
+
 // The sweeps of one solve in T on `sweep` (of the OCP's horizon), from
 // request.initial, with the counts and the status in `result` (result.u
 // the answer, in double; no allocation when it already has 2N entries): the

@@ -51,13 +51,7 @@ SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& 
   request.clamped_by_budget = budget.max_iterations < max_iterations_;
   const bool warm = initial_guess_ != InitialGuess::kZeros && warm_start.has_value();
   request.start = warm ? initial_guess_ : InitialGuess::kZeros;
-  if (warm) {
-    request.initial = ocp.project(*warm_start);
-  } else if (zero_start_ == ZeroStart::kLiteral) {
-    request.initial = Eigen::VectorXd::Zero(n);
-  } else {
-    request.initial = ocp.project(Eigen::VectorXd::Zero(n));
-  }
+  request.initial = start_point(ocp, warm ? &*warm_start : nullptr, zero_start_);
   result.initial_guess = request.start;
   // A back end's own failure is a status; a logic_error or bad_alloc is a
   // bug (or the machine's), and goes on to the program's exit code 4.

@@ -45,6 +45,15 @@ struct SolveRequest {
 // bound until its first update).
 enum class ZeroStart { kProjected, kLiteral };
 
+// The point a solve starts from: `guess` projected onto the box, or zeros
+// as `zero_start` takes them (Solver::solve; the target harness alike).
+inline Eigen::VectorXd start_point(const Ocp& ocp, const Eigen::VectorXd* guess,
+                                   ZeroStart zero_start) {
+  if (guess) return ocp.project(*guess);
+  const Eigen::VectorXd zeros = Eigen::VectorXd::Zero(ocp.num_variables());
+  return zero_start == ZeroStart::kLiteral ? zeros : ocp.project(zeros);
+}
+
 class Solver {
  public:
   // `initial_guess` and `max_iterations` are the back end's own options: the
