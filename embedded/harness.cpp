@@ -182,10 +182,7 @@ extern "C" int harness_main() {
         }
       }
     }
-    if (i == 0) {
-      header.heap_bytes_at_setup = heap_bytes();
-      end_of_setup(true);
-    }
+    if (i == 0) end_of_setup();
   }
   header.count = static_cast<double>(answers.size());
   header.peak_stack_bytes = peak_stack_bytes();

@@ -13,7 +13,7 @@ namespace hst::embedded {
 inline constexpr int kMaxHorizon = 10;
 inline constexpr double kInstancesMagic = 0x485354494E53;  // "HSTINS"
 inline constexpr double kAnswersMagic = 0x48535441534E;    // "HSTASN"
-inline constexpr double kVersion = 1;
+inline constexpr double kVersion = 2;
 
 struct InstancesHeader {
   double magic = kInstancesMagic;
@@ -44,9 +44,8 @@ struct AnswersHeader {
   // SysTick ticks of two loops of known length (calibration.hpp).
   double calibration_ticks[2] = {0, 0};
   double calibration_instructions[2] = {0, 0};
-  double peak_stack_bytes = 0;     // painted stack found touched
-  double solver_heap_bytes = 0;    // the solvers' storage alone
-  double heap_bytes_at_setup = 0;  // what the set-up took from _sbrk (with the I/O buffers)
+  double peak_stack_bytes = 0;   // painted stack found touched
+  double solver_heap_bytes = 0;  // the solvers' storage alone
   double heap_bytes_at_end = 0;
   double sbrk_after_setup = 0;  // calls to _sbrk after the set-up
 };

@@ -1,6 +1,6 @@
 // Start-up, heap and counters of the bare-metal harness: the vector table
 // QEMU reads at reset, the FPU switched on, .bss cleared, constructors run,
-// the harness; _sbrk counted after the set-up; malloc counted (linked with --wrap=_malloc_r).
+// the harness; _sbrk failing after the set-up; malloc counted (linked with --wrap=_malloc_r).
 #include "embedded/target_runtime.hpp"
 
 #include <cerrno>
@@ -25,7 +25,6 @@ namespace {
 constexpr std::uint32_t kPaint = 0xC0FFEE11u;
 char* heap_end = &__heap_start;
 bool set_up = false;
-bool fail_after_setup = false;
 std::uint32_t calls_after_setup = 0;
 std::uint32_t mallocs = 0;
 
@@ -56,10 +55,7 @@ void start_tick_counter() {
 
 std::uint32_t ticks_now() { return reg(0xE000E018); }
 
-void end_of_setup(bool fail) {
-  set_up = true;
-  fail_after_setup = fail;
-}
+void end_of_setup() { set_up = true; }
 std::uint32_t heap_bytes() { return static_cast<std::uint32_t>(heap_end - &__heap_start); }
 std::uint32_t sbrk_calls_after_setup() { return calls_after_setup; }
 std::uint32_t malloc_calls() { return mallocs; }
@@ -86,8 +82,8 @@ using namespace hst::embedded;
 extern "C" {
 
 void* _sbrk(std::ptrdiff_t increment) {
-  if (set_up) ++calls_after_setup;
-  if (set_up && fail_after_setup) {
+  if (set_up) {
+    ++calls_after_setup;
     errno = ENOMEM;
     return reinterpret_cast<void*>(-1);
   }

@@ -15,9 +15,9 @@ inline std::uint32_t ticks_between(std::uint32_t start, std::uint32_t end) {
   return (start - end) & 0xFFFFFFu;
 }
 
-// After end_of_setup(), every call of _sbrk is counted (the heap should no
-// longer grow); with fail_after_setup true it also fails (returns -1).
-void end_of_setup(bool fail_after_setup);
+// After end_of_setup(), _sbrk fails (returns -1) and counts the attempt:
+// the heap no longer grows.
+void end_of_setup();
 std::uint32_t heap_bytes();
 std::uint32_t sbrk_calls_after_setup();
 std::uint32_t malloc_calls();  // every allocation, before and after the lock
