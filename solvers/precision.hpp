@@ -39,12 +39,16 @@ struct PrecisionTraits {
   }
 };
 
-// The threshold of the framework's check (convergence_check.hpp) for an
-// answer computed in `precision`.
+// The ulps of J below which the framework's check (convergence_check.hpp)
+// counts no decrease, where the precision cannot resolve its double threshold.
+inline constexpr int kVerifiedDecreaseUlps = 64;
+
+// The threshold of that check for an answer computed in `precision`, by the
+// same rule as a solver's own check in T.
 inline double verified_decrease_threshold(Precision precision, double in_double) {
   return precision == Precision::kDouble
-             ? in_double
-             : double(PrecisionTraits<float>::relative_decrease(in_double, 64));
+             ? double(PrecisionTraits<double>::relative_decrease(in_double, kVerifiedDecreaseUlps))
+             : double(PrecisionTraits<float>::relative_decrease(in_double, kVerifiedDecreaseUlps));
 }
 
 }  // namespace hst

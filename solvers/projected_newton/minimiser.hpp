@@ -277,7 +277,8 @@ class Minimiser {
   // decrease: three orders below what the framework's check refutes (in
   // single precision, 8 and 64 ulps of J: precision.hpp).
   static constexpr T kNegligibleDecrease = PrecisionTraits<T>::relative_decrease(1e-12, 8);
-  static constexpr T kCheckThreshold = PrecisionTraits<T>::relative_decrease(kVerifiedDecrease, 64);
+  static constexpr T kCheckThreshold =
+      PrecisionTraits<T>::relative_decrease(kVerifiedDecrease, kVerifiedDecreaseUlps);
 
   const ProjectedNewtonOptions& options_;
   T tolerance_, active_set_epsilon_;  // the options in T
