@@ -174,8 +174,8 @@ SolveResult host_solve(const Ocp& ocp, const ProblemInstance& instance, const An
 // projected_newton's double answers against the host build's J, its float
 // ones by the double verification of their claim; the paper's method
 // (which claims nothing) against the host's sweeps in the same precision.
-Checked check_answer(const ProblemInstance& instance, const AnswerRecord& a, double per_tick) {
-  const Ocp ocp(instance.definition);
+Checked check_answer(const Ocp& ocp, const ProblemInstance& instance, const AnswerRecord& a,
+                     double per_tick) {
   Checked c;
   c.answer = a;
   c.instructions = a.ticks * per_tick;
@@ -350,9 +350,12 @@ TargetRunSummary run_on_target(const TargetSpec& target, const TargetRunOptions&
   if (answers.header.sbrk_after_setup != 0.0) {
     throw std::runtime_error("the heap grew after the set-up");  // the harness fails first
   }
+  std::vector<Ocp> problems;  // one for the eight answers of each instance
+  for (const ProblemInstance& instance : instances) problems.emplace_back(instance.definition);
   std::vector<Checked> checked;
   for (const AnswerRecord& a : answers.records) {
-    checked.push_back(check_answer(instances[static_cast<std::size_t>(a.instance)], a, per_tick));
+    const auto i = static_cast<std::size_t>(a.instance);
+    checked.push_back(check_answer(problems[i], instances[i], a, per_tick));
   }
   TargetRunSummary summary;
   summary.csv = options.results / "embedded" / (target.name + ".csv");
