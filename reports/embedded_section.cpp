@@ -1,7 +1,6 @@
 #include "reports/embedded_section.hpp"
 
 #include <algorithm>
-#include <fstream>
 #include <limits>
 
 namespace hst::report::detail {
@@ -57,13 +56,7 @@ void add_target(EmbeddedView& view, const Json& t) {
 
 EmbeddedView collect_embedded(const ResultsFolder& results) {
   EmbeddedView view;
-  for (const char* target : {"cortex-m4f", "cortex-m7"}) {
-    std::ifstream in(results.path / "embedded" / (std::string(target) + ".json"));
-    if (!in) continue;
-    const Json t = Json::parse(in, nullptr, false);
-    if (t.is_discarded() || !t.contains("configurations")) continue;
-    add_target(view, t);
-  }
+  for (const Json& target : results.embedded_targets) add_target(view, target);
   return view;
 }
 

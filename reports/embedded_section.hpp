@@ -1,6 +1,7 @@
 // The embedded targets section: instructions per solve, memory and the time
 // at a stated clock for each solver and precision on the Cortex-M4F and M7
-// (embedded/TARGET.json of `hstbench embedded`). Internal to reports/.
+// (embedded/TARGET.json of `hstbench embedded`, as the folder reader
+// loaded them). Internal to reports/.
 #pragma once
 
 #include "reports/report_page.hpp"

@@ -244,6 +244,27 @@ void read_robustness(ResultsFolder& r) {
   }
 }
 
+// embedded/*.json of `hstbench embedded`, in name order (cortex-m4f first).
+void read_embedded_targets(ResultsFolder& r) {
+  if (!fs::is_directory(r.path / "embedded")) return;
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(r.path / "embedded")) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const fs::path& file : files) {
+    try {
+      Json target = read_json(file);
+      if (!target.is_object() || !target.contains("configurations")) {
+        throw std::runtime_error(file.string() + ": not a target run's summary");
+      }
+      r.embedded_targets.push_back(std::move(target));
+    } catch (const std::runtime_error& e) {
+      r.notes.push_back(std::string("An embedded target is not shown: ") + e.what());
+    }
+  }
+}
+
 }  // namespace
 
 ResultsFolder read_results_folder(const fs::path& folder) {
@@ -253,6 +274,7 @@ ResultsFolder read_results_folder(const fs::path& folder) {
   read_closed_loop_runs(r);
   read_open_loop(r);
   read_robustness(r);
+  read_embedded_targets(r);
   if (r.runs.empty()) r.notes.push_back("The folder holds no closed-loop runs.");
   return r;
 }

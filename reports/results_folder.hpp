@@ -50,7 +50,8 @@ struct ResultsFolder {
   std::vector<Json> open_loop_runs;
   Table open_loop_summary, performance_ratios;
   Json robustness;  // robustness_summary.json: {summary, pairs, sensitivity}, or null
-  std::vector<std::string> notes;  // what is missing or odd
+  std::vector<Json> embedded_targets;  // embedded/TARGET.json (hstbench embedded), by name
+  std::vector<std::string> notes;      // what is missing or odd
 };
 
 // Throws std::runtime_error for a folder without a readable manifest, or with

@@ -508,7 +508,8 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   EXPECT_TRUE(has(html, "open_loop_summary.csv is missing")) << "open_loop_summary.csv is missing";
   EXPECT_TRUE(has(html, "did not finish")) << "did not finish";
 
-  // A damaged trajectory, a partial merge across builds, an open-loop file of the wrong shape.
+  // A damaged trajectory, a partial merge across builds, an open-loop file
+  // and an embedded target's summary of the wrong shape.
   const fs::path other_csv =
       *std::find_if(fs::directory_iterator(folder / "runs"), fs::directory_iterator{},
                     [](const auto& e) { return e.path().extension() == ".csv"; });
@@ -520,6 +521,8 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   std::ofstream(folder / "manifest.json") << manifest.dump();
   const fs::path open_loop = *fs::directory_iterator(folder / "open_loop");
   std::ofstream(open_loop.parent_path() / "ol-000000000000.json") << "[\"not a record\"]";
+  fs::create_directories(folder / "embedded");
+  std::ofstream(folder / "embedded" / "cortex-m4f.json") << "{\"target\": \"cortex-m4f\"}";
   const std::string damaged =
       slurp(report::write_report(folder, html_at(out.path("damaged.html"))).html);
   EXPECT_TRUE(has(
@@ -528,6 +531,7 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   EXPECT_TRUE(has(damaged, "A partial merge: shards [2] are missing")) << "partial";
   EXPECT_TRUE(has(damaged, "more than one build of hstbench")) << "mixed builds";
   EXPECT_TRUE(has(damaged, "ol-000000000000.json is not a JSON object")) << "wrong shape";
+  EXPECT_TRUE(has(damaged, "cortex-m4f.json: not a target run")) << "an embedded summary";
 
   manifest["schema_version"] = schema::kVersion + 1;
   std::ofstream(folder / "manifest.json") << manifest.dump();

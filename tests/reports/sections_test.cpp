@@ -3,7 +3,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "../temp_file.hpp"
 #include "reports/campaign_section.hpp"
 #include "reports/closed_loop_section.hpp"
 #include "reports/configuration_section.hpp"
@@ -409,12 +408,9 @@ Json hand_made_target(const std::string& name, double worst_converging) {
 }
 
 TEST(EmbeddedSection, RowsMemoryAndTheCheapestConfigurationThatMeetsTheRule) {
-  testing_support::TempDir dir;
-  std::filesystem::create_directories(dir.path("embedded"));
-  dir.write("embedded/cortex-m4f.json", hand_made_target("cortex-m4f", 3e5).dump());
-  dir.write("embedded/cortex-m7.json", hand_made_target("cortex-m7", 2e7).dump());
   ResultsFolder results;
-  results.path = dir.path("");
+  results.embedded_targets = {hand_made_target("cortex-m4f", 3e5),
+                              hand_made_target("cortex-m7", 2e7)};
   const EmbeddedView view = collect_embedded(results);
   ASSERT_EQ(view.solves.size(), 4u);
   EXPECT_THAT(view.solves[1], ElementsAre("cortex-m4f", "projected_newton single cold", "1.5e+05",
