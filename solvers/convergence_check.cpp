@@ -22,13 +22,7 @@ template <typename T>
 BasicVerificationResult<T> verify_stationarity(const BasicOcp<T>& ocp, const VectorOf<T>& u,
                                                const VectorOf<T>& gradient, T cost, T threshold) {
   StationarityCheck<T> check(ocp.horizon());
-  const CheckOutcome<T> outcome = check.verify(ocp, u, gradient, cost, threshold);
-  BasicVerificationResult<T> result;
-  result.relative_decrease = outcome.relative_decrease;
-  result.cost_evaluations = outcome.cost_evaluations;
-  result.threshold = outcome.threshold;
-  result.best_point = check.best_point();
-  return result;
+  return {check.verify(ocp, u, gradient, cost, threshold), check.best_point()};
 }
 
 template double stationarity(const Ocp&, const VectorOf<double>&, const VectorOf<double>&, double);

@@ -27,15 +27,10 @@ namespace hst {
 template <typename T>
 T stationarity(const BasicOcp<T>& ocp, const VectorOf<T>& u, const VectorOf<T>& gradient, T cost);
 
+// The check's outcome (stationarity_check.hpp) with the point it found.
 template <typename T>
-struct BasicVerificationResult {
-  // (J(u) - min J along the arc) / |J(u)|, >= 0; infinite when J, u, the
-  // gradient or the Hessian at u is not finite (never verified).
-  T relative_decrease = 0;
-  VectorOf<T> best_point;  // the point of that decrease (u if none)
-  int cost_evaluations = 0;
-  T threshold = T(kVerifiedDecrease);  // the claim stands up to this decrease
-  bool verified() const { return relative_decrease <= threshold; }
+struct BasicVerificationResult : CheckOutcome<T> {
+  VectorOf<T> best_point;  // the point of the decrease (u if none)
 };
 using VerificationResult = BasicVerificationResult<double>;
 
