@@ -11,6 +11,7 @@ std::string kib(double bytes) { return fmt(bytes / 1024.0) + " KiB"; }
 // The target's pick by the rule of EmbeddedView::picks.
 std::string pick(const Json& target) {
   std::string best;
+  int solves_of_best = 0;
   double cheapest = std::numeric_limits<double>::infinity();
   for (const Json& c : target["configurations"]) {
     const int solves = c["solves"].get<int>();
@@ -20,13 +21,17 @@ std::string pick(const Json& target) {
     if (meets && worst < cheapest) {
       cheapest = worst;
       best = c["configuration"].get<std::string>();
+      solves_of_best = solves;
     }
   }
   const std::string name = target["target"].get<std::string>();
-  if (best.empty()) return name + ": no configuration meets the rule";
-  return name + ": " + best + " (" + fmt(cheapest) + " instructions at worst, " +
-         fmt(1e3 * cheapest / target["clock_hz"].get<double>()) + " ms at " +
-         fmt(target["clock_hz"].get<double>() / 1e6) + " MHz)";
+  const std::string rule = "converge on every solve, pass every host check and take at most " +
+                           fmt(100 * target["share_of_ts"].get<double>()) + " % of Ts";
+  if (best.empty()) return name + ": none of the configurations " + rule;
+  const double clock = target["clock_hz"].get<double>();
+  return name + ": " + best + ", the cheapest by its worst of " + std::to_string(solves_of_best) +
+         " solves (" + fmt(cheapest) + " instructions, at least " + fmt(1e3 * cheapest / clock) +
+         " ms at " + fmt(clock / 1e6) + " MHz) of the configurations that " + rule;
 }
 
 void add_target(EmbeddedView& view, const Json& t) {
@@ -84,10 +89,7 @@ void write_embedded(Context& c, const EmbeddedView& view) {
   c.doc.table({"target", "QEMU machine", "FPU", "flash", "RAM (static, solvers' heap, peak stack)",
                "peak stack", "heap growth after set-up"},
               view.memory);
-  c.doc.paragraph(
-      "The cheapest configuration that converges on every instance, passes every host check "
-      "and fits: " +
-      join(view.picks, "; ") + ".");
+  c.doc.paragraph("Per target, " + join(view.picks, "; ") + ".");
 }
 
 }  // namespace hst::report::detail

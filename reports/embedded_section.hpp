@@ -11,9 +11,9 @@ namespace hst::report::detail {
 struct EmbeddedView {
   Rows solves;  // per target and configuration
   Rows memory;  // per target
-  // Per target: the cheapest configuration (by its worst solve) that
-  // converges on every instance, passes every host check and fits its
-  // share of Ts, or that none does; the verdict lists them too.
+  // Per target, one sentence with its rule: the cheapest configuration (by
+  // its worst solve) that converges on every solve, passes every host check
+  // and fits its share of Ts, or that none does; the verdict lists them too.
   std::vector<std::string> picks;
   double sampling_time_s = 0.0, share_of_ts = 0.0;
 };

@@ -420,9 +420,12 @@ TEST(EmbeddedSection, RowsMemoryAndTheCheapestConfigurationThatMeetsTheRule) {
   EXPECT_THAT(view.memory[0], ElementsAre("cortex-m4f", "mps2-an386", "single precision", "2 KiB",
                                           "2 KiB", "1 KiB", "0"));
   EXPECT_THAT(view.picks,
-              ElementsAre("cortex-m4f: projected_newton single cold (3e+05 instructions at "
-                          "worst, 3 ms at 100 MHz)",
-                          "cortex-m7: no configuration meets the rule"));
+              ElementsAre("cortex-m4f: projected_newton single cold, the cheapest by its worst "
+                          "of 4 solves (3e+05 instructions, at least 3 ms at 100 MHz) of the "
+                          "configurations that converge on every solve, pass every host check and "
+                          "take at most 50 % of Ts",
+                          "cortex-m7: none of the configurations converge on every solve, pass "
+                          "every host check and take at most 50 % of Ts"));
   EXPECT_TRUE(collect_embedded(ResultsFolder{}).solves.empty());
 }
 
