@@ -491,9 +491,17 @@ class EmbeddedCommand final : public Command {
         ->check(CLI::IsMember({"cortex-m4f", "cortex-m7"}));
     c.add_option("--elf", elf_, "the harness (default: build/TARGET/embedded/hst_target.elf)");
     c.add_option("--limit", options_.limit, "at most this many instances a set (0: all)")
-        ->check(CLI::NonNegativeNumber)
+        ->check(CLI::Range(0, 1000000))
         ->capture_default_str();
-    c.add_option("--qemu", options_.qemu, "the QEMU program")->capture_default_str();
+    c.add_option("--horizon", options_.horizon,
+                 "run the sets' instances of this N (default: the first set's); the others are "
+                 "named as left out")
+        ->check(CLI::Range(1, hst::embedded::kMaxHorizon));
+    c.add_option("--qemu", options_.qemu, "the QEMU program (run without a shell)")
+        ->check([](const std::string& program) {
+          return program.empty() ? std::string("must name a program") : std::string();
+        })
+        ->capture_default_str();
   }
   int run() override {
     const hst::embedded::TargetSpec& target = hst::embedded::target_spec(target_);

@@ -66,6 +66,12 @@ std::string shortened(const std::string& text, std::size_t limit) {
   return text.substr(0, limit) + "... (" + std::to_string(text.size()) + " characters)";
 }
 
+std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
+  return out;
+}
+
 std::string shell_quoted(const std::string& text) {
   std::string out(1, '\'');
   for (char ch : text) {

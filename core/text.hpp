@@ -18,6 +18,9 @@ std::string shortened(const std::string& text, std::size_t limit = 60);
 // `text` as one word for a POSIX shell: single-quoted, each ' as '\''.
 std::string shell_quoted(const std::string& text);
 
+// The items with `separator` between them.
+std::string join(const std::vector<std::string>& items, const std::string& separator);
+
 // Whether `text` is well-formed UTF-8 (what JSON text must be).
 bool is_valid_utf8(const std::string& text);
 

@@ -18,6 +18,15 @@ target_include_directories(hst_kernels SYSTEM PUBLIC ${HST_EIGEN_INCLUDE_DIR})
 target_compile_options(hst_kernels PRIVATE -Wdouble-promotion)
 
 add_executable(hst_target harness.cpp semihosting.cpp target_runtime.cpp)
+# The firmware says which target it was built for (instance_blob.hpp's
+# TargetBuild), so that the host refuses another target's ELF.
+if(HST_TARGET_NAME STREQUAL "cortex-m4f")
+  target_compile_definitions(hst_target PRIVATE HST_TARGET_BUILD=kCortexM4F)
+elseif(HST_TARGET_NAME STREQUAL "cortex-m7")
+  target_compile_definitions(hst_target PRIVATE HST_TARGET_BUILD=kCortexM7)
+else()
+  message(FATAL_ERROR "HST_TARGET_NAME (set by the toolchain file) is not a target: '${HST_TARGET_NAME}'")
+endif()
 target_link_libraries(hst_target PRIVATE hst_kernels)
 target_link_options(hst_target PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -Wl,--wrap=_malloc_r)
 set_target_properties(hst_target PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld)

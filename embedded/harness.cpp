@@ -153,6 +153,7 @@ extern "C" int harness_main() {
   using namespace hst::embedded;
   start_tick_counter();
   AnswersHeader header;
+  header.built_for = static_cast<double>(TargetBuild::HST_TARGET_BUILD);
   calibrate(header);
   const std::vector<InstanceRecord> records = read_instances();
   std::vector<AnswerRecord> answers;

@@ -13,7 +13,11 @@ namespace hst::embedded {
 inline constexpr int kMaxHorizon = 10;
 inline constexpr double kInstancesMagic = 0x485354494E53;  // "HSTINS"
 inline constexpr double kAnswersMagic = 0x48535441534E;    // "HSTASN"
-inline constexpr double kVersion = 2;
+inline constexpr double kVersion = 3;
+
+// The target a harness was built for (its preset's toolchain file), written
+// into its answers; the numbers are the host's, never reordered.
+enum class TargetBuild { kCortexM4F = 1, kCortexM7 = 2 };
 
 struct InstancesHeader {
   double magic = kInstancesMagic;
@@ -40,7 +44,8 @@ inline constexpr int kConfigurations = 4;  // 2 solvers x 2 precisions
 struct AnswersHeader {
   double magic = kAnswersMagic;
   double version = kVersion;
-  double count = 0;  // answer records that follow
+  double count = 0;      // answer records that follow
+  double built_for = 0;  // TargetBuild
   // SysTick ticks of two loops of known length (calibration.hpp).
   double calibration_ticks[2] = {0, 0};
   double calibration_instructions[2] = {0, 0};

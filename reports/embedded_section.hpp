@@ -15,7 +15,8 @@ struct EmbeddedView {
   // its worst solve) that converges on every solve, passes every host check
   // and fits its share of Ts, or that none does; the verdict lists them too.
   std::vector<std::string> picks;
-  double sampling_time_s = 0.0, share_of_ts = 0.0;
+  std::vector<std::string> left_out;  // per target, each problem set it left out and why
+  double share_of_ts = 0.0;
 };
 
 EmbeddedView collect_embedded(const ResultsFolder& results);

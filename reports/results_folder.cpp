@@ -5,6 +5,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "reports/format.hpp"
+#include "results/record_json.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report {
@@ -254,11 +256,16 @@ void read_embedded_targets(ResultsFolder& r) {
   std::sort(files.begin(), files.end());
   for (const fs::path& file : files) {
     try {
-      Json target = read_json(file);
+      const Json target = read_json(file);
       if (!target.is_object() || !target.contains("configurations")) {
         throw std::runtime_error(file.string() + ": not a target run's summary");
       }
-      r.embedded_targets.push_back(std::move(target));
+      std::vector<std::string> problems;
+      r.embedded_targets.push_back(record::from_json<record::EmbeddedTarget>(target, problems));
+      if (!problems.empty()) {
+        r.notes.push_back(file.string() + " is not as hstbench embedded writes it (" +
+                          detail::join(problems, "; ") + "): those figures read n/a.");
+      }
     } catch (const std::runtime_error& e) {
       r.notes.push_back(std::string("An embedded target is not shown: ") + e.what());
     }

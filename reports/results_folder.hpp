@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "results/record_checks.hpp"
+#include "results/records.hpp"
 
 namespace hst::report {
 
@@ -50,7 +51,9 @@ struct ResultsFolder {
   std::vector<Json> open_loop_runs;
   Table open_loop_summary, performance_ratios;
   Json robustness;  // robustness_summary.json: {summary, pairs, sensitivity}, or null
-  std::vector<Json> embedded_targets;  // embedded/TARGET.json (hstbench embedded), by name
+  // embedded/TARGET.json (hstbench embedded), by name; a field the file
+  // lacks is absent (NaN, "") and named in the notes.
+  std::vector<record::EmbeddedTarget> embedded_targets;
   std::vector<std::string> notes;      // what is missing or odd
 };
 

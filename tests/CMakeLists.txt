@@ -66,6 +66,8 @@ hst_test(test_reports reports/report_test.cpp reports/sections_test.cpp
 target_link_libraries(test_reports PRIVATE hst_reports)
 target_compile_definitions(test_reports PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hst_test(test_results results/verdict_test.cpp results/statistics_test.cpp
-  results/metrics_test.cpp)
+  results/metrics_test.cpp results/records_test.cpp)
 hst_test(test_architecture architecture_test.cpp)
 target_compile_definitions(test_architecture PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+hst_test(test_embedded embedded/target_host_test.cpp)
+target_link_libraries(test_embedded PRIVATE hst_target_runs)

@@ -37,9 +37,9 @@ const std::map<std::string, std::set<std::string>> kMayUse = {
     {"fuzz",
      {"core", "solvers", "plant", "experiments", "config", "results", "campaign", "reports",
       "fuzz"}},
-    // The harness and its host side; what the target build compiles is
-    // held to core/ and the kernels below.
-    {"embedded", {"core", "solvers", "experiments", "config", "embedded"}},
+    // The harness and its host side (which writes into a results folder);
+    // what the target build compiles is held to core/ and the kernels below.
+    {"embedded", {"core", "solvers", "experiments", "config", "results", "embedded"}},
 };
 
 struct Source {
@@ -93,7 +93,8 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
           (s.folder == "reports" &&
            (header == "results/schema.hpp" || header == "results/record_checks.hpp" ||
             header == "results/run_identity.hpp" || header == "results/verdict.hpp" ||
-            header == "results/statistics.hpp"));
+            header == "results/statistics.hpp" || header == "results/records.hpp" ||
+            header == "results/record_json.hpp" || header == "results/record_csv.hpp"));
       EXPECT_TRUE(allowed) << s.path.string() << " includes " << header;
     }
   }

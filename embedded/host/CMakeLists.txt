@@ -1,3 +1,4 @@
 # The host side of the target runs (`hstbench embedded`).
-add_library(hst_target_runs target_run.cpp)
-target_link_libraries(hst_target_runs PUBLIC hst_config hst_solvers)
+add_library(hst_target_runs answer_check.cpp program_run.cpp target_instances.cpp target_run.cpp
+  target_summary.cpp)
+target_link_libraries(hst_target_runs PUBLIC hst_config hst_results hst_solvers)

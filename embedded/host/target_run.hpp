@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <string>
 
+#include "embedded/instance_blob.hpp"
+
 namespace hst::embedded {
 
 struct TargetSpec {
@@ -15,17 +17,21 @@ struct TargetSpec {
   std::string machine;  // QEMU's -M
   double clock_hz;      // the stated clock of the time figures
   std::string fpu;      // what the FPU computes in hardware
+  TargetBuild build;    // what its harness says it was built for
 };
 
 // Throws ConfigError for a name that is not a target.
 const TargetSpec& target_spec(const std::string& name);
+// The target whose harness writes `build` into its answers, or nullptr.
+const TargetSpec* target_built_as(double build);
 
 struct TargetRunOptions {
   std::filesystem::path results;  // a results folder with problem_sets/
   std::filesystem::path elf;      // the harness, built by the target's preset
   std::string qemu = "qemu-system-arm";
   std::string size_tool = "arm-none-eabi-size";
-  int limit = 0;  // at most this many instances a set (0: all)
+  int limit = 0;    // at most this many instances a set (0: all)
+  int horizon = 0;  // the instances of this N (0: the first set's first of N <= kMaxHorizon)
   int timeout_s = 3600;
 };
 
@@ -36,7 +42,9 @@ struct TargetRunSummary {
 };
 
 // Throws std::runtime_error when the harness cannot run or its answers
-// cannot be read; answers that fail their check are recorded, not thrown.
+// cannot be read, and ConfigError when the folder is locked or read-only
+// (before QEMU runs); answers that fail their check are recorded, not
+// thrown. Every problem set is either run or named as left out, with why.
 TargetRunSummary run_on_target(const TargetSpec& target, const TargetRunOptions& options);
 
 }  // namespace hst::embedded

@@ -15,12 +15,14 @@
 #include "reports/table_one_section.hpp"
 #include "reports/timing_section.hpp"
 #include "reports/verdict_section.hpp"
+#include "results/record_json.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report::detail {
 namespace {
 
 using testing::ElementsAre;
+using testing::IsEmpty;
 
 // A closed-loop run of `configuration` (controller [variant]) on `scenario`
 // with the summary's fields given; the plant's C_H drawn at `ratio` of the model's.
@@ -376,56 +378,66 @@ TEST(CampaignSection, FactsFromTheManifestAndTheRunsParameterSets) {
   EXPECT_THAT(view.notes, ElementsAre("one note"));
 }
 
-// A target's embedded/TARGET.json with two configurations: the cheaper one
-// claims no convergence, so the pick is the other, which converges, passes
-// and fits; on the second target nothing fits.
-Json hand_made_target(const std::string& name, double worst_converging) {
+// A target's embedded/TARGET.json with two configurations, written by the
+// writer and read by the reader: the cheaper one claims no convergence, so
+// the pick is the other, which converges, passes and fits; on the second
+// target nothing fits.
+record::EmbeddedTarget target_run(const std::string& name, double worst_converging) {
   const auto configuration = [](const std::string& c, int converged, double worst) {
-    return Json{{"configuration", c},
-                {"solves", 4},
-                {"passed", 4},
-                {"converged", converged},
-                {"median_instructions", worst / 2},
-                {"max_instructions", worst},
-                {"max_iterations", 7},
-                {"fits", worst < 1e7}};
+    return record::EmbeddedConfiguration{.configuration = c,
+                                         .solves = 4,
+                                         .passed = 4,
+                                         .converged = converged,
+                                         .median_instructions = worst / 2,
+                                         .max_instructions = worst,
+                                         .max_iterations = 7,
+                                         .max_time_s = worst / 1e8,
+                                         .max_share_of_ts = worst / 1e8 / 0.05,
+                                         .fits = worst / 1e8 / 0.05 <= 0.5};
   };
-  return {{"target", name},
-          {"qemu_machine", "mps2-an386"},
-          {"fpu", "single precision"},
-          {"clock_hz", 1e8},
-          {"sampling_time_s", 0.05},
-          {"share_of_ts", 0.5},
-          {"memory",
-           {{"flash_bytes", 2048.0},
-            {"static_ram_bytes", 512.0},
-            {"solver_heap_bytes", 512.0},
-            {"peak_stack_bytes", 1024.0},
-            {"sbrk_calls_after_setup", 0.0}}},
-          {"configurations",
-           {configuration("coordinate_newton single cold", 0, 1e5),
-            configuration("projected_newton single cold", 4, worst_converging)}}};
+  record::EmbeddedTarget t;
+  t.target = name;
+  t.qemu_machine = "mps2-an386";
+  t.fpu = "single precision";
+  t.clock_hz = 1e8;
+  t.min_sampling_time_s = 0.05;
+  t.share_of_ts = 0.5;
+  t.memory = {.flash_bytes = 2048,
+              .static_ram_bytes = 512,
+              .solver_storage_bytes = 1536,
+              .heap_bytes_at_end = 4096,
+              .peak_stack_bytes = 1024,
+              .sbrk_calls_after_setup = 0};
+  t.problem_sets = {{"ps-1 (harvest)", 4, ""}, {"ps-2 (long)", 0, "8 of N = 40, beyond N <= 10"}};
+  t.configurations = {configuration("coordinate_newton single cold", 0, 1e5),
+                      configuration("projected_newton single cold", 4, worst_converging)};
+  std::vector<std::string> problems;
+  const auto read = record::from_json<record::EmbeddedTarget>(record::to_json(t), problems);
+  EXPECT_THAT(problems, IsEmpty());
+  return read;
 }
 
 TEST(EmbeddedSection, RowsMemoryAndTheCheapestConfigurationThatMeetsTheRule) {
   ResultsFolder results;
-  results.embedded_targets = {hand_made_target("cortex-m4f", 3e5),
-                              hand_made_target("cortex-m7", 2e7)};
+  results.embedded_targets = {target_run("cortex-m4f", 3e5), target_run("cortex-m7", 2e7)};
   const EmbeddedView view = collect_embedded(results);
   ASSERT_EQ(view.solves.size(), 4u);
   EXPECT_THAT(view.solves[1], ElementsAre("cortex-m4f", "projected_newton single cold", "1.5e+05",
-                                          "3e+05", "7", "3", "yes", "4/4"));
-  EXPECT_EQ(view.solves[3][6], "no");  // 2e7 instructions at 100 MHz: 200 ms
+                                          "3e+05", "7", "3", "6 %", "yes", "4/4"));
+  EXPECT_EQ(view.solves[3][7], "no");  // 2e7 instructions at 100 MHz: 200 ms
   ASSERT_EQ(view.memory.size(), 2u);
+  // RAM: static + the solvers' storage + the peak stack.
   EXPECT_THAT(view.memory[0], ElementsAre("cortex-m4f", "mps2-an386", "single precision", "2 KiB",
-                                          "2 KiB", "1 KiB", "0"));
+                                          "3 KiB", "0.5 KiB", "1.5 KiB", "1 KiB", "0"));
+  EXPECT_THAT(view.left_out, ElementsAre("cortex-m4f, ps-2 (long): 8 of N = 40, beyond N <= 10",
+                                         "cortex-m7, ps-2 (long): 8 of N = 40, beyond N <= 10"));
   EXPECT_THAT(view.picks,
               ElementsAre("cortex-m4f: projected_newton single cold, the cheapest by its worst "
                           "of 4 solves (3e+05 instructions, at least 3 ms at 100 MHz) of the "
                           "configurations that converge on every solve, pass every host check and "
-                          "take at most 50 % of Ts",
+                          "take at most 50 % of their Ts",
                           "cortex-m7: none of the configurations converge on every solve, pass "
-                          "every host check and take at most 50 % of Ts"));
+                          "every host check and take at most 50 % of their Ts"));
   EXPECT_TRUE(collect_embedded(ResultsFolder{}).solves.empty());
 }
 

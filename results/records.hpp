@@ -1,0 +1,169 @@
+// The records of the results folder, each defined once (docs/results.md):
+// a plain struct whose visit_fields lists every field by the name it has
+// in the file. The JSON writer and reader (record_json.hpp) and the CSV
+// header and rows (record_csv.hpp) are visitors over that list, so a field
+// is written, read and named from one line. Header-only and dependent on
+// nothing of hstbench, so that the report and embedded/host share it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace hst::record {
+
+// embedded/TARGET.csv, one row per answer of `hstbench embedded`.
+struct EmbeddedAnswer {
+  int instance = 0;            // index in the instances the harness ran
+  std::string source;          // the instance's problem set and index in it
+  std::string solver;          // coordinate_newton, projected_newton
+  std::string precision;       // single, double
+  std::string start;           // warm, cold
+  std::string status;          // SolveStatus
+  double iterations = 0;       // the solver's iterations (sweeps)
+  double instructions = 0;     // SysTick ticks times the calibrated instructions a tick
+  double mallocs = 0;          // malloc calls inside the solve
+  double sampling_time_s = 0;  // the instance's Ts, which the solve must fit
+  double cost = 0;             // J of the answer, evaluated on the host in double
+  double host_cost = 0;        // J of the host's own solve of the same configuration
+  std::string check;           // ok, failed
+  std::string detail;          // what the check measured
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("instance", instance);
+    v.field("source", source);
+    v.field("solver", solver);
+    v.field("precision", precision);
+    v.field("start", start);
+    v.field("status", status);
+    v.field("iterations", iterations);
+    v.field("instructions", instructions);
+    v.field("mallocs", mallocs);
+    v.field("sampling_time_s", sampling_time_s);
+    v.field("cost", cost);
+    v.field("host_cost", host_cost);
+    v.field("check", check);
+    v.field("detail", detail);
+  }
+};
+
+// One solver, precision and start over the instances of a target run.
+struct EmbeddedConfiguration {
+  std::string configuration;  // "projected_newton single warm"
+  int solves = 0, passed = 0, converged = 0;
+  double median_instructions = 0, max_instructions = 0;
+  double max_iterations = 0, max_mallocs_in_a_solve = 0;
+  double max_time_s = 0;  // the worst solve at the target's clock
+  // The worst solve's time over its own instance's Ts; it fits at most
+  // share_of_ts of it.
+  double max_share_of_ts = 0;
+  bool fits = false;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("configuration", configuration);
+    v.field("solves", solves);
+    v.field("passed", passed);
+    v.field("converged", converged);
+    v.field("median_instructions", median_instructions);
+    v.field("max_instructions", max_instructions);
+    v.field("max_iterations", max_iterations);
+    v.field("max_mallocs_in_a_solve", max_mallocs_in_a_solve);
+    v.field("max_time_s", max_time_s);
+    v.field("max_share_of_ts", max_share_of_ts);
+    v.field("fits", fits);
+  }
+};
+
+struct EmbeddedCalibrationLoop {
+  double instructions = 0, ticks = 0;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("instructions", instructions);
+    v.field("ticks", ticks);
+  }
+};
+
+struct EmbeddedCalibration {
+  double instructions_per_tick = 0;  // by the first loop; the second agrees to 1 %
+  std::vector<EmbeddedCalibrationLoop> loops;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("instructions_per_tick", instructions_per_tick);
+    v.field("loops", loops);
+  }
+};
+
+// The firmware's own figures: the ELF's sections and what the harness measured.
+struct EmbeddedMemory {
+  double flash_bytes = 0;           // text + data
+  double static_ram_bytes = 0;      // data + bss
+  double solver_storage_bytes = 0;  // the solvers' storage, allocated at the set-up
+  double heap_bytes_at_end = 0;     // the whole heap: the storage and the harness's buffers
+  double peak_stack_bytes = 0;      // painted stack found touched
+  double sbrk_calls_after_setup = 0;
+
+  // What a controller needs: static data, the solvers' storage and the stack.
+  double ram_bytes() const { return static_ram_bytes + solver_storage_bytes + peak_stack_bytes; }
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("flash_bytes", flash_bytes);
+    v.field("static_ram_bytes", static_ram_bytes);
+    v.field("solver_storage_bytes", solver_storage_bytes);
+    v.field("heap_bytes_at_end", heap_bytes_at_end);
+    v.field("peak_stack_bytes", peak_stack_bytes);
+    v.field("sbrk_calls_after_setup", sbrk_calls_after_setup);
+  }
+};
+
+// A problem set of the folder the run took, or left out and why.
+struct EmbeddedProblemSet {
+  std::string name;      // problem_sets/<name>.json
+  int instances = 0;     // the instances taken from it
+  std::string left_out;  // "" when it ran, else the reason
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("name", name);
+    v.field("instances", instances);
+    v.field("left_out", left_out);
+  }
+};
+
+// embedded/TARGET.json: one target run.
+struct EmbeddedTarget {
+  std::string target;              // cortex-m4f, cortex-m7
+  std::string qemu_machine;        // QEMU's -M
+  std::string fpu;                 // what the FPU computes in hardware
+  double clock_hz = 0;             // the clock of the time figures
+  std::string time_basis;          // how a time follows from the instructions
+  double min_sampling_time_s = 0;  // the smallest Ts of the instances run
+  double share_of_ts = 0;          // the share of its Ts a solve may take
+  int answers = 0, passed = 0;
+  std::vector<EmbeddedProblemSet> problem_sets;
+  EmbeddedCalibration calibration;
+  EmbeddedMemory memory;
+  std::vector<EmbeddedConfiguration> configurations;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("target", target);
+    v.field("qemu_machine", qemu_machine);
+    v.field("fpu", fpu);
+    v.field("clock_hz", clock_hz);
+    v.field("time_basis", time_basis);
+    v.field("min_sampling_time_s", min_sampling_time_s);
+    v.field("share_of_ts", share_of_ts);
+    v.field("answers", answers);
+    v.field("passed", passed);
+    v.field("problem_sets", problem_sets);
+    v.field("calibration", calibration);
+    v.field("memory", memory);
+    v.field("configurations", configurations);
+  }
+};
+
+}  // namespace hst::record
