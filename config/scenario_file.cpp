@@ -201,6 +201,9 @@ void parse_judging_weights(YamlMap& map, Scenario& s) {
   w.p = weights.get_double("p", w.p);
   if (!(w.p >= 0.0 && w.p <= 1.0)) weights.fail("p", "must lie in [0, 1]");
   weights.finish();
+  if (w.w1 == 0.0 && w.w2 == 0.0 && w.w3 == 0.0 && w.w4 == 0.0) {
+    map.fail("judging_weights", "needs at least one of w1..w4 positive: a cost of 0 ranks nothing");
+  }
   s.judging_weights = w;
 }
 

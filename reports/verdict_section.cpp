@@ -143,6 +143,11 @@ std::string margin_text(const verdict::Verdict& v, Criterion k, const std::strin
 std::string pick_text(const verdict::Verdict& v, Criterion k, const std::string& unit) {
   const verdict::Choice& choice = v.of(k);
   const std::string by = std::string("by ") + criterion_title(k);
+  if (choice.no_finite_value) {
+    return by + ": none, since no configuration that meets the targets has a finite " +
+           criterion_title(k) +
+           " on every shared run (runs without it, or a value that overflowed)";
+  }
   if (choice.best < 0) return by + ": no configuration meets the targets";
   if (choice.recommended < 0) {
     return by + ": no claim on " + std::to_string(v.shared.size()) + " run" +

@@ -113,6 +113,10 @@ struct Choice {
   int best = -1;         // into ranked: the lowest mean of those meeting the targets
   int cheapest = -1;     // of the best and its equivalents, by median solve time
   int recommended = -1;  // of those as cheap as the cheapest, the lowest mean; -1: no claim
+  // Some configurations meet the targets, but none has a finite mean on
+  // the criterion (runs without a closed-loop cost, or a cost that
+  // overflowed): nothing can be ranked, and nothing is recommended.
+  bool no_finite_value = false;
   std::vector<int> as_cheap;
 };
 
@@ -214,16 +218,25 @@ inline bool meets(const Ranked& r, const Verdict& v) {
   return r.not_ok.k == 0 && r.deadline_misses == 0 && bound <= v.rules.target;
 }
 
-// Every configuration meeting the targets against the criterion's best.
+inline bool all_finite(const Paired& values) {
+  return !values.empty() && std::all_of(values.begin(), values.end(),
+                                        [](const auto& v) { return std::isfinite(v.second); });
+}
+
+// Every configuration meeting the targets against the criterion's best, of
+// those with a finite value on every shared run.
 inline void compare(Verdict& v, Criterion c) {
   const std::size_t k = index(c);
   Choice& choice = v.choice[k];
   for (int i = 0; i < static_cast<int>(v.ranked.size()); ++i) {
     const Ranked& r = v.ranked[i];
-    if (r.meets && (choice.best < 0 || r.mean[k].mean < v.ranked[choice.best].mean[k].mean)) {
+    choice.no_finite_value |= r.meets;
+    if (r.meets && all_finite(r.values[k]) &&
+        (choice.best < 0 || r.mean[k].mean < v.ranked[choice.best].mean[k].mean)) {
       choice.best = i;
     }
   }
+  if (choice.best >= 0) choice.no_finite_value = false;
   if (choice.best < 0) return;
   const Ranked& best = v.ranked[choice.best];
   const double margin = v.rules.margins[k].of(best.mean[k].mean);
@@ -233,6 +246,10 @@ inline void compare(Verdict& v, Criterion c) {
     Comparison& x = r.versus_best[k];
     x.margin = margin;
     if (!r.meets) continue;
+    if (!all_finite(r.values[k])) {  // a run without the value: no claim either way
+      x.verdict = Class::kUndetermined;
+      continue;
+    }
     x.difference = stats::paired_difference(r.values[k], best.values[k]);
     if (&r == &best) {
       x.verdict = Class::kBest;

@@ -84,6 +84,8 @@ TEST(Scenario, JudgingWeightsDefaultToThePapersAndAreChecked) {
               HasSubstr("judging_weights.w2"));
   EXPECT_THAT(error_of(std::string(kMinimal) + ", judging_weights: {w_du_M: 1}}"),
               HasSubstr("judging_weights"));
+  EXPECT_THAT(error_of(std::string(kMinimal) + ", judging_weights: {w1: 0, w2: 0, w3: 0, w4: 0}}"),
+              HasSubstr("at least one of w1..w4 positive"));
 }
 
 TEST(Scenario, ValuesThatCannotBeMeantAreRefused) {

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 namespace hst::verdict {
 namespace {
 
@@ -221,6 +224,21 @@ TEST(Verdict, BelowTheReferenceIsNeverAtTheOptimum) {
   EXPECT_FALSE(v.ranked[0].at_optimum());
   EXPECT_FALSE(v.ranked[0].above_optimum());
   EXPECT_EQ(v.ranked[0].below_reference, 12);
+}
+
+TEST(Verdict, ACriterionWithoutFiniteValuesRecommendsNothingAndSaysWhy) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const Verdict v = decide({on_seeds("a", {inf, inf, inf}, 1e-5, {0.1, 0.1, 0.1}),
+                            on_seeds("b", {std::nan(""), 1.0, 1.0}, 2e-5, {0.2, 0.2, 0.2})},
+                           {});
+  const Choice& cost = v.of(Criterion::kClosedLoopCost);
+  EXPECT_EQ(cost.best, -1);
+  EXPECT_EQ(cost.recommended, -1);
+  EXPECT_TRUE(cost.no_finite_value);
+  const Choice& tracking = v.of(Criterion::kTracking);
+  EXPECT_FALSE(tracking.no_finite_value);
+  ASSERT_GE(tracking.best, 0);
+  EXPECT_EQ(v.ranked[tracking.best].name, "a");
 }
 
 TEST(Verdict, ThePrimaryCriterionOrdersTheTable) {
