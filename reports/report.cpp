@@ -110,6 +110,9 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
     }
   }
   const ResultsFolder folder = read_results_folder(results);
+  std::error_code error;  // the folder of the page: the command checked it can be made
+  fs::create_directories(fs::absolute(options.html).parent_path(), error);
+  if (error) throw std::runtime_error("cannot make the folder of " + options.html.string());
   ReportOutcome outcome;
   outcome.html = options.html;
   outcome.markdown = fs::path(options.html).replace_extension(".md");

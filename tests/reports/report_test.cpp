@@ -533,6 +533,22 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   EXPECT_TRUE(has(damaged, "ol-000000000000.json is not a JSON object")) << "wrong shape";
   EXPECT_TRUE(has(damaged, "cortex-m4f.json: not a target run")) << "an embedded summary";
 
+  // A target's summary as the writer wrote it before its fields were
+  // defined once (no solver storage), and one with a mistyped clock: the
+  // figures they lack read n/a and the notes name each field; the report
+  // goes into a folder that does not exist yet.
+  std::ofstream(folder / "embedded" / "cortex-m4f.json")
+      << R"({"target": "cortex-m4f", "clock_hz": "fast", "configurations": [],
+             "memory": {"flash_bytes": 1, "static_ram_bytes": 2, "heap_bytes": 3,
+                        "peak_stack_bytes": 4, "sbrk_calls_after_setup": 0}})";
+  const std::string old_target =
+      slurp(report::write_report(folder, html_at(out.path("new/folder/r.html"))).html);
+  EXPECT_TRUE(has(old_target, "clock_hz is not a number")) << "a mistyped field";
+  EXPECT_TRUE(has(old_target, "memory.solver_storage_bytes is missing")) << "a missing field";
+  fs::remove_all(folder / "runs");  // no figures either, that would make the folder
+  fs::remove_all(folder / "open_loop");
+  EXPECT_TRUE(fs::exists(report::write_report(folder, html_at(out.path("runless/r.html"))).html));
+
   manifest["schema_version"] = schema::kVersion + 1;
   std::ofstream(folder / "manifest.json") << manifest.dump();
   try {
