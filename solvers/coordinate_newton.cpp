@@ -1,12 +1,29 @@
 #include "solvers/coordinate_newton.hpp"
 
+#include <cmath>
+#include <string>
+
 #include "core/config_error.hpp"
 
 namespace hst {
 
+namespace {
+// Eq. 15 evaluates J at u_j +- Delta u: a step beyond a tenth of u_M's box
+// (at most [0, 1]) differences across the box, not at the point.
+constexpr double kMaxStep = 0.1;
+}  // namespace
+
 void CoordinateNewtonOptions::validate() const {
   if (sweeps < 1) throw ConfigError("sweeps", "must be at least 1");
   if (!(perturbation > 0.0)) throw ConfigError("perturbation", "must be positive");
+  const double step = precision == Precision::kSingle
+                          ? double(PrecisionTraits<float>::perturbation(perturbation))
+                          : perturbation;
+  if (!(step <= kMaxStep)) {
+    throw ConfigError("perturbation", "gives eq. 15 a step of " + std::to_string(step) + " in " +
+                                          std::string(to_string(precision)) +
+                                          " precision, wider than 0.1 (a tenth of u_M's box)");
+  }
   if (!(step_tolerance >= 0.0)) throw ConfigError("step_tolerance", "must not be negative");
 }
 
@@ -41,6 +58,9 @@ void run_sweeps(CoordinateSweep<T>& sweep, const BasicOcp<T>& ocp,
       break;
     }
   }
+  // J overflowed T (or a model value was not finite): the sweeps kept u
+  // finite, but they compared costs they could not represent.
+  if (!std::isfinite(sweep.cost())) result.status = SolveStatus::kNumericalError;
   result.u = sweep.u().template cast<double>();
   const SweepCounts& counts = sweep.counts();
   result.cost_evaluations = counts.cost_evaluations;

@@ -2,8 +2,10 @@
 // (instance_set.hpp): every answer judged in double, as the framework does.
 // projected_newton must still converge, at float's threshold, to the best
 // known cost; the paper's method must follow its own sweeps in double.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/config_error.hpp"
 #include "instance_set.hpp"
 #include "solvers/coordinate_newton.hpp"
 
@@ -47,6 +49,30 @@ TEST(SinglePrecision, TheCoordinateMethodFollowsItsDoubleSweeps) {
     EXPECT_EQ(s.max_bound_violation, 0.0) << instance.name;
     const double allowed = 0.05 * (d.cost - best) + 1e-5 * std::abs(best);
     EXPECT_LE(std::abs(s.cost - d.cost), allowed) << instance.name;
+  }
+}
+
+// Weights of 1e34 make J overflow float (its largest is 3.4e38), not double.
+TEST(SinglePrecision, ACostThatOverflowsFloatEndsTheSweepsAsANumericalError) {
+  OcpDefinition d = instance_set().front().ocp->definition();
+  for (double* w :
+       {&d.cost.weights.w1, &d.cost.weights.w2, &d.cost.weights.w3, &d.cost.weights.w4}) {
+    *w *= 1e34;
+  }
+  const Ocp ocp(d);
+  EXPECT_EQ(CoordinateNewton({.precision = Precision::kSingle}).solve(ocp).status,
+            SolveStatus::kNumericalError);
+  EXPECT_EQ(CoordinateNewton({}).solve(ocp).status, SolveStatus::kCompleted);
+}
+
+// Eq. 15's step scales by 152 in float: 0.01 becomes 1.52, wider than u_M's box.
+TEST(SinglePrecision, APerturbationWhoseStepLeavesTheBoxIsRefused) {
+  EXPECT_NO_THROW(CoordinateNewton({.perturbation = 0.01}));
+  try {
+    CoordinateNewton({.perturbation = 0.01, .precision = Precision::kSingle});
+    FAIL() << "a step of 1.52 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("step of 1.52"));
   }
 }
 
