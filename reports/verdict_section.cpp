@@ -89,7 +89,7 @@ Candidates candidates_of(const ResultsFolder& results, const std::string& scenar
 verdict::Rules rules_of(const ResultsFolder& results, double target) {
   verdict::Rules rules;
   rules.target = target;
-  const Json& block = at(at(results.manifest, schema::key::kConfig), "verdict");
+  const Json& block = at(at(results.manifest, schema::key::kConfig), schema::key::kVerdict);
   if (json_text(at(block, "criterion")) == "tracking") rules.primary = Criterion::kTracking;
   for (const Criterion k : verdict::kCriteria) {
     const Json& margin = at(at(block, "margins"), criterion_key(k));

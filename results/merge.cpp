@@ -11,6 +11,7 @@
 #include "results/folder_lock.hpp"
 #include "results/output_path.hpp"
 #include "results/provenance.hpp"
+#include "results/record_checks.hpp"
 #include "results/results_store.hpp"
 #include "results/schema.hpp"
 
@@ -91,6 +92,15 @@ std::vector<Shard> read_shards(const std::vector<fs::path>& folders,
                                                s.manifest[key::kConfigHash].get<std::string>() +
                                                ", expected " +
                                                first[key::kConfigHash].get<std::string>() + ")");
+      }
+      // The runs' hash leaves the verdict's rules out; the report reads them.
+      const auto rules = [](const Json& m) {
+        return schema::at(schema::at(m, key::kConfig), key::kVerdict);
+      };
+      if (rules(s.manifest) != rules(first)) {
+        throw ConfigError(folder.string(), "is a shard with other verdict rules (" +
+                                               rules(s.manifest).dump() + ", expected " +
+                                               rules(first).dump() + ")");
       }
       if (s.count != shards.front().count) {
         throw ConfigError(folder.string(), "is shard " + std::to_string(s.index) + "/" +

@@ -55,6 +55,7 @@ inline constexpr const char* kConfigHash = "config_hash";
 inline constexpr const char* kShard = "shard";
 inline constexpr const char* kProvenance = "provenance";
 inline constexpr const char* kConfig = "config";
+inline constexpr const char* kVerdict = "verdict";  // in config: the campaign's verdict rules
 inline constexpr const char* kFinishedAt = "finished_at";
 inline constexpr const char* kLoadAverageAtEnd = "load_average_at_end";
 inline constexpr const char* kMergedFrom = "merged_from";

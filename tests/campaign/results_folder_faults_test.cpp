@@ -92,6 +92,14 @@ TEST(ResultsFolder, MergeTakesOnlyAWholeSetOfCompleteShards) {
     return error_of<ConfigError>([&] { merge_results(shards, dir.path("merged")); });
   };
   EXPECT_THAT(merge_error({s[0], s[2]}), HasSubstr("shard 2 of 3 is missing"));
+  {  // a shard run with other verdict rules (the runs' hash leaves them out)
+    const std::string saved = read_json_file(s[1] / "manifest.json").dump();
+    Json other = Json::parse(saved);
+    other["config"]["verdict"] = {{"criterion", "tracking"}};
+    write_text(s[1] / "manifest.json", other.dump());
+    EXPECT_THAT(merge_error({s[0], s[1], s[2]}), HasSubstr("is a shard with other verdict rules"));
+    write_text(s[1] / "manifest.json", saved);
+  }
   EXPECT_THAT(merge_error({s[0], s[1], s[2], s[1]}), HasSubstr("is given twice"));
   EXPECT_THAT(merge_error({s[0], s[1], s[2], s[1] / "."}), HasSubstr("is given twice"));
   fs::copy(s[1], dir.path("copy_of_2"), fs::copy_options::recursive);
