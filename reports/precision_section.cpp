@@ -20,13 +20,29 @@ bool is_single(const ClosedLoopRecord& run) {
   return json_text(at(solver_options(run), "precision")) == "single";
 }
 
-// What a run's twin in the other precision shares with it.
+// `object` without its key `name`, where it is an object.
+Json without(Json object, const char* name) {
+  if (object.is_object()) object.erase(name);
+  return object;
+}
+
+// What a run's twin in the other precision shares with it: everything but
+// the precision. The scenario as run, the seed, the controller as written
+// (its name aside) and as resolved (every default applied: horizon,
+// discretisation, solver options); not the experiment or the variant's
+// label, which a sweep over `options.precision` sets apart.
 std::string twin_key(const ClosedLoopRecord& run) {
-  Json options = solver_options(run);
-  if (options.is_object()) options.erase("precision");
-  return run.scenario + "|" + run.experiment + "|" + run.variant + "|" +
-         json_text(at(at(at(run.record, schema::key::kResolved), "solver"), "name")) + "|" +
-         options.dump() + "|" + std::to_string(run.seed);
+  const Json& definition = at(run.record, schema::key::kDefinition);
+  Json controller = without(at(definition, "controller"), "name");
+  if (controller.is_object() && controller.contains("options")) {
+    controller["options"] = without(controller["options"], "precision");
+  }
+  Json resolved = at(run.record, schema::key::kResolved);
+  if (resolved.is_object() && resolved.contains("solver")) {
+    resolved["solver"]["options"] = without(solver_options(run), "precision");
+  }
+  return run.scenario + "|" + at(definition, "scenario").dump() + "|" + controller.dump() + "|" +
+         resolved.dump() + "|" + std::to_string(run.seed);
 }
 
 struct PairSums {

@@ -443,14 +443,23 @@ TEST(EmbeddedSection, RowsMemoryAndTheCheapestConfigurationThatMeetsTheRule) {
 
 // A run of `controller` with the resolved solver options and the summary.
 ClosedLoopRecord precision_run(const std::string& controller, const std::string& precision,
-                               unsigned seed, double cost, double error, double suboptimality) {
-  ClosedLoopRecord run = hand_made_run("torque_constant", controller, "", seed,
+                               unsigned seed, double cost, double error, double suboptimality,
+                               const std::string& discretisation = "heun",
+                               const std::string& variant = "") {
+  ClosedLoopRecord run = hand_made_run("torque_constant", controller, variant, seed,
                                        {{"closed_loop_cost", cost},
                                         {"rms_error_settled", error},
                                         {"suboptimality_median", suboptimality},
                                         {"suboptimality_p95", 10 * suboptimality}});
   run.record[schema::key::kResolved]["solver"] = {
       {"name", "projected_newton"}, {"options", {{"tolerance", 1e-8}, {"precision", precision}}}};
+  run.record[schema::key::kResolved][schema::resolved::kDiscretisation] = discretisation;
+  run.record[schema::key::kDefinition] = {{"variant", variant},
+                                          {"scenario", {{"file", "torque_constant.yaml"}}},
+                                          {"controller",
+                                           {{"name", controller},
+                                            {"solver", "projected_newton"},
+                                            {"options", {{"precision", precision}}}}}};
   return run;
 }
 
@@ -461,11 +470,20 @@ TEST(PrecisionSection, EachSingleRunBesideItsTwinInDouble) {
     results.runs.push_back(precision_run("pn_single", "single", seed, 101.0, 0.1, 1e-8 * seed));
   }
   results.runs.push_back(precision_run("pn_single", "single", 3, 500.0, 0.5, 1.0));  // no twin
+  // Another discretisation is no twin, however alike the rest.
+  results.runs.push_back(precision_run("pn_euler", "double", 1, 3000.0, 0.5, 1.0, "euler"));
+  // A sweep over the precision: one controller, two variants, twins.
+  for (const char* p : {"double", "single"}) {
+    results.runs.push_back(precision_run("swept", p, 5, 200.0, 0.2, 0.0, "heun",
+                                         std::string("options.precision=") + p));
+  }
   results.runs[1].status = "lost_reference";
   const PrecisionView view = collect_precision(results);
-  ASSERT_EQ(view.pairs.size(), 1u);
+  ASSERT_EQ(view.pairs.size(), 2u);
   EXPECT_THAT(view.pairs[0], ElementsAre("torque_constant", "pn_single / pn", "2", "101 / 100",
                                          "1 %", "0.1 / 0.1", "0 %", "1 / 0", "1.5e-08, 2e-07"));
+  EXPECT_EQ(view.pairs[1][1],
+            "swept [options.precision=single] / swept [options.precision=double]");
   EXPECT_TRUE(collect_precision(ResultsFolder{}).pairs.empty());
 }
 
