@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/, clang with AddressSanitizer and
-# UndefinedBehaviorSanitizer) and runs each for a bounded time on a corpus
-# seeded with the shipped configs, the tests' fixtures and a results folder
-# of a real run. Any crash, leak, uncaught exception or sanitizer report
+# UndefinedBehaviorSanitizer) and runs each for a bounded time, as many at
+# once as there are cores, on a corpus seeded with the shipped configs, the
+# tests' fixtures and a results folder of a real run. Any crash, leak, uncaught exception or sanitizer report
 # fails. FUZZ_SECONDS sets each target's time (default 60).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -46,19 +46,37 @@ first() { find "$1" -name "$2" | sort | head -1; }
   cat "$work/folder/performance_ratios.csv"
 } >"$work/results/real_run"
 
-status=0
-for target in instance scenario campaign results; do
-  binary="build/fuzz/fuzz/fuzz_${target}_file"
+# One target a core at a time: each libFuzzer process is single-threaded.
+run_target() {
+  local target=$1 binary="build/fuzz/fuzz/fuzz_${1}_file"
   [ "$target" = results ] && binary=build/fuzz/fuzz/fuzz_results_folder
-  echo "fuzz: $target for ${seconds} s"
-  if ! (cd "$work" && "$OLDPWD/$binary" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-        -print_final_stats=1 "$target" >"$target.log" 2>&1); then
+  (cd "$work" && "$OLDPWD/$binary" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+     -print_final_stats=1 "$target" >"$target.log" 2>&1)
+}
+report_target() {
+  local target=$1 status=$2
+  if [ "$status" -ne 0 ]; then
     echo "fuzz: $target FAILED; the end of its log ($work/$target.log):"
     tail -40 "$work/$target.log"
-    status=1
   else
-    grep -E '^stat::number_of_executed_units|^stat::new_units_added' "$work/$target.log" | tr '\n' ' '
-    echo
+    echo "fuzz: $target for ${seconds} s: $(grep -E '^stat::number_of_executed_units|^stat::new_units_added' \
+      "$work/$target.log" | tr '\n' ' ')"
   fi
+}
+targets=(instance scenario campaign results)
+status=0
+for ((first = 0; first < ${#targets[@]}; first += $(nproc))); do
+  batch=("${targets[@]:first:$(nproc)}")
+  declare -A pid=()
+  for target in "${batch[@]}"; do
+    run_target "$target" &
+    pid[$target]=$!
+  done
+  for target in "${batch[@]}"; do
+    target_status=0
+    wait "${pid[$target]}" || target_status=$?
+    report_target "$target" "$target_status"
+    [ "$target_status" -eq 0 ] || status=1
+  done
 done
 exit $status
