@@ -69,5 +69,18 @@ TEST(ClosedLoopCost, ThePressureRateTermIsEq9InBarPerSecond) {
   EXPECT_NEAR(c.rms_pressure_rate_Pa_s, std::abs(rate), 1e-9 * std::abs(rate));
 }
 
+TEST(ClosedLoopCost, ThePressureRateIsAtTheTrueLeakage) {
+  // Pump at zero and the motor still: eq. 9's dp' is the leakage's alone,
+  // -q_U / C_H, with the plant's true q_U (not the estimate, not zero).
+  StepRecord r = still_step(0.05, 0.0, 1.0, 1e6);
+  r.true_leakage = 2e-6;
+  const Scenario s = velocity_scenario();
+  const double rate = -r.true_leakage / s.plant_parameters.C_H;
+  const ClosedLoopCost c = closed_loop_cost({r}, s);
+  const double w2 = paper_simulation_weights(Objective::kVelocity).w2;
+  EXPECT_NEAR(c.terms[1], w2 * (rate * 1e-5) * (rate * 1e-5), 1e-9 * c.terms[1]);
+  EXPECT_NEAR(c.rms_pressure_rate_Pa_s, std::abs(rate), 1e-9 * std::abs(rate));
+}
+
 }  // namespace
 }  // namespace hst
