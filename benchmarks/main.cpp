@@ -124,9 +124,13 @@ int run_solve(const std::string& file, const std::string& solver_name,
   return hst::is_success(result.status) ? 0 : kExitSolveFailed;
 }
 
-// A run computed twice is not an error, but the user wants to know.
+// A run computed twice, or a setting that is valid but likely not meant, is
+// not an error, but the user wants to know.
 void warn_repeated_runs(const hst::Campaign& campaign) {
   for (const std::string& message : hst::repeated_runs(campaign)) {
+    std::cerr << "hstbench: note: " << message << "\n";
+  }
+  for (const std::string& message : campaign.notes) {
     std::cerr << "hstbench: note: " << message << "\n";
   }
 }

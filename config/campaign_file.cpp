@@ -79,7 +79,8 @@ class CampaignLoader {
     parse_controllers(map);
     parse_experiments(map, c);
     parse_open_loop(map, catalog_, c);
-    const nlohmann::ordered_json verdict = parse_verdict_rules(map.child("verdict"), "verdict");
+    const nlohmann::ordered_json verdict =
+        parse_verdict_rules(map.child("verdict"), "verdict", c.notes);
     map.finish();
 
     Json experiments = Json::array();

@@ -2,14 +2,17 @@
 
 #include <array>
 #include <cmath>
+#include <sstream>
 
 namespace hst {
 namespace {
 
 constexpr std::array<const char*, 2> kCriteria{"closed_loop_cost", "tracking"};
 constexpr double kDefaultRelativeMargin = 0.05;
+constexpr double kWideRelativeMargin = 0.5;
 
-nlohmann::ordered_json parse_margin(YamlMap& margins, const char* criterion) {
+nlohmann::ordered_json parse_margin(YamlMap& margins, const char* criterion,
+                                    std::vector<std::string>& notes) {
   if (!margins.has(criterion)) return {{"relative", kDefaultRelativeMargin}};
   YamlMap margin(margins.child_mapping(criterion), margins.child_path(criterion));
   margin.expect_keys({"relative", "absolute"});
@@ -19,13 +22,21 @@ nlohmann::ordered_json parse_margin(YamlMap& margins, const char* criterion) {
   const char* kind = margin.has("relative") ? "relative" : "absolute";
   const double value = margin.require_double(kind);
   if (!(value > 0.0) || !std::isfinite(value)) margin.fail(kind, "must be positive and finite");
+  if (kind == std::string("relative") && value > kWideRelativeMargin) {
+    std::ostringstream note;
+    note << margin.child_path(kind) << ": " << value << " is " << 100 * value
+         << " % of the best mean, so that nearly any configuration is equivalent (a fraction: "
+            "0.05 is 5 %)";
+    notes.push_back(note.str());
+  }
   margin.finish();
   return {{kind, value}};
 }
 
 }  // namespace
 
-nlohmann::ordered_json parse_verdict_rules(YAML::Node node, const std::string& path) {
+nlohmann::ordered_json parse_verdict_rules(YAML::Node node, const std::string& path,
+                                           std::vector<std::string>& notes) {
   YamlMap map(node, path);
   map.expect_keys({"criterion", "margin"});
   const std::string criterion = map.get_string("criterion", kCriteria[0]);
@@ -37,7 +48,7 @@ nlohmann::ordered_json parse_verdict_rules(YAML::Node node, const std::string& p
   margins.expect_keys({kCriteria[0], kCriteria[1]});
   nlohmann::ordered_json out = {{"criterion", criterion},
                                 {"margins", nlohmann::ordered_json::object()}};
-  for (const char* c : kCriteria) out["margins"][c] = parse_margin(margins, c);
+  for (const char* c : kCriteria) out["margins"][c] = parse_margin(margins, c, notes);
   margins.finish();
   map.finish();
   return out;

@@ -12,6 +12,9 @@ namespace hst {
 // {"criterion": "closed_loop_cost" | "tracking", "margins": {criterion:
 // {"relative": r} | {"absolute": a}}}; every default applied (the closed-loop
 // cost, 5 % of the best mean for both). A missing node gives the defaults.
-nlohmann::ordered_json parse_verdict_rules(YAML::Node node, const std::string& path);
+// A relative margin above 50 % is valid but likely a fraction mistaken for
+// a percentage: a note in `notes` says so.
+nlohmann::ordered_json parse_verdict_rules(YAML::Node node, const std::string& path,
+                                           std::vector<std::string>& notes);
 
 }  // namespace hst

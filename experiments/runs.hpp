@@ -67,6 +67,7 @@ struct Campaign {
   std::vector<ProblemSetSpec> problem_sets;
   std::vector<OpenLoopRun> open_loop;
   nlohmann::ordered_json resolved;  // the whole expanded campaign, for the manifest
+  std::vector<std::string> notes;   // valid but likely not meant, each with its path
 };
 
 }  // namespace hst

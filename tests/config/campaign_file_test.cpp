@@ -326,7 +326,6 @@ TEST(Campaign, AListAMappingOrNothingWhereANameBelongsIsNamed) {
   }
 }
 
-
 // The verdict block resolves every default into the manifest's config, and
 // refuses an unknown criterion, two kinds of margin and a margin of 0.
 TEST(Campaign, TheVerdictBlockIsResolvedAndChecked) {
@@ -335,8 +334,10 @@ TEST(Campaign, TheVerdictBlockIsResolvedAndChecked) {
   EXPECT_EQ(plain.resolved["verdict"].dump(),
             R"({"criterion":"closed_loop_cost","margins":{"closed_loop_cost":{"relative":0.05},)"
             R"("tracking":{"relative":0.05}}})");
-  const std::string block = "verdict:\n  criterion: tracking\n  margin: {tracking: {absolute: 0.01}}\n";
-  const Campaign set = load_campaign(dir.write("b.yaml", block + edited("controllers:", "controllers:")));
+  const std::string block =
+      "verdict:\n  criterion: tracking\n  margin: {tracking: {absolute: 0.01}}\n";
+  const Campaign set =
+      load_campaign(dir.write("b.yaml", block + edited("controllers:", "controllers:")));
   EXPECT_EQ(set.resolved["verdict"]["criterion"], "tracking");
   EXPECT_EQ(set.resolved["verdict"]["margins"]["tracking"]["absolute"], 0.01);
   EXPECT_EQ(set.resolved["verdict"]["margins"]["closed_loop_cost"]["relative"], 0.05);
@@ -351,6 +352,13 @@ TEST(Campaign, TheVerdictBlockIsResolvedAndChecked) {
   EXPECT_THAT(error_of("verdict: {margin: {trackin: {relative: 0.1}}}\n" +
                        edited("controllers:", "controllers:")),
               HasSubstr("did you mean 'tracking'"));
+  EXPECT_TRUE(plain.notes.empty());
+  // 500 %: valid, and said.
+  const Campaign wide =
+      load_campaign(dir.write("c.yaml", "verdict: {margin: {tracking: {relative: 5}}}\n" +
+                                            edited("controllers:", "controllers:")));
+  ASSERT_EQ(wide.notes.size(), 1u);
+  EXPECT_THAT(wide.notes[0], HasSubstr("verdict.margin.tracking.relative: 5 is 500 % of the best"));
 }
 
 }  // namespace
