@@ -117,26 +117,45 @@ class CampaignLoader {
     for (std::size_t i = 0; i < list.size(); ++i) {
       const std::string path = "scenarios[" + std::to_string(i) + "]";
       YAML::Node yaml;
-      std::string context;  // where errors point
+      Scenario scenario;
       if (list[i].IsMap() && list[i]["file"]) {
         YamlMap entry(list[i], path);
         const std::string file =
             (fs::path(file_).parent_path() / entry.require_string("file")).lexically_normal();
         yaml = merged(read_yaml_file(file), entry.child_mapping("set"), entry.child_path("set"));
         entry.finish();
-        context = file;
+        scenario = parse_scenario_file(yaml, file, path + ".set");
       } else {
         yaml = list[i];
+        substitute_parameter_sets(yaml);
+        scenario = parse_scenario_at(yaml, path);
       }
-      if (yaml.IsMap() && yaml["plant"]) substitute_parameter_set(yaml["plant"], "parameters");
-      Scenario scenario =
-          context.empty() ? parse_scenario_at(yaml, path) : parse_scenario(yaml, context);
       if (catalog_.scenario_yaml.count(scenario.name)) {
         throw ConfigError(path + ".name", "scenario '" + scenario.name + "' is defined twice");
       }
       catalog_.scenario_names.push_back(scenario.name);
       catalog_.scenario_yaml[scenario.name] = yaml;
       catalog_.scenarios[scenario.name] = std::move(scenario);
+    }
+  }
+
+  void substitute_parameter_sets(YAML::Node yaml) {
+    if (yaml.IsMap() && yaml["plant"]) substitute_parameter_set(yaml["plant"], "parameters");
+  }
+
+  // A scenario file with the entry's `set:` applied. An error the file has
+  // on its own names the file; one that `set:` brought names the campaign
+  // file's `set` (the lines of its values are the campaign file's).
+  Scenario parse_scenario_file(YAML::Node merged_yaml, const std::string& file,
+                               const std::string& set_path) {
+    substitute_parameter_sets(merged_yaml);
+    try {
+      return parse_scenario(merged_yaml, file);
+    } catch (const ConfigError&) {
+      YAML::Node alone = read_yaml_file(file);
+      substitute_parameter_sets(alone);
+      parse_scenario(alone, file);  // throws the file's own error
+      return parse_scenario_at(merged_yaml, set_path);
     }
   }
 

@@ -316,6 +316,9 @@ TEST(Campaign, AListAMappingOrNothingWhereANameBelongsIsNamed) {
       // A scalar where a mapping belongs, at load (it was ignored or failed later).
       {{"set: {duration_s: 0.5, settling_time_s: 0.2}", "set: 5"},
        "scenarios[0].set (line 6): expected a mapping of key: value, got '5'"},
+      // A bad value that `set:` brings is the campaign file's, at its line.
+      {{"set: {duration_s: 0.5,", "set: {duration_s: -1,"},
+       "scenarios[0].set: duration_s (line 6): must lie in (0, 3600] s"},
       {{"options: {sweeps: 10}", "options: 10"},
        "controllers[1].options (line 18): expected a mapping of key: value, got '10'"},
       {{"seeds: [1, 2]", "seeds: [1, 2]\nbudget: 5"},
