@@ -1,6 +1,8 @@
 #include "embedded/host/answer_check.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -11,14 +13,21 @@
 namespace hst::embedded {
 namespace {
 
-// Double answers equal the host build's J to this relative difference.
+// projected_newton's double answers equal the host build's J to this
+// relative difference.
 constexpr double kHostEqual = 1e-9;
-// Except the paper's method's: newlib and glibc round sin and tan apart in
+// The paper's method's do not: newlib and glibc round sin and tan apart in
 // the last bit, and eq. 15's second difference multiplies that by J / du^2
-// (1e8 J at du = 1e-4) at every element of ten sweeps that do not converge;
-// in float, du is 1.5e-2 and the rounding 2^29 times coarser. Measured on
-// the default campaign's harvested set: up to 3.6e-7 (M7) and 6.7e-4.
-constexpr double kSweepsEqual[2] = {1e-6, 1e-2};  // double, single
+// at every element of ten sweeps that do not converge. Its answers are held
+// to this many times the instance's own last-bit spread (last_bit_spread).
+// Measured on the default campaign's harvested set (92 instances, warm and
+// cold, both precisions, both targets, 2026-12-23): the target's difference
+// from the host's sweeps was at most 4.7 times the spread (up to 7.6e-3 |J|
+// in single, 4.5e-7 in double, where the spread was 3.2e-4 and 1.2e-8 at
+// the median).
+constexpr double kSpreads = 10.0;
+// A spread below this many epsilons of the precision counts as that many.
+constexpr double kSpreadFloorUlps = 64.0;
 
 SolveResult host_solve(const Ocp& ocp, const ProblemInstance& instance, const AnswerRecord& a) {
   const bool single = a.single != 0.0, warm = a.warm != 0.0;
@@ -44,11 +53,35 @@ std::string relative(double difference) {
   return out.str();
 }
 
+std::string fmt_ratio(double ratio) {
+  std::ostringstream out;
+  out.precision(2);
+  out << ratio;
+  return out.str();
+}
+
+// How far the host's sweeps move J when the instance differs in the last
+// bit of the sweeps' precision (each component of x0 nudged by one
+// epsilon in turn): the sensitivity that newlib's and glibc's last-bit
+// differences in sin and tan act through.
+double last_bit_spread(const ProblemInstance& instance, const AnswerRecord& a, double host_cost) {
+  const double eps = a.single != 0.0 ? double(std::numeric_limits<float>::epsilon())
+                                     : std::numeric_limits<double>::epsilon();
+  double spread = kSpreadFloorUlps * eps;
+  for (int k = 0; k < 4; ++k) {
+    OcpDefinition d = instance.definition;
+    d.x0[k] += std::abs(d.x0[k]) > 0.0 ? std::abs(d.x0[k]) * eps : eps;
+    const double cost = host_solve(Ocp(d), instance, a).cost;
+    spread = std::max(spread, std::abs(cost - host_cost) / std::abs(host_cost));
+  }
+  return spread;
+}
+
+}  // namespace
+
 // projected_newton's double answers against the host build's J, its float
 // ones by the double verification of their claim; the paper's method
 // (which claims nothing) against the host's sweeps in the same precision.
-}  // namespace
-
 CheckedAnswer check_answer(const Ocp& ocp, const ProblemInstance& instance, const AnswerRecord& a,
                            double per_tick) {
   CheckedAnswer c;
@@ -66,8 +99,10 @@ CheckedAnswer check_answer(const Ocp& ocp, const ProblemInstance& instance, cons
   } else if (a.mallocs > 0.0) {
     c.detail = "the solve called malloc";
   } else if (static_cast<TargetSolver>(a.solver) == TargetSolver::kCoordinateNewton) {
-    c.passed = difference <= kSweepsEqual[a.single != 0.0] && status == host.status;
-    c.detail = "J differs from the host's sweeps by " + relative(difference);
+    const double spread = last_bit_spread(instance, a, c.host_cost);
+    c.passed = difference <= kSpreads * spread && status == host.status;
+    c.detail = "J differs from the host's sweeps by " + relative(difference) + ", " +
+               fmt_ratio(difference / spread) + " times the last-bit spread " + relative(spread);
   } else if (a.single == 0.0) {
     c.passed = difference <= kHostEqual && status == host.status;
     c.detail = "J differs from the host's by " + relative(difference);

@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <random>
 
+#include "../core/random_instances.hpp"
+#include "embedded/host/answer_check.hpp"
 #include "embedded/host/target_instances.hpp"
 #include "embedded/host/target_summary.hpp"
+#include "solvers/coordinate_newton.hpp"
 #include "tests/temp_file.hpp"
 
 namespace hst::embedded {
@@ -122,6 +126,44 @@ TEST(TargetSummary, AnswersOfAnotherTargetsHarnessAreRefused) {
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("m4f.elf was built for cortex-m4f, not cortex-m7"));
   }
+}
+
+// The paper's method in float, as the target would answer: its J within
+// the instance's last-bit spread of the host's sweeps passes; a J 1e-3 off
+// does not (the fixed 1e-2 of |J| that held before accepted it) on an
+// operating point whose sweeps are not that sensitive.
+TEST(AnswerCheck, TheSweepsAnswerIsHeldToItsInstancesLastBitSpread) {
+  ProblemInstance instance;
+  std::mt19937 rng(3);
+  instance.definition = testing_support::operating_point_definition(rng, Objective::kVelocity,
+                                                                    Discretisation::kHeun, 5);
+  const Ocp ocp(instance.definition);
+  const SolveResult host =
+      CoordinateNewton({.precision = Precision::kSingle}).solve(ocp, std::nullopt);
+  AnswerRecord a{};
+  a.solver = static_cast<double>(TargetSolver::kCoordinateNewton);
+  a.single = 1;
+  a.status = static_cast<double>(host.status);
+  const auto answer_at = [&](const Eigen::VectorXd& u) {
+    for (Eigen::Index i = 0; i < u.size(); ++i) a.u[i] = u[i];
+    return check_answer(ocp, instance, a, 1.0);
+  };
+  const CheckedAnswer same = answer_at(host.u);
+  EXPECT_TRUE(same.passed) << same.detail;
+  Eigen::VectorXd moved = host.u;
+  const Eigen::Index pump = ocp.horizon();             // u_P,1: the input with most effect
+  for (double step = 1e-4; step < 1.0; step *= 1.2) {  // until J is 1e-3 off
+    moved = host.u;
+    const double up = host.u[pump] + step;
+    moved[pump] = up <= 1.0 ? up : host.u[pump] - step;
+    if (std::abs(ocp.cost(moved) - host.cost) > 1e-3 * std::abs(host.cost)) break;
+  }
+  const CheckedAnswer off = answer_at(moved);
+  EXPECT_GT(std::abs(off.cost - host.cost), 1e-3 * std::abs(host.cost));
+  EXPECT_LT(std::abs(off.cost - host.cost), 1e-2 * std::abs(host.cost));
+  EXPECT_FALSE(off.passed) << off.detail;
+  a.status = static_cast<double>(SolveStatus::kNumericalError);  // the status must agree too
+  EXPECT_FALSE(answer_at(host.u).passed);
 }
 
 }  // namespace
