@@ -482,9 +482,11 @@ class EmbeddedCommand final : public Command {
             "(-icount shift=0):\ncoordinate_newton (10 sweeps) and projected_newton, double and "
             "single precision, warm\nand cold, instructions counted by SysTick. Every answer is "
             "checked on the host; writes\nembedded/TARGET.csv and .json into the folder "
-            "(docs/embedded.md). Build the harness first:\ncmake --preset TARGET && cmake --build "
-            "--preset TARGET. Exit codes: 0 every answer passed,\n1 some failed (recorded), 2 bad "
-            "input or the harness could not run.") {}
+            "(docs/embedded.md), locked while it runs. One\nhorizon a run (N <= 10, at most 1000 "
+            "instances): every set is run or named as left out.\nBuild the harness first: "
+            "cmake --preset TARGET && cmake --build --preset TARGET.\nExit codes: 0 every answer "
+            "passed, 1 some failed (recorded), 2 bad input, a folder in\nuse, another target's "
+            "ELF or the harness could not run.") {}
   const char* name() const override { return "embedded"; }
   void define(CLI::App& c) override {
     c.add_option("RESULTS", options_.results, "results folder with problem sets (problem_sets/)")
