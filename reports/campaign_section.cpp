@@ -2,13 +2,20 @@
 
 #include <set>
 
+#include "results/record_json.hpp"
+#include "results/records.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report::detail {
 
 CampaignView collect_campaign(const ResultsFolder& results) {
   const Json& m = results.manifest;
-  const Json& p = at(m, "provenance");
+  std::vector<std::string> notes = results.notes, problems;
+  const auto p = record::from_json<record::Provenance>(at(m, schema::key::kProvenance), problems);
+  if (!problems.empty()) {
+    notes.push_back("The manifest's provenance is not as hstbench writes it (" +
+                    join(problems, "; ") + "): those facts read n/a.");
+  }
   std::set<std::string> parameter_sets;
   for (const ClosedLoopRecord& run : results.runs) {
     const Json& resolved = at(run.record, schema::key::kResolved);
@@ -17,23 +24,21 @@ CampaignView collect_campaign(const ResultsFolder& results) {
     parameter_sets.insert("model " + json_text(at(resolved, schema::resolved::kModelParameters)));
   }
   const std::string sets = join({parameter_sets.begin(), parameter_sets.end()}, ", ");
-  const Json& v = at(p, "versions");
-  const Json& machine = at(p, "machine");
+  const record::LibraryVersions& v = p.build.versions;
   return {
-      {{"campaign", json_text(at(m, "campaign"))},
-       {"status", json_text(at(m, "status"))},
-       {"date", json_text(at(p, "date"))},
-       {"git commit", json_text(at(p, "git_commit"))},
-       {"build", json_text(at(p, "build_type")) + ", " + json_text(at(p, "compiler"))},
-       {"machine", json_text(at(machine, "cpu_model")) + ", " + json_text(at(machine, "cores")) +
-                       " cores, load average " + fmt(number(at(machine, "load_average_1min"))) +
-                       " at start, " + fmt(number(at(m, "load_average_at_end"))) + " at end"},
-       {"libraries", "Ipopt " + json_text(at(v, "ipopt")) + ", NLopt " + json_text(at(v, "nlopt")) +
-                         ", SUNDIALS " + json_text(at(v, "sundials")) + ", Eigen " +
-                         json_text(at(v, "eigen"))},
+      {{"campaign", json_text(at(m, schema::key::kCampaign))},
+       {"status", json_text(at(m, schema::key::kStatus))},
+       {"date", p.date},
+       {"git commit", p.build.git_commit},
+       {"build", p.build.build_type + ", " + p.build.compiler},
+       {"machine", p.machine.cpu_model + ", " + std::to_string(p.machine.cores) +
+                       " cores, load average " + fmt(p.machine.load_average_1min) + " at start, " +
+                       fmt(number(at(m, schema::key::kLoadAverageAtEnd))) + " at end"},
+       {"libraries", "Ipopt " + v.ipopt + ", NLopt " + v.nlopt + ", SUNDIALS " + v.sundials +
+                         ", Eigen " + v.eigen},
        {"parameter sets", sets.empty() ? "n/a" : sets},
        {"results", results.path.string()}},
-      results.notes};
+      notes};
 }
 
 void write_campaign(Context& c, const CampaignView& view) {

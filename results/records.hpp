@@ -6,10 +6,88 @@
 // nothing of hstbench, so that the report and embedded/host share it.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 namespace hst::record {
+
+// The libraries a build links, by their own version strings.
+struct LibraryVersions {
+  std::string ipopt, nlopt, sundials, ceres, eigen;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("ipopt", ipopt);
+    v.field("nlopt", nlopt);
+    v.field("sundials", sundials);
+    v.field("ceres", ceres);
+    v.field("eigen", eigen);
+  }
+};
+
+// What identifies the binary: a campaign resumed or merged across two of
+// them would mix the results of two programs.
+struct BuildProvenance {
+  std::string git_commit, build_type, compiler;
+  LibraryVersions versions;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("git_commit", git_commit);
+    v.field("build_type", build_type);
+    v.field("compiler", compiler);
+    v.field("versions", versions);
+  }
+};
+
+struct Machine {
+  std::string host, cpu_model;
+  int cores = 0;
+  double load_average_1min = std::nan("");  // NaN where the system gives none
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("host", host);
+    v.field("cpu_model", cpu_model);
+    v.field("cores", cores);
+    v.field("load_average_1min", load_average_1min);
+  }
+};
+
+// The manifest's provenance (and each resume's): the build's fields at the
+// top level, then the machine and the date.
+struct Provenance {
+  BuildProvenance build;
+  Machine machine;
+  std::string date;  // UTC, ISO 8601
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    build.visit_fields(v);
+    v.field("machine", machine);
+    v.field("date", date);
+  }
+};
+
+namespace detail {
+struct FieldNames {
+  std::vector<std::string> names;
+  template <typename Value>
+  void field(const char* key, Value&) {
+    names.emplace_back(key);
+  }
+};
+}  // namespace detail
+
+// The names a record's fields have in its files, in order.
+template <typename Record>
+std::vector<std::string> field_names() {
+  Record record{};
+  detail::FieldNames names;
+  record.visit_fields(names);
+  return names.names;
+}
 
 // embedded/TARGET.csv, one row per answer of `hstbench embedded`.
 struct EmbeddedAnswer {

@@ -356,14 +356,14 @@ TEST(RecommendationSection, CurvesPerFamilyAndTheParetoFront) {
 TEST(CampaignSection, FactsFromTheManifestAndTheRunsParameterSets) {
   ResultsFolder results;
   results.path = "results/demo";
-  results.manifest = {
-      {"campaign", "demo"},
-      {"status", "complete"},
-      {"load_average_at_end", 1.5},
-      {"provenance",
-       {{"date", "2026-12-22"},
-        {"machine", {{"cpu_model", "EPYC"}, {"cores", 2}, {"load_average_1min", 1}}},
-        {"versions", {{"ipopt", "3.14"}}}}}};
+  record::Provenance provenance;  // through the writer's field list
+  provenance.date = "2026-12-22";
+  provenance.machine = {.host = "h", .cpu_model = "EPYC", .cores = 2, .load_average_1min = 1};
+  provenance.build.versions.ipopt = "3.14";
+  results.manifest = {{"campaign", "demo"},
+                      {"status", "complete"},
+                      {"load_average_at_end", 1.5},
+                      {"provenance", record::to_json(provenance)}};
   ClosedLoopRecord run = hand_made_run("velocity_constant", "pn", "", 1, rms(0.1));
   run.record[schema::key::kResolved][schema::resolved::kPlantParameters] = "rostock_like";
   run.record[schema::key::kResolved][schema::resolved::kModelParameters] = "nominal";
@@ -376,6 +376,10 @@ TEST(CampaignSection, FactsFromTheManifestAndTheRunsParameterSets) {
   EXPECT_EQ(view.facts[7][1], "model nominal, plant rostock_like");
   EXPECT_EQ(view.facts[8][1], "results/demo");
   EXPECT_THAT(view.notes, ElementsAre("one note"));
+  results.manifest["provenance"]["machine"].erase("cores");
+  const CampaignView lacking = collect_campaign(results);
+  ASSERT_EQ(lacking.notes.size(), 2u);
+  EXPECT_THAT(lacking.notes[1], testing::HasSubstr("(machine.cores is missing)"));
 }
 
 // A target's embedded/TARGET.json with two configurations, written by the

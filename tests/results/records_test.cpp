@@ -59,6 +59,14 @@ TEST(Records, EveryRecordRoundTripsThroughJson) {
   expect_round_trip<EmbeddedMemory>();
   expect_round_trip<EmbeddedProblemSet>();
   expect_round_trip<EmbeddedTarget>();
+  expect_round_trip<Provenance>();
+}
+
+TEST(Records, TheProvenancesBuildFieldsStandAtItsTopLevel) {
+  EXPECT_EQ(field_names<BuildProvenance>(),
+            (std::vector<std::string>{"git_commit", "build_type", "compiler", "versions"}));
+  const Json j = to_json(filled<Provenance>());
+  EXPECT_TRUE(j.contains("git_commit") && j.contains("versions") && j.contains("machine"));
 }
 
 TEST(Records, AMissingOrMistypedFieldIsAbsentAndNamed) {
