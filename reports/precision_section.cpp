@@ -36,6 +36,7 @@ std::string twin_key(const ClosedLoopRecord& run) {
   Json controller = without(at(definition, "controller"), "name");
   if (controller.is_object() && controller.contains("options")) {
     controller["options"] = without(controller["options"], "precision");
+    if (controller["options"].empty()) controller.erase("options");  // as if not written
   }
   Json resolved = at(run.record, schema::key::kResolved);
   if (resolved.is_object() && resolved.contains("solver")) {

@@ -476,6 +476,10 @@ TEST(PrecisionSection, EachSingleRunBesideItsTwinInDouble) {
   results.runs.push_back(precision_run("pn_single", "single", 3, 500.0, 0.5, 1.0));  // no twin
   // Another discretisation is no twin, however alike the rest.
   results.runs.push_back(precision_run("pn_euler", "double", 1, 3000.0, 0.5, 1.0, "euler"));
+  // The twin in double written without options at all.
+  results.runs.push_back(precision_run("bare", "double", 6, 300.0, 0.3, 0.0));
+  results.runs.back().record[schema::key::kDefinition]["controller"].erase("options");
+  results.runs.push_back(precision_run("bare_single", "single", 6, 300.0, 0.3, 0.0));
   // A sweep over the precision: one controller, two variants, twins.
   for (const char* p : {"double", "single"}) {
     results.runs.push_back(precision_run("swept", p, 5, 200.0, 0.2, 0.0, "heun",
@@ -483,10 +487,11 @@ TEST(PrecisionSection, EachSingleRunBesideItsTwinInDouble) {
   }
   results.runs[1].status = "lost_reference";
   const PrecisionView view = collect_precision(results);
-  ASSERT_EQ(view.pairs.size(), 2u);
+  ASSERT_EQ(view.pairs.size(), 3u);
   EXPECT_THAT(view.pairs[0], ElementsAre("torque_constant", "pn_single / pn", "2", "101 / 100",
                                          "1 %", "0.1 / 0.1", "0 %", "1 / 0", "1.5e-08, 2e-07"));
-  EXPECT_EQ(view.pairs[1][1],
+  EXPECT_EQ(view.pairs[1][1], "bare_single / bare");
+  EXPECT_EQ(view.pairs[2][1],
             "swept [options.precision=single] / swept [options.precision=double]");
   EXPECT_TRUE(collect_precision(ResultsFolder{}).pairs.empty());
 }
