@@ -9,6 +9,7 @@
 #include "core/text.hpp"
 #include "embedded/instance_blob.hpp"
 #include "results/results_store.hpp"
+#include "results/schema.hpp"
 
 namespace hst::embedded {
 namespace {
@@ -43,13 +44,7 @@ InstanceRecord to_record(const ProblemInstance& instance) {
 }
 
 std::vector<fs::path> problem_set_files(const fs::path& results) {
-  std::vector<fs::path> files;
-  if (fs::is_directory(results / "problem_sets")) {
-    for (const auto& entry : fs::directory_iterator(results / "problem_sets")) {
-      if (entry.path().extension() == ".json") files.push_back(entry.path());
-    }
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<fs::path> files = files_in(results / schema::file::kProblemSets, ".json");
   if (files.empty()) {
     throw std::runtime_error(results.string() + " has no problem sets (problem_sets/*.json)");
   }
