@@ -1,8 +1,8 @@
 // The records of the results folder, each defined once (docs/results.md):
 // a plain struct whose visit_fields lists every field by the name it has
-// in the file. The JSON writer and reader (record_json.hpp) and the CSV
-// header and rows (record_csv.hpp) are visitors over that list, so a field
-// is written, read and named from one line. Header-only and dependent on
+// in the file. The JSON writer and reader (record_json.hpp) are visitors
+// over that list, and a CSV file is the store's to_csv on the JSON rows, so
+// a field is written, read and named from one line. Header-only and dependent on
 // nothing of hstbench, so that the report and embedded/host share it.
 #pragma once
 

@@ -94,7 +94,7 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
            (header == "results/schema.hpp" || header == "results/record_checks.hpp" ||
             header == "results/run_identity.hpp" || header == "results/verdict.hpp" ||
             header == "results/statistics.hpp" || header == "results/records.hpp" ||
-            header == "results/record_json.hpp" || header == "results/record_csv.hpp"));
+            header == "results/record_json.hpp"));
       EXPECT_TRUE(allowed) << s.path.string() << " includes " << header;
     }
   }

@@ -12,7 +12,6 @@
 #include "embedded/host/target_instances.hpp"
 #include "embedded/host/target_summary.hpp"
 #include "results/folder_lock.hpp"
-#include "results/record_csv.hpp"
 #include "results/record_json.hpp"
 #include "results/results_store.hpp"
 
@@ -134,9 +133,9 @@ TargetRunSummary run_on_target(const TargetSpec& target, const TargetRunOptions&
   TargetRunSummary out{summary.answers, summary.passed,
                        options.results / "embedded" / (target.name + ".csv"),
                        options.results / "embedded" / (target.name + ".json")};
-  std::string csv = record::csv_header<record::EmbeddedAnswer>();
-  for (const auto& row : rows) csv += record::csv_row(row);
-  write_file_atomically(out.csv, csv);
+  std::vector<nlohmann::ordered_json> csv;
+  for (const auto& row : rows) csv.push_back(record::to_json(row));
+  write_file_atomically(out.csv, to_csv(csv));
   write_file_atomically(out.json, record::to_json(summary).dump(2) + "\n");
   return out;
 }

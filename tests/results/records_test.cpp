@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "results/record_csv.hpp"
 #include "results/record_json.hpp"
+#include "results/results_store.hpp"
 
 namespace hst::record {
 namespace {
@@ -99,11 +99,12 @@ TEST(Records, NotANumberIsWrittenAsNullAndReadBack) {
   EXPECT_THAT(problems, IsEmpty());
 }
 
+// TARGET.csv: the folder's CSV writer (results_store.hpp) on the JSON rows.
 TEST(Records, CsvHeaderAndRowComeFromTheSameFieldList) {
-  const EmbeddedAnswer answer = filled<EmbeddedAnswer>();
-  const std::string header = csv_header<EmbeddedAnswer>();
+  const std::string csv = to_csv({to_json(filled<EmbeddedAnswer>())});
+  const std::string header = csv.substr(0, csv.find('\n'));
   EXPECT_EQ(header.substr(0, 24), "instance,source,solver,p");
-  const std::string row = csv_row(answer);
+  const std::string row = csv.substr(header.size() + 1);
   // Quotes doubled inside the quoted text, so the commas in it are no columns.
   EXPECT_EQ(row.substr(0, 23), "1,\"text \"\"2\"\", quoted\",");
   const auto columns = [](const std::string& line) {
