@@ -213,13 +213,12 @@ struct EmbeddedProblemSet {
 
 // embedded/TARGET.json: one target run.
 struct EmbeddedTarget {
-  std::string target;              // cortex-m4f, cortex-m7
-  std::string qemu_machine;        // QEMU's -M
-  std::string fpu;                 // what the FPU computes in hardware
-  double clock_hz = 0;             // the clock of the time figures
-  std::string time_basis;          // how a time follows from the instructions
-  double min_sampling_time_s = 0;  // the smallest Ts of the instances run
-  double share_of_ts = 0;          // the share of its Ts a solve may take
+  std::string target;        // cortex-m4f, cortex-m7
+  std::string qemu_machine;  // QEMU's -M
+  std::string fpu;           // what the FPU computes in hardware
+  double clock_hz = 0;       // the clock of the time figures
+  std::string time_basis;    // how a time follows from the instructions
+  double share_of_ts = 0;    // the share of its Ts a solve may take
   int answers = 0, passed = 0;
   std::vector<EmbeddedProblemSet> problem_sets;
   EmbeddedCalibration calibration;
@@ -233,7 +232,6 @@ struct EmbeddedTarget {
     v.field("fpu", fpu);
     v.field("clock_hz", clock_hz);
     v.field("time_basis", time_basis);
-    v.field("min_sampling_time_s", min_sampling_time_s);
     v.field("share_of_ts", share_of_ts);
     v.field("answers", answers);
     v.field("passed", passed);

@@ -230,14 +230,16 @@ inline void compare(Verdict& v, Criterion c) {
   Choice& choice = v.choice[k];
   for (int i = 0; i < static_cast<int>(v.ranked.size()); ++i) {
     const Ranked& r = v.ranked[i];
-    choice.no_finite_value |= r.meets;
     if (r.meets && all_finite(r.values[k]) &&
         (choice.best < 0 || r.mean[k].mean < v.ranked[choice.best].mean[k].mean)) {
       choice.best = i;
     }
   }
-  if (choice.best >= 0) choice.no_finite_value = false;
-  if (choice.best < 0) return;
+  if (choice.best < 0) {
+    choice.no_finite_value =
+        std::any_of(v.ranked.begin(), v.ranked.end(), [](const Ranked& r) { return r.meets; });
+    return;
+  }
   const Ranked& best = v.ranked[choice.best];
   const double margin = v.rules.margins[k].of(best.mean[k].mean);
   std::vector<Comparison*> family;

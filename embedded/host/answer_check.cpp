@@ -45,20 +45,16 @@ SolveResult host_solve(const Ocp& ocp, const ProblemInstance& instance, const An
   return newton.solve(ocp, guess);
 }
 
-// A relative difference in words: "3.2e-10 |J|".
-std::string relative(double difference) {
+// Two significant digits: "3.2e-10".
+std::string two_digits(double value) {
   std::ostringstream out;
   out.precision(2);
-  out << difference << " |J|";
+  out << value;
   return out.str();
 }
 
-std::string fmt_ratio(double ratio) {
-  std::ostringstream out;
-  out.precision(2);
-  out << ratio;
-  return out.str();
-}
+// A relative difference in words: "3.2e-10 |J|".
+std::string relative(double difference) { return two_digits(difference) + " |J|"; }
 
 // How far the host's sweeps move J when the instance differs in the last
 // bit of the sweeps' precision (each component of x0 nudged by one
@@ -102,7 +98,7 @@ CheckedAnswer check_answer(const Ocp& ocp, const ProblemInstance& instance, cons
     const double spread = last_bit_spread(instance, a, c.host_cost);
     c.passed = difference <= kSpreads * spread && status == host.status;
     c.detail = "J differs from the host's sweeps by " + relative(difference) + ", " +
-               fmt_ratio(difference / spread) + " times the last-bit spread " + relative(spread);
+               two_digits(difference / spread) + " times the last-bit spread " + relative(spread);
   } else if (a.single == 0.0) {
     c.passed = difference <= kHostEqual && status == host.status;
     c.detail = "J differs from the host's by " + relative(difference);

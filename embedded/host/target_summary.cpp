@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -109,12 +108,8 @@ record::EmbeddedTarget target_summary(const TargetSpec& target, const AnswersHea
 
 void add_answers(record::EmbeddedTarget& t, const std::vector<record::EmbeddedAnswer>& rows) {
   t.answers = static_cast<int>(rows.size());
-  t.passed = 0;
-  t.min_sampling_time_s = std::numeric_limits<double>::infinity();
-  for (const auto& row : rows) {
-    t.passed += row.check == "ok";
-    t.min_sampling_time_s = std::min(t.min_sampling_time_s, row.sampling_time_s);
-  }
+  t.passed = static_cast<int>(
+      std::count_if(rows.begin(), rows.end(), [](const auto& row) { return row.check == "ok"; }));
   t.configurations = configurations(rows, t.clock_hz);
 }
 

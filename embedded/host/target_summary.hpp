@@ -40,7 +40,7 @@ record::EmbeddedTarget target_summary(const TargetSpec& target, const AnswersHea
 std::vector<record::EmbeddedConfiguration> configurations(
     const std::vector<record::EmbeddedAnswer>& rows, double clock_hz);
 
-// The answers' counts, their smallest Ts and the configurations, into `t`.
+// The answers' counts and the configurations, into `t`.
 void add_answers(record::EmbeddedTarget& t, const std::vector<record::EmbeddedAnswer>& rows);
 
 }  // namespace hst::embedded

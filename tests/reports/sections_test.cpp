@@ -404,7 +404,6 @@ record::EmbeddedTarget target_run(const std::string& name, double worst_convergi
   t.qemu_machine = "mps2-an386";
   t.fpu = "single precision";
   t.clock_hz = 1e8;
-  t.min_sampling_time_s = 0.05;
   t.share_of_ts = 0.5;
   t.memory = {.flash_bytes = 2048,
               .static_ram_bytes = 512,
