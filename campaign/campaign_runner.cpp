@@ -18,6 +18,7 @@
 #include "core/config_error.hpp"
 #include "results/folder_lock.hpp"
 #include "results/provenance.hpp"
+#include "results/record_json.hpp"
 #include "results/record_checks.hpp"
 #include "results/results_store.hpp"
 #include "results/run_identity.hpp"
@@ -171,7 +172,7 @@ std::optional<RunStatus> run_closed_loop_task(const ClosedLoopRun& run, const fs
     out[key::kSteps] = result.steps.size();
     out[key::kSolverFailures] = result.solver_failures;
     out[key::kFirstSolverFailure] = result.first_failure;
-    out[key::kSummary] = to_json(summarise(result, run.scenario, run.controller));
+    out[key::kSummary] = record::to_json(to_record(summarise(result, run.scenario, run.controller)));
     std::ostringstream csv;
     write_trajectory_csv(csv, result);
     write_file_atomically(folder / schema::file::kRuns / (run.id + ".csv"), csv.str());
@@ -226,7 +227,7 @@ std::optional<RunStatus> open_loop_task(const OpenLoopRun& run, const fs::path& 
         solve_problem_set(set, run.controller, run.repeats, options.make_solver, options.stop);
     if (!rows) return std::nullopt;
     std::vector<Json> instances;
-    for (const OpenLoopRow& row : *rows) instances.push_back(to_json(row));
+    for (const OpenLoopRow& row : *rows) instances.push_back(record::to_json(row));
     status = set_status(out, RunStatus::kOk, "");
     out[key::kInstances] = instances;
     write_file_atomically(folder / schema::file::kOpenLoop / (run.id + ".csv"), to_csv(instances));

@@ -152,19 +152,16 @@ ScenarioFigure scenario_figure(const ResultsFolder& results, const std::string& 
 Rows run_rows(const ResultsFolder& results) {
   Rows rows;
   for (const ClosedLoopRecord& run : results.runs) {
-    namespace k = schema::summary;
-    if (!run.record.contains(schema::key::kSummary)) continue;
-    const Json& e = at(at(run.record, schema::key::kSummary), k::kEstimationRmsError);
-    const bool chatter = summary_number(run, k::kChatter) == 1.0;
-    rows.push_back(
-        {run.scenario, run.label(), std::to_string(run.seed), run.status, unit_of(run),
-         summary_text(run, k::kRmsError), summary_text(run, k::kRmsErrorSettled),
-         summary_text(run, k::kMaxErrorSettled), summary_text(run, k::kIntegralAbsError),
-         summary_text(run, k::kNegativeCriterionFraction),
-         summary_text(run, k::kTotalVariationUM) + " / " + summary_text(run, k::kTotalVariationUP),
-         summary_text(run, k::kSignChangesUM) + " / " + summary_text(run, k::kSignChangesUP),
-         (chatter ? "yes, " : "no, ") + summary_text(run, k::kLongestAlternation),
-         fmt(number(at(e, k::kEstimatedStates[3]))), fmt(number(at(e, k::kEstimatedStates[5])))});
+    if (!run.has_summary) continue;
+    const record::ClosedLoopSummary& s = run.summary;
+    rows.push_back({run.scenario, run.label(), std::to_string(run.seed), run.status, unit_of(run),
+                    fmt(s.rms_error), fmt(s.rms_error_settled), fmt(s.max_error_settled),
+                    fmt(s.integral_abs_error), fmt(s.negative_criterion_fraction),
+                    fmt(s.total_variation_u_M) + " / " + fmt(s.total_variation_u_P),
+                    fmt(s.sign_changes_u_M) + " / " + fmt(s.sign_changes_u_P),
+                    (s.chatter == 1 ? "yes, " : "no, ") + fmt(s.longest_alternation_steps),
+                    fmt(s.estimation_rms_error.omega_M_rad_s),
+                    fmt(s.estimation_rms_error.tau_U_Nm)});
   }
   return rows;
 }
@@ -180,14 +177,9 @@ void add_chatter(const ResultsFolder& results, ClosedLoopView& view) {
   };
   std::vector<Shown> shown;
   for (const ClosedLoopRecord& run : results.runs) {
-    if (!run.draw().empty() || run.trajectory.size() == 0 ||
-        summary_number(run, schema::summary::kChatter) != 1.0) {
-      continue;
-    }
-    // As the summary has it; a damaged count is no count (no cast out of range).
-    const double steps = summary_number(run, schema::summary::kLongestAlternation);
-    const std::pair alternation{summary_number(run, schema::summary::kLongestAlternationStart),
-                                steps >= 0.0 && steps <= 1e9 ? static_cast<int>(steps) : 0};
+    if (!run.draw().empty() || run.trajectory.size() == 0 || run.summary.chatter != 1) continue;
+    const std::pair alternation{run.summary.longest_alternation_start_s,
+                                std::max(run.summary.longest_alternation_steps, 0)};
     const auto same = std::find_if(shown.begin(), shown.end(), [&](const Shown& other) {
       return other.run->scenario == run.scenario &&
              (other.run->label() == run.label() || other.alternation == alternation);

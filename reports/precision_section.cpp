@@ -10,7 +10,6 @@
 namespace hst::report::detail {
 namespace {
 
-namespace sm = schema::summary;
 
 const Json& solver_options(const ClosedLoopRecord& run) {
   return at(at(at(run.record, schema::key::kResolved), "solver"), "options");
@@ -58,12 +57,12 @@ void add(PairSums& p, const ClosedLoopRecord& s, const ClosedLoopRecord& d) {
   ++p.runs;
   p.not_ok_single += s.status != schema::status::kOk;
   p.not_ok_double += d.status != schema::status::kOk;
-  p.cost_single += summary_number(s, sm::kClosedLoopCost);
-  p.cost_double += summary_number(d, sm::kClosedLoopCost);
-  p.error_single += summary_number(s, sm::kRmsErrorSettled);
-  p.error_double += summary_number(d, sm::kRmsErrorSettled);
-  p.suboptimality_median.push_back(summary_number(s, sm::kSuboptimalityMedian));
-  p.suboptimality_p95 = std::max(p.suboptimality_p95, summary_number(s, sm::kSuboptimalityP95));
+  p.cost_single += s.summary.closed_loop_cost;
+  p.cost_double += d.summary.closed_loop_cost;
+  p.error_single += s.summary.rms_error_settled;
+  p.error_double += d.summary.rms_error_settled;
+  p.suboptimality_median.push_back(s.summary.suboptimality_median);
+  p.suboptimality_p95 = std::max(p.suboptimality_p95, s.summary.suboptimality_p95);
 }
 
 std::vector<std::string> row(const PairSums& p) {

@@ -22,11 +22,10 @@ ComputePoint compute_point(const std::string& family, const std::string& limit,
   ComputePoint p{family, "", limit};
   std::vector<double> rms, median, p99;
   for (const ClosedLoopRecord* run : runs) {
-    rms.push_back(summary_number(*run, schema::summary::kRmsErrorSettled));
-    median.push_back(solve_cpu_time(*run, schema::summary::kSolveCpuTimeMedian,
-                                    schema::summary::kSolveTimeMedian));
-    p99.push_back(
-        solve_cpu_time(*run, schema::summary::kSolveCpuTimeP99, schema::summary::kSolveTimeP99));
+    const record::ClosedLoopSummary& s = run->summary;
+    rms.push_back(s.rms_error_settled);
+    median.push_back(s.cpu_or_wall(s.solve_cpu_time_median_s, s.solve_time_median_s));
+    p99.push_back(s.cpu_or_wall(s.solve_cpu_time_p99_s, s.solve_time_p99_s));
     p.start = json_text(
         at(at(at(at(run->record, schema::key::kResolved), schema::resolved::kSolver), "options"),
            "initial_guess"));

@@ -171,6 +171,14 @@ ClosedLoopRecord closed_loop_record(Json record, const fs::path& file,
   if (run.objective.empty()) run.objective = "velocity";
   run.discretisation = json_text(at(resolved, schema::resolved::kDiscretisation));
   run.status = json_text(at(run.record, schema::key::kStatus));
+  const Json& summary = at(run.record, schema::key::kSummary);
+  run.has_summary = summary.is_object();
+  std::vector<std::string> problems;
+  run.summary = record::from_json<record::ClosedLoopSummary>(summary, problems);
+  if (run.has_summary && !problems.empty()) {
+    notes.push_back("Run " + json_text(at(run.record, schema::key::kId)) + ": summary." +
+                    detail::join(problems, ", summary.") + "; the report reads those figures as absent.");
+  }
   const Json& seed = at(d, "seed");
   run.seed = seed.is_number_unsigned() ? seed.get<unsigned>() : 0u;
   fs::path csv = file;
@@ -182,7 +190,7 @@ ClosedLoopRecord closed_loop_record(Json record, const fs::path& file,
       notes.push_back(std::string("Left a trajectory out of the figures: ") + e.what());
     }
   } else if (run.status != schema::status::kFailed) {
-    notes.push_back("Run " + json_text(at(run.record, "id")) + " (" + run.scenario + " / " +
+    notes.push_back("Run " + json_text(at(run.record, schema::key::kId)) + " (" + run.scenario + " / " +
                     run.label() + ") has no trajectory file; it is left out of the figures.");
   }
   return run;

@@ -36,6 +36,11 @@ Table read_csv(const std::filesystem::path& file);
 struct ClosedLoopRecord {
   Json record;       // runs/<id>.json
   Table trajectory;  // runs/<id>.csv, empty if the run left none
+  // The record's summary, as ClosedLoopSummary defines it; every field
+  // absent (NaN) for a run without one, which failed. A field the summary
+  // lacks is absent and named in the folder's notes.
+  record::ClosedLoopSummary summary;
+  bool has_summary = false;
   std::string scenario, controller, variant, experiment, objective, status;
   std::string discretisation;  // of the controller's prediction model (resolved)
   unsigned seed;

@@ -56,15 +56,15 @@ void add_configuration(const Json& row, const std::vector<const ClosedLoopRecord
   std::vector<double> values;
   const ClosedLoopRecord* worst = nullptr;
   for (const ClosedLoopRecord* run : runs) {
-    const double rms = summary_number(*run, schema::summary::kRmsErrorSettled);
+    const double rms = run->summary.rms_error_settled;
     if (!std::isfinite(rms)) continue;
     values.push_back(rms);
-    if (!worst || rms > summary_number(*worst, schema::summary::kRmsErrorSettled)) worst = run;
+    if (!worst || rms > worst->summary.rms_error_settled) worst = run;
   }
   if (worst) {
     g.worst.push_back({configuration, worst->draw().empty() ? "-" : worst->draw(),
                        std::to_string(worst->seed),
-                       summary_text(*worst, schema::summary::kRmsErrorSettled), worst->status,
+                       fmt(worst->summary.rms_error_settled), worst->status,
                        json_text(at(worst->record, "id")), parameter_ratios(*worst)});
   }
   if (values.empty()) return;

@@ -8,19 +8,6 @@
 
 namespace hst::report::detail {
 
-double summary_number(const ClosedLoopRecord& run, const char* key) {
-  return number(at(at(run.record, schema::key::kSummary), key));
-}
-
-double solve_cpu_time(const ClosedLoopRecord& run, const char* cpu, const char* wall) {
-  const double value = summary_number(run, cpu);
-  return std::isfinite(value) ? value : summary_number(run, wall);
-}
-
-std::string summary_text(const ClosedLoopRecord& run, const char* key) {
-  return fmt(summary_number(run, key));
-}
-
 // A number of the run's resolved block (NaN for a run file without one).
 double resolved_number(const ClosedLoopRecord& run, const char* key, std::size_t index) {
   const Json& value = at(at(run.record, schema::key::kResolved), key);

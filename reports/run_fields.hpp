@@ -1,5 +1,5 @@
-// What a run record says, read through the schema's names: summary and
-// resolved numbers, the scenarios and their units. Internal to reports/.
+// What a run record says, read through the schema's names: resolved
+// numbers, the scenarios and their units. Internal to reports/.
 #pragma once
 
 #include <string>
@@ -9,11 +9,6 @@
 
 namespace hst::report::detail {
 
-double summary_number(const ClosedLoopRecord& run, const char* key);
-// The summary's CPU-time figure `cpu`; its wall-time `wall` for a folder
-// written before CPU times were recorded.
-double solve_cpu_time(const ClosedLoopRecord& run, const char* cpu, const char* wall);
-std::string summary_text(const ClosedLoopRecord& run, const char* key);
 // A number of the run's resolved block (NaN for a run file without one).
 double resolved_number(const ClosedLoopRecord& run, const char* key, std::size_t index = 0);
 // The scenario's settling time as the run's definition has it (0 if none).

@@ -71,9 +71,8 @@ Rows table_rows(const ResultsFolder& results) {
     const std::vector<std::string> key{
         run.experiment, run.scenario,
         rest.empty() ? run.controller : run.controller + " [" + rest + "]"};
-    whole[key][run.discretisation].push_back(summary_number(run, schema::summary::kRmsError));
-    settled[key][run.discretisation].push_back(
-        summary_number(run, schema::summary::kRmsErrorSettled));
+    whole[key][run.discretisation].push_back(run.summary.rms_error);
+    settled[key][run.discretisation].push_back(run.summary.rms_error_settled);
     estimators[key].insert(json_text(
         at(at(run.record, schema::key::kResolved), schema::resolved::kEstimatorDiscretisation)));
   }
@@ -125,7 +124,7 @@ StudyRuns study_runs(const ResultsFolder& results) {
       s.damping[key] = std::stod(fmt(zeta, 2));  // the curve's zeta, as its label rounds it
     }
     s.studies[key][std::stod(fmt(omega_n * Ts, 3))][run.discretisation].push_back(
-        summary_number(run, schema::summary::kRmsError));
+        run.summary.rms_error);
     s.not_ok[key] += run.status != schema::status::kOk;
     s.sampling_time[key] = Ts;
   }

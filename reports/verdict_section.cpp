@@ -16,24 +16,20 @@ using verdict::Criterion;
 using verdict::index;
 
 verdict::Run run_of(const ClosedLoopRecord& run) {
-  namespace k = schema::summary;
-  const auto number = [&](const char* key) { return summary_number(run, key); };
-  const auto cpu_or_wall = [&](const char* cpu, const char* wall) {
-    return solve_cpu_time(run, cpu, wall);  // a folder without CPU times: the wall times
-  };
-  return {.error = number(k::kRmsErrorSettled),
-          .cost = number(k::kClosedLoopCost),
+  const record::ClosedLoopSummary& s = run.summary;
+  return {.error = s.rms_error_settled,
+          .cost = s.closed_loop_cost,
           .ok = run.status == schema::status::kOk,
-          .deadline_misses = static_cast<int>(std::max(0.0, number(k::kDeadlineMisses))),
-          .chatter = number(k::kChatter) == 1.0,
-          .suboptimality = number(k::kSuboptimalityMedian),
-          .below_reference = static_cast<int>(std::max(0.0, number(k::kBelowReferenceSteps))),
-          .median_time = cpu_or_wall(k::kSolveCpuTimeMedian, k::kSolveTimeMedian),
-          .p999_time = cpu_or_wall(k::kSolveCpuTimeP999, k::kSolveTimeMax),
-          .max_time = cpu_or_wall(k::kSolveCpuTimeMax, k::kSolveTimeMax),
-          .max_iterations = static_cast<int>(std::max(0.0, number(k::kMaxIterations))),
-          .motor_displacement = number(k::kMeanMotorDisplacement),
-          .mean_pressure = number(k::kMeanPressure)};
+          .deadline_misses = std::max(0, s.deadline_misses),
+          .chatter = s.chatter == 1,
+          .suboptimality = s.suboptimality_median,
+          .below_reference = std::max(0, s.below_reference_steps),
+          .median_time = s.cpu_or_wall(s.solve_cpu_time_median_s, s.solve_time_median_s),
+          .p999_time = s.cpu_or_wall(s.solve_cpu_time_p999_s, s.solve_time_max_s),
+          .max_time = s.cpu_or_wall(s.solve_cpu_time_max_s, s.solve_time_max_s),
+          .max_iterations = std::max(0, s.max_iterations),
+          .motor_displacement = s.mean_motor_displacement_settled,
+          .mean_pressure = s.mean_pressure_settled_Pa};
 }
 
 // The same plant is the same parameter values, whatever draw or experiment
@@ -73,7 +69,7 @@ Candidates candidates_of(const ResultsFolder& results, const std::string& scenar
   std::map<std::string, std::size_t> index;
   for (const ClosedLoopRecord& run : results.runs) {  // in the campaign's order
     if (run.scenario != scenario || run.draw().empty() == drawn ||
-        same_as.count(run.configuration()) || !run.record.contains(schema::key::kSummary)) {
+        same_as.count(run.configuration()) || !run.has_summary) {
       continue;
     }
     const auto [it, added] = index.emplace(run.configuration(), out.list.size());

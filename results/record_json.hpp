@@ -54,6 +54,24 @@ struct JsonWriter {
   }
 };
 
+// Nested records flattened into one object, their names joined by "_":
+// a row of a CSV file.
+struct FlatJsonWriter {
+  Json& out;
+  std::string prefix;
+
+  template <typename Value>
+  void field(const char* key, const Value& value) {
+    if constexpr (HasFields<Value>) {
+      Value copy = value;
+      FlatJsonWriter nested{out, prefix + key + "_"};
+      copy.visit_fields(nested);
+    } else {
+      out[prefix + key] = JsonWriter::write(value);
+    }
+  }
+};
+
 struct JsonReader {
   const Json& in;
   std::string path;  // of `in`, "" at the top
@@ -70,11 +88,24 @@ struct JsonReader {
       read(*it, where, value);
     }
   }
+  // NaN for a number, "" for text, and a record with every field absent.
   template <typename Value>
   static Value absent() {
-    if constexpr (std::is_floating_point_v<Value>) return std::numeric_limits<Value>::quiet_NaN();
-    return Value{};
+    Value value{};
+    if constexpr (std::is_floating_point_v<Value>) {
+      value = std::numeric_limits<Value>::quiet_NaN();
+    } else if constexpr (HasFields<Value>) {
+      Absent each;
+      value.visit_fields(each);
+    }
+    return value;
   }
+  struct Absent {
+    template <typename Value>
+    void field(const char*, Value& value) {
+      value = absent<Value>();
+    }
+  };
   template <typename Value>
   void read(const Json& j, const std::string& where, Value& value) {
     const auto fail = [&](const char* expected) {
@@ -119,6 +150,22 @@ struct JsonReader {
 template <detail::HasFields Record>
 Json to_json(const Record& record) {
   return detail::JsonWriter::write(record);
+}
+
+// A record with every field absent: NaN, "", 0, false, empty lists.
+template <detail::HasFields Record>
+Record absent() {
+  return detail::JsonReader::absent<Record>();
+}
+
+// The record as one flat object ("estimation_rms_error_alpha_M"): a CSV row.
+template <detail::HasFields Record>
+Json to_flat_json(const Record& record) {
+  Json out = Json::object();
+  detail::FlatJsonWriter writer{out, ""};
+  Record copy = record;  // visit_fields hands out references
+  copy.visit_fields(writer);
+  return out;
 }
 
 // The record in `j`; each field that is not there as written is absent and

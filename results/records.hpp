@@ -89,6 +89,146 @@ std::vector<std::string> field_names() {
   return names.names;
 }
 
+// The RMS of estimate - truth over a closed-loop run, per extended state.
+struct EstimationRmsError {
+  double alpha_M = 0, alpha_P = 0, dp_Pa = 0, omega_M_rad_s = 0, q_U_m3_s = 0, tau_U_Nm = 0;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("alpha_M", alpha_M);
+    v.field("alpha_P", alpha_P);
+    v.field("dp_Pa", dp_Pa);
+    v.field("omega_M_rad_s", omega_M_rad_s);
+    v.field("q_U_m3_s", q_U_m3_s);
+    v.field("tau_U_Nm", tau_U_Nm);
+  }
+};
+
+// The `summary` of runs/cl-<id>.json, and the same columns of summary.csv
+// (docs/results.md defines each). NaN is written as null: a metric with no
+// value, such as lost_reference_at_s of a run that never lost it.
+struct ClosedLoopSummary {
+  double rms_error = 0, max_error = 0, integral_abs_error = 0;  // the whole run
+  double rms_error_settled = 0, max_error_settled = 0;          // after the settling time
+  double max_bound_violation = 0;
+  double solve_time_median_s = 0, solve_time_p99_s = 0, solve_time_max_s = 0;
+  int deadline_misses = 0;
+  double negative_criterion_fraction = 0;
+  double lost_reference_at_s = 0;
+  // The applied inputs after the settling time (schema.hpp: the definitions).
+  double total_variation_u_M = 0, total_variation_u_P = 0;
+  int sign_changes_u_M = 0, sign_changes_u_P = 0;
+  int longest_alternation_steps = 0;
+  double longest_alternation_start_s = 0;
+  int chatter = 0;  // 1 or 0
+  double suboptimality_median = 0, suboptimality_p95 = 0, suboptimality_max = 0;
+  double solve_cpu_time_median_s = 0, solve_cpu_time_p99_s = 0, solve_cpu_time_p999_s = 0,
+         solve_cpu_time_max_s = 0;
+  int max_iterations = 0;
+  int below_reference_steps = 0;
+  // The closed-loop cost and its four terms, and the rig after the settling time.
+  double closed_loop_cost = 0, closed_loop_cost_tracking = 0, closed_loop_cost_pressure_rate = 0,
+         closed_loop_cost_motor = 0, closed_loop_cost_pump = 0;
+  double mean_motor_displacement_settled = 0, mean_pressure_settled_Pa = 0,
+         peak_pressure_settled_Pa = 0, rms_pressure_rate_settled_Pa_s = 0;
+  EstimationRmsError estimation_rms_error;
+
+  // The CPU-time figure, or the wall-time one for a folder written before
+  // CPU times were recorded.
+  static double cpu_or_wall(double cpu, double wall) { return std::isfinite(cpu) ? cpu : wall; }
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("rms_error", rms_error);
+    v.field("max_error", max_error);
+    v.field("integral_abs_error", integral_abs_error);
+    v.field("rms_error_settled", rms_error_settled);
+    v.field("max_error_settled", max_error_settled);
+    v.field("max_bound_violation", max_bound_violation);
+    v.field("solve_time_median_s", solve_time_median_s);
+    v.field("solve_time_p99_s", solve_time_p99_s);
+    v.field("solve_time_max_s", solve_time_max_s);
+    v.field("deadline_misses", deadline_misses);
+    v.field("negative_criterion_fraction", negative_criterion_fraction);
+    v.field("lost_reference_at_s", lost_reference_at_s);
+    v.field("total_variation_u_M", total_variation_u_M);
+    v.field("total_variation_u_P", total_variation_u_P);
+    v.field("sign_changes_u_M", sign_changes_u_M);
+    v.field("sign_changes_u_P", sign_changes_u_P);
+    v.field("longest_alternation_steps", longest_alternation_steps);
+    v.field("longest_alternation_start_s", longest_alternation_start_s);
+    v.field("chatter", chatter);
+    v.field("suboptimality_median", suboptimality_median);
+    v.field("suboptimality_p95", suboptimality_p95);
+    v.field("suboptimality_max", suboptimality_max);
+    v.field("solve_cpu_time_median_s", solve_cpu_time_median_s);
+    v.field("solve_cpu_time_p99_s", solve_cpu_time_p99_s);
+    v.field("solve_cpu_time_p999_s", solve_cpu_time_p999_s);
+    v.field("solve_cpu_time_max_s", solve_cpu_time_max_s);
+    v.field("max_iterations", max_iterations);
+    v.field("below_reference_steps", below_reference_steps);
+    v.field("closed_loop_cost", closed_loop_cost);
+    v.field("closed_loop_cost_tracking", closed_loop_cost_tracking);
+    v.field("closed_loop_cost_pressure_rate", closed_loop_cost_pressure_rate);
+    v.field("closed_loop_cost_motor", closed_loop_cost_motor);
+    v.field("closed_loop_cost_pump", closed_loop_cost_pump);
+    v.field("mean_motor_displacement_settled", mean_motor_displacement_settled);
+    v.field("mean_pressure_settled_Pa", mean_pressure_settled_Pa);
+    v.field("peak_pressure_settled_Pa", peak_pressure_settled_Pa);
+    v.field("rms_pressure_rate_settled_Pa_s", rms_pressure_rate_settled_Pa_s);
+    v.field("estimation_rms_error", estimation_rms_error);
+  }
+};
+
+// One solve of an open-loop run: a row of open_loop/ol-<id>.json's
+// `instances` and of its CSV. experiments/open_loop.cpp fills it.
+struct OpenLoopRow {
+  int instance = 0;
+  std::string source;
+  std::string start;  // "cold" or "warm"
+  double sampling_time_s = 0;
+  std::string status;
+  bool success = false;
+  bool claimed_converged = false;  // the back end claimed convergence (verified or not)
+  double cost = 0, best_known_cost = 0;
+  double suboptimality = 0;  // (J - J*) / max(|J*|, 1e-12)
+  // optimal (within 1e-8 of J*), local_minimum (above it, and a local solve
+  // from the point finds nothing lower), premature_stop (it does), or
+  // no_point (the solver returned no usable point).
+  std::string outcome;
+  double max_bound_violation = 0, projected_gradient_norm = 0, stationarity = 0,
+         verified_decrease = 0;
+  int iterations = 0, cost_evaluations = 0, gradient_evaluations = 0, hessian_evaluations = 0;
+  double median_time_s = 0, min_time_s = 0;
+  std::string message;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("instance", instance);
+    v.field("source", source);
+    v.field("start", start);
+    v.field("sampling_time_s", sampling_time_s);
+    v.field("status", status);
+    v.field("success", success);
+    v.field("claimed_converged", claimed_converged);
+    v.field("cost", cost);
+    v.field("best_known_cost", best_known_cost);
+    v.field("suboptimality", suboptimality);
+    v.field("outcome", outcome);
+    v.field("max_bound_violation", max_bound_violation);
+    v.field("projected_gradient_norm", projected_gradient_norm);
+    v.field("stationarity", stationarity);
+    v.field("verified_decrease", verified_decrease);
+    v.field("iterations", iterations);
+    v.field("cost_evaluations", cost_evaluations);
+    v.field("gradient_evaluations", gradient_evaluations);
+    v.field("hessian_evaluations", hessian_evaluations);
+    v.field("median_time_s", median_time_s);
+    v.field("min_time_s", min_time_s);
+    v.field("message", message);
+  }
+};
+
 // embedded/TARGET.csv, one row per answer of `hstbench embedded`.
 struct EmbeddedAnswer {
   int instance = 0;            // index in the instances the harness ran

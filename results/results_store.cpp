@@ -13,6 +13,8 @@
 #include "core/config_error.hpp"
 #include "results/metrics.hpp"
 #include "results/record_checks.hpp"
+#include "results/record_json.hpp"
+#include "results/records.hpp"
 #include "results/robustness.hpp"
 
 namespace hst {
@@ -47,12 +49,11 @@ Json summary_row(const Json& run) {
               {key::kStatus, at(run, key::kStatus)},
               {key::kMessage, at(run, key::kMessage)},
               {key::kSteps, at(run, key::kSteps)}};
+  // Each summary column, empty for a run without a summary (it failed).
   const Json& s = at(run, key::kSummary);
-  for (const char* metric : schema::summary::kMetrics) row[metric] = at(s, metric);
-  const Json& estimation = at(s, schema::summary::kEstimationRmsError);
-  for (const char* state : schema::summary::kEstimatedStates) {
-    row[std::string("estimation_rms_") + state] = at(estimation, state);
-  }
+  std::vector<std::string> unread;  // the report names what a summary lacks
+  Json summary = record::to_flat_json(record::from_json<record::ClosedLoopSummary>(s, unread));
+  for (auto& [column, value] : summary.items()) row[column] = s.is_object() ? value : nullptr;
   row[key::kSolverFailures] = at(run, key::kSolverFailures);
   row[key::kWallTime] = at(run, key::kWallTime);
   return row;

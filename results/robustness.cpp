@@ -8,6 +8,8 @@
 #include <set>
 
 #include "results/record_checks.hpp"
+#include "results/record_json.hpp"
+#include "results/records.hpp"
 #include "results/schema.hpp"
 #include "results/solve_result_json.hpp"
 #include "results/statistics.hpp"
@@ -98,9 +100,11 @@ Run read_run(const Json& record, const std::string& draw) {
   // A seed out of range (a damaged record) is read as 0: the cast would be undefined.
   run.seed = seed >= 0.0 && seed <= 4294967295.0 ? static_cast<unsigned>(seed) : 0u;
   run.ok = at(record, schema::key::kStatus) == schema::status::kOk;
-  const Json& summary = at(record, schema::key::kSummary);
-  run.rms = number(at(summary, schema::summary::kRmsErrorSettled));
-  run.missed_deadline = number(at(summary, schema::summary::kDeadlineMisses)) > 0.0;
+  std::vector<std::string> unread;  // a summary's problems are the report's to name
+  const auto summary =
+      hst::record::from_json<hst::record::ClosedLoopSummary>(at(record, schema::key::kSummary), unread);
+  run.rms = summary.rms_error_settled;
+  run.missed_deadline = summary.deadline_misses > 0;
   const Json& resolved = at(record, schema::key::kResolved);
   const Json& plant = at(resolved, schema::resolved::kPlantParameterValues);
   run.key = {plant.dump(), run.seed};

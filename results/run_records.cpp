@@ -4,7 +4,6 @@
 #include <iomanip>
 
 #include "results/schema.hpp"
-#include "results/solve_result_json.hpp"
 
 namespace hst {
 
@@ -36,78 +35,53 @@ void write_trajectory_csv(std::ostream& out, const ClosedLoopResult& result) {
   }
 }
 
-nlohmann::ordered_json to_json(const ClosedLoopSummary& s) {
-  namespace k = schema::summary;
-  nlohmann::ordered_json out = {
-      {k::kRmsError, json_number(s.rms_error)},
-      {k::kMaxError, json_number(s.max_error)},
-      {k::kIntegralAbsError, json_number(s.integral_abs_error)},
-      {k::kRmsErrorSettled, json_number(s.rms_error_settled)},
-      {k::kMaxErrorSettled, json_number(s.max_error_settled)},
-      {k::kMaxBoundViolation, json_number(s.max_bound_violation)},
-      {k::kSolveTimeMedian, json_number(s.solve_time_median_s)},
-      {k::kSolveTimeP99, json_number(s.solve_time_p99_s)},
-      {k::kSolveTimeMax, json_number(s.solve_time_max_s)},
-      {k::kDeadlineMisses, s.deadline_misses},
-      {k::kNegativeCriterionFraction, json_number(s.negative_criterion_fraction)},
-      {k::kLostReferenceAt, json_number(s.lost_reference_at_s)},
-      {k::kTotalVariationUM, json_number(s.u_M.total_variation)},
-      {k::kTotalVariationUP, json_number(s.u_P.total_variation)},
-      {k::kSignChangesUM, s.u_M.sign_changes},
-      {k::kSignChangesUP, s.u_P.sign_changes},
-      {k::kLongestAlternation, s.longest_alternation_steps},
-      {k::kLongestAlternationStart, json_number(s.longest_alternation_start_s)},
-      {k::kChatter, s.chatter ? 1 : 0},
-      {k::kSuboptimalityMedian, json_number(s.suboptimality_median)},
-      {k::kSuboptimalityP95, json_number(s.suboptimality_p95)},
-      {k::kSuboptimalityMax, json_number(s.suboptimality_max)},
-      {k::kSolveCpuTimeMedian, json_number(s.solve_cpu_time_median_s)},
-      {k::kSolveCpuTimeP99, json_number(s.solve_cpu_time_p99_s)},
-      {k::kSolveCpuTimeP999, json_number(s.solve_cpu_time_p999_s)},
-      {k::kSolveCpuTimeMax, json_number(s.solve_cpu_time_max_s)},
-      {k::kMaxIterations, s.max_iterations},
-      {k::kBelowReferenceSteps, s.below_reference_steps},
-      {k::kClosedLoopCost, json_number(s.cost.total)},
-      {k::kCostTracking, json_number(s.cost.terms[0])},
-      {k::kCostPressureRate, json_number(s.cost.terms[1])},
-      {k::kCostMotor, json_number(s.cost.terms[2])},
-      {k::kCostPump, json_number(s.cost.terms[3])},
-      {k::kMeanMotorDisplacement, json_number(s.cost.mean_motor_displacement)},
-      {k::kMeanPressure, json_number(s.cost.mean_pressure_Pa)},
-      {k::kPeakPressure, json_number(s.cost.peak_pressure_Pa)},
-      {k::kRmsPressureRate, json_number(s.cost.rms_pressure_rate_Pa_s)},
+record::ClosedLoopSummary to_record(const ClosedLoopSummary& s) {
+  const ExtendedState<double>& e = s.estimation_rms_error;
+  return {
+      .rms_error = s.rms_error,
+      .max_error = s.max_error,
+      .integral_abs_error = s.integral_abs_error,
+      .rms_error_settled = s.rms_error_settled,
+      .max_error_settled = s.max_error_settled,
+      .max_bound_violation = s.max_bound_violation,
+      .solve_time_median_s = s.solve_time_median_s,
+      .solve_time_p99_s = s.solve_time_p99_s,
+      .solve_time_max_s = s.solve_time_max_s,
+      .deadline_misses = s.deadline_misses,
+      .negative_criterion_fraction = s.negative_criterion_fraction,
+      .lost_reference_at_s = s.lost_reference_at_s,
+      .total_variation_u_M = s.u_M.total_variation,
+      .total_variation_u_P = s.u_P.total_variation,
+      .sign_changes_u_M = s.u_M.sign_changes,
+      .sign_changes_u_P = s.u_P.sign_changes,
+      .longest_alternation_steps = s.longest_alternation_steps,
+      .longest_alternation_start_s = s.longest_alternation_start_s,
+      .chatter = s.chatter ? 1 : 0,
+      .suboptimality_median = s.suboptimality_median,
+      .suboptimality_p95 = s.suboptimality_p95,
+      .suboptimality_max = s.suboptimality_max,
+      .solve_cpu_time_median_s = s.solve_cpu_time_median_s,
+      .solve_cpu_time_p99_s = s.solve_cpu_time_p99_s,
+      .solve_cpu_time_p999_s = s.solve_cpu_time_p999_s,
+      .solve_cpu_time_max_s = s.solve_cpu_time_max_s,
+      .max_iterations = s.max_iterations,
+      .below_reference_steps = s.below_reference_steps,
+      .closed_loop_cost = s.cost.total,
+      .closed_loop_cost_tracking = s.cost.terms[0],
+      .closed_loop_cost_pressure_rate = s.cost.terms[1],
+      .closed_loop_cost_motor = s.cost.terms[2],
+      .closed_loop_cost_pump = s.cost.terms[3],
+      .mean_motor_displacement_settled = s.cost.mean_motor_displacement,
+      .mean_pressure_settled_Pa = s.cost.mean_pressure_Pa,
+      .peak_pressure_settled_Pa = s.cost.peak_pressure_Pa,
+      .rms_pressure_rate_settled_Pa_s = s.cost.rms_pressure_rate_Pa_s,
+      .estimation_rms_error = {.alpha_M = e[0],
+                               .alpha_P = e[1],
+                               .dp_Pa = e[2],
+                               .omega_M_rad_s = e[3],
+                               .q_U_m3_s = e[4],
+                               .tau_U_Nm = e[5]},
   };
-  nlohmann::ordered_json& e = out[k::kEstimationRmsError];
-  for (std::size_t i = 0; i < k::kEstimatedStates.size(); ++i) {
-    e[k::kEstimatedStates[i]] = json_number(s.estimation_rms_error[static_cast<int>(i)]);
-  }
-  return out;
-}
-
-nlohmann::ordered_json to_json(const OpenLoopRow& r) {
-  namespace k = schema::open_loop;
-  return {{k::kInstance, r.instance},
-          {"source", r.source},
-          {k::kStart, r.start},
-          {k::kSamplingTime, r.sampling_time_s},
-          {k::kStatus, r.status},
-          {k::kSuccess, r.success},
-          {k::kClaimedConverged, r.claimed_converged},
-          {"cost", json_number(r.cost)},
-          {"best_known_cost", json_number(r.best_known_cost)},
-          {k::kSuboptimality, json_number(r.suboptimality)},
-          {k::kOutcome, r.outcome},
-          {"max_bound_violation", json_number(r.max_bound_violation)},
-          {"projected_gradient_norm", json_number(r.projected_gradient_norm)},
-          {"stationarity", json_number(r.stationarity)},
-          {"verified_decrease", json_number(r.verified_decrease)},
-          {"iterations", r.iterations},
-          {"cost_evaluations", r.cost_evaluations},
-          {"gradient_evaluations", r.gradient_evaluations},
-          {"hessian_evaluations", r.hessian_evaluations},
-          {k::kMedianTime, r.median_time_s},
-          {"min_time_s", r.min_time_s},
-          {"message", r.message}};
 }
 
 }  // namespace hst

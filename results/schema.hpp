@@ -104,101 +104,18 @@ inline constexpr const char* kConverged = "converged";
 inline constexpr const char* kCompleted = "completed";
 }  // namespace status
 
-// The `summary` of a closed-loop run, and the same columns of summary.csv.
+// The `summary` of a closed-loop run is results/records.hpp's
+// ClosedLoopSummary. Its input-quality figures take the applied inputs after
+// the settling time: total variation sum |u_k - u_k-1|, sign changes of the
+// increment (increments below kStillIncrement ignored), and the longest
+// alternation: consecutive increments of at least kChatterIncrement (both
+// inputs are dimensionless, u_M in [eps_M, 1], u_P in [-1, 1]), each of the
+// opposite sign to the one before. A run chatters when that alternation
+// lasts kChatterSteps steps or more.
 namespace summary {
-inline constexpr const char* kRmsError = "rms_error";
-inline constexpr const char* kMaxError = "max_error";
-inline constexpr const char* kIntegralAbsError = "integral_abs_error";
-inline constexpr const char* kRmsErrorSettled = "rms_error_settled";
-inline constexpr const char* kMaxErrorSettled = "max_error_settled";
-inline constexpr const char* kMaxBoundViolation = "max_bound_violation";
-inline constexpr const char* kSolveTimeMedian = "solve_time_median_s";
-inline constexpr const char* kSolveTimeP99 = "solve_time_p99_s";
-inline constexpr const char* kSolveTimeMax = "solve_time_max_s";
-inline constexpr const char* kDeadlineMisses = "deadline_misses";
-inline constexpr const char* kNegativeCriterionFraction = "negative_criterion_fraction";
-inline constexpr const char* kLostReferenceAt = "lost_reference_at_s";
-// The applied inputs after the settling time: total variation sum |u_k - u_k-1|,
-// sign changes of the increment (increments below kStillIncrement ignored),
-// and the longest alternation: consecutive increments of at least
-// kChatterIncrement (both inputs are dimensionless, u_M in [eps_M, 1], u_P
-// in [-1, 1]), each of the opposite sign to the one before. A run chatters
-// when that alternation lasts kChatterSteps steps or more.
-inline constexpr const char* kTotalVariationUM = "total_variation_u_M";
-inline constexpr const char* kTotalVariationUP = "total_variation_u_P";
-inline constexpr const char* kSignChangesUM = "sign_changes_u_M";
-inline constexpr const char* kSignChangesUP = "sign_changes_u_P";
-inline constexpr const char* kLongestAlternation = "longest_alternation_steps";
-inline constexpr const char* kLongestAlternationStart = "longest_alternation_start_s";
-inline constexpr const char* kChatter = "chatter";  // 1 or 0
 inline constexpr double kStillIncrement = 1e-6;
 inline constexpr double kChatterIncrement = 0.05;
 inline constexpr int kChatterSteps = 20;
-// The closed-loop solves' distance from each step's verified optimum
-// (experiments/step_optimum.hpp), over the steps after the settling time.
-inline constexpr const char* kSuboptimalityMedian = "suboptimality_median";
-inline constexpr const char* kSuboptimalityP95 = "suboptimality_p95";
-inline constexpr const char* kSuboptimalityMax = "suboptimality_max";
-// The solving thread's CPU time per step, and the most iterations of a step.
-inline constexpr const char* kSolveCpuTimeMedian = "solve_cpu_time_median_s";
-inline constexpr const char* kSolveCpuTimeP99 = "solve_cpu_time_p99_s";
-inline constexpr const char* kSolveCpuTimeP999 = "solve_cpu_time_p999_s";
-inline constexpr const char* kSolveCpuTimeMax = "solve_cpu_time_max_s";
-inline constexpr const char* kMaxIterations = "max_iterations";
-// Settled steps whose cost is below J* (results/metrics.hpp, kBelowReference).
-inline constexpr const char* kBelowReferenceSteps = "below_reference_steps";
-// The closed-loop cost (results/metrics.hpp) and its four terms, and the rig
-// after the settling time.
-inline constexpr const char* kClosedLoopCost = "closed_loop_cost";
-inline constexpr const char* kCostTracking = "closed_loop_cost_tracking";
-inline constexpr const char* kCostPressureRate = "closed_loop_cost_pressure_rate";
-inline constexpr const char* kCostMotor = "closed_loop_cost_motor";
-inline constexpr const char* kCostPump = "closed_loop_cost_pump";
-inline constexpr const char* kMeanMotorDisplacement = "mean_motor_displacement_settled";
-inline constexpr const char* kMeanPressure = "mean_pressure_settled_Pa";
-inline constexpr const char* kPeakPressure = "peak_pressure_settled_Pa";
-inline constexpr const char* kRmsPressureRate = "rms_pressure_rate_settled_Pa_s";
-inline constexpr const char* kEstimationRmsError = "estimation_rms_error";
-inline constexpr std::array<const char*, 37> kMetrics{kRmsError,
-                                                      kMaxError,
-                                                      kIntegralAbsError,
-                                                      kRmsErrorSettled,
-                                                      kMaxErrorSettled,
-                                                      kMaxBoundViolation,
-                                                      kSolveTimeMedian,
-                                                      kSolveTimeP99,
-                                                      kSolveTimeMax,
-                                                      kDeadlineMisses,
-                                                      kNegativeCriterionFraction,
-                                                      kLostReferenceAt,
-                                                      kTotalVariationUM,
-                                                      kTotalVariationUP,
-                                                      kSignChangesUM,
-                                                      kSignChangesUP,
-                                                      kLongestAlternation,
-                                                      kLongestAlternationStart,
-                                                      kChatter,
-                                                      kSuboptimalityMedian,
-                                                      kSuboptimalityP95,
-                                                      kSuboptimalityMax,
-                                                      kSolveCpuTimeMedian,
-                                                      kSolveCpuTimeP99,
-                                                      kSolveCpuTimeP999,
-                                                      kSolveCpuTimeMax,
-                                                      kMaxIterations,
-                                                      kBelowReferenceSteps,
-                                                      kClosedLoopCost,
-                                                      kCostTracking,
-                                                      kCostPressureRate,
-                                                      kCostMotor,
-                                                      kCostPump,
-                                                      kMeanMotorDisplacement,
-                                                      kMeanPressure,
-                                                      kPeakPressure,
-                                                      kRmsPressureRate};
-// The keys of estimation_rms_error, in the order of the extended state.
-inline constexpr std::array<const char*, 6> kEstimatedStates{
-    "alpha_M", "alpha_P", "dp_Pa", "omega_M_rad_s", "q_U_m3_s", "tau_U_Nm"};
 }  // namespace summary
 
 // Columns of runs/cl-<id>.csv, one row per sampling step, in file order.

@@ -90,6 +90,7 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
       const bool allowed =
           kMayUse.at(s.folder).count(folder) > 0 ||
           (s.folder == "config" && header == "results/run_identity.hpp") ||
+          (s.folder == "experiments" && header == "results/records.hpp") ||
           (s.folder == "reports" &&
            (header == "results/schema.hpp" || header == "results/record_checks.hpp" ||
             header == "results/run_identity.hpp" || header == "results/verdict.hpp" ||

@@ -14,6 +14,8 @@
 #include "config/problem_set_file.hpp"
 #include "core/config_error.hpp"
 #include "results/merge.hpp"
+#include "results/record_json.hpp"
+#include "results/records.hpp"
 #include "results/results_store.hpp"
 #include "results/schema.hpp"
 #include "tests/campaign/small_campaign.hpp"
@@ -264,10 +266,12 @@ TEST(CampaignRunner, EveryFileParsesBackWithTheDocumentedFields) {
     EXPECT_EQ(record["id"], run.id);
     EXPECT_EQ(record["definition"]["seed"], run.seed);
     EXPECT_EQ(record["steps"], 10);
-    for (const char* key : {"rms_error", "rms_error_settled", "max_bound_violation",
-                            "solve_time_median_s", "deadline_misses", "estimation_rms_error"}) {
-      EXPECT_TRUE(record["summary"].contains(key)) << key;
-    }
+    // The summary as its record defines it: every field, each readable.
+    std::vector<std::string> keys, problems;
+    for (const auto& item : record["summary"].items()) keys.push_back(item.key());
+    EXPECT_EQ(keys, hst::record::field_names<hst::record::ClosedLoopSummary>());
+    hst::record::from_json<hst::record::ClosedLoopSummary>(record["summary"], problems);
+    EXPECT_THAT(problems, testing::IsEmpty());
     // The solver's own limit by its own name: sweeps 10 (paper), max_iterations 500.
     EXPECT_EQ(record["resolved"]["iteration_limit"], run.controller.name == "paper" ? 10 : 500);
     EXPECT_NEAR(record["resolved"]["model_natural_frequency_rad_s"].get<double>(), 11.5, 0.05);
@@ -285,6 +289,10 @@ TEST(CampaignRunner, EveryFileParsesBackWithTheDocumentedFields) {
     const Json record = read_json_file(out / "open_loop" / (run.id + ".json"));
     ASSERT_EQ(record["instances"].size(), 3u);  // random instances: cold starts only
     for (const Json& row : record["instances"]) {
+      std::vector<std::string> problems;  // the row as its record reads it
+      const auto read = hst::record::from_json<hst::record::OpenLoopRow>(row, problems);
+      EXPECT_THAT(problems, testing::IsEmpty());
+      EXPECT_EQ(hst::record::to_json(read), row);
       EXPECT_EQ(row["start"], "cold");
       EXPECT_TRUE(row["suboptimality"].is_number());
       EXPECT_GT(row["median_time_s"].get<double>(), 0.0);

@@ -514,6 +514,12 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
       *std::find_if(fs::directory_iterator(folder / "runs"), fs::directory_iterator{},
                     [](const auto& e) { return e.path().extension() == ".csv"; });
   std::ofstream(other_csv, std::ios::app) << "1,2,3\n";
+  // A run's summary with a field mistyped and one missing.
+  const fs::path run_file = fs::path(other_csv).replace_extension(".json");
+  nlohmann::ordered_json run = read_json_file(run_file);
+  run["summary"]["deadline_misses"] = "none";
+  run["summary"].erase("closed_loop_cost");
+  std::ofstream(run_file) << run.dump();
   manifest["status"] = "partial";
   manifest["missing_shards"] = {2};
   manifest["unfinished_shards"] = nlohmann::ordered_json::array();
@@ -528,6 +534,9 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   EXPECT_TRUE(has(
       damaged, "has 3 fields, the header " + std::to_string(schema::trajectory::kColumns.size())))
       << "the damaged row is named";
+  EXPECT_TRUE(has(damaged, "summary.deadline_misses is not an integer, "
+                           "summary.closed_loop_cost is missing"))
+      << "a damaged summary";
   EXPECT_TRUE(has(damaged, "A partial merge: shards [2] are missing")) << "partial";
   EXPECT_TRUE(has(damaged, "more than one build of hstbench")) << "mixed builds";
   EXPECT_TRUE(has(damaged, "ol-000000000000.json is not a JSON object")) << "wrong shape";

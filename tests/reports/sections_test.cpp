@@ -27,8 +27,8 @@ using testing::IsEmpty;
 // A closed-loop run of `configuration` (controller [variant]) on `scenario`
 // with the summary's fields given; the plant's C_H drawn at `ratio` of the model's.
 ClosedLoopRecord hand_made_run(const std::string& scenario, const std::string& controller,
-                               const std::string& variant, unsigned seed, Json summary,
-                               double ratio = 1.0) {
+                               const std::string& variant, unsigned seed,
+                               const record::ClosedLoopSummary& summary, double ratio = 1.0) {
   ClosedLoopRecord run;
   run.scenario = scenario;
   run.controller = controller;
@@ -37,15 +37,26 @@ ClosedLoopRecord hand_made_run(const std::string& scenario, const std::string& c
   run.objective = "velocity";
   run.status = "ok";
   run.seed = seed;
+  run.summary = summary;
+  run.has_summary = true;
   run.record = {{"id", controller + variant + std::to_string(seed)},
-                {schema::key::kSummary, std::move(summary)},
+                {schema::key::kSummary, record::to_json(summary)},
                 {schema::key::kResolved,
                  {{schema::resolved::kPlantParameterValues, {{"C_H", ratio}, {"J_V", 2.0}}},
                   {schema::resolved::kModelParameterValues, {{"C_H", 1.0}, {"J_V", 2.0}}}}}};
   return run;
 }
 
-Json rms(double value) { return {{schema::summary::kRmsErrorSettled, value}}; }
+// A summary with the figures given and every other one absent, as the
+// report reads a summary that lacks them.
+using Summary = record::ClosedLoopSummary;
+Summary summary_of(std::initializer_list<std::pair<double Summary::*, double>> figures) {
+  Summary s = record::absent<Summary>();
+  for (const auto& [field, value] : figures) s.*field = value;
+  return s;
+}
+
+Summary rms(double value) { return summary_of({{&Summary::rms_error_settled, value}}); }
 
 TEST(RobustnessSection, GroupsRowsBoxesWorstRunsPairsAndSensitivity) {
   ResultsFolder results;
@@ -248,8 +259,8 @@ TEST(TimingSection, PooledDistributionsPerControllerAndTheDeadline) {
 ClosedLoopRecord discretised_run(const std::string& experiment, const std::string& method,
                                  double rms_error, double omega_n, double zeta = std::nan("")) {
   ClosedLoopRecord run = hand_made_run("velocity_constant", "pn", "discretisation=" + method, 1,
-                                       {{schema::summary::kRmsError, rms_error},
-                                        {schema::summary::kRmsErrorSettled, rms_error / 2.0}});
+                                       summary_of({{&Summary::rms_error, rms_error},
+                                                   {&Summary::rms_error_settled, rms_error / 2.0}}));
   run.experiment = experiment;
   run.discretisation = method;
   Json& resolved = run.record[schema::key::kResolved];
@@ -311,9 +322,9 @@ ClosedLoopRecord timed_run(const std::string& controller, const std::string& lim
                            double rms_error, double median_s) {
   ClosedLoopRecord run = hand_made_run("velocity_constant", controller,
                                        limit.empty() ? "" : "iterations=" + limit, seed,
-                                       {{schema::summary::kRmsErrorSettled, rms_error},
-                                        {schema::summary::kSolveCpuTimeMedian, median_s},
-                                        {schema::summary::kSolveCpuTimeP99, 2.0 * median_s}});
+                                       summary_of({{&Summary::rms_error_settled, rms_error},
+                                                   {&Summary::solve_cpu_time_median_s, median_s},
+                                                   {&Summary::solve_cpu_time_p99_s, 2.0 * median_s}}));
   Json& resolved = run.record[schema::key::kResolved];
   resolved[schema::resolved::kIterationLimit] = limit.empty() ? "100" : limit;
   resolved[schema::resolved::kSolver] = {{"options", {{"initial_guess", "warm_start"}}}};
@@ -450,10 +461,10 @@ ClosedLoopRecord precision_run(const std::string& controller, const std::string&
                                const std::string& discretisation = "heun",
                                const std::string& variant = "") {
   ClosedLoopRecord run = hand_made_run("torque_constant", controller, variant, seed,
-                                       {{"closed_loop_cost", cost},
-                                        {"rms_error_settled", error},
-                                        {"suboptimality_median", suboptimality},
-                                        {"suboptimality_p95", 10 * suboptimality}});
+                                       summary_of({{&Summary::closed_loop_cost, cost},
+                                                   {&Summary::rms_error_settled, error},
+                                                   {&Summary::suboptimality_median, suboptimality},
+                                                   {&Summary::suboptimality_p95, 10 * suboptimality}}));
   run.record[schema::key::kResolved]["solver"] = {
       {"name", "projected_newton"}, {"options", {{"tolerance", 1e-8}, {"precision", precision}}}};
   run.record[schema::key::kResolved][schema::resolved::kDiscretisation] = discretisation;
@@ -562,10 +573,9 @@ TEST(ConfigurationSection, ControllersScenariosAndParameterSetsOnce) {
 ClosedLoopRecord judged_run(const std::string& controller, const std::string& variant,
                             unsigned seed, double error, double cost, double median_s) {
   ClosedLoopRecord run = hand_made_run("velocity_constant", controller, variant, seed,
-                                       {{schema::summary::kRmsErrorSettled, error},
-                                        {schema::summary::kClosedLoopCost, cost},
-                                        {schema::summary::kSolveCpuTimeMedian, median_s},
-                                        {schema::summary::kDeadlineMisses, 0}});
+                                       summary_of({{&Summary::rms_error_settled, error},
+                                                   {&Summary::closed_loop_cost, cost},
+                                                   {&Summary::solve_cpu_time_median_s, median_s}}));
   run.record[schema::key::kDefinition] = {{"controller", {{"name", controller}}}, {"seed", seed}};
   return run;
 }

@@ -10,6 +10,8 @@
 #include <sstream>
 
 #include "reports/report.hpp"
+#include "results/record_json.hpp"
+#include "results/records.hpp"
 #include "results/schema.hpp"
 #include "tests/temp_file.hpp"
 
@@ -35,6 +37,9 @@ void write_run(const fs::path& folder, const std::string& id, const std::string&
                    {schema::resolved::kDeadline, 0.05},
                    {schema::resolved::kUMBounds, {0.3, 1.0}}};
   if (std::isfinite(damping_ratio)) resolved[schema::resolved::kModelDampingRatio] = damping_ratio;
+  auto summary = record::absent<record::ClosedLoopSummary>();  // by the record, as the runner
+  summary.rms_error = rms_error;
+  summary.rms_error_settled = rms_error / 2.0;
   write(folder / schema::file::kRuns / (id + ".json"),
         {{schema::key::kSchemaVersion, schema::kVersion},
          {schema::key::kId, id},
@@ -47,9 +52,7 @@ void write_run(const fs::path& folder, const std::string& id, const std::string&
          {schema::key::kResolved, resolved},
          {schema::key::kStatus, schema::status::kOk},
          {schema::key::kMessage, ""},
-         {schema::key::kSummary,
-          {{schema::summary::kRmsError, rms_error},
-           {schema::summary::kRmsErrorSettled, rms_error / 2.0}}}});
+         {schema::key::kSummary, record::to_json(summary)}});
 }
 
 // A complete campaign's manifest, without provenance figures.
