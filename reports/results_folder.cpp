@@ -244,12 +244,18 @@ void read_open_loop(ResultsFolder& r) {
 }
 
 void read_robustness(ResultsFolder& r) {
-  if (!fs::is_regular_file(r.path / schema::file::kRobustnessJson)) return;
+  const fs::path file = r.path / schema::file::kRobustnessJson;
+  if (!fs::is_regular_file(file)) return;
   try {
-    r.robustness = read_json(r.path / schema::file::kRobustnessJson);
-    if (!r.robustness.is_object()) throw std::runtime_error("not a JSON object");
+    const Json tables = read_json(file);
+    if (!tables.is_object()) throw std::runtime_error("not a JSON object");
+    std::vector<std::string> problems;
+    r.robustness = record::from_json<record::Robustness>(tables, problems);
+    if (!problems.empty()) {
+      r.notes.push_back(file.string() + " is not as hstbench writes it (" +
+                        detail::join(problems, "; ") + "): those figures read n/a.");
+    }
   } catch (const std::runtime_error& e) {
-    r.robustness = nullptr;
     r.notes.push_back(std::string("The robustness statistics are not shown: ") + e.what());
   }
 }

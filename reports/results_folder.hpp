@@ -55,7 +55,9 @@ struct ResultsFolder {
   std::vector<ClosedLoopRecord> runs;
   std::vector<Json> open_loop_runs;
   Table open_loop_summary, performance_ratios;
-  Json robustness;  // robustness_summary.json: {summary, pairs, sensitivity}, or null
+  // robustness_summary.json; empty tables without one. A field a row
+  // lacks is absent and named in the notes.
+  record::Robustness robustness;
   // embedded/TARGET.json (hstbench embedded), by name; a field the file
   // lacks is absent (NaN, "") and named in the notes.
   std::vector<record::EmbeddedTarget> embedded_targets;

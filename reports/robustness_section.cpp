@@ -25,34 +25,36 @@ std::string parameter_ratios(const ClosedLoopRecord& run) {
   return ratios.empty() ? "nominal" : join(ratios, ", ");
 }
 
-std::string row_interval(const Json& row, const std::string& name) {
-  const double value = number(at(row, name.c_str()));
+std::string with_interval(double value, double low, double high) {
   if (!std::isfinite(value)) return "n/a";
-  return fmt(value) + " [" + fmt(number(at(row, (name + "_ci_low").c_str()))) + ", " +
-         fmt(number(at(row, (name + "_ci_high").c_str()))) + "]";
+  return fmt(value) + " [" + fmt(low) + ", " + fmt(high) + "]";
 }
 
-std::string percent_with_interval(const Json& row, const std::string& name) {
-  const auto pct = [&](const std::string& key) { return percent(number(at(row, key.c_str()))); };
-  return pct(name) + " [" + pct(name + "_ci_low") + ", " + pct(name + "_ci_high") + "]";
+std::string percent_with_interval(double value, double low, double high) {
+  return percent(value) + " [" + percent(low) + ", " + percent(high) + "]";
 }
 
-bool is_of(const Json& row, const RobustnessGroup& g) {
-  return json_text(at(row, "experiment")) == g.experiment &&
-         json_text(at(row, "scenario")) == g.scenario;
+template <typename Row>
+bool is_of(const Row& row, const RobustnessGroup& g) {
+  return row.experiment == g.experiment && row.scenario == g.scenario;
 }
 
 // A configuration's row, its box and its worst run.
-void add_configuration(const Json& row, const std::vector<const ClosedLoopRecord*>& runs,
-                       RobustnessGroup& g) {
-  const std::string configuration = json_text(at(row, "configuration"));
+void add_configuration(const record::RobustnessRow& row,
+                       const std::vector<const ClosedLoopRecord*>& runs, RobustnessGroup& g) {
   const std::string number_in_table = std::to_string(g.table.size() + 1);
   g.table.push_back(
-      {number_in_table, configuration, json_text(at(row, "runs")), json_text(at(row, "draws")),
-       json_text(at(row, "seeds")), row_interval(row, "rms_settled_mean"),
-       row_interval(row, "rms_settled_median"), row_interval(row, "rms_settled_p95"),
-       fmt(number(at(row, "rms_settled_worst"))), percent_with_interval(row, "failure_rate"),
-       percent_with_interval(row, "deadline_miss_rate")});
+      {number_in_table, row.configuration, std::to_string(row.runs), std::to_string(row.draws),
+       std::to_string(row.seeds),
+       with_interval(row.rms_settled_mean, row.rms_settled_mean_ci_low,
+                     row.rms_settled_mean_ci_high),
+       with_interval(row.rms_settled_median, row.rms_settled_median_ci_low,
+                     row.rms_settled_median_ci_high),
+       with_interval(row.rms_settled_p95, row.rms_settled_p95_ci_low, row.rms_settled_p95_ci_high),
+       fmt(row.rms_settled_worst),
+       percent_with_interval(row.failure_rate, row.failure_rate_ci_low, row.failure_rate_ci_high),
+       percent_with_interval(row.deadline_miss_rate, row.deadline_miss_rate_ci_low,
+                             row.deadline_miss_rate_ci_high)});
   std::vector<double> values;
   const ClosedLoopRecord* worst = nullptr;
   for (const ClosedLoopRecord* run : runs) {
@@ -62,32 +64,31 @@ void add_configuration(const Json& row, const std::vector<const ClosedLoopRecord
     if (!worst || rms > worst->summary.rms_error_settled) worst = run;
   }
   if (worst) {
-    g.worst.push_back({configuration, worst->draw().empty() ? "-" : worst->draw(),
-                       std::to_string(worst->seed),
-                       fmt(worst->summary.rms_error_settled), worst->status,
-                       json_text(at(worst->record, "id")), parameter_ratios(*worst)});
+    g.worst.push_back({row.configuration, worst->draw().empty() ? "-" : worst->draw(),
+                       std::to_string(worst->seed), fmt(worst->summary.rms_error_settled),
+                       worst->status, json_text(at(worst->record, schema::key::kId)),
+                       parameter_ratios(*worst)});
   }
   if (values.empty()) return;
   g.boxes.push_back(std::move(values));
   g.box_numbers.push_back(number_in_table);
 }
 
-void add_pairs(const Json& robustness, RobustnessGroup& g) {
-  for (const Json& row : at(robustness, "pairs")) {
+void add_pairs(const record::Robustness& robustness, RobustnessGroup& g) {
+  for (const record::RobustnessPair& row : robustness.pairs) {
     if (!is_of(row, g)) continue;
-    g.pairs.push_back(
-        {json_text(at(row, "configuration_a")), json_text(at(row, "configuration_b")),
-         json_text(at(row, "pairs")), percent(number(at(row, "a_better_fraction")), 3),
-         row_interval(row, "mean_difference"), at(row, "distinguishable") == true ? "yes" : "no"});
+    g.pairs.push_back({row.configuration_a, row.configuration_b, std::to_string(row.pairs),
+                       percent(row.a_better_fraction, 3),
+                       with_interval(row.mean_difference, row.mean_difference_ci_low,
+                                     row.mean_difference_ci_high),
+                       row.distinguishable ? "yes" : "no"});
   }
 }
 
-void add_sensitivity(const Json& robustness, RobustnessGroup& g) {
+void add_sensitivity(const record::Robustness& robustness, RobustnessGroup& g) {
   std::map<std::string, std::vector<std::pair<double, std::string>>> ranking;
-  for (const Json& row : at(robustness, "sensitivity")) {
-    if (!is_of(row, g)) continue;
-    ranking[json_text(at(row, "configuration"))].emplace_back(number(at(row, "spearman_rho")),
-                                                              json_text(at(row, "parameter")));
+  for (const record::RobustnessSensitivity& row : robustness.sensitivity) {
+    if (is_of(row, g)) ranking[row.configuration].emplace_back(row.spearman_rho, row.parameter);
   }
   for (auto& [configuration, rhos] : ranking) {
     std::sort(rhos.begin(), rhos.end(),
@@ -101,11 +102,9 @@ void add_sensitivity(const Json& robustness, RobustnessGroup& g) {
 }  // namespace
 
 std::vector<RobustnessGroup> collect_robustness(const ResultsFolder& results) {
-  const Json& summary = at(results.robustness, "summary");
-  if (!summary.is_array()) return {};
-  std::map<std::pair<std::string, std::string>, std::vector<const Json*>> rows_of;
-  for (const Json& row : summary) {
-    rows_of[{json_text(at(row, "experiment")), json_text(at(row, "scenario"))}].push_back(&row);
+  std::map<std::pair<std::string, std::string>, std::vector<const record::RobustnessRow*>> rows_of;
+  for (const record::RobustnessRow& row : results.robustness.summary) {
+    rows_of[{row.experiment, row.scenario}].push_back(&row);
   }
   std::vector<RobustnessGroup> groups;
   for (const auto& [where, rows] : rows_of) {
@@ -121,8 +120,9 @@ std::vector<RobustnessGroup> collect_robustness(const ResultsFolder& results) {
     }
     g.torque = !runs_of.empty() && !runs_of.begin()->second.empty() &&
                runs_of.begin()->second.front()->objective == "torque";
-    for (const Json* row : rows)
-      add_configuration(*row, runs_of[json_text(at(*row, "configuration"))], g);
+    for (const record::RobustnessRow* row : rows) {
+      add_configuration(*row, runs_of[row->configuration], g);
+    }
     add_pairs(results.robustness, g);
     add_sensitivity(results.robustness, g);
     groups.push_back(std::move(g));

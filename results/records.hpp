@@ -229,6 +229,103 @@ struct OpenLoopRow {
   }
 };
 
+// robustness_summary.csv and .json's `summary`: one configuration across
+// its draws and seeds (results/robustness.hpp). Each estimate has its 95 %
+// interval beside it, NAME_ci_low and NAME_ci_high; NaN where the runs give
+// none.
+struct RobustnessRow {
+  std::string experiment, scenario, configuration;
+  int runs = 0, draws = 0, seeds = 0;
+  double rms_settled_mean = 0, rms_settled_mean_ci_low = 0, rms_settled_mean_ci_high = 0;
+  double rms_settled_median = 0, rms_settled_median_ci_low = 0, rms_settled_median_ci_high = 0;
+  double rms_settled_p95 = 0, rms_settled_p95_ci_low = 0, rms_settled_p95_ci_high = 0;
+  double rms_settled_worst = 0;
+  double failure_rate = 0, failure_rate_ci_low = 0, failure_rate_ci_high = 0;
+  double deadline_miss_rate = 0, deadline_miss_rate_ci_low = 0, deadline_miss_rate_ci_high = 0;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("experiment", experiment);
+    v.field("scenario", scenario);
+    v.field("configuration", configuration);
+    v.field("runs", runs);
+    v.field("draws", draws);
+    v.field("seeds", seeds);
+    v.field("rms_settled_mean", rms_settled_mean);
+    v.field("rms_settled_mean_ci_low", rms_settled_mean_ci_low);
+    v.field("rms_settled_mean_ci_high", rms_settled_mean_ci_high);
+    v.field("rms_settled_median", rms_settled_median);
+    v.field("rms_settled_median_ci_low", rms_settled_median_ci_low);
+    v.field("rms_settled_median_ci_high", rms_settled_median_ci_high);
+    v.field("rms_settled_p95", rms_settled_p95);
+    v.field("rms_settled_p95_ci_low", rms_settled_p95_ci_low);
+    v.field("rms_settled_p95_ci_high", rms_settled_p95_ci_high);
+    v.field("rms_settled_worst", rms_settled_worst);
+    v.field("failure_rate", failure_rate);
+    v.field("failure_rate_ci_low", failure_rate_ci_low);
+    v.field("failure_rate_ci_high", failure_rate_ci_high);
+    v.field("deadline_miss_rate", deadline_miss_rate);
+    v.field("deadline_miss_rate_ci_low", deadline_miss_rate_ci_low);
+    v.field("deadline_miss_rate_ci_high", deadline_miss_rate_ci_high);
+  }
+};
+
+// robustness_pairs.csv: two configurations on the same plants and seeds.
+struct RobustnessPair {
+  std::string experiment, scenario, configuration_a, configuration_b;
+  int pairs = 0;
+  double a_better_fraction = 0;
+  // The paired mean of a - b with its t interval.
+  double mean_difference = 0, mean_difference_ci_low = 0, mean_difference_ci_high = 0;
+  bool distinguishable = false;  // the interval excludes 0
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("experiment", experiment);
+    v.field("scenario", scenario);
+    v.field("configuration_a", configuration_a);
+    v.field("configuration_b", configuration_b);
+    v.field("pairs", pairs);
+    v.field("a_better_fraction", a_better_fraction);
+    v.field("mean_difference", mean_difference);
+    v.field("mean_difference_ci_low", mean_difference_ci_low);
+    v.field("mean_difference_ci_high", mean_difference_ci_high);
+    v.field("distinguishable", distinguishable);
+  }
+};
+
+// robustness_sensitivity.csv: the error's rank correlation with a drawn
+// parameter (plant over model).
+struct RobustnessSensitivity {
+  std::string experiment, scenario, configuration, parameter;
+  int runs = 0;
+  double spearman_rho = 0;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("experiment", experiment);
+    v.field("scenario", scenario);
+    v.field("configuration", configuration);
+    v.field("parameter", parameter);
+    v.field("runs", runs);
+    v.field("spearman_rho", spearman_rho);
+  }
+};
+
+// robustness_summary.json: the three tables.
+struct Robustness {
+  std::vector<RobustnessRow> summary;
+  std::vector<RobustnessPair> pairs;
+  std::vector<RobustnessSensitivity> sensitivity;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("summary", summary);
+    v.field("pairs", pairs);
+    v.field("sensitivity", sensitivity);
+  }
+};
+
 // embedded/TARGET.csv, one row per answer of `hstbench embedded`.
 struct EmbeddedAnswer {
   int instance = 0;            // index in the instances the harness ran

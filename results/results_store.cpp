@@ -286,15 +286,18 @@ void write_or_remove(const fs::path& path, const std::string& content) {
 }
 
 void write_robustness_summaries(const fs::path& dir, const std::vector<Json>& records) {
-  const RobustnessTables tables = robustness_tables(records);
+  const record::Robustness tables = robustness_tables(records);
+  const auto rows = [](const auto& table) {
+    std::vector<Json> out;
+    for (const auto& row : table) out.push_back(record::to_json(row));
+    return out;
+  };
   namespace file = schema::file;
-  write_or_remove(dir / file::kRobustnessSummary, to_csv(tables.summary));
-  write_or_remove(dir / file::kRobustnessPairs, to_csv(tables.pairs));
-  write_or_remove(dir / file::kRobustnessSensitivity, to_csv(tables.sensitivity));
-  const Json all = {
-      {"summary", tables.summary}, {"pairs", tables.pairs}, {"sensitivity", tables.sensitivity}};
+  write_or_remove(dir / file::kRobustnessSummary, to_csv(rows(tables.summary)));
+  write_or_remove(dir / file::kRobustnessPairs, to_csv(rows(tables.pairs)));
+  write_or_remove(dir / file::kRobustnessSensitivity, to_csv(rows(tables.sensitivity)));
   write_or_remove(dir / file::kRobustnessJson,
-                  tables.summary.empty() ? "" : json_file_text(all, 1));
+                  tables.summary.empty() ? "" : json_file_text(record::to_json(tables), 1));
 }
 
 void write_summaries(const fs::path& dir) {

@@ -11,7 +11,6 @@
 #include "results/record_json.hpp"
 #include "results/records.hpp"
 #include "results/schema.hpp"
-#include "results/solve_result_json.hpp"
 #include "results/statistics.hpp"
 
 namespace hst {
@@ -80,16 +79,13 @@ double spearman(const std::vector<double>& x, const std::vector<double>& y) {
   return sxx > 0.0 && syy > 0.0 ? sxy / std::sqrt(sxx * syy) : std::nan("");
 }
 
-Json with_interval(Json row, const std::string& name, double value, std::pair<double, double> ci) {
-  row[name] = json_number(value);  // null where there is nothing to estimate
-  row[name + "_ci_low"] = json_number(ci.first);
-  row[name + "_ci_high"] = json_number(ci.second);
-  return row;
-}
-
-// A rate with its Clopper-Pearson 95 % bounds.
-Json with_rate(Json row, const std::string& name, const stats::Rate& rate) {
-  return with_interval(row, name, rate.value(), {rate.low, rate.high});
+// An estimate and its interval, as the rows hold them.
+struct Estimate {
+  double value, low, high;
+};
+Estimate of_rate(const stats::Rate& rate) { return {rate.value(), rate.low, rate.high}; }
+Estimate with_bootstrap(double value, std::pair<double, double> ci) {
+  return {value, ci.first, ci.second};
 }
 
 Run read_run(const Json& record, const std::string& draw) {
@@ -144,8 +140,8 @@ std::map<Where, Configurations> group_runs(const std::vector<Json>& records) {
 
 // A configuration's error statistics with bootstrap intervals, and its
 // failure and deadline-miss rates with Clopper-Pearson intervals.
-Json summary_row(const Where& where, const std::string& configuration, const std::vector<Run>& runs,
-                 std::mt19937& rng) {
+record::RobustnessRow summary_row(const Where& where, const std::string& configuration,
+                                  const std::vector<Run>& runs, std::mt19937& rng) {
   const Statistic mean_of = [](const std::vector<double>& v) { return mean(v); };
   const Statistic median_of = [](const std::vector<double>& v) { return quantile(v, 0.5); };
   const Statistic p95_of = [](const std::vector<double>& v) { return quantile(v, 0.95); };
@@ -160,25 +156,40 @@ Json summary_row(const Where& where, const std::string& configuration, const std
     draws.insert(r.draw);
     seeds.insert(r.seed);
   }
-  Json row = {{"experiment", where.first},
-              {"scenario", where.second},
-              {"configuration", configuration},
-              {"runs", runs.size()},
-              {"draws", draws.count("") ? 0 : draws.size()},
-              {"seeds", seeds.size()}};
-  row = with_interval(row, "rms_settled_mean", mean(rms), bootstrap(rms, mean_of, rng));
-  row =
-      with_interval(row, "rms_settled_median", quantile(rms, 0.5), bootstrap(rms, median_of, rng));
-  row = with_interval(row, "rms_settled_p95", quantile(rms, 0.95), bootstrap(rms, p95_of, rng));
-  row["rms_settled_worst"] = json_number(quantile(rms, 1.0));
-  row = with_rate(row, "failure_rate", stats::clopper_pearson(failed, int(runs.size())));
-  row = with_rate(row, "deadline_miss_rate", stats::clopper_pearson(missed, int(runs.size())));
-  return row;
+  const int n = static_cast<int>(runs.size());
+  const Estimate mean_rms = with_bootstrap(mean(rms), bootstrap(rms, mean_of, rng));
+  const Estimate median_rms = with_bootstrap(quantile(rms, 0.5), bootstrap(rms, median_of, rng));
+  const Estimate p95_rms = with_bootstrap(quantile(rms, 0.95), bootstrap(rms, p95_of, rng));
+  const Estimate failures = of_rate(stats::clopper_pearson(failed, n));
+  const Estimate misses = of_rate(stats::clopper_pearson(missed, n));
+  return {.experiment = where.first,
+          .scenario = where.second,
+          .configuration = configuration,
+          .runs = n,
+          .draws = draws.count("") ? 0 : static_cast<int>(draws.size()),
+          .seeds = static_cast<int>(seeds.size()),
+          .rms_settled_mean = mean_rms.value,
+          .rms_settled_mean_ci_low = mean_rms.low,
+          .rms_settled_mean_ci_high = mean_rms.high,
+          .rms_settled_median = median_rms.value,
+          .rms_settled_median_ci_low = median_rms.low,
+          .rms_settled_median_ci_high = median_rms.high,
+          .rms_settled_p95 = p95_rms.value,
+          .rms_settled_p95_ci_low = p95_rms.low,
+          .rms_settled_p95_ci_high = p95_rms.high,
+          .rms_settled_worst = quantile(rms, 1.0),
+          .failure_rate = failures.value,
+          .failure_rate_ci_low = failures.low,
+          .failure_rate_ci_high = failures.high,
+          .deadline_miss_rate = misses.value,
+          .deadline_miss_rate_ci_low = misses.low,
+          .deadline_miss_rate_ci_high = misses.high};
 }
 
 // Sensitivity: rank correlation of the error with each parameter that varies.
 void add_sensitivity(const Where& where, const std::string& configuration,
-                     const std::vector<Run>& runs, std::vector<Json>& out) {
+                     const std::vector<Run>& runs,
+                     std::vector<record::RobustnessSensitivity>& out) {
   std::map<std::string, std::pair<std::vector<double>, std::vector<double>>> by_parameter;
   for (const Run& r : runs) {
     if (!std::isfinite(r.rms)) continue;
@@ -190,17 +201,18 @@ void add_sensitivity(const Where& where, const std::string& configuration,
   for (const auto& [key, xy] : by_parameter) {
     const double rho = spearman(xy.first, xy.second);
     if (!std::isfinite(rho)) continue;  // the parameter did not vary
-    out.push_back({{"experiment", where.first},
-                   {"scenario", where.second},
-                   {"configuration", configuration},
-                   {"parameter", key},
-                   {"runs", xy.first.size()},
-                   {"spearman_rho", rho}});
+    out.push_back({.experiment = where.first,
+                   .scenario = where.second,
+                   .configuration = configuration,
+                   .parameter = key,
+                   .runs = static_cast<int>(xy.first.size()),
+                   .spearman_rho = rho});
   }
 }
 
 // Paired comparisons: the same draw and seed under two configurations.
-void add_pairs(const Where& where, const Configurations& configurations, std::vector<Json>& out) {
+void add_pairs(const Where& where, const Configurations& configurations,
+               std::vector<record::RobustnessPair>& out) {
   for (auto a = configurations.begin(); a != configurations.end(); ++a) {
     for (auto b = std::next(a); b != configurations.end(); ++b) {
       stats::Paired of_a, of_b;
@@ -210,24 +222,28 @@ void add_pairs(const Where& where, const Configurations& configurations, std::ve
       const auto a_better =
           std::count_if(difference.begin(), difference.end(), [](double d) { return d < 0.0; });
       if (difference.size() < 2) continue;
-      const auto n = static_cast<double>(difference.size());
-      Json row = {{"experiment", where.first},   {"scenario", where.second},
-                  {"configuration_a", a->first}, {"configuration_b", b->first},
-                  {"pairs", difference.size()},  {"a_better_fraction", a_better / n}};
       // The verdict's rule (verdict.hpp): a paired t interval, told apart
       // at 95 % when it excludes 0.
       const stats::Interval ci = stats::mean_interval(difference);
-      row = with_interval(row, "mean_difference", ci.mean, {ci.low, ci.high});
-      row["distinguishable"] = ci.excludes_zero();
-      out.push_back(row);
+      out.push_back({.experiment = where.first,
+                     .scenario = where.second,
+                     .configuration_a = a->first,
+                     .configuration_b = b->first,
+                     .pairs = static_cast<int>(difference.size()),
+                     .a_better_fraction = static_cast<double>(a_better) /
+                                          static_cast<double>(difference.size()),
+                     .mean_difference = ci.mean,
+                     .mean_difference_ci_low = ci.low,
+                     .mean_difference_ci_high = ci.high,
+                     .distinguishable = ci.excludes_zero()});
     }
   }
 }
 
 }  // namespace
 
-RobustnessTables robustness_tables(const std::vector<Json>& records) {
-  RobustnessTables out;
+record::Robustness robustness_tables(const std::vector<Json>& records) {
+  record::Robustness out;
   std::mt19937 rng(kBootstrapSeed);
   for (const auto& [where, configurations] : group_runs(records)) {
     for (const auto& [configuration, runs] : configurations) {

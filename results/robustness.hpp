@@ -12,15 +12,13 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-namespace hst {
+#include "results/records.hpp"
 
-struct RobustnessTables {
-  std::vector<nlohmann::ordered_json> summary, pairs, sensitivity;  // rows
-};
+namespace hst {
 
 // From the closed-loop run records (runs/cl-*.json), in any order. Groups of
 // one run have no spread and are left out.
-RobustnessTables robustness_tables(const std::vector<nlohmann::ordered_json>& runs);
+record::Robustness robustness_tables(const std::vector<nlohmann::ordered_json>& runs);
 
 // The bootstrap's resamples and seed: fixed, so the intervals are reproducible.
 inline constexpr int kBootstrapResamples = 2000;

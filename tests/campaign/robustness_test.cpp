@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "results/record_json.hpp"
 #include "results/schema.hpp"
 
 namespace hst {
@@ -44,6 +45,14 @@ std::vector<Json> study() {
   return runs;
 }
 
+// A table's rows as the files hold them.
+template <typename Row>
+std::vector<Json> json_rows(const std::vector<Row>& table) {
+  std::vector<Json> rows;
+  for (const Row& row : table) rows.push_back(hst::record::to_json(row));
+  return rows;
+}
+
 const Json& row_of(const std::vector<Json>& rows, const std::string& configuration) {
   for (const Json& row : rows) {
     if (row["configuration"] == configuration) return row;
@@ -54,9 +63,9 @@ const Json& row_of(const std::vector<Json>& rows, const std::string& configurati
 }
 
 TEST(Robustness, SummarisesEachConfigurationAcrossItsDrawsWithIntervals) {
-  const RobustnessTables t = robustness_tables(study());
-  ASSERT_EQ(t.summary.size(), 2u);  // a and b; "lonely" has one run
-  const Json& a = row_of(t.summary, "a [x=1]");
+  const std::vector<Json> summary = json_rows(robustness_tables(study()).summary);
+  ASSERT_EQ(summary.size(), 2u);  // a and b; "lonely" has one run
+  const Json& a = row_of(summary, "a [x=1]");
   EXPECT_EQ(a["runs"], 10);
   EXPECT_EQ(a["draws"], 10);
   EXPECT_EQ(a["seeds"], 1);
@@ -68,7 +77,7 @@ TEST(Robustness, SummarisesEachConfigurationAcrossItsDrawsWithIntervals) {
   EXPECT_LT(a["rms_settled_mean_ci_high"].get<double>(), 1.0);
   EXPECT_EQ(a["failure_rate"], 0.0);
   EXPECT_EQ(a["deadline_miss_rate"], 0.1);  // draw 1 missed
-  const Json& b = row_of(t.summary, "b [x=1]");
+  const Json& b = row_of(summary, "b [x=1]");
   EXPECT_EQ(b["failure_rate"], 0.1);  // the lost reference counts
   // 1 of 10, Clopper-Pearson: 1 - 0.975^(1/10) and the printed 0.4450.
   EXPECT_NEAR(b["failure_rate_ci_low"].get<double>(), 1.0 - std::pow(0.975, 0.1), 1e-12);
@@ -77,9 +86,9 @@ TEST(Robustness, SummarisesEachConfigurationAcrossItsDrawsWithIntervals) {
 }
 
 TEST(Robustness, ComparesConfigurationsOnTheSameDrawsAndRanksParameters) {
-  const RobustnessTables t = robustness_tables(study());
+  const hst::record::Robustness t = robustness_tables(study());
   ASSERT_EQ(t.pairs.size(), 1u);
-  const Json& pair = t.pairs.front();
+  const Json pair = hst::record::to_json(t.pairs.front());
   EXPECT_EQ(pair["configuration_a"], "a [x=1]");
   EXPECT_EQ(pair["pairs"], 10);
   EXPECT_EQ(pair["a_better_fraction"], 0.9);
@@ -89,7 +98,7 @@ TEST(Robustness, ComparesConfigurationsOnTheSameDrawsAndRanksParameters) {
 
   // a's error rises with C_H exactly; J_V does not vary and has no row.
   bool found = false;
-  for (const Json& row : t.sensitivity) {
+  for (const Json& row : json_rows(t.sensitivity)) {
     EXPECT_NE(row["parameter"], "J_V");
     if (row["configuration"] == "a [x=1]" && row["parameter"] == "C_H") {
       EXPECT_NEAR(row["spearman_rho"].get<double>(), 1.0, 1e-12);
@@ -106,11 +115,11 @@ TEST(Robustness, TwoConfigurationsThatCannotBeToldApartAreSaidToBe) {
     runs.push_back(record("a", d, 1, 1.0 + noise[d - 1], "ok", 0.1 * d));
     runs.push_back(record("b", d, 1, 1.0 - noise[d - 1], "ok", 0.1 * d));
   }
-  const RobustnessTables t = robustness_tables(runs);
-  ASSERT_EQ(t.pairs.size(), 1u);
-  EXPECT_EQ(t.pairs.front()["distinguishable"], false);
-  EXPECT_LT(t.pairs.front()["mean_difference_ci_low"].get<double>(), 0.0);
-  EXPECT_GT(t.pairs.front()["mean_difference_ci_high"].get<double>(), 0.0);
+  const std::vector<Json> pairs = json_rows(robustness_tables(runs).pairs);
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(pairs.front()["distinguishable"], false);
+  EXPECT_LT(pairs.front()["mean_difference_ci_low"].get<double>(), 0.0);
+  EXPECT_GT(pairs.front()["mean_difference_ci_high"].get<double>(), 0.0);
 }
 
 TEST(Robustness, TheDrawIsTheVariantsLastPart) {
@@ -124,10 +133,8 @@ TEST(Robustness, TheDrawIsTheVariantsLastPart) {
 }
 
 TEST(Robustness, TheIntervalsAreReproducible) {
-  const RobustnessTables first = robustness_tables(study());
-  const RobustnessTables again = robustness_tables(study());
-  EXPECT_EQ(Json(first.summary).dump(), Json(again.summary).dump());
-  EXPECT_EQ(Json(first.pairs).dump(), Json(again.pairs).dump());
+  EXPECT_EQ(hst::record::to_json(robustness_tables(study())).dump(),
+            hst::record::to_json(robustness_tables(study())).dump());
 }
 
 }  // namespace

@@ -67,40 +67,38 @@ TEST(RobustnessSection, GroupsRowsBoxesWorstRunsPairsAndSensitivity) {
     results.runs.push_back(hand_made_run("velocity_constant", "ipopt", draw, seed, rms(b)));
   }
   const auto summary_row = [](const char* configuration, double mean) {
-    return Json{{"experiment", "study"},
-                {"scenario", "velocity_constant"},
-                {"configuration", configuration},
-                {"runs", 2},
-                {"draws", 2},
-                {"seeds", 1},
-                {"rms_settled_mean", mean},
-                {"rms_settled_mean_ci_low", mean - 0.01},
-                {"rms_settled_mean_ci_high", mean + 0.01},
-                {"failure_rate", 0.0},
-                {"failure_rate_ci_low", 0.0},
-                {"failure_rate_ci_high", 0.84}};
+    auto row = record::absent<record::RobustnessRow>();
+    row.experiment = "study";
+    row.scenario = "velocity_constant";
+    row.configuration = configuration;
+    row.runs = row.draws = 2;
+    row.seeds = 1;
+    row.rms_settled_mean = mean;
+    row.rms_settled_mean_ci_low = mean - 0.01;
+    row.rms_settled_mean_ci_high = mean + 0.01;
+    row.failure_rate = row.failure_rate_ci_low = 0.0;
+    row.failure_rate_ci_high = 0.84;
+    return row;
   };
-  results.robustness = {{"summary", {summary_row("pn", 0.15), summary_row("ipopt", 0.275)}},
-                        {"pairs",
-                         {{{"experiment", "study"},
-                           {"scenario", "velocity_constant"},
-                           {"configuration_a", "ipopt"},
-                           {"configuration_b", "pn"},
-                           {"pairs", 2},
-                           {"a_better_fraction", 0.0},
-                           {"mean_difference", 0.125},
-                           {"distinguishable", false}}}},
-                        {"sensitivity",
-                         {{{"experiment", "study"},
-                           {"scenario", "velocity_constant"},
-                           {"configuration", "pn"},
-                           {"parameter", "J_V"},
-                           {"spearman_rho", 0.2}},
-                          {{"experiment", "study"},
-                           {"scenario", "velocity_constant"},
-                           {"configuration", "pn"},
-                           {"parameter", "C_H"},
-                           {"spearman_rho", -0.9}}}}};
+  const auto sensitivity = [](const char* parameter, double rho) {
+    return record::RobustnessSensitivity{.experiment = "study",
+                                         .scenario = "velocity_constant",
+                                         .configuration = "pn",
+                                         .parameter = parameter,
+                                         .runs = 2,
+                                         .spearman_rho = rho};
+  };
+  results.robustness = {
+      .summary = {summary_row("pn", 0.15), summary_row("ipopt", 0.275)},
+      .pairs = {{.experiment = "study",
+                 .scenario = "velocity_constant",
+                 .configuration_a = "ipopt",
+                 .configuration_b = "pn",
+                 .pairs = 2,
+                 .a_better_fraction = 0.0,
+                 .mean_difference = 0.125,
+                 .distinguishable = false}},
+      .sensitivity = {sensitivity("J_V", 0.2), sensitivity("C_H", -0.9)}};
 
   const std::vector<RobustnessGroup> groups = collect_robustness(results);
   ASSERT_EQ(groups.size(), 1u);
@@ -130,7 +128,7 @@ TEST(RobustnessSection, GroupsRowsBoxesWorstRunsPairsAndSensitivity) {
 TEST(RobustnessSection, NothingToShowWithoutRepeatedConfigurations) {
   ResultsFolder results;
   EXPECT_TRUE(collect_robustness(results).empty());
-  results.robustness = {{"summary", Json::array()}};
+  results.robustness = {};
   EXPECT_TRUE(collect_robustness(results).empty());
 }
 
