@@ -16,6 +16,7 @@
 #include "config/verdict_rules_file.hpp"
 #include "config/yaml_map.hpp"
 #include "results/run_identity.hpp"
+#include "results/schema.hpp"
 
 namespace hst {
 namespace {
@@ -92,10 +93,10 @@ class CampaignLoader {
     for (const OpenLoopRun& r : c.open_loop) open_loop.push_back(r.definition);
     c.resolved = {{"campaign", c.name},
                   {"file", c.file},
-                  {"source", yaml_to_json(root)},
-                  {"closed_loop_runs", experiments},
-                  {"problem_sets", problem_sets},
-                  {"open_loop_runs", open_loop},
+                  {schema::config::kSource, yaml_to_json(root)},
+                  {schema::config::kClosedLoopRuns, experiments},
+                  {schema::config::kProblemSets, problem_sets},
+                  {schema::config::kOpenLoopRuns, open_loop},
                   {"verdict", verdict}};
     return c;
   }
@@ -272,12 +273,13 @@ class CampaignLoader {
             run.scenario = scenario;
             run.controller = controller;
             run.seed = seed;
-            run.definition = {{"kind", "closed_loop"},
-                              {"experiment", experiment},
-                              {"variant", variant.label},
-                              {"scenario", yaml_to_json(scenario_yaml)},
-                              {"controller", yaml_to_json(yaml)},
-                              {"seed", seed}};
+            namespace d = schema::definition;
+            run.definition = {{d::kKind, "closed_loop"},
+                              {d::kExperiment, experiment},
+                              {d::kVariant, variant.label},
+                              {d::kScenario, yaml_to_json(scenario_yaml)},
+                              {d::kController, yaml_to_json(yaml)},
+                              {d::kSeed, seed}};
             run.id = "cl-" + schema::definition_hash(run.definition);
             if (!run_ids_.insert(run.id).second) {
               throw ConfigError(path, "run " + scenario_name + " / " + controller_name + " " +

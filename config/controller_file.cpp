@@ -3,6 +3,7 @@
 #include "config/instance_file.hpp"
 #include "config/solver_options_file.hpp"
 #include "config/yaml_map.hpp"
+#include "results/schema.hpp"
 
 namespace hst {
 
@@ -10,9 +11,10 @@ Controller parse_controller(const YAML::Node& node, const std::string& path, Obj
   Controller c;
   c.path = path;
   YamlMap map(node, path);
-  c.name = map.require_string("name");
+  // A run's definition holds this file as written: the report reads its name and options.
+  c.name = map.require_string(schema::definition::kName);
   const std::string solver = map.require_string("solver");
-  const YAML::Node options = map.child_mapping("options");
+  const YAML::Node options = map.child_mapping(schema::resolved::kSolverOptions);
   OcpDefinition& d = c.ocp;
   d.parameters =
       parse_parameters(map.child("model_parameters"), map.child_path("model_parameters"));

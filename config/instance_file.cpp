@@ -4,6 +4,7 @@
 
 #include "config/yaml_map.hpp"
 #include "core/units.hpp"
+#include "results/schema.hpp"
 
 namespace hst {
 namespace {
@@ -69,12 +70,12 @@ State<double> parse_state(YamlMap& parent, const std::string& key) {
 HstParameters parse_parameters(const YAML::Node& node, const std::string& path) {
   if (node.IsDefined() && node.IsScalar()) {
     YAML::Node wrapped;
-    wrapped["set"] = node;
+    wrapped[schema::definition::kParameterSet] = node;
     return parse_parameters(wrapped, path);
   }
   YamlMap map(node, path);
-  const std::string set = map.get_string("set", "rostock_like");
-  HstParameters parameters = named_parameter_set(map, "set", set);
+  const std::string set = map.get_string(schema::definition::kParameterSet, "rostock_like");
+  HstParameters parameters = named_parameter_set(map, schema::definition::kParameterSet, set);
   bool overridden = false;
   for_each_parameter(parameters, [&](const char* key, double& value) {
     const double given = map.get_double(key, value);

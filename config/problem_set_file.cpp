@@ -7,6 +7,7 @@
 #include "config/instance_file.hpp"
 #include "config/yaml_map.hpp"
 #include "results/run_identity.hpp"
+#include "results/schema.hpp"
 
 namespace hst {
 
@@ -149,10 +150,11 @@ void parse_open_loop(YamlMap& root, const CampaignCatalog& catalog, Campaign& c)
       run.problem_set = set.name;
       run.controller = catalog.controller_for(name, Objective::kVelocity, yaml);
       run.repeats = repeats;
-      run.definition = {{"kind", "open_loop"},
-                        {"problem_set", set.name},
+      namespace d = schema::definition;
+      run.definition = {{d::kKind, "open_loop"},
+                        {d::kProblemSet, set.name},
                         {"problem_set_id", set.id},
-                        {"controller", yaml_to_json(yaml)},
+                        {d::kController, yaml_to_json(yaml)},
                         {"repeats", repeats}};
       run.id = "ol-" + schema::definition_hash(run.definition);
       c.open_loop.push_back(std::move(run));

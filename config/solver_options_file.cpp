@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "config/yaml_map.hpp"
+#include "results/schema.hpp"
 
 namespace hst {
 namespace {
@@ -108,7 +109,8 @@ Json to_json(const SolverOptions& options) {
         o.visit_fields(writer);
       },
       options);
-  return {{"name", solver_entry(options).name}, {"options", fields}};
+  return {{schema::resolved::kSolverName, solver_entry(options).name},
+          {schema::resolved::kSolverOptions, fields}};
 }
 
 std::unique_ptr<Solver> make_solver(const std::string& name, const YAML::Node& options) {

@@ -10,26 +10,22 @@ namespace {
 
 namespace r = schema::resolved;
 
-// ", w_du_M 1e5, w_du_P 1e5" when the input-rate term is on; results
-// written before the term existed have no such weights.
-std::string input_rate_weights(const Json& cost) {
-  const auto weight = [&](const char* key) {
-    return cost.contains(key) ? number(at(cost, key)) : 0.0;
-  };
-  if (weight("w_du_M") == 0.0 && weight("w_du_P") == 0.0) return "";
-  std::string text = ", w_du_M ";
-  text += json_text(at(cost, "w_du_M"));
-  text += ", w_du_P ";
-  text += json_text(at(cost, "w_du_P"));
-  return text;
-}
-
+// "w1 1, w2 0, ..., p 2": the weights by their names in the record, the
+// input-rate ones only where the term is on (results written before the
+// term existed have no such weights).
 std::string cost_weights(const Json& cost) {
   if (!cost.is_object()) return "n/a";
-  return "w1 " + json_text(at(cost, "w1")) + ", w2 " + json_text(at(cost, "w2")) + ", w3 " +
-         json_text(at(cost, "w3")) + ", w4 " + json_text(at(cost, "w4")) + ", p " +
-         json_text(at(cost, "p")) + input_rate_weights(cost) + " (pressure " +
-         json_text(at(cost, "pressure_term")) + " in " + json_text(at(cost, "pressure_unit")) + ")";
+  namespace w = r::cost;
+  std::vector<std::string> parts;
+  for (const char* key : {w::kW1, w::kW2, w::kW3, w::kW4, w::kP}) {
+    parts.push_back(std::string(key) + " " + json_text(at(cost, key)));
+  }
+  const bool input_rate = number(at(cost, w::kWduM)) > 0.0 || number(at(cost, w::kWduP)) > 0.0;
+  for (const char* key : {w::kWduM, w::kWduP}) {
+    if (input_rate) parts.push_back(std::string(key) + " " + json_text(at(cost, key)));
+  }
+  return join(parts, ", ") + " (pressure " + json_text(at(cost, w::kPressureTerm)) + " in " +
+         json_text(at(cost, w::kPressureUnit)) + ")";
 }
 
 std::vector<std::string> controller_row(const ClosedLoopRecord& run, const Json& resolved) {
@@ -40,20 +36,22 @@ std::vector<std::string> controller_row(const ClosedLoopRecord& run, const Json&
           json_text(at(resolved, r::kDiscretisation)),
           json_text(at(resolved, r::kEstimatorDiscretisation)),
           cost_weights(at(resolved, r::kCost)),
-          json_text(at(solver, "name")) + " " + json_text(at(solver, "options")),
+          json_text(at(solver, r::kSolverName)) + " " + json_text(at(solver, r::kSolverOptions)),
           fmt_time(number(at(resolved, r::kDeadline))),
           json_text(at(resolved, r::kModelParameters))};
 }
 
+// The scenario as it ran, and its file as written (its name aside).
 std::vector<std::string> scenario_row(const ClosedLoopRecord& run, const Json& resolved) {
-  const Json& scenario = at(at(run.record, schema::key::kDefinition), "scenario");
+  Json written = at(at(run.record, schema::key::kDefinition), schema::definition::kScenario);
+  if (written.is_object()) written.erase(schema::definition::kName);
   return {run.scenario,
-          json_text(at(scenario, "duration_s")) + " s",
-          json_text(at(scenario, "reference")),
-          json_text(at(scenario, "pump_speed_rpm")) + json_text(at(scenario, "pump_speed")),
-          json_text(at(scenario, "load_torque")),
-          json_text(at(scenario, "sensor")),
-          json_text(at(resolved, r::kPlantParameters))};
+          fmt(number(at(resolved, r::kDuration))) + " s",
+          fmt(number(at(resolved, r::kSettlingTime))) + " s",
+          fmt(number(at(resolved, r::kSensorSigmaDp))) + " Pa, " +
+              fmt(number(at(resolved, r::kSensorSigmaOmega))) + " rad/s",
+          json_text(at(resolved, r::kPlantParameters)),
+          json_text(written)};
 }
 
 }  // namespace
@@ -84,8 +82,9 @@ ConfigurationView collect_configuration(const ResultsFolder& results) {
       view.parameters.push_back({name, join(parts, ", ")});
     }
   }
-  const Json& config = at(results.manifest, "config");
-  view.source = config.contains("source") ? at(config, "source").dump(2) : "n/a";
+  const Json& config = at(results.manifest, schema::key::kConfig);
+  const Json& source = at(config, schema::config::kSource);
+  view.source = source.is_null() ? "n/a" : source.dump(2);
   return view;
 }
 
@@ -98,8 +97,8 @@ void write_configuration(Context& c, const ConfigurationView& view) {
                 view.controllers);
     c.doc.end_details();
     c.doc.subsection("Scenarios");
-    c.doc.table({"scenario", "duration", "reference", "pump speed", "load torque", "sensor noise",
-                 "plant parameters"},
+    c.doc.table({"scenario", "duration", "settling time", "sensor noise (dp, omega_M)",
+                 "plant parameters", "as written"},
                 view.scenarios);
     c.doc.subsection("Parameter values");
     c.doc.table({"set", "values (SI units, docs/parameters.md)"}, view.parameters);

@@ -2,6 +2,7 @@
 
 #include <map>
 
+#include "results/record_json.hpp"
 #include "results/schema.hpp"
 
 namespace hst::report::detail {
@@ -11,7 +12,7 @@ namespace {
 // that were no success.
 std::string failed_statuses(const ClosedLoopRecord& run) {
   std::map<std::string, int> statuses;
-  for (const std::string& s : run.trajectory.texts("solve_status")) {
+  for (const std::string& s : run.trajectory.texts(schema::trajectory::kSolveStatus)) {
     if (s != schema::status::kConverged && s != schema::status::kCompleted) ++statuses[s];
   }
   std::vector<std::string> counts;
@@ -19,40 +20,53 @@ std::string failed_statuses(const ClosedLoopRecord& run) {
   return join(counts, ", ");
 }
 
+// The rows of an open-loop record as their record reads them (a row the
+// summaries cannot read is named in the folder's notes already).
+std::vector<record::OpenLoopRow> open_loop_rows(const Json& run) {
+  std::vector<record::OpenLoopRow> rows;
+  std::vector<std::string> unread;
+  const Json& instances = at(run, schema::key::kInstances);
+  for (std::size_t i = 0; instances.is_array() && i < instances.size(); ++i) {
+    rows.push_back(record::from_json<record::OpenLoopRow>(instances[i], unread));
+  }
+  return rows;
+}
+
 std::string open_loop_controller(const Json& run) {
-  return json_text(at(at(at(run, "definition"), "controller"), "name"));
+  namespace d = schema::definition;
+  return json_text(at(at(at(run, schema::key::kDefinition), d::kController), d::kName));
 }
 
 }  // namespace
 
 FailuresView collect_failures(const ResultsFolder& results) {
+  namespace key = schema::key;
   FailuresView view;
   for (const ClosedLoopRecord& run : results.runs) {
     if (run.status != schema::status::kOk) {
-      view.runs.push_back({json_text(at(run.record, "id")), run.scenario, run.label(),
+      view.runs.push_back({json_text(at(run.record, key::kId)), run.scenario, run.label(),
                            std::to_string(run.seed), run.status,
-                           json_text(at(run.record, "message"))});
+                           json_text(at(run.record, key::kMessage))});
     }
-    const Json& failures = at(run.record, "solver_failures");
+    const Json& failures = at(run.record, key::kSolverFailures);
     const long long failed = failures.is_number_integer() ? failures.get<long long>() : 0;
     if (failed > 0) {
       view.steps.push_back({run.scenario, run.label(), std::to_string(run.seed),
                             std::to_string(failed), failed_statuses(run),
-                            json_text(at(run.record, "first_solver_failure"))});
+                            json_text(at(run.record, key::kFirstSolverFailure))});
     }
   }
   std::map<std::pair<std::string, std::string>, int> instance_failures;
   for (const Json& ol : results.open_loop_runs) {
-    if (json_text(at(ol, schema::key::kStatus)) != schema::status::kOk) {
-      view.runs.push_back({json_text(at(ol, "id")),
-                           "open loop: " + json_text(at(at(ol, "definition"), "problem_set")),
-                           open_loop_controller(ol), "", json_text(at(ol, "status")),
-                           json_text(at(ol, "message"))});
+    if (json_text(at(ol, key::kStatus)) != schema::status::kOk) {
+      view.runs.push_back(
+          {json_text(at(ol, key::kId)),
+           "open loop: " + json_text(at(at(ol, key::kDefinition), schema::definition::kProblemSet)),
+           open_loop_controller(ol), "", json_text(at(ol, key::kStatus)),
+           json_text(at(ol, key::kMessage))});
     }
-    for (const Json& row : at(ol, "instances")) {
-      if (at(row, "success") != true) {
-        ++instance_failures[{open_loop_controller(ol), json_text(at(row, "status"))}];
-      }
+    for (const record::OpenLoopRow& row : open_loop_rows(ol)) {
+      if (!row.success) ++instance_failures[{open_loop_controller(ol), row.status}];
     }
   }
   for (const auto& [key, n] : instance_failures) {

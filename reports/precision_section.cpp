@@ -10,13 +10,15 @@
 namespace hst::report::detail {
 namespace {
 
+namespace r = schema::resolved;
+namespace d = schema::definition;
 
 const Json& solver_options(const ClosedLoopRecord& run) {
-  return at(at(at(run.record, schema::key::kResolved), "solver"), "options");
+  return at(at(at(run.record, schema::key::kResolved), r::kSolver), r::kSolverOptions);
 }
 
 bool is_single(const ClosedLoopRecord& run) {
-  return json_text(at(solver_options(run), "precision")) == "single";
+  return json_text(at(solver_options(run), r::kPrecision)) == r::kSinglePrecision;
 }
 
 // `object` without its key `name`, where it is an object.
@@ -32,17 +34,19 @@ Json without(Json object, const char* name) {
 // label, which a sweep over `options.precision` sets apart.
 std::string twin_key(const ClosedLoopRecord& run) {
   const Json& definition = at(run.record, schema::key::kDefinition);
-  Json controller = without(at(definition, "controller"), "name");
-  if (controller.is_object() && controller.contains("options")) {
-    controller["options"] = without(controller["options"], "precision");
-    if (controller["options"].empty()) controller.erase("options");  // as if not written
+  Json controller = without(at(definition, d::kController), d::kName);
+  // The controller file's options block has the solver's option names.
+  if (controller.is_object() && controller.contains(r::kSolverOptions)) {
+    Json& options = controller[r::kSolverOptions];
+    options = without(options, r::kPrecision);
+    if (options.empty()) controller.erase(r::kSolverOptions);  // as if not written
   }
   Json resolved = at(run.record, schema::key::kResolved);
-  if (resolved.is_object() && resolved.contains("solver")) {
-    resolved["solver"]["options"] = without(solver_options(run), "precision");
+  if (resolved.is_object() && resolved.contains(r::kSolver)) {
+    resolved[r::kSolver][r::kSolverOptions] = without(solver_options(run), r::kPrecision);
   }
-  return run.scenario + "|" + at(definition, "scenario").dump() + "|" + controller.dump() + "|" +
-         resolved.dump() + "|" + std::to_string(run.seed);
+  return run.scenario + "|" + at(definition, d::kScenario).dump() + "|" + controller.dump() +
+         "|" + resolved.dump() + "|" + std::to_string(run.seed);
 }
 
 struct PairSums {

@@ -55,11 +55,12 @@ std::map<std::string, Json> base_sets(const ResultsFolder& results) {
 // values (as written without them); anything else as it is.
 std::string parameter_set_text(const std::string& value, const std::map<std::string, Json>& bases) {
   const Json set = Json::parse(value, nullptr, false);
-  if (!set.is_object() || !set.contains("set") || !set["set"].is_string()) return value;
-  const auto base = bases.find(set["set"].get<std::string>());
+  const char* kBase = schema::definition::kParameterSet;
+  if (!set.is_object() || !set.contains(kBase) || !set[kBase].is_string()) return value;
+  const auto base = bases.find(set[kBase].get<std::string>());
   std::string out;
   for (const auto& [key, v] : set.items()) {
-    if (key == "set") continue;
+    if (key == kBase) continue;
     const double b = base == bases.end() ? std::nan("") : number(at(base->second, key.c_str()));
     const bool ratio = v.is_number() && std::isfinite(b) && b != 0.0;
     if (!out.empty()) out += ", ";
@@ -72,7 +73,7 @@ std::string parameter_set_text(const std::string& value, const std::map<std::str
       out += json_text(v);
     }
   }
-  return out.empty() ? set["set"].get<std::string>() : out;
+  return out.empty() ? set[kBase].get<std::string>() : out;
 }
 
 }  // namespace

@@ -161,13 +161,13 @@ ClosedLoopRecord closed_loop_record(Json record, const fs::path& file,
   run.record = std::move(record);
   const Json& d = at(run.record, schema::key::kDefinition);
   const Json& resolved = at(run.record, schema::key::kResolved);
-  run.scenario = json_text(at(at(d, "scenario"), "name"));
-  run.controller = json_text(at(at(d, "controller"), "name"));
-  run.variant = json_text(at(d, "variant"));
-  run.experiment = json_text(at(d, "experiment"));
-  // A run file without a resolved block: the scenario as written, velocity by default.
+  namespace def = schema::definition;
+  run.scenario = json_text(at(at(d, def::kScenario), def::kName));
+  run.controller = json_text(at(at(d, def::kController), def::kName));
+  run.variant = json_text(at(d, def::kVariant));
+  run.experiment = json_text(at(d, def::kExperiment));
+  // A run file without a resolved block: velocity.
   run.objective = json_text(at(resolved, schema::resolved::kObjective));
-  if (run.objective.empty()) run.objective = json_text(at(at(d, "scenario"), "objective"));
   if (run.objective.empty()) run.objective = "velocity";
   run.discretisation = json_text(at(resolved, schema::resolved::kDiscretisation));
   run.status = json_text(at(run.record, schema::key::kStatus));
@@ -179,7 +179,7 @@ ClosedLoopRecord closed_loop_record(Json record, const fs::path& file,
     notes.push_back("Run " + json_text(at(run.record, schema::key::kId)) + ": summary." +
                     detail::join(problems, ", summary.") + "; the report reads those figures as absent.");
   }
-  const Json& seed = at(d, "seed");
+  const Json& seed = at(d, def::kSeed);
   run.seed = seed.is_number_unsigned() ? seed.get<unsigned>() : 0u;
   fs::path csv = file;
   csv.replace_extension(".csv");
@@ -208,12 +208,12 @@ void read_closed_loop_runs(ResultsFolder& r) {
     }
   }
   std::map<std::string, std::size_t> position;
-  const Json& listed = at(at(r.manifest, "config"), "closed_loop_runs");
+  const Json& listed = at(at(r.manifest, schema::key::kConfig), schema::config::kClosedLoopRuns);
   for (std::size_t i = 0; listed.is_array() && i < listed.size(); ++i) {
-    position.emplace(json_text(at(listed[i], "id")), i);
+    position.emplace(json_text(at(listed[i], schema::key::kId)), i);
   }
   const auto order = [&](const ClosedLoopRecord& run) {
-    const auto it = position.find(json_text(at(run.record, "id")));
+    const auto it = position.find(json_text(at(run.record, schema::key::kId)));
     return it == position.end() ? position.size() : it->second;
   };
   std::stable_sort(r.runs.begin(), r.runs.end(),

@@ -14,10 +14,9 @@ double resolved_number(const ClosedLoopRecord& run, const char* key, std::size_t
   return number(value.is_array() && index < value.size() ? value[index] : value);
 }
 
-// The scenario's settling time as the run's definition has it (0 if none).
+// The scenario's settling time as the run resolved it (0 if none).
 double resolved_settling(const ClosedLoopRecord& run) {
-  const double t =
-      number(at(at(at(run.record, schema::key::kDefinition), "scenario"), "settling_time_s"));
+  const double t = resolved_number(run, schema::resolved::kSettlingTime);
   return std::isfinite(t) ? t : 0.0;
 }
 

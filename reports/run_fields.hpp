@@ -11,7 +11,7 @@ namespace hst::report::detail {
 
 // A number of the run's resolved block (NaN for a run file without one).
 double resolved_number(const ClosedLoopRecord& run, const char* key, std::size_t index = 0);
-// The scenario's settling time as the run's definition has it (0 if none).
+// The scenario's settling time as the run resolved it (0 if none).
 double resolved_settling(const ClosedLoopRecord& run);
 // The scenarios in the campaign's order.
 std::vector<std::string> scenarios_of(const ResultsFolder& r);

@@ -54,8 +54,8 @@ std::string formulation_of(const ClosedLoopRecord& run) {
 
 // Without sensor noise a run repeats exactly, whatever its seed.
 bool noise_free(const ClosedLoopRecord& run) {
-  const Json& sensor = at(at(at(run.record, schema::key::kDefinition), "scenario"), "sensor");
-  return number(at(sensor, "sigma_dp_Pa")) == 0.0 && number(at(sensor, "sigma_omega_rad_s")) == 0.0;
+  return resolved_number(run, schema::resolved::kSensorSigmaDp) == 0.0 &&
+         resolved_number(run, schema::resolved::kSensorSigmaOmega) == 0.0;
 }
 
 struct Candidates {
@@ -85,14 +85,17 @@ Candidates candidates_of(const ResultsFolder& results, const std::string& scenar
 verdict::Rules rules_of(const ResultsFolder& results, double target) {
   verdict::Rules rules;
   rules.target = target;
+  namespace v = schema::verdict_rules;
   const Json& block = at(at(results.manifest, schema::key::kConfig), schema::key::kVerdict);
-  if (json_text(at(block, "criterion")) == "tracking") rules.primary = Criterion::kTracking;
+  if (json_text(at(block, v::kCriterion)) == criterion_key(Criterion::kTracking)) {
+    rules.primary = Criterion::kTracking;
+  }
   for (const Criterion k : verdict::kCriteria) {
-    const Json& margin = at(at(block, "margins"), criterion_key(k));
-    if (number(at(margin, "absolute")) > 0.0) {
-      rules.margins[index(k)] = {number(at(margin, "absolute")), false};
-    } else if (number(at(margin, "relative")) > 0.0) {
-      rules.margins[index(k)] = {number(at(margin, "relative")), true};
+    const Json& margin = at(at(block, v::kMargins), criterion_key(k));
+    if (number(at(margin, v::kAbsolute)) > 0.0) {
+      rules.margins[index(k)] = {number(at(margin, v::kAbsolute)), false};
+    } else if (number(at(margin, v::kRelative)) > 0.0) {
+      rules.margins[index(k)] = {number(at(margin, v::kRelative)), true};
     }
   }
   return rules;
@@ -419,7 +422,8 @@ std::string verdict_line(const ScenarioVerdict& s, const verdict::Verdict& v, bo
 }  // namespace
 
 const char* criterion_key(Criterion k) {
-  return k == Criterion::kTracking ? "tracking" : "closed_loop_cost";
+  return k == Criterion::kTracking ? schema::verdict_rules::kTracking
+                                    : schema::verdict_rules::kClosedLoopCost;
 }
 
 const char* criterion_title(Criterion k) {

@@ -65,6 +65,42 @@ inline constexpr const char* kMixedBuilds = "mixed_builds";  // runs made by mor
 inline constexpr const char* kResumes = "resumes";           // provenance of each --resume
 }  // namespace key
 
+// The `definition` of a run: what the campaign file asked for
+// (config/campaign_file.cpp writes it). The scenario and the controller are
+// their files as written, each with its name.
+namespace definition {
+inline constexpr const char* kKind = "kind";  // closed_loop, open_loop
+inline constexpr const char* kExperiment = "experiment";
+inline constexpr const char* kVariant = "variant";
+inline constexpr const char* kScenario = "scenario";
+inline constexpr const char* kController = "controller";
+inline constexpr const char* kSeed = "seed";
+inline constexpr const char* kName = "name";  // of the scenario and the controller
+inline constexpr const char* kProblemSet = "problem_set";  // an open-loop run's
+// A parameter block's base set, the others overriding its values:
+// {set: rostock_like, C_H: 1.5e-12} (config/instance_file.cpp reads it).
+inline constexpr const char* kParameterSet = "set";
+}  // namespace definition
+
+// The manifest's `config`: the campaign file as written, and what it expanded to.
+namespace config {
+inline constexpr const char* kSource = "source";
+inline constexpr const char* kClosedLoopRuns = "closed_loop_runs";  // their definitions, in order
+inline constexpr const char* kProblemSets = "problem_sets";
+inline constexpr const char* kOpenLoopRuns = "open_loop_runs";
+}  // namespace config
+
+// The config's `verdict` block (config/verdict_rules_file.cpp): the primary
+// criterion, and for each criterion one margin, relative or absolute.
+namespace verdict_rules {
+inline constexpr const char* kCriterion = "criterion";
+inline constexpr const char* kMargins = "margins";
+inline constexpr const char* kRelative = "relative";
+inline constexpr const char* kAbsolute = "absolute";
+inline constexpr const char* kClosedLoopCost = "closed_loop_cost";  // the criteria, as named
+inline constexpr const char* kTracking = "tracking";
+}  // namespace verdict_rules
+
 // The `resolved` block of a closed-loop run: what the run was, every default
 // applied.
 namespace resolved {
@@ -80,15 +116,37 @@ inline constexpr const char* kPlantParameters = "plant_parameters";
 inline constexpr const char* kModelParameters = "model_parameters";
 inline constexpr const char* kPlantParameterValues = "plant_parameter_values";
 inline constexpr const char* kModelParameterValues = "model_parameter_values";
-inline constexpr const char* kSolver = "solver";
+inline constexpr const char* kSolver = "solver";  // {name, options}
+inline constexpr const char* kSolverName = "name";
+inline constexpr const char* kSolverOptions = "options";
+// The option of the solvers that have a float path, and its value there
+// (tests/config/solver_options_file_test.cpp ties it to the solvers' names).
+inline constexpr const char* kPrecision = "precision";
+inline constexpr const char* kSinglePrecision = "single";
+// The scenario's length, its settling time and its sensor's noise.
+inline constexpr const char* kDuration = "duration_s";
+inline constexpr const char* kSettlingTime = "settling_time_s";
+inline constexpr const char* kSensorSigmaDp = "sensor_sigma_dp_Pa";
+inline constexpr const char* kSensorSigmaOmega = "sensor_sigma_omega_rad_s";
 // The back end's own iteration option (sweeps, max_iterations, ...), capped by the budget.
 inline constexpr const char* kIterationLimit = "iteration_limit";
-inline constexpr const char* kCost = "cost";  // weights w1..w4, p, pressure term and unit
+inline constexpr const char* kCost = "cost";  // the weights and the pressure term, below
 // core/parameters.hpp: the pressure/speed mode at the full motor setting, rad/s.
 inline constexpr const char* kPlantNaturalFrequency = "plant_natural_frequency_rad_s";
 inline constexpr const char* kModelNaturalFrequency = "model_natural_frequency_rad_s";
 inline constexpr const char* kPlantDampingRatio = "plant_damping_ratio";
 inline constexpr const char* kModelDampingRatio = "model_damping_ratio";
+namespace cost {
+inline constexpr const char* kW1 = "w1";
+inline constexpr const char* kW2 = "w2";
+inline constexpr const char* kW3 = "w3";
+inline constexpr const char* kW4 = "w4";
+inline constexpr const char* kP = "p";
+inline constexpr const char* kWduM = "w_du_M";
+inline constexpr const char* kWduP = "w_du_P";
+inline constexpr const char* kPressureTerm = "pressure_term";
+inline constexpr const char* kPressureUnit = "pressure_unit";
+}  // namespace cost
 }  // namespace resolved
 
 // Values of `status` in manifest.json and in run records.

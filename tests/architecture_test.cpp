@@ -89,7 +89,8 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
       // The run identity names runs, and the campaign loader gives them their ids.
       const bool allowed =
           kMayUse.at(s.folder).count(folder) > 0 ||
-          (s.folder == "config" && header == "results/run_identity.hpp") ||
+          (s.folder == "config" &&
+           (header == "results/run_identity.hpp" || header == "results/schema.hpp")) ||
           (s.folder == "experiments" && header == "results/records.hpp") ||
           (s.folder == "reports" &&
            (header == "results/schema.hpp" || header == "results/record_checks.hpp" ||

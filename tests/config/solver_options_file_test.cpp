@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "results/schema.hpp"
 #include "tests/solvers/config_errors.hpp"
 #include "solvers/coordinate_newton.hpp"
 
@@ -23,6 +24,16 @@ TEST(Registry, BuildsCoordinateNewtonWithItsOptions) {
   EXPECT_EQ(cn.options().derivatives, DerivativeSource::kExact);
   EXPECT_EQ(cn.options().initial_guess, InitialGuess::kWarmStart);
   EXPECT_EQ(cn.options().step_tolerance, 1e-8);
+}
+
+// The report finds a run's precision by these names (results/schema.hpp).
+TEST(Registry, RunFilesNameTheSolverAndItsPrecisionAsTheReportReadsThem) {
+  namespace r = schema::resolved;
+  for (const char* name : {"coordinate_newton", "projected_newton"}) {
+    const auto json = to_json(read_solver_options(name, YAML::Load("{precision: single}")));
+    EXPECT_EQ(json.at(r::kSolverName), name);
+    EXPECT_EQ(json.at(r::kSolverOptions).at(r::kPrecision), r::kSinglePrecision) << name;
+  }
 }
 
 TEST(Registry, EmptyOptionsGiveThePaperDefaults) {

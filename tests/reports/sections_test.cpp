@@ -545,11 +545,19 @@ TEST(ConfigurationSection, ControllersScenariosAndParameterSetsOnce) {
     ClosedLoopRecord run = hand_made_run("velocity_constant", "pn", "", seed, rms(0.1));
     Json& resolved = run.record[schema::key::kResolved];
     resolved[schema::resolved::kHorizon] = 5;
-    resolved[schema::resolved::kCost] = {{"w1", 1},  {"w2", 0},          {"w3", 0},    {"w4", 0},
-                                         {"p", 0.5}, {"w_du_M", 100000}, {"w_du_P", 0}};
+    namespace w = schema::resolved::cost;
+    resolved[schema::resolved::kCost] = {{w::kW1, 1}, {w::kW2, 0},         {w::kW3, 0},
+                                         {w::kW4, 0}, {w::kP, 0.5},        {w::kWduM, 100000},
+                                         {w::kWduP, 0}};
     resolved[schema::resolved::kPlantParameters] = "rostock_like";
     resolved[schema::resolved::kModelParameters] = "rostock_like";
-    run.record[schema::key::kDefinition] = {{"scenario", {{"duration_s", 60}}}};
+    resolved[schema::resolved::kDuration] = 60.0;
+    resolved[schema::resolved::kSettlingTime] = 2.0;
+    resolved[schema::resolved::kSensorSigmaDp] = 3e4;
+    resolved[schema::resolved::kSensorSigmaOmega] = 0.1;
+    run.record[schema::key::kDefinition] = {
+        {schema::definition::kScenario,
+         {{schema::definition::kName, "velocity_constant"}, {"load_torque_Nm", 5}}}};
     results.runs.push_back(run);
   }
   results.runs.push_back(hand_made_run("velocity_constant", "pn", "draw=1", 1, rms(0.1)));
@@ -559,7 +567,10 @@ TEST(ConfigurationSection, ControllersScenariosAndParameterSetsOnce) {
   EXPECT_EQ(view.controllers[0][0], "pn (velocity)");
   EXPECT_THAT(view.controllers[0][5], testing::HasSubstr("p 0.5, w_du_M 100000, w_du_P 0"));
   ASSERT_EQ(view.scenarios.size(), 1u);
-  EXPECT_EQ(view.scenarios[0][1], "60 s");
+  // As it ran, and the file as written: every key the user gave, the name aside.
+  EXPECT_THAT(view.scenarios[0],
+              ElementsAre("velocity_constant", "60 s", "2 s", "3e+04 Pa, 0.1 rad/s",
+                          "rostock_like", "{\"load_torque_Nm\":5}"));
   // The plant's values (C_H 1) and the model's (C_H 1) are one set's.
   ASSERT_EQ(view.parameters.size(), 1u);
   EXPECT_THAT(view.parameters[0], ElementsAre("rostock_like", "C_H 1, J_V 2"));
@@ -604,6 +615,15 @@ TEST(VerdictSection, ScenariosVerdictsOnSharedRunsWithRepeatsListedOnce) {
     EXPECT_EQ(v.nominal.ranked[recommended].name, "pn") << criterion_key(k);
   }
   EXPECT_TRUE(v.robust.ranked.empty());
+  EXPECT_EQ(v.nominal.evidence, verdict::Evidence::kStatistical);  // no sensor noise recorded
+
+  // Runs that resolved a noise-free sensor repeat exactly: exact differences.
+  for (ClosedLoopRecord& run : results.runs) {
+    run.record[schema::key::kResolved][schema::resolved::kSensorSigmaDp] = 0.0;
+    run.record[schema::key::kResolved][schema::resolved::kSensorSigmaOmega] = 0.0;
+  }
+  EXPECT_EQ(collect_verdicts(results, ReportOptions{}).front().nominal.evidence,
+            verdict::Evidence::kDeterministic);
 }
 
 }  // namespace
