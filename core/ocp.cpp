@@ -34,6 +34,9 @@ BasicOcp<T>::BasicOcp(OcpDefinition definition)
       previous_input_(definition_.previous_input.template cast<T>()),
       sampling_time_(T(definition_.sampling_time_s)) {
   const OcpDefinition& d = definition_;
+  const CostWeights& w = d.cost.weights;
+  sum_of_squares_ = w.w1 >= 0.0 && w.w2 >= 0.0 && w.w3 >= 0.0 && w.w4 >= 0.0 &&
+                    w.w_du_M >= 0.0 && w.w_du_P >= 0.0;
   require(d.horizon >= 1, "horizon N must be at least 1");
   require(d.reference.size() == d.horizon, "reference has " + std::to_string(d.reference.size()) +
                                                " values, horizon N is " +
@@ -251,13 +254,6 @@ T BasicOcp<T>::differentiate_with_models(ConstVectorRef u, HessianKind kind,
   const T J = differentiate_steps<false>(u, workspace, kind);
   compute_stage_models<false>(workspace);
   return J;
-}
-
-template <typename T>
-bool BasicOcp<T>::is_sum_of_squares() const {
-  const CostWeights& w = definition_.cost.weights;  // the signs, in double
-  return w.w1 >= 0.0 && w.w2 >= 0.0 && w.w3 >= 0.0 && w.w4 >= 0.0 && w.w_du_M >= 0.0 &&
-         w.w_du_P >= 0.0;
 }
 
 // With S_k = dx_k/dU, Z_k = dz_k/dU = [S_k-1; E_k], G_k the stage Hessian

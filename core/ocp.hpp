@@ -143,7 +143,7 @@ class BasicOcp {
 
   // J = |rho|^2 holds when no weight is negative (files refuse negative
   // weights; tests build negative curvature with them).
-  bool is_sum_of_squares() const;
+  bool is_sum_of_squares() const { return sum_of_squares_; }
   template <typename Scalar>
   Eigen::Matrix<Scalar, 4, 1> stage_residuals(const Point<Scalar>& at, int k) const {
     return hst::stage_residuals(cost_, coefficients_, exogenous_, at.x, at.d, reference_[k - 1]);
@@ -276,6 +276,9 @@ class BasicOcp {
   T sampling_time_;
   Vector lower_;
   Vector upper_;
+  // The weights' signs, tested once in double here: a float solve that
+  // asks on every derivative evaluation then runs no double arithmetic.
+  bool sum_of_squares_;
 };
 using Ocp = BasicOcp<double>;
 extern template class BasicOcp<double>;

@@ -42,6 +42,9 @@ void run_sweeps(CoordinateSweep<T>& sweep, const BasicOcp<T>& ocp,
   result.status =
       request.clamped_by_budget ? SolveStatus::kIterationLimit : SolveStatus::kCompleted;
   const auto past_deadline = [&] { return request.past_deadline(); };
+  // In T once: a float solve then compares no double in its sweeps.
+  const T step_tolerance = T(options.step_tolerance);
+  const bool tests_steps = step_tolerance > T(0);
   for (int i = 0; i < request.max_iterations; ++i) {
     const T largest_move = sweep.run(past_deadline);
     ++result.iterations;
@@ -49,7 +52,7 @@ void run_sweeps(CoordinateSweep<T>& sweep, const BasicOcp<T>& ocp,
       result.status = SolveStatus::kTimeLimit;
       break;
     }
-    if (options.step_tolerance > 0.0 && largest_move <= T(options.step_tolerance)) {
+    if (tests_steps && largest_move <= step_tolerance) {
       result.status = SolveStatus::kConverged;
       break;
     }

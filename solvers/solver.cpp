@@ -7,6 +7,7 @@
 #include <exception>
 
 #include "solvers/convergence_check.hpp"
+#include "solvers/projected_newton/projected_newton.hpp"
 
 namespace hst {
 namespace {
@@ -87,23 +88,30 @@ SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& 
 }
 
 // A convergence claim stands only if the framework's check finds no lower
-// point, at the threshold of the precision the answer was computed in.
+// point, at the threshold of the precision the answer was computed in:
+// neither along the gradient and Newton arcs nor by a few projected Newton
+// iterations in double.
 void Solver::verify_claim(const Ocp& ocp, const Eigen::VectorXd& gradient,
                           SolveResult& result) const {
+  const double threshold = verified_decrease_threshold(precision_, kVerifiedDecrease);
   const VerificationResult check =
-      verify_stationarity(ocp, result.u, gradient, result.cost,
-                          verified_decrease_threshold(precision_, kVerifiedDecrease));
+      verify_stationarity(ocp, result.u, gradient, result.cost, threshold);
   result.verified_decrease = check.relative_decrease;
-  if (!check.verified()) {
-    result.status = SolveStatus::kNotConverged;
-    char decrease[32];
-    std::snprintf(decrease, sizeof decrease, "%.2g", check.relative_decrease);
-    result.message =
-        "claimed converged (" + result.message + "), but " +
-        (std::isinf(check.relative_decrease)
-             ? std::string("J's derivatives are not finite there")
-             : "a projected-gradient step lowers J by " + std::string(decrease) + " |J|");
+  std::string refuted_by = "a step along the gradient or Newton arc";
+  if (check.verified()) {
+    const double newton = newton_iterations_decrease(ocp, result.u, result.cost);
+    result.verified_decrease = std::max(result.verified_decrease, newton);
+    refuted_by = "projected Newton in double (" + std::to_string(kNewtonCheckIterations) +
+                 " iterations at most)";
   }
+  if (result.verified_decrease <= threshold) return;
+  result.status = SolveStatus::kNotConverged;
+  char decrease[32];
+  std::snprintf(decrease, sizeof decrease, "%.2g", result.verified_decrease);
+  result.message = "claimed converged (" + result.message + "), but " +
+                   (std::isinf(result.verified_decrease)
+                        ? std::string("J's derivatives are not finite there")
+                        : refuted_by + " lowers J by " + std::string(decrease) + " |J|");
 }
 
 }  // namespace hst

@@ -1,6 +1,8 @@
 // projected_newton behind the Solver interface: options checked, a minimiser kept per horizon.
 #include "solvers/projected_newton/projected_newton.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "core/config_error.hpp"
@@ -72,6 +74,25 @@ void run_minimiser(MinimiserSlots<T>& slots, const BasicOcp<T>& ocp, const Solve
 }
 
 }  // namespace
+
+double newton_iterations_decrease(const Ocp& ocp, const Eigen::VectorXd& u, double cost) {
+  ProjectedNewtonOptions options;
+  if (!ocp.is_sum_of_squares()) options.hessian = NewtonHessian::kExact;
+  SolveRequest request;
+  request.initial = u;
+  request.max_iterations = kNewtonCheckIterations;
+  request.started = SolveRequest::Clock::now();
+  SolveResult step;
+  MinimiserSlots<double> slots;
+  try {
+    run_minimiser(slots, ocp, request, step, options);
+  } catch (const std::runtime_error&) {
+    return 0.0;  // no step: nothing shown
+  }
+  if (step.u.size() != u.size() || !step.u.allFinite()) return 0.0;
+  const double lower = ocp.cost(step.u);
+  return std::isfinite(lower) ? std::max(0.0, (cost - lower) / cost_scale(cost)) : 0.0;
+}
 
 void ProjectedNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
   if (options_.hessian == NewtonHessian::kGaussNewton && !ocp.is_sum_of_squares()) {

@@ -37,4 +37,15 @@ class ProjectedNewton final : public Solver {
   std::unique_ptr<Storage> storage_;
 };
 
+// The decrease of J, relative to |J(u)|, that at most kNewtonCheckIterations
+// projected Newton iterations in double find from u (the default options;
+// the exact Hessian where the weights are no sum of squares): the
+// framework's second test of a convergence claim (Solver::verify_claim). The
+// gradient and Newton arcs of the first test (convergence_check.hpp) miss
+// the decrease along the epsilon-active face of an ill-conditioned problem,
+// where a float answer stops at long horizons; these iterations find it. At
+// a true optimum the first one stops on its model. 0 where they find none.
+inline constexpr int kNewtonCheckIterations = 50;
+double newton_iterations_decrease(const Ocp& ocp, const Eigen::VectorXd& u, double cost);
+
 }  // namespace hst

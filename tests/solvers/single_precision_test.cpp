@@ -17,20 +17,39 @@ using testing_support::instance_set;
 // A relative excess over the reference cost of `reference`.
 double excess(double cost, double reference) { return (cost - reference) / std::abs(reference); }
 
-TEST(SinglePrecision, ProjectedNewtonConvergesToTheBestKnownCost) {
+// Dense steps converge on every instance. Riccati steps in float stop
+// above the optimum on a few, by more than float's threshold: their claims
+// are refuted by projected Newton in double (Solver::verify_claim), and each
+// refutation is real, the answer that far above the best known cost.
+TEST(SinglePrecision, ProjectedNewtonConvergesOrIsRefutedTruly) {
+  const double threshold = verified_decrease_threshold(Precision::kSingle, 1e-9);
   for (NewtonStep step : {NewtonStep::kDense, NewtonStep::kRiccati}) {
     ProjectedNewton single({.step = step, .precision = Precision::kSingle});
     double worst = 0.0;
+    int refuted = 0;
     for (const auto& instance : instance_set()) {
       const SolveResult r = single.solve(*instance.ocp);
-      EXPECT_EQ(r.status, SolveStatus::kConverged) << instance.name << ": " << r.message;
+      const double above = excess(r.cost, instance.reference.cost);
       EXPECT_EQ(r.max_bound_violation, 0.0) << instance.name;
-      EXPECT_LE(r.verified_decrease, verified_decrease_threshold(Precision::kSingle, 1e-9));
-      worst = std::max(worst, excess(r.cost, instance.reference.cost));
-      EXPECT_LT(excess(r.cost, instance.reference.cost), 1e-4) << instance.name;
+      EXPECT_LT(above, 1e-4) << instance.name;
+      worst = std::max(worst, above);
+      if (r.status == SolveStatus::kConverged) {
+        EXPECT_LE(r.verified_decrease, threshold) << instance.name;
+        EXPECT_LE(above, threshold) << instance.name << ": a claim the check let pass";
+        continue;
+      }
+      ++refuted;
+      EXPECT_EQ(r.status, SolveStatus::kNotConverged) << instance.name << ": " << r.message;
+      EXPECT_GT(r.verified_decrease, threshold) << instance.name;
+      EXPECT_GT(above, threshold) << instance.name << ": a refutation below the best known";
     }
-    std::printf("projected_newton %s single: worst excess over the best known %.2g\n",
-                step == NewtonStep::kDense ? "dense" : "riccati", worst);
+    if (step == NewtonStep::kDense) {
+      EXPECT_EQ(refuted, 0);
+    }
+    std::printf("projected_newton %s single: worst excess over the best known %.2g, %d of %zu "
+                "claims refuted\n",
+                step == NewtonStep::kDense ? "dense" : "riccati", worst, refuted,
+                instance_set().size());
   }
 }
 

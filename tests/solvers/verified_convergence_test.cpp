@@ -14,6 +14,8 @@
 #include <random>
 
 #include "config/solver_options_file.hpp"
+#include "solvers/precision.hpp"
+#include "solvers/stationarity_check.hpp"
 #include "experiments/best_known.hpp"
 #include "tests/core/random_instances.hpp"
 #include "tests/solvers/registry_coverage.hpp"
@@ -180,6 +182,37 @@ INSTANTIATE_TEST_SUITE_P(Registered, VerifiedConvergence, testing::ValuesIn(kCas
 
 TEST(VerifiedConvergence, CoversEveryRegisteredSolver) {
   testing_support::expect_every_registered_solver_in(kCases);
+}
+
+// Single precision at every horizon (the N = 120 torque case among
+// them): a float answer's `converged` must hold in double, where a full
+// double projected Newton solve from it finds no decrease beyond float's
+// threshold; every other answer says that it did not converge.
+TEST(VerifiedConvergence, SinglePrecisionClaimsHoldInDoubleAtEveryHorizon) {
+  const double threshold = verified_decrease_threshold(Precision::kSingle, kVerifiedDecrease);
+  const auto in_double = make_solver("projected_newton", YAML::Node());
+  std::mt19937 rng(4711);
+  int claims = 0, answers = 0;
+  for (int horizon : {5, 40, 120, 200}) {
+    OcpDefinition d = testing_support::operating_point_definition(rng, Objective::kTorque,
+                                                                  Discretisation::kHeun, horizon);
+    d.reference.setConstant(12.0);  // a flat torque reference, as in the N = 120 case
+    const Ocp ocp(d);
+    for (const char* options : {"{precision: single}", "{precision: single, step: riccati}"}) {
+      const SolveResult r =
+          make_solver("projected_newton", YAML::Load(options))->solve(ocp, std::nullopt);
+      ++answers;
+      if (r.status != SolveStatus::kConverged) {
+        EXPECT_EQ(r.status, SolveStatus::kNotConverged) << horizon << " " << options;
+        continue;
+      }
+      ++claims;
+      const SolveResult polished = in_double->solve(ocp, r.u);
+      EXPECT_LE((r.cost - polished.cost) / std::abs(r.cost), threshold)
+          << "N = " << horizon << " " << options << ": " << r.message;
+    }
+  }
+  std::cout << "single precision: " << claims << " of " << answers << " answers claim converged\n";
 }
 
 // projected_newton, the method the paper's problem was measured with, must
