@@ -26,9 +26,9 @@ ComputePoint compute_point(const std::string& family, const std::string& limit,
     rms.push_back(s.rms_error_settled);
     median.push_back(s.cpu_or_wall(s.solve_cpu_time_median_s, s.solve_time_median_s));
     p99.push_back(s.cpu_or_wall(s.solve_cpu_time_p99_s, s.solve_time_p99_s));
-    p.start = json_text(
-        at(at(at(at(run->record, schema::key::kResolved), schema::resolved::kSolver), "options"),
-           "initial_guess"));
+    namespace r = schema::resolved;
+    const Json& solver = at(at(run->record, schema::key::kResolved), r::kSolver);
+    p.start = json_text(at(at(solver, r::kSolverOptions), r::kInitialGuess));
   }
   p.rms = mean(rms);
   p.median = stats::quantile(median, 0.5);

@@ -180,6 +180,59 @@ struct ClosedLoopSummary {
   }
 };
 
+// A row of runs/cl-<id>.csv: one sampling step of a closed-loop run
+// (docs/results.md). NaN is an empty field.
+struct TrajectoryRow {
+  double t_s = 0, reference = 0, output = 0, pump_speed_rad_s = 0, load_torque_Nm = 0;
+  double alpha_M = 0, alpha_P = 0, dp_Pa = 0, omega_M_rad_s = 0;  // the plant's true state
+  double est_alpha_M = 0, est_alpha_P = 0, est_dp_Pa = 0, est_omega_M_rad_s = 0,
+         est_q_U_m3_s = 0, est_tau_U_Nm = 0;     // the UKF's estimate
+  double true_q_U_m3_s = 0, true_tau_U_Nm = 0;  // the plant's disturbances
+  double y_dp_Pa = 0, y_omega_M_rad_s = 0;      // the measurement
+  double u_M = 0, u_P = 0;                      // the input applied
+  std::string solve_status;
+  int iterations = 0;
+  double cost = 0, solve_time_s = 0, solve_cpu_time_s = 0, plant_time_s = 0,
+         estimator_time_s = 0;
+  double stability_criterion = 0;  // eq. 18
+  double optimal_cost = 0, suboptimality = 0;
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("t_s", t_s);
+    v.field("reference", reference);
+    v.field("output", output);
+    v.field("pump_speed_rad_s", pump_speed_rad_s);
+    v.field("load_torque_Nm", load_torque_Nm);
+    v.field("alpha_M", alpha_M);
+    v.field("alpha_P", alpha_P);
+    v.field("dp_Pa", dp_Pa);
+    v.field("omega_M_rad_s", omega_M_rad_s);
+    v.field("est_alpha_M", est_alpha_M);
+    v.field("est_alpha_P", est_alpha_P);
+    v.field("est_dp_Pa", est_dp_Pa);
+    v.field("est_omega_M_rad_s", est_omega_M_rad_s);
+    v.field("est_q_U_m3_s", est_q_U_m3_s);
+    v.field("est_tau_U_Nm", est_tau_U_Nm);
+    v.field("true_q_U_m3_s", true_q_U_m3_s);
+    v.field("true_tau_U_Nm", true_tau_U_Nm);
+    v.field("y_dp_Pa", y_dp_Pa);
+    v.field("y_omega_M_rad_s", y_omega_M_rad_s);
+    v.field("u_M", u_M);
+    v.field("u_P", u_P);
+    v.field("solve_status", solve_status);
+    v.field("iterations", iterations);
+    v.field("cost", cost);
+    v.field("solve_time_s", solve_time_s);
+    v.field("solve_cpu_time_s", solve_cpu_time_s);
+    v.field("plant_time_s", plant_time_s);
+    v.field("estimator_time_s", estimator_time_s);
+    v.field("stability_criterion", stability_criterion);
+    v.field("optimal_cost", optimal_cost);
+    v.field("suboptimality", suboptimality);
+  }
+};
+
 // One solve of an open-loop run: a row of open_loop/ol-<id>.json's
 // `instances` and of its CSV. experiments/open_loop.cpp fills it.
 struct OpenLoopRow {

@@ -2,35 +2,79 @@
 
 #include <cmath>
 #include <iomanip>
+#include <string>
+#include <type_traits>
+#include <vector>
 
 #include "results/schema.hpp"
 
 namespace hst {
 
-void write_trajectory_csv(std::ostream& out, const ClosedLoopResult& result) {
-  for (std::size_t i = 0; i < schema::trajectory::kColumns.size(); ++i) {
-    out << (i ? "," : "") << schema::trajectory::kColumns[i];
+namespace {
+
+record::TrajectoryRow to_row(const StepRecord& r) {
+  const ExtendedState<double>& e = r.estimate;
+  return {.t_s = r.t,
+          .reference = r.reference,
+          .output = r.output,
+          .pump_speed_rad_s = r.pump_speed_rad_s,
+          .load_torque_Nm = r.load_torque_Nm,
+          .alpha_M = r.state[0],
+          .alpha_P = r.state[1],
+          .dp_Pa = r.state[2],
+          .omega_M_rad_s = r.state[3],
+          .est_alpha_M = e[0],
+          .est_alpha_P = e[1],
+          .est_dp_Pa = e[2],
+          .est_omega_M_rad_s = e[3],
+          .est_q_U_m3_s = e[4],
+          .est_tau_U_Nm = e[5],
+          .true_q_U_m3_s = r.true_leakage,
+          .true_tau_U_Nm = r.true_torque_disturbance,
+          .y_dp_Pa = r.measurement[0],
+          .y_omega_M_rad_s = r.measurement[1],
+          .u_M = r.input[kUM],
+          .u_P = r.input[kUP],
+          .solve_status = std::string(to_string(r.solve_status)),
+          .iterations = r.iterations,
+          .cost = r.cost,
+          .solve_time_s = r.solve_time_s,
+          .solve_cpu_time_s = r.solve_cpu_time_s,
+          .plant_time_s = r.plant_time_s,
+          .estimator_time_s = r.estimator_time_s,
+          .stability_criterion = r.stability_criterion,
+          .optimal_cost = r.optimal_cost,
+          .suboptimality = r.suboptimality};
+}
+
+// Writes each field of a row, comma-separated; a non-finite number is an
+// empty field (a missing value). No field holds a comma or a quote.
+struct CsvFields {
+  std::ostream& out;
+  bool first = true;
+
+  template <typename Value>
+  void field(const char*, const Value& value) {
+    if (!first) out << ',';
+    first = false;
+    if constexpr (std::is_floating_point_v<Value>) {
+      if (std::isfinite(value)) out << value;
+    } else {
+      out << value;
+    }
   }
-  out << '\n';
-  out << std::setprecision(17);
-  const auto field = [&](double v) -> std::ostream& {
-    if (std::isfinite(v)) out << v;  // an empty field is a missing value
-    return out << ',';
-  };
-  for (const StepRecord& r : result.steps) {
-    for (double v : {r.t, r.reference, r.output, r.pump_speed_rad_s, r.load_torque_Nm}) field(v);
-    for (int i = 0; i < 4; ++i) field(r.state[i]);
-    for (int i = 0; i < 6; ++i) field(r.estimate[i]);
-    for (double v : {r.true_leakage, r.true_torque_disturbance, r.measurement[0], r.measurement[1],
-                     r.input[kUM], r.input[kUP]}) {
-      field(v);
-    }
-    out << to_string(r.solve_status) << ',' << r.iterations << ',';
-    for (double v : {r.cost, r.solve_time_s, r.solve_cpu_time_s, r.plant_time_s, r.estimator_time_s}) {
-      field(v);
-    }
-    for (double v : {r.stability_criterion, r.optimal_cost}) field(v);
-    if (std::isfinite(r.suboptimality)) out << r.suboptimality;
+};
+
+}  // namespace
+
+void write_trajectory_csv(std::ostream& out, const ClosedLoopResult& result) {
+  const std::vector<std::string> columns = record::field_names<record::TrajectoryRow>();
+  for (std::size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << columns[i];
+  out << '\n' << std::setprecision(17);
+  for (const StepRecord& step : result.steps) {
+    record::TrajectoryRow row = to_row(step);
+    CsvFields fields{out};
+    row.visit_fields(fields);
     out << '\n';
   }
 }

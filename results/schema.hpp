@@ -119,10 +119,12 @@ inline constexpr const char* kModelParameterValues = "model_parameter_values";
 inline constexpr const char* kSolver = "solver";  // {name, options}
 inline constexpr const char* kSolverName = "name";
 inline constexpr const char* kSolverOptions = "options";
-// The option of the solvers that have a float path, and its value there
-// (tests/config/solver_options_file_test.cpp ties it to the solvers' names).
+// The option of the solvers that have a float path, and its value there;
+// the start every solver takes (tests/config/solver_options_file_test.cpp
+// ties them to the solvers' names).
 inline constexpr const char* kPrecision = "precision";
 inline constexpr const char* kSinglePrecision = "single";
+inline constexpr const char* kInitialGuess = "initial_guess";  // every solver's option
 // The scenario's length, its settling time and its sensor's noise.
 inline constexpr const char* kDuration = "duration_s";
 inline constexpr const char* kSettlingTime = "settling_time_s";
@@ -176,7 +178,9 @@ inline constexpr double kChatterIncrement = 0.05;
 inline constexpr int kChatterSteps = 20;
 }  // namespace summary
 
-// Columns of runs/cl-<id>.csv, one row per sampling step, in file order.
+// Columns of runs/cl-<id>.csv that the report reads: results/records.hpp's
+// TrajectoryRow defines them all (tests/results/records_test.cpp ties
+// these names to it).
 namespace trajectory {
 inline constexpr const char* kTime = "t_s";
 inline constexpr const char* kReference = "reference";
@@ -196,37 +200,6 @@ inline constexpr const char* kIterations = "iterations";
 inline constexpr const char* kStabilityCriterion = "stability_criterion";
 inline constexpr const char* kOptimalCost = "optimal_cost";
 inline constexpr const char* kSuboptimality = "suboptimality";
-inline constexpr std::array<const char*, 31> kColumns{kTime,
-                                                      kReference,
-                                                      kOutput,
-                                                      kPumpSpeed,
-                                                      kLoadTorque,
-                                                      kAlphaM,
-                                                      kAlphaP,
-                                                      kPressure,
-                                                      kOmegaM,
-                                                      "est_alpha_M",
-                                                      "est_alpha_P",
-                                                      "est_dp_Pa",
-                                                      "est_omega_M_rad_s",
-                                                      "est_q_U_m3_s",
-                                                      "est_tau_U_Nm",
-                                                      "true_q_U_m3_s",
-                                                      "true_tau_U_Nm",
-                                                      "y_dp_Pa",
-                                                      "y_omega_M_rad_s",
-                                                      kUM,
-                                                      kUP,
-                                                      kSolveStatus,
-                                                      kIterations,
-                                                      "cost",
-                                                      kSolveTime,
-                                                      kSolveCpuTime,
-                                                      "plant_time_s",
-                                                      "estimator_time_s",
-                                                      kStabilityCriterion,
-                                                      kOptimalCost,
-                                                      kSuboptimality};
 }  // namespace trajectory
 
 // Open-loop rows (open_loop/ol-<id>.json) and their summaries.

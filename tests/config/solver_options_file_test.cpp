@@ -26,13 +26,14 @@ TEST(Registry, BuildsCoordinateNewtonWithItsOptions) {
   EXPECT_EQ(cn.options().step_tolerance, 1e-8);
 }
 
-// The report finds a run's precision by these names (results/schema.hpp).
+// The report finds a run's precision and start by these names (results/schema.hpp).
 TEST(Registry, RunFilesNameTheSolverAndItsPrecisionAsTheReportReadsThem) {
   namespace r = schema::resolved;
   for (const char* name : {"coordinate_newton", "projected_newton"}) {
     const auto json = to_json(read_solver_options(name, YAML::Load("{precision: single}")));
     EXPECT_EQ(json.at(r::kSolverName), name);
     EXPECT_EQ(json.at(r::kSolverOptions).at(r::kPrecision), r::kSinglePrecision) << name;
+    EXPECT_TRUE(json.at(r::kSolverOptions).contains(r::kInitialGuess)) << name;
   }
 }
 

@@ -16,6 +16,7 @@
 #include "campaign/campaign_runner.hpp"
 #include "config/campaign_file.hpp"
 #include "reports/report_page.hpp"
+#include "results/records.hpp"
 #include "results/results_store.hpp"
 #include "results/schema.hpp"
 #include "tests/campaign/small_campaign.hpp"
@@ -532,7 +533,7 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   const std::string damaged =
       slurp(report::write_report(folder, html_at(out.path("damaged.html"))).html);
   EXPECT_TRUE(has(
-      damaged, "has 3 fields, the header " + std::to_string(schema::trajectory::kColumns.size())))
+      damaged, "has 3 fields, the header " + std::to_string(hst::record::field_names<hst::record::TrajectoryRow>().size())))
       << "the damaged row is named";
   EXPECT_TRUE(has(damaged, "summary.deadline_misses is not an integer, "
                            "summary.closed_loop_cost is missing"))

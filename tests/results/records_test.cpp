@@ -7,6 +7,7 @@
 
 #include "results/record_json.hpp"
 #include "results/results_store.hpp"
+#include "results/schema.hpp"
 
 namespace hst::record {
 namespace {
@@ -60,6 +61,24 @@ TEST(Records, EveryRecordRoundTripsThroughJson) {
   expect_round_trip<EmbeddedProblemSet>();
   expect_round_trip<EmbeddedTarget>();
   expect_round_trip<Provenance>();
+  expect_round_trip<ClosedLoopSummary>();
+  expect_round_trip<OpenLoopRow>();
+  expect_round_trip<Robustness>();
+  expect_round_trip<TrajectoryRow>();
+}
+
+// The trajectory's columns the report reads by their schema names are the
+// row's own.
+TEST(Records, TheReportsTrajectoryColumnsAreTheRowsFields) {
+  namespace col = schema::trajectory;
+  const std::vector<std::string> fields = field_names<TrajectoryRow>();
+  for (const char* column :
+       {col::kTime, col::kReference, col::kOutput, col::kPumpSpeed, col::kLoadTorque, col::kAlphaM,
+        col::kAlphaP, col::kPressure, col::kOmegaM, col::kUM, col::kUP, col::kSolveStatus,
+        col::kSolveTime, col::kSolveCpuTime, col::kIterations, col::kStabilityCriterion,
+        col::kOptimalCost, col::kSuboptimality}) {
+    EXPECT_THAT(fields, testing::Contains(column));
+  }
 }
 
 TEST(Records, TheProvenancesBuildFieldsStandAtItsTopLevel) {
