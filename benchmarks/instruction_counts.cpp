@@ -67,9 +67,10 @@ bool in_ci_subset(const std::string& config, const std::string& instance) {
 }
 
 // The harvested problem sets (benchmarks/problem_sets/harvest.yaml), by
-// file name beside the baseline; CI counts the default configuration on
-// the first two (N = 160 takes minutes under callgrind). The Gauss-Newton
-// configuration is the default before the hybrid Hessian, for comparison.
+// file name beside the baseline; CI counts the default configuration and
+// its single precision on the first two (N = 160 takes minutes under
+// callgrind). The Gauss-Newton configuration is the default before the
+// hybrid Hessian, for comparison.
 struct TailSet {
   const char* name;
   bool ci;
@@ -79,7 +80,12 @@ constexpr TailSet kTailSets[] = {
 const std::vector<SolverConfig> kTailConfigs = {
     {"projected_newton", "projected_newton", "{}"},
     {"projected_newton_gauss_newton", "projected_newton", "{hessian: gauss_newton}"},
+    {"projected_newton_single", "projected_newton", "{precision: single}"},
 };
+bool tail_config_in_ci(const SolverConfig& config) {
+  return config.label == std::string("projected_newton") ||
+         config.label == std::string("projected_newton_single");
+}
 
 Json case_json(const std::string& group, const SolverConfig& config, const std::string& instance,
                const char* start) {
@@ -123,7 +129,7 @@ void add_tail_cases(const std::filesystem::path& folder, Json& file) {
                              std::string(set.name) + "/" + std::to_string(i), start);
           c["problem_set"] = set.name;
           c["index"] = i;
-          c["ci"] = set.ci && &config == &kTailConfigs.front();
+          c["ci"] = set.ci && tail_config_in_ci(config);
           file["cases"].push_back(std::move(c));
         }
       }
