@@ -18,8 +18,8 @@
 #include "core/config_error.hpp"
 #include "results/folder_lock.hpp"
 #include "results/provenance.hpp"
-#include "results/record_json.hpp"
 #include "results/record_checks.hpp"
+#include "results/record_json.hpp"
 #include "results/results_store.hpp"
 #include "results/run_identity.hpp"
 #include "results/run_records.hpp"
@@ -176,7 +176,8 @@ std::optional<RunStatus> run_closed_loop_task(const ClosedLoopRun& run, const fs
     out[key::kSteps] = result.steps.size();
     out[key::kSolverFailures] = result.solver_failures;
     out[key::kFirstSolverFailure] = result.first_failure;
-    out[key::kSummary] = record::to_json(to_record(summarise(result, run.scenario, run.controller)));
+    out[key::kSummary] =
+        record::to_json(to_record(summarise(result, run.scenario, run.controller)));
     std::ostringstream csv;
     write_trajectory_csv(csv, result);
     write_file_atomically(folder / schema::file::kRuns / (run.id + ".csv"), csv.str());

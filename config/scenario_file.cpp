@@ -214,9 +214,10 @@ Scenario parse_scenario(const YAML::Node& node, const std::string& path) {
   try {
     Scenario s;
     YamlMap map(node, "");
-    map.expect_keys({schema::definition::kName, "description", "objective", "reference", "duration_s",
-                     "settling_time_s", "pump_speed_rpm", "pump_speed_rad_s", "load_torque_Nm",
-                     "tracking_loss", "plant", "sensor", "estimator", "judging_weights"});
+    map.expect_keys({schema::definition::kName, "description", "objective", "reference",
+                     "duration_s", "settling_time_s", "pump_speed_rpm", "pump_speed_rad_s",
+                     "load_torque_Nm", "tracking_loss", "plant", "sensor", "estimator",
+                     "judging_weights"});
     s.name = map.require_string(schema::definition::kName);  // the report reads it
     map.get_string("description", "");
     s.objective = map.get_enum("objective", kObjectiveNames, s.objective);

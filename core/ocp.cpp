@@ -35,8 +35,8 @@ BasicOcp<T>::BasicOcp(OcpDefinition definition)
       sampling_time_(T(definition_.sampling_time_s)) {
   const OcpDefinition& d = definition_;
   const CostWeights& w = d.cost.weights;
-  sum_of_squares_ = w.w1 >= 0.0 && w.w2 >= 0.0 && w.w3 >= 0.0 && w.w4 >= 0.0 &&
-                    w.w_du_M >= 0.0 && w.w_du_P >= 0.0;
+  sum_of_squares_ = w.w1 >= 0.0 && w.w2 >= 0.0 && w.w3 >= 0.0 && w.w4 >= 0.0 && w.w_du_M >= 0.0 &&
+                    w.w_du_P >= 0.0;
   require(d.horizon >= 1, "horizon N must be at least 1");
   require(d.reference.size() == d.horizon, "reference has " + std::to_string(d.reference.size()) +
                                                " values, horizon N is " +

@@ -45,8 +45,8 @@ std::string twin_key(const ClosedLoopRecord& run) {
   if (resolved.is_object() && resolved.contains(r::kSolver)) {
     resolved[r::kSolver][r::kSolverOptions] = without(solver_options(run), r::kPrecision);
   }
-  return run.scenario + "|" + at(definition, d::kScenario).dump() + "|" + controller.dump() +
-         "|" + resolved.dump() + "|" + std::to_string(run.seed);
+  return run.scenario + "|" + at(definition, d::kScenario).dump() + "|" + controller.dump() + "|" +
+         resolved.dump() + "|" + std::to_string(run.seed);
 }
 
 struct PairSums {

@@ -128,7 +128,8 @@ ReportOutcome write_report(const fs::path& results, const ReportOptions& options
     section.write(c);
   }
 
-  const std::string title = "hstbench report: " + json_text(at(folder.manifest, schema::key::kCampaign));
+  const std::string title =
+      "hstbench report: " + json_text(at(folder.manifest, schema::key::kCampaign));
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
       escape(title) + "</title>\n<style>\n" + kStyle + "\n</style>\n</head>\n<body>\n<h1>" +

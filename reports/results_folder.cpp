@@ -177,7 +177,8 @@ ClosedLoopRecord closed_loop_record(Json record, const fs::path& file,
   run.summary = record::from_json<record::ClosedLoopSummary>(summary, problems);
   if (run.has_summary && !problems.empty()) {
     notes.push_back("Run " + json_text(at(run.record, schema::key::kId)) + ": summary." +
-                    detail::join(problems, ", summary.") + "; the report reads those figures as absent.");
+                    detail::join(problems, ", summary.") +
+                    "; the report reads those figures as absent.");
   }
   const Json& seed = at(d, def::kSeed);
   run.seed = seed.is_number_unsigned() ? seed.get<unsigned>() : 0u;
@@ -190,8 +191,9 @@ ClosedLoopRecord closed_loop_record(Json record, const fs::path& file,
       notes.push_back(std::string("Left a trajectory out of the figures: ") + e.what());
     }
   } else if (run.status != schema::status::kFailed) {
-    notes.push_back("Run " + json_text(at(run.record, schema::key::kId)) + " (" + run.scenario + " / " +
-                    run.label() + ") has no trajectory file; it is left out of the figures.");
+    notes.push_back("Run " + json_text(at(run.record, schema::key::kId)) + " (" + run.scenario +
+                    " / " + run.label() +
+                    ") has no trajectory file; it is left out of the figures.");
   }
   return run;
 }

@@ -185,15 +185,14 @@ struct ClosedLoopSummary {
 struct TrajectoryRow {
   double t_s = 0, reference = 0, output = 0, pump_speed_rad_s = 0, load_torque_Nm = 0;
   double alpha_M = 0, alpha_P = 0, dp_Pa = 0, omega_M_rad_s = 0;  // the plant's true state
-  double est_alpha_M = 0, est_alpha_P = 0, est_dp_Pa = 0, est_omega_M_rad_s = 0,
-         est_q_U_m3_s = 0, est_tau_U_Nm = 0;     // the UKF's estimate
+  double est_alpha_M = 0, est_alpha_P = 0, est_dp_Pa = 0, est_omega_M_rad_s = 0, est_q_U_m3_s = 0,
+         est_tau_U_Nm = 0;                      // the UKF's estimate
   double true_q_U_m3_s = 0, true_tau_U_Nm = 0;  // the plant's disturbances
   double y_dp_Pa = 0, y_omega_M_rad_s = 0;      // the measurement
   double u_M = 0, u_P = 0;                      // the input applied
   std::string solve_status;
   int iterations = 0;
-  double cost = 0, solve_time_s = 0, solve_cpu_time_s = 0, plant_time_s = 0,
-         estimator_time_s = 0;
+  double cost = 0, solve_time_s = 0, solve_cpu_time_s = 0, plant_time_s = 0, estimator_time_s = 0;
   double stability_criterion = 0;  // eq. 18
   double optimal_cost = 0, suboptimality = 0;
 

@@ -97,8 +97,8 @@ Run read_run(const Json& record, const std::string& draw) {
   run.seed = seed >= 0.0 && seed <= 4294967295.0 ? static_cast<unsigned>(seed) : 0u;
   run.ok = at(record, schema::key::kStatus) == schema::status::kOk;
   std::vector<std::string> unread;  // a summary's problems are the report's to name
-  const auto summary =
-      hst::record::from_json<hst::record::ClosedLoopSummary>(at(record, schema::key::kSummary), unread);
+  const Json& written = at(record, schema::key::kSummary);
+  const auto summary = hst::record::from_json<hst::record::ClosedLoopSummary>(written, unread);
   run.rms = summary.rms_error_settled;
   run.missed_deadline = summary.deadline_misses > 0;
   const Json& resolved = at(record, schema::key::kResolved);
@@ -230,8 +230,8 @@ void add_pairs(const Where& where, const Configurations& configurations,
                      .configuration_a = a->first,
                      .configuration_b = b->first,
                      .pairs = static_cast<int>(difference.size()),
-                     .a_better_fraction = static_cast<double>(a_better) /
-                                          static_cast<double>(difference.size()),
+                     .a_better_fraction =
+                         static_cast<double>(a_better) / static_cast<double>(difference.size()),
                      .mean_difference = ci.mean,
                      .mean_difference_ci_low = ci.low,
                      .mean_difference_ci_high = ci.high,

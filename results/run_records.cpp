@@ -6,8 +6,6 @@
 #include <type_traits>
 #include <vector>
 
-#include "results/schema.hpp"
-
 namespace hst {
 
 namespace {

@@ -75,7 +75,7 @@ inline constexpr const char* kVariant = "variant";
 inline constexpr const char* kScenario = "scenario";
 inline constexpr const char* kController = "controller";
 inline constexpr const char* kSeed = "seed";
-inline constexpr const char* kName = "name";  // of the scenario and the controller
+inline constexpr const char* kName = "name";               // of the scenario and the controller
 inline constexpr const char* kProblemSet = "problem_set";  // an open-loop run's
 // A parameter block's base set, the others overriding its values:
 // {set: rostock_like, C_H: 1.5e-12} (config/instance_file.cpp reads it).

@@ -107,9 +107,9 @@ CheckedAnswer check_answer(const Ocp& ocp, const ProblemInstance& instance, cons
     // The framework's two tests (Solver::verify_claim): the arcs, then
     // projected Newton in double from the answer.
     const VerificationResult v = verify_stationarity(ocp, u, g, c.cost, threshold);
-    const double decrease = std::max(v.relative_decrease,
-                                     v.verified() ? newton_iterations_decrease(ocp, u, c.cost)
-                                                  : v.relative_decrease);
+    const double decrease =
+        std::max(v.relative_decrease,
+                 v.verified() ? newton_iterations_decrease(ocp, u, c.cost) : v.relative_decrease);
     c.passed = status == SolveStatus::kConverged && decrease <= threshold;
     c.detail = "verified decrease " + relative(decrease);
   }

@@ -533,10 +533,12 @@ TEST_F(Report, SaysWhatIsMissingAndRefusesANewerSchema) {
   const std::string damaged =
       slurp(report::write_report(folder, html_at(out.path("damaged.html"))).html);
   EXPECT_TRUE(has(
-      damaged, "has 3 fields, the header " + std::to_string(hst::record::field_names<hst::record::TrajectoryRow>().size())))
+      damaged, "has 3 fields, the header " +
+                   std::to_string(hst::record::field_names<hst::record::TrajectoryRow>().size())))
       << "the damaged row is named";
-  EXPECT_TRUE(has(damaged, "summary.deadline_misses is not an integer, "
-                           "summary.closed_loop_cost is missing"))
+  EXPECT_TRUE(has(damaged,
+                  "summary.deadline_misses is not an integer, "
+                  "summary.closed_loop_cost is missing"))
       << "a damaged summary";
   EXPECT_TRUE(has(damaged, "A partial merge: shards [2] are missing")) << "partial";
   EXPECT_TRUE(has(damaged, "more than one build of hstbench")) << "mixed builds";

@@ -88,17 +88,16 @@ TEST(RobustnessSection, GroupsRowsBoxesWorstRunsPairsAndSensitivity) {
                                          .runs = 2,
                                          .spearman_rho = rho};
   };
-  results.robustness = {
-      .summary = {summary_row("pn", 0.15), summary_row("ipopt", 0.275)},
-      .pairs = {{.experiment = "study",
-                 .scenario = "velocity_constant",
-                 .configuration_a = "ipopt",
-                 .configuration_b = "pn",
-                 .pairs = 2,
-                 .a_better_fraction = 0.0,
-                 .mean_difference = 0.125,
-                 .distinguishable = false}},
-      .sensitivity = {sensitivity("J_V", 0.2), sensitivity("C_H", -0.9)}};
+  results.robustness = {.summary = {summary_row("pn", 0.15), summary_row("ipopt", 0.275)},
+                        .pairs = {{.experiment = "study",
+                                   .scenario = "velocity_constant",
+                                   .configuration_a = "ipopt",
+                                   .configuration_b = "pn",
+                                   .pairs = 2,
+                                   .a_better_fraction = 0.0,
+                                   .mean_difference = 0.125,
+                                   .distinguishable = false}},
+                        .sensitivity = {sensitivity("J_V", 0.2), sensitivity("C_H", -0.9)}};
 
   const std::vector<RobustnessGroup> groups = collect_robustness(results);
   ASSERT_EQ(groups.size(), 1u);
@@ -256,9 +255,10 @@ TEST(TimingSection, PooledDistributionsPerControllerAndTheDeadline) {
 // 0.05 s), optionally of damping ratio zeta.
 ClosedLoopRecord discretised_run(const std::string& experiment, const std::string& method,
                                  double rms_error, double omega_n, double zeta = std::nan("")) {
-  ClosedLoopRecord run = hand_made_run("velocity_constant", "pn", "discretisation=" + method, 1,
-                                       summary_of({{&Summary::rms_error, rms_error},
-                                                   {&Summary::rms_error_settled, rms_error / 2.0}}));
+  ClosedLoopRecord run =
+      hand_made_run("velocity_constant", "pn", "discretisation=" + method, 1,
+                    summary_of({{&Summary::rms_error, rms_error},
+                                {&Summary::rms_error_settled, rms_error / 2.0}}));
   run.experiment = experiment;
   run.discretisation = method;
   Json& resolved = run.record[schema::key::kResolved];
@@ -318,11 +318,11 @@ TEST(TableOneSection, TheDampingMapsClosestCellTracks) {
 // A run of `controller` at an iteration limit, with its error and solve times.
 ClosedLoopRecord timed_run(const std::string& controller, const std::string& limit, unsigned seed,
                            double rms_error, double median_s) {
-  ClosedLoopRecord run = hand_made_run("velocity_constant", controller,
-                                       limit.empty() ? "" : "iterations=" + limit, seed,
-                                       summary_of({{&Summary::rms_error_settled, rms_error},
-                                                   {&Summary::solve_cpu_time_median_s, median_s},
-                                                   {&Summary::solve_cpu_time_p99_s, 2.0 * median_s}}));
+  ClosedLoopRecord run = hand_made_run(
+      "velocity_constant", controller, limit.empty() ? "" : "iterations=" + limit, seed,
+      summary_of({{&Summary::rms_error_settled, rms_error},
+                  {&Summary::solve_cpu_time_median_s, median_s},
+                  {&Summary::solve_cpu_time_p99_s, 2.0 * median_s}}));
   Json& resolved = run.record[schema::key::kResolved];
   resolved[schema::resolved::kIterationLimit] = limit.empty() ? "100" : limit;
   resolved[schema::resolved::kSolver] = {{"options", {{"initial_guess", "warm_start"}}}};
@@ -458,11 +458,12 @@ ClosedLoopRecord precision_run(const std::string& controller, const std::string&
                                unsigned seed, double cost, double error, double suboptimality,
                                const std::string& discretisation = "heun",
                                const std::string& variant = "") {
-  ClosedLoopRecord run = hand_made_run("torque_constant", controller, variant, seed,
-                                       summary_of({{&Summary::closed_loop_cost, cost},
-                                                   {&Summary::rms_error_settled, error},
-                                                   {&Summary::suboptimality_median, suboptimality},
-                                                   {&Summary::suboptimality_p95, 10 * suboptimality}}));
+  ClosedLoopRecord run =
+      hand_made_run("torque_constant", controller, variant, seed,
+                    summary_of({{&Summary::closed_loop_cost, cost},
+                                {&Summary::rms_error_settled, error},
+                                {&Summary::suboptimality_median, suboptimality},
+                                {&Summary::suboptimality_p95, 10 * suboptimality}}));
   run.record[schema::key::kResolved]["solver"] = {
       {"name", "projected_newton"}, {"options", {{"tolerance", 1e-8}, {"precision", precision}}}};
   run.record[schema::key::kResolved][schema::resolved::kDiscretisation] = discretisation;
@@ -546,8 +547,8 @@ TEST(ConfigurationSection, ControllersScenariosAndParameterSetsOnce) {
     Json& resolved = run.record[schema::key::kResolved];
     resolved[schema::resolved::kHorizon] = 5;
     namespace w = schema::resolved::cost;
-    resolved[schema::resolved::kCost] = {{w::kW1, 1}, {w::kW2, 0},         {w::kW3, 0},
-                                         {w::kW4, 0}, {w::kP, 0.5},        {w::kWduM, 100000},
+    resolved[schema::resolved::kCost] = {{w::kW1, 1},  {w::kW2, 0},  {w::kW3, 0},
+                                         {w::kW4, 0},  {w::kP, 0.5}, {w::kWduM, 100000},
                                          {w::kWduP, 0}};
     resolved[schema::resolved::kPlantParameters] = "rostock_like";
     resolved[schema::resolved::kModelParameters] = "rostock_like";
@@ -569,8 +570,8 @@ TEST(ConfigurationSection, ControllersScenariosAndParameterSetsOnce) {
   ASSERT_EQ(view.scenarios.size(), 1u);
   // As it ran, and the file as written: every key the user gave, the name aside.
   EXPECT_THAT(view.scenarios[0],
-              ElementsAre("velocity_constant", "60 s", "2 s", "3e+04 Pa, 0.1 rad/s",
-                          "rostock_like", "{\"load_torque_Nm\":5}"));
+              ElementsAre("velocity_constant", "60 s", "2 s", "3e+04 Pa, 0.1 rad/s", "rostock_like",
+                          "{\"load_torque_Nm\":5}"));
   // The plant's values (C_H 1) and the model's (C_H 1) are one set's.
   ASSERT_EQ(view.parameters.size(), 1u);
   EXPECT_THAT(view.parameters[0], ElementsAre("rostock_like", "C_H 1, J_V 2"));

@@ -46,10 +46,10 @@ TEST(SinglePrecision, ProjectedNewtonConvergesOrIsRefutedTruly) {
     if (step == NewtonStep::kDense) {
       EXPECT_EQ(refuted, 0);
     }
-    std::printf("projected_newton %s single: worst excess over the best known %.2g, %d of %zu "
-                "claims refuted\n",
-                step == NewtonStep::kDense ? "dense" : "riccati", worst, refuted,
-                instance_set().size());
+    std::printf(
+        "projected_newton %s single: worst excess over the best known %.2g, %d of %zu "
+        "claims refuted\n",
+        step == NewtonStep::kDense ? "dense" : "riccati", worst, refuted, instance_set().size());
   }
 }
 

@@ -14,9 +14,9 @@
 #include <random>
 
 #include "config/solver_options_file.hpp"
+#include "experiments/best_known.hpp"
 #include "solvers/precision.hpp"
 #include "solvers/stationarity_check.hpp"
-#include "experiments/best_known.hpp"
 #include "tests/core/random_instances.hpp"
 #include "tests/solvers/registry_coverage.hpp"
 
