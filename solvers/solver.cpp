@@ -94,22 +94,18 @@ SolveResult Solver::solve(const Ocp& ocp, const std::optional<Eigen::VectorXd>& 
 void Solver::verify_claim(const Ocp& ocp, const Eigen::VectorXd& gradient,
                           SolveResult& result) const {
   const double threshold = verified_decrease_threshold(precision_, kVerifiedDecrease);
-  const VerificationResult check =
-      verify_stationarity(ocp, result.u, gradient, result.cost, threshold);
+  const ClaimCheck check = check_claim(ocp, result.u, gradient, result.cost, threshold);
   result.verified_decrease = check.relative_decrease;
-  std::string refuted_by = "a step along the gradient or Newton arc";
-  if (check.verified()) {
-    const double newton = newton_iterations_decrease(ocp, result.u, result.cost);
-    result.verified_decrease = std::max(result.verified_decrease, newton);
-    refuted_by = "projected Newton in double (" + std::to_string(kNewtonCheckIterations) +
-                 " iterations at most)";
-  }
-  if (result.verified_decrease <= threshold) return;
+  if (check.relative_decrease <= threshold) return;
   result.status = SolveStatus::kNotConverged;
+  const std::string refuted_by = check.by_newton ? "projected Newton in double (" +
+                                                       std::to_string(kNewtonCheckIterations) +
+                                                       " iterations at most)"
+                                                 : "a step along the gradient or Newton arc";
   char decrease[32];
-  std::snprintf(decrease, sizeof decrease, "%.2g", result.verified_decrease);
+  std::snprintf(decrease, sizeof decrease, "%.2g", check.relative_decrease);
   result.message = "claimed converged (" + result.message + "), but " +
-                   (std::isinf(result.verified_decrease)
+                   (std::isinf(check.relative_decrease)
                         ? std::string("J's derivatives are not finite there")
                         : refuted_by + " lowers J by " + std::string(decrease) + " |J|");
 }

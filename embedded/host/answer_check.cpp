@@ -104,12 +104,8 @@ CheckedAnswer check_answer(const Ocp& ocp, const ProblemInstance& instance, cons
     c.detail = "J differs from the host's by " + relative(difference);
   } else {
     const double threshold = verified_decrease_threshold(Precision::kSingle, kVerifiedDecrease);
-    // The framework's two tests (Solver::verify_claim): the arcs, then
-    // projected Newton in double from the answer.
-    const VerificationResult v = verify_stationarity(ocp, u, g, c.cost, threshold);
-    const double decrease =
-        std::max(v.relative_decrease,
-                 v.verified() ? newton_iterations_decrease(ocp, u, c.cost) : v.relative_decrease);
+    // The framework's two tests, as Solver::verify_claim runs them.
+    const double decrease = check_claim(ocp, u, g, c.cost, threshold).relative_decrease;
     c.passed = status == SolveStatus::kConverged && decrease <= threshold;
     c.detail = "verified decrease " + relative(decrease);
   }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/config_error.hpp"
+#include "solvers/convergence_check.hpp"
 #include "solvers/projected_newton/minimiser.hpp"
 
 namespace hst {
@@ -92,6 +93,13 @@ double newton_iterations_decrease(const Ocp& ocp, const Eigen::VectorXd& u, doub
   if (step.u.size() != u.size() || !step.u.allFinite()) return 0.0;
   const double lower = ocp.cost(step.u);
   return std::isfinite(lower) ? std::max(0.0, (cost - lower) / cost_scale(cost)) : 0.0;
+}
+
+ClaimCheck check_claim(const Ocp& ocp, const Eigen::VectorXd& u, const Eigen::VectorXd& gradient,
+                       double cost, double threshold) {
+  const VerificationResult arcs = verify_stationarity(ocp, u, gradient, cost, threshold);
+  if (!arcs.verified()) return {arcs.relative_decrease, false};
+  return {std::max(arcs.relative_decrease, newton_iterations_decrease(ocp, u, cost)), true};
 }
 
 void ProjectedNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {

@@ -48,4 +48,15 @@ class ProjectedNewton final : public Solver {
 inline constexpr int kNewtonCheckIterations = 50;
 double newton_iterations_decrease(const Ocp& ocp, const Eigen::VectorXd& u, double cost);
 
+// Both tests of a claim at u, with J's gradient and cost there: the arcs
+// (verify_stationarity), then, where they find no decrease beyond
+// `threshold`, newton_iterations_decrease. For Solver::verify_claim and the
+// host's check of target answers alike.
+struct ClaimCheck {
+  double relative_decrease = 0;  // the larger of the two tests'; infinite: not finite at u
+  bool by_newton = false;        // the arcs found none, the Newton iterations ran
+};
+ClaimCheck check_claim(const Ocp& ocp, const Eigen::VectorXd& u, const Eigen::VectorXd& gradient,
+                       double cost, double threshold);
+
 }  // namespace hst
