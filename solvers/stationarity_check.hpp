@@ -82,7 +82,9 @@ class StationarityCheck {
   const Vector& best_point() const { return best_; }
 
  private:
-  // Searches P(u + 2^-k direction) for a lower J; true when one refutes the claim.
+  // Searches P(u + 2^-k direction) for a lower J; true when one refutes the
+  // claim. Once a step rounds to u itself, so do the shorter ones: the arc
+  // ends there (in float from k = 25 or so, in double hardly ever).
   template <typename U>
   bool search_arc(const BasicOcp<T>& ocp, const U& u, T cost, CheckOutcome<T>& outcome) {
     T best = cost - outcome.relative_decrease * cost_scale(cost);
@@ -90,6 +92,7 @@ class StationarityCheck {
       trial_ = (u + std::ldexp(T(1), -k) * direction_)
                    .cwiseMax(ocp.lower_bounds())
                    .cwiseMin(ocp.upper_bounds());
+      if (trial_ == u) return false;
       const T J = ocp.cost(trial_);
       ++outcome.cost_evaluations;
       if (J < best) {

@@ -54,6 +54,9 @@ struct BoxStep {
   // a released face or 2n + 1 changes ran out).
   bool face_step = false;
   int face_changes = 0;
+  // The loop ended on the face of the solver's last factorisation, each
+  // held variable's multiplier of the sign that holds it.
+  bool on_factorised_face = false;
 
   bool regularised() const { return tau > T(0); }
   bool to_minimiser() const { return !face_step; }
@@ -112,7 +115,10 @@ class ActiveSetStep {
       }
       update_Hd(solver);
       const int release = wrong_sign_multiplier(u, g, box, tau.value_or(T(0)));
-      if (release < 0) break;
+      if (release < 0) {
+        step.on_factorised_face = true;
+        break;
+      }
       face_.held[release] = 0;
     }
     update_Hd(solver);
@@ -122,6 +128,7 @@ class ActiveSetStep {
 
   const Vector<T, kMax>& d() const { return d_; }
   const Vector<T, kMax>& Hd() const { return Hd_; }
+  const Face<kMax>& face() const { return face_; }
 
  private:
   // d: the held variables at their bounds, the free ones where they are.

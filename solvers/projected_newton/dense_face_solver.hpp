@@ -64,6 +64,25 @@ class DenseFaceSolver final : public FaceSolver<T, kMax> {
     }
   }
 
+  // 1 / lambda_min of S H_FF S, S = diag(H_FF)^-1/2, is at most its
+  // inverse's trace, sum_i h_ii |L^-1 e_i|^2: column by column of L^-1,
+  // O(n^3 / 6) against the check's 2 x 41 cost evaluations.
+  T scaled_inverse_bound(const Face<kMax>& face) override {
+    const int free_count = face.free_count;
+    T trace = T(0);
+    for (int j = 0; j < free_count; ++j) {  // scratch_ = L^-1 e_j, zero above j
+      T column = T(0);
+      for (int i = j; i < free_count; ++i) {
+        T sum = i == j ? T(1) : T(0);
+        for (int k = j; k < i; ++k) sum -= factor_(i, k) * scratch_[k];
+        scratch_[i] = sum * inverse_pivot_[i];
+        column += scratch_[i] * scratch_[i];
+      }
+      trace += H_(face.free[j], face.free[j]) * column;
+    }
+    return trace;
+  }
+
  private:
   // Cholesky factor L of H_FF + tau I in the lower triangle of factor_, or
   // the column where it fails (-1 on success). Written out, column by column

@@ -73,6 +73,11 @@ class FaceSolver {
   // rhs <- (H_FF + tau I)^-1 rhs on its first free_count entries (free
   // order), with the last successful factorisation.
   virtual void solve(const Face<kMax>& face, Vector<T, kMax>& rhs) = 0;
+  // An upper bound on 1 / lambda_min of H_FF scaled to a unit diagonal,
+  // from the last factorisation (on `face`, with tau = 0): what bounds the
+  // rounding error of a Cholesky step (Higham, Thm. 10.4, error in the
+  // scaled matrix). Infinity where the solver gives none.
+  virtual T scaled_inverse_bound(const Face<kMax>& face) = 0;
 };
 
 }  // namespace hst::projected_newton

@@ -99,9 +99,12 @@ class Minimiser {
     const T predicted = predicted_decrease();
     if (model_predicts_no_decrease(*step, predicted)) {
       // In single precision the model can be wrong by more than its
-      // prediction (a Hessian of 1e10 condition factorised in float): the
-      // check decides there.
-      if constexpr (kTrustsTheModel) return !converged_on_the_model(result);
+      // prediction (a Hessian of 1e10 condition factorised in float): it
+      // is trusted where its conditioning bounds that error, else the
+      // check decides.
+      if (kTrustsTheModel || model_certifies(*step)) {
+        return !converged_on_the_model(result);
+      }
       return !stop_if_verified(result);
     }
     // A full step that no longer moves u beyond rounding cannot improve it.
@@ -210,8 +213,33 @@ class Minimiser {
 
   static bool converged_on_the_model(SolveResult& result) {
     result.status = SolveStatus::kConverged;
-    result.message = "converged: the Newton model predicts a decrease below 1e-12 |J|";
+    result.message = kTrustsTheModel
+                         ? "converged: the Newton model predicts a decrease below 1e-12 |J|"
+                         : "converged: the Newton model, its rounding bounded, predicts a "
+                           "decrease below 32 float ulps of |J|";
     return true;
+  }
+
+  // The certificate of a stop in T where the model predicts no decrease,
+  // from what the step already has: the box minimiser of the model on the
+  // face last factorised, unregularised, every held multiplier of the
+  // right sign. The computed step d is then exact for H_FF + E with
+  // |E_ij| <= gamma_(3n+1) sqrt(h_ii h_jj) (Higham, Thm. 10.4), and where
+  // n gamma_(3n+1) / lambda_min(S H_FF S) <= 1/3 (S scales H_FF to a unit
+  // diagonal) the exact Newton decrease is at most 4 times the computed
+  // one, itself below 8 ulps of |J|: under the check's 64. The Riccati
+  // step (long horizons, lambda_min 1e-10) is left to the check.
+  bool model_certifies(const BoxStep<T>& step) {
+    if (!step.on_factorised_face) return false;
+    const int n = active_set_.face().free_count;
+    const T gamma = gamma_n(3 * n + 1);
+    return T(n) * gamma * face_solver_->scaled_inverse_bound(active_set_.face()) <= T(1) / T(3);
+  }
+
+  // Higham's gamma_k = k u / (1 - k u), u the unit roundoff.
+  static T gamma_n(int k) {
+    const T ku = T(k) * PrecisionTraits<T>::epsilon / T(2);
+    return ku / (T(1) - ku);
   }
 
   // No step along the arc decreased J: the face step, or the previous

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "solvers/projected_newton/evaluator.hpp"
 #include "solvers/projected_newton/face_border.hpp"
@@ -83,6 +84,10 @@ class RiccatiFaceSolver final : public FaceSolver<T, kMax> {
     border_.correct(scratch_);
     for (int a = 0; a < face.free_count; ++a) rhs[a] = scratch_[face.free[a]];
   }
+
+  // None: bounding it would take the stages' inverses, which the
+  // recursion exists to avoid.
+  T scaled_inverse_bound(const Face<kMax>&) override { return std::numeric_limits<T>::infinity(); }
 
  private:
   // The stage form in use: with the previous input in the stage state when

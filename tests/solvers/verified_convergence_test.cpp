@@ -215,6 +215,33 @@ TEST(VerifiedConvergence, SinglePrecisionClaimsHoldInDoubleAtEveryHorizon) {
   std::cout << "single precision: " << claims << " of " << answers << " answers claim converged\n";
 }
 
+// Single precision on every hostile instance, cold and warm, with both
+// steps: a float `converged` (most of them on the float certificate,
+// minimiser.hpp) holds in double against the best known cost; any other
+// answer says it did not converge.
+TEST(VerifiedConvergence, SinglePrecisionClaimsHoldOnEveryHostileInstance) {
+  const double threshold = verified_decrease_threshold(Precision::kSingle, kVerifiedDecrease);
+  int claims = 0, certified = 0, answers = 0;
+  for (const char* options : {"{precision: single}", "{precision: single, step: riccati}"}) {
+    const auto solver = make_solver("projected_newton", YAML::Load(options));
+    for (const Instance& instance : instances()) {
+      const SolveResult r = solver->solve(*instance.ocp, instance.warm);
+      ++answers;
+      if (r.status != SolveStatus::kConverged) {
+        EXPECT_EQ(r.status, SolveStatus::kNotConverged) << options << " " << instance.name;
+        continue;
+      }
+      ++claims;
+      certified += r.message.find("the Newton model, its rounding bounded") != std::string::npos;
+      EXPECT_LE((r.cost - instance.best_known) / std::abs(instance.best_known), threshold)
+          << options << " " << instance.name << ": " << r.message;
+    }
+  }
+  EXPECT_GT(certified, 0) << "the float certificate never decided";
+  std::cout << "single precision on the hostile instances: " << claims << " of " << answers
+            << " claim converged, " << certified << " on the float certificate\n";
+}
+
 // projected_newton, the method the paper's problem was measured with, must
 // verify on every one of them, with either Hessian.
 TEST(VerifiedConvergence, ProjectedNewtonVerifiesOnEveryHostileInstance) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <limits>
 #include <random>
 
 #include "../../core/random_instances.hpp"
@@ -163,6 +164,42 @@ TEST(FaceSolver, RegularisationMakesAnIndefiniteFacePositiveDefinite) {
     }
   }
   EXPECT_EQ(indefinite, 3) << "too few indefinite faces to test";
+}
+
+// The dense solver's bound on 1 / lambda_min of the face's Hessian scaled
+// to a unit diagonal (what the single-precision certificate rests on): at
+// least the true value, at most the face's size times it (a trace bound),
+// on faces of the model's Gauss-Newton Hessian. The Riccati solver gives
+// none.
+TEST(FaceSolver, TheScaledInverseBoundLiesBetweenTheTrueValueAndNTimesIt) {
+  std::mt19937 rng(17);
+  for (const Objective objective : {Objective::kVelocity, Objective::kTorque}) {
+    const Ocp ocp(
+        testing_support::operating_point_definition(rng, objective, Discretisation::kHeun, 5));
+    const int n = ocp.num_variables();
+    const Eigen::VectorXd u = testing_support::random_interior_point(rng, ocp);
+    Solvers solvers(ocp);
+    Vec g(n);
+    solvers.dense.evaluate_model(solvers.evaluator, u, g, HessianKind::kGaussNewton);
+    Eigen::MatrixXd H(n, n);
+    Vec e(n), column(n);
+    for (int j = 0; j < n; ++j) {
+      e.setUnit(j);
+      solvers.dense.multiply(e, column);
+      H.col(j) = column;
+    }
+    const Held face = every_third_held(n);
+    ASSERT_TRUE(solvers.dense.factorise(face, 0.0));
+    const Eigen::MatrixXd H_FF = reduced(H, face);
+    const Eigen::VectorXd s = H_FF.diagonal().cwiseSqrt().cwiseInverse();
+    const double exact = 1.0 / least_eigenvalue(s.asDiagonal() * H_FF * s.asDiagonal());
+    const double bound = solvers.dense.scaled_inverse_bound(face);
+    EXPECT_GE(bound, exact * (1 - 1e-9)) << "objective " << int(objective);
+    EXPECT_LE(bound, face.free_count * exact * (1 + 1e-9)) << "objective " << int(objective);
+    solvers.riccati.evaluate_model(solvers.evaluator, u, g, HessianKind::kGaussNewton);
+    ASSERT_TRUE(solvers.riccati.factorise(face, 0.0));
+    EXPECT_EQ(solvers.riccati.scaled_inverse_bound(face), std::numeric_limits<double>::infinity());
+  }
 }
 
 // An overflowing Hessian exhausts the safeguard: no tau, no factorisation.
