@@ -110,6 +110,10 @@ class BasicOcp {
   explicit BasicOcp(OcpDefinition definition);
 
   const OcpDefinition& definition() const { return definition_; }
+  // The definition's x0 and previous input in T: a float solve reads these,
+  // never the definition's doubles.
+  const State<T>& x0() const { return x0_; }
+  const Input<T>& previous_input() const { return previous_input_; }
   int horizon() const { return definition_.horizon; }
   int num_variables() const { return 2 * definition_.horizon; }
   const Vector& lower_bounds() const { return lower_; }

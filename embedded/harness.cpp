@@ -55,6 +55,16 @@ SolveRequest request_for(const Ocp& ocp, const InstanceRecord& r, bool warm, Tar
 template <typename T>
 using Minimiser = projected_newton::Minimiser<T, projected_newton::kFixedCapacity>;
 
+// A projected_newton solve in a function of its own, never inlined into the
+// harness: the check for double arithmetic in float
+// (scripts/soft_float_calls.sh) starts from the float one's symbol, as it
+// does from run_sweeps<float>.
+template <typename T>
+[[gnu::noinline]] void solve_projected_newton(Minimiser<T>& minimiser, const BasicOcp<T>& ocp,
+                                              const SolveRequest& request, SolveResult& result) {
+  minimiser.run(ocp, request, result);
+}
+
 // What one instance needs, built before its solves are counted.
 struct Problem {
   Ocp in_double;
@@ -87,9 +97,9 @@ class Harness {
         run_sweeps(cn_double_, problem.in_double, cn_options_, request, result);
       }
     } else if (single) {
-      pn_single_.run(problem.in_single, request, result);
+      solve_projected_newton(pn_single_, problem.in_single, request, result);
     } else {
-      pn_double_.run(problem.in_double, request, result);
+      solve_projected_newton(pn_double_, problem.in_double, request, result);
     }
     const std::uint32_t ticks = ticks_between(start, ticks_now());
     AnswerRecord a{};

@@ -29,7 +29,7 @@ void CoordinateSweep<T>::start(const BasicOcp<T>& ocp, const Eigen::VectorXd& in
   u_ = initial.cast<T>();
   counts_ = {};
   stopped_ = false;
-  x_[0] = ocp.point(State<T>(ocp.definition().x0.template cast<T>()));
+  x_[0] = ocp.point(ocp.x0());
   prefix_cost_[0] = 0;
   recompute_from(1);
 }
@@ -48,7 +48,7 @@ template <typename T>
 T CoordinateSweep<T>::input_rate_terms_of(int j, T value) const {
   const int k = step_of(j);
   const int a = j < N_ ? 0 : 1;
-  const T before = k == 1 ? T(ocp_->definition().previous_input[a]) : u_[j - 1];
+  const T before = k == 1 ? ocp_->previous_input()[a] : u_[j - 1];
   T terms = (value - before) * (value - before);
   if (k < N_) terms += (u_[j + 1] - value) * (u_[j + 1] - value);
   return ocp_->input_rate_weight(a) * terms;
