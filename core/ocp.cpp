@@ -11,7 +11,7 @@
 namespace hst {
 namespace {
 
-void require(bool condition, const std::string& message) {
+void require(bool condition, const char* message) {
   if (!condition) throw std::invalid_argument(message);
 }
 
@@ -38,9 +38,10 @@ BasicOcp<T>::BasicOcp(OcpDefinition definition)
   sum_of_squares_ = w.w1 >= 0.0 && w.w2 >= 0.0 && w.w3 >= 0.0 && w.w4 >= 0.0 && w.w_du_M >= 0.0 &&
                     w.w_du_P >= 0.0;
   require(d.horizon >= 1, "horizon N must be at least 1");
-  require(d.reference.size() == d.horizon, "reference has " + std::to_string(d.reference.size()) +
-                                               " values, horizon N is " +
-                                               std::to_string(d.horizon));
+  if (d.reference.size() != d.horizon) {  // the message only when needed: a target builds OCPs
+    throw std::invalid_argument("reference has " + std::to_string(d.reference.size()) +
+                                " values, horizon N is " + std::to_string(d.horizon));
+  }
   require(std::isfinite(d.sampling_time_s) && d.sampling_time_s > 0.0,
           "sampling time must be positive and finite");
   require(d.x0.allFinite(), "x0 must be finite");
