@@ -41,6 +41,8 @@ struct BasicCostWeights {
   T w_du_M = 0;
   T w_du_P = 0;
 
+  bool operator==(const BasicCostWeights&) const = default;
+
   template <typename U>
   BasicCostWeights<U> cast() const {
     return {U(w1), U(w2), U(w3), U(w4), U(p), U(w_du_M), U(w_du_P)};
@@ -57,6 +59,8 @@ struct BasicCostOptions {
   BasicCostWeights<T> weights = paper_simulation_weights(Objective::kVelocity).cast<T>();
   PressureTerm pressure_term = PressureTerm::kRate;
   PressureUnit pressure_unit = PressureUnit::kBar;
+
+  bool operator==(const BasicCostOptions&) const = default;
 
   template <typename U>
   BasicCostOptions<U> cast() const {

@@ -21,6 +21,16 @@ void require_size(Eigen::Index size, int expected, const char* what) {
                               ", expected 2N = " + std::to_string(expected));
 }
 
+// What changes from one NMPC step to the next, finite.
+void require_finite_step(const OcpDefinition& d) {
+  require(d.x0.allFinite(), "x0 must be finite");
+  require(d.reference.allFinite(), "reference must be finite");
+  require(d.previous_input.allFinite(), "previous input must be finite");
+  require(std::isfinite(d.exogenous.omega_P) && std::isfinite(d.exogenous.q_U) &&
+              std::isfinite(d.exogenous.tau_U),
+          "pump speed and disturbances must be finite");
+}
+
 }  // namespace
 
 template <typename T>
@@ -44,14 +54,9 @@ BasicOcp<T>::BasicOcp(OcpDefinition definition)
   }
   require(std::isfinite(d.sampling_time_s) && d.sampling_time_s > 0.0,
           "sampling time must be positive and finite");
-  require(d.x0.allFinite(), "x0 must be finite");
-  require(d.reference.allFinite(), "reference must be finite");
-  require(d.previous_input.allFinite(), "previous input must be finite");
   require(std::isfinite(d.cost.weights.w_du_M) && std::isfinite(d.cost.weights.w_du_P),
           "input-rate weights must be finite");
-  require(std::isfinite(d.exogenous.omega_P) && std::isfinite(d.exogenous.q_U) &&
-              std::isfinite(d.exogenous.tau_U),
-          "pump speed and disturbances must be finite");
+  require_finite_step(d);
   const int N = d.horizon;
   lower_.resize(2 * N);
   upper_.resize(2 * N);
@@ -59,6 +64,30 @@ BasicOcp<T>::BasicOcp(OcpDefinition definition)
   upper_.head(N).setConstant(T(1));
   lower_.tail(N).setConstant(T(-1));
   upper_.tail(N).setConstant(T(1));
+}
+
+template <typename T>
+bool BasicOcp<T>::has_structure_of(const OcpDefinition& next) const {
+  const OcpDefinition& d = definition_;
+  return next.horizon == d.horizon && next.reference.size() == d.reference.size() &&
+         next.sampling_time_s == d.sampling_time_s && next.discretisation == d.discretisation &&
+         next.cost == d.cost && next.parameters == d.parameters;
+}
+
+template <typename T>
+void BasicOcp<T>::update_step(const OcpDefinition& next) {
+  if (!has_structure_of(next)) {
+    throw std::invalid_argument("update_step: another model, cost, horizon or sampling time");
+  }
+  require_finite_step(next);
+  definition_.x0 = next.x0;
+  definition_.exogenous = next.exogenous;
+  definition_.reference = next.reference;  // the same size: no allocation
+  definition_.previous_input = next.previous_input;
+  exogenous_ = next.exogenous.template cast<T>();
+  x0_ = next.x0.template cast<T>();
+  reference_ = next.reference.template cast<T>();
+  previous_input_ = next.previous_input.template cast<T>();
 }
 
 template <typename T>

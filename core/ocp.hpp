@@ -14,6 +14,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "core/cost.hpp"
@@ -108,6 +109,15 @@ class BasicOcp {
   // reference length != N, a non-finite value). Every entry point that takes
   // the inputs U throws std::invalid_argument unless U has 2N entries.
   explicit BasicOcp(OcpDefinition definition);
+
+  // Whether `next` is this problem at another NMPC step: the same model,
+  // cost, horizon, sampling time and discretisation.
+  bool has_structure_of(const OcpDefinition& next) const;
+  // The next step's problem in place, without allocating: the initial
+  // state, pump speed and disturbances, reference window and previous
+  // input of `next`, checked as the constructor checks them. Throws
+  // std::invalid_argument unless has_structure_of(next).
+  void update_step(const OcpDefinition& next);
 
   const OcpDefinition& definition() const { return definition_; }
   // The definition's x0 and previous input in T: a float solve reads these,
@@ -286,6 +296,19 @@ class BasicOcp {
 };
 using Ocp = BasicOcp<double>;
 extern template class BasicOcp<double>;
+
+// The problem of `definition` in `slot`: updated in place where the slot
+// holds the same problem at another step (the closed loop's case), else
+// built.
+template <typename T>
+const BasicOcp<T>& problem_in(std::optional<BasicOcp<T>>& slot, const OcpDefinition& definition) {
+  if (slot && slot->has_structure_of(definition)) {
+    slot->update_step(definition);
+  } else {
+    slot.emplace(definition);
+  }
+  return *slot;
+}
 extern template class BasicOcp<float>;
 
 // Central-difference gradient and Hessian of J (a check on the exact ones,

@@ -22,6 +22,8 @@ struct HstParameters {
   double k_P;          // -, pump actuator gain (eq. 7)
   double k_M;          // -, motor actuator gain (eq. 7)
   std::string name;    // the set these values came from, "+overrides" if edited
+
+  bool operator==(const HstParameters&) const = default;  // the name too
 };
 
 HstParameters rostock_like();

@@ -71,6 +71,19 @@ struct Problem {
   BasicOcp<float> in_single;
 };
 
+// The instance's problem: updated in place where it is the previous one's
+// problem at another step (as a controller's is, without allocating), else
+// built again from the blocks the previous one frees, as the first was.
+void load(std::optional<Problem>& problem, const OcpDefinition& d) {
+  if (problem && problem->in_double.has_structure_of(d)) {
+    problem->in_double.update_step(d);
+    problem->in_single.update_step(d);
+    return;
+  }
+  problem.reset();
+  problem.emplace(Problem{Ocp(d), BasicOcp<float>(d)});
+}
+
 class Harness {
  public:
   explicit Harness(int horizon)
@@ -175,16 +188,12 @@ extern "C" int harness_main() {
   // The set-up is the solvers' storage and the first instance, its problem
   // and its solves (the requests and results around them allocate, outside
   // the counted solves): from then on _sbrk fails (and counts the attempt),
-  // so that anything needing more heap would end the run. A problem is
-  // built again for every instance (a controller would update its OCP in
-  // place) from the blocks the previous one freed; the solves themselves
-  // must not call malloc (counted per solve).
+  // so that anything needing more heap would end the run. The solves
+  // themselves must not call malloc (counted per solve).
   std::optional<Problem> problem;
   for (std::size_t i = 0; i < records.size(); ++i) {
     if (static_cast<int>(records[i].horizon) != horizon) exit_with(2);  // one horizon a file
-    problem.reset();  // first: every instance then allocates as the first did
-    const hst::OcpDefinition d = definition_of(records[i]);
-    problem.emplace(Problem{hst::Ocp(d), hst::BasicOcp<float>(d)});
+    load(problem, definition_of(records[i]));
     for (TargetSolver solver : {TargetSolver::kCoordinateNewton, TargetSolver::kProjectedNewton}) {
       for (bool single : {false, true}) {
         for (bool warm : {true, false}) {

@@ -1,6 +1,7 @@
 #include "solvers/coordinate_newton.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "core/config_error.hpp"
@@ -27,12 +28,33 @@ void CoordinateNewtonOptions::validate() const {
   if (!(step_tolerance >= 0.0)) throw ConfigError("step_tolerance", "must not be negative");
 }
 
+struct CoordinateNewton::Storage {
+  std::optional<CoordinateSweep<double>> in_double;
+  std::optional<CoordinateSweep<float>> in_single;
+  std::optional<BasicOcp<float>> single;
+};
+
 CoordinateNewton::CoordinateNewton(const CoordinateNewtonOptions& options)
     : Solver("coordinate_newton", options.initial_guess, options.sweeps, ZeroStart::kLiteral,
              options.precision),
-      options_(options) {
+      options_(options),
+      storage_(std::make_unique<Storage>()) {
   options_.validate();
 }
+
+CoordinateNewton::~CoordinateNewton() = default;
+
+namespace {
+
+// The sweep in `slot`, made again only for another horizon.
+template <typename T>
+CoordinateSweep<T>& sweep_in(std::optional<CoordinateSweep<T>>& slot, int horizon,
+                             const CoordinateNewtonOptions& options) {
+  if (!slot || slot->horizon() != horizon) slot.emplace(sweep_for<T>(horizon, options));
+  return *slot;
+}
+
+}  // namespace
 
 template <typename T>
 void run_sweeps(CoordinateSweep<T>& sweep, const BasicOcp<T>& ocp,
@@ -78,12 +100,12 @@ template void run_sweeps(CoordinateSweep<float>&, const BasicOcp<float>&,
                          const CoordinateNewtonOptions&, const SolveRequest&, SolveResult&);
 
 void CoordinateNewton::do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) {
+  const int N = ocp.horizon();
   if (options_.precision == Precision::kSingle) {
-    CoordinateSweep<float> sweep = sweep_for<float>(ocp.horizon(), options_);
-    run_sweeps(sweep, BasicOcp<float>(ocp.definition()), options_, request, result);
+    run_sweeps(sweep_in(storage_->in_single, N, options_),
+               problem_in(storage_->single, ocp.definition()), options_, request, result);
   } else {
-    CoordinateSweep<double> sweep = sweep_for<double>(ocp.horizon(), options_);
-    run_sweeps(sweep, ocp, options_, request, result);
+    run_sweeps(sweep_in(storage_->in_double, N, options_), ocp, options_, request, result);
   }
   result.message = std::string(to_string(result.status)) + " after " +
                    std::to_string(result.iterations) + " sweeps";

@@ -4,6 +4,8 @@
 // step size, within the solve budget.
 #pragma once
 
+#include <memory>
+
 #include "solvers/coordinate_sweep.hpp"
 #include "solvers/solver.hpp"
 
@@ -43,13 +45,16 @@ struct CoordinateNewtonOptions {
 class CoordinateNewton final : public Solver {
  public:
   explicit CoordinateNewton(const CoordinateNewtonOptions& options);
+  ~CoordinateNewton() override;
   const CoordinateNewtonOptions& options() const { return options_; }
 
  protected:
   void do_solve(const Ocp& ocp, const SolveRequest& request, SolveResult& result) override;
 
  private:
+  struct Storage;  // the sweeps and the float problem, kept from solve to solve
   CoordinateNewtonOptions options_;
+  std::unique_ptr<Storage> storage_;
 };
 
 // A sweep for OCPs of `horizon` in T, with eq. 15's step for T (precision.hpp).

@@ -46,6 +46,7 @@ class CoordinateSweep {
   // Storage for OCPs of one horizon, allocated here and nowhere after:
   // a controller builds it once and sweeps sample after sample.
   CoordinateSweep(int horizon, DerivativeSource derivatives, T perturbation);
+  int horizon() const { return N_; }
 
   // A new problem (of this horizon) from `initial`; the counts restart.
   // `ocp` must outlive the sweeps.

@@ -12,6 +12,7 @@ hst_test(test_core
   core/text_test.cpp
   core/shift_test.cpp
   core/ocp_sizes_test.cpp
+  core/ocp_update_test.cpp
   core/ukf_test.cpp
 )
 hst_test(test_solvers

@@ -24,7 +24,8 @@ struct MinimiserSlots {
 struct ProjectedNewton::Storage {
   MinimiserSlots<double> in_double;
   MinimiserSlots<float> in_single;
-  // The problem rounded to float, for a single-precision solve.
+  // The problem rounded to float, for a single-precision solve: updated in
+  // place from one step to the next of the same problem.
   std::optional<BasicOcp<float>> single;
 };
 
@@ -109,8 +110,8 @@ void ProjectedNewton::do_solve(const Ocp& ocp, const SolveRequest& request, Solv
         "the Gauss-Newton Hessian needs weights that are not negative (hessian: exact does not)");
   }
   if (options_.precision == Precision::kSingle) {
-    storage_->single.emplace(ocp.definition());
-    run_minimiser(storage_->in_single, *storage_->single, request, result, options_);
+    const BasicOcp<float>& single = problem_in(storage_->single, ocp.definition());
+    run_minimiser(storage_->in_single, single, request, result, options_);
   } else {
     run_minimiser(storage_->in_double, ocp, request, result, options_);
   }

@@ -91,6 +91,28 @@ TEST(ProjectedNewton, AllocatesNothingPerIteration) {
 #endif
 }
 
+// The next NMPC step's problem in place (BasicOcp<T>::update_step, what a
+// controller does each step) allocates nothing, in double and in float.
+TEST(OcpUpdate, AllocatesNothing) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "malloc belongs to the sanitizer here";
+#else
+  std::mt19937 rng(8);
+  OcpDefinition d = testing_support::operating_point_definition(rng, Objective::kTorque,
+                                                                Discretisation::kHeun, 5);
+  Ocp in_double(d);
+  BasicOcp<float> in_single(d);
+  d.x0 *= 1.1;
+  d.reference *= 0.9;
+  d.exogenous.tau_U += 1.0;
+  const long before = allocations;
+  in_double.update_step(d);
+  in_single.update_step(d);
+  EXPECT_EQ(allocations - before, 0);
+  EXPECT_EQ(in_single.x0(), d.x0.cast<float>());
+#endif
+}
+
 // Each interposed function counts (calloc and realloc do not go through
 // malloc in glibc).
 TEST(Interposition, CountsEveryAllocationFunction) {
