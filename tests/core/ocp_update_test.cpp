@@ -61,8 +61,8 @@ TEST(OcpUpdate, TheProblemUpdatedInPlaceIsTheProblemBuiltAfresh) {
 
 TEST(OcpUpdate, AnotherStructureOrANonFiniteStepIsRefusedAndNothingChanges) {
   std::mt19937 rng(5);
-  const OcpDefinition d =
-      testing_support::operating_point_definition(rng, Objective::kTorque, Discretisation::kHeun, 5);
+  const OcpDefinition d = testing_support::operating_point_definition(rng, Objective::kTorque,
+                                                                      Discretisation::kHeun, 5);
   BasicOcp<float> ocp(d);
   const auto refused = [&](OcpDefinition next, const char* what) {
     EXPECT_THROW(ocp.update_step(next), std::invalid_argument) << what;
