@@ -1,7 +1,8 @@
 // The target harness: reads a problem set's instances from the host
 // (instances.bin, instance_blob.hpp), solves each one warm and cold with
 // coordinate_newton (10 sweeps) and projected_newton in double and in
-// single precision, counts SysTick ticks and malloc calls around each solve
+// single precision, and once more with a deadline on SysTick that must stop
+// the solve, counts SysTick ticks and malloc calls around each solve
 // and writes the answers to answers.bin. The host converts ticks to
 // instructions by the calibration loops and checks every answer
 // (embedded/host/target_run.cpp).
@@ -93,15 +94,20 @@ class Harness {
         pn_single_(horizon, false, pn_options_) {}
 
   AnswerRecord solve(const Problem& problem, const InstanceRecord& record, int index,
-                     TargetSolver solver, bool single, bool warm) {
+                     TargetSolver solver, bool single, bool warm, double deadline_ticks = 0) {
     const int max_iterations =
         solver == TargetSolver::kCoordinateNewton ? cn_options_.sweeps : pn_options_.max_iterations;
-    const SolveRequest request =
-        request_for(problem.in_double, record, warm, solver, max_iterations);
+    SolveRequest request = request_for(problem.in_double, record, warm, solver, max_iterations);
     SolveResult result;
     result.u.resize(problem.in_double.num_variables());  // the answer's storage, before the count
     result.message.reserve(160);
     const std::uint32_t mallocs_before = malloc_calls();
+    if (deadline_ticks > 0) {
+      request.ticks = {.now = ticks_up,
+                       .start = ticks_up(),
+                       .budget = static_cast<std::uint32_t>(deadline_ticks),
+                       .mask = kTickMask};
+    }
     const std::uint32_t start = ticks_now();
     if (solver == TargetSolver::kCoordinateNewton) {
       if (single) {
@@ -124,6 +130,7 @@ class Harness {
     a.iterations = result.iterations;
     a.ticks = ticks;
     a.mallocs = malloc_calls() - mallocs_before;
+    a.deadline_ticks = deadline_ticks;
     for (Eigen::Index i = 0; i < result.u.size(); ++i) a.u[i] = result.u[i];
     return a;
   }
@@ -180,7 +187,7 @@ extern "C" int harness_main() {
   calibrate(header);
   const std::vector<InstanceRecord> records = read_instances();
   std::vector<AnswerRecord> answers;
-  answers.reserve(records.size() * kConfigurations * 2);
+  answers.reserve(records.size() * kAnswersPerInstance);
   const int horizon = records.empty() ? 1 : static_cast<int>(records.front().horizon);
   const std::uint32_t before_solvers = heap_bytes();
   Harness harness(horizon);
@@ -202,6 +209,8 @@ extern "C" int harness_main() {
         }
       }
     }
+    answers.push_back(harness.solve(*problem, records[i], static_cast<int>(i),
+                                    TargetSolver::kProjectedNewton, true, false, kDeadlineTicks));
     if (i == 0) end_of_setup();
   }
   header.count = static_cast<double>(answers.size());

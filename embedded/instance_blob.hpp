@@ -13,7 +13,7 @@ namespace hst::embedded {
 inline constexpr int kMaxHorizon = 10;
 inline constexpr double kInstancesMagic = 0x485354494E53;  // "HSTINS"
 inline constexpr double kAnswersMagic = 0x48535441534E;    // "HSTASN"
-inline constexpr double kVersion = 3;
+inline constexpr double kVersion = 4;
 
 // The target a harness was built for (its preset's toolchain file), written
 // into its answers; the numbers are the host's, never reordered.
@@ -40,6 +40,11 @@ struct InstanceRecord {
 // The solver configurations the harness runs, each warm and cold.
 enum class TargetSolver { kCoordinateNewton = 0, kProjectedNewton = 1 };
 inline constexpr int kConfigurations = 4;  // 2 solvers x 2 precisions
+// Each instance's answers: every configuration warm and cold, then
+// projected_newton single cold stopped by a deadline of kDeadlineTicks on
+// the target's own counter (the deadline's test: a status of time_limit).
+inline constexpr int kAnswersPerInstance = kConfigurations * 2 + 1;
+inline constexpr double kDeadlineTicks = 500;  // 20k instructions, under one cold solve
 
 struct AnswersHeader {
   double magic = kAnswersMagic;
@@ -59,8 +64,9 @@ struct AnswerRecord {
   double instance, solver, single, warm;  // indices and flags
   double status;                          // SolveStatus
   double iterations;
-  double ticks;    // SysTick ticks around the solve
-  double mallocs;  // malloc calls inside the solve
+  double ticks;           // SysTick ticks around the solve
+  double mallocs;         // malloc calls inside the solve
+  double deadline_ticks;  // the solve's deadline on SysTick, 0 for none
   double u[2 * kMaxHorizon];
 };
 

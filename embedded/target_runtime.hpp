@@ -14,6 +14,10 @@ std::uint32_t ticks_now();  // counts down, 24 bits
 inline std::uint32_t ticks_between(std::uint32_t start, std::uint32_t end) {
   return (start - end) & 0xFFFFFFu;
 }
+// The same counter counting up, modulo 2^24 (kTickMask + 1): a solve's
+// TickDeadline (solvers/solver.hpp) reads it.
+inline constexpr std::uint32_t kTickMask = 0xFFFFFFu;
+inline std::uint32_t ticks_up() { return kTickMask - ticks_now(); }
 
 // After end_of_setup(), _sbrk fails (returns -1) and counts the attempt:
 // the heap no longer grows.

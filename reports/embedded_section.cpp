@@ -62,6 +62,8 @@ void write_embedded(Context& c, const EmbeddedView& view) {
   c.doc.paragraph(
       "The folder's problem sets solved on the bare-metal targets under QEMU (-icount "
       "shift=0): coordinate_newton is the paper's 10 sweeps, each configuration warm and cold. "
+      "projected_newton single cold deadline is that solve given a deadline on SysTick, which "
+      "must stop it: its check passes where it stopped after the deadline, as time_limit. "
       "Instructions come from SysTick, calibrated by two loops of known length. The time "
       "takes one instruction a cycle at the stated clock: a lower bound, since QEMU counts "
       "instructions, not cycles (no pipeline, cache or flash wait states). A configuration "

@@ -380,15 +380,17 @@ struct Robustness {
 
 // embedded/TARGET.csv, one row per answer of `hstbench embedded`.
 struct EmbeddedAnswer {
-  int instance = 0;            // index in the instances the harness ran
-  std::string source;          // the instance's problem set and index in it
-  std::string solver;          // coordinate_newton, projected_newton
-  std::string precision;       // single, double
-  std::string start;           // warm, cold
-  std::string status;          // SolveStatus
-  double iterations = 0;       // the solver's iterations (sweeps)
-  double instructions = 0;     // SysTick ticks times the calibrated instructions a tick
-  double mallocs = 0;          // malloc calls inside the solve
+  int instance = 0;         // index in the instances the harness ran
+  std::string source;       // the instance's problem set and index in it
+  std::string solver;       // coordinate_newton, projected_newton
+  std::string precision;    // single, double
+  std::string start;        // warm, cold
+  std::string status;       // SolveStatus
+  double iterations = 0;    // the solver's iterations (sweeps)
+  double instructions = 0;  // SysTick ticks times the calibrated instructions a tick
+  double mallocs = 0;       // malloc calls inside the solve
+  // The solve's deadline on the target's counter, in instructions (0: none).
+  double deadline_instructions = 0;
   double sampling_time_s = 0;  // the instance's Ts, which the solve must fit
   double cost = 0;             // J of the answer, evaluated on the host in double
   double host_cost = 0;        // J of the host's own solve of the same configuration
@@ -406,6 +408,7 @@ struct EmbeddedAnswer {
     v.field("iterations", iterations);
     v.field("instructions", instructions);
     v.field("mallocs", mallocs);
+    v.field("deadline_instructions", deadline_instructions);
     v.field("sampling_time_s", sampling_time_s);
     v.field("cost", cost);
     v.field("host_cost", host_cost);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
@@ -23,6 +24,19 @@ struct SolveBudget {
   int max_iterations = std::numeric_limits<int>::max();
 };
 
+// A deadline on a counter that the caller drives, where no steady_clock
+// runs: SysTick under QEMU, DWT CYCCNT on silicon. `now` counts up modulo
+// mask + 1; the solve is past the deadline `budget` ticks after `start`
+// (a budget below half the counter's period).
+struct TickDeadline {
+  std::uint32_t (*now)() = nullptr;  // none: no deadline
+  std::uint32_t start = 0;
+  std::uint32_t budget = 0;
+  std::uint32_t mask = 0xFFFFFFFFu;
+
+  bool past() const { return now != nullptr && ((now() - start) & mask) > budget; }
+};
+
 // What solve() has resolved for the back end.
 struct SolveRequest {
   using Clock = std::chrono::steady_clock;
@@ -33,9 +47,10 @@ struct SolveRequest {
   bool clamped_by_budget = false;  // the budget, not the option, set max_iterations
   Clock::time_point started;
   Clock::time_point deadline = Clock::time_point::max();  // none: max()
+  TickDeadline ticks;  // a target's own deadline, beside the wall-time one
 
   bool has_deadline() const { return deadline != Clock::time_point::max(); }
-  bool past_deadline() const { return has_deadline() && Clock::now() > deadline; }
+  bool past_deadline() const { return (has_deadline() && Clock::now() > deadline) || ticks.past(); }
   // What is left of the wall-time budget (infinite without one).
   double remaining_s() const;
 };

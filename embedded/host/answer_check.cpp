@@ -83,6 +83,7 @@ CheckedAnswer check_answer(const Ocp& ocp, const ProblemInstance& instance, cons
   CheckedAnswer c;
   c.answer = a;
   c.instructions = a.ticks * per_tick;
+  c.deadline_instructions = a.deadline_ticks * per_tick;
   const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(a.u, ocp.num_variables());
   const SolveResult host = host_solve(ocp, instance, a);
   c.host_cost = host.cost;
@@ -94,6 +95,12 @@ CheckedAnswer check_answer(const Ocp& ocp, const ProblemInstance& instance, cons
     c.detail = "not a finite point in the box";
   } else if (a.mallocs > 0.0) {
     c.detail = "the solve called malloc";
+  } else if (a.deadline_ticks > 0.0) {
+    // Stopped by its deadline: after it, with the status that says so.
+    c.passed = status == SolveStatus::kTimeLimit && a.ticks > a.deadline_ticks;
+    c.detail = std::string(c.passed ? "stopped" : "not stopped") + " by its deadline of " +
+               two_digits(c.deadline_instructions) + " instructions, after " +
+               two_digits(c.instructions) + " and " + two_digits(a.iterations) + " iterations";
   } else if (static_cast<TargetSolver>(a.solver) == TargetSolver::kCoordinateNewton) {
     const double spread = last_bit_spread(instance, a, c.host_cost);
     c.passed = difference <= kSpreads * spread && status == host.status;
@@ -123,6 +130,7 @@ record::EmbeddedAnswer answer_row(const CheckedAnswer& c, const ProblemInstance&
           .iterations = a.iterations,
           .instructions = c.instructions,
           .mallocs = a.mallocs,
+          .deadline_instructions = c.deadline_instructions,
           .sampling_time_s = instance.definition.sampling_time_s,
           .cost = c.cost,
           .host_cost = c.host_cost,

@@ -15,6 +15,7 @@ namespace hst::embedded {
 struct CheckedAnswer {
   AnswerRecord answer;
   double instructions = 0.0;
+  double deadline_instructions = 0.0;  // 0: the solve had none
   double cost = 0.0, host_cost = 0.0;
   bool passed = false;
   std::string detail;  // what the check measured

@@ -120,7 +120,7 @@ TargetRunSummary run_on_target(const TargetSpec& target, const TargetRunOptions&
   }
   run_harness(target, options, dir);
   const Answers answers = read_answers(
-      dir / "answers.bin", loaded.instances.size() * kConfigurations * 2, target, options.elf);
+      dir / "answers.bin", loaded.instances.size() * kAnswersPerInstance, target, options.elf);
   if (answers.header.sbrk_after_setup != 0.0) {
     throw std::runtime_error("the heap grew after the set-up");  // the harness fails first
   }

@@ -49,7 +49,8 @@ std::vector<record::EmbeddedConfiguration> configurations(
     const std::vector<record::EmbeddedAnswer>& rows, double clock_hz) {
   std::map<std::string, std::vector<const record::EmbeddedAnswer*>> by_name;
   for (const auto& row : rows) {
-    by_name[row.solver + " " + row.precision + " " + row.start].push_back(&row);
+    const char* deadline = row.deadline_instructions > 0 ? " deadline" : "";
+    by_name[row.solver + " " + row.precision + " " + row.start + deadline].push_back(&row);
   }
   std::vector<record::EmbeddedConfiguration> out;
   for (const auto& [name, answers] : by_name) {

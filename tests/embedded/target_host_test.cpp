@@ -166,5 +166,32 @@ TEST(AnswerCheck, TheSweepsAnswerIsHeldToItsInstancesLastBitSpread) {
   EXPECT_FALSE(answer_at(host.u).passed);
 }
 
+// An answer given a deadline passes where its solve stopped after it, as
+// time_limit; one that finished, or stopped before the deadline, fails.
+TEST(AnswerCheck, ADeadlineAnswerPassesWhereTheDeadlineStoppedIt) {
+  ProblemInstance instance;
+  std::mt19937 rng(9);
+  instance.definition = testing_support::operating_point_definition(rng, Objective::kTorque,
+                                                                    Discretisation::kHeun, 5);
+  const Ocp ocp(instance.definition);
+  AnswerRecord a{};
+  a.solver = static_cast<double>(TargetSolver::kProjectedNewton);
+  a.single = 1;
+  a.deadline_ticks = 500;
+  const Eigen::VectorXd start = ocp.project(Eigen::VectorXd::Zero(ocp.num_variables()));
+  for (Eigen::Index i = 0; i < start.size(); ++i) a.u[i] = start[i];
+  const auto check = [&](SolveStatus status, double ticks) {
+    a.status = static_cast<double>(status);
+    a.ticks = ticks;
+    return check_answer(ocp, instance, a, 40.0);
+  };
+  const CheckedAnswer stopped = check(SolveStatus::kTimeLimit, 530);
+  EXPECT_TRUE(stopped.passed) << stopped.detail;
+  EXPECT_EQ(stopped.deadline_instructions, 20000.0);
+  EXPECT_THAT(stopped.detail, HasSubstr("stopped by its deadline of 2e+04 instructions"));
+  EXPECT_FALSE(check(SolveStatus::kConverged, 530).passed);
+  EXPECT_FALSE(check(SolveStatus::kTimeLimit, 400).passed);
+}
+
 }  // namespace
 }  // namespace hst::embedded

@@ -136,7 +136,7 @@ TEST(Records, CsvHeaderAndRowComeFromTheSameFieldList) {
     return n;
   };
   EXPECT_EQ(columns(row), columns(header));
-  EXPECT_EQ(columns(header), 14);
+  EXPECT_EQ(columns(header), 15);
 }
 
 }  // namespace
