@@ -13,9 +13,10 @@
 // counted in safeguarded_steps), searches along the projection arc
 // P(u + alpha d) (arc_search.hpp), accepts the point and tests. Converged
 // when the projected-gradient norm is at most `tolerance`, when the Newton
-// model predicts a decrease below 1e-12 |J|, or, where rounding stops the
-// iteration, when the framework's check (convergence_check.hpp) finds no
-// lower point. For starts far from the optimum's active set, the search
+// model predicts a decrease below 1e-12 |J| (in float: 8 ulps, where the
+// model's rounding is bounded, model_certifies), or, where rounding stops
+// the iteration, when the framework's check (convergence_check.hpp) finds
+// no lower point. For starts far from the optimum's active set, the search
 // phase (search_phase.hpp) takes face steps instead of box minimisers.
 #pragma once
 
