@@ -52,11 +52,7 @@ class DenseFaceSolver final : public FaceSolver<T, kMax> {
   // rhs <- (L L^T)^-1 rhs on the first free_count entries.
   void solve(const Face<kMax>& face, Vector<T, kMax>& rhs) override {
     const int free_count = face.free_count;
-    for (int i = 0; i < free_count; ++i) {
-      T sum = rhs[i];
-      for (int k = 0; k < i; ++k) sum -= factor_(i, k) * rhs[k];
-      rhs[i] = sum * inverse_pivot_[i];
-    }
+    forward_substitute(rhs, 0, free_count);
     for (int i = free_count - 1; i >= 0; --i) {
       T sum = rhs[i];
       for (int k = i + 1; k < free_count; ++k) sum -= factor_(k, i) * rhs[k];
@@ -71,19 +67,25 @@ class DenseFaceSolver final : public FaceSolver<T, kMax> {
     const int free_count = face.free_count;
     T trace = T(0);
     for (int j = 0; j < free_count; ++j) {  // scratch_ = L^-1 e_j, zero above j
-      T column = T(0);
-      for (int i = j; i < free_count; ++i) {
-        T sum = i == j ? T(1) : T(0);
-        for (int k = j; k < i; ++k) sum -= factor_(i, k) * scratch_[k];
-        scratch_[i] = sum * inverse_pivot_[i];
-        column += scratch_[i] * scratch_[i];
-      }
-      trace += H_(face.free[j], face.free[j]) * column;
+      scratch_.segment(j, free_count - j).setZero();
+      scratch_[j] = T(1);
+      forward_substitute(scratch_, j, free_count);
+      trace += H_(face.free[j], face.free[j]) * scratch_.segment(j, free_count - j).squaredNorm();
     }
     return trace;
   }
 
  private:
+  // v <- L^-1 v on entries from..end-1, v's entries above `from` zero (so
+  // that they are skipped).
+  void forward_substitute(Vector<T, kMax>& v, int from, int end) const {
+    for (int i = from; i < end; ++i) {
+      T sum = v[i];
+      for (int k = from; k < i; ++k) sum -= factor_(i, k) * v[k];
+      v[i] = sum * inverse_pivot_[i];
+    }
+  }
+
   // Cholesky factor L of H_FF + tau I in the lower triangle of factor_, or
   // the column where it fails (-1 on success). Written out, column by column
   // with independent updates: at these sizes a general library call costs
