@@ -11,12 +11,12 @@ namespace hst::embedded {
 // advances it by a fixed number of instructions per tick (calibrated).
 void start_tick_counter();
 std::uint32_t ticks_now();  // counts down, 24 bits
+inline constexpr std::uint32_t kTickMask = 0xFFFFFFu;
 inline std::uint32_t ticks_between(std::uint32_t start, std::uint32_t end) {
-  return (start - end) & 0xFFFFFFu;
+  return (start - end) & kTickMask;
 }
 // The same counter counting up, modulo 2^24 (kTickMask + 1): a solve's
 // TickDeadline (solvers/solver.hpp) reads it.
-inline constexpr std::uint32_t kTickMask = 0xFFFFFFu;
 inline std::uint32_t ticks_up() { return kTickMask - ticks_now(); }
 
 // After end_of_setup(), _sbrk fails (returns -1) and counts the attempt:
