@@ -296,6 +296,7 @@ class BasicOcp {
 };
 using Ocp = BasicOcp<double>;
 extern template class BasicOcp<double>;
+extern template class BasicOcp<float>;
 
 // The problem of `definition` in `slot`: updated in place where the slot
 // holds the same problem at another step (the closed loop's case), else
@@ -309,7 +310,6 @@ const BasicOcp<T>& problem_in(std::optional<BasicOcp<T>>& slot, const OcpDefinit
   }
   return *slot;
 }
-extern template class BasicOcp<float>;
 
 // Central-difference gradient and Hessian of J (a check on the exact ones,
 // and an option where exact derivatives are not wanted).
