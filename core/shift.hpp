@@ -20,16 +20,23 @@ enum class Shift { kRepeatLast, kDropLast };
 inline constexpr EnumNames<Shift, 2> kShiftNames{
     {{Shift::kRepeatLast, "repeat_last"}, {Shift::kDropLast, "drop_last"}}};
 
-inline Eigen::VectorXd shifted(const Eigen::VectorXd& u, Shift shift = Shift::kRepeatLast) {
+// The shifted `u` into `to` (of u's size: no allocation), as shifted().
+inline void shift_into(const Eigen::VectorXd& u, Shift shift, Eigen::VectorXd& to) {
   const Eigen::Index N = u.size() / 2;
-  if (N < 2) return u;
-  const Eigen::Index last_kept = shift == Shift::kRepeatLast ? N - 1 : N - 2;
-  Eigen::VectorXd next(u.size());
-  for (Eigen::Index half = 0; half < 2; ++half) {
-    const auto from = u.segment(half * N, N);
-    auto to = next.segment(half * N, N);
-    for (Eigen::Index k = 0; k < N; ++k) to[k] = from[std::min(k + 1, last_kept)];
+  if (N < 2) {
+    to = u;
+    return;
   }
+  const Eigen::Index last_kept = shift == Shift::kRepeatLast ? N - 1 : N - 2;
+  for (Eigen::Index half = 0; half < 2; ++half) {
+    for (Eigen::Index k = 0; k < N; ++k)
+      to[half * N + k] = u[half * N + std::min(k + 1, last_kept)];
+  }
+}
+
+inline Eigen::VectorXd shifted(const Eigen::VectorXd& u, Shift shift = Shift::kRepeatLast) {
+  Eigen::VectorXd next(u.size());
+  shift_into(u, shift, next);
   return next;
 }
 

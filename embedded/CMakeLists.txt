@@ -9,6 +9,8 @@ add_library(hst_kernels STATIC
   ${PROJECT_SOURCE_DIR}/core/cost.cpp
   ${PROJECT_SOURCE_DIR}/core/ocp.cpp
   ${PROJECT_SOURCE_DIR}/core/parameters.cpp
+  ${PROJECT_SOURCE_DIR}/core/ukf.cpp
+  ${PROJECT_SOURCE_DIR}/solvers/control_kernel.cpp
   ${PROJECT_SOURCE_DIR}/solvers/convergence_check.cpp
   ${PROJECT_SOURCE_DIR}/solvers/coordinate_newton.cpp
   ${PROJECT_SOURCE_DIR}/solvers/coordinate_sweep.cpp

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "experiments/tracking_loss.hpp"
+#include "solvers/control_kernel.hpp"
 
 namespace hst {
 namespace {
@@ -24,20 +25,34 @@ double tracked_output(const CostOptions& cost, const ModelCoefficients& plant,
              : hydraulic_torque(plant, x, displacements(plant, x));
 }
 
-// The OCP of step k at time t: the estimate as x0, the last input held,
-// the estimated disturbances and the reference over the horizon.
-OcpDefinition step_definition(const Scenario& scenario, const Controller& controller, double t,
-                              const ExtendedState<double>& estimate, const Input<double>& held,
-                              double pump_speed) {
-  const double Ts = controller.ocp.sampling_time_s;
-  const int N = controller.ocp.horizon;
-  OcpDefinition d = controller.ocp;
-  d.x0 = estimate.head<4>();
-  d.previous_input = held;
-  d.exogenous = {pump_speed, estimate[kLeakage], estimate[kTorqueDisturbance]};
-  d.reference.resize(N);
-  for (int i = 0; i < N; ++i) d.reference[i] = scenario.reference.at(t + (i + 1) * Ts);
-  return d;
+// The framework's solve inside the control kernel: claims checked, times
+// measured, every step's problem and start shown to the hooks.
+class MeasuredSolve final : public StepSolver<double> {
+ public:
+  MeasuredSolve(Solver& solver, const SolveBudget& budget, const ClosedLoopHooks& hooks)
+      : solver_(solver), budget_(budget), hooks_(hooks) {}
+
+  void solve(const Ocp& ocp, const Eigen::VectorXd* warm, SolveResult& result) override {
+    guess_.reset();
+    if (warm) guess_ = *warm;
+    if (hooks_.on_ocp) hooks_.on_ocp(step_, ocp, guess_);
+    result = solver_.solve(ocp, guess_, budget_);
+    ++step_;
+  }
+  const std::optional<Eigen::VectorXd>& last_guess() const { return guess_; }
+
+ private:
+  Solver& solver_;
+  SolveBudget budget_;
+  const ClosedLoopHooks& hooks_;
+  std::optional<Eigen::VectorXd> guess_;
+  int step_ = 0;
+};
+
+WarmStart warm_start_of(const Controller& controller) {
+  return {.enabled = controller.warm_start,
+          .shifted = controller.start() != InitialGuess::kPrevious,
+          .shift = controller.shift};
 }
 
 // Counts a failed solve (the first one's reason kept) and an unusable point.
@@ -112,11 +127,14 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
   UkfOptions estimator = scenario.estimator;
   estimator.discretisation =
       scenario.estimator_discretisation.value_or(controller.ocp.discretisation);
-  Ukf ukf(controller.ocp.parameters, estimator, Ts, scenario.estimate_x0);
+  MeasuredSolve measured(solver, controller.budget, hooks);
+  ControlKernel<double> kernel(controller.ocp,
+                               Ukf(controller.ocp.parameters, estimator, Ts, scenario.estimate_x0),
+                               warm_start_of(controller), measured);
   std::mt19937 rng(seed);
   std::normal_distribution<double> unit_noise(0.0, 1.0);
-  std::optional<Eigen::VectorXd> previous;
-  Input<double> held(1.0, 0.0);
+  std::optional<Eigen::Vector2d> measured_y;  // at the end of the last interval
+  Eigen::VectorXd window(N);
   StepOptimumSearch optimum_search;  // outside the timed solve
 
   const int steps = static_cast<int>(std::lround(scenario.duration_s / Ts));
@@ -128,30 +146,26 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
       break;
     }
     const double t = k * Ts;
-    const ExtendedState<double> estimate = ukf.estimate();
+    const auto estimator_start = Clock::now();
+    if (measured_y) kernel.correct(*measured_y);
+    const double estimator_time_s = measured_y ? seconds_since(estimator_start) : 0.0;
     const double pump_speed = scenario.disturbances.pump_speed_rad_s.at(t);
-    const OcpDefinition d = step_definition(scenario, controller, t, estimate, held, pump_speed);
-    if (!d.x0.allFinite() || !std::isfinite(d.exogenous.q_U) || !std::isfinite(d.exogenous.tau_U)) {
+    for (int i = 0; i < N; ++i) window[i] = scenario.reference.at(t + (i + 1) * Ts);
+    if (!kernel.control(pump_speed, window.data())) {
       result.status = RunStatus::kEstimatorFailure;
       result.message = "the UKF estimate is not finite";
       break;
     }
-    const Ocp ocp(d);
-    const std::optional<Eigen::VectorXd> warm = controller.guess_after(previous);
-    if (hooks.on_ocp) hooks.on_ocp(k, ocp, warm);
-    const SolveResult solved = solver.solve(ocp, warm, controller.budget);
-    const StepOptimum optimum =
-        optimum_search.find(ocp, solved, warm, StepOptimumSearch::starts_at(k));
+    const SolveResult& solved = kernel.solved();
+    const StepOptimum optimum = optimum_search.find(kernel.problem(), solved, measured.last_guess(),
+                                                    StepOptimumSearch::starts_at(k));
     book_solve(k, solved, result);
-    if (solved.has_usable_point()) {
-      held = Input<double>(solved.u[0], solved.u[N]);
-      previous = solved.u;
-    }  // otherwise the last input is held
-    StepRecord record =
-        step_record(scenario, controller, plant, t, estimate, held, ocp, solved, optimum);
+    StepRecord record = step_record(scenario, controller, plant, t, kernel.estimate(),
+                                    kernel.input(), kernel.problem(), solved, optimum);
+    record.estimator_time_s = estimator_time_s;
 
     const auto plant_start = Clock::now();
-    const PlantStatus plant_status = plant.advance(held, Ts);
+    const PlantStatus plant_status = plant.advance(kernel.input(), Ts);
     record.plant_time_s = seconds_since(plant_start);
     if (plant_status != PlantStatus::kOk) {
       result.steps.push_back(record);
@@ -160,12 +174,9 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
       break;
     }
     const State<double>& next = plant.state();
-    const Eigen::Vector2d y(next[kPressure] + scenario.sigma_dp_Pa * unit_noise(rng),
-                            next[kOmegaM] + scenario.sigma_omega_rad_s * unit_noise(rng));
-    record.measurement = y;
-    const auto estimator_start = Clock::now();
-    ukf.step(held, pump_speed, y);
-    record.estimator_time_s = seconds_since(estimator_start);
+    measured_y = Eigen::Vector2d(next[kPressure] + scenario.sigma_dp_Pa * unit_noise(rng),
+                                 next[kOmegaM] + scenario.sigma_omega_rad_s * unit_noise(rng));
+    record.measurement = *measured_y;
     result.steps.push_back(record);
   }
   judge_tracking(scenario, result);

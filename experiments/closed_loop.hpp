@@ -34,7 +34,7 @@ struct StepRecord {
   double solve_time_s;
   double solve_cpu_time_s;     // the solving thread's CPU time (SolveResult)
   double plant_time_s;         // CVODE over the interval
-  double estimator_time_s;     // the UKF update after it
+  double estimator_time_s;     // the UKF correction at the step's start (0 at the first)
   double stability_criterion;  // eq. 18 along the optimal prediction
   double optimal_cost;         // J* of this step's OCP (step_optimum.hpp), NaN if none verified
   double suboptimality;        // (cost - J*) / max(|J*|, 1e-12)

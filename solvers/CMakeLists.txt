@@ -1,6 +1,7 @@
 add_library(hst_solvers
   ceres_solver.cpp
   coordinate_newton.cpp
+  control_kernel.cpp
   convergence_check.cpp
   coordinate_sweep.cpp
   ipopt_solver.cpp

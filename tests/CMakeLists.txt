@@ -19,6 +19,7 @@ hst_test(test_solvers
   solvers/coordinate_newton_test.cpp
   solvers/solver_comparison_test.cpp
   solvers/tick_deadline_test.cpp
+  solvers/control_kernel_test.cpp
   solvers/back_end_options_test.cpp
   solvers/projected_newton/projected_newton_test.cpp
   solvers/verified_convergence_test.cpp

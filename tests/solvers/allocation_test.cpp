@@ -11,6 +11,7 @@
 
 #include "../core/random_instances.hpp"
 #include "config/solver_options_file.hpp"
+#include "solvers/realtime_solvers.hpp"
 
 #if !defined(__SANITIZE_ADDRESS__)
 namespace {
@@ -110,6 +111,48 @@ TEST(OcpUpdate, AllocatesNothing) {
   in_single.update_step(d);
   EXPECT_EQ(allocations - before, 0);
   EXPECT_EQ(in_single.x0(), d.x0.cast<float>());
+#endif
+}
+
+// A whole control step (the UKF's correction, the problem's update, the
+// real-time solve, the shift) allocates nothing once the kernel is made,
+// for each real-time solver in double and in float.
+template <typename T, typename RealtimeSolver>
+long allocations_in_steps(RealtimeSolver& solver) {
+  std::mt19937 rng(9);
+  const OcpDefinition d = testing_support::operating_point_definition(rng, Objective::kTorque,
+                                                                      Discretisation::kHeun, 5);
+  ExtendedState<double> x0;
+  x0 << d.x0, d.exogenous.q_U, d.exogenous.tau_U;
+  ControlKernel<T> kernel(d, Ukf(d.parameters, UkfOptions{}, d.sampling_time_s, x0), WarmStart{},
+                          solver);
+  const double window[5] = {d.reference[0], d.reference[1], d.reference[2], d.reference[3],
+                            d.reference[4]};
+  Eigen::Vector2d y(d.x0[kPressure], d.x0[kOmegaM]);
+  EXPECT_TRUE(kernel.step(nullptr, d.exogenous.omega_P, window));
+  const long before = allocations;
+  for (int k = 0; k < 5; ++k) {
+    y *= 1.01;
+    EXPECT_TRUE(kernel.step(&y, d.exogenous.omega_P, window));
+    EXPECT_GT(kernel.solved().iterations, 0);
+  }
+  return allocations - before;
+}
+
+TEST(ControlKernel, AWholeStepAllocatesNothing) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "malloc belongs to the sanitizer here";
+#else
+  RealtimeProjectedNewton<double> pn_double(5, ProjectedNewtonOptions{}, 500);
+  RealtimeProjectedNewton<float> pn_single(5, ProjectedNewtonOptions{}, 500);
+  RealtimeProjectedNewton<double, Eigen::Dynamic> riccati(5, {.step = NewtonStep::kRiccati}, 500);
+  RealtimeCoordinateNewton<double> cn_double(5, CoordinateNewtonOptions{});
+  RealtimeCoordinateNewton<float> cn_single(5, CoordinateNewtonOptions{});
+  EXPECT_EQ(allocations_in_steps<double>(pn_double), 0);
+  EXPECT_EQ(allocations_in_steps<float>(pn_single), 0);
+  EXPECT_EQ(allocations_in_steps<double>(riccati), 0);
+  EXPECT_EQ(allocations_in_steps<double>(cn_double), 0);
+  EXPECT_EQ(allocations_in_steps<float>(cn_single), 0);
 #endif
 }
 
