@@ -7,7 +7,6 @@
 #include <random>
 
 #include "experiments/tracking_loss.hpp"
-#include "solvers/control_kernel.hpp"
 
 namespace hst {
 namespace {
@@ -48,12 +47,6 @@ class MeasuredSolve final : public StepSolver<double> {
   std::optional<Eigen::VectorXd> guess_;
   int step_ = 0;
 };
-
-WarmStart warm_start_of(const Controller& controller) {
-  return {.enabled = controller.warm_start,
-          .shifted = controller.start() != InitialGuess::kPrevious,
-          .shift = controller.shift};
-}
 
 // Counts a failed solve (the first one's reason kept) and an unusable point.
 void book_solve(int k, const SolveResult& solved, ClosedLoopResult& result) {
@@ -130,7 +123,7 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
   MeasuredSolve measured(solver, controller.budget, hooks);
   ControlKernel<double> kernel(controller.ocp,
                                Ukf(controller.ocp.parameters, estimator, Ts, scenario.estimate_x0),
-                               warm_start_of(controller), measured);
+                               controller.warm_start_rule(), measured);
   std::mt19937 rng(seed);
   std::normal_distribution<double> unit_noise(0.0, 1.0);
   std::optional<Eigen::Vector2d> measured_y;  // at the end of the last interval

@@ -12,10 +12,8 @@ InitialGuess Controller::start() const {
   return std::visit([](const auto& options) { return options.initial_guess; }, solver);
 }
 
-std::optional<Eigen::VectorXd> Controller::guess_after(
-    const std::optional<Eigen::VectorXd>& previous) const {
-  if (!warm_start || !previous) return std::nullopt;
-  return start() == InitialGuess::kPrevious ? *previous : shifted(*previous, shift);
+WarmStart Controller::warm_start_rule() const {
+  return {.enabled = warm_start, .shifted = start() != InitialGuess::kPrevious, .shift = shift};
 }
 
 }  // namespace hst

@@ -5,12 +5,12 @@
 #pragma once
 
 #include <memory>
-#include <optional>
 #include <string>
 #include <string_view>
 
 #include "core/ocp.hpp"
 #include "core/shift.hpp"
+#include "solvers/control_kernel.hpp"
 #include "solvers/registry.hpp"
 
 namespace hst {
@@ -28,8 +28,8 @@ struct Controller {
 
   // The solver's initial_guess option: kPrevious takes the previous solution unshifted.
   InitialGuess start() const;
-  // The guess handed to the solver after `previous`, the last usable solution.
-  std::optional<Eigen::VectorXd> guess_after(const std::optional<Eigen::VectorXd>& previous) const;
+  // How the control kernel turns the last usable solution into the next start.
+  WarmStart warm_start_rule() const;
 
   std::string_view solver_name() const { return solver_entry(solver).name; }
   std::unique_ptr<Solver> make_solver() const { return hst::make_solver(solver); }

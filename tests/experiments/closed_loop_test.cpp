@@ -129,19 +129,20 @@ TEST(ClosedLoopComparison, WarmStartsAndExactSolversRemoveTheZeroStartsSteadyErr
   EXPECT_EQ(compared, 5);
 }
 
-// The three starts: none, the previous solution shifted, the previous solution as it was.
+// The three starts, as the control kernel takes them: none, the previous
+// solution shifted, the previous solution as it was.
 TEST(ClosedLoop, EachStartHandsTheSolverItsGuess) {
-  Eigen::VectorXd previous(6);
-  previous << 0.4, 0.5, 0.6, -0.1, 0.2, 0.3;
   Controller c =
       controller_for(Objective::kVelocity, "coordinate_newton", "{initial_guess: previous}");
   EXPECT_EQ(c.start(), InitialGuess::kPrevious);
-  EXPECT_EQ(*c.guess_after(previous), previous);
-  EXPECT_FALSE(c.guess_after(std::nullopt));
+  EXPECT_TRUE(c.warm_start_rule().enabled);
+  EXPECT_FALSE(c.warm_start_rule().shifted);
   c.solver = read_solver_options("coordinate_newton", YAML::Load("{initial_guess: warm_start}"));
-  EXPECT_EQ(*c.guess_after(previous), shifted(previous, c.shift));
+  c.shift = Shift::kDropLast;
+  EXPECT_TRUE(c.warm_start_rule().shifted);
+  EXPECT_EQ(c.warm_start_rule().shift, Shift::kDropLast);
   c.warm_start = false;
-  EXPECT_FALSE(c.guess_after(previous));
+  EXPECT_FALSE(c.warm_start_rule().enabled);
 
   // The solver starts from the guess and says which start it was.
   OcpDefinition d = c.ocp;
