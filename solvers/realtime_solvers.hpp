@@ -28,6 +28,7 @@ class RealtimeSolver : public StepSolver<T> {
     }
     request_.start = warm ? InitialGuess::kWarmStart : InitialGuess::kZeros;
     if (request_.ticks.now) request_.ticks.start = request_.ticks.now();
+    result.clear_counts();
     run(ocp, request_, result);
     point_ = result.u.template cast<T>();
     result.cost = static_cast<double>(ocp.cost(point_));  // the kernel's figure: what it minimised

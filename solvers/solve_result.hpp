@@ -89,6 +89,15 @@ struct SolveResult {
   int hessian_evaluations = 0;
   int safeguarded_steps = 0;  // updates where a safeguard replaced the plain step
 
+  // Ready for another solve into the same storage (a controller's, with
+  // no allocation): the back end's counts and words cleared.
+  void clear_counts() {
+    native_status = 0;
+    message.clear();
+    iterations = cost_evaluations = gradient_evaluations = hessian_evaluations = 0;
+    safeguarded_steps = 0;
+  }
+
   // A point a controller can apply: 2N finite inputs with a finite cost.
   bool has_usable_point() const { return u.size() > 0 && u.allFinite() && std::isfinite(cost); }
 };

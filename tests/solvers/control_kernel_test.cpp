@@ -143,10 +143,13 @@ TEST(RealtimeSolvers, AnswerAsTheRegistrysSolvers) {
   RealtimeProjectedNewton<float> pn_single(5, ProjectedNewtonOptions{}, 500);
   RealtimeCoordinateNewton<double> cn(5, CoordinateNewtonOptions{});
   for (bool from_warm : {false, true}) {
-    const SolveResult a = realtime_answer(pn, ocp, from_warm);
+    SolveResult a = realtime_answer(pn, ocp, from_warm);
     const SolveResult b = registry_answer("projected_newton", "{}", from_warm);
     EXPECT_EQ(a.u, b.u);
     EXPECT_EQ(a.iterations, b.iterations);
+    pn.solve(ocp, from_warm ? &warm : nullptr, a);  // into the same result, as a kernel does
+    EXPECT_EQ(a.iterations, b.iterations);
+    EXPECT_EQ(a.cost_evaluations, b.cost_evaluations);
     EXPECT_EQ(a.cost, ocp.cost(a.u));
     const SolveResult c = realtime_answer(cn, ocp, from_warm);
     const SolveResult e =
