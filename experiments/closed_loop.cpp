@@ -48,6 +48,36 @@ class MeasuredSolve final : public StepSolver<double> {
   int step_ = 0;
 };
 
+// The controller on the host: the control kernel around the framework's solve.
+class HostController final : public LoopController {
+ public:
+  HostController(const Scenario& scenario, const Controller& controller, Solver& solver,
+                 const ClosedLoopHooks& hooks)
+      : measured_(solver, controller.budget, hooks),
+        kernel_(controller.ocp,
+                Ukf(controller.ocp.parameters, estimator_options(scenario, controller),
+                    controller.ocp.sampling_time_s, scenario.estimate_x0),
+                controller.warm_start_rule(), measured_) {}
+
+  bool step(int, const Eigen::Vector2d* y, double omega_P, const Eigen::VectorXd& window) override {
+    const auto start = Clock::now();
+    if (y) kernel_.correct(*y);
+    counts_.estimator_time_s = y ? seconds_since(start) : 0.0;
+    return kernel_.control(omega_P, window.data());
+  }
+  const ExtendedState<double>& estimate() const override { return kernel_.estimate(); }
+  const Input<double>& input() const override { return kernel_.input(); }
+  const SolveResult& solved() const override { return kernel_.solved(); }
+  const Ocp& problem() const override { return kernel_.problem(); }
+  const std::optional<Eigen::VectorXd>& start() const override { return measured_.last_guess(); }
+  const StepCounts& counts() const override { return counts_; }
+
+ private:
+  MeasuredSolve measured_;
+  ControlKernel<double> kernel_;
+  StepCounts counts_;
+};
+
 // Counts a failed solve (the first one's reason kept) and an unusable point.
 void book_solve(int k, const SolveResult& solved, ClosedLoopResult& result) {
   if (!is_success(solved.status) && result.solver_failures++ == 0) {
@@ -110,20 +140,27 @@ void judge_tracking(const Scenario& scenario, ClosedLoopResult& result) {
 
 }  // namespace
 
+UkfOptions estimator_options(const Scenario& scenario, const Controller& controller) {
+  UkfOptions estimator = scenario.estimator;
+  estimator.discretisation =
+      scenario.estimator_discretisation.value_or(controller.ocp.discretisation);
+  return estimator;
+}
+
 ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& controller,
                                  unsigned seed, Solver& solver, const ClosedLoopHooks& hooks) {
+  HostController host(scenario, controller, solver, hooks);
+  return run_closed_loop(scenario, controller, seed, host, hooks);
+}
+
+ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& controller,
+                                 unsigned seed, LoopController& side,
+                                 const ClosedLoopHooks& hooks) {
   ClosedLoopResult result;
   const double Ts = controller.ocp.sampling_time_s;
   const int N = controller.ocp.horizon;
   CvodePlant plant(scenario.plant_parameters, scenario.disturbances, scenario.integrator,
                    scenario.plant_x0);
-  UkfOptions estimator = scenario.estimator;
-  estimator.discretisation =
-      scenario.estimator_discretisation.value_or(controller.ocp.discretisation);
-  MeasuredSolve measured(solver, controller.budget, hooks);
-  ControlKernel<double> kernel(controller.ocp,
-                               Ukf(controller.ocp.parameters, estimator, Ts, scenario.estimate_x0),
-                               controller.warm_start_rule(), measured);
   std::mt19937 rng(seed);
   std::normal_distribution<double> unit_noise(0.0, 1.0);
   std::optional<Eigen::Vector2d> measured_y;  // at the end of the last interval
@@ -139,26 +176,25 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
       break;
     }
     const double t = k * Ts;
-    const auto estimator_start = Clock::now();
-    if (measured_y) kernel.correct(*measured_y);
-    const double estimator_time_s = measured_y ? seconds_since(estimator_start) : 0.0;
     const double pump_speed = scenario.disturbances.pump_speed_rad_s.at(t);
     for (int i = 0; i < N; ++i) window[i] = scenario.reference.at(t + (i + 1) * Ts);
-    if (!kernel.control(pump_speed, window.data())) {
+    if (!side.step(k, measured_y ? &*measured_y : nullptr, pump_speed, window)) {
       result.status = RunStatus::kEstimatorFailure;
       result.message = "the UKF estimate is not finite";
       break;
     }
-    const SolveResult& solved = kernel.solved();
-    const StepOptimum optimum = optimum_search.find(kernel.problem(), solved, measured.last_guess(),
-                                                    StepOptimumSearch::starts_at(k));
+    const SolveResult& solved = side.solved();
+    const StepOptimum optimum =
+        optimum_search.find(side.problem(), solved, side.start(), StepOptimumSearch::starts_at(k));
     book_solve(k, solved, result);
-    StepRecord record = step_record(scenario, controller, plant, t, kernel.estimate(),
-                                    kernel.input(), kernel.problem(), solved, optimum);
-    record.estimator_time_s = estimator_time_s;
+    StepRecord record = step_record(scenario, controller, plant, t, side.estimate(), side.input(),
+                                    side.problem(), solved, optimum);
+    record.estimator_time_s = side.counts().estimator_time_s;
+    record.step_instructions = side.counts().step_instructions;
+    record.solve_instructions = side.counts().solve_instructions;
 
     const auto plant_start = Clock::now();
-    const PlantStatus plant_status = plant.advance(kernel.input(), Ts);
+    const PlantStatus plant_status = plant.advance(side.input(), Ts);
     record.plant_time_s = seconds_since(plant_start);
     if (plant_status != PlantStatus::kOk) {
       result.steps.push_back(record);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
@@ -38,6 +39,10 @@ struct StepRecord {
   double stability_criterion;  // eq. 18 along the optimal prediction
   double optimal_cost;         // J* of this step's OCP (step_optimum.hpp), NaN if none verified
   double suboptimality;        // (cost - J*) / max(|J*|, 1e-12)
+  // On a target (processor in the loop): instructions of the whole step
+  // and of its solve alone; NaN on the host.
+  double step_instructions = std::nan("");
+  double solve_instructions = std::nan("");
 };
 
 struct ClosedLoopResult {
@@ -57,8 +62,41 @@ struct ClosedLoopHooks {
   std::function<void(int step, const Ocp& ocp, const std::optional<Eigen::VectorXd>& warm)> on_ocp;
 };
 
-// `seed` drives the sensor noise.
+// What a step measured beside its solve.
+struct StepCounts {
+  double estimator_time_s = 0.0;  // the UKF's correction, on the host
+  double step_instructions = std::nan("");
+  double solve_instructions = std::nan("");
+};
+
+// The controller's side of the loop: the control kernel on the host, or
+// the link to it on a target (embedded/host/pil_run.hpp).
+class LoopController {
+ public:
+  virtual ~LoopController() = default;
+  // Step k: the estimator corrected by y (none at k = 0), then the problem
+  // at pump speed omega_P and the reference window solved. False when the
+  // estimate is not finite (nothing solved).
+  virtual bool step(int k, const Eigen::Vector2d* y, double omega_P,
+                    const Eigen::VectorXd& window) = 0;
+  virtual const ExtendedState<double>& estimate() const = 0;
+  virtual const Input<double>& input() const = 0;  // to hold over the next Ts
+  virtual const SolveResult& solved() const = 0;
+  virtual const Ocp& problem() const = 0;                           // the step's
+  virtual const std::optional<Eigen::VectorXd>& start() const = 0;  // the warm start given
+  virtual const StepCounts& counts() const = 0;
+};
+
+// The scenario's estimator with the controller's discretisation unless it sets its own.
+UkfOptions estimator_options(const Scenario& scenario, const Controller& controller);
+
+// `seed` drives the sensor noise. The controller runs on the host, through
+// the control kernel around `solver`.
 ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& controller,
                                  unsigned seed, Solver& solver, const ClosedLoopHooks& hooks = {});
+// The same loop with `side` as the controller.
+ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& controller,
+                                 unsigned seed, LoopController& side,
+                                 const ClosedLoopHooks& hooks = {});
 
 }  // namespace hst

@@ -15,6 +15,15 @@
 
 namespace hst {
 
+// Where the controller runs: on the host, or on a target under QEMU in
+// closed loop with the host's plant (processor in the loop,
+// embedded/pil_link.hpp).
+enum class ControllerTarget { kHost, kCortexM4F, kCortexM7 };
+inline constexpr EnumNames<ControllerTarget, 3> kControllerTargetNames{
+    {{ControllerTarget::kHost, "host"},
+     {ControllerTarget::kCortexM4F, "cortex-m4f"},
+     {ControllerTarget::kCortexM7, "cortex-m7"}}};
+
 struct Controller {
   std::string name;
   std::string path;      // where it was defined, for messages
@@ -23,6 +32,7 @@ struct Controller {
   bool warm_start = true;
   Shift shift = Shift::kRepeatLast;  // how the previous solution becomes the warm start
   SolveBudget budget;
+  ControllerTarget target = ControllerTarget::kHost;
   // The real-time deadline for one solve: the budget's wall time, else Ts.
   double deadline_s() const;
 

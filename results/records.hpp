@@ -195,6 +195,8 @@ struct TrajectoryRow {
   double cost = 0, solve_time_s = 0, solve_cpu_time_s = 0, plant_time_s = 0, estimator_time_s = 0;
   double stability_criterion = 0;  // eq. 18
   double optimal_cost = 0, suboptimality = 0;
+  // A controller on a target: instructions of the step and of its solve (empty on the host).
+  double target_step_instructions = 0, target_solve_instructions = 0;
 
   template <typename Visitor>
   void visit_fields(Visitor& v) {
@@ -229,6 +231,8 @@ struct TrajectoryRow {
     v.field("stability_criterion", stability_criterion);
     v.field("optimal_cost", optimal_cost);
     v.field("suboptimality", suboptimality);
+    v.field("target_step_instructions", target_step_instructions);
+    v.field("target_solve_instructions", target_solve_instructions);
   }
 };
 

@@ -42,7 +42,9 @@ record::TrajectoryRow to_row(const StepRecord& r) {
           .estimator_time_s = r.estimator_time_s,
           .stability_criterion = r.stability_criterion,
           .optimal_cost = r.optimal_cost,
-          .suboptimality = r.suboptimality};
+          .suboptimality = r.suboptimality,
+          .target_step_instructions = r.step_instructions,
+          .target_solve_instructions = r.solve_instructions};
 }
 
 // Writes each field of a row, comma-separated; a non-finite number is an

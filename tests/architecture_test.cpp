@@ -29,7 +29,9 @@ const std::map<std::string, std::set<std::string>> kMayUse = {
     {"experiments", {"core", "solvers", "plant", "experiments"}},
     {"config", {"core", "solvers", "plant", "experiments", "config"}},
     {"results", {"core", "solvers", "plant", "experiments", "results"}},
-    {"campaign", {"core", "solvers", "plant", "experiments", "config", "results", "campaign"}},
+    // A controller with a target runs there (embedded/host/pil_run.hpp).
+    {"campaign",
+     {"core", "solvers", "plant", "experiments", "config", "results", "embedded", "campaign"}},
     {"reports", {"reports"}},  // and results' header-only schema files, below
     {"benchmarks",
      {"core", "solvers", "plant", "experiments", "config", "results", "campaign", "reports",
@@ -90,7 +92,8 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
       const bool allowed =
           kMayUse.at(s.folder).count(folder) > 0 ||
           (s.folder == "config" &&
-           (header == "results/run_identity.hpp" || header == "results/schema.hpp")) ||
+           (header == "results/run_identity.hpp" || header == "results/schema.hpp" ||
+            header == "embedded/instance_blob.hpp")) ||  // a target's horizon limit
           (s.folder == "experiments" && header == "results/records.hpp") ||
           (s.folder == "reports" &&
            (header == "results/schema.hpp" || header == "results/record_checks.hpp" ||
