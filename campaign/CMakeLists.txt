@@ -4,4 +4,4 @@ add_library(hst_campaign
   slurm_jobs.cpp
   task_pool.cpp
 )
-target_link_libraries(hst_campaign PUBLIC hst_config hst_results Threads::Threads)
+target_link_libraries(hst_campaign PUBLIC hst_config hst_results hst_target_runs Threads::Threads)

@@ -16,6 +16,7 @@
 #include "config/problem_set_file.hpp"
 #include "config/solver_options_file.hpp"
 #include "core/config_error.hpp"
+#include "embedded/host/pil_run.hpp"
 #include "results/folder_lock.hpp"
 #include "results/provenance.hpp"
 #include "results/record_checks.hpp"
@@ -148,6 +149,22 @@ std::string run_content(const ClosedLoopRun& run) {
   return schema::closed_loop_content(run.definition, resolved_closed_loop(run));
 }
 
+// On the host, or with the controller on its target under QEMU.
+ClosedLoopResult closed_loop_of(const ClosedLoopRun& run, const fs::path& folder,
+                                const RunOptions& options, const ClosedLoopHooks& hooks) {
+  if (run.controller.target == ControllerTarget::kHost) {
+    const auto solver = options.make_solver(run.controller);
+    return run_closed_loop(run.scenario, run.controller, run.seed, *solver, hooks);
+  }
+  const embedded::TargetSpec& target =
+      embedded::target_spec(std::string(enum_name(kControllerTargetNames, run.controller.target)));
+  const embedded::PilOptions pil{
+      .firmware = embedded::controller_firmware(target, options.firmware_root),
+      .dir = folder / "pil" / run.id};
+  return embedded::run_closed_loop_on_target(run.scenario, run.controller, run.seed, target, pil,
+                                             hooks);
+}
+
 std::optional<RunStatus> run_closed_loop_task(const ClosedLoopRun& run, const fs::path& folder,
                                               const RunOptions& options) {
   Json out = record_header(run.id, run.definition);
@@ -155,11 +172,9 @@ std::optional<RunStatus> run_closed_loop_task(const ClosedLoopRun& run, const fs
   const auto start = Clock::now();
   RunStatus status = RunStatus::kFailed;
   try {
-    const auto solver = options.make_solver(run.controller);
     ClosedLoopHooks hooks;
     hooks.stop = options.stop;
-    const ClosedLoopResult result =
-        run_closed_loop(run.scenario, run.controller, run.seed, *solver, hooks);
+    const ClosedLoopResult result = closed_loop_of(run, folder, options, hooks);
     if (result.status == RunStatus::kCancelled) return std::nullopt;
     // Held inputs come first: a loss of the reference may follow from them.
     const bool finished =

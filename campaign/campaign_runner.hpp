@@ -29,6 +29,9 @@ struct RunOptions {
   bool live_progress = false;               // one rewritten line (a terminal), else a line per run
   const std::atomic<bool>* stop = nullptr;  // raised by Ctrl-C: finish nothing new
   MakeSolver make_solver = [](const Controller& c) { return c.make_solver(); };
+  // Where a controller with a `target:` finds its firmware:
+  // <firmware_root>/<target>/embedded/hst_controller.elf (the target presets' build).
+  std::filesystem::path firmware_root = "build";
   std::ostream* log = nullptr;  // progress; nothing when null
 };
 

@@ -38,6 +38,26 @@ controllers:
   - name: projected_newton_single
     solver: projected_newton
     options: {precision: single}
+  # Processor in the loop (docs/embedded.md): the whole controller, the UKF
+  # included, on a target under QEMU, the plant on the host. Each target's
+  # pick (the FPU's precision) and the paper's method.
+  - name: projected_newton_single_m4f
+    solver: projected_newton
+    options: {precision: single}
+    target: cortex-m4f
+  - name: coordinate_newton_paper_single_m4f
+    solver: coordinate_newton
+    options: {sweeps: 10, initial_guess: zeros, precision: single}
+    warm_start: false
+    target: cortex-m4f
+  - name: projected_newton_m7
+    solver: projected_newton
+    target: cortex-m7
+  - name: coordinate_newton_paper_m7
+    solver: coordinate_newton
+    options: {sweeps: 10, initial_guess: zeros}
+    warm_start: false
+    target: cortex-m7
   # Projected Newton with its default hybrid Hessian (Gauss-Newton, then the exact one
   # where Gauss-Newton converges slowly), and with the exact one alone.
   - name: projected_newton
@@ -78,6 +98,13 @@ experiments:
     controllers: [coordinate_newton_paper, coordinate_newton_warm, coordinate_newton_previous,
                   projected_newton, nlopt_slsqp, coordinate_newton_paper_single,
                   projected_newton_single]
+  # The controllers on the targets, one seed: each run beside the host's run
+  # of the same configuration and seed (paper_scenarios' seed 1).
+  - name: processor_in_the_loop
+    scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
+    controllers: [projected_newton_single_m4f, coordinate_newton_paper_single_m4f,
+                  projected_newton_m7, coordinate_newton_paper_m7]
+    seeds: [1]
   # Ceres, at 3 to 5 ms a solve, on two scenarios. projected_newton_exact and
   # nlopt_lbfgs reach projected_newton's optimum (the same mean tracking to
   # three digits on all four scenarios, five seeds, 2026-12-21): they are in

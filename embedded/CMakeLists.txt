@@ -19,16 +19,30 @@ target_include_directories(hst_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(hst_kernels SYSTEM PUBLIC ${HST_EIGEN_INCLUDE_DIR})
 target_compile_options(hst_kernels PRIVATE -Wdouble-promotion)
 
-add_executable(hst_target harness.cpp semihosting.cpp target_runtime.cpp)
 # The firmware says which target it was built for (instance_blob.hpp's
 # TargetBuild), so that the host refuses another target's ELF.
 if(HST_TARGET_NAME STREQUAL "cortex-m4f")
-  target_compile_definitions(hst_target PRIVATE HST_TARGET_BUILD=kCortexM4F)
+  set(HST_TARGET_BUILD kCortexM4F)
 elseif(HST_TARGET_NAME STREQUAL "cortex-m7")
-  target_compile_definitions(hst_target PRIVATE HST_TARGET_BUILD=kCortexM7)
+  set(HST_TARGET_BUILD kCortexM7)
 else()
   message(FATAL_ERROR "HST_TARGET_NAME (set by the toolchain file) is not a target: '${HST_TARGET_NAME}'")
 endif()
-target_link_libraries(hst_target PRIVATE hst_kernels)
-target_link_options(hst_target PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -Wl,--wrap=_malloc_r)
-set_target_properties(hst_target PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld)
+
+# A firmware: its main source, the runtime and the kernels, linked for the
+# MPS2 boards' memory map.
+function(hst_firmware name main_source)
+  add_executable(${name} ${main_source} semihosting.cpp target_runtime.cpp)
+  target_compile_definitions(${name} PRIVATE HST_TARGET_BUILD=${HST_TARGET_BUILD})
+  target_link_libraries(${name} PRIVATE hst_kernels)
+  target_link_options(${name} PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld -Wl,--wrap=_malloc_r)
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf"
+                        LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld)
+endfunction()
+
+hst_firmware(hst_target harness.cpp)        # the solvers on a problem set
+hst_firmware(hst_controller controller.cpp)  # the controller in the loop (pil_link.hpp)
+# arm-none-eabi-gcc 12 inlines FaceBorder::correct into the kernel's step
+# and then takes Eigen's fixed-capacity vector, filled element by element
+# before its use, for uninitialised (a false positive).
+set_source_files_properties(controller.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)

@@ -10,7 +10,7 @@
 #include <optional>
 #include <vector>
 
-#include "embedded/instance_blob.hpp"
+#include "embedded/instance_definition.hpp"
 #include "embedded/semihosting.hpp"
 #include "embedded/target_runtime.hpp"
 #include "solvers/coordinate_newton.hpp"
@@ -18,25 +18,6 @@
 
 namespace hst::embedded {
 namespace {
-
-OcpDefinition definition_of(const InstanceRecord& r) {
-  OcpDefinition d;
-  int i = 0;
-  for_each_parameter(d.parameters, [&](const char*, double& value) { value = r.parameters[i++]; });
-  d.cost.objective = static_cast<Objective>(r.objective);
-  d.cost.pressure_term = static_cast<PressureTerm>(r.pressure_term);
-  d.cost.pressure_unit = static_cast<PressureUnit>(r.pressure_unit);
-  d.cost.weights = {r.weights[0], r.weights[1], r.weights[2], r.weights[3],
-                    r.weights[4], r.weights[5], r.weights[6]};
-  d.discretisation = static_cast<Discretisation>(r.discretisation);
-  d.horizon = static_cast<int>(r.horizon);
-  d.sampling_time_s = r.sampling_time_s;
-  d.exogenous = {r.omega_P, r.q_U, r.tau_U};
-  d.x0 = State<double>(r.x0[0], r.x0[1], r.x0[2], r.x0[3]);
-  d.previous_input = Input<double>(r.previous_input[0], r.previous_input[1]);
-  d.reference = Eigen::Map<const Eigen::VectorXd>(r.reference, d.horizon);
-  return d;
-}
 
 // The request Solver::solve would make: the warm guess projected, or zeros
 // as each solver takes them (literal for coordinate_newton).
@@ -166,16 +147,6 @@ std::vector<InstanceRecord> read_instances() {
   return records;
 }
 
-void calibrate(AnswersHeader& header) {
-  const std::uint32_t lengths[2][2] = {{1000000, 2}, {700000, 3}};
-  for (int k = 0; k < 2; ++k) {
-    const std::uint32_t start = ticks_now();
-    run_known_loop(lengths[k][0], static_cast<int>(lengths[k][1]));
-    header.calibration_ticks[k] = ticks_between(start, ticks_now());
-    header.calibration_instructions[k] = double(lengths[k][0]) * lengths[k][1];
-  }
-}
-
 }  // namespace
 }  // namespace hst::embedded
 
@@ -184,7 +155,7 @@ extern "C" int harness_main() {
   start_tick_counter();
   AnswersHeader header;
   header.built_for = static_cast<double>(TargetBuild::HST_TARGET_BUILD);
-  calibrate(header);
+  calibrate(header.calibration_ticks, header.calibration_instructions);
   const std::vector<InstanceRecord> records = read_instances();
   std::vector<AnswerRecord> answers;
   answers.reserve(records.size() * kAnswersPerInstance);

@@ -75,6 +75,16 @@ void run_known_loop(std::uint32_t iterations, int per_iteration) {
   }
 }
 
+void calibrate(double ticks[2], double instructions[2]) {
+  const std::uint32_t lengths[2][2] = {{1000000, 2}, {700000, 3}};
+  for (int k = 0; k < 2; ++k) {
+    const std::uint32_t start = ticks_now();
+    run_known_loop(lengths[k][0], static_cast<int>(lengths[k][1]));
+    ticks[k] = ticks_between(start, ticks_now());
+    instructions[k] = double(lengths[k][0]) * lengths[k][1];
+  }
+}
+
 }  // namespace hst::embedded
 
 using namespace hst::embedded;

@@ -33,5 +33,7 @@ std::uint32_t peak_stack_bytes();
 // A loop of `iterations` x `per_iteration` (2 or 3) instructions, for the
 // calibration: the conversion from ticks to instructions.
 void run_known_loop(std::uint32_t iterations, int per_iteration);
+// Two such loops: their ticks and instructions, for the host to convert.
+void calibrate(double ticks[2], double instructions[2]);
 
 }  // namespace hst::embedded

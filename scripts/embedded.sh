@@ -7,7 +7,8 @@
 # a results folder with problem sets and the release build of hstbench.
 #
 #   bash scripts/embedded.sh [RESULTS]          default output/default
-#   bash scripts/embedded.sh --ci               a small harvested set, 3 instances
+#   bash scripts/embedded.sh --ci               a small harvested set, 3 instances,
+#                                               and the processor-in-the-loop test
 set -euo pipefail
 cd "$(dirname "$0")/.."
 hstbench=./build/release/benchmarks/hstbench
@@ -22,9 +23,8 @@ if [ "${1:-}" = "--ci" ]; then
   results="$results/set"
   limit=(--limit 3)
 fi
+bash scripts/firmware.sh
 for target in cortex-m4f cortex-m7; do
-  cmake --preset "$target" > /dev/null
-  cmake --build --preset "$target" -j "$(nproc)"
   elf="build/$target/embedded/hst_target.elf"
   arm-none-eabi-size "$elf"
   if [ "$target" = cortex-m4f ]; then
@@ -38,3 +38,7 @@ for target in cortex-m4f cortex-m7; do
   fi
   "$hstbench" embedded "$results" --target "$target" "${limit[@]}"
 done
+if [ "${1:-}" = "--ci" ]; then
+  # Processor in the loop on both targets, beside the host's runs.
+  HST_FIRMWARE_ROOT=build ./build/release/tests/test_pil
+fi

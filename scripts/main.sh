@@ -14,6 +14,8 @@ cmake --preset release
 # builds the tests and benchmarks).
 cmake --build --preset release --target hstbench
 hstbench=./build/release/benchmarks/hstbench
+# The campaign's processor-in-the-loop runs need the targets' controller firmware.
+bash scripts/firmware.sh
 # Exit 1 means every run was recorded and some did not end `ok` (a solver
 # failure, a lost reference): the report is what shows them.
 status=0

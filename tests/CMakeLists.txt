@@ -46,6 +46,7 @@ hst_test(test_config
   config/scenario_file_test.cpp
   config/campaign_file_test.cpp
   config/sweep_test.cpp
+  config/controller_file_test.cpp
   config/solver_options_file_test.cpp
 )
 target_compile_definitions(test_config PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -74,3 +75,7 @@ hst_test(test_architecture architecture_test.cpp)
 target_compile_definitions(test_architecture PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hst_test(test_embedded embedded/target_host_test.cpp)
 target_link_libraries(test_embedded PRIVATE hst_target_runs)
+# Processor in the loop: needs both targets' controller firmware, so not a
+# ctest test; scripts/embedded.sh builds the firmware and runs it.
+add_executable(test_pil embedded/pil_test.cpp)
+target_link_libraries(test_pil PRIVATE hst_campaign GTest::gtest_main)

@@ -48,28 +48,48 @@ std::string described(int status) {
 
 }  // namespace
 
+RunningProgram start_program(const std::vector<std::string>& argv, const std::filesystem::path& dir,
+                             const std::filesystem::path& log) {
+  if (argv.empty() || argv[0].empty()) return {-1, "has no program name"};
+  const pid_t pid = ::fork();
+  if (pid < 0) return {-1, std::string("could not fork: ") + std::strerror(errno)};
+  if (pid == 0) exec_child(argv, dir, log);
+  return {pid, ""};
+}
+
+std::optional<ProgramOutcome> has_ended(RunningProgram& program) {
+  if (program.pid < 0) return ProgramOutcome{false, program.failure};
+  int status = 0;
+  const pid_t done = ::waitpid(program.pid, &status, WNOHANG);
+  if (done == 0 || (done < 0 && errno == EINTR)) return std::nullopt;
+  program.pid = -1;
+  if (done < 0) return ProgramOutcome{false, std::string("lost: ") + std::strerror(errno)};
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  program.failure = ok ? "exited with status 0" : described(status);
+  return ProgramOutcome{ok, program.failure};
+}
+
+void stop_program(RunningProgram& program) {
+  if (program.pid < 0) return;
+  ::kill(program.pid, SIGKILL);
+  ::waitpid(program.pid, nullptr, 0);
+  program.pid = -1;
+  program.failure = "was stopped";
+}
+
 ProgramOutcome run_program(const std::vector<std::string>& argv, const std::filesystem::path& dir,
                            const std::filesystem::path& log, int timeout_s) {
-  if (argv.empty() || argv[0].empty()) return {false, "has no program name"};
-  const pid_t pid = ::fork();
-  if (pid < 0) return {false, std::string("could not fork: ") + std::strerror(errno)};
-  if (pid == 0) exec_child(argv, dir, log);
+  RunningProgram program = start_program(argv, dir, log);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
-  int status = 0;
   for (auto pause = std::chrono::milliseconds(1);;
        pause = std::min(2 * pause, decltype(pause)(50))) {
-    const pid_t done = ::waitpid(pid, &status, WNOHANG);
-    if (done == pid) break;
-    if (done < 0 && errno != EINTR) return {false, std::string("lost: ") + std::strerror(errno)};
+    if (const std::optional<ProgramOutcome> outcome = has_ended(program)) return *outcome;
     if (std::chrono::steady_clock::now() > deadline) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
+      stop_program(program);
       return {false, "timed out after " + std::to_string(timeout_s) + " s"};
     }
     std::this_thread::sleep_for(pause);
   }
-  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  return {ok, ok ? "exited with status 0" : described(status)};
 }
 
 std::string last_lines(const std::filesystem::path& file, int lines) {

@@ -12,12 +12,9 @@
 #include "results/schema.hpp"
 
 namespace hst::embedded {
-namespace {
-
 namespace fs = std::filesystem;
 
-InstanceRecord to_record(const ProblemInstance& instance) {
-  const OcpDefinition& d = instance.definition;
+InstanceRecord instance_record(const OcpDefinition& d, const Eigen::VectorXd* warm_start) {
   InstanceRecord r{};
   int i = 0;
   HstParameters p = d.parameters;
@@ -38,9 +35,15 @@ InstanceRecord to_record(const ProblemInstance& instance) {
   r.previous_input[0] = d.previous_input[0];
   r.previous_input[1] = d.previous_input[1];
   for (int k = 0; k < d.horizon; ++k) r.reference[k] = d.reference[k];
-  const Eigen::VectorXd guess = instance.warm_start.value_or(Eigen::VectorXd::Zero(2 * d.horizon));
-  for (int k = 0; k < 2 * d.horizon; ++k) r.initial_guess[k] = guess[k];
+  for (int k = 0; k < 2 * d.horizon; ++k) r.initial_guess[k] = warm_start ? (*warm_start)[k] : 0.0;
   return r;
+}
+
+namespace {
+
+InstanceRecord to_record(const ProblemInstance& instance) {
+  return instance_record(instance.definition,
+                         instance.warm_start ? &*instance.warm_start : nullptr);
 }
 
 std::vector<fs::path> problem_set_files(const fs::path& results) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "embedded/instance_blob.hpp"
 #include "experiments/problem_set.hpp"
 #include "results/records.hpp"
 
@@ -31,6 +32,9 @@ LoadedInstances select_instances(const std::vector<ProblemSet>& sets,
 
 // select_instances on the folder's problem_sets/*.json, in name order.
 LoadedInstances load_instances(const std::filesystem::path& results, int limit, int horizon);
+
+// The record of a problem of N <= kMaxHorizon, its warm start zeros without one.
+InstanceRecord instance_record(const OcpDefinition& definition, const Eigen::VectorXd* warm_start);
 
 // instances.bin for the harness, written atomically.
 void write_instances(const std::filesystem::path& file,

@@ -29,20 +29,7 @@ const std::array<TargetSpec, 2> kTargets = {{
 
 // The harness under QEMU, in `dir` (its semihosting files are relative).
 void run_harness(const TargetSpec& target, const TargetRunOptions& options, const fs::path& dir) {
-  const std::vector<std::string> command = {options.qemu,
-                                            "-M",
-                                            target.machine,
-                                            "-nographic",
-                                            "-monitor",
-                                            "none",
-                                            "-serial",
-                                            "none",
-                                            "-icount",
-                                            "shift=0",
-                                            "-semihosting-config",
-                                            "enable=on,target=native",
-                                            "-kernel",
-                                            fs::absolute(options.elf).string()};
+  const std::vector<std::string> command = qemu_command(target, options.qemu, options.elf);
   const fs::path log = dir / "qemu.log";
   const ProgramOutcome outcome = run_program(command, dir, log, options.timeout_s);
   if (!outcome.ok) {
@@ -90,6 +77,24 @@ std::vector<record::EmbeddedAnswer> checked_rows(const Answers& answers,
 }
 
 }  // namespace
+
+std::vector<std::string> qemu_command(const TargetSpec& target, const std::string& qemu,
+                                      const fs::path& elf) {
+  return {qemu,
+          "-M",
+          target.machine,
+          "-nographic",
+          "-monitor",
+          "none",
+          "-serial",
+          "none",
+          "-icount",
+          "shift=0",
+          "-semihosting-config",
+          "enable=on,target=native",
+          "-kernel",
+          fs::absolute(elf).string()};
+}
 
 const TargetSpec& target_spec(const std::string& name) {
   for (const TargetSpec& t : kTargets) {

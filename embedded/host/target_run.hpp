@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "embedded/instance_blob.hpp"
 
@@ -24,6 +25,12 @@ struct TargetSpec {
 const TargetSpec& target_spec(const std::string& name);
 // The target whose harness writes `build` into its answers, or nullptr.
 const TargetSpec* target_built_as(double build);
+
+// QEMU running `elf` on the target's board: -icount shift=0 (one
+// instruction a nanosecond of virtual time, SysTick driven by it),
+// semihosting on, no monitor or serial port.
+std::vector<std::string> qemu_command(const TargetSpec& target, const std::string& qemu,
+                                      const std::filesystem::path& elf);
 
 struct TargetRunOptions {
   std::filesystem::path results;  // a results folder with problem_sets/

@@ -1,0 +1,318 @@
+#include "embedded/host/pil_run.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "embedded/host/program_run.hpp"
+#include "embedded/host/target_instances.hpp"
+#include "embedded/host/target_summary.hpp"
+#include "embedded/pil_link.hpp"
+#include "solvers/convergence_check.hpp"
+#include "solvers/projected_newton/projected_newton.hpp"
+
+namespace hst::embedded {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+PilSetup setup_for(const Scenario& scenario, const Controller& controller,
+                   const TargetSpec& target) {
+  PilSetup s;
+  s.built_for = static_cast<double>(target.build);
+  OcpDefinition d = controller.ocp;
+  d.reference = Eigen::VectorXd::Zero(d.horizon);
+  d.x0 = scenario.estimate_x0.head<4>();
+  s.problem = instance_record(d, nullptr);
+  std::visit(
+      [&](const auto& o) {
+        using Options = std::decay_t<decltype(o)>;
+        if constexpr (std::is_same_v<Options, ProjectedNewtonOptions>) {
+          s.solver = static_cast<double>(TargetSolver::kProjectedNewton);
+          s.max_iterations = std::min(o.max_iterations, controller.budget.max_iterations);
+          s.single = o.precision == Precision::kSingle;
+        } else if constexpr (std::is_same_v<Options, CoordinateNewtonOptions>) {
+          s.solver = static_cast<double>(TargetSolver::kCoordinateNewton);
+          s.max_iterations = std::min(o.sweeps, controller.budget.max_iterations);
+          s.single = o.precision == Precision::kSingle;
+        } else {
+          throw std::runtime_error("solver " + std::string(controller.solver_name()) +
+                                   " has no target build");
+        }
+      },
+      controller.solver);
+  const WarmStart warm = controller.warm_start_rule();
+  s.warm_enabled = warm.enabled && controller.start() != InitialGuess::kZeros;
+  s.warm_shifted = warm.shifted;
+  s.shift = static_cast<double>(warm.shift);
+  const UkfOptions u = estimator_options(scenario, controller);
+  s.ukf_alpha = u.alpha;
+  s.ukf_beta = u.beta;
+  s.ukf_kappa = u.kappa;
+  s.ukf_discretisation = static_cast<double>(u.discretisation);
+  for (int i = 0; i < 6; ++i) {
+    s.process_std[i] = u.process_std[i];
+    s.initial_std[i] = u.initial_std[i];
+    s.estimate_x0[i] = scenario.estimate_x0[i];
+  }
+  s.sigma_dp_Pa = u.sigma_dp_Pa;
+  s.sigma_omega_rad_s = u.sigma_omega_rad_s;
+  return s;
+}
+
+void write_bytes(const fs::path& file, const void* data, std::size_t size) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+// QEMU with the firmware, and the two FIFOs to it. Every wait on it is
+// bounded by the run's deadline and ends when QEMU does.
+class PilLink {
+ public:
+  PilLink(const TargetSpec& target, const PilOptions& options, const PilSetup& setup)
+      : dir_(options.dir), deadline_(Clock::now() + std::chrono::seconds(options.timeout_s)) {
+    static std::once_flag ignore_sigpipe;  // a write to a FIFO whose reader died: EPIPE, not death
+    std::call_once(ignore_sigpipe, [] { ::signal(SIGPIPE, SIG_IGN); });
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    write_bytes(dir_ / "pil_setup.bin", &setup, sizeof setup);
+    for (const char* fifo : {"to_target", "from_target"}) {
+      if (::mkfifo((dir_ / fifo).c_str(), 0600) != 0) {
+        throw std::runtime_error("cannot make the FIFO " + (dir_ / fifo).string() + ": " +
+                                 std::strerror(errno));
+      }
+    }
+    qemu_ = start_program(qemu_command(target, options.qemu, options.firmware), dir_,
+                          dir_ / "qemu.log");
+    to_target_ = open_writer();
+    from_target_ = ::open((dir_ / "from_target").c_str(), O_RDONLY | O_NONBLOCK);
+    if (from_target_ < 0) fail("cannot open from_target");
+  }
+  ~PilLink() {
+    if (to_target_ >= 0) {
+      PilRequest end;
+      end.step = -1;
+      (void)!::write(to_target_, &end, sizeof end);
+      ::close(to_target_);
+    }
+    if (from_target_ >= 0) ::close(from_target_);
+    for (int i = 0; i < 200 && !has_ended(qemu_); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    stop_program(qemu_);
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+  PilLink(const PilLink&) = delete;
+  PilLink& operator=(const PilLink&) = delete;
+
+  PilReply exchange(const PilRequest& request) {
+    if (::write(to_target_, &request, sizeof request) != static_cast<ssize_t>(sizeof request)) {
+      fail(std::string("cannot write the step's request: ") + std::strerror(errno));
+    }
+    PilReply reply;
+    read_whole(&reply, sizeof reply);
+    if (reply.step != request.step) fail("the reply is for another step");
+    return reply;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& why) {
+    const std::optional<ProgramOutcome> ended = has_ended(qemu_);
+    const std::string said = last_lines(dir_ / "qemu.log", 5);
+    throw std::runtime_error("processor in the loop: " + why +
+                             (ended ? " (QEMU " + ended->outcome + ")" : "") +
+                             (said.empty() ? "" : "; QEMU printed:\n" + said));
+  }
+  void wait_a_little(const char* what) {
+    if (has_ended(qemu_)) fail(std::string("QEMU ended before ") + what);
+    if (Clock::now() > deadline_) fail(std::string("timed out waiting for ") + what);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  // The FIFO's write end opens once the firmware has opened its read end.
+  int open_writer() {
+    for (;;) {
+      const int fd = ::open((dir_ / "to_target").c_str(), O_WRONLY | O_NONBLOCK);
+      if (fd >= 0) {
+        ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+        return fd;
+      }
+      if (errno != ENXIO) fail(std::string("cannot open to_target: ") + std::strerror(errno));
+      wait_a_little("the firmware to open its link");
+    }
+  }
+  void read_whole(void* data, std::size_t size) {
+    auto* bytes = static_cast<char*>(data);
+    while (size > 0) {
+      pollfd p{from_target_, POLLIN, 0};
+      if (::poll(&p, 1, 100) > 0 && (p.revents & POLLIN)) {
+        const ssize_t got = ::read(from_target_, bytes, size);
+        if (got > 0) {
+          bytes += got;
+          size -= static_cast<std::size_t>(got);
+          continue;
+        }
+      }
+      wait_a_little("the firmware's reply");
+    }
+  }
+
+  fs::path dir_;
+  Clock::time_point deadline_;
+  RunningProgram qemu_;
+  int to_target_ = -1, from_target_ = -1;
+};
+
+// The controller on the target, seen from the loop: each step's request
+// out, the reply in, and the step's problem rebuilt here in double for the
+// records (its J*, eq. 18 and the cost at the answer, measured as the
+// host's Solver::solve measures them).
+class TargetController final : public LoopController {
+ public:
+  TargetController(const Scenario& scenario, const Controller& controller, const TargetSpec& target,
+                   const PilOptions& options)
+      : controller_(controller),
+        target_(target),
+        link_(target, options, setup_for(scenario, controller, target)) {
+    solved_.solver = std::string(controller.solver_name()) + " on " + target.name;
+  }
+
+  bool step(int k, const Eigen::Vector2d* y, double omega_P,
+            const Eigen::VectorXd& window) override {
+    PilRequest request;
+    request.step = k;
+    request.has_measurement = y != nullptr;
+    if (y) std::copy(y->data(), y->data() + 2, request.y);
+    request.omega_P = omega_P;
+    std::copy(window.data(), window.data() + window.size(), request.reference);
+    const PilReply reply = link_.exchange(request);
+    if (k > 0 && reply.mallocs > 0) {
+      throw std::runtime_error("processor in the loop: the controller allocated in step " +
+                               std::to_string(k));
+    }
+    if (k == 0) instructions_per_tick_ = calibrated(reply);
+    estimate_ = Eigen::Map<const ExtendedState<double>>(reply.estimate);
+    if (reply.estimate_finite == 0) return false;
+    record_problem(omega_P, window);
+    record_solve(reply);
+    input_ = Input<double>(reply.input[0], reply.input[1]);
+    counts_.step_instructions = reply.step_ticks * instructions_per_tick_;
+    counts_.solve_instructions = reply.solve_ticks * instructions_per_tick_;
+    return true;
+  }
+  const ExtendedState<double>& estimate() const override { return estimate_; }
+  const Input<double>& input() const override { return input_; }
+  const SolveResult& solved() const override { return solved_; }
+  const Ocp& problem() const override { return *problem_; }
+  const std::optional<Eigen::VectorXd>& start() const override { return start_; }
+  const StepCounts& counts() const override { return counts_; }
+
+ private:
+  static double calibrated(const PilReply& reply) {
+    AnswersHeader h;
+    std::copy(reply.calibration_ticks, reply.calibration_ticks + 2, h.calibration_ticks);
+    std::copy(reply.calibration_instructions, reply.calibration_instructions + 2,
+              h.calibration_instructions);
+    return instructions_per_tick(h);
+  }
+  // The start the kernel on the target took, as the host's would (the J*
+  // search starts from it too).
+  std::optional<Eigen::VectorXd> warm_start_given() const {
+    const WarmStart rule = controller_.warm_start_rule();
+    if (!rule.enabled || controller_.start() == InitialGuess::kZeros || !previous_answer_) {
+      return std::nullopt;
+    }
+    return rule.shifted ? shifted(*previous_answer_, rule.shift) : *previous_answer_;
+  }
+  // The problem the target solved: the estimate, the input held before it.
+  void record_problem(double omega_P, const Eigen::VectorXd& window) {
+    OcpDefinition d = controller_.ocp;
+    d.x0 = estimate_.head<4>();
+    d.previous_input = input_;
+    d.exogenous = {omega_P, estimate_[kLeakage], estimate_[kTorqueDisturbance]};
+    d.reference = window;
+    problem_in(problem_, d);
+  }
+  void record_solve(const PilReply& reply) {
+    const int n = problem_->num_variables();
+    const bool usable = Eigen::Map<const Eigen::VectorXd>(reply.u, n).allFinite();
+    start_ = warm_start_given();
+    if (usable) previous_answer_ = Eigen::Map<const Eigen::VectorXd>(reply.u, n);
+    solved_.u = Eigen::Map<const Eigen::VectorXd>(reply.u, n);
+    solved_.status = static_cast<SolveStatus>(static_cast<int>(reply.status));
+    solved_.iterations = static_cast<int>(reply.iterations);
+    solved_.message = std::string(to_string(solved_.status)) + " on " + target_.name;
+    solved_.cost = usable ? problem_->cost(solved_.u) : SolveResult::kNaN;
+    if (usable && solved_.status == SolveStatus::kConverged) verify_claim();
+    solved_.max_bound_violation =
+        usable ? problem_->max_bound_violation(solved_.u) : SolveResult::kNaN;
+    solved_.solve_time_s = reply.solve_ticks * instructions_per_tick_ / target_.clock_hz;
+    solved_.solve_cpu_time_s = solved_.solve_time_s;
+  }
+
+  // The target's convergence claim judged as Solver::solve judges the
+  // host's: no lower point along the arcs or by Newton in double, at the
+  // threshold of the precision it was computed in.
+  void verify_claim() {
+    const bool single = std::visit(
+        [](const auto& o) {
+          if constexpr (requires { o.precision; }) return o.precision == Precision::kSingle;
+          return false;
+        },
+        controller_.solver);
+    const double threshold = verified_decrease_threshold(
+        single ? Precision::kSingle : Precision::kDouble, kVerifiedDecrease);
+    Eigen::VectorXd gradient;
+    problem_->cost_gradient(solved_.u, gradient);
+    const ClaimCheck check = check_claim(*problem_, solved_.u, gradient, solved_.cost, threshold);
+    solved_.verified_decrease = check.relative_decrease;
+    if (check.relative_decrease > threshold) {
+      solved_.status = SolveStatus::kNotConverged;
+      solved_.message = "claimed converged on " + target_.name + ", refuted on the host";
+    }
+  }
+
+  const Controller& controller_;
+  const TargetSpec& target_;
+  PilLink link_;
+  double instructions_per_tick_ = 0.0;
+  ExtendedState<double> estimate_ = ExtendedState<double>::Zero();
+  Input<double> input_ = Input<double>(1.0, 0.0);  // the kernel's first held input
+  SolveResult solved_;
+  std::optional<Ocp> problem_;
+  std::optional<Eigen::VectorXd> start_, previous_answer_;
+  StepCounts counts_;
+};
+
+}  // namespace
+
+fs::path controller_firmware(const TargetSpec& target, const fs::path& build_root) {
+  return build_root / target.name / "embedded" / "hst_controller.elf";
+}
+
+ClosedLoopResult run_closed_loop_on_target(const Scenario& scenario, const Controller& controller,
+                                           unsigned seed, const TargetSpec& target,
+                                           const PilOptions& options,
+                                           const ClosedLoopHooks& hooks) {
+  if (!fs::is_regular_file(options.firmware)) {
+    throw std::runtime_error("the controller firmware " + options.firmware.string() +
+                             " is missing: build it with `cmake --preset " + target.name +
+                             " && cmake --build --preset " + target.name + "`");
+  }
+  TargetController side(scenario, controller, target, options);
+  return run_closed_loop(scenario, controller, seed, side, hooks);
+}
+
+}  // namespace hst::embedded

@@ -1,0 +1,144 @@
+// Processor in the loop on both targets, a few dozen steps each: the run on
+// the target follows the host's run of the same controller and seed. In
+// double on the M7 to the last digits that newlib's and glibc's libm
+// allow; in single precision on the M4F to float's rounding. Every step
+// after the first allocates nothing (the run throws otherwise), and its
+// instruction counts are the whole step's and the solve's. Needs the
+// controller firmware of both target presets: scripts/embedded.sh builds
+// them and runs this with HST_FIRMWARE_ROOT set.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "../temp_file.hpp"
+#include "config/solver_options_file.hpp"
+#include "embedded/host/pil_run.hpp"
+
+namespace hst::embedded {
+namespace {
+
+Scenario short_velocity_step() {
+  Scenario s;
+  s.name = "short";
+  s.objective = Objective::kVelocity;
+  s.reference = Reference(30.0, {{0.5, 30.0}, {1.0, 50.0}});
+  s.duration_s = 2.0;  // 40 steps
+  s.settling_time_s = 0.5;
+  s.plant_x0 = State<double>(1.0, 0.4, 1.4e6, 29.0);
+  s.estimate_x0 << 1.0, 0.4, 1.4e6, 29.0, 1.4e-6, 7.0;
+  return s;
+}
+
+Controller controller(const char* solver, const char* options, ControllerTarget target) {
+  Controller c;
+  c.name = solver;
+  c.solver = read_solver_options(solver, YAML::Load(options));
+  c.ocp.cost.objective = Objective::kVelocity;
+  c.ocp.cost.weights = paper_simulation_weights(Objective::kVelocity);
+  c.target = target;
+  return c;
+}
+
+struct Agreement {
+  double max_input_difference = 0;
+  double cost_ratio = 0;  // target's closed-loop stage cost over the host's
+  int status_differences = 0;
+};
+
+double stage_cost_sum(const ClosedLoopResult& r) {
+  double sum = 0;
+  for (const StepRecord& s : r.steps) sum += s.cost;
+  return sum;
+}
+
+Agreement agreement(const ClosedLoopResult& host, const ClosedLoopResult& target) {
+  Agreement a;
+  EXPECT_EQ(host.steps.size(), target.steps.size());
+  for (std::size_t k = 0; k < std::min(host.steps.size(), target.steps.size()); ++k) {
+    const Input<double> du = host.steps[k].input - target.steps[k].input;
+    a.max_input_difference = std::max(a.max_input_difference, du.cwiseAbs().maxCoeff());
+    a.status_differences += host.steps[k].solve_status != target.steps[k].solve_status;
+    const StepRecord& s = target.steps[k];
+    EXPECT_GT(s.solve_instructions, 0) << k;
+    EXPECT_GT(s.step_instructions, s.solve_instructions) << k;  // the estimator and the update
+    EXPECT_TRUE(std::isnan(host.steps[k].step_instructions)) << k;
+  }
+  a.cost_ratio = stage_cost_sum(target) / stage_cost_sum(host);
+  return a;
+}
+
+ClosedLoopResult on(const char* target_name, const Controller& c) {
+  const char* root = std::getenv("HST_FIRMWARE_ROOT");
+  const TargetSpec& target = target_spec(target_name);
+  const testing_support::TempDir dir;
+  const PilOptions options{.firmware = controller_firmware(target, root ? root : "build"),
+                           .dir = dir.path("link"),
+                           .timeout_s = 120};
+  return run_closed_loop_on_target(short_velocity_step(), c, 1, target, options);
+}
+
+ClosedLoopResult on_host(const Controller& c) {
+  const auto solver = c.make_solver();
+  return run_closed_loop(short_velocity_step(), c, 1, *solver);
+}
+
+TEST(ProcessorInTheLoop, FollowsTheHostInDoubleOnTheM7) {
+  const Controller c = controller("projected_newton", "{}", ControllerTarget::kCortexM7);
+  const ClosedLoopResult host = on_host(c);
+  const ClosedLoopResult target = on("cortex-m7", c);
+  ASSERT_EQ(target.status, RunStatus::kOk) << target.message;
+  const Agreement a = agreement(host, target);
+  EXPECT_LT(a.max_input_difference, 1e-10);
+  EXPECT_NEAR(a.cost_ratio, 1.0, 1e-12);
+  EXPECT_EQ(a.status_differences, 0);
+}
+
+// The float runs differ where the two compilers round differently (the Arm
+// build may fuse multiply-adds): projected_newton to float's rounding, the
+// paper's sweeps more, through their central differences (measured
+// 2026-12-24: 1.5e-6 and 2.1e-4 in u, 4e-7 and 1.3e-5 in the cost).
+TEST(ProcessorInTheLoop, FollowsTheHostsFloatRunOnTheM4F) {
+  const struct {
+    const char* solver;
+    double input_tolerance, cost_tolerance;
+  } cases[] = {{"projected_newton", 1e-5, 2e-6}, {"coordinate_newton", 1e-3, 1e-4}};
+  for (const auto& [solver, input_tolerance, cost_tolerance] : cases) {
+    const Controller c = controller(solver, "{precision: single, initial_guess: warm_start}",
+                                    ControllerTarget::kCortexM4F);
+    const ClosedLoopResult host = on_host(c);
+    const ClosedLoopResult target = on("cortex-m4f", c);
+    ASSERT_EQ(target.status, RunStatus::kOk) << solver << ": " << target.message;
+    const Agreement a = agreement(host, target);
+    EXPECT_LT(a.max_input_difference, input_tolerance) << solver;
+    EXPECT_NEAR(a.cost_ratio, 1.0, cost_tolerance) << solver;
+    EXPECT_EQ(a.status_differences, 0) << solver;
+  }
+}
+
+// The firmware refuses a set-up for the other target, and the host says
+// what QEMU printed.
+TEST(ProcessorInTheLoop, TheOtherTargetsFirmwareIsRefused) {
+  const Controller c = controller("projected_newton", "{}", ControllerTarget::kCortexM7);
+  const char* root = std::getenv("HST_FIRMWARE_ROOT");
+  const testing_support::TempDir dir;
+  const PilOptions options{
+      .firmware = controller_firmware(target_spec("cortex-m4f"), root ? root : "build"),
+      .dir = dir.path("link"),
+      .timeout_s = 60};
+  EXPECT_THROW(
+      {
+        try {
+          run_closed_loop_on_target(short_velocity_step(), c, 1, target_spec("cortex-m7"), options);
+        } catch (const std::runtime_error& e) {
+          EXPECT_NE(std::string(e.what()).find("another target"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      std::runtime_error);
+}
+
+}  // namespace
+}  // namespace hst::embedded
