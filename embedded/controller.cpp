@@ -79,11 +79,11 @@ Ukf estimator_of(const PilSetup& s, const OcpDefinition& d) {
 }
 
 template <typename T>
-std::unique_ptr<StepSolver<T>> solver_of(const PilSetup& s, int horizon) {
+std::unique_ptr<StepSolver<T>> solver_of(const PilSetup& s, int horizon, IterationProbe& probe) {
   if (static_cast<TargetSolver>(s.solver) == TargetSolver::kCoordinateNewton) {
     CoordinateNewtonOptions options;
     options.sweeps = static_cast<int>(s.max_iterations);
-    return std::make_unique<RealtimeCoordinateNewton<T>>(horizon, options);
+    return std::make_unique<RealtimeCoordinateNewton<T>>(horizon, options, &probe);
   }
   TickDeadline deadline;
   if (s.deadline_ticks > 0) {
@@ -112,7 +112,8 @@ void fill_reply(PilReply& reply, bool estimate_finite, const ControlKernel<T>& k
 template <typename T>
 int run_steps(const PilSetup& setup) {
   const OcpDefinition d = definition_of(setup.problem);
-  const std::unique_ptr<StepSolver<T>> inner = solver_of<T>(setup, d.horizon);
+  IterationProbe probe{.now = ticks_up, .mask = kTickMask};
+  const std::unique_ptr<StepSolver<T>> inner = solver_of<T>(setup, d.horizon, probe);
   TickedSolver<T> solver(*inner);
   const WarmStart warm{.enabled = setup.warm_enabled != 0,
                        .shifted = setup.warm_shifted != 0,
@@ -135,6 +136,8 @@ int run_steps(const PilSetup& setup) {
     reply.step = request.step;
     reply.step_ticks = step_ticks;
     reply.solve_ticks = finite ? solver.ticks : 0;
+    reply.iteration_ticks_max = finite ? probe.longest : 0;
+    reply.iteration_ticks_total = finite ? probe.total : 0;
     reply.mallocs = malloc_calls() - mallocs_before;
     reply.peak_stack_bytes = peak_stack_bytes();
     fill_reply(reply, finite, kernel);

@@ -12,7 +12,7 @@
 namespace hst::embedded {
 
 inline constexpr double kPilMagic = 0x48535450494C;  // "HSTPIL"
-inline constexpr double kPilVersion = 1;
+inline constexpr double kPilVersion = 2;
 
 struct PilSetup {
   double magic = kPilMagic;
@@ -49,6 +49,10 @@ struct PilReply {
   double estimate[6];
   double step_ticks = 0;   // SysTick ticks of the whole step
   double solve_ticks = 0;  // of the solve alone
+  // The solve's iterations (solvers/solver.hpp, IterationProbe): the
+  // longest one's ticks and all of theirs; the rest of the step is its
+  // fixed part (estimator, update, the solve's set-up and shift).
+  double iteration_ticks_max = 0, iteration_ticks_total = 0;
   double mallocs = 0;      // malloc calls in the step
   double peak_stack_bytes = 0;
   double u[2 * kMaxHorizon];

@@ -192,6 +192,8 @@ ClosedLoopResult run_closed_loop(const Scenario& scenario, const Controller& con
     record.estimator_time_s = side.counts().estimator_time_s;
     record.step_instructions = side.counts().step_instructions;
     record.solve_instructions = side.counts().solve_instructions;
+    record.longest_iteration_instructions = side.counts().longest_iteration_instructions;
+    record.fixed_instructions = side.counts().fixed_instructions;
 
     const auto plant_start = Clock::now();
     const PlantStatus plant_status = plant.advance(side.input(), Ts);

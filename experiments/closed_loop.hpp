@@ -43,6 +43,8 @@ struct StepRecord {
   // and of its solve alone; NaN on the host.
   double step_instructions = std::nan("");
   double solve_instructions = std::nan("");
+  double longest_iteration_instructions = std::nan("");  // of the step's solve
+  double fixed_instructions = std::nan("");  // the step less its iterations
 };
 
 struct ClosedLoopResult {
@@ -53,6 +55,10 @@ struct ClosedLoopResult {
   int unusable_solutions = 0;  // steps whose solution was not finite: the input was held
   std::string first_failure;   // status and message of the first unsuccessful solve
   std::optional<double> lost_reference_at_s;  // the scenario's tracking-loss criterion met
+  // A controller on a target: its stated clock and iteration cap (the
+  // worst-case bound's), NaN and 0 on the host.
+  double target_clock_hz = std::nan("");
+  int target_iteration_cap = 0;
 };
 
 struct ClosedLoopHooks {
@@ -67,6 +73,8 @@ struct StepCounts {
   double estimator_time_s = 0.0;  // the UKF's correction, on the host
   double step_instructions = std::nan("");
   double solve_instructions = std::nan("");
+  double longest_iteration_instructions = std::nan("");
+  double fixed_instructions = std::nan("");
 };
 
 // The controller's side of the loop: the control kernel on the host, or

@@ -153,7 +153,39 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
   s.chatter = s.longest_alternation_steps >= schema::summary::kChatterSteps;
   summarise_solves(result.steps, scenario.settling_time_s, s);
   s.cost = closed_loop_cost(result.steps, scenario);
+  s.target = summarise_target(result, controller.ocp.sampling_time_s);
   return s;
+}
+
+record::TargetSteps summarise_target(const ClosedLoopResult& result, double sampling_time_s) {
+  const double nan = std::nan("");
+  record::TargetSteps t{nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan};
+  if (!std::isfinite(result.target_clock_hz)) return t;
+  std::vector<double> steps, shares;
+  double fixed_max = 0.0, longest = 0.0, capped = 0.0;
+  for (const StepRecord& r : result.steps) {
+    if (!std::isfinite(r.step_instructions)) continue;  // no solve: the estimate was not finite
+    steps.push_back(r.step_instructions);
+    shares.push_back(r.solve_instructions / r.step_instructions);
+    fixed_max = std::max(fixed_max, r.fixed_instructions);
+    longest = std::max(longest, r.longest_iteration_instructions);
+    capped += r.solve_status == SolveStatus::kIterationLimit ||
+              r.solve_status == SolveStatus::kTimeLimit;
+  }
+  std::sort(steps.begin(), steps.end());
+  std::sort(shares.begin(), shares.end());
+  t.clock_hz = result.target_clock_hz;
+  t.step_instructions_median = stats::quantile_of_sorted(steps, 0.5);
+  t.step_instructions_p999 = stats::quantile_of_sorted(steps, 0.999);
+  t.step_instructions_max = stats::quantile_of_sorted(steps, 1.0);
+  t.solve_share_median = stats::quantile_of_sorted(shares, 0.5);
+  t.fixed_instructions_max = fixed_max;
+  t.longest_iteration_instructions = longest;
+  t.iteration_cap = result.target_iteration_cap;
+  t.bound_instructions = worst_case_bound(fixed_max, result.target_iteration_cap, longest);
+  t.bound_share_of_ts = t.bound_instructions / t.clock_hz / sampling_time_s;
+  t.capped_steps = capped;
+  return t;
 }
 
 double shifted_geometric_mean(const std::vector<double>& times, double shift) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "experiments/closed_loop.hpp"
+#include "results/records.hpp"
 
 namespace hst {
 
@@ -61,7 +62,18 @@ struct ClosedLoopSummary {
   ClosedLoopCost cost;
   // RMS of estimate - truth: alpha_M, alpha_P, dp (Pa), omega_M, q_U, tau_U.
   ExtendedState<double> estimation_rms_error;
+  record::TargetSteps target;  // NaN on the host
 };
+
+// The worst case of a step on a target: its largest fixed part plus `cap`
+// iterations of the longest one measured.
+inline double worst_case_bound(double fixed_max, int cap, double longest_iteration) {
+  return fixed_max + cap * longest_iteration;
+}
+
+// The target figures of a run whose controller ran on a target, over its
+// steps; every figure NaN on the host.
+record::TargetSteps summarise_target(const ClosedLoopResult& result, double sampling_time_s);
 
 ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scenario,
                             const Controller& controller);

@@ -104,6 +104,36 @@ struct EstimationRmsError {
   }
 };
 
+// A controller on a target (processor in the loop; null on the host): its
+// steps' instructions, and the worst case as a bound: the largest fixed
+// part of a step (all but its solve's iterations) plus the iteration cap
+// times the longest iteration measured in the run (docs/embedded.md).
+struct TargetSteps {
+  double clock_hz = 0;  // the stated clock of the time figures
+  double step_instructions_median = 0, step_instructions_p999 = 0, step_instructions_max = 0;
+  double solve_share_median = 0;  // of a step's instructions, its solve's
+  double fixed_instructions_max = 0, longest_iteration_instructions = 0;
+  double iteration_cap = 0;
+  double bound_instructions = 0;
+  double bound_share_of_ts = 0;  // the bound's time at clock_hz over Ts: fits at <= 0.5
+  double capped_steps = 0;       // solves the cap or the deadline stopped
+
+  template <typename Visitor>
+  void visit_fields(Visitor& v) {
+    v.field("clock_hz", clock_hz);
+    v.field("step_instructions_median", step_instructions_median);
+    v.field("step_instructions_p999", step_instructions_p999);
+    v.field("step_instructions_max", step_instructions_max);
+    v.field("solve_share_median", solve_share_median);
+    v.field("fixed_instructions_max", fixed_instructions_max);
+    v.field("longest_iteration_instructions", longest_iteration_instructions);
+    v.field("iteration_cap", iteration_cap);
+    v.field("bound_instructions", bound_instructions);
+    v.field("bound_share_of_ts", bound_share_of_ts);
+    v.field("capped_steps", capped_steps);
+  }
+};
+
 // The `summary` of runs/cl-<id>.json, and the same columns of summary.csv
 // (docs/results.md defines each). NaN is written as null: a metric with no
 // value, such as lost_reference_at_s of a run that never lost it.
@@ -132,6 +162,7 @@ struct ClosedLoopSummary {
   double mean_motor_displacement_settled = 0, mean_pressure_settled_Pa = 0,
          peak_pressure_settled_Pa = 0, rms_pressure_rate_settled_Pa_s = 0;
   EstimationRmsError estimation_rms_error;
+  TargetSteps target;
 
   // The CPU-time figure, or the wall-time one for a folder written before
   // CPU times were recorded.
@@ -177,6 +208,7 @@ struct ClosedLoopSummary {
     v.field("peak_pressure_settled_Pa", peak_pressure_settled_Pa);
     v.field("rms_pressure_rate_settled_Pa_s", rms_pressure_rate_settled_Pa_s);
     v.field("estimation_rms_error", estimation_rms_error);
+    v.field("target", target);
   }
 };
 
@@ -195,8 +227,11 @@ struct TrajectoryRow {
   double cost = 0, solve_time_s = 0, solve_cpu_time_s = 0, plant_time_s = 0, estimator_time_s = 0;
   double stability_criterion = 0;  // eq. 18
   double optimal_cost = 0, suboptimality = 0;
-  // A controller on a target: instructions of the step and of its solve (empty on the host).
-  double target_step_instructions = 0, target_solve_instructions = 0;
+  // A controller on a target: instructions of the step, of its solve, of
+  // the solve's longest iteration and of the step less its iterations
+  // (empty on the host).
+  double target_step_instructions = 0, target_solve_instructions = 0,
+         target_longest_iteration_instructions = 0, target_fixed_instructions = 0;
 
   template <typename Visitor>
   void visit_fields(Visitor& v) {
@@ -233,6 +268,8 @@ struct TrajectoryRow {
     v.field("suboptimality", suboptimality);
     v.field("target_step_instructions", target_step_instructions);
     v.field("target_solve_instructions", target_solve_instructions);
+    v.field("target_longest_iteration_instructions", target_longest_iteration_instructions);
+    v.field("target_fixed_instructions", target_fixed_instructions);
   }
 };
 

@@ -44,7 +44,9 @@ record::TrajectoryRow to_row(const StepRecord& r) {
           .optimal_cost = r.optimal_cost,
           .suboptimality = r.suboptimality,
           .target_step_instructions = r.step_instructions,
-          .target_solve_instructions = r.solve_instructions};
+          .target_solve_instructions = r.solve_instructions,
+          .target_longest_iteration_instructions = r.longest_iteration_instructions,
+          .target_fixed_instructions = r.fixed_instructions};
 }
 
 // Writes each field of a row, comma-separated; a non-finite number is an
@@ -125,6 +127,7 @@ record::ClosedLoopSummary to_record(const ClosedLoopSummary& s) {
                                .omega_M_rad_s = e[3],
                                .q_U_m3_s = e[4],
                                .tau_U_Nm = e[5]},
+      .target = s.target,
   };
 }
 

@@ -68,6 +68,7 @@ void run_sweeps(CoordinateSweep<T>& sweep, const BasicOcp<T>& ocp,
   const T step_tolerance = T(options.step_tolerance);
   const bool tests_steps = step_tolerance > T(0);
   for (int i = 0; i < request.max_iterations; ++i) {
+    request.mark_iteration();
     const T largest_move = sweep.run(past_deadline);
     ++result.iterations;
     if (sweep.stopped()) {
@@ -83,6 +84,7 @@ void run_sweeps(CoordinateSweep<T>& sweep, const BasicOcp<T>& ocp,
       break;
     }
   }
+  request.mark_iteration();  // the last sweep's end
   // J overflowed T (or a model value was not finite): the sweeps kept u
   // finite, but they compared costs they could not represent.
   if (!std::isfinite(sweep.cost())) result.status = SolveStatus::kNumericalError;

@@ -28,6 +28,7 @@ class RealtimeSolver : public StepSolver<T> {
     }
     request_.start = warm ? InitialGuess::kWarmStart : InitialGuess::kZeros;
     if (request_.ticks.now) request_.ticks.start = request_.ticks.now();
+    if (request_.probe) request_.probe->restart();
     result.clear_counts();
     run(ocp, request_, result);
     point_ = result.u.template cast<T>();
@@ -35,12 +36,15 @@ class RealtimeSolver : public StepSolver<T> {
   }
 
  protected:
-  // `deadline`'s start is set at each solve.
-  RealtimeSolver(int horizon, ZeroStart zero_start, int max_iterations, TickDeadline deadline)
+  // `deadline`'s start is set at each solve; `probe`, when given, times
+  // each solve's iterations.
+  RealtimeSolver(int horizon, ZeroStart zero_start, int max_iterations, TickDeadline deadline,
+                 IterationProbe* probe)
       : zero_start_(zero_start), point_(2 * horizon) {
     request_.initial = Eigen::VectorXd::Zero(2 * horizon);
     request_.max_iterations = max_iterations;
     request_.ticks = deadline;
+    request_.probe = probe;
   }
   virtual void run(const BasicOcp<T>& ocp, const SolveRequest& request, SolveResult& result) = 0;
 
@@ -54,8 +58,8 @@ template <typename T, int kMax = projected_newton::kFixedCapacity>
 class RealtimeProjectedNewton final : public RealtimeSolver<T> {
  public:
   RealtimeProjectedNewton(int horizon, const ProjectedNewtonOptions& options, int max_iterations,
-                          TickDeadline deadline = {})
-      : RealtimeSolver<T>(horizon, ZeroStart::kProjected, max_iterations, deadline),
+                          TickDeadline deadline = {}, IterationProbe* probe = nullptr)
+      : RealtimeSolver<T>(horizon, ZeroStart::kProjected, max_iterations, deadline, probe),
         minimiser_(horizon, options.step == NewtonStep::kRiccati, options) {}
 
  private:
@@ -69,8 +73,9 @@ class RealtimeProjectedNewton final : public RealtimeSolver<T> {
 template <typename T>
 class RealtimeCoordinateNewton final : public RealtimeSolver<T> {
  public:
-  RealtimeCoordinateNewton(int horizon, const CoordinateNewtonOptions& options)
-      : RealtimeSolver<T>(horizon, ZeroStart::kLiteral, options.sweeps, {}),
+  RealtimeCoordinateNewton(int horizon, const CoordinateNewtonOptions& options,
+                           IterationProbe* probe = nullptr)
+      : RealtimeSolver<T>(horizon, ZeroStart::kLiteral, options.sweeps, {}, probe),
         options_(options),
         sweep_(sweep_for<T>(horizon, options)) {}
 

@@ -37,6 +37,28 @@ struct TickDeadline {
   bool past() const { return now != nullptr && ((now() - start) & mask) > budget; }
 };
 
+// The cost of each iteration on the caller's counter, for a target's
+// worst-case bound (docs/embedded.md): the kernels mark each iteration's
+// start and once more after the last, so that the marks' span is the
+// iterations' whole cost and the rest of a solve its fixed part.
+struct IterationProbe {
+  std::uint32_t (*now)() = nullptr;
+  std::uint32_t mask = 0xFFFFFFFFu;
+  std::uint32_t last = 0, longest = 0, total = 0;  // ticks
+  int marks = 0;
+
+  void restart() { last = longest = total = 0, marks = 0; }
+  void mark() {
+    const std::uint32_t t = now();
+    if (marks++ > 0) {
+      const std::uint32_t span = (t - last) & mask;
+      longest = span > longest ? span : longest;
+      total += span;
+    }
+    last = t;
+  }
+};
+
 // What solve() has resolved for the back end.
 struct SolveRequest {
   using Clock = std::chrono::steady_clock;
@@ -48,6 +70,11 @@ struct SolveRequest {
   Clock::time_point started;
   Clock::time_point deadline = Clock::time_point::max();  // none: max()
   TickDeadline ticks;  // a target's own deadline, beside the wall-time one
+  IterationProbe* probe = nullptr;  // none: iterations not timed
+
+  void mark_iteration() const {
+    if (probe) probe->mark();
+  }
 
   bool has_deadline() const { return deadline != Clock::time_point::max(); }
   bool past_deadline() const { return (has_deadline() && Clock::now() > deadline) || ticks.past(); }

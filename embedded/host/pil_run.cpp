@@ -210,6 +210,9 @@ class TargetController final : public LoopController {
     input_ = Input<double>(reply.input[0], reply.input[1]);
     counts_.step_instructions = reply.step_ticks * instructions_per_tick_;
     counts_.solve_instructions = reply.solve_ticks * instructions_per_tick_;
+    counts_.longest_iteration_instructions = reply.iteration_ticks_max * instructions_per_tick_;
+    counts_.fixed_instructions =
+        (reply.step_ticks - reply.iteration_ticks_total) * instructions_per_tick_;
     return true;
   }
   const ExtendedState<double>& estimate() const override { return estimate_; }
@@ -312,7 +315,15 @@ ClosedLoopResult run_closed_loop_on_target(const Scenario& scenario, const Contr
                              " && cmake --build --preset " + target.name + "`");
   }
   TargetController side(scenario, controller, target, options);
-  return run_closed_loop(scenario, controller, seed, side, hooks);
+  ClosedLoopResult result = run_closed_loop(scenario, controller, seed, side, hooks);
+  result.target_clock_hz = target.clock_hz;
+  // The most spans a solve can have (IterationProbe): every sweep; every
+  // call of projected_newton's iteration body, the one that stops too.
+  const PilSetup setup = setup_for(scenario, controller, target);
+  result.target_iteration_cap =
+      static_cast<int>(setup.max_iterations) +
+      (static_cast<TargetSolver>(setup.solver) == TargetSolver::kProjectedNewton ? 1 : 0);
+  return result;
 }
 
 }  // namespace hst::embedded

@@ -70,7 +70,11 @@ class Minimiser {
 
   void run(const BasicOcp<T>& ocp, const SolveRequest& request, SolveResult& result) {
     start(ocp, request, result);
-    while (!stops_before_step(request, result) && iterate(result)) {
+    request.mark_iteration();
+    while (!stops_before_step(request, result)) {
+      const bool goes_on = iterate(result);
+      request.mark_iteration();  // each iteration's end, the last one's too
+      if (!goes_on) break;
     }
     result.u = u_.template cast<double>();
   }

@@ -271,7 +271,7 @@ TEST(ClosedLoop, TrajectoryCsvHasOneRowPerStepAndEveryColumn) {
   std::string header, line;
   std::getline(lines, header);
   const auto columns = std::count(header.begin(), header.end(), ',') + 1;
-  EXPECT_EQ(columns, 33);
+  EXPECT_EQ(columns, 35);
   std::vector<std::string> names;
   std::stringstream header_cells(header);
   for (std::string cell; std::getline(header_cells, cell, ',');) names.push_back(cell);

@@ -84,3 +84,47 @@ TEST(ClosedLoopCost, ThePressureRateIsAtTheTrueLeakage) {
 
 }  // namespace
 }  // namespace hst
+
+namespace hst {
+namespace {
+
+// The worst case of a target run from hand-made step costs: the largest
+// fixed part plus the cap times the longest iteration, each taken over
+// every step, and its share of Ts at the stated clock.
+TEST(TargetSteps, TheBoundFromHandMadeIterationCosts) {
+  const auto step = [](double step, double solve, double longest, double fixed,
+                       SolveStatus status) {
+    StepRecord r{};
+    r.step_instructions = step;
+    r.solve_instructions = solve;
+    r.longest_iteration_instructions = longest;
+    r.fixed_instructions = fixed;
+    r.solve_status = status;
+    return r;
+  };
+  ClosedLoopResult run;
+  run.steps = {step(100e3, 60e3, 20e3, 40e3, SolveStatus::kConverged),
+               step(180e3, 80e3, 30e3, 100e3, SolveStatus::kConverged),  // largest fixed part
+               step(150e3, 120e3, 45e3, 30e3, SolveStatus::kIterationLimit)};  // longest iteration
+  run.target_clock_hz = 100e6;
+  run.target_iteration_cap = 8;
+  const record::TargetSteps t = summarise_target(run, 0.01);
+  EXPECT_EQ(t.fixed_instructions_max, 100e3);
+  EXPECT_EQ(t.longest_iteration_instructions, 45e3);
+  EXPECT_EQ(t.bound_instructions, 100e3 + 8 * 45e3);
+  EXPECT_NEAR(t.bound_share_of_ts, 460e3 / 100e6 / 0.01, 1e-12);  // 0.46: fits
+  EXPECT_EQ(t.step_instructions_median, 150e3);
+  EXPECT_EQ(t.step_instructions_max, 180e3);
+  EXPECT_NEAR(t.solve_share_median, 0.6, 1e-12);  // 0.6, 0.444, 0.8
+  EXPECT_EQ(t.capped_steps, 1);
+  EXPECT_EQ(t.iteration_cap, 8);
+}
+
+TEST(TargetSteps, NoneOnTheHost) {
+  ClosedLoopResult run;
+  run.steps.resize(3);
+  EXPECT_TRUE(std::isnan(summarise_target(run, 0.05).bound_instructions));
+}
+
+}  // namespace
+}  // namespace hst

@@ -163,3 +163,37 @@ TEST(RealtimeSolvers, AnswerAsTheRegistrysSolvers) {
 
 }  // namespace
 }  // namespace hst
+
+namespace hst {
+namespace {
+
+// A counter that moves one tick a call: the probe then counts its marks.
+std::uint32_t calls = 0;
+std::uint32_t one_tick_a_call() { return ++calls; }
+
+// The kernels mark each iteration's start and the last one's end. A sweep
+// is a span; in projected_newton every call of the iteration body is one,
+// the last that stops in it too (so a solve has at most its cap plus one).
+TEST(IterationProbe, MarksEveryIterationOfBothKernels) {
+  std::mt19937 rng(13);
+  const OcpDefinition d = testing_support::operating_point_definition(rng, Objective::kVelocity,
+                                                                      Discretisation::kHeun, 5);
+  const Ocp ocp(d);
+  IterationProbe probe{.now = one_tick_a_call};
+  RealtimeProjectedNewton<double> pn(5, ProjectedNewtonOptions{}, 500, {}, &probe);
+  RealtimeCoordinateNewton<double> cn(5, CoordinateNewtonOptions{}, &probe);
+  SolveResult result;
+  cn.solve(ocp, nullptr, result);
+  EXPECT_EQ(result.iterations, 10);
+  EXPECT_EQ(probe.marks, 11);
+  EXPECT_EQ(probe.total, 10u);
+  EXPECT_EQ(probe.longest, 1u);
+  pn.solve(ocp, nullptr, result);
+  ASSERT_GT(result.iterations, 1);
+  EXPECT_GE(probe.marks - 1, result.iterations);
+  EXPECT_LE(probe.marks - 1, result.iterations + 1);
+  EXPECT_EQ(probe.total, static_cast<std::uint32_t>(probe.marks - 1));
+}
+
+}  // namespace
+}  // namespace hst
