@@ -92,8 +92,8 @@ std::unique_ptr<StepSolver<T>> solver_of(const PilSetup& s, int horizon, Iterati
                 .budget = static_cast<std::uint32_t>(s.deadline_ticks),
                 .mask = kTickMask};
   }
-  return std::make_unique<RealtimeProjectedNewton<T>>(horizon, ProjectedNewtonOptions{},
-                                                      static_cast<int>(s.max_iterations), deadline);
+  return std::make_unique<RealtimeProjectedNewton<T>>(
+      horizon, ProjectedNewtonOptions{}, static_cast<int>(s.max_iterations), deadline, &probe);
 }
 
 template <typename T>

@@ -64,6 +64,10 @@ Agreement agreement(const ClosedLoopResult& host, const ClosedLoopResult& target
     const StepRecord& s = target.steps[k];
     EXPECT_GT(s.solve_instructions, 0) << k;
     EXPECT_GT(s.step_instructions, s.solve_instructions) << k;  // the estimator and the update
+    // Each iteration is timed: the longest is one of them, the fixed part the rest.
+    EXPECT_GT(s.longest_iteration_instructions, 0) << k;
+    EXPECT_LE(s.longest_iteration_instructions, s.solve_instructions) << k;
+    EXPECT_GT(s.fixed_instructions, s.step_instructions - s.solve_instructions) << k;
     EXPECT_TRUE(std::isnan(host.steps[k].step_instructions)) << k;
   }
   a.cost_ratio = stage_cost_sum(target) / stage_cost_sum(host);
