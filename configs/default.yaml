@@ -58,6 +58,24 @@ controllers:
     options: {sweeps: 10, initial_guess: zeros}
     warm_start: false
     target: cortex-m7
+  # The picks with a cap that makes the worst-case bound useful: over
+  # paper_scenarios' 38,400 steps projected_newton took at most 9 iterations
+  # in single precision and 18 in double (2026-12-24). Each beside its host
+  # twin, for the cap's closed-loop effect and the agreement.
+  - name: projected_newton_single_cap10
+    solver: projected_newton
+    options: {precision: single, max_iterations: 10}
+  - name: projected_newton_single_cap10_m4f
+    solver: projected_newton
+    options: {precision: single, max_iterations: 10}
+    target: cortex-m4f
+  - name: projected_newton_cap20
+    solver: projected_newton
+    options: {max_iterations: 20}
+  - name: projected_newton_cap20_m7
+    solver: projected_newton
+    options: {max_iterations: 20}
+    target: cortex-m7
   # Projected Newton with its default hybrid Hessian (Gauss-Newton, then the exact one
   # where Gauss-Newton converges slowly), and with the exact one alone.
   - name: projected_newton
@@ -103,7 +121,9 @@ experiments:
   - name: processor_in_the_loop
     scenarios: [velocity_constant, velocity_harmonic, torque_constant, torque_harmonic]
     controllers: [projected_newton_single_m4f, coordinate_newton_paper_single_m4f,
-                  projected_newton_m7, coordinate_newton_paper_m7]
+                  projected_newton_m7, coordinate_newton_paper_m7,
+                  projected_newton_single_cap10, projected_newton_single_cap10_m4f,
+                  projected_newton_cap20, projected_newton_cap20_m7]
     seeds: [1]
   # Ceres, at 3 to 5 ms a solve, on two scenarios. projected_newton_exact and
   # nlopt_lbfgs reach projected_newton's optimum (the same mean tracking to

@@ -4,6 +4,7 @@ add_library(hst_reports
   closed_loop_section.cpp
   configuration_section.cpp
   embedded_section.cpp
+  target_loop_section.cpp
   failures_section.cpp
   precision_section.cpp
   format.cpp

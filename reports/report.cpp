@@ -23,6 +23,7 @@
 #include "reports/report_page.hpp"
 #include "reports/robustness_section.hpp"
 #include "reports/table_one_section.hpp"
+#include "reports/target_loop_section.hpp"
 #include "reports/timing_section.hpp"
 #include "reports/verdict_section.hpp"
 #include "results/schema.hpp"
@@ -90,7 +91,10 @@ constexpr Section kSections[] = {
     {"precision", "Single against double precision", "Precision",
      [](Context& c) { write_precision(c, collect_precision(c.results)); }},
     {"embedded", "Embedded targets", "Embedded",
-     [](Context& c) { write_embedded(c, collect_embedded(c.results)); }},
+     [](Context& c) {
+       write_embedded(c, collect_embedded(c.results));
+       write_target_loops(c, collect_target_loops(c.results));
+     }},
     {"failures", "Failures", "Failures",
      [](Context& c) { write_failures(c, collect_failures(c.results)); }},
     {"configuration", "Configuration", "Configuration",
