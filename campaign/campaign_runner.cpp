@@ -159,7 +159,7 @@ ClosedLoopResult closed_loop_of(const ClosedLoopRun& run, const fs::path& folder
   const embedded::TargetSpec& target =
       embedded::target_spec(std::string(enum_name(kControllerTargetNames, run.controller.target)));
   const embedded::PilOptions pil{
-      .firmware = embedded::controller_firmware(target, options.firmware_root),
+      .firmware = embedded::controller_firmware(target, options.firmware_root, run.controller),
       .dir = folder / "pil" / run.id};
   return embedded::run_closed_loop_on_target(run.scenario, run.controller, run.seed, target, pil,
                                              hooks);

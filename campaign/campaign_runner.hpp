@@ -30,7 +30,8 @@ struct RunOptions {
   const std::atomic<bool>* stop = nullptr;  // raised by Ctrl-C: finish nothing new
   MakeSolver make_solver = [](const Controller& c) { return c.make_solver(); };
   // Where a controller with a `target:` finds its firmware:
-  // <firmware_root>/<target>/embedded/hst_controller.elf (the target presets' build).
+  // <firmware_root>/<target>/embedded/hst_controller_<solver>_<precision>.elf
+  // (the target presets' build, scripts/firmware.sh).
   std::filesystem::path firmware_root = "build";
   std::ostream* log = nullptr;  // progress; nothing when null
 };

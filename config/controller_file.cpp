@@ -36,6 +36,10 @@ std::string why_not_on_target(const Controller& c) {
           } else {
             plain.sweeps = o.sweeps;
           }
+          if (c.target == ControllerTarget::kCortexM4F && o.precision != Precision::kSingle) {
+            return "the cortex-m4f's firmware is built in single precision alone (its FPU has "
+                   "no double): set precision: single";
+          }
           plain.precision = o.precision;
           plain.initial_guess = o.initial_guess;
           if (to_json(SolverOptions(plain)) == to_json(c.solver)) return "";

@@ -40,8 +40,26 @@ function(hst_firmware name main_source)
                         LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2.ld)
 endfunction()
 
-hst_firmware(hst_target harness.cpp)        # the solvers on a problem set
-hst_firmware(hst_controller controller.cpp)  # the controller in the loop (pil_link.hpp)
+hst_firmware(hst_target harness.cpp)  # the solvers on a problem set
+
+# The controller in the loop (pil_link.hpp): one firmware per configuration,
+# as a deployed controller would be built, holding only its solver in its
+# precision. The M4F's are in single precision alone: its FPU has no double.
+if(HST_TARGET_NAME STREQUAL "cortex-m4f")
+  set(HST_CONTROLLER_PRECISIONS single)
+else()
+  set(HST_CONTROLLER_PRECISIONS single double)
+endif()
+foreach(solver projected_newton coordinate_newton)
+  foreach(precision ${HST_CONTROLLER_PRECISIONS})
+    set(name hst_controller_${solver}_${precision})
+    hst_firmware(${name} controller.cpp)
+    # instance_blob.hpp's TargetSolver: 1 projected_newton, 0 coordinate_newton.
+    target_compile_definitions(${name} PRIVATE
+      HST_CONTROLLER_SOLVER=$<STREQUAL:${solver},projected_newton>
+      HST_CONTROLLER_SINGLE=$<STREQUAL:${precision},single>)
+  endforeach()
+endforeach()
 # arm-none-eabi-gcc 12 inlines FaceBorder::correct into the kernel's step
 # and then takes Eigen's fixed-capacity vector, filled element by element
 # before its use, for uninitialised (a false positive).

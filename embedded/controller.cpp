@@ -5,6 +5,7 @@
 // heap is locked (target_runtime.hpp): a step that needed more would end
 // the run, and each reply counts its malloc calls.
 #include <memory>
+#include <type_traits>
 
 #include "embedded/instance_definition.hpp"
 #include "embedded/pil_link.hpp"
@@ -14,6 +15,10 @@
 
 namespace hst::embedded {
 namespace {
+
+// This firmware's configuration (embedded/CMakeLists.txt): one solver in one precision.
+constexpr auto kSolver = static_cast<TargetSolver>(HST_CONTROLLER_SOLVER);
+using Real = std::conditional_t<HST_CONTROLLER_SINGLE != 0, float, double>;
 
 // Ticks the solve inside a step.
 template <typename T>
@@ -58,6 +63,10 @@ PilSetup read_setup() {
   if (setup.built_for != static_cast<double>(TargetBuild::HST_TARGET_BUILD)) {
     fail("hst_controller: the set-up is for another target");
   }
+  if (static_cast<TargetSolver>(setup.solver) != kSolver ||
+      (setup.single != 0) != std::is_same_v<Real, float>) {
+    fail("hst_controller: the set-up is for another solver or precision than this firmware's");
+  }
   if (setup.problem.horizon < 1 || setup.problem.horizon > kMaxHorizon) {
     fail("hst_controller: the horizon is outside 1..kMaxHorizon");
   }
@@ -80,20 +89,21 @@ Ukf estimator_of(const PilSetup& s, const OcpDefinition& d) {
 
 template <typename T>
 std::unique_ptr<StepSolver<T>> solver_of(const PilSetup& s, int horizon, IterationProbe& probe) {
-  if (static_cast<TargetSolver>(s.solver) == TargetSolver::kCoordinateNewton) {
+  if constexpr (kSolver == TargetSolver::kCoordinateNewton) {
     CoordinateNewtonOptions options;
     options.sweeps = static_cast<int>(s.max_iterations);
     return std::make_unique<RealtimeCoordinateNewton<T>>(horizon, options, &probe);
+  } else {
+    TickDeadline deadline;
+    if (s.deadline_ticks > 0) {
+      deadline = {.now = ticks_up,
+                  .start = 0,
+                  .budget = static_cast<std::uint32_t>(s.deadline_ticks),
+                  .mask = kTickMask};
+    }
+    return std::make_unique<RealtimeProjectedNewton<T>>(
+        horizon, ProjectedNewtonOptions{}, static_cast<int>(s.max_iterations), deadline, &probe);
   }
-  TickDeadline deadline;
-  if (s.deadline_ticks > 0) {
-    deadline = {.now = ticks_up,
-                .start = 0,
-                .budget = static_cast<std::uint32_t>(s.deadline_ticks),
-                .mask = kTickMask};
-  }
-  return std::make_unique<RealtimeProjectedNewton<T>>(
-      horizon, ProjectedNewtonOptions{}, static_cast<int>(s.max_iterations), deadline, &probe);
 }
 
 template <typename T>
@@ -140,6 +150,7 @@ int run_steps(const PilSetup& setup) {
     reply.iteration_ticks_total = finite ? probe.total : 0;
     reply.mallocs = malloc_calls() - mallocs_before;
     reply.peak_stack_bytes = peak_stack_bytes();
+    reply.heap_bytes = heap_bytes();
     fill_reply(reply, finite, kernel);
     if (!write_file(out, &reply, sizeof reply)) fail("hst_controller: cannot write a reply");
     if (request.step == 0) end_of_setup();
@@ -156,5 +167,5 @@ extern "C" int harness_main() {
   using namespace hst::embedded;
   start_tick_counter();
   const PilSetup setup = read_setup();
-  return setup.single != 0 ? run_steps<float>(setup) : run_steps<double>(setup);
+  return run_steps<Real>(setup);
 }

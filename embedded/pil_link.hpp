@@ -54,7 +54,8 @@ struct PilReply {
   // fixed part (estimator, update, the solve's set-up and shift).
   double iteration_ticks_max = 0, iteration_ticks_total = 0;
   double mallocs = 0;      // malloc calls in the step
-  double peak_stack_bytes = 0;
+  double peak_stack_bytes = 0;  // painted stack found touched, so far
+  double heap_bytes = 0;        // the heap so far: the kernel's storage after the first step
   double u[2 * kMaxHorizon];
   // The firmware's calibration loops at start-up (target_runtime.hpp).
   double calibration_ticks[2] = {0, 0};

@@ -59,6 +59,12 @@ struct ClosedLoopResult {
   // worst-case bound's), NaN and 0 on the host.
   double target_clock_hz = std::nan("");
   int target_iteration_cap = 0;
+  struct Footprint {
+    double flash_bytes = std::nan("");       // text + data
+    double static_ram_bytes = std::nan("");  // data + bss
+    double storage_bytes = std::nan("");     // the heap after the set-up: the kernel's storage
+    double peak_stack_bytes = std::nan("");
+  } target_footprint;
 };
 
 struct ClosedLoopHooks {

@@ -12,6 +12,15 @@ InitialGuess Controller::start() const {
   return std::visit([](const auto& options) { return options.initial_guess; }, solver);
 }
 
+Precision Controller::precision() const {
+  return std::visit(
+      [](const auto& options) {
+        if constexpr (requires { options.precision; }) return options.precision;
+        return Precision::kDouble;
+      },
+      solver);
+}
+
 WarmStart Controller::warm_start_rule() const {
   return {.enabled = warm_start, .shifted = start() != InitialGuess::kPrevious, .shift = shift};
 }

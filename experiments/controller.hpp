@@ -42,6 +42,8 @@ struct Controller {
   WarmStart warm_start_rule() const;
 
   std::string_view solver_name() const { return solver_entry(solver).name; }
+  // The solver's precision option; double for a solver without one.
+  Precision precision() const;
   std::unique_ptr<Solver> make_solver() const { return hst::make_solver(solver); }
 };
 

@@ -32,6 +32,10 @@ const ClosedLoopRecord* host_twin(const ResultsFolder& results, const ClosedLoop
   return nullptr;
 }
 
+constexpr double kPartRam = 128 * 1024.0;  // a small part's RAM, bytes
+
+std::string kib(double bytes) { return fmt(bytes / 1024.0) + " KiB"; }
+
 struct Agreement {
   double cost_difference = 0, tracking_difference = 0, input_difference = 0;
   int status_differences = 0, compared = 0;
@@ -65,7 +69,7 @@ struct Configuration {
 
 std::vector<std::string> step_row(const std::string& key, const Configuration& c, double share) {
   std::vector<double> medians, shares;
-  double p999 = 0, max = 0, bound = 0, bound_share = 0, capped = 0, clock = 0;
+  double p999 = 0, max = 0, bound = 0, bound_share = 0, capped = 0, clock = 0, flash = 0, ram = 0;
   for (const ClosedLoopRecord* run : c.runs) {
     const record::TargetSteps& t = run->summary.target;
     medians.push_back(t.step_instructions_median);
@@ -76,6 +80,8 @@ std::vector<std::string> step_row(const std::string& key, const Configuration& c
     bound_share = std::max(bound_share, t.bound_share_of_ts);
     capped += t.capped_steps;
     clock = t.clock_hz;
+    flash = std::max(flash, t.flash_bytes);
+    ram = std::max(ram, t.ram_bytes);
   }
   std::sort(medians.begin(), medians.end());
   std::sort(shares.begin(), shares.end());
@@ -90,7 +96,10 @@ std::vector<std::string> step_row(const std::string& key, const Configuration& c
           fmt(1e3 * bound / clock) + " at " + fmt(clock / 1e6) + " MHz",
           percent(bound_share),
           bound_share <= share ? "yes" : "no",
-          fmt(capped)};
+          fmt(capped),
+          kib(flash),
+          kib(ram),
+          kib(kPartRam - ram)};
 }
 
 }  // namespace
@@ -126,11 +135,15 @@ void write_target_loops(Context& c, const TargetLoopView& view) {
       "the stated clock, one instruction a cycle, is at most " +
       fmt(100 * view.share_of_ts) +
       " % of Ts. Capped steps are the solves the cap or the deadline stopped; such a step "
-      "applies its best feasible input.");
-  c.doc.table({"target, configuration", "runs", "step median", "step p99.9", "step max",
-               "solve's share (median)", "bound (instructions)", "bound (ms)",
-               "bound's share of Ts", "fits by the bound", "capped steps"},
-              view.steps);
+      "applies its best feasible input. Each configuration has its own firmware, as a "
+      "deployed controller would: flash is its text and data, RAM its static data, the "
+      "kernel's storage (allocated at the set-up, the heap locked after it) and the peak "
+      "stack.");
+  c.doc.table(
+      {"target, configuration", "runs", "step median", "step p99.9", "step max",
+       "solve's share (median)", "bound (instructions)", "bound (ms)", "bound's share of Ts",
+       "fits by the bound", "capped steps", "flash", "RAM", "of 128 KiB RAM, left"},
+      view.steps);
   if (view.agreement.empty()) return;
   c.doc.paragraph(
       "Each target run beside the host's run of the same configuration, scenario and seed "

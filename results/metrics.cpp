@@ -159,7 +159,8 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
 
 record::TargetSteps summarise_target(const ClosedLoopResult& result, double sampling_time_s) {
   const double nan = std::nan("");
-  record::TargetSteps t{nan, nan, nan, nan, nan, nan, nan, nan, nan, nan, nan};
+  record::TargetSteps t{nan, nan, nan, nan, nan, nan, nan, nan,
+                        nan, nan, nan, nan, nan, nan, nan, nan};
   if (!std::isfinite(result.target_clock_hz)) return t;
   std::vector<double> steps, shares;
   double fixed_max = 0.0, longest = 0.0, capped = 0.0;
@@ -169,8 +170,8 @@ record::TargetSteps summarise_target(const ClosedLoopResult& result, double samp
     shares.push_back(r.solve_instructions / r.step_instructions);
     fixed_max = std::max(fixed_max, r.fixed_instructions);
     longest = std::max(longest, r.longest_iteration_instructions);
-    capped += r.solve_status == SolveStatus::kIterationLimit ||
-              r.solve_status == SolveStatus::kTimeLimit;
+    capped +=
+        r.solve_status == SolveStatus::kIterationLimit || r.solve_status == SolveStatus::kTimeLimit;
   }
   std::sort(steps.begin(), steps.end());
   std::sort(shares.begin(), shares.end());
@@ -185,6 +186,12 @@ record::TargetSteps summarise_target(const ClosedLoopResult& result, double samp
   t.bound_instructions = worst_case_bound(fixed_max, result.target_iteration_cap, longest);
   t.bound_share_of_ts = t.bound_instructions / t.clock_hz / sampling_time_s;
   t.capped_steps = capped;
+  const ClosedLoopResult::Footprint& f = result.target_footprint;
+  t.flash_bytes = f.flash_bytes;
+  t.static_ram_bytes = f.static_ram_bytes;
+  t.storage_bytes = f.storage_bytes;
+  t.peak_stack_bytes = f.peak_stack_bytes;
+  t.ram_bytes = f.static_ram_bytes + f.storage_bytes + f.peak_stack_bytes;
   return t;
 }
 

@@ -117,6 +117,10 @@ struct TargetSteps {
   double bound_instructions = 0;
   double bound_share_of_ts = 0;  // the bound's time at clock_hz over Ts: fits at <= 0.5
   double capped_steps = 0;       // solves the cap or the deadline stopped
+  // The configuration's own firmware: flash (text + data), and RAM as
+  // static data + the kernel's storage (allocated at the set-up) + the peak stack.
+  double flash_bytes = 0, static_ram_bytes = 0, storage_bytes = 0, peak_stack_bytes = 0;
+  double ram_bytes = 0;
 
   template <typename Visitor>
   void visit_fields(Visitor& v) {
@@ -131,6 +135,11 @@ struct TargetSteps {
     v.field("bound_instructions", bound_instructions);
     v.field("bound_share_of_ts", bound_share_of_ts);
     v.field("capped_steps", capped_steps);
+    v.field("flash_bytes", flash_bytes);
+    v.field("static_ram_bytes", static_ram_bytes);
+    v.field("storage_bytes", storage_bytes);
+    v.field("peak_stack_bytes", peak_stack_bytes);
+    v.field("ram_bytes", ram_bytes);
   }
 };
 

@@ -41,17 +41,16 @@ PilSetup setup_for(const Scenario& scenario, const Controller& controller,
         if constexpr (std::is_same_v<Options, ProjectedNewtonOptions>) {
           s.solver = static_cast<double>(TargetSolver::kProjectedNewton);
           s.max_iterations = std::min(o.max_iterations, controller.budget.max_iterations);
-          s.single = o.precision == Precision::kSingle;
         } else if constexpr (std::is_same_v<Options, CoordinateNewtonOptions>) {
           s.solver = static_cast<double>(TargetSolver::kCoordinateNewton);
           s.max_iterations = std::min(o.sweeps, controller.budget.max_iterations);
-          s.single = o.precision == Precision::kSingle;
         } else {
           throw std::runtime_error("solver " + std::string(controller.solver_name()) +
                                    " has no target build");
         }
       },
       controller.solver);
+  s.single = controller.precision() == Precision::kSingle;
   const WarmStart warm = controller.warm_start_rule();
   s.warm_enabled = warm.enabled && controller.start() != InitialGuess::kZeros;
   s.warm_shifted = warm.shifted;
@@ -202,7 +201,11 @@ class TargetController final : public LoopController {
       throw std::runtime_error("processor in the loop: the controller allocated in step " +
                                std::to_string(k));
     }
-    if (k == 0) instructions_per_tick_ = calibrated(reply);
+    if (k == 0) {
+      instructions_per_tick_ = calibrated(reply);
+      storage_bytes_ = reply.heap_bytes;  // then the heap is locked
+    }
+    peak_stack_bytes_ = reply.peak_stack_bytes;
     estimate_ = Eigen::Map<const ExtendedState<double>>(reply.estimate);
     if (reply.estimate_finite == 0) return false;
     record_problem(omega_P, window);
@@ -221,6 +224,8 @@ class TargetController final : public LoopController {
   const Ocp& problem() const override { return *problem_; }
   const std::optional<Eigen::VectorXd>& start() const override { return start_; }
   const StepCounts& counts() const override { return counts_; }
+  double storage_bytes() const { return storage_bytes_; }
+  double peak_stack_bytes() const { return peak_stack_bytes_; }
 
  private:
   static double calibrated(const PilReply& reply) {
@@ -269,14 +274,8 @@ class TargetController final : public LoopController {
   // host's: no lower point along the arcs or by Newton in double, at the
   // threshold of the precision it was computed in.
   void verify_claim() {
-    const bool single = std::visit(
-        [](const auto& o) {
-          if constexpr (requires { o.precision; }) return o.precision == Precision::kSingle;
-          return false;
-        },
-        controller_.solver);
-    const double threshold = verified_decrease_threshold(
-        single ? Precision::kSingle : Precision::kDouble, kVerifiedDecrease);
+    const double threshold =
+        verified_decrease_threshold(controller_.precision(), kVerifiedDecrease);
     Eigen::VectorXd gradient;
     problem_->cost_gradient(solved_.u, gradient);
     const ClaimCheck check = check_claim(*problem_, solved_.u, gradient, solved_.cost, threshold);
@@ -291,6 +290,7 @@ class TargetController final : public LoopController {
   const TargetSpec& target_;
   PilLink link_;
   double instructions_per_tick_ = 0.0;
+  double storage_bytes_ = 0.0, peak_stack_bytes_ = 0.0;
   ExtendedState<double> estimate_ = ExtendedState<double>::Zero();
   Input<double> input_ = Input<double>(1.0, 0.0);  // the kernel's first held input
   SolveResult solved_;
@@ -301,8 +301,12 @@ class TargetController final : public LoopController {
 
 }  // namespace
 
-fs::path controller_firmware(const TargetSpec& target, const fs::path& build_root) {
-  return build_root / target.name / "embedded" / "hst_controller.elf";
+fs::path controller_firmware(const TargetSpec& target, const fs::path& build_root,
+                             const Controller& controller) {
+  const bool single = controller.precision() == Precision::kSingle;
+  return build_root / target.name / "embedded" /
+         ("hst_controller_" + std::string(controller.solver_name()) +
+          (single ? "_single" : "_double") + ".elf");
 }
 
 ClosedLoopResult run_closed_loop_on_target(const Scenario& scenario, const Controller& controller,
@@ -317,6 +321,11 @@ ClosedLoopResult run_closed_loop_on_target(const Scenario& scenario, const Contr
   TargetController side(scenario, controller, target, options);
   ClosedLoopResult result = run_closed_loop(scenario, controller, seed, side, hooks);
   result.target_clock_hz = target.clock_hz;
+  const std::array<double, 3> sizes = elf_sections(options.size_tool, options.firmware);
+  result.target_footprint = {.flash_bytes = sizes[0] + sizes[1],
+                             .static_ram_bytes = sizes[1] + sizes[2],
+                             .storage_bytes = side.storage_bytes(),
+                             .peak_stack_bytes = side.peak_stack_bytes()};
   // The most spans a solve can have (IterationProbe): every sweep; every
   // call of projected_newton's iteration body, the one that stops too.
   const PilSetup setup = setup_for(scenario, controller, target);

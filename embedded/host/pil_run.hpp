@@ -19,16 +19,21 @@ struct PilOptions {
   std::filesystem::path firmware;  // hst_controller.elf, built by the target's preset
   std::filesystem::path dir;       // for the link's files and QEMU's log; made, then removed
   std::string qemu = "qemu-system-arm";
+  std::string size_tool = "arm-none-eabi-size";
   int timeout_s = 600;  // for the whole run
 };
 
-// The firmware `firmware` names, or target's build under `build_root`
-// (build/<target>/embedded/hst_controller.elf).
+// The controller's firmware in the target's build under `build_root`:
+// build/<target>/embedded/hst_controller_<solver>_<precision>.elf, one a
+// configuration (embedded/CMakeLists.txt).
 std::filesystem::path controller_firmware(const TargetSpec& target,
-                                          const std::filesystem::path& build_root);
+                                          const std::filesystem::path& build_root,
+                                          const Controller& controller);
 
 // Throws std::runtime_error when QEMU cannot run the firmware, the link
-// breaks, or a step after the first allocates.
+// breaks, or a step after the first allocates. The result's footprint is
+// the firmware's: flash and static RAM from its ELF, the kernel's storage
+// (the heap after the first step) and the peak stack from the target.
 ClosedLoopResult run_closed_loop_on_target(const Scenario& scenario, const Controller& controller,
                                            unsigned seed, const TargetSpec& target,
                                            const PilOptions& options,

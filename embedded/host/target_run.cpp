@@ -1,7 +1,10 @@
 #include "embedded/host/target_run.hpp"
 
+#include <unistd.h>
+
 #include <array>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <stdexcept>
 
@@ -42,25 +45,6 @@ void run_harness(const TargetSpec& target, const TargetRunOptions& options, cons
   }
 }
 
-// text, data and bss of the ELF, by the toolchain's size tool.
-std::array<double, 3> section_sizes(const TargetRunOptions& options, const fs::path& dir) {
-  const fs::path output = dir / "size.txt";
-  const ProgramOutcome outcome =
-      run_program({options.size_tool, "-B", fs::absolute(options.elf).string()}, dir, output, 60);
-  if (!outcome.ok) {
-    throw std::runtime_error(options.size_tool + " " + outcome.outcome + " on " +
-                             options.elf.string() + ": " + last_lines(output, 3));
-  }
-  std::ifstream in(output);
-  std::string header;
-  std::getline(in, header);
-  std::array<double, 3> sizes{};
-  if (!(in >> sizes[0] >> sizes[1] >> sizes[2])) {
-    throw std::runtime_error("cannot read the sizes of " + options.elf.string());
-  }
-  return sizes;
-}
-
 // Every answer checked on the host, as rows of TARGET.csv.
 std::vector<record::EmbeddedAnswer> checked_rows(const Answers& answers,
                                                  const std::vector<ProblemInstance>& instances,
@@ -94,6 +78,28 @@ std::vector<std::string> qemu_command(const TargetSpec& target, const std::strin
           "enable=on,target=native",
           "-kernel",
           fs::absolute(elf).string()};
+}
+
+std::array<double, 3> elf_sections(const std::string& size_tool, const fs::path& elf) {
+  const fs::path output =
+      fs::temp_directory_path() / ("hstbench-size-" + std::to_string(::getpid()) + "-" +
+                                   std::to_string(std::hash<std::string>{}(elf.string())) + ".txt");
+  const ProgramOutcome outcome =
+      run_program({size_tool, "-B", fs::absolute(elf).string()}, fs::current_path(), output, 60);
+  std::ifstream in(output);
+  std::string header;
+  std::getline(in, header);
+  std::array<double, 3> sizes{};
+  const bool read = static_cast<bool>(in >> sizes[0] >> sizes[1] >> sizes[2]);
+  const std::string said = last_lines(output, 3);
+  std::error_code ignored;
+  fs::remove(output, ignored);
+  if (!outcome.ok) {
+    throw std::runtime_error(size_tool + " " + outcome.outcome + " on " + elf.string() + ": " +
+                             said);
+  }
+  if (!read) throw std::runtime_error("cannot read the sizes of " + elf.string());
+  return sizes;
 }
 
 const TargetSpec& target_spec(const std::string& name) {
@@ -130,7 +136,7 @@ TargetRunSummary run_on_target(const TargetSpec& target, const TargetRunOptions&
     throw std::runtime_error("the heap grew after the set-up");  // the harness fails first
   }
   record::EmbeddedTarget summary =
-      target_summary(target, answers.header, section_sizes(options, dir));
+      target_summary(target, answers.header, elf_sections(options.size_tool, options.elf));
   summary.problem_sets = loaded.sets;
   const std::vector<record::EmbeddedAnswer> rows =
       checked_rows(answers, loaded.instances, summary.calibration.instructions_per_tick);

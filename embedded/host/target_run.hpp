@@ -5,6 +5,7 @@
 // folder (docs/embedded.md).
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -31,6 +32,10 @@ const TargetSpec* target_built_as(double build);
 // semihosting on, no monitor or serial port.
 std::vector<std::string> qemu_command(const TargetSpec& target, const std::string& qemu,
                                       const std::filesystem::path& elf);
+
+// text, data and bss of an ELF, by the toolchain's size tool (`size -B`).
+// Throws std::runtime_error when the tool fails or prints no sizes.
+std::array<double, 3> elf_sections(const std::string& size_tool, const std::filesystem::path& elf);
 
 struct TargetRunOptions {
   std::filesystem::path results;  // a results folder with problem_sets/

@@ -38,6 +38,8 @@ TEST(ControllerTarget, RefusesWhatTheFirmwareCannotRun) {
             std::string::npos);
   EXPECT_NE(refusal("{name: a, solver: ipopt, target: cortex-m7}").find("host only"),
             std::string::npos);
+  EXPECT_NE(refusal("{name: a, solver: projected_newton, target: cortex-m4f}").find("single"),
+            std::string::npos);
   EXPECT_NE(refusal("{name: a, solver: projected_newton, options: {hessian: exact},"
                     " target: cortex-m7}")
                 .find("takes only max_iterations"),

@@ -78,7 +78,7 @@ ClosedLoopResult on(const char* target_name, const Controller& c) {
   const char* root = std::getenv("HST_FIRMWARE_ROOT");
   const TargetSpec& target = target_spec(target_name);
   const testing_support::TempDir dir;
-  const PilOptions options{.firmware = controller_firmware(target, root ? root : "build"),
+  const PilOptions options{.firmware = controller_firmware(target, root ? root : "build", c),
                            .dir = dir.path("link"),
                            .timeout_s = 120};
   return run_closed_loop_on_target(short_velocity_step(), c, 1, target, options);
@@ -94,6 +94,12 @@ TEST(ProcessorInTheLoop, FollowsTheHostInDoubleOnTheM7) {
   const ClosedLoopResult host = on_host(c);
   const ClosedLoopResult target = on("cortex-m7", c);
   ASSERT_EQ(target.status, RunStatus::kOk) << target.message;
+  // The configuration's own firmware, its RAM in parts.
+  const ClosedLoopResult::Footprint& f = target.target_footprint;
+  EXPECT_GT(f.flash_bytes, 10e3);
+  EXPECT_GT(f.static_ram_bytes, 0);
+  EXPECT_GT(f.storage_bytes, 1e3);  // the kernel: problem, estimator, minimiser
+  EXPECT_GT(f.peak_stack_bytes, 1e3);
   const Agreement a = agreement(host, target);
   EXPECT_LT(a.max_input_difference, 1e-10);
   EXPECT_NEAR(a.cost_ratio, 1.0, 1e-12);
@@ -125,11 +131,12 @@ TEST(ProcessorInTheLoop, FollowsTheHostsFloatRunOnTheM4F) {
 // The firmware refuses a set-up for the other target, and the host says
 // what QEMU printed.
 TEST(ProcessorInTheLoop, TheOtherTargetsFirmwareIsRefused) {
-  const Controller c = controller("projected_newton", "{}", ControllerTarget::kCortexM7);
+  const Controller c =
+      controller("projected_newton", "{precision: single}", ControllerTarget::kCortexM7);
   const char* root = std::getenv("HST_FIRMWARE_ROOT");
   const testing_support::TempDir dir;
   const PilOptions options{
-      .firmware = controller_firmware(target_spec("cortex-m4f"), root ? root : "build"),
+      .firmware = controller_firmware(target_spec("cortex-m4f"), root ? root : "build", c),
       .dir = dir.path("link"),
       .timeout_s = 60};
   EXPECT_THROW(

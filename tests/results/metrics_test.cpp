@@ -104,10 +104,14 @@ TEST(TargetSteps, TheBoundFromHandMadeIterationCosts) {
   };
   ClosedLoopResult run;
   run.steps = {step(100e3, 60e3, 20e3, 40e3, SolveStatus::kConverged),
-               step(180e3, 80e3, 30e3, 100e3, SolveStatus::kConverged),  // largest fixed part
+               step(180e3, 80e3, 30e3, 100e3, SolveStatus::kConverged),        // largest fixed part
                step(150e3, 120e3, 45e3, 30e3, SolveStatus::kIterationLimit)};  // longest iteration
   run.target_clock_hz = 100e6;
   run.target_iteration_cap = 8;
+  run.target_footprint = {.flash_bytes = 90e3,
+                          .static_ram_bytes = 200,
+                          .storage_bytes = 30e3,
+                          .peak_stack_bytes = 12e3};
   const record::TargetSteps t = summarise_target(run, 0.01);
   EXPECT_EQ(t.fixed_instructions_max, 100e3);
   EXPECT_EQ(t.longest_iteration_instructions, 45e3);
@@ -118,6 +122,8 @@ TEST(TargetSteps, TheBoundFromHandMadeIterationCosts) {
   EXPECT_NEAR(t.solve_share_median, 0.6, 1e-12);  // 0.6, 0.444, 0.8
   EXPECT_EQ(t.capped_steps, 1);
   EXPECT_EQ(t.iteration_cap, 8);
+  EXPECT_EQ(t.ram_bytes, 200 + 30e3 + 12e3);  // the RAM is its parts
+  EXPECT_EQ(t.flash_bytes, 90e3);
 }
 
 TEST(TargetSteps, NoneOnTheHost) {
