@@ -117,6 +117,7 @@ TEST(OcpUpdate, AllocatesNothing) {
 // A whole control step (the UKF's correction, the problem's update, the
 // real-time solve, the shift) allocates nothing once the kernel is made,
 // for each real-time solver in double and in float.
+#if !defined(__SANITIZE_ADDRESS__)
 template <typename T, typename RealtimeSolver>
 long allocations_in_steps(RealtimeSolver& solver) {
   std::mt19937 rng(9);
@@ -138,6 +139,7 @@ long allocations_in_steps(RealtimeSolver& solver) {
   }
   return allocations - before;
 }
+#endif
 
 TEST(ControlKernel, AWholeStepAllocatesNothing) {
 #if defined(__SANITIZE_ADDRESS__)
