@@ -53,7 +53,7 @@ TEST(ControlKernel, EachStepsProblemIsTheEstimateTheHeldInputAndTheWindow) {
   ControlKernel<double> kernel(definition(), estimator(), WarmStart{}, spy);
   const double window[kN] = {100.0, 101.0, 102.0, 103.0};
   ASSERT_TRUE(kernel.step(nullptr, 73.0, window));
-  const OcpDefinition& first = spy.problems.at(0);
+  const OcpDefinition first = spy.problems.at(0);  // a copy: the spy's vector grows
   EXPECT_EQ(first.x0, start_estimate().head<4>());
   EXPECT_EQ(first.exogenous.omega_P, 73.0);
   EXPECT_EQ(first.exogenous.q_U, 4e-6);
