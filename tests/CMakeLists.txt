@@ -73,7 +73,7 @@ hst_test(test_results results/verdict_test.cpp results/statistics_test.cpp
   results/metrics_test.cpp results/records_test.cpp)
 hst_test(test_architecture architecture_test.cpp)
 target_compile_definitions(test_architecture PRIVATE HST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-hst_test(test_embedded embedded/target_host_test.cpp)
+hst_test(test_embedded embedded/target_host_test.cpp embedded/instruction_mix_test.cpp)
 target_link_libraries(test_embedded PRIVATE hst_target_runs)
 # Processor in the loop: needs both targets' controller firmware, so not a
 # ctest test; scripts/embedded.sh builds the firmware and runs it.
