@@ -15,15 +15,18 @@ namespace {
 
 // What a target's firmware runs (embedded/controller.cpp): projected_newton
 // or coordinate_newton, of these options alone (the rest at their
-// defaults), at a horizon its storage holds, without a wall-time budget
-// (no clock of the host's there). The reason it cannot, or "".
+// defaults), at a horizon its storage holds; a wall-time budget is
+// projected_newton's deadline on the target's clock (the sweeps have none).
+// The reason it cannot, or "".
 std::string why_not_on_target(const Controller& c) {
   if (c.ocp.horizon > embedded::kMaxHorizon) {
     return "horizon " + std::to_string(c.ocp.horizon) + " is above the firmware's " +
            std::to_string(embedded::kMaxHorizon);
   }
-  if (std::isfinite(c.budget.max_wall_time_s)) {
-    return "a wall-time budget has no clock on the target: cap budget.max_iterations instead";
+  if (std::isfinite(c.budget.max_wall_time_s) &&
+      !std::holds_alternative<ProjectedNewtonOptions>(c.solver)) {
+    return "on a target only projected_newton takes a deadline (budget.max_wall_time_s): cap "
+           "budget.max_iterations instead";
   }
   return std::visit(
       [&](const auto& o) -> std::string {

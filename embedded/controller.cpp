@@ -4,6 +4,7 @@
 // SysTick around the step and around its solve. After the first step the
 // heap is locked (target_runtime.hpp): a step that needed more would end
 // the run, and each reply counts its malloc calls.
+#include <algorithm>
 #include <memory>
 #include <type_traits>
 
@@ -88,18 +89,20 @@ Ukf estimator_of(const PilSetup& s, const OcpDefinition& d) {
 }
 
 template <typename T>
-std::unique_ptr<StepSolver<T>> solver_of(const PilSetup& s, int horizon, IterationProbe& probe) {
+std::unique_ptr<StepSolver<T>> solver_of(const PilSetup& s, int horizon, IterationProbe& probe,
+                                         double instructions_per_tick) {
   if constexpr (kSolver == TargetSolver::kCoordinateNewton) {
     CoordinateNewtonOptions options;
     options.sweeps = static_cast<int>(s.max_iterations);
     return std::make_unique<RealtimeCoordinateNewton<T>>(horizon, options, &probe);
   } else {
     TickDeadline deadline;
-    if (s.deadline_ticks > 0) {
-      deadline = {.now = ticks_up,
-                  .start = 0,
-                  .budget = static_cast<std::uint32_t>(s.deadline_ticks),
-                  .mask = kTickMask};
+    if (s.deadline_instructions > 0) {
+      deadline = {
+          .now = ticks_up,
+          .start = 0,
+          .budget = static_cast<std::uint32_t>(s.deadline_instructions / instructions_per_tick),
+          .mask = kTickMask};
     }
     return std::make_unique<RealtimeProjectedNewton<T>>(
         horizon, ProjectedNewtonOptions{}, static_cast<int>(s.max_iterations), deadline, &probe);
@@ -122,15 +125,24 @@ void fill_reply(PilReply& reply, bool estimate_finite, const ControlKernel<T>& k
 template <typename T>
 int run_steps(const PilSetup& setup) {
   const OcpDefinition d = definition_of(setup.problem);
-  IterationProbe probe{.now = ticks_up, .mask = kTickMask};
-  const std::unique_ptr<StepSolver<T>> inner = solver_of<T>(setup, d.horizon, probe);
+  PilReply reply;
+  if (setup.calibration_ticks[0] > 0) {  // a replay: its exec log need not hold the loops
+    std::copy(setup.calibration_ticks, setup.calibration_ticks + 2, reply.calibration_ticks);
+    std::copy(setup.calibration_instructions, setup.calibration_instructions + 2,
+              reply.calibration_instructions);
+  } else {
+    calibrate(reply.calibration_ticks, reply.calibration_instructions);
+  }
+  const double instructions_per_tick =
+      reply.calibration_instructions[0] / reply.calibration_ticks[0];
+  IterationProbe probe{.now = marked_ticks_up, .mask = kTickMask};
+  const std::unique_ptr<StepSolver<T>> inner =
+      solver_of<T>(setup, d.horizon, probe, instructions_per_tick);
   TickedSolver<T> solver(*inner);
   const WarmStart warm{.enabled = setup.warm_enabled != 0,
                        .shifted = setup.warm_shifted != 0,
                        .shift = static_cast<Shift>(setup.shift)};
   ControlKernel<T> kernel(d, estimator_of(setup, d), warm, solver);
-  PilReply reply;
-  calibrate(reply.calibration_ticks, reply.calibration_instructions);
   const int in = open_file("to_target", "rb");
   const int out = open_file("from_target", "wb");
   if (in < 0 || out < 0) fail("hst_controller: cannot open the link's FIFOs");
@@ -139,10 +151,12 @@ int run_steps(const PilSetup& setup) {
     if (request.step < 0) break;
     const Eigen::Vector2d y(request.y[0], request.y[1]);
     const std::uint32_t mallocs_before = malloc_calls();
+    hst_mix_step_begins();
     const std::uint32_t start = ticks_now();
     const bool finite = kernel.step(request.has_measurement != 0 ? &y : nullptr, request.omega_P,
                                     request.reference);
     const std::uint32_t step_ticks = ticks_between(start, ticks_now());
+    hst_mix_step_ends();
     reply.step = request.step;
     reply.step_ticks = step_ticks;
     reply.solve_ticks = finite ? solver.ticks : 0;

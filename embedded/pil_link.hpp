@@ -12,7 +12,7 @@
 namespace hst::embedded {
 
 inline constexpr double kPilMagic = 0x48535450494C;  // "HSTPIL"
-inline constexpr double kPilVersion = 2;
+inline constexpr double kPilVersion = 3;
 
 struct PilSetup {
   double magic = kPilMagic;
@@ -23,7 +23,13 @@ struct PilSetup {
   double single = 0;       // the solve in float
   double warm_enabled = 1, warm_shifted = 1, shift = 0;  // WarmStart, Shift as its integer
   double max_iterations = 0;                             // the cap of one solve
-  double deadline_ticks = 0;  // a solve's deadline on SysTick, 0 for none
+  // A solve's deadline in the target's cycles, counted as instructions
+  // (SysTick under -icount): the firmware converts it by its calibration. 0: none.
+  double deadline_instructions = 0;
+  // A replay's calibration, taken from its first run's first reply instead
+  // of running the loops again: 0 ticks for none (pil_run.cpp).
+  double calibration_ticks[2] = {0, 0};
+  double calibration_instructions[2] = {0, 0};
   // UkfOptions, SI; the initial estimate x_e(0).
   double ukf_alpha = 1, ukf_beta = 2, ukf_kappa = 0, ukf_discretisation = 0;
   double process_std[6], initial_std[6];
@@ -53,7 +59,7 @@ struct PilReply {
   // longest one's ticks and all of theirs; the rest of the step is its
   // fixed part (estimator, update, the solve's set-up and shift).
   double iteration_ticks_max = 0, iteration_ticks_total = 0;
-  double mallocs = 0;      // malloc calls in the step
+  double mallocs = 0;           // malloc calls in the step
   double peak_stack_bytes = 0;  // painted stack found touched, so far
   double heap_bytes = 0;        // the heap so far: the kernel's storage after the first step
   double u[2 * kMaxHorizon];

@@ -55,6 +55,11 @@ void start_tick_counter() {
 
 std::uint32_t ticks_now() { return reg(0xE000E018); }
 
+std::uint32_t marked_ticks_up() {
+  hst_mix_iteration_mark();
+  return ticks_up();
+}
+
 void end_of_setup() { set_up = true; }
 std::uint32_t heap_bytes() { return static_cast<std::uint32_t>(heap_end - &__heap_start); }
 std::uint32_t sbrk_calls_after_setup() { return calls_after_setup; }
@@ -111,6 +116,11 @@ void* __wrap__malloc_r(_reent* reent, std::size_t size) {
   ++mallocs;
   return __real__malloc_r(reent, size);
 }
+
+// Out of line and not folded together: each must keep an entry of its own.
+__attribute__((noinline)) void hst_mix_step_begins() { asm volatile("" ::: "memory"); }
+__attribute__((noinline)) void hst_mix_step_ends() { asm volatile("nop" ::: "memory"); }
+__attribute__((noinline)) void hst_mix_iteration_mark() { asm volatile("nop\n nop" ::: "memory"); }
 
 void _exit(int code) { exit_with(code); }
 // crtbegin.o's, left out with the start files: the handle atexit registers under.

@@ -30,6 +30,16 @@ std::uint32_t malloc_calls();  // every allocation, before and after the lock
 // touched since then, as bytes from the top of the stack.
 std::uint32_t peak_stack_bytes();
 
+// Marks for the host's instruction mix (embedded/host/instruction_mix.hpp):
+// functions that do nothing, whose entries QEMU's exec log names. The
+// firmware calls them where a step begins and ends and at each iteration
+// mark of its solve.
+extern "C" void hst_mix_step_begins();
+extern "C" void hst_mix_step_ends();
+extern "C" void hst_mix_iteration_mark();
+// ticks_up() after the iteration mark: an IterationProbe's clock that marks the mix too.
+std::uint32_t marked_ticks_up();
+
 // A loop of `iterations` x `per_iteration` (2 or 3) instructions, for the
 // calibration: the conversion from ticks to instructions.
 void run_known_loop(std::uint32_t iterations, int per_iteration);

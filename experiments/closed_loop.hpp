@@ -44,7 +44,7 @@ struct StepRecord {
   double step_instructions = std::nan("");
   double solve_instructions = std::nan("");
   double longest_iteration_instructions = std::nan("");  // of the step's solve
-  double fixed_instructions = std::nan("");  // the step less its iterations
+  double fixed_instructions = std::nan("");              // the step less its iterations
 };
 
 struct ClosedLoopResult {
@@ -65,6 +65,13 @@ struct ClosedLoopResult {
     double storage_bytes = std::nan("");     // the heap after the set-up: the kernel's storage
     double peak_stack_bytes = std::nan("");
   } target_footprint;
+  // Cycles a target instruction (embedded/host/cycle_model.hpp), from the
+  // executed mix of the run's first steps: outside the solve's iterations
+  // and in them, nominal and pessimistic. NaN when not measured.
+  struct CyclesPerInstruction {
+    double fixed = std::nan(""), iterations = std::nan("");
+  } target_cpi, target_cpi_pessimistic;
+  int target_mix_steps = 0;
 };
 
 struct ClosedLoopHooks {

@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "embedded/host/cycle_model.hpp"
+#include "embedded/host/instruction_mix.hpp"
 #include "embedded/host/program_run.hpp"
 #include "embedded/host/target_instances.hpp"
 #include "embedded/host/target_summary.hpp"
@@ -26,6 +28,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+// How far a step's mix may be from its SysTick count: two ticks' rounding
+// and the instructions between a mark and the counter's read.
+constexpr double kMixToleranceTicks = 2, kMixToleranceInstructions = 16;
 
 PilSetup setup_for(const Scenario& scenario, const Controller& controller,
                    const TargetSpec& target) {
@@ -51,6 +57,8 @@ PilSetup setup_for(const Scenario& scenario, const Controller& controller,
       },
       controller.solver);
   s.single = controller.precision() == Precision::kSingle;
+  if (std::isfinite(controller.budget.max_wall_time_s))
+    s.deadline_instructions = controller.budget.max_wall_time_s * target.clock_hz;
   const WarmStart warm = controller.warm_start_rule();
   s.warm_enabled = warm.enabled && controller.start() != InitialGuess::kZeros;
   s.warm_shifted = warm.shifted;
@@ -80,7 +88,8 @@ void write_bytes(const fs::path& file, const void* data, std::size_t size) {
 // bounded by the run's deadline and ends when QEMU does.
 class PilLink {
  public:
-  PilLink(const TargetSpec& target, const PilOptions& options, const PilSetup& setup)
+  PilLink(const TargetSpec& target, const PilOptions& options, const PilSetup& setup,
+          const std::vector<std::string>& log_arguments = {})
       : dir_(options.dir), deadline_(Clock::now() + std::chrono::seconds(options.timeout_s)) {
     static std::once_flag ignore_sigpipe;  // a write to a FIFO whose reader died: EPIPE, not death
     std::call_once(ignore_sigpipe, [] { ::signal(SIGPIPE, SIG_IGN); });
@@ -93,8 +102,9 @@ class PilLink {
                                  std::strerror(errno));
       }
     }
-    qemu_ = start_program(qemu_command(target, options.qemu, options.firmware), dir_,
-                          dir_ / "qemu.log");
+    std::vector<std::string> command = qemu_command(target, options.qemu, options.firmware);
+    command.insert(command.end() - 2, log_arguments.begin(), log_arguments.end());
+    qemu_ = start_program(command, dir_, dir_ / "qemu.log");
     to_target_ = open_writer();
     from_target_ = ::open((dir_ / "from_target").c_str(), O_RDONLY | O_NONBLOCK);
     if (from_target_ < 0) fail("cannot open from_target");
@@ -184,7 +194,9 @@ class TargetController final : public LoopController {
                    const PilOptions& options)
       : controller_(controller),
         target_(target),
-        link_(target, options, setup_for(scenario, controller, target)) {
+        setup_(setup_for(scenario, controller, target)),
+        link_(target, options, setup_),
+        mix_steps_(options.mix_steps) {
     solved_.solver = std::string(controller.solver_name()) + " on " + target.name;
   }
 
@@ -197,12 +209,14 @@ class TargetController final : public LoopController {
     request.omega_P = omega_P;
     std::copy(window.data(), window.data() + window.size(), request.reference);
     const PilReply reply = link_.exchange(request);
+    if (k < mix_steps_) first_.push_back({request, reply});
     if (k > 0 && reply.mallocs > 0) {
       throw std::runtime_error("processor in the loop: the controller allocated in step " +
                                std::to_string(k));
     }
     if (k == 0) {
-      instructions_per_tick_ = calibrated(reply);
+      instructions_per_tick_ =
+          instructions_per_tick(reply.calibration_ticks, reply.calibration_instructions);
       storage_bytes_ = reply.heap_bytes;  // then the heap is locked
     }
     peak_stack_bytes_ = reply.peak_stack_bytes;
@@ -224,17 +238,14 @@ class TargetController final : public LoopController {
   const Ocp& problem() const override { return *problem_; }
   const std::optional<Eigen::VectorXd>& start() const override { return start_; }
   const StepCounts& counts() const override { return counts_; }
+  const PilSetup& setup() const { return setup_; }
+  // The first steps' requests and replies, for the instruction mix's replay.
+  const std::vector<std::pair<PilRequest, PilReply>>& first_steps() const { return first_; }
+  double ticks_to_instructions() const { return instructions_per_tick_; }
   double storage_bytes() const { return storage_bytes_; }
   double peak_stack_bytes() const { return peak_stack_bytes_; }
 
  private:
-  static double calibrated(const PilReply& reply) {
-    AnswersHeader h;
-    std::copy(reply.calibration_ticks, reply.calibration_ticks + 2, h.calibration_ticks);
-    std::copy(reply.calibration_instructions, reply.calibration_instructions + 2,
-              h.calibration_instructions);
-    return instructions_per_tick(h);
-  }
   // The start the kernel on the target took, as the host's would (the J*
   // search starts from it too).
   std::optional<Eigen::VectorXd> warm_start_given() const {
@@ -288,7 +299,10 @@ class TargetController final : public LoopController {
 
   const Controller& controller_;
   const TargetSpec& target_;
+  const PilSetup setup_;
   PilLink link_;
+  int mix_steps_ = 0;
+  std::vector<std::pair<PilRequest, PilReply>> first_;
   double instructions_per_tick_ = 0.0;
   double storage_bytes_ = 0.0, peak_stack_bytes_ = 0.0;
   ExtendedState<double> estimate_ = ExtendedState<double>::Zero();
@@ -298,6 +312,149 @@ class TargetController final : public LoopController {
   std::optional<Eigen::VectorXd> start_, previous_answer_;
   StepCounts counts_;
 };
+
+// QEMU's exec log through a FIFO, read as it comes: the log of a few dozen
+// steps is hundreds of megabytes. A write end of our own keeps the FIFO
+// open until QEMU has ended, so that end of file means the log is whole.
+class ExecLogPipe {
+ public:
+  explicit ExecLogPipe(fs::path dir) : dir_(std::move(dir)) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    if (::mkfifo(path().c_str(), 0600) != 0) {
+      throw std::runtime_error("cannot make the FIFO " + path().string() + ": " +
+                               std::strerror(errno));
+    }
+    reader_fd_ = ::open(path().c_str(), O_RDONLY | O_NONBLOCK);
+    keeper_fd_ = ::open(path().c_str(), O_WRONLY | O_NONBLOCK);
+    if (reader_fd_ < 0 || keeper_fd_ < 0)
+      throw std::runtime_error("cannot open " + path().string());
+    ::fcntl(reader_fd_, F_SETFL, ::fcntl(reader_fd_, F_GETFL) & ~O_NONBLOCK);
+    ::fcntl(reader_fd_, F_SETPIPE_SZ, kPipeBytes);  // best effort: fewer wake-ups
+    thread_ = std::thread([this] { read_all(); });
+  }
+  ~ExecLogPipe() {
+    close_keeper();
+    if (thread_.joinable()) thread_.join();
+    ::close(reader_fd_);
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+  ExecLogPipe(const ExecLogPipe&) = delete;
+  ExecLogPipe& operator=(const ExecLogPipe&) = delete;
+
+  fs::path path() const { return dir_ / "exec.log"; }
+  // Once QEMU has ended: the mix, or what went wrong reading it.
+  InstructionMix finish() {
+    close_keeper();
+    thread_.join();
+    if (failure_) std::rethrow_exception(failure_);
+    return reader_.mix();
+  }
+
+ private:
+  void close_keeper() {
+    if (keeper_fd_ >= 0) ::close(keeper_fd_);
+    keeper_fd_ = -1;
+  }
+  void read_all() {
+    std::string buffer;
+    std::vector<char> chunk_buffer(kPipeBytes);
+    char* chunk = chunk_buffer.data();
+    try {
+      for (;;) {
+        const ssize_t got = ::read(reader_fd_, chunk, chunk_buffer.size());
+        if (got < 0 && errno == EINTR) continue;
+        if (got <= 0) break;
+        buffer.append(chunk, static_cast<std::size_t>(got));
+        // QEMU writes line by line: let the pipe fill rather than wake for each line.
+        if (got < static_cast<ssize_t>(chunk_buffer.size())) std::this_thread::sleep_for(kRefill);
+        std::size_t start = 0;
+        for (std::size_t end; (end = buffer.find('\n', start)) != std::string::npos;
+             start = end + 1)
+          reader_.line(std::string_view(buffer).substr(start, end - start));
+        buffer.erase(0, start);
+      }
+    } catch (...) {
+      failure_ = std::current_exception();
+      char drain[1 << 16];
+      while (::read(reader_fd_, drain, sizeof drain) > 0) {
+      }
+    }
+  }
+
+  static constexpr int kPipeBytes = 1 << 20;
+  static constexpr auto kRefill = std::chrono::milliseconds(2);
+
+  fs::path dir_;
+  int reader_fd_ = -1, keeper_fd_ = -1;
+  ExecLogReader reader_;
+  std::exception_ptr failure_;
+  std::thread thread_;
+};
+
+// The first steps again, on a QEMU that logs what it executes: the same
+// requests give the same steps (checked), now with their instruction mix.
+InstructionMix replayed_mix(const TargetSpec& target, const PilOptions& options,
+                            const TargetController& side) {
+  ExecLogPipe pipe(options.dir.string() + "-log");
+  {
+    PilOptions replay = options;
+    replay.dir = options.dir.string() + "-replay";
+    PilSetup setup = side.setup();
+    const PilReply& first = side.first_steps().front().second;
+    std::copy(first.calibration_ticks, first.calibration_ticks + 2, setup.calibration_ticks);
+    std::copy(first.calibration_instructions, first.calibration_instructions + 2,
+              setup.calibration_instructions);
+    PilLink link(target, replay, setup, {"-d", "in_asm,exec,nochain", "-D", pipe.path().string()});
+    // Without the loops the counter's phase moves: a step's ticks by one at most.
+    for (const auto& [request, reply] : side.first_steps()) {
+      const PilReply again = link.exchange(request);
+      if (std::abs(again.step_ticks - reply.step_ticks) > 1 ||
+          !std::equal(again.u, again.u + std::size(again.u), reply.u) ||
+          again.iterations != reply.iterations) {
+        throw std::runtime_error("processor in the loop: step " +
+                                 std::to_string(static_cast<int>(request.step)) +
+                                 " ran otherwise when replayed for its instruction mix");
+      }
+    }
+  }
+  return pipe.finish();
+}
+
+// The mix's count of each step against the run's, from SysTick: they differ
+// by the few instructions between a mark and the counter's read.
+void check_mix(const InstructionMix& mix, const TargetController& side) {
+  const auto& steps = side.first_steps();
+  if (mix.step_instructions.size() != steps.size()) {
+    throw std::runtime_error("the instruction mix marks " +
+                             std::to_string(mix.step_instructions.size()) + " steps, not " +
+                             std::to_string(steps.size()));
+  }
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const double timed = steps[k].second.step_ticks * side.ticks_to_instructions();
+    const double tolerance =
+        kMixToleranceTicks * side.ticks_to_instructions() + kMixToleranceInstructions;
+    if (std::abs(mix.step_instructions[k] - timed) > tolerance) {
+      throw std::runtime_error("the instruction mix counts " +
+                               std::to_string(mix.step_instructions[k]) + " instructions in step " +
+                               std::to_string(k) + ", SysTick " + std::to_string(timed));
+    }
+  }
+}
+
+void add_cycles(ClosedLoopResult& result, const TargetController& side, const TargetSpec& target,
+                const PilOptions& options) {
+  const InstructionMix mix = replayed_mix(target, options, side);
+  check_mix(mix, side);
+  const CycleModel& model = cycle_model(target.name);
+  const Cycles fixed = cycles_of(mix.fixed, model), iterations = cycles_of(mix.iterations, model);
+  const double n_fixed = mix.fixed.instructions(), n_iterations = mix.iterations.instructions();
+  result.target_cpi = {fixed.nominal / n_fixed, iterations.nominal / n_iterations};
+  result.target_cpi_pessimistic = {fixed.pessimistic / n_fixed,
+                                   iterations.pessimistic / n_iterations};
+  result.target_mix_steps = static_cast<int>(mix.step_instructions.size());
+}
 
 }  // namespace
 
@@ -328,10 +485,11 @@ ClosedLoopResult run_closed_loop_on_target(const Scenario& scenario, const Contr
                              .peak_stack_bytes = side.peak_stack_bytes()};
   // The most spans a solve can have (IterationProbe): every sweep; every
   // call of projected_newton's iteration body, the one that stops too.
-  const PilSetup setup = setup_for(scenario, controller, target);
+  const PilSetup& setup = side.setup();
   result.target_iteration_cap =
       static_cast<int>(setup.max_iterations) +
       (static_cast<TargetSolver>(setup.solver) == TargetSolver::kProjectedNewton ? 1 : 0);
+  if (!side.first_steps().empty()) add_cycles(result, side, target, options);
   return result;
 }
 

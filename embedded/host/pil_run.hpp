@@ -21,6 +21,9 @@ struct PilOptions {
   std::string qemu = "qemu-system-arm";
   std::string size_tool = "arm-none-eabi-size";
   int timeout_s = 600;  // for the whole run
+  // The first steps replayed under QEMU's exec log for the instruction mix
+  // and the cycle estimate (cycle_model.hpp); 0: none.
+  int mix_steps = 10;
 };
 
 // The controller's firmware in the target's build under `build_root`:

@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 // bound (QEMU counts instructions, not cycles).
 const std::array<TargetSpec, 2> kTargets = {{
     {"cortex-m4f", "mps2-an386", 168e6, "single precision", TargetBuild::kCortexM4F},
-    {"cortex-m7", "mps2-an500", 400e6, "double precision", TargetBuild::kCortexM7},
+    {"cortex-m7", "mps2-an500", 216e6, "double precision", TargetBuild::kCortexM7},
 }};
 
 // The harness under QEMU, in `dir` (its semihosting files are relative).

@@ -75,9 +75,9 @@ std::vector<record::EmbeddedConfiguration> configurations(
   return out;
 }
 
-double instructions_per_tick(const AnswersHeader& h) {
-  const double first = h.calibration_instructions[0] / h.calibration_ticks[0];
-  const double second = h.calibration_instructions[1] / h.calibration_ticks[1];
+double instructions_per_tick(const double ticks[2], const double instructions[2]) {
+  const double first = instructions[0] / ticks[0];
+  const double second = instructions[1] / ticks[1];
   if (!(std::abs(second / first - 1.0) <= 0.01)) {
     throw std::runtime_error("the calibration loops disagree: " + std::to_string(first) + " and " +
                              std::to_string(second) + " instructions a tick");
@@ -94,7 +94,8 @@ record::EmbeddedTarget target_summary(const TargetSpec& target, const AnswersHea
   t.clock_hz = target.clock_hz;
   t.time_basis = "one instruction a cycle at clock_hz: a lower bound";
   t.share_of_ts = kShareOfTs;
-  t.calibration.instructions_per_tick = instructions_per_tick(h);
+  t.calibration.instructions_per_tick =
+      instructions_per_tick(h.calibration_ticks, h.calibration_instructions);
   for (int k = 0; k < 2; ++k) {
     t.calibration.loops.push_back({h.calibration_instructions[k], h.calibration_ticks[k]});
   }

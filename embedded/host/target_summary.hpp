@@ -29,7 +29,7 @@ Answers read_answers(const std::filesystem::path& file, std::size_t expected,
 
 // Ticks to instructions by the first loop; throws when the second does not
 // agree to 1 %.
-double instructions_per_tick(const AnswersHeader& h);
+double instructions_per_tick(const double ticks[2], const double instructions[2]);
 
 // The target's figures; `sizes` are the ELF's text, data and bss.
 record::EmbeddedTarget target_summary(const TargetSpec& target, const AnswersHeader& h,

@@ -1,6 +1,6 @@
 // A controller's `target:` names a target, and only what its firmware runs:
 // projected_newton or coordinate_newton with the options it takes, N within
-// its storage, no wall-time budget.
+// its storage, a wall-time budget only as projected_newton's deadline.
 #include "config/controller_file.hpp"
 
 #include <gtest/gtest.h>
@@ -31,6 +31,11 @@ TEST(ControllerTarget, NamesATargetTheFirmwareRuns) {
                 .target,
             ControllerTarget::kCortexM4F);
   EXPECT_EQ(parsed("{name: a, solver: ipopt}").target, ControllerTarget::kHost);
+  // projected_newton's deadline, on the target's clock.
+  EXPECT_EQ(parsed("{name: a, solver: projected_newton, budget: {max_wall_time_s: 0.01},"
+                   " target: cortex-m7}")
+                .budget.max_wall_time_s,
+            0.01);
 }
 
 TEST(ControllerTarget, RefusesWhatTheFirmwareCannotRun) {
@@ -47,9 +52,9 @@ TEST(ControllerTarget, RefusesWhatTheFirmwareCannotRun) {
   EXPECT_NE(refusal("{name: a, solver: projected_newton, horizon: 11, target: cortex-m7}")
                 .find("horizon 11"),
             std::string::npos);
-  EXPECT_NE(refusal("{name: a, solver: projected_newton, budget: {max_wall_time_s: 0.01},"
+  EXPECT_NE(refusal("{name: a, solver: coordinate_newton, budget: {max_wall_time_s: 0.01},"
                     " target: cortex-m7}")
-                .find("wall-time"),
+                .find("only projected_newton takes a deadline"),
             std::string::npos);
 }
 

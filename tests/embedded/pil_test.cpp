@@ -74,14 +74,29 @@ Agreement agreement(const ClosedLoopResult& host, const ClosedLoopResult& target
   return a;
 }
 
-ClosedLoopResult on(const char* target_name, const Controller& c) {
+ClosedLoopResult on(const char* target_name, const Controller& c, int mix_steps = 10) {
   const char* root = std::getenv("HST_FIRMWARE_ROOT");
   const TargetSpec& target = target_spec(target_name);
   const testing_support::TempDir dir;
   const PilOptions options{.firmware = controller_firmware(target, root ? root : "build", c),
                            .dir = dir.path("link"),
-                           .timeout_s = 120};
+                           .timeout_s = 120,
+                           .mix_steps = mix_steps};
   return run_closed_loop_on_target(short_velocity_step(), c, 1, target, options);
+}
+
+// The first ten steps replayed for their mix (each step's count checked
+// against SysTick's inside the run): at least a cycle an instruction,
+// more when pessimistic.
+void expect_cycles(const ClosedLoopResult& r) {
+  EXPECT_EQ(r.target_mix_steps, 10);
+  for (const auto& [nominal, pessimistic] :
+       {std::pair{r.target_cpi.fixed, r.target_cpi_pessimistic.fixed},
+        std::pair{r.target_cpi.iterations, r.target_cpi_pessimistic.iterations}}) {
+    EXPECT_GE(nominal, 1.0);
+    EXPECT_LT(nominal, 3.0);
+    EXPECT_GT(pessimistic, nominal);
+  }
 }
 
 ClosedLoopResult on_host(const Controller& c) {
@@ -100,6 +115,7 @@ TEST(ProcessorInTheLoop, FollowsTheHostInDoubleOnTheM7) {
   EXPECT_GT(f.static_ram_bytes, 0);
   EXPECT_GT(f.storage_bytes, 1e3);  // the kernel: problem, estimator, minimiser
   EXPECT_GT(f.peak_stack_bytes, 1e3);
+  expect_cycles(target);
   const Agreement a = agreement(host, target);
   EXPECT_LT(a.max_input_difference, 1e-10);
   EXPECT_NEAR(a.cost_ratio, 1.0, 1e-12);
@@ -121,11 +137,36 @@ TEST(ProcessorInTheLoop, FollowsTheHostsFloatRunOnTheM4F) {
     const ClosedLoopResult host = on_host(c);
     const ClosedLoopResult target = on("cortex-m4f", c);
     ASSERT_EQ(target.status, RunStatus::kOk) << solver << ": " << target.message;
+    expect_cycles(target);
     const Agreement a = agreement(host, target);
     EXPECT_LT(a.max_input_difference, input_tolerance) << solver;
     EXPECT_NEAR(a.cost_ratio, 1.0, cost_tolerance) << solver;
     EXPECT_EQ(a.status_differences, 0) << solver;
   }
+}
+
+// A deadline on the target's clock stops projected_newton's solves: each
+// such step says time_limit, ran past the deadline by less than an
+// iteration and the solve's own set-up, and applies a finite input.
+TEST(ProcessorInTheLoop, TheDeadlineStopsASolveOnTheTarget) {
+  Controller c = controller("projected_newton", "{precision: single, initial_guess: warm_start}",
+                            ControllerTarget::kCortexM4F);
+  c.budget.max_wall_time_s = 0.4e-3;
+  const double deadline = c.budget.max_wall_time_s * target_spec("cortex-m4f").clock_hz;
+  const ClosedLoopResult target = on("cortex-m4f", c, 0);
+  ASSERT_EQ(target.status, RunStatus::kOk) << target.message;
+  int stopped = 0;
+  for (const StepRecord& s : target.steps) {
+    EXPECT_TRUE(s.input.allFinite());
+    if (s.solve_status != SolveStatus::kTimeLimit) {
+      EXPECT_LE(s.solve_instructions, deadline + s.longest_iteration_instructions);
+      continue;
+    }
+    ++stopped;
+    EXPECT_GT(s.solve_instructions, deadline);
+    EXPECT_LT(s.solve_instructions, deadline + 2 * s.longest_iteration_instructions);
+  }
+  EXPECT_GT(stopped, 0);
 }
 
 // The firmware refuses a set-up for the other target, and the host says

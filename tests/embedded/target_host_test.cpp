@@ -102,14 +102,11 @@ TEST(TargetSummary, EachSolveFitsItsOwnInstancesTs) {
 }
 
 TEST(TargetSummary, CalibrationLoopsMustAgreeWithinOnePercent) {
-  AnswersHeader h;
-  h.calibration_instructions[0] = 2e6;
-  h.calibration_instructions[1] = 2.1e6;
-  h.calibration_ticks[0] = 1e6;
-  h.calibration_ticks[1] = 1.05e6 * 1.005;
-  EXPECT_DOUBLE_EQ(instructions_per_tick(h), 2.0);
-  h.calibration_ticks[1] = 1.05e6 * 1.02;
-  EXPECT_THROW(instructions_per_tick(h), std::runtime_error);
+  const double instructions[2] = {2e6, 2.1e6};
+  double ticks[2] = {1e6, 1.05e6 * 1.005};
+  EXPECT_DOUBLE_EQ(instructions_per_tick(ticks, instructions), 2.0);
+  ticks[1] = 1.05e6 * 1.02;
+  EXPECT_THROW(instructions_per_tick(ticks, instructions), std::runtime_error);
 }
 
 TEST(TargetSummary, AnswersOfAnotherTargetsHarnessAreRefused) {
