@@ -160,7 +160,8 @@ ClosedLoopResult closed_loop_of(const ClosedLoopRun& run, const fs::path& folder
       embedded::target_spec(std::string(enum_name(kControllerTargetNames, run.controller.target)));
   const embedded::PilOptions pil{
       .firmware = embedded::controller_firmware(target, options.firmware_root, run.controller),
-      .dir = folder / "pil" / run.id};
+      .dir = folder / "pil" / run.id,
+      .mix_steps = run.measures_instruction_mix ? options.instruction_mix_steps : 0};
   return embedded::run_closed_loop_on_target(run.scenario, run.controller, run.seed, target, pil,
                                              hooks);
 }

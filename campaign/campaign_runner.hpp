@@ -33,6 +33,9 @@ struct RunOptions {
   // <firmware_root>/<target>/embedded/hst_controller_<solver>_<precision>.elf
   // (the target presets' build, scripts/firmware.sh).
   std::filesystem::path firmware_root = "build";
+  // The first steps of a controller's first target run replayed under
+  // QEMU's exec log for its instruction mix (embedded/host/pil_run.hpp).
+  int instruction_mix_steps = 3;
   std::ostream* log = nullptr;  // progress; nothing when null
 };
 

@@ -84,6 +84,11 @@ class CampaignLoader {
         parse_verdict_rules(map.child("verdict"), "verdict", c.notes);
     map.finish();
 
+    std::set<Json> measured;  // controllers on a target whose mix a run measures
+    for (ClosedLoopRun& run : c.closed_loop) {
+      if (run.controller.target != ControllerTarget::kHost)
+        run.measures_instruction_mix = measured.insert(run.definition.at("controller")).second;
+    }
     Json experiments = Json::array();
     for (const ClosedLoopRun& run : c.closed_loop) {
       experiments.push_back({{"id", run.id}, {"definition", run.definition}});

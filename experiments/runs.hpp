@@ -21,6 +21,10 @@ struct ClosedLoopRun {
   Controller controller;
   unsigned seed = 1;
   nlohmann::ordered_json definition;  // resolved scenario and controller, seed
+  // The first run of its controller on a target, in the campaign's order,
+  // measures its instruction mix: the cycles an instruction are the
+  // controller's, whatever the scenario (docs/embedded.md, "Cycles").
+  bool measures_instruction_mix = false;
 };
 
 // Instances drawn uniformly within plausible operating ranges.

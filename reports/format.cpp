@@ -38,6 +38,7 @@ std::string fmt(double value, int digits) {
 
 std::string percent(double fraction, int digits) {
   const double value = 100.0 * fraction;
+  if (std::isnan(value)) return fmt(value);  // n/a, without a unit
   const int whole = std::isfinite(value) && std::abs(value) >= 1.0
                         ? static_cast<int>(std::floor(std::log10(std::abs(value)))) + 1
                         : 0;

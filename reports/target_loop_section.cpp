@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <map>
+
+#include "results/worst_case_bound.hpp"
 
 namespace hst::report::detail {
 namespace {
@@ -26,6 +29,32 @@ const ClosedLoopRecord* host_twin(const ResultsFolder& results, const ClosedLoop
   for (const ClosedLoopRecord& other : results.runs) {
     if (other.has_summary && target_of(other).empty() && other.scenario == run.scenario &&
         other.seed == run.seed && other.variant == run.variant && what_runs(other) == wanted) {
+      return &other;
+    }
+  }
+  return nullptr;
+}
+
+// The controller with its iteration cap taken out, for the uncapped twin.
+Json without_cap(const ClosedLoopRecord& run) {
+  Json controller = what_runs(run);
+  if (controller.contains("options")) {
+    controller["options"].erase("max_iterations");
+    if (controller["options"].empty()) controller.erase("options");
+  }
+  return controller;
+}
+
+bool is_capped(const ClosedLoopRecord& run) { return without_cap(run) != what_runs(run); }
+
+// The same controller on the same target, scenario and seed, uncapped.
+const ClosedLoopRecord* uncapped_twin(const ResultsFolder& results, const ClosedLoopRecord& run) {
+  if (!is_capped(run)) return nullptr;
+  const Json wanted = without_cap(run);
+  for (const ClosedLoopRecord& other : results.runs) {
+    if (other.has_summary && target_of(other) == target_of(run) && !is_capped(other) &&
+        other.scenario == run.scenario && other.seed == run.seed && other.variant == run.variant &&
+        what_runs(other) == wanted) {
       return &other;
     }
   }
@@ -65,41 +94,129 @@ void add_agreement(Agreement& a, const ClosedLoopRecord& target, const ClosedLoo
 struct Configuration {
   std::vector<const ClosedLoopRecord*> runs;
   Agreement agreement;
+  // The closed-loop cost's relative difference from the uncapped runs, the
+  // largest in magnitude; NaN for an uncapped configuration or without twins.
+  double cost_against_uncapped = std::nan("");
 };
 
-std::vector<std::string> step_row(const std::string& key, const Configuration& c, double share) {
-  std::vector<double> medians, shares;
-  double p999 = 0, max = 0, bound = 0, bound_share = 0, capped = 0, clock = 0, flash = 0, ram = 0;
-  for (const ClosedLoopRecord* run : c.runs) {
-    const record::TargetSteps& t = run->summary.target;
-    medians.push_back(t.step_instructions_median);
-    shares.push_back(t.solve_share_median);
-    p999 = std::max(p999, t.step_instructions_p999);
-    max = std::max(max, t.step_instructions_max);
-    bound = std::max(bound, t.bound_instructions);
-    bound_share = std::max(bound_share, t.bound_share_of_ts);
-    capped += t.capped_steps;
-    clock = t.clock_hz;
-    flash = std::max(flash, t.flash_bytes);
-    ram = std::max(ram, t.ram_bytes);
-  }
-  std::sort(medians.begin(), medians.end());
-  std::sort(shares.begin(), shares.end());
-  const std::size_t middle = medians.size() / 2;
+void add_cap_effect(Configuration& c, const ClosedLoopRecord& run, const ClosedLoopRecord& twin) {
+  const double d = run.summary.closed_loop_cost / twin.summary.closed_loop_cost - 1;
+  if (!(std::abs(d) <= std::abs(c.cost_against_uncapped))) c.cost_against_uncapped = d;
+}
+
+// The largest of a figure over a configuration's runs.
+template <typename Field>
+double largest(const Configuration& c, Field field) {
+  double m = 0;
+  for (const ClosedLoopRecord* run : c.runs) m = std::max(m, field(run->summary.target));
+  return m;
+}
+
+double median_of(const Configuration& c, double record::TargetSteps::*field) {
+  std::vector<double> values;
+  for (const ClosedLoopRecord* run : c.runs) values.push_back(run->summary.target.*field);
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+std::vector<std::string> step_row(const std::string& key, const Configuration& c) {
+  using T = record::TargetSteps;
+  const double ram = largest(c, [](const T& t) { return t.ram_bytes; });
+  double capped = 0;
+  for (const ClosedLoopRecord* run : c.runs) capped += run->summary.target.capped_steps;
   return {key,
           std::to_string(c.runs.size()),
-          fmt(medians[middle]),
-          fmt(p999),
-          fmt(max),
-          percent(shares[middle]),
-          fmt(bound),
-          fmt(1e3 * bound / clock) + " at " + fmt(clock / 1e6) + " MHz",
-          percent(bound_share),
-          bound_share <= share ? "yes" : "no",
+          fmt(median_of(c, &T::step_instructions_median)),
+          fmt(largest(c, [](const T& t) { return t.step_instructions_p999; })),
+          fmt(largest(c, [](const T& t) { return t.step_instructions_max; })),
+          percent(median_of(c, &T::solve_share_median)),
           fmt(capped),
-          kib(flash),
+          fmt(c.cost_against_uncapped),
+          kib(largest(c, [](const T& t) { return t.flash_bytes; })),
           kib(ram),
           kib(kPartRam - ram)};
+}
+
+// A configuration's bound: the largest over its runs, each in the cycles
+// an instruction of the configuration's mix (measured by one of its runs).
+// NaN where no run measured it: then it cannot fit.
+struct Bound {
+  double instructions = 0, cycles = 0, pessimistic = 0, share = 0, clock = 0;
+  double cpi[4] = {0, 0, 0, 0};  // fixed, iterations; nominal, pessimistic
+  bool fits(double share_of_ts) const { return share <= share_of_ts; }
+};
+
+Bound bound_of(const Configuration& c) {
+  Bound b;
+  std::fill(std::begin(b.cpi), std::end(b.cpi), std::nan(""));
+  for (const ClosedLoopRecord* run : c.runs) {
+    const record::TargetSteps& t = run->summary.target;
+    if (!(t.mix_steps > 0)) continue;
+    const double measured[4] = {t.cpi_fixed, t.cpi_iterations, t.cpi_fixed_pessimistic,
+                                t.cpi_iterations_pessimistic};
+    for (int i = 0; i < 4; ++i)
+      b.cpi[i] = std::isnan(b.cpi[i]) ? measured[i] : std::max(b.cpi[i], measured[i]);
+  }
+  for (const ClosedLoopRecord* run : c.runs) {
+    const record::TargetSteps& t = run->summary.target;
+    const int cap = static_cast<int>(t.iteration_cap);
+    const auto cycles = [&](double fixed, double iterations) {
+      return worst_case_bound(t.fixed_instructions_max * fixed, cap,
+                              t.longest_iteration_instructions * iterations);
+    };
+    b.instructions = std::max(b.instructions, t.bound_instructions);
+    b.cycles = std::max(b.cycles, cycles(b.cpi[0], b.cpi[1]));
+    b.pessimistic = std::max(b.pessimistic, cycles(b.cpi[2], b.cpi[3]));
+    b.share = std::max(b.share, b.pessimistic / t.clock_hz / t.sampling_time_s);
+    b.clock = t.clock_hz;
+  }
+  if (std::isnan(b.cpi[0])) b.cycles = b.pessimistic = b.share = std::nan("");
+  return b;
+}
+
+std::vector<std::string> bound_row(const std::string& key, const Bound& b, double share) {
+  const std::string mhz = fmt(b.clock / 1e6) + " MHz";
+  return {key,
+          fmt(b.instructions),
+          fmt(b.cpi[0]) + " / " + fmt(b.cpi[1]),
+          fmt(b.cpi[2]) + " / " + fmt(b.cpi[3]),
+          fmt(b.cycles) + " - " + fmt(b.pessimistic),
+          fmt(1e3 * b.cycles / b.clock) + " - " + fmt(1e3 * b.pessimistic / b.clock) + " at " + mhz,
+          percent(b.share),
+          b.fits(share) ? "yes" : "no"};
+}
+
+// Per target, the configuration with the smallest pessimistic bound among
+// those whose runs all ended ok and that fit by it.
+std::vector<std::string> picks_of(const std::map<std::string, Configuration>& configurations,
+                                  const std::map<std::string, Bound>& bounds, double share) {
+  std::map<std::string, std::pair<std::string, Bound>> best;  // by target
+  std::map<std::string, bool> seen;
+  for (const auto& [key, c] : configurations) {
+    const std::string target = target_of(*c.runs.front());
+    seen[target] = true;
+    const Bound& b = bounds.at(key);
+    const bool ok = std::all_of(c.runs.begin(), c.runs.end(),
+                                [](const ClosedLoopRecord* r) { return r->status == "ok"; });
+    if (!ok || !b.fits(share)) continue;
+    const auto found = best.find(target);
+    if (found == best.end() || b.pessimistic < found->second.second.pessimistic)
+      best[target] = {c.runs.front()->label(), b};
+  }
+  std::vector<std::string> picks;
+  for (const auto& [target, _] : seen) {
+    const auto found = best.find(target);
+    if (found == best.end()) {
+      picks.push_back(target + ": no configuration in the loop fits " + fmt(100 * share) +
+                      " % of Ts by its pessimistic bound");
+      continue;
+    }
+    const Bound& b = found->second.second;
+    picks.push_back(target + ": " + found->second.first + " in the loop, bounded at " +
+                    fmt(1e3 * b.pessimistic / b.clock) + " ms at " + fmt(b.clock / 1e6) +
+                    " MHz, pessimistic (" + percent(b.share) + " of Ts)");
+  }
+  return picks;
 }
 
 }  // namespace
@@ -112,16 +229,22 @@ TargetLoopView collect_target_loops(const ResultsFolder& results) {
     c.runs.push_back(&run);
     if (const ClosedLoopRecord* host = host_twin(results, run))
       add_agreement(c.agreement, run, *host);
+    if (const ClosedLoopRecord* uncapped = uncapped_twin(results, run))
+      add_cap_effect(c, run, *uncapped);
   }
   TargetLoopView view;
+  std::map<std::string, Bound> bounds;
   for (const auto& [key, c] : configurations) {
-    view.steps.push_back(step_row(key, c, view.share_of_ts));
+    view.steps.push_back(step_row(key, c));
+    bounds[key] = bound_of(c);
+    view.bounds.push_back(bound_row(key, bounds[key], view.share_of_ts));
     const Agreement& a = c.agreement;
     if (a.compared == 0) continue;
     view.agreement.push_back({key, std::to_string(a.compared), fmt(a.cost_difference),
                               fmt(a.tracking_difference), fmt(a.input_difference),
                               std::to_string(a.status_differences)});
   }
+  view.picks = picks_of(configurations, bounds, view.share_of_ts);
   return view;
 }
 
@@ -129,21 +252,32 @@ void write_target_loops(Context& c, const TargetLoopView& view) {
   if (view.steps.empty()) return;
   c.doc.paragraph(
       "Processor in the loop: the whole controller (UKF, the problem updated in place, the "
-      "solve, the shift) on the target under QEMU, the plant on the host. A step's worst case "
-      "is bounded by its largest fixed part (all but its solve's iterations) plus the iteration "
-      "cap times the longest iteration measured in the run; it fits when that bound's time at "
-      "the stated clock, one instruction a cycle, is at most " +
-      fmt(100 * view.share_of_ts) +
-      " % of Ts. Capped steps are the solves the cap or the deadline stopped; such a step "
-      "applies its best feasible input. Each configuration has its own firmware, as a "
-      "deployed controller would: flash is its text and data, RAM its static data, the "
-      "kernel's storage (allocated at the set-up, the heap locked after it) and the peak "
-      "stack.");
+      "solve, the shift) on the target under QEMU, the plant on the host. Capped steps are the "
+      "solves the cap or the deadline stopped; such a step applies its best feasible input, "
+      "and what that costs is the closed-loop cost's relative difference from the same "
+      "controller's uncapped run on the target (the largest in magnitude). "
+      "Each configuration has its own firmware, as a deployed controller would: flash is its "
+      "text and data, RAM its static data, the kernel's storage (allocated at the set-up, the "
+      "heap locked after it) and the peak stack.");
+  c.doc.table({"target, configuration", "runs", "step median", "step p99.9", "step max",
+               "solve's share (median)", "capped steps", "closed-loop cost vs uncapped", "flash",
+               "RAM", "of 128 KiB RAM, left"},
+              view.steps);
+  c.doc.paragraph(
+      "A step's worst case is bounded by its largest fixed part (all but its solve's "
+      "iterations) plus the iteration cap times the longest iteration measured in the run. In "
+      "cycles, each part takes the cycles an instruction of its own executed mix, from the "
+      "run's first steps replayed under QEMU's exec log (docs/embedded.md, \"Cycles\"): "
+      "nominal with flash hidden by the prefetch buffer or cache, pessimistic with the part's "
+      "wait states on every taken branch and literal load. These are estimates, not "
+      "measurements. A configuration fits when its pessimistic bound is at most " +
+      fmt(100 * view.share_of_ts) + " % of Ts.");
   c.doc.table(
-      {"target, configuration", "runs", "step median", "step p99.9", "step max",
-       "solve's share (median)", "bound (instructions)", "bound (ms)", "bound's share of Ts",
-       "fits by the bound", "capped steps", "flash", "RAM", "of 128 KiB RAM, left"},
-      view.steps);
+      {"target, configuration", "bound (instructions)", "cycles an instruction, fixed / iterations",
+       "the same, pessimistic", "bound (cycles), nominal - pessimistic", "bound (ms)",
+       "pessimistic share of Ts", "fits by the bound"},
+      view.bounds);
+  c.doc.paragraph("In the loop, per target, " + join(view.picks, "; ") + ".");
   if (view.agreement.empty()) return;
   c.doc.paragraph(
       "Each target run beside the host's run of the same configuration, scenario and seed "

@@ -11,7 +11,11 @@ namespace hst::report::detail {
 
 struct TargetLoopView {
   Rows steps;      // per target and configuration
+  Rows bounds;     // per target and configuration: the bound in instructions and cycles
   Rows agreement;  // per target and configuration, where host runs match
+  // Per target: the configuration in the loop with the smallest pessimistic
+  // bound of those that fit by it and whose runs all ended ok, or none.
+  std::vector<std::string> picks;
   double share_of_ts = 0.5;
 };
 

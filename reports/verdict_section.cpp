@@ -6,6 +6,7 @@
 #include <set>
 
 #include "reports/embedded_section.hpp"
+#include "reports/target_loop_section.hpp"
 #include "results/run_identity.hpp"
 #include "results/schema.hpp"
 
@@ -423,7 +424,7 @@ std::string verdict_line(const ScenarioVerdict& s, const verdict::Verdict& v, bo
 
 const char* criterion_key(Criterion k) {
   return k == Criterion::kTracking ? schema::verdict_rules::kTracking
-                                    : schema::verdict_rules::kClosedLoopCost;
+                                   : schema::verdict_rules::kClosedLoopCost;
 }
 
 const char* criterion_title(Criterion k) {
@@ -492,9 +493,14 @@ void write_first_screen(Context& c) {
         lines.push_back({finding, s.anchor, true});
     }
   }
-  // On a controller: the target runs' picks (embedded_section.hpp).
-  for (const std::string& pick : collect_embedded(c.results).picks) {
-    lines.push_back({"on " + pick, "embedded"});
+  // On a controller: the picks of the controller in the loop, by its
+  // bound (target_loop_section.hpp); without such runs, the solve-only
+  // picks of the problem sets (embedded_section.hpp).
+  std::vector<std::string> picks = collect_target_loops(c.results).picks;
+  const bool in_loop = !picks.empty();
+  if (!in_loop) picks = collect_embedded(c.results).picks;
+  for (const std::string& pick : picks) {
+    lines.push_back({"on " + pick + (in_loop ? "" : " (the solve alone)"), "embedded"});
   }
   c.doc.linked_list(lines);
 }

@@ -158,9 +158,11 @@ ClosedLoopSummary summarise(const ClosedLoopResult& result, const Scenario& scen
 }
 
 record::TargetSteps summarise_target(const ClosedLoopResult& result, double sampling_time_s) {
-  const double nan = std::nan("");
-  record::TargetSteps t{nan, nan, nan, nan, nan, nan, nan, nan,
-                        nan, nan, nan, nan, nan, nan, nan, nan};
+  record::TargetSteps t;
+  struct AllNan {
+    void field(const char*, double& value) { value = std::nan(""); }
+  } all_nan;
+  t.visit_fields(all_nan);
   if (!std::isfinite(result.target_clock_hz)) return t;
   std::vector<double> steps, shares;
   double fixed_max = 0.0, longest = 0.0, capped = 0.0;
@@ -176,6 +178,7 @@ record::TargetSteps summarise_target(const ClosedLoopResult& result, double samp
   std::sort(steps.begin(), steps.end());
   std::sort(shares.begin(), shares.end());
   t.clock_hz = result.target_clock_hz;
+  t.sampling_time_s = sampling_time_s;
   t.step_instructions_median = stats::quantile_of_sorted(steps, 0.5);
   t.step_instructions_p999 = stats::quantile_of_sorted(steps, 0.999);
   t.step_instructions_max = stats::quantile_of_sorted(steps, 1.0);
@@ -184,7 +187,18 @@ record::TargetSteps summarise_target(const ClosedLoopResult& result, double samp
   t.longest_iteration_instructions = longest;
   t.iteration_cap = result.target_iteration_cap;
   t.bound_instructions = worst_case_bound(fixed_max, result.target_iteration_cap, longest);
-  t.bound_share_of_ts = t.bound_instructions / t.clock_hz / sampling_time_s;
+  t.mix_steps = result.target_mix_steps;
+  const auto& cpi = result.target_cpi;
+  const auto& pessimistic = result.target_cpi_pessimistic;
+  t.cpi_fixed = cpi.fixed;
+  t.cpi_iterations = cpi.iterations;
+  t.cpi_fixed_pessimistic = pessimistic.fixed;
+  t.cpi_iterations_pessimistic = pessimistic.iterations;
+  const int cap = result.target_iteration_cap;
+  t.bound_cycles = worst_case_bound(fixed_max * cpi.fixed, cap, longest * cpi.iterations);
+  t.bound_cycles_pessimistic =
+      worst_case_bound(fixed_max * pessimistic.fixed, cap, longest * pessimistic.iterations);
+  t.bound_share_of_ts = t.bound_cycles_pessimistic / t.clock_hz / sampling_time_s;
   t.capped_steps = capped;
   const ClosedLoopResult::Footprint& f = result.target_footprint;
   t.flash_bytes = f.flash_bytes;

@@ -9,6 +9,7 @@
 
 #include "experiments/closed_loop.hpp"
 #include "results/records.hpp"
+#include "results/worst_case_bound.hpp"
 
 namespace hst {
 
@@ -27,7 +28,7 @@ InputQuality input_quality(const std::vector<double>& u);
 // summed over the run, with its four terms; and the rig after settling.
 struct ClosedLoopCost {
   double total = 0.0;
-  std::array<double, 4> terms{};  // tracking, pressure rate, motor angle, pump angle
+  std::array<double, 4> terms{};         // tracking, pressure rate, motor angle, pump angle
   double mean_motor_displacement = 0.0;  // alpha_M after the settling time
   double mean_pressure_Pa = 0.0, peak_pressure_Pa = 0.0;  // of dp; peak of |dp|
   double rms_pressure_rate_Pa_s = 0.0;
@@ -45,8 +46,7 @@ struct ClosedLoopSummary {
   double max_bound_violation;
   double solve_time_median_s, solve_time_p99_s, solve_time_max_s;
   // The solving thread's CPU time per step (SolveResult::solve_cpu_time_s).
-  double solve_cpu_time_median_s, solve_cpu_time_p99_s, solve_cpu_time_p999_s,
-      solve_cpu_time_max_s;
+  double solve_cpu_time_median_s, solve_cpu_time_p99_s, solve_cpu_time_p999_s, solve_cpu_time_max_s;
   int max_iterations;
   int deadline_misses;  // solves slower than the controller's deadline_s()
   double negative_criterion_fraction;
@@ -64,12 +64,6 @@ struct ClosedLoopSummary {
   ExtendedState<double> estimation_rms_error;
   record::TargetSteps target;  // NaN on the host
 };
-
-// The worst case of a step on a target: its largest fixed part plus `cap`
-// iterations of the longest one measured.
-inline double worst_case_bound(double fixed_max, int cap, double longest_iteration) {
-  return fixed_max + cap * longest_iteration;
-}
 
 // The target figures of a run whose controller ran on a target, over its
 // steps; every figure NaN on the host.

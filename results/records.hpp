@@ -110,12 +110,21 @@ struct EstimationRmsError {
 // times the longest iteration measured in the run (docs/embedded.md).
 struct TargetSteps {
   double clock_hz = 0;  // the stated clock of the time figures
+  double sampling_time_s = 0;
   double step_instructions_median = 0, step_instructions_p999 = 0, step_instructions_max = 0;
   double solve_share_median = 0;  // of a step's instructions, its solve's
   double fixed_instructions_max = 0, longest_iteration_instructions = 0;
   double iteration_cap = 0;
   double bound_instructions = 0;
-  double bound_share_of_ts = 0;  // the bound's time at clock_hz over Ts: fits at <= 0.5
+  // Cycles an instruction from the mix of the first mix_steps steps
+  // (embedded/host/cycle_model.hpp), outside the iterations and in them,
+  // nominal and pessimistic; the bound in cycles by each. NaN in a run that
+  // measured no mix (the report takes its controller's from the run that did).
+  double mix_steps = 0;
+  double cpi_fixed = 0, cpi_iterations = 0, cpi_fixed_pessimistic = 0,
+         cpi_iterations_pessimistic = 0;
+  double bound_cycles = 0, bound_cycles_pessimistic = 0;
+  double bound_share_of_ts = 0;  // the pessimistic bound's time at clock_hz over Ts: fits at <= 0.5
   double capped_steps = 0;       // solves the cap or the deadline stopped
   // The configuration's own firmware: flash (text + data), and RAM as
   // static data + the kernel's storage (allocated at the set-up) + the peak stack.
@@ -125,6 +134,7 @@ struct TargetSteps {
   template <typename Visitor>
   void visit_fields(Visitor& v) {
     v.field("clock_hz", clock_hz);
+    v.field("sampling_time_s", sampling_time_s);
     v.field("step_instructions_median", step_instructions_median);
     v.field("step_instructions_p999", step_instructions_p999);
     v.field("step_instructions_max", step_instructions_max);
@@ -133,6 +143,13 @@ struct TargetSteps {
     v.field("longest_iteration_instructions", longest_iteration_instructions);
     v.field("iteration_cap", iteration_cap);
     v.field("bound_instructions", bound_instructions);
+    v.field("mix_steps", mix_steps);
+    v.field("cpi_fixed", cpi_fixed);
+    v.field("cpi_iterations", cpi_iterations);
+    v.field("cpi_fixed_pessimistic", cpi_fixed_pessimistic);
+    v.field("cpi_iterations_pessimistic", cpi_iterations_pessimistic);
+    v.field("bound_cycles", bound_cycles);
+    v.field("bound_cycles_pessimistic", bound_cycles_pessimistic);
     v.field("bound_share_of_ts", bound_share_of_ts);
     v.field("capped_steps", capped_steps);
     v.field("flash_bytes", flash_bytes);

@@ -99,7 +99,7 @@ TEST(Architecture, IncludesPointDownTheDependencyOrder) {
            (header == "results/schema.hpp" || header == "results/record_checks.hpp" ||
             header == "results/run_identity.hpp" || header == "results/verdict.hpp" ||
             header == "results/statistics.hpp" || header == "results/records.hpp" ||
-            header == "results/record_json.hpp"));
+            header == "results/record_json.hpp" || header == "results/worst_case_bound.hpp"));
       EXPECT_TRUE(allowed) << s.path.string() << " includes " << header;
     }
   }

@@ -13,6 +13,7 @@
 #include "reports/recommendation_section.hpp"
 #include "reports/robustness_section.hpp"
 #include "reports/table_one_section.hpp"
+#include "reports/target_loop_section.hpp"
 #include "reports/timing_section.hpp"
 #include "reports/verdict_section.hpp"
 #include "results/record_json.hpp"
@@ -451,6 +452,73 @@ TEST(EmbeddedSection, RowsMemoryAndTheCheapestConfigurationThatMeetsTheRule) {
                           "cortex-m7: none of the configurations converge on every solve, pass "
                           "every host check and take at most 50 % of their Ts"));
   EXPECT_TRUE(collect_embedded(ResultsFolder{}).solves.empty());
+}
+
+// A closed-loop run of a controller on `target`, its summary written by the
+// writer and read by the reader: a step's fixed part of 1e5 instructions
+// and `longest` an iteration, under `cap` (max_iterations, 0: none, whose
+// bound counts 500). Only a run with `mix` measured its cycles an
+// instruction: 2 outside the iterations and 3 in them, pessimistic.
+ClosedLoopRecord target_loop_run(const std::string& name, const std::string& scenario, int cap,
+                                 double longest, bool mix, double cost,
+                                 const std::string& status = "ok") {
+  record::ClosedLoopSummary summary = record::absent<record::ClosedLoopSummary>();
+  summary.closed_loop_cost = cost;
+  record::TargetSteps& t = summary.target;
+  t.clock_hz = 1e8;
+  t.sampling_time_s = 0.05;
+  t.step_instructions_median = t.step_instructions_p999 = t.step_instructions_max = 2e5;
+  t.solve_share_median = 0.5;
+  t.fixed_instructions_max = 1e5;
+  t.longest_iteration_instructions = longest;
+  t.iteration_cap = cap > 0 ? cap + 1 : 501;
+  t.bound_instructions = 1e5 + t.iteration_cap * longest;
+  t.mix_steps = mix ? 3 : 0;
+  t.cpi_fixed = t.cpi_iterations = mix ? 1.5 : std::nan("");
+  t.cpi_fixed_pessimistic = mix ? 2 : std::nan("");
+  t.cpi_iterations_pessimistic = mix ? 3 : std::nan("");
+  t.capped_steps = 0;
+  t.flash_bytes = 4096, t.static_ram_bytes = 512, t.storage_bytes = 1024;
+  t.peak_stack_bytes = 512, t.ram_bytes = 2048;
+  std::vector<std::string> problems;
+  ClosedLoopRecord run = hand_made_run(
+      scenario, name, "", 1,
+      record::from_json<record::ClosedLoopSummary>(record::to_json(summary), problems));
+  EXPECT_THAT(problems, IsEmpty());
+  run.status = status;
+  Json controller = {{"name", name}, {"solver", "projected_newton"}, {"target", "cortex-m4f"}};
+  if (cap > 0) controller["options"] = {{"max_iterations", cap}};
+  run.record["definition"] = {{"controller", controller}};
+  return run;
+}
+
+TEST(TargetLoopSection, BoundsInTheConfigurationsCyclesAndTheCheapestThatFitsIsPicked) {
+  ResultsFolder results;
+  results.runs = {target_loop_run("pn_m4f", "a", 0, 1e4, true, 100),
+                  target_loop_run("pn_m4f", "b", 0, 1e4, false, 200),
+                  target_loop_run("pn_cap3_m4f", "a", 3, 1e4, true, 101),
+                  target_loop_run("pn_cap3_m4f", "b", 3, 2e4, false, 198),
+                  // Fits better, but a run failed.
+                  target_loop_run("pn_cap1_m4f", "a", 1, 1e4, true, 150, "lost_reference"),
+                  // No run measured its mix: no cycles, no fit.
+                  target_loop_run("pn_cap2_m4f", "a", 2, 1e4, false, 100)};
+  const TargetLoopView view = collect_target_loops(results);
+  ASSERT_EQ(view.bounds.size(), 4u);
+  // Sorted by key: cap1, cap2, cap3, uncapped. Capped at 3, the bound is
+  // 1e5 + 4 x 2e4 instructions at most (run b), in cycles 1e5 x 2 + 4 x 2e4 x 3
+  // = 4.4e5 pessimistic, 2.7e5 nominal: 4.4 ms at 100 MHz, 8.8 % of Ts.
+  EXPECT_THAT(view.bounds[2],
+              ElementsAre("cortex-m4f, pn_cap3_m4f", "1.8e+05", "1.5 / 1.5", "2 / 3",
+                          "2.7e+05 - 4.4e+05", "2.7 - 4.4 at 100 MHz", "8.8 %", "yes"));
+  EXPECT_EQ(view.bounds[1][6], "n/a");
+  EXPECT_EQ(view.bounds[1][7], "no");
+  EXPECT_EQ(view.bounds[3][7], "no");  // 501 iterations: 152 ms pessimistic, 3 Ts
+  // The cap's closed-loop effect: 101 / 100 and 198 / 200, the larger in magnitude.
+  EXPECT_EQ(view.steps[2][7], "0.01");
+  EXPECT_EQ(view.steps[3][7], "n/a");
+  EXPECT_THAT(view.picks,
+              ElementsAre("cortex-m4f: pn_cap3_m4f in the loop, bounded at 4.4 ms at 100 MHz, "
+                          "pessimistic (8.8 % of Ts)"));
 }
 
 // A run of `controller` with the resolved solver options and the summary.

@@ -112,11 +112,18 @@ TEST(TargetSteps, TheBoundFromHandMadeIterationCosts) {
                           .static_ram_bytes = 200,
                           .storage_bytes = 30e3,
                           .peak_stack_bytes = 12e3};
+  run.target_cpi = {.fixed = 1.5, .iterations = 1.25};
+  run.target_cpi_pessimistic = {.fixed = 2.0, .iterations = 2.5};
+  run.target_mix_steps = 3;
   const record::TargetSteps t = summarise_target(run, 0.01);
   EXPECT_EQ(t.fixed_instructions_max, 100e3);
   EXPECT_EQ(t.longest_iteration_instructions, 45e3);
   EXPECT_EQ(t.bound_instructions, 100e3 + 8 * 45e3);
-  EXPECT_NEAR(t.bound_share_of_ts, 460e3 / 100e6 / 0.01, 1e-12);  // 0.46: fits
+  // In cycles, each part at its own cycles an instruction; it fits by the pessimistic one.
+  EXPECT_DOUBLE_EQ(t.bound_cycles, 100e3 * 1.5 + 8 * 45e3 * 1.25);
+  EXPECT_DOUBLE_EQ(t.bound_cycles_pessimistic, 100e3 * 2.0 + 8 * 45e3 * 2.5);  // 1.1e6
+  EXPECT_NEAR(t.bound_share_of_ts, 1.1e6 / 100e6 / 0.01, 1e-12);               // 1.1: does not fit
+  EXPECT_EQ(t.mix_steps, 3);
   EXPECT_EQ(t.step_instructions_median, 150e3);
   EXPECT_EQ(t.step_instructions_max, 180e3);
   EXPECT_NEAR(t.solve_share_median, 0.6, 1e-12);  // 0.6, 0.444, 0.8
@@ -129,7 +136,10 @@ TEST(TargetSteps, TheBoundFromHandMadeIterationCosts) {
 TEST(TargetSteps, NoneOnTheHost) {
   ClosedLoopResult run;
   run.steps.resize(3);
-  EXPECT_TRUE(std::isnan(summarise_target(run, 0.05).bound_instructions));
+  const record::TargetSteps t = summarise_target(run, 0.05);
+  EXPECT_TRUE(std::isnan(t.bound_instructions));
+  EXPECT_TRUE(std::isnan(t.bound_cycles_pessimistic));
+  EXPECT_TRUE(std::isnan(t.ram_bytes));
 }
 
 }  // namespace
