@@ -46,9 +46,15 @@ class StationarityCheck {
         direction_(n_),
         g_(n_),
         g_free_(n_),
+        scratch_(n_),
         H_(n_, n_),
         H_free_(n_, n_),
-        eigen_(n_),
+        eigen_(kMax == Eigen::Dynamic ? 0 : n_),
+        vectors_(n_, n_),
+        values_(n_),
+        subdiagonal_(std::max(n_ - 1, 1)),
+        householder_(std::max(n_ - 1, 1)),
+        householder_workspace_(n_),
         free_(n_) {}
 
   // `gradient` and `cost` are J's at u. Stops at the first point that
@@ -124,30 +130,92 @@ class StationarityCheck {
       if (!held) free_[n++] = i;
     }
     if (n == 0) return false;
-    H_free_.resize(n, n);
-    g_free_.resize(n);
-    for (int a = 0; a < n; ++a) {
-      g_free_[a] = g_[free_[a]];
-      for (int b = 0; b < n; ++b) H_free_(a, b) = H_(free_[a], free_[b]);
-    }
-    eigen_.compute(H_free_);
-    if (eigen_.info() != Eigen::Success) return false;
-    const auto& lambda = eigen_.eigenvalues();
+    reduce(n);
+    if (!decompose()) return false;
+    const auto& lambda = eigenvalues();
     const T floor = T(1e-12) * lambda.cwiseAbs().maxCoeff();
     if (!(floor > 0)) return false;
-    g_free_ = lambda.cwiseAbs().cwiseMax(floor).cwiseInverse().cwiseProduct(
-        eigen_.eigenvectors().transpose() * g_free_);
-    g_free_ = -(eigen_.eigenvectors() * g_free_);
+    // Products into storage of their own: no temporary is allocated.
+    scratch_.noalias() = eigenvectors().transpose() * g_free_;
+    g_free_ = lambda.cwiseAbs().cwiseMax(floor).cwiseInverse().cwiseProduct(scratch_);
+    scratch_.noalias() = eigenvectors() * g_free_;
+    g_free_ = -scratch_;
     direction_.setZero();
     for (int a = 0; a < n; ++a) direction_[free_[a]] = g_free_[a];
     return direction_.allFinite();
   }
 
+  // H and g on the first n free variables. With fixed capacity the reduced
+  // matrix is resized to n; with dynamic storage that would allocate, so it
+  // keeps its size and the rest is decoupled: zero gradient, zero coupling,
+  // and a diagonal no larger in magnitude than H's largest eigenvalue (the
+  // floor below is unchanged). The direction on the free variables is the
+  // same.
+  void reduce(int n) {
+    if constexpr (kMax != Eigen::Dynamic) {
+      H_free_.resize(n, n);
+      g_free_.resize(n);
+      scratch_.resize(n);
+    } else {
+      H_free_.setZero();
+      g_free_.setZero();
+    }
+    T diagonal = 0;
+    for (int a = 0; a < n; ++a) {
+      g_free_[a] = g_[free_[a]];
+      for (int b = 0; b < n; ++b) H_free_(a, b) = H_(free_[a], free_[b]);
+      diagonal = std::max(diagonal, std::abs(H_free_(a, a)));
+    }
+    for (int a = n; a < H_free_.rows(); ++a) H_free_(a, a) = diagonal;
+  }
+
+  // H_free_'s eigenvalues and eigenvectors. With dynamic storage, the steps
+  // of Eigen's SelfAdjointEigenSolver::compute (scale, tridiagonalise, form
+  // Q, QR on the tridiagonal matrix), with the workspace of forming Q kept
+  // here: compute() allocates it at each call.
+  bool decompose() {
+    if constexpr (kMax != Eigen::Dynamic) {
+      eigen_.compute(H_free_);
+      return eigen_.info() == Eigen::Success;
+    } else {
+      vectors_ = H_free_.template triangularView<Eigen::Lower>();
+      T scale = vectors_.cwiseAbs().maxCoeff();
+      if (scale == T(0)) scale = T(1);
+      vectors_.template triangularView<Eigen::Lower>() /= scale;
+      Eigen::internal::tridiagonalization_inplace(vectors_, householder_);
+      values_ = vectors_.diagonal();
+      subdiagonal_ = vectors_.template diagonal<-1>();
+      Eigen::HouseholderSequence<Matrix, Vector>(vectors_, householder_)
+          .setLength(n_ - 1)
+          .setShift(1)
+          .evalTo(vectors_, householder_workspace_);
+      const Eigen::ComputationInfo info = Eigen::internal::computeFromTridiagonal_impl(
+          values_, subdiagonal_, kEigenIterations, true, vectors_);
+      values_ *= scale;
+      return info == Eigen::Success;
+    }
+  }
+  const Vector& eigenvalues() const {
+    if constexpr (kMax != Eigen::Dynamic)
+      return eigen_.eigenvalues();
+    else
+      return values_;
+  }
+  const Matrix& eigenvectors() const {
+    if constexpr (kMax != Eigen::Dynamic)
+      return eigen_.eigenvectors();
+    else
+      return vectors_;
+  }
+  static constexpr int kEigenIterations = 30;  // SelfAdjointEigenSolver's, per eigenvalue
+
   int n_;
   BasicOcpWorkspace<T> workspace_;
-  Vector trial_, best_, direction_, g_, g_free_;
+  Vector trial_, best_, direction_, g_, g_free_, scratch_;
   Matrix H_, H_free_;
-  Eigen::SelfAdjointEigenSolver<Matrix> eigen_;
+  Eigen::SelfAdjointEigenSolver<Matrix> eigen_;  // with fixed capacity
+  Matrix vectors_;                               // with dynamic storage: the decomposition's
+  Vector values_, subdiagonal_, householder_, householder_workspace_;
   Eigen::Matrix<int, Eigen::Dynamic, 1, 0, kMax, 1> free_;
 };
 

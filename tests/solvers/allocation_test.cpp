@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <random>
+#include <vector>
 
 #include "../core/random_instances.hpp"
 #include "config/solver_options_file.hpp"
@@ -119,22 +120,21 @@ TEST(OcpUpdate, AllocatesNothing) {
 // for each real-time solver in double and in float.
 #if !defined(__SANITIZE_ADDRESS__)
 template <typename T, typename RealtimeSolver>
-long allocations_in_steps(RealtimeSolver& solver) {
+long allocations_in_steps(RealtimeSolver& solver, int horizon = 5) {
   std::mt19937 rng(9);
-  const OcpDefinition d = testing_support::operating_point_definition(rng, Objective::kTorque,
-                                                                      Discretisation::kHeun, 5);
+  const OcpDefinition d = testing_support::operating_point_definition(
+      rng, Objective::kTorque, Discretisation::kHeun, horizon);
   ExtendedState<double> x0;
   x0 << d.x0, d.exogenous.q_U, d.exogenous.tau_U;
   ControlKernel<T> kernel(d, Ukf(d.parameters, UkfOptions{}, d.sampling_time_s, x0), WarmStart{},
                           solver);
-  const double window[5] = {d.reference[0], d.reference[1], d.reference[2], d.reference[3],
-                            d.reference[4]};
+  const std::vector<double> window(d.reference.data(), d.reference.data() + horizon);
   Eigen::Vector2d y(d.x0[kPressure], d.x0[kOmegaM]);
-  EXPECT_TRUE(kernel.step(nullptr, d.exogenous.omega_P, window));
+  EXPECT_TRUE(kernel.step(nullptr, d.exogenous.omega_P, window.data()));
   const long before = allocations;
   for (int k = 0; k < 5; ++k) {
     y *= 1.01;
-    EXPECT_TRUE(kernel.step(&y, d.exogenous.omega_P, window));
+    EXPECT_TRUE(kernel.step(&y, d.exogenous.omega_P, window.data()));
     EXPECT_GT(kernel.solved().iterations, 0);
   }
   return allocations - before;
@@ -153,6 +153,11 @@ TEST(ControlKernel, AWholeStepAllocatesNothing) {
   EXPECT_EQ(allocations_in_steps<double>(pn_double), 0);
   EXPECT_EQ(allocations_in_steps<float>(pn_single), 0);
   EXPECT_EQ(allocations_in_steps<double>(riccati), 0);
+  // N = 20, beyond the fixed storage, as a target's firmware runs it.
+  RealtimeProjectedNewton<double, Eigen::Dynamic> long_double(20, ProjectedNewtonOptions{}, 500);
+  RealtimeProjectedNewton<float, Eigen::Dynamic> long_single(20, ProjectedNewtonOptions{}, 500);
+  EXPECT_EQ(allocations_in_steps<double>(long_double, 20), 0);
+  EXPECT_EQ(allocations_in_steps<float>(long_single, 20), 0);
   EXPECT_EQ(allocations_in_steps<double>(cn_double), 0);
   EXPECT_EQ(allocations_in_steps<float>(cn_single), 0);
 #endif

@@ -54,5 +54,34 @@ TEST(ConvergenceCheck, AClaimAwayFromTheOptimumIsRefuted) {
   EXPECT_LT(ocp.cost(check.best_point), J);
 }
 
+// With dynamic storage the check decomposes the reduced Hessian without
+// allocating (the held variables decoupled, not cut out): it finds what the
+// fixed-capacity check finds, at points with variables held at a bound and
+// with none, on the optimum and off it.
+TEST(ConvergenceCheck, DynamicStorageFindsWhatFixedCapacityFinds) {
+  const Ocp ocp = instance();
+  BestKnownSearch search;
+  const BestKnown best = search.find(ocp);
+  ASSERT_TRUE(best.result.has_value());
+  const Eigen::VectorXd middle = (ocp.lower_bounds() + ocp.upper_bounds()) / 2;
+  int held = 0;
+  const Eigen::VectorXd between = (best.result->u + middle) / 2;
+  for (const Eigen::VectorXd* point : {&best.result->u, &middle, &between}) {
+    const Eigen::VectorXd& u = *point;
+    Eigen::VectorXd g;
+    const double J = ocp.cost_gradient(u, g);
+    StationarityCheck<double> dynamic(ocp.horizon());
+    StationarityCheck<double, 10> fixed(ocp.horizon());
+    const CheckOutcome<double> a = dynamic.verify(ocp, u, g, J, kVerifiedDecrease);
+    const CheckOutcome<double> b = fixed.verify(ocp, u, g, J, kVerifiedDecrease);
+    EXPECT_EQ(a.verified(), b.verified());
+    EXPECT_NEAR(a.relative_decrease, b.relative_decrease, 1e-12 + 1e-9 * b.relative_decrease);
+    EXPECT_LT((dynamic.best_point() - fixed.best_point()).cwiseAbs().maxCoeff(), 1e-9);
+    held += ((u.array() == ocp.lower_bounds().array()) || (u.array() == ocp.upper_bounds().array()))
+                .count();
+  }
+  EXPECT_GT(held, 0) << "no point with a variable held: the decoupling is untested";
+}
+
 }  // namespace
 }  // namespace hst
