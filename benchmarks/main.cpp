@@ -502,7 +502,7 @@ class EmbeddedCommand final : public Command {
     c.add_option("--horizon", options_.horizon,
                  "run the sets' instances of this N (default: the first set's); the others are "
                  "named as left out")
-        ->check(CLI::Range(1, hst::embedded::kMaxHorizon));
+        ->check(CLI::Range(1, hst::embedded::kHarnessMaxHorizon));
     c.add_option("--qemu", options_.qemu, "the QEMU program (run without a shell)")
         ->check([](const std::string& program) {
           return program.empty() ? std::string("must name a program") : std::string();

@@ -76,6 +76,39 @@ controllers:
     solver: projected_newton
     options: {max_iterations: 20}
     target: cortex-m7
+  # N = 20, the Riccati step, in storage allocated at the set-up.
+  - name: projected_newton_single_n20
+    solver: projected_newton
+    options: {precision: single}
+    horizon: 20
+  - name: projected_newton_single_n20_m4f
+    solver: projected_newton
+    options: {precision: single}
+    horizon: 20
+    target: cortex-m4f
+  - name: projected_newton_n20
+    solver: projected_newton
+    horizon: 20
+  - name: projected_newton_n20_m7
+    solver: projected_newton
+    horizon: 20
+    target: cortex-m7
+  # Capped at 5, where the cap binds: the M4F's pessimistic bound fits 50 %
+  # of Ts = 50 ms (cap 10's does not), the M7's would fit Ts = 10 ms.
+  - name: projected_newton_single_cap5
+    solver: projected_newton
+    options: {precision: single, max_iterations: 5}
+  - name: projected_newton_single_cap5_m4f
+    solver: projected_newton
+    options: {precision: single, max_iterations: 5}
+    target: cortex-m4f
+  - name: projected_newton_cap5
+    solver: projected_newton
+    options: {max_iterations: 5}
+  - name: projected_newton_cap5_m7
+    solver: projected_newton
+    options: {max_iterations: 5}
+    target: cortex-m7
   # Projected Newton with its default hybrid Hessian (Gauss-Newton, then the exact one
   # where Gauss-Newton converges slowly), and with the exact one alone.
   - name: projected_newton
@@ -123,7 +156,16 @@ experiments:
     controllers: [projected_newton_single_m4f, coordinate_newton_paper_single_m4f,
                   projected_newton_m7, coordinate_newton_paper_m7,
                   projected_newton_single_cap10, projected_newton_single_cap10_m4f,
-                  projected_newton_cap20, projected_newton_cap20_m7]
+                  projected_newton_cap20, projected_newton_cap20_m7,
+                  projected_newton_single_cap5, projected_newton_single_cap5_m4f,
+                  projected_newton_cap5, projected_newton_cap5_m7]
+    seeds: [1]
+  # The same at N = 20 on both targets (5 to 8 s a run under QEMU), on one
+  # scenario of each objective.
+  - name: processor_in_the_loop_n20
+    scenarios: [velocity_constant, torque_constant]
+    controllers: [projected_newton_single_n20, projected_newton_single_n20_m4f,
+                  projected_newton_n20, projected_newton_n20_m7]
     seeds: [1]
   # Ceres, at 3 to 5 ms a solve, on two scenarios. projected_newton_exact and
   # nlopt_lbfgs reach projected_newton's optimum (the same mean tracking to

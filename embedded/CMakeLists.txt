@@ -18,6 +18,10 @@ add_library(hst_kernels STATIC
 target_include_directories(hst_kernels PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(hst_kernels SYSTEM PUBLIC ${HST_EIGEN_INCLUDE_DIR})
 target_compile_options(hst_kernels PRIVATE -Wdouble-promotion)
+# Eigen's temporaries on the stack, as on Linux: newlib declares no alloca
+# macro for Eigen to find, and without one they are malloc'd (the float
+# stationarity check's at N > 10 would allocate in every step).
+target_compile_definitions(hst_kernels PUBLIC EIGEN_ALLOCA=__builtin_alloca)
 
 # The firmware says which target it was built for (instance_blob.hpp's
 # TargetBuild), so that the host refuses another target's ELF.

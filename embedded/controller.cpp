@@ -104,8 +104,15 @@ std::unique_ptr<StepSolver<T>> solver_of(const PilSetup& s, int horizon, Iterati
           .budget = static_cast<std::uint32_t>(s.deadline_instructions / instructions_per_tick),
           .mask = kTickMask};
     }
-    return std::make_unique<RealtimeProjectedNewton<T>>(
-        horizon, ProjectedNewtonOptions{}, static_cast<int>(s.max_iterations), deadline, &probe);
+    // As the host's solver: fixed-size storage and the dense step up to its
+    // capacity, storage allocated here and the Riccati step beyond.
+    const int cap = static_cast<int>(s.max_iterations);
+    if (2 * horizon <= projected_newton::kFixedCapacity) {
+      return std::make_unique<RealtimeProjectedNewton<T>>(horizon, ProjectedNewtonOptions{}, cap,
+                                                          deadline, &probe);
+    }
+    return std::make_unique<RealtimeProjectedNewton<T, Eigen::Dynamic>>(
+        horizon, ProjectedNewtonOptions{}, cap, deadline, &probe);
   }
 }
 

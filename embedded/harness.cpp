@@ -160,6 +160,7 @@ extern "C" int harness_main() {
   std::vector<AnswerRecord> answers;
   answers.reserve(records.size() * kAnswersPerInstance);
   const int horizon = records.empty() ? 1 : static_cast<int>(records.front().horizon);
+  if (horizon < 1 || horizon > kHarnessMaxHorizon) exit_with(2);  // beyond its fixed storage
   const std::uint32_t before_solvers = heap_bytes();
   Harness harness(horizon);
   header.solver_heap_bytes = heap_bytes() - before_solvers;

@@ -8,12 +8,15 @@
 
 namespace hst::embedded {
 
-// Fixed capacity: the harness solves horizons up to N = 10 (20 inputs), the
-// projected_newton minimiser's fixed-size storage.
-inline constexpr int kMaxHorizon = 10;
+// The records' capacity: a controller in the loop runs horizons up to
+// N = 20 (pil_link.hpp; beyond N = 10 projected_newton takes the Riccati
+// step in storage allocated at the set-up). The harness solves up to N = 10
+// (20 inputs), in the projected_newton minimiser's fixed-size storage.
+inline constexpr int kMaxHorizon = 20;
+inline constexpr int kHarnessMaxHorizon = 10;
 inline constexpr double kInstancesMagic = 0x485354494E53;  // "HSTINS"
 inline constexpr double kAnswersMagic = 0x48535441534E;    // "HSTASN"
-inline constexpr double kVersion = 4;
+inline constexpr double kVersion = 5;
 
 // The target a harness was built for (its preset's toolchain file), written
 // into its answers; the numbers are the host's, never reordered.

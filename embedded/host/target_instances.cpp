@@ -60,7 +60,7 @@ int horizon_to_run(const std::vector<ProblemSet>& sets, int wanted) {
   if (wanted > 0) return wanted;
   for (const ProblemSet& set : sets) {
     for (const ProblemInstance& instance : set.instances) {
-      if (instance.definition.horizon <= kMaxHorizon) return instance.definition.horizon;
+      if (instance.definition.horizon <= kHarnessMaxHorizon) return instance.definition.horizon;
     }
   }
   return 0;
@@ -83,8 +83,8 @@ record::EmbeddedProblemSet take_from(const ProblemSet& set, const std::string& n
   if (set.instances.empty()) reasons.push_back("it has no instances");
   for (const auto& [N, count] : other_horizons) {
     reasons.push_back(std::to_string(count) + " of N = " + std::to_string(N) +
-                      (N > kMaxHorizon
-                           ? ", beyond the harness's N <= " + std::to_string(kMaxHorizon)
+                      (N > kHarnessMaxHorizon
+                           ? ", beyond the harness's N <= " + std::to_string(kHarnessMaxHorizon)
                            : ", not this run's N = " + std::to_string(horizon) + " (--horizon " +
                                  std::to_string(N) + " runs them)"));
   }

@@ -25,7 +25,7 @@ struct LoadedInstances {
 };
 
 // From `sets` (named as in `names`): the instances of `horizon` (0: the
-// first instance's of N <= kMaxHorizon). Throws std::runtime_error, with
+// first instance's of N <= kHarnessMaxHorizon). Throws std::runtime_error, with
 // each set's reason, when none is left, or more than a run takes.
 LoadedInstances select_instances(const std::vector<ProblemSet>& sets,
                                  const std::vector<std::string>& names, int limit, int horizon);
@@ -33,7 +33,7 @@ LoadedInstances select_instances(const std::vector<ProblemSet>& sets,
 // select_instances on the folder's problem_sets/*.json, in name order.
 LoadedInstances load_instances(const std::filesystem::path& results, int limit, int horizon);
 
-// The record of a problem of N <= kMaxHorizon, its warm start zeros without one.
+// The record of a problem of N <= kHarnessMaxHorizon, its warm start zeros without one.
 InstanceRecord instance_record(const OcpDefinition& definition, const Eigen::VectorXd* warm_start);
 
 // instances.bin for the harness, written atomically.

@@ -43,7 +43,7 @@ struct TargetRunOptions {
   std::string qemu = "qemu-system-arm";
   std::string size_tool = "arm-none-eabi-size";
   int limit = 0;    // at most this many instances a set (0: all)
-  int horizon = 0;  // the instances of this N (0: the first set's first of N <= kMaxHorizon)
+  int horizon = 0;  // the instances of this N (0: the first set's first of N <= kHarnessMaxHorizon)
   int timeout_s = 3600;
 };
 

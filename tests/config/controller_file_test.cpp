@@ -49,8 +49,8 @@ TEST(ControllerTarget, RefusesWhatTheFirmwareCannotRun) {
                     " target: cortex-m7}")
                 .find("takes only max_iterations"),
             std::string::npos);
-  EXPECT_NE(refusal("{name: a, solver: projected_newton, horizon: 11, target: cortex-m7}")
-                .find("horizon 11"),
+  EXPECT_NE(refusal("{name: a, solver: projected_newton, horizon: 21, target: cortex-m7}")
+                .find("horizon 21"),
             std::string::npos);
   EXPECT_NE(refusal("{name: a, solver: coordinate_newton, budget: {max_wall_time_s: 0.01},"
                     " target: cortex-m7}")
