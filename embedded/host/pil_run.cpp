@@ -318,7 +318,8 @@ class TargetController final : public LoopController {
 // open until QEMU has ended, so that end of file means the log is whole.
 class ExecLogPipe {
  public:
-  explicit ExecLogPipe(fs::path dir) : dir_(std::move(dir)) {
+  // QEMU runs in the link's folder: the log's path must not be relative.
+  explicit ExecLogPipe(const fs::path& dir) : dir_(fs::absolute(dir)) {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     if (::mkfifo(path().c_str(), 0600) != 0) {

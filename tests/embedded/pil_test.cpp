@@ -20,6 +20,8 @@
 namespace hst::embedded {
 namespace {
 
+namespace fs = std::filesystem;
+
 Scenario short_velocity_step() {
   Scenario s;
   s.name = "short";
@@ -79,7 +81,8 @@ ClosedLoopResult on(const char* target_name, const Controller& c, int mix_steps 
   const TargetSpec& target = target_spec(target_name);
   const testing_support::TempDir dir;
   const PilOptions options{.firmware = controller_firmware(target, root ? root : "build", c),
-                           .dir = dir.path("link"),
+                           // relative, as a campaign's folder may be
+                           .dir = fs::relative(dir.path("link")),
                            .timeout_s = 120,
                            .mix_steps = mix_steps};
   return run_closed_loop_on_target(short_velocity_step(), c, 1, target, options);
