@@ -49,6 +49,8 @@ hst_firmware(hst_target harness.cpp)  # the solvers on a problem set
 # The controller in the loop (pil_link.hpp): one firmware per configuration,
 # as a deployed controller would be built, holding only its solver in its
 # precision. The M4F's are in single precision alone: its FPU has no double.
+# projected_newton's firmware holds fixed-size storage for N <= 10; its
+# _long one, storage allocated at the set-up for N <= 20.
 if(HST_TARGET_NAME STREQUAL "cortex-m4f")
   set(HST_CONTROLLER_PRECISIONS single)
 else()
@@ -61,7 +63,12 @@ foreach(solver projected_newton coordinate_newton)
     # instance_blob.hpp's TargetSolver: 1 projected_newton, 0 coordinate_newton.
     target_compile_definitions(${name} PRIVATE
       HST_CONTROLLER_SOLVER=$<STREQUAL:${solver},projected_newton>
-      HST_CONTROLLER_SINGLE=$<STREQUAL:${precision},single>)
+      HST_CONTROLLER_SINGLE=$<STREQUAL:${precision},single> HST_CONTROLLER_LONG=0)
+    if(solver STREQUAL "projected_newton")
+      hst_firmware(${name}_long controller.cpp)
+      target_compile_definitions(${name}_long PRIVATE HST_CONTROLLER_SOLVER=1
+        HST_CONTROLLER_SINGLE=$<STREQUAL:${precision},single> HST_CONTROLLER_LONG=1)
+    endif()
   endforeach()
 endforeach()
 # arm-none-eabi-gcc 12 inlines FaceBorder::correct into the kernel's step

@@ -19,6 +19,10 @@ namespace {
 
 // This firmware's configuration (embedded/CMakeLists.txt): one solver in one precision.
 constexpr auto kSolver = static_cast<TargetSolver>(HST_CONTROLLER_SOLVER);
+// projected_newton's storage: fixed-size up to its capacity, or allocated
+// at the set-up for the longer horizons (then with the Riccati step).
+constexpr bool kLong = HST_CONTROLLER_LONG != 0;
+constexpr int kFixedHorizon = projected_newton::kFixedCapacity / 2;
 using Real = std::conditional_t<HST_CONTROLLER_SINGLE != 0, float, double>;
 
 // Ticks the solve inside a step.
@@ -71,6 +75,11 @@ PilSetup read_setup() {
   if (setup.problem.horizon < 1 || setup.problem.horizon > kMaxHorizon) {
     fail("hst_controller: the horizon is outside 1..kMaxHorizon");
   }
+  if (kSolver == TargetSolver::kProjectedNewton &&
+      kLong != (setup.problem.horizon > kFixedHorizon)) {
+    fail(kLong ? "hst_controller: this firmware is for N > 10 (take the one without _long)"
+               : "hst_controller: this firmware holds N <= 10 (take its _long one)");
+  }
   return setup;
 }
 
@@ -107,12 +116,9 @@ std::unique_ptr<StepSolver<T>> solver_of(const PilSetup& s, int horizon, Iterati
     // As the host's solver: fixed-size storage and the dense step up to its
     // capacity, storage allocated here and the Riccati step beyond.
     const int cap = static_cast<int>(s.max_iterations);
-    if (2 * horizon <= projected_newton::kFixedCapacity) {
-      return std::make_unique<RealtimeProjectedNewton<T>>(horizon, ProjectedNewtonOptions{}, cap,
-                                                          deadline, &probe);
-    }
-    return std::make_unique<RealtimeProjectedNewton<T, Eigen::Dynamic>>(
-        horizon, ProjectedNewtonOptions{}, cap, deadline, &probe);
+    using Solver =
+        RealtimeProjectedNewton<T, kLong ? Eigen::Dynamic : projected_newton::kFixedCapacity>;
+    return std::make_unique<Solver>(horizon, ProjectedNewtonOptions{}, cap, deadline, &probe);
   }
 }
 

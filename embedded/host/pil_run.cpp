@@ -21,6 +21,7 @@
 #include "embedded/host/target_summary.hpp"
 #include "embedded/pil_link.hpp"
 #include "solvers/convergence_check.hpp"
+#include "solvers/projected_newton/minimiser.hpp"
 #include "solvers/projected_newton/projected_newton.hpp"
 
 namespace hst::embedded {
@@ -462,9 +463,11 @@ void add_cycles(ClosedLoopResult& result, const TargetController& side, const Ta
 fs::path controller_firmware(const TargetSpec& target, const fs::path& build_root,
                              const Controller& controller) {
   const bool single = controller.precision() == Precision::kSingle;
+  const bool long_horizon = std::holds_alternative<ProjectedNewtonOptions>(controller.solver) &&
+                            2 * controller.ocp.horizon > projected_newton::kFixedCapacity;
   return build_root / target.name / "embedded" /
          ("hst_controller_" + std::string(controller.solver_name()) +
-          (single ? "_single" : "_double") + ".elf");
+          (single ? "_single" : "_double") + (long_horizon ? "_long" : "") + ".elf");
 }
 
 ClosedLoopResult run_closed_loop_on_target(const Scenario& scenario, const Controller& controller,

@@ -28,7 +28,8 @@ struct PilOptions {
 
 // The controller's firmware in the target's build under `build_root`:
 // build/<target>/embedded/hst_controller_<solver>_<precision>.elf, one a
-// configuration (embedded/CMakeLists.txt).
+// configuration (embedded/CMakeLists.txt); projected_newton's _long.elf
+// for N > 10.
 std::filesystem::path controller_firmware(const TargetSpec& target,
                                           const std::filesystem::path& build_root,
                                           const Controller& controller);

@@ -195,5 +195,26 @@ TEST(ProcessorInTheLoop, TheOtherTargetsFirmwareIsRefused) {
       std::runtime_error);
 }
 
+// A firmware holds the horizons of its storage: N = 5 is refused by the
+// _long one, which a controller of N = 20 takes.
+TEST(ProcessorInTheLoop, TheLongFirmwareIsForLongHorizonsOnly) {
+  Controller c =
+      controller("projected_newton", "{precision: single}", ControllerTarget::kCortexM4F);
+  const char* root = std::getenv("HST_FIRMWARE_ROOT");
+  const TargetSpec& target = target_spec("cortex-m4f");
+  c.ocp.horizon = 20;
+  const fs::path long_firmware = controller_firmware(target, root ? root : "build", c);
+  EXPECT_EQ(long_firmware.filename(), "hst_controller_projected_newton_single_long.elf");
+  c.ocp.horizon = 5;
+  const testing_support::TempDir dir;
+  const PilOptions options{.firmware = long_firmware, .dir = dir.path("link"), .timeout_s = 60};
+  try {
+    run_closed_loop_on_target(short_velocity_step(), c, 1, target, options);
+    ADD_FAILURE() << "the _long firmware ran N = 5";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("for N > 10"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace hst::embedded
