@@ -15,7 +15,7 @@
 #include <thread>
 
 #include "embedded/host/cycle_model.hpp"
-#include "embedded/host/instruction_mix.hpp"
+#include "embedded/host/exec_log_pipe.hpp"
 #include "embedded/host/program_run.hpp"
 #include "embedded/host/target_instances.hpp"
 #include "embedded/host/target_summary.hpp"
@@ -312,87 +312,6 @@ class TargetController final : public LoopController {
   std::optional<Ocp> problem_;
   std::optional<Eigen::VectorXd> start_, previous_answer_;
   StepCounts counts_;
-};
-
-// QEMU's exec log through a FIFO, read as it comes: the log of a few dozen
-// steps is hundreds of megabytes. A write end of our own keeps the FIFO
-// open until QEMU has ended, so that end of file means the log is whole.
-class ExecLogPipe {
- public:
-  // QEMU runs in the link's folder: the log's path must not be relative.
-  explicit ExecLogPipe(const fs::path& dir) : dir_(fs::absolute(dir)) {
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    if (::mkfifo(path().c_str(), 0600) != 0) {
-      throw std::runtime_error("cannot make the FIFO " + path().string() + ": " +
-                               std::strerror(errno));
-    }
-    reader_fd_ = ::open(path().c_str(), O_RDONLY | O_NONBLOCK);
-    keeper_fd_ = ::open(path().c_str(), O_WRONLY | O_NONBLOCK);
-    if (reader_fd_ < 0 || keeper_fd_ < 0)
-      throw std::runtime_error("cannot open " + path().string());
-    ::fcntl(reader_fd_, F_SETFL, ::fcntl(reader_fd_, F_GETFL) & ~O_NONBLOCK);
-    ::fcntl(reader_fd_, F_SETPIPE_SZ, kPipeBytes);  // best effort: fewer wake-ups
-    thread_ = std::thread([this] { read_all(); });
-  }
-  ~ExecLogPipe() {
-    close_keeper();
-    if (thread_.joinable()) thread_.join();
-    ::close(reader_fd_);
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
-  ExecLogPipe(const ExecLogPipe&) = delete;
-  ExecLogPipe& operator=(const ExecLogPipe&) = delete;
-
-  fs::path path() const { return dir_ / "exec.log"; }
-  // Once QEMU has ended: the mix, or what went wrong reading it.
-  InstructionMix finish() {
-    close_keeper();
-    thread_.join();
-    if (failure_) std::rethrow_exception(failure_);
-    return reader_.mix();
-  }
-
- private:
-  void close_keeper() {
-    if (keeper_fd_ >= 0) ::close(keeper_fd_);
-    keeper_fd_ = -1;
-  }
-  void read_all() {
-    std::string buffer;
-    std::vector<char> chunk_buffer(kPipeBytes);
-    char* chunk = chunk_buffer.data();
-    try {
-      for (;;) {
-        const ssize_t got = ::read(reader_fd_, chunk, chunk_buffer.size());
-        if (got < 0 && errno == EINTR) continue;
-        if (got <= 0) break;
-        buffer.append(chunk, static_cast<std::size_t>(got));
-        // QEMU writes line by line: let the pipe fill rather than wake for each line.
-        if (got < static_cast<ssize_t>(chunk_buffer.size())) std::this_thread::sleep_for(kRefill);
-        std::size_t start = 0;
-        for (std::size_t end; (end = buffer.find('\n', start)) != std::string::npos;
-             start = end + 1)
-          reader_.line(std::string_view(buffer).substr(start, end - start));
-        buffer.erase(0, start);
-      }
-    } catch (...) {
-      failure_ = std::current_exception();
-      char drain[1 << 16];
-      while (::read(reader_fd_, drain, sizeof drain) > 0) {
-      }
-    }
-  }
-
-  static constexpr int kPipeBytes = 1 << 20;
-  static constexpr auto kRefill = std::chrono::milliseconds(2);
-
-  fs::path dir_;
-  int reader_fd_ = -1, keeper_fd_ = -1;
-  ExecLogReader reader_;
-  std::exception_ptr failure_;
-  std::thread thread_;
 };
 
 // The first steps again, on a QEMU that logs what it executes: the same
