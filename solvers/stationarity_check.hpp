@@ -130,82 +130,77 @@ class StationarityCheck {
       if (!held) free_[n++] = i;
     }
     if (n == 0) return false;
-    reduce(n);
-    if (!decompose()) return false;
-    const auto& lambda = eigenvalues();
-    const T floor = T(1e-12) * lambda.cwiseAbs().maxCoeff();
-    if (!(floor > 0)) return false;
-    // Products into storage of their own: no temporary is allocated.
-    scratch_.noalias() = eigenvectors().transpose() * g_free_;
-    g_free_ = lambda.cwiseAbs().cwiseMax(floor).cwiseInverse().cwiseProduct(scratch_);
-    scratch_.noalias() = eigenvectors() * g_free_;
-    g_free_ = -scratch_;
-    direction_.setZero();
-    for (int a = 0; a < n; ++a) direction_[free_[a]] = g_free_[a];
-    return direction_.allFinite();
-  }
-
-  // H and g on the first n free variables. With fixed capacity the reduced
-  // matrix is resized to n; with dynamic storage that would allocate, so it
-  // keeps its size and the rest is decoupled: zero gradient, zero coupling,
-  // and a diagonal no larger in magnitude than H's largest eigenvalue (the
-  // floor below is unchanged). The direction on the free variables is the
-  // same.
-  void reduce(int n) {
     if constexpr (kMax != Eigen::Dynamic) {
       H_free_.resize(n, n);
       g_free_.resize(n);
       scratch_.resize(n);
+      reduce(n, H_free_);
+      eigen_.compute(H_free_);
+      if (eigen_.info() != Eigen::Success) return false;
+      return step_on_free(n, eigen_.eigenvalues(), eigen_.eigenvectors());
     } else {
-      H_free_.setZero();
-      g_free_.setZero();
+      // Contiguous n x n at the start of the storage: Eigen's QR step takes
+      // the eigenvectors' data with a leading dimension of n.
+      Eigen::Map<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>> vectors(vectors_.data(), n, n);
+      reduce(n, vectors);
+      auto values = values_.head(n);
+      if (!decompose_in_place(vectors, values)) return false;
+      return step_on_free(n, values, vectors);
     }
-    T diagonal = 0;
-    for (int a = 0; a < n; ++a) {
-      g_free_[a] = g_[free_[a]];
-      for (int b = 0; b < n; ++b) H_free_(a, b) = H_(free_[a], free_[b]);
-      diagonal = std::max(diagonal, std::abs(H_free_(a, a)));
-    }
-    for (int a = n; a < H_free_.rows(); ++a) H_free_(a, a) = diagonal;
   }
 
-  // H_free_'s eigenvalues and eigenvectors. With dynamic storage, the steps
-  // of Eigen's SelfAdjointEigenSolver::compute (scale, tridiagonalise, form
-  // Q, QR on the tridiagonal matrix), with the workspace of forming Q kept
-  // here: compute() allocates it at each call.
-  bool decompose() {
-    if constexpr (kMax != Eigen::Dynamic) {
-      eigen_.compute(H_free_);
-      return eigen_.info() == Eigen::Success;
-    } else {
-      vectors_ = H_free_.template triangularView<Eigen::Lower>();
-      T scale = vectors_.cwiseAbs().maxCoeff();
-      if (scale == T(0)) scale = T(1);
-      vectors_.template triangularView<Eigen::Lower>() /= scale;
-      Eigen::internal::tridiagonalization_inplace(vectors_, householder_);
-      values_ = vectors_.diagonal();
-      subdiagonal_ = vectors_.template diagonal<-1>();
-      Eigen::HouseholderSequence<Matrix, Vector>(vectors_, householder_)
-          .setLength(n_ - 1)
-          .setShift(1)
-          .evalTo(vectors_, householder_workspace_);
-      const Eigen::ComputationInfo info = Eigen::internal::computeFromTridiagonal_impl(
-          values_, subdiagonal_, kEigenIterations, true, vectors_);
-      values_ *= scale;
-      return info == Eigen::Success;
+  // The reduced Hessian's lower triangle and the reduced gradient, on the
+  // first n free variables.
+  template <typename Block>
+  void reduce(int n, Block&& h) {
+    for (int a = 0; a < n; ++a) {
+      g_free_[a] = g_[free_[a]];
+      for (int b = 0; b <= a; ++b) h(a, b) = H_(free_[a], free_[b]);
     }
   }
-  const Vector& eigenvalues() const {
-    if constexpr (kMax != Eigen::Dynamic)
-      return eigen_.eigenvalues();
-    else
-      return values_;
+
+  // The Newton step on the free variables from the eigenpairs of their
+  // reduced Hessian. Products into storage of their own: nothing allocated.
+  template <typename Values, typename Vectors>
+  bool step_on_free(int n, const Values& lambda, const Vectors& vectors) {
+    const T floor = T(1e-12) * lambda.cwiseAbs().maxCoeff();
+    if (!(floor > 0)) return false;
+    auto g = g_free_.head(n);
+    auto scratch = scratch_.head(n);
+    scratch.noalias() = vectors.transpose() * g;
+    g = lambda.cwiseAbs().cwiseMax(floor).cwiseInverse().cwiseProduct(scratch);
+    scratch.noalias() = vectors * g;
+    direction_.setZero();
+    for (int a = 0; a < n; ++a) direction_[free_[a]] = -scratch[a];
+    return direction_.allFinite();
   }
-  const Matrix& eigenvectors() const {
-    if constexpr (kMax != Eigen::Dynamic)
-      return eigen_.eigenvectors();
-    else
-      return vectors_;
+
+  // With dynamic storage, the steps of Eigen's SelfAdjointEigenSolver::
+  // compute (scale, tridiagonalise, form Q, QR on the tridiagonal matrix)
+  // on a block of storage sized once: compute() on a matrix of another size
+  // would allocate it again, and the workspace of forming Q at every call.
+  // `vectors` holds the lower triangle in, the eigenvectors out.
+  template <typename Vectors, typename Values>
+  bool decompose_in_place(Vectors& vectors, Values& values) {
+    const Eigen::Index n = vectors.rows();
+    vectors.template triangularView<Eigen::StrictlyUpper>().setZero();
+    T scale = vectors.cwiseAbs().maxCoeff();
+    if (scale == T(0)) scale = T(1);
+    vectors /= scale;
+    auto householder = householder_.head(std::max<Eigen::Index>(n - 1, 0));
+    auto subdiagonal = subdiagonal_.head(std::max<Eigen::Index>(n - 1, 0));
+    if (n > 1) Eigen::internal::tridiagonalization_inplace(vectors, householder);
+    values = vectors.diagonal();
+    subdiagonal = vectors.template diagonal<-1>();
+    auto workspace = householder_workspace_.head(n);
+    Eigen::HouseholderSequence<Vectors, decltype(householder)>(vectors, householder)
+        .setLength(n - 1)
+        .setShift(1)
+        .evalTo(vectors, workspace);
+    const Eigen::ComputationInfo info = Eigen::internal::computeFromTridiagonal_impl(
+        values, subdiagonal, kEigenIterations, true, vectors);
+    values *= scale;
+    return info == Eigen::Success;
   }
   static constexpr int kEigenIterations = 30;  // SelfAdjointEigenSolver's, per eigenvalue
 

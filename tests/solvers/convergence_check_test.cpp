@@ -76,7 +76,8 @@ TEST(ConvergenceCheck, DynamicStorageFindsWhatFixedCapacityFinds) {
     const CheckOutcome<double> b = fixed.verify(ocp, u, g, J, kVerifiedDecrease);
     EXPECT_EQ(a.verified(), b.verified());
     EXPECT_NEAR(a.relative_decrease, b.relative_decrease, 1e-12 + 1e-9 * b.relative_decrease);
-    EXPECT_LT((dynamic.best_point() - fixed.best_point()).cwiseAbs().maxCoeff(), 1e-9);
+    // The same steps on storage laid out otherwise: the same point.
+    EXPECT_EQ((dynamic.best_point() - fixed.best_point()).cwiseAbs().maxCoeff(), 0.0);
     held += ((u.array() == ocp.lower_bounds().array()) || (u.array() == ocp.upper_bounds().array()))
                 .count();
   }
