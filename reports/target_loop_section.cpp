@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iterator>
 #include <map>
+#include <set>
 
 #include "results/worst_case_bound.hpp"
 
@@ -24,15 +25,25 @@ std::string target_of(const ClosedLoopRecord& run) {
   return controller.contains("target") ? json_text(controller.at("target")) : "";
 }
 
-const ClosedLoopRecord* host_twin(const ResultsFolder& results, const ClosedLoopRecord& run) {
-  const Json wanted = what_runs(run);
+// The run of the same scenario, seed and variant, with a summary, that
+// `matches` accepts; nullptr if none.
+template <typename Matches>
+const ClosedLoopRecord* twin_of(const ResultsFolder& results, const ClosedLoopRecord& run,
+                                Matches matches) {
   for (const ClosedLoopRecord& other : results.runs) {
-    if (other.has_summary && target_of(other).empty() && other.scenario == run.scenario &&
-        other.seed == run.seed && other.variant == run.variant && what_runs(other) == wanted) {
+    if (other.has_summary && other.scenario == run.scenario && other.seed == run.seed &&
+        other.variant == run.variant && matches(other)) {
       return &other;
     }
   }
   return nullptr;
+}
+
+const ClosedLoopRecord* host_twin(const ResultsFolder& results, const ClosedLoopRecord& run) {
+  const Json wanted = what_runs(run);
+  return twin_of(results, run, [&](const ClosedLoopRecord& other) {
+    return target_of(other).empty() && what_runs(other) == wanted;
+  });
 }
 
 // The controller with its iteration cap taken out, for the uncapped twin.
@@ -51,14 +62,9 @@ bool is_capped(const ClosedLoopRecord& run) { return without_cap(run) != what_ru
 const ClosedLoopRecord* uncapped_twin(const ResultsFolder& results, const ClosedLoopRecord& run) {
   if (!is_capped(run)) return nullptr;
   const Json wanted = without_cap(run);
-  for (const ClosedLoopRecord& other : results.runs) {
-    if (other.has_summary && target_of(other) == target_of(run) && !is_capped(other) &&
-        other.scenario == run.scenario && other.seed == run.seed && other.variant == run.variant &&
-        what_runs(other) == wanted) {
-      return &other;
-    }
-  }
-  return nullptr;
+  return twin_of(results, run, [&](const ClosedLoopRecord& other) {
+    return target_of(other) == target_of(run) && !is_capped(other) && what_runs(other) == wanted;
+  });
 }
 
 constexpr double kPartRam = 128 * 1024.0;  // a small part's RAM, bytes
@@ -191,10 +197,10 @@ std::vector<std::string> bound_row(const std::string& key, const Bound& b, doubl
 std::vector<std::string> picks_of(const std::map<std::string, Configuration>& configurations,
                                   const std::map<std::string, Bound>& bounds, double share) {
   std::map<std::string, std::pair<std::string, Bound>> best;  // by target
-  std::map<std::string, bool> seen;
+  std::set<std::string> targets;
   for (const auto& [key, c] : configurations) {
     const std::string target = target_of(*c.runs.front());
-    seen[target] = true;
+    targets.insert(target);
     const Bound& b = bounds.at(key);
     const bool ok = std::all_of(c.runs.begin(), c.runs.end(),
                                 [](const ClosedLoopRecord* r) { return r->status == "ok"; });
@@ -204,7 +210,7 @@ std::vector<std::string> picks_of(const std::map<std::string, Configuration>& co
       best[target] = {c.runs.front()->label(), b};
   }
   std::vector<std::string> picks;
-  for (const auto& [target, _] : seen) {
+  for (const std::string& target : targets) {
     const auto found = best.find(target);
     if (found == best.end()) {
       picks.push_back(target + ": no configuration in the loop fits " + fmt(100 * share) +
